@@ -1,0 +1,1 @@
+//! Grasp search: candidate contact sets, scores, constraints, ranking.

@@ -1,0 +1,2 @@
+//! JSON request and response models shared by the CLI and the HTTP API, with
+//! validation that names the offending field by JSON pointer.
