@@ -1,2 +1,6 @@
 //! JSON request and response models shared by the CLI and the HTTP API, with
 //! validation that names the offending field by JSON pointer.
+
+pub mod error;
+
+pub use error::WireError;
