@@ -1,0 +1,359 @@
+//! Optimal baselines (beyond the paper), solved with clarabel:
+//!
+//! - the paper's LP: equilibrating forces fixed, minimise `max_i F_iI` subject to
+//!   eq (16) `E F_I = 0` and eq (20) `F_iI ≥ L_i`;
+//! - the SOCP over friction cones: variables `F_i`, the full equilibrium,
+//!   `|(I − n_i n_iᵀ) F_i| ≤ mu_i (−n_i · F_i)` with the design `mu_i = mu / safety`,
+//!   minimising `max_i |F_i|` (and, separately, `Σ_i −n_i · F_i`). True normals where
+//!   the contacts have them, postulated `e_i` elsewhere (`normals_source` says which).
+//!
+//! These allocate (clarabel's sparse matrices): they are yardsticks, not the hot path.
+
+use super::interaction::{self, Rank};
+use super::wrench_axis::moment_about;
+use super::{Contact, Evaluation, Load, Options, Real, Status, Vec3, frame};
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SecondOrderConeT,
+    SolverStatus, SupportedConeT, ZeroConeT,
+};
+
+/// Optimal baselines for one contact set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Optimal {
+    /// The LP optimum `min max_i F_iI`, newtons.
+    pub lp_max_interaction: Option<Real>,
+    /// The min-max SOCP optimum `min max_i |F_i|`, newtons.
+    pub socp_max_finger_force: Option<Real>,
+    /// The min-sum SOCP optimum `min Σ_i F_in`, newtons.
+    pub socp_sum_normal: Option<Real>,
+    /// `"optimal" | "almost_optimal" | "infeasible" | "failed" | "skipped"` (the
+    /// min-max SOCP; `"infeasible"`: no forces within the cones supply the load).
+    pub socp_status: &'static str,
+    /// Optimal finger forces of the min-max SOCP, when solved.
+    pub socp_forces: Option<Vec<Vec3>>,
+    /// The LP's status, same vocabulary as `socp_status`.
+    pub lp_status: &'static str,
+    /// `"true" | "postulated" | "mixed"`: which normals the SOCP cones used.
+    pub normals_source: &'static str,
+    /// Sub-optimal `max_finger_force` over the SOCP optimum (>= 1 when the sub-optimal
+    /// forces lie in the same cones).
+    pub finger_force_ratio: Option<Real>,
+    /// Sub-optimal `max_interaction` over the LP optimum (>= 1; 1 when `n − k = 1`).
+    pub interaction_ratio: Option<Real>,
+}
+
+/// Solves the LP and SOCP baselines for the problem `evaluation` came from. An
+/// ill-posed evaluation is not solved (`"skipped"`).
+pub fn solve(
+    contacts: &[Contact],
+    load: &Load,
+    options: &Options,
+    evaluation: &Evaluation,
+) -> Optimal {
+    let normals_source = normals_source(contacts);
+    let mut out = Optimal {
+        lp_max_interaction: None,
+        socp_max_finger_force: None,
+        socp_sum_normal: None,
+        socp_status: "skipped",
+        socp_forces: None,
+        lp_status: "skipped",
+        normals_source,
+        finger_force_ratio: None,
+        interaction_ratio: None,
+    };
+    if evaluation.status == Status::IllPosed || evaluation.fingers.len() != contacts.len() {
+        return out;
+    }
+    let centroid = frame::centroid(contacts.iter().map(|c| c.position));
+    let e: Vec<Vec3> = contacts
+        .iter()
+        .map(|c| (c.position - centroid).normalize())
+        .collect();
+
+    let lower: Vec<Real> = evaluation.fingers.iter().map(|f| f.lower_bound).collect();
+    let (lp_status, lp) = solve_lp(&e, &lower);
+    out.lp_status = lp_status;
+    out.lp_max_interaction = lp;
+    out.interaction_ratio = ratio(evaluation.max_interaction, lp);
+
+    let normals: Vec<Vec3> = contacts
+        .iter()
+        .zip(&e)
+        .map(|(c, ei)| c.normal.map_or(*ei, |n| n / n.norm()))
+        .collect();
+    let mus: Vec<Real> = contacts.iter().map(|c| c.mu / options.safety).collect();
+    let problem = Socp {
+        r: contacts.iter().map(|c| c.position - centroid).collect(),
+        normals,
+        mus,
+        force: load.force,
+        moment: moment_about(load, &centroid),
+    };
+    let (status, minmax) = problem.solve(Objective::MaxForce);
+    out.socp_status = status;
+    if let Some((value, forces)) = minmax {
+        out.socp_max_finger_force = Some(value);
+        out.finger_force_ratio = ratio(evaluation.max_finger_force, Some(value));
+        out.socp_forces = Some(forces);
+    }
+    out.socp_sum_normal = problem.solve(Objective::SumNormal).1.map(|(v, _)| v);
+    out
+}
+
+fn ratio(num: Real, den: Option<Real>) -> Option<Real> {
+    den.filter(|d| *d > 1e-12 * num.abs().max(1e-300))
+        .map(|d| num / d)
+        .filter(|r| r.is_finite())
+}
+
+fn normals_source(contacts: &[Contact]) -> &'static str {
+    let known = contacts.iter().filter(|c| c.normal.is_some()).count();
+    match known {
+        0 => "postulated",
+        k if k == contacts.len() => "true",
+        _ => "mixed",
+    }
+}
+
+fn status_name(s: SolverStatus) -> &'static str {
+    match s {
+        SolverStatus::Solved => "optimal",
+        SolverStatus::AlmostSolved => "almost_optimal",
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => "infeasible",
+        _ => "failed",
+    }
+}
+
+/// Triplet builder for clarabel's `A` (row-major appends, no duplicates).
+struct Rows {
+    i: Vec<usize>,
+    j: Vec<usize>,
+    v: Vec<Real>,
+    b: Vec<Real>,
+}
+
+impl Rows {
+    fn new() -> Self {
+        Rows {
+            i: vec![],
+            j: vec![],
+            v: vec![],
+            b: vec![],
+        }
+    }
+    /// Appends the row `Σ coef · x_col`, right-hand side `rhs` (clarabel: `s = b − A x`).
+    fn push(&mut self, entries: &[(usize, Real)], rhs: Real) {
+        let row = self.b.len();
+        for &(col, val) in entries {
+            if val != 0.0 {
+                self.i.push(row);
+                self.j.push(col);
+                self.v.push(val);
+            }
+        }
+        self.b.push(rhs);
+    }
+}
+
+fn run(
+    nvar: usize,
+    q: Vec<Real>,
+    rows: Rows,
+    cones: &[SupportedConeT<Real>],
+) -> (&'static str, Option<(Real, Vec<Real>)>) {
+    let p = CscMatrix::<Real>::zeros((nvar, nvar));
+    let a = CscMatrix::new_from_triplets(rows.b.len(), nvar, rows.i, rows.j, rows.v);
+    let Ok(settings) = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(200)
+        .build()
+    else {
+        return ("failed", None);
+    };
+    let Ok(mut solver) = DefaultSolver::new(&p, &q, &a, &rows.b, cones, settings) else {
+        return ("failed", None);
+    };
+    solver.solve();
+    let st = solver.solution.status;
+    let name = status_name(st);
+    if matches!(st, SolverStatus::Solved | SolverStatus::AlmostSolved)
+        && solver.solution.x.iter().all(|x| x.is_finite())
+    {
+        (
+            name,
+            Some((solver.solution.obj_val, solver.solution.x.clone())),
+        )
+    } else {
+        (name, None)
+    }
+}
+
+/// The paper's LP over `x = (F_1I … F_nI, t)`: minimise `t` subject to eq (16)
+/// (projected on an orthonormal basis of span E, so no redundant rows),
+/// `F_iI ≥ L_i` and `F_iI ≤ t`. Solved on bounds scaled to at most 1.
+fn solve_lp(e: &[Vec3], lower: &[Real]) -> (&'static str, Option<Real>) {
+    let n = e.len();
+    let scale = lower.iter().fold(0.0, |a: Real, l| a.max(*l));
+    if !(scale > 0.0) {
+        // Every bound zero: F_I = 0 is optimal.
+        return ("optimal", Some(0.0));
+    }
+    let basis: Vec<Vec3> = match interaction::rank(e) {
+        Rank::One { dir } => vec![dir],
+        Rank::Two { normal } => {
+            let b1 = e[0] - normal * normal.dot(&e[0]);
+            let b1 = b1.normalize();
+            vec![b1, normal.cross(&b1)]
+        }
+        Rank::Three => vec![Vec3::x(), Vec3::y(), Vec3::z()],
+    };
+    let mut rows = Rows::new();
+    for b in &basis {
+        let entries: Vec<(usize, Real)> =
+            e.iter().enumerate().map(|(i, ei)| (i, b.dot(ei))).collect();
+        rows.push(&entries, 0.0);
+    }
+    for (i, l) in lower.iter().enumerate() {
+        rows.push(&[(i, -1.0)], -l / scale);
+    }
+    for i in 0..n {
+        rows.push(&[(i, 1.0), (n, -1.0)], 0.0);
+    }
+    let cones = [ZeroConeT(basis.len()), NonnegativeConeT(2 * n)];
+    let mut q = vec![0.0; n + 1];
+    q[n] = 1.0;
+    let (status, sol) = run(n + 1, q, rows, &cones);
+    (status, sol.map(|(v, _)| v * scale))
+}
+
+enum Objective {
+    MaxForce,
+    SumNormal,
+}
+
+struct Socp {
+    /// Contacts relative to their centroid.
+    r: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    mus: Vec<Real>,
+    force: Vec3,
+    /// Load moment about the centroid.
+    moment: Vec3,
+}
+
+impl Socp {
+    /// Solves over `x = (F_1 … F_n [, t])`, forces scaled by `1/f` and distances by
+    /// `1/spread` so clarabel sees numbers near 1. The equilibrium rows are projected
+    /// on the row space of the 6 × 3n grasp matrix (SVD), dropping redundant rows;
+    /// a load outside its range is infeasible outright.
+    fn solve(&self, objective: Objective) -> (&'static str, Option<(Real, Vec<Vec3>)>) {
+        let n = self.r.len();
+        let f = self.force.norm();
+        let spread = self.r.iter().fold(0.0, |a: Real, r| a.max(r.norm()));
+        if !(f > 0.0) || !(spread > 0.0) {
+            return ("skipped", None);
+        }
+        let mut g = nalgebra::DMatrix::<Real>::zeros(6, 3 * n);
+        for (i, r) in self.r.iter().enumerate() {
+            let r = r / spread;
+            for a in 0..3 {
+                g[(a, 3 * i + a)] = 1.0;
+            }
+            // Rows 3..6: r × F = [r]× F.
+            let cross = r.cross_matrix();
+            for a in 0..3 {
+                for b in 0..3 {
+                    g[(3 + a, 3 * i + b)] = cross[(a, b)];
+                }
+            }
+        }
+        let mut w = nalgebra::DVector::<Real>::zeros(6);
+        for a in 0..3 {
+            w[a] = self.force[a] / f;
+            w[3 + a] = self.moment[a] / (f * spread);
+        }
+        let svd = g.clone().svd(true, false);
+        let Some(u) = svd.u else {
+            return ("failed", None);
+        };
+        let smax = svd.singular_values.max();
+        let keep: Vec<usize> = (0..svd.singular_values.len())
+            .filter(|&j| svd.singular_values[j] > 1e-10 * smax)
+            .collect();
+        let mut w_in = nalgebra::DVector::<Real>::zeros(6);
+        for &j in &keep {
+            let uj = u.column(j);
+            w_in += uj * uj.dot(&w);
+        }
+        if (&w - &w_in).norm() > 1e-9 * w.norm() {
+            return ("infeasible", None);
+        }
+
+        let with_t = matches!(objective, Objective::MaxForce);
+        let nvar = 3 * n + usize::from(with_t);
+        let mut rows = Rows::new();
+        for &j in &keep {
+            let uj = u.column(j);
+            let row_g = uj.transpose() * &g;
+            let entries: Vec<(usize, Real)> = (0..3 * n).map(|c| (c, row_g[c])).collect();
+            rows.push(&entries, uj.dot(&w));
+        }
+        let mut cones = vec![ZeroConeT(keep.len())];
+        for i in 0..n {
+            let nrm = self.normals[i];
+            let (t1, t2) = tangents(&nrm);
+            let mu = self.mus[i];
+            let col = |v: &Vec3, k: Real| -> Vec<(usize, Real)> {
+                (0..3).map(|a| (3 * i + a, k * v[a])).collect()
+            };
+            // s0 = mu (−n · F) >= |(t1 · F, t2 · F)|.
+            rows.push(&col(&nrm, mu), 0.0);
+            rows.push(&col(&t1, -1.0), 0.0);
+            rows.push(&col(&t2, -1.0), 0.0);
+            cones.push(SecondOrderConeT(3));
+        }
+        let mut q = vec![0.0; nvar];
+        if with_t {
+            for i in 0..n {
+                // s = (t, F_i) in the cone: t >= |F_i|.
+                rows.push(&[(3 * n, -1.0)], 0.0);
+                for a in 0..3 {
+                    rows.push(&[(3 * i + a, -1.0)], 0.0);
+                }
+                cones.push(SecondOrderConeT(4));
+            }
+            q[3 * n] = 1.0;
+        } else {
+            for i in 0..n {
+                for a in 0..3 {
+                    q[3 * i + a] = -self.normals[i][a];
+                }
+            }
+        }
+        let (status, sol) = run(nvar, q, rows, &cones);
+        let Some((obj, x)) = sol else {
+            return (status, None);
+        };
+        let forces: Vec<Vec3> = (0..n)
+            .map(|i| Vec3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]) * f)
+            .collect();
+        let value = match objective {
+            Objective::MaxForce => forces.iter().fold(0.0, |a: Real, v| a.max(v.norm())),
+            Objective::SumNormal => obj * f,
+        };
+        (status, Some((value, forces)))
+    }
+}
+
+/// Two unit vectors completing the unit `n` to an orthonormal basis.
+fn tangents(n: &Vec3) -> (Vec3, Vec3) {
+    let hint = if n.x.abs() < 0.6 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
+    let t1 = (hint - n * n.dot(&hint)).normalize();
+    (t1, n.cross(&t1))
+}

@@ -1,0 +1,72 @@
+//! The inputs of a force-distribution problem: contacts, the load and the options.
+
+use super::{Real, Vec3};
+
+/// One finger contact: where it touches, the true outward surface normal when the
+/// object's geometry is known, and the real friction coefficient there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// Contact point `p_i`, world frame, metres.
+    pub position: Vec3,
+    /// True outward unit surface normal `n_i` (need not be normalised; zero is ill-posed).
+    pub normal: Option<Vec3>,
+    /// Real friction coefficient `mu_i > 0`; the forces are built for `mu_i / safety`.
+    pub mu: Real,
+}
+
+/// The load the fingers together must supply (spec: "the fingers supply it"):
+/// `force` applied at `point`, plus a free `couple`, so that
+/// `Σ F_i = force` and `Σ p_i × F_i = point × force + couple`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Load {
+    /// `f_vec`, newtons.
+    pub force: Vec3,
+    /// `r`, the point of application, metres.
+    pub point: Vec3,
+    /// `C`, a free couple, newton-metres.
+    pub couple: Vec3,
+}
+
+/// Step A variant (paper §2.2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Eqs (2)-(4) then eq (8): zero interaction in the plane normal to the axis.
+    #[default]
+    I,
+    /// Eqs (9)-(12): the planar and axial sub-problems fully decoupled.
+    II,
+}
+
+/// Step B variant (paper §2.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Interaction {
+    /// Every vertex with `n - k` fingers at their bounds; the smallest maximum wins.
+    /// Never fails. The default.
+    #[default]
+    Combinatorial,
+    /// Elimination for `n - k = 1`, the paper's pseudo-inverse scheme (`F_1I = 1`) for
+    /// `n - k > 1`; the latter often has no positive scale (status `InteractionFailed`).
+    Paper,
+    /// Extension outside the paper: always the radial direction `d_i = |p_i|`, scaled.
+    Radial,
+}
+
+/// Evaluation options; the design friction of contact i is `mu_i / safety`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    pub method: Method,
+    pub interaction: Interaction,
+    /// Safety factor `>= 1` in practice (`> 0` required): the forces are built for
+    /// `mu / safety`, slipping is judged at the real `mu`.
+    pub safety: Real,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            method: Method::I,
+            interaction: Interaction::Combinatorial,
+            safety: 1.0,
+        }
+    }
+}
