@@ -2,5 +2,6 @@
 //! validation that names the offending field by JSON pointer.
 
 pub mod error;
+pub mod evaluate;
 
 pub use error::WireError;
