@@ -274,14 +274,18 @@ impl Socp {
             w[a] = self.force[a] / f;
             w[3 + a] = self.moment[a] / (f * spread);
         }
-        let svd = g.clone().svd(true, false);
-        let Some(u) = svd.u else {
-            return ("failed", None);
-        };
-        let smax = svd.singular_values.max();
-        let keep: Vec<usize> = (0..svd.singular_values.len())
-            .filter(|&j| svd.singular_values[j] > 1e-10 * smax)
+        // Row space of G from the eigenvectors of G Gᵀ (6 × 6). Not nalgebra's SVD: at
+        // its default tolerance it can return a wrong decomposition on matrices of this
+        // structure (dimforge/nalgebra#1172).
+        let eig = nalgebra::SymmetricEigen::new(&g * g.transpose());
+        let lmax = eig
+            .eigenvalues
+            .iter()
+            .fold(0.0, |a: Real, v| a.max(v.abs()));
+        let keep: Vec<usize> = (0..6)
+            .filter(|&j| eig.eigenvalues[j] > 1e-12 * lmax)
             .collect();
+        let u = &eig.eigenvectors;
         let mut w_in = nalgebra::DVector::<Real>::zeros(6);
         for &j in &keep {
             let uj = u.column(j);
