@@ -10,7 +10,7 @@ pub mod reason {
     pub const NON_FINITE: &str = "an input number is not finite (NaN or infinity)";
     pub const MU: &str = "every contact's mu must be positive and finite";
     pub const SAFETY: &str = "the safety factor must be positive and finite";
-    pub const NORMAL: &str = "a contact normal has zero length";
+    pub const NORMAL: &str = "a contact normal has zero (or overflowing) length";
     pub const ZERO_FORCE: &str = "the load force is zero, so the load has no wrench axis \
          (the construction of the paper is undefined)";
     pub const COINCIDENT: &str = "all contacts coincide";

@@ -320,7 +320,9 @@ pub struct EvaluateResponse {
     pub method: String,
     /// `"combinatorial" | "paper" | "radial"`.
     pub interaction: String,
-    pub safety: Real,
+    /// The safety factor used (`null` only when a library caller passed a
+    /// non-finite one; requests are validated).
+    pub safety: Option<Real>,
     /// `k = rank E` of eq (16); `n − k` interaction degrees of freedom.
     pub interaction_rank: u8,
     /// Where the true normals came from: `"request" | "postulated"` (none given) |
@@ -420,7 +422,7 @@ pub fn respond(
             Interaction::Radial => "radial",
         }
         .to_string(),
-        safety: options.safety,
+        safety: fin(Some(options.safety)),
         interaction_rank: evaluation.interaction_rank,
         normals_source: normals_source.to_string(),
     }
