@@ -1,5 +1,124 @@
-//! Force-core benchmarks (placeholder until issue 2 lands).
+//! Force-core benchmarks: the sub-optimal method against the clarabel SOCP on the
+//! same contact sets.
+//!
+//! Inputs: 128 fixed-seed contact sets per size on a sphere of radius 5 cm, true
+//! outward normals (radial), mu = 0.5, holding 1 kg against gravity at a point
+//! near the centre plus a small task couple. Points are drawn one per equal-area
+//! band and jittered, so every set surrounds the centre (force closure) and the
+//! SOCP is feasible. Run with `cargo bench --bench force`.
+
 use criterion::{Criterion, criterion_group, criterion_main};
-fn bench(_c: &mut Criterion) {}
-criterion_group!(benches, bench);
+use graspd::force::optimal::{self, Objective};
+use graspd::force::{Contact, Interaction, Load, Method, Options, Status, Vec3, evaluate};
+use std::hint::black_box;
+
+struct Lcg(u64);
+
+impl Lcg {
+    /// Uniform in [0, 1).
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A contact set of `n` on the sphere, one per latitude band of equal area.
+fn contact_set(rng: &mut Lcg, n: usize) -> Vec<Contact> {
+    let radius = 0.05;
+    let phase = rng.next() * std::f64::consts::TAU;
+    (0..n)
+        .map(|i| {
+            let z = 1.0 - 2.0 * (i as f64 + 0.2 + 0.6 * rng.next()) / n as f64;
+            let r = (1.0 - z * z).sqrt();
+            let phi = phase + i as f64 * 2.399963 + 0.5 * rng.next();
+            let u = Vec3::new(r * phi.cos(), r * phi.sin(), z);
+            Contact {
+                position: u * radius,
+                normal: Some(u),
+                mu: 0.5,
+            }
+        })
+        .collect()
+}
+
+fn sets(n: usize) -> Vec<Vec<Contact>> {
+    let mut rng = Lcg(n as u64);
+    (0..128).map(|_| contact_set(&mut rng, n)).collect()
+}
+
+fn load() -> Load {
+    Load {
+        force: Vec3::new(0.0, 0.0, 9.81),
+        point: Vec3::new(0.004, -0.003, 0.002),
+        couple: Vec3::new(0.0, 0.02, 0.05),
+    }
+}
+
+fn bench_sub_optimal(c: &mut Criterion, name: &str, n: usize, options: Options) {
+    let sets = sets(n);
+    let load = load();
+    // The inputs are what the comment says: feasible for the sub-optimal method.
+    assert!(
+        sets.iter()
+            .all(|s| evaluate(s, &load, &options).status == Status::Ok)
+    );
+    let mut i = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            i = (i + 1) % sets.len();
+            evaluate(black_box(&sets[i]), black_box(&load), black_box(&options))
+        })
+    });
+}
+
+fn bench_socp(c: &mut Criterion, name: &str, n: usize) {
+    let sets = sets(n);
+    let load = load();
+    let options = Options::default();
+    assert!(
+        sets.iter()
+            .all(|s| optimal::socp(s, &load, &options, Objective::MaxForce).0 == "optimal")
+    );
+    let mut i = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            i = (i + 1) % sets.len();
+            optimal::socp(
+                black_box(&sets[i]),
+                black_box(&load),
+                &options,
+                Objective::MaxForce,
+            )
+        })
+    });
+}
+
+fn force(c: &mut Criterion) {
+    let method_i = Options {
+        method: Method::I,
+        interaction: Interaction::Combinatorial,
+        safety: 1.0,
+    };
+    bench_sub_optimal(c, "evaluate/n3_method_i", 3, method_i);
+    bench_sub_optimal(c, "evaluate/n4_method_i", 4, method_i);
+    bench_sub_optimal(c, "evaluate/n6_combinatorial", 6, method_i);
+    bench_sub_optimal(
+        c,
+        "evaluate/n6_method_ii",
+        6,
+        Options {
+            method: Method::II,
+            ..method_i
+        },
+    );
+    bench_sub_optimal(c, "evaluate/n8_combinatorial", 8, method_i);
+    bench_socp(c, "socp/n3", 3);
+    bench_socp(c, "socp/n4", 4);
+    bench_socp(c, "socp/n6", 6);
+}
+
+criterion_group!(benches, force);
 criterion_main!(benches);

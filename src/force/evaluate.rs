@@ -196,12 +196,16 @@ fn evaluate_checked(
         .unwrap_or_else(|| BodyFrame::new(centroid, axis.direction));
 
     // Body-frame contacts, their distances d_i and postulated normals e_i (eq (15)).
+    // `r`: contacts relative to the centroid, world axes; `p`: the same in body axes.
+    let mut r = [Vec3::zeros(); MAX_CONTACTS];
     let mut p = [Vec3::zeros(); MAX_CONTACTS];
     let mut d = [0.0; MAX_CONTACTS];
     let mut e = [Vec3::zeros(); MAX_CONTACTS];
+    let mut e_world = [Vec3::zeros(); MAX_CONTACTS];
     let mut spread: Real = 0.0;
     for i in 0..n {
-        p[i] = frame.point_to_body(&contacts[i].position);
+        r[i] = contacts[i].position - centroid;
+        p[i] = frame.vector_to_body(&r[i]);
         d[i] = p[i].norm();
         spread = spread.max(d[i]);
     }
@@ -212,7 +216,9 @@ fn evaluate_checked(
         if !(d[i] > 1e-9 * spread) {
             return Evaluation::ill_posed(ill::AT_CENTROID, axis.force, m_centroid.norm());
         }
-        e[i] = p[i] / d[i];
+        let inv = 1.0 / d[i];
+        e[i] = p[i] * inv;
+        e_world[i] = r[i] * inv;
     }
 
     // Step A.
@@ -230,8 +236,11 @@ fn evaluate_checked(
 
     // Step B.
     let mut lower = [0.0; MAX_CONTACTS];
+    let mut resolved = [interaction::Resolved::default(); MAX_CONTACTS];
+    let inv_safety = 1.0 / options.safety;
     for i in 0..n {
-        lower[i] = interaction::lower_bound(&feq[i], &e[i], contacts[i].mu / options.safety);
+        resolved[i] = interaction::resolve(&feq[i], &e[i], contacts[i].mu * inv_safety);
+        lower[i] = resolved[i].lower;
     }
     let rank = interaction::rank(&e[..n]);
     let mut fi = [0.0; MAX_CONTACTS];
@@ -240,11 +249,11 @@ fn evaluate_checked(
     } else {
         match options.interaction {
             Interaction::Paper => {
-                if let Err(r) = interaction::paper(&e[..n], &lower[..n], &mut fi[..n]) {
-                    if status == Status::Ok {
-                        status = Status::InteractionFailed;
-                        why = Some(r);
-                    }
+                if let Err(r) = interaction::paper(&e[..n], &lower[..n], &mut fi[..n])
+                    && status == Status::Ok
+                {
+                    status = Status::InteractionFailed;
+                    why = Some(r);
                 }
             }
             _ => {
@@ -259,17 +268,14 @@ fn evaluate_checked(
     let mut fingers = ArrayVec::<Finger, MAX_CONTACTS>::new();
     let (mut sum_f, mut sum_m) = (Vec3::zeros(), Vec3::zeros());
     let (mut max_f, mut max_i): (Real, Real) = (0.0, 0.0);
-    let mut e_world = [Vec3::zeros(); MAX_CONTACTS];
     for i in 0..n {
-        let ew = frame.vector_to_world(&e[i]);
         let eq = frame.vector_to_world(&feq[i]);
-        let int = ew * -fi[i];
+        let int = e_world[i] * -fi[i];
         let total = eq + int;
         sum_f += total;
-        sum_m += (contacts[i].position - centroid).cross(&total);
+        sum_m += r[i].cross(&total);
         max_f = max_f.max(total.norm());
         max_i = max_i.max(fi[i]);
-        e_world[i] = ew;
         fingers.push(Finger {
             force: total,
             equilibrating_force: eq,
@@ -294,14 +300,17 @@ fn evaluate_checked(
         });
     }
 
-    // Friction: predicted on e_i, actual on the true normal.
+    // Friction: predicted on e_i (the interaction is along e_i, so F_n = F_iI − a_i
+    // and the tangential part is step A's), actual on the true normal.
     let zero_tol = 1e-12 * max_f;
     for (i, finger) in fingers.iter_mut().enumerate() {
-        let predicted = friction::resolve(&finger.force, &e_world[i], zero_tol);
+        let fn_ = fi[i] - resolved[i].along;
+        let predicted = friction::from_parts(fn_, resolved[i].tangential, zero_tol);
         finger.tan_phi_predicted = predicted.tan_phi;
         finger.normal_force = predicted.normal_force;
         if let Some(nrm) = contacts[i].normal {
-            let actual = friction::resolve(&finger.force, &(nrm / nrm.norm()), zero_tol);
+            let unit = nrm * (1.0 / nrm.norm());
+            let actual = friction::resolve(&finger.force, &unit, zero_tol);
             finger.tan_phi_actual = actual.tan_phi;
             finger.normal_force = actual.normal_force;
             finger.slips = Some(friction::slips(actual.tan_phi, contacts[i].mu));

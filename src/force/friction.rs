@@ -23,6 +23,12 @@ pub struct Friction {
 pub fn resolve(force: &Vec3, normal: &Vec3, zero_tol: Real) -> Friction {
     let fn_ = -force.dot(normal);
     let ft = (force + normal * fn_).norm();
+    from_parts(fn_, ft, zero_tol)
+}
+
+/// Builds the friction of a force with compressive normal part `fn_` and tangential
+/// magnitude `ft` (see [`resolve`]).
+pub fn from_parts(fn_: Real, ft: Real, zero_tol: Real) -> Friction {
     let tan_phi = if ft <= zero_tol && fn_.abs() <= zero_tol {
         Some(0.0)
     } else if fn_ > 0.0 {

@@ -38,10 +38,17 @@ impl Rank {
 }
 
 /// Finds `k = rank [e_1 … e_n]` for unit vectors `e` (non-empty), with [`RANK_TOL`].
+/// Assumes the `e_i` are postulated normals about the contacts' centroid, so that
+/// `n <= 3` contacts are coplanar with it and only collinearity needs a test (with
+/// three, `e_1 ∥ e_2` puts the third on their line too).
 pub fn rank(e: &[Vec3]) -> Rank {
     let e0 = e[0];
+    if e.len() <= 2 {
+        return Rank::One { dir: e0 };
+    }
+    let candidates = if e.len() == 3 { &e[1..2] } else { &e[1..] };
     let mut best = (0.0, Vec3::zeros());
-    for ej in &e[1..] {
+    for ej in candidates {
         let x = e0.cross(ej);
         let s = x.norm_squared();
         if s > best.0 {
@@ -51,21 +58,38 @@ pub fn rank(e: &[Vec3]) -> Rank {
     if best.0 <= RANK_TOL * RANK_TOL {
         return Rank::One { dir: e0 };
     }
-    let normal = best.1 / best.0.sqrt();
-    if e.iter().all(|ei| ei.dot(&normal).abs() <= RANK_TOL) {
+    let normal = best.1 * (1.0 / best.0.sqrt());
+    if e.len() == 3 || e.iter().all(|ei| ei.dot(&normal).abs() <= RANK_TOL) {
         Rank::Two { normal }
     } else {
         Rank::Three
     }
 }
 
-/// Returns the lower bound of eq (20), `L_i = max(F_if / mu_i + a_i, 0)`, with
-/// `a_i = F_eq,i · e_i` and `F_if = |F_eq,i − a_i e_i|` (the general form of
-/// eqs (17)-(18), which Method II needs).
+/// An equilibrating force resolved on its postulated normal: `a_i = F_eq,i · e_i`,
+/// `F_if = |F_eq,i − a_i e_i|` (the general form of eqs (17)-(18), which Method II
+/// needs), and the lower bound of eq (20), `L_i = max(F_if / mu_i + a_i, 0)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Resolved {
+    pub along: Real,
+    pub tangential: Real,
+    pub lower: Real,
+}
+
+/// Resolves `f_eq` on the unit `e` for the design friction `mu_design`.
+pub fn resolve(f_eq: &Vec3, e: &Vec3, mu_design: Real) -> Resolved {
+    let along = f_eq.dot(e);
+    let tangential = (f_eq - e * along).norm();
+    Resolved {
+        along,
+        tangential,
+        lower: (tangential / mu_design + along).max(0.0),
+    }
+}
+
+/// Returns the lower bound `L_i` of eq (20) (see [`resolve`]).
 pub fn lower_bound(f_eq: &Vec3, e: &Vec3, mu_design: Real) -> Real {
-    let a = f_eq.dot(e);
-    let tangential = (f_eq - e * a).norm();
-    (tangential / mu_design + a).max(0.0)
+    resolve(f_eq, e, mu_design).lower
 }
 
 /// Scales the direction `d` (positive entries) by the smallest factor meeting every

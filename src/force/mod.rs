@@ -16,6 +16,10 @@
 //! [`equilibrating`] (step A, §2.2), [`interaction`] (step B, §2.3), [`friction`],
 //! [`evaluate`](mod@evaluate) (all of it), [`optimal`] (the LP and SOCP baselines).
 
+// `!(x > 0.0)` is deliberate throughout: it is also true for NaN. Index loops run
+// over several parallel fixed-size arrays at once.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 pub mod equilibrating;
 pub mod evaluate;
 pub mod frame;

@@ -78,19 +78,7 @@ pub fn solve(
     out.lp_max_interaction = lp;
     out.interaction_ratio = ratio(evaluation.max_interaction, lp);
 
-    let normals: Vec<Vec3> = contacts
-        .iter()
-        .zip(&e)
-        .map(|(c, ei)| c.normal.map_or(*ei, |n| n / n.norm()))
-        .collect();
-    let mus: Vec<Real> = contacts.iter().map(|c| c.mu / options.safety).collect();
-    let problem = Socp {
-        r: contacts.iter().map(|c| c.position - centroid).collect(),
-        normals,
-        mus,
-        force: load.force,
-        moment: moment_about(load, &centroid),
-    };
+    let problem = Socp::new(contacts, load, options);
     let (status, minmax) = problem.solve(Objective::MaxForce);
     out.socp_status = status;
     if let Some((value, forces)) = minmax {
@@ -228,9 +216,29 @@ fn solve_lp(e: &[Vec3], lower: &[Real]) -> (&'static str, Option<Real>) {
     (status, sol.map(|(v, _)| v * scale))
 }
 
-enum Objective {
+/// What the SOCP minimises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Objective {
+    /// `max_i |F_i|`.
     MaxForce,
+    /// `Σ_i −n_i · F_i`, the sum of normal forces.
     SumNormal,
+}
+
+/// Solves the SOCP alone (no LP, no sub-optimal evaluation needed): the optimum of
+/// `objective` and the finger forces, with the status (`"optimal"`, `"infeasible"`,
+/// ...). Contacts must be valid (as [`evaluate`](super::evaluate) checks); the
+/// benchmarks compare this against [`evaluate`](super::evaluate).
+pub fn socp(
+    contacts: &[Contact],
+    load: &Load,
+    options: &Options,
+    objective: Objective,
+) -> (&'static str, Option<(Real, Vec<Vec3>)>) {
+    if super::validation::check(contacts, load, options).is_err() {
+        return ("skipped", None);
+    }
+    Socp::new(contacts, load, options).solve(objective)
 }
 
 struct Socp {
@@ -244,6 +252,23 @@ struct Socp {
 }
 
 impl Socp {
+    fn new(contacts: &[Contact], load: &Load, options: &Options) -> Socp {
+        let centroid = frame::centroid(contacts.iter().map(|c| c.position));
+        Socp {
+            r: contacts.iter().map(|c| c.position - centroid).collect(),
+            normals: contacts
+                .iter()
+                .map(|c| {
+                    let e = (c.position - centroid).normalize();
+                    c.normal.map_or(e, |n| n / n.norm())
+                })
+                .collect(),
+            mus: contacts.iter().map(|c| c.mu / options.safety).collect(),
+            force: load.force,
+            moment: moment_about(load, &centroid),
+        }
+    }
+
     /// Solves over `x = (F_1 … F_n [, t])`, forces scaled by `1/f` and distances by
     /// `1/spread` so clarabel sees numbers near 1. The equilibrium rows are projected
     /// on the row space of the 6 × 3n grasp matrix (SVD), dropping redundant rows;

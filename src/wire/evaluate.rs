@@ -7,6 +7,9 @@
 //! A request that parses but has no solution (zero load force, collinear contacts)
 //! is not an error: the response says so in `status` and `reason`.
 
+// `!(x > 0.0)` is deliberate throughout: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use super::WireError;
 use crate::force::{
     self, Contact, Evaluation, Interaction, Load, MAX_CONTACTS, Method, Optimal, Options, Real,
@@ -106,13 +109,13 @@ impl EvaluateRequest {
         finite(&self.load.force, "/load/force")?;
         finite(&self.load.point, "/load/point")?;
         finite(&self.load.couple, "/load/couple")?;
-        if let Some(s) = self.safety {
-            if !(s > 0.0 && s.is_finite()) {
-                return Err(WireError::invalid(
-                    "/safety",
-                    format!("safety must be a positive finite number, got {s}"),
-                ));
-            }
+        if let Some(s) = self.safety
+            && !(s > 0.0 && s.is_finite())
+        {
+            return Err(WireError::invalid(
+                "/safety",
+                format!("safety must be a positive finite number, got {s}"),
+            ));
         }
         self.method()?;
         self.interaction()?;
