@@ -14,36 +14,106 @@ fn centred(raw: &[[f64; 3]]) -> Vec<Vec3> {
     pts.iter().map(|p| p - c).collect()
 }
 
-/// `A⁺ b` by SVD. nalgebra's default SVD tolerance (5 ε) can stop early and return a
-/// wrong decomposition (here on `G` of eq (2) for two contacts, reconstruction error
-/// 0.08; dimforge/nalgebra#1172), so the tolerance is 1e-13 and the decomposition is
-/// checked before use.
-fn svd(a: &DMatrix<f64>) -> nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn> {
-    let svd = a
-        .clone()
-        .try_svd(true, true, 1e-13, 0)
-        .expect("svd converges");
-    let err = (svd.clone().recompose().unwrap() - a).norm();
-    assert!(
-        err <= 1e-12 * a.norm().max(1.0),
-        "svd reconstruction error {err}"
-    );
-    svd
+/// `A⁺` by nalgebra's SVD, when it can be trusted. At its default tolerance the SVD
+/// can stop early and return a wrong decomposition (here on `G` of eq (2) for two
+/// contacts, reconstruction error 0.08; dimforge/nalgebra#1172), and on
+/// rank-deficient matrices it is sometimes off by 1e-8, so the decompositions of `A`
+/// and `Aᵀ` at several tolerances are tried and the pseudo-inverse that best
+/// satisfies `A A⁺ A = A` is returned if it does so to 1e-10.
+fn svd_pinv(a: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let mut best: Option<(f64, DMatrix<f64>)> = None;
+    for transpose in [false, true] {
+        for eps in [1e-13, 1e-14, 1e-12, 1e-11] {
+            let m = if transpose { a.transpose() } else { a.clone() };
+            let Some(svd) = m.try_svd(true, true, eps, 0) else {
+                continue;
+            };
+            let Ok(p) = svd.pseudo_inverse(1e-12) else {
+                continue;
+            };
+            let p = if transpose { p.transpose() } else { p };
+            let err = (a * &p * a - a).norm();
+            if best.as_ref().is_none_or(|(e, _)| err < *e) {
+                best = Some((err, p));
+            }
+        }
+    }
+    best.filter(|(err, _)| *err <= 1e-10 * a.norm().max(1.0))
+        .map(|(_, p)| p)
 }
 
-fn pinv_solve(a: &DMatrix<f64>, b: &DVector<f64>) -> DVector<f64> {
-    svd(a).pseudo_inverse(1e-12).unwrap() * b
+/// `A⁺ = Aᵀ (A Aᵀ)⁺`, the pseudo-inverse through the symmetric eigen-decomposition of
+/// the small `A Aᵀ` (eigenvalues below 1e-12 of the largest dropped).
+fn eigen_pinv(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let e = nalgebra::SymmetricEigen::new(a * a.transpose());
+    let lmax = e.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let inv = e
+        .eigenvalues
+        .map(|l| if l > 1e-12 * lmax { 1.0 / l } else { 0.0 });
+    a.transpose() * &e.eigenvectors * DMatrix::from_diagonal(&inv) * e.eigenvectors.transpose()
+}
+
+/// `A⁺ b` by both pseudo-inverses (the SVD one when trusted), and the tolerance a
+/// comparison with them deserves: round-off grows like `κ² ε` with the condition
+/// number `κ` of `A` (the eigen route squares it), so `max(1e-9, 1e-14 κ²)`.
+fn pinv_solve(a: &DMatrix<f64>, b: &DVector<f64>) -> (DVector<f64>, f64) {
+    let x = eigen_pinv(a) * b;
+    let e = nalgebra::SymmetricEigen::new(a * a.transpose());
+    let (lmin, lmax) = e
+        .eigenvalues
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        });
+    let kappa2 = if lmin > 1e-12 * lmax {
+        lmax / lmin
+    } else {
+        1.0
+    };
+    let tol = (1e-14 * kappa2).max(1e-9);
+    if let Some(p) = svd_pinv(a) {
+        let y = p * b;
+        let scale = x.amax().max(1e-300);
+        assert!(
+            (&x - &y).amax() <= tol * scale,
+            "pseudo-inverses disagree: {x} vs {y}"
+        );
+    }
+    (x, tol)
 }
 
 fn min_singular(a: &DMatrix<f64>) -> f64 {
-    svd(a).singular_values.min()
+    // Singular values from the eigenvalues of A Aᵀ (3 × 3 or 5 × 5), which do not
+    // depend on the SVD's convergence.
+    let e = nalgebra::SymmetricEigen::new(a * a.transpose());
+    e.eigenvalues
+        .iter()
+        .fold(f64::INFINITY, |m, v| m.min(v.max(0.0).sqrt()))
 }
 
-fn assert_close(got: &[f64], want: &[f64], what: &str) -> Result<(), TestCaseError> {
-    let scale = want.iter().fold(1e-300f64, |m, v| m.max(v.abs()));
-    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+/// A pseudo-inverse solution, the tolerance it deserves and the smallest singular
+/// value of its matrix.
+struct Solved {
+    x: DVector<f64>,
+    tol: f64,
+    smin: f64,
+}
+
+fn solved(a: &DMatrix<f64>, b: &DVector<f64>) -> Solved {
+    let (x, tol) = pinv_solve(a, b);
+    Solved {
+        x,
+        tol,
+        smin: min_singular(a),
+    }
+}
+
+fn assert_close(got: &[f64], want: &Solved, what: &str) -> Result<(), TestCaseError> {
+    let want_x = want.x.as_slice();
+    let scale = want_x.iter().fold(1e-300f64, |m, v| m.max(v.abs()));
+    for (i, (g, w)) in got.iter().zip(want_x).enumerate() {
         prop_assert!(
-            (g - w).abs() <= 1e-9 * scale,
+            (g - w).abs() <= want.tol * scale,
             "{what}[{i}]: closed {g} vs pinv {w}"
         );
     }
@@ -51,7 +121,7 @@ fn assert_close(got: &[f64], want: &[f64], what: &str) -> Result<(), TestCaseErr
 }
 
 /// Eq (2): `G r = (0, 0, c)`, `G = [1 0 …; 0 1 …; −y_i x_i …]`.
-fn eq2(p: &[Vec3], c: f64) -> DVector<f64> {
+fn eq2(p: &[Vec3], c: f64) -> Solved {
     let n = p.len();
     let g = DMatrix::from_fn(3, 2 * n, |r, j| {
         let (i, comp) = (j / 2, j % 2);
@@ -62,11 +132,11 @@ fn eq2(p: &[Vec3], c: f64) -> DVector<f64> {
             _ => 0.0,
         }
     });
-    pinv_solve(&g, &DVector::from_vec(vec![0.0, 0.0, c]))
+    solved(&g, &DVector::from_vec(vec![0.0, 0.0, c]))
 }
 
 /// Eq (9): eq (2) plus the rows `Σ z_i F_ix = 0`, `Σ z_i F_iy = 0`.
-fn eq9(p: &[Vec3], c: f64) -> (DVector<f64>, f64) {
+fn eq9(p: &[Vec3], c: f64) -> Solved {
     let n = p.len();
     let g = DMatrix::from_fn(5, 2 * n, |r, j| {
         let (i, comp) = (j / 2, j % 2);
@@ -79,11 +149,11 @@ fn eq9(p: &[Vec3], c: f64) -> (DVector<f64>, f64) {
         }
     });
     let w = DVector::from_vec(vec![0.0, 0.0, c, 0.0, 0.0]);
-    (pinv_solve(&g, &w), min_singular(&g))
+    solved(&g, &w)
 }
 
 /// Eq (8): `[1 …; x_i − x_$ …; y_i − y_$ …] F_z = (f, Σ z_i F_ix, Σ z_i F_iy)`.
-fn eq8(p: &[Vec3], xs: f64, ys: f64, f: f64, fxy: &[Vec3]) -> (DVector<f64>, f64) {
+fn eq8(p: &[Vec3], xs: f64, ys: f64, f: f64, fxy: &[Vec3]) -> Solved {
     let n = p.len();
     let a = DMatrix::from_fn(3, n, |r, i| match r {
         0 => 1.0,
@@ -92,10 +162,7 @@ fn eq8(p: &[Vec3], xs: f64, ys: f64, f: f64, fxy: &[Vec3]) -> (DVector<f64>, f64
     });
     let bx: f64 = p.iter().zip(fxy).map(|(q, o)| q.z * o.x).sum();
     let by: f64 = p.iter().zip(fxy).map(|(q, o)| q.z * o.y).sum();
-    (
-        pinv_solve(&a, &DVector::from_vec(vec![f, bx, by])),
-        min_singular(&a),
-    )
+    solved(&a, &DVector::from_vec(vec![f, bx, by]))
 }
 
 fn xy(v: &[Vec3]) -> Vec<f64> {
@@ -127,14 +194,14 @@ proptest! {
         // centroid are the failure case tested below.
         prop_assume!(m.n_i() > 1e-6);
         method_i_xy(&p, &m, c, &mut out).unwrap();
-        assert_close(&xy(&out), eq2(&p, c).as_slice(), "eq (2)")?;
-        let (want, smin) = eq8(&p, xs, ys, f, &out);
+        assert_close(&xy(&out), &eq2(&p, c), "eq (2)")?;
+        let want = eq8(&p, xs, ys, f, &out);
         // n = 2 or collinear projections make eq (8) rank deficient: there the
         // system is inconsistent in general and the grasp infeasible, so only the
         // full-rank case is compared.
-        if p.len() >= 3 && smin > 1e-3 {
+        if p.len() >= 3 && want.smin > 1e-3 {
             axial_pinv(&p, &m, xs, ys, f, &mut out);
-            assert_close(&zs(&out), want.as_slice(), "eq (8)")?;
+            assert_close(&zs(&out), &want, "eq (8)")?;
         }
     }
 
@@ -147,17 +214,17 @@ proptest! {
     ) {
         let p = centred(&raw);
         let m = Moments::of(&p);
-        let (want, smin) = eq9(&p, c);
-        prop_assume!(smin > 1e-3);
+        let want = eq9(&p, c);
+        prop_assume!(want.smin > 1e-3);
         let mut out = vec![Vec3::zeros(); p.len()];
         method_ii_xy(&p, &m, c, &mut out).unwrap();
-        assert_close(&xy(&out), want.as_slice(), "eq (9)")?;
-        let (want_z, smin8) = eq8(&p, xs, ys, f, &out);
-        prop_assume!(smin8 > 1e-3);
+        assert_close(&xy(&out), &want, "eq (9)")?;
+        let want_z = eq8(&p, xs, ys, f, &out);
+        prop_assume!(want_z.smin > 1e-3);
         prop_assert!(axial_eq12(&p, xs, ys, f, &mut out));
-        assert_close(&zs(&out), want_z.as_slice(), "eq (12)")?;
+        assert_close(&zs(&out), &want_z, "eq (12)")?;
         axial_pinv(&p, &m, xs, ys, f, &mut out);
-        assert_close(&zs(&out), want_z.as_slice(), "eq (8) closed form, method II")?;
+        assert_close(&zs(&out), &want_z, "eq (8) closed form, method II")?;
     }
 
     /// Planar contacts: eq (9) loses its two extra rows and Method II is Method I.
@@ -170,7 +237,7 @@ proptest! {
         method_i_xy(&p, &m, c, &mut a).unwrap();
         method_ii_xy(&p, &m, c, &mut b).unwrap();
         prop_assert_eq!(&a, &b);
-        assert_close(&xy(&b), eq9(&p, c).0.as_slice(), "eq (9), planar")?;
+        assert_close(&xy(&b), &eq9(&p, c), "eq (9), planar")?;
     }
 }
 
@@ -182,9 +249,9 @@ fn eq8_rank_deficient_consistent_case() {
     let p = centred(&[[-1.0, 0.0, 0.3], [0.2, 0.0, -0.1], [0.8, 0.0, 0.5]]);
     let m = Moments::of(&p);
     let mut out = vec![Vec3::zeros(); 3];
-    let (want, _) = eq8(&p, 0.0, 0.0, 2.0, &out);
+    let want = eq8(&p, 0.0, 0.0, 2.0, &out);
     axial_pinv(&p, &m, 0.0, 0.0, 2.0, &mut out);
-    for (g, w) in zs(&out).iter().zip(want.iter()) {
+    for (g, w) in zs(&out).iter().zip(want.x.iter()) {
         assert!((g - w).abs() < 1e-12, "{g} vs {w}");
     }
 }

@@ -14,15 +14,20 @@ fn run(p: &Problem) -> Evaluation {
     evaluate(&p.contacts, &p.load, &p.options)
 }
 
-/// Every finger force of `a` equals `map(b's)` to `tol` relative to the largest force.
+/// Every finger force of `a` equals `map(b's)` to `tol` relative to the largest
+/// force, widened in proportion for ill-conditioned grasps whose finger forces exceed
+/// 100× the load `f` (round-off grows with the internal forces, e.g. a 0.1 N load
+/// with a 1.5 N·m twist at mu = 0.1 gives 1000 N fingers).
 fn same_forces(
     a: &Evaluation,
     b: &Evaluation,
+    f: f64,
     map: impl Fn(usize, &Vec3) -> Vec3,
     tol: f64,
 ) -> Result<(), TestCaseError> {
     prop_assert_eq!(a.status, b.status);
     let s = scale(a).max(scale(b));
+    let tol = tol * (s / (100.0 * f)).max(1.0);
     for (i, fa) in a.fingers().iter().enumerate() {
         let fb = map(i, &b.fingers()[i].force);
         prop_assert!(
@@ -40,12 +45,13 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
     /// The fingers supply the load: residual <= 1e-9 relative whenever the grasp is
-    /// feasible (force: of f; moment: of |M| + f · spread).
+    /// feasible (force: of max(f, max |F_i|); moment: of |M| + that · spread).
     #[test]
     fn equilibrium_residual_is_tiny(p in problem(2..=8)) {
         let ev = run(&p);
         prop_assume!(ev.status == Status::Ok);
-        let f = p.load.force.norm();
+        // Relative to the magnitudes summed: the load or the largest finger force.
+        let f = p.load.force.norm().max(ev.max_finger_force);
         let m = moment_about_centroid(&p.contacts, &p.load).norm();
         prop_assert!(ev.residual_force <= 1e-9 * f, "force residual {}", ev.residual_force);
         prop_assert!(ev.residual_moment <= 1e-9 * (m + f * spread(&p.contacts)),
@@ -81,7 +87,7 @@ proptest! {
     fn invariant_to_the_body_x_axis(p in problem(2..=8), hint in prop::array::uniform3(-1.0f64..1.0)) {
         let a = run(&p);
         let b = evaluate_with_x_axis(&p.contacts, &p.load, &p.options, Some(Vec3::from(hint)));
-        same_forces(&a, &b, |_, v| *v, 1e-9)?;
+        same_forces(&a, &b, p.load.force.norm(), |_, v| *v, 1e-9)?;
     }
 
     /// A rigid motion of the whole problem moves the forces with it.
@@ -105,7 +111,7 @@ proptest! {
         };
         let a = run(&p);
         let b = run(&moved);
-        same_forces(&b, &a, |_, v| rot * v, 1e-8)?;
+        same_forces(&b, &a, p.load.force.norm(), |_, v| rot * v, 1e-9)?;
         for (fa, fb) in a.fingers().iter().zip(b.fingers()) {
             prop_assert_eq!(fa.slips, fb.slips);
         }
@@ -129,9 +135,10 @@ proptest! {
         let b = run(&shuffled);
         prop_assert_eq!(a.status, b.status);
         let s = scale(&a);
+        let widen = (s / (100.0 * p.load.force.norm())).max(1.0);
         for (j, &i) in perm.iter().enumerate() {
             let (fa, fb) = (&a.fingers()[i], &b.fingers()[j]);
-            prop_assert!((fa.force - fb.force).norm() <= 1e-9 * s, "finger {}: {:?} vs {:?}", i, fa.force, fb.force);
+            prop_assert!((fa.force - fb.force).norm() <= 1e-9 * widen * s, "finger {}: {:?} vs {:?}", i, fa.force, fb.force);
         }
     }
 
@@ -144,7 +151,7 @@ proptest! {
         };
         let a = run(&p);
         let b = run(&scaled);
-        same_forces(&b, &a, |_, v| v * lambda, 1e-9)?;
+        same_forces(&b, &a, p.load.force.norm() * lambda, |_, v| v * lambda, 1e-9)?;
     }
 
     /// All three variants agree when n − k = 1 (3 contacts, or 4 non-coplanar).

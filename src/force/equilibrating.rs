@@ -142,7 +142,9 @@ pub fn axial_pinv(p: &[Vec3], m: &Moments, xs: Real, ys: Real, f: Real, out: &mu
     }
 }
 
-/// Computes the axial forces of Method II by eq (12) as corrected in the spec:
+/// Computes the axial forces of Method II by eq (12) as corrected in the spec
+/// (the paper's form, kept for fidelity and tested equal to [`axial_pinv`], which
+/// [`equilibrating`] uses because eq (12) cancels digits when the axis is far away):
 /// `F_iz = (f/D)(1 − A x'_i − B y'_i)`, `x' = x − x_$`, `y' = y − y_$`, valid when
 /// `Σ z_i F_ix = Σ z_i F_iy = 0` (true of Method II's in-plane forces). Returns
 /// `false`, writing nothing, when the contacts project onto a line (a denominator
@@ -198,9 +200,11 @@ pub fn equilibrating(
         }
         Method::II => {
             method_ii_xy(p, &m, c, out)?;
-            if !axial_eq12(p, xs, ys, f, out) {
-                axial_pinv(p, &m, xs, ys, f, out);
-            }
+            // Eq (12) gives the same F_z (tested), but its A and D are differences of
+            // sums that grow with (x_$² + y_$²)², so it loses digits when the axis
+            // passes far from the contacts (1e-7 relative at 13 m from a 1 m grasp).
+            // The centroid form of eq (8) has no such cancellation, and is cheaper.
+            axial_pinv(p, &m, xs, ys, f, out);
         }
     }
     Ok(())

@@ -209,7 +209,12 @@ fn evaluate_checked(
         d[i] = p[i].norm();
         spread = spread.max(d[i]);
     }
-    if !(spread > 0.0) {
+    // Relative to the coordinates: equal contacts far from the origin leave a
+    // round-off spread after subtracting their centroid.
+    let magnitude = contacts
+        .iter()
+        .fold(0.0, |m: Real, c| m.max(c.position.amax()));
+    if !(spread > 1e-12 * magnitude) {
         return Evaluation::ill_posed(ill::COINCIDENT, axis.force, m_centroid.norm());
     }
     for i in 0..n {
