@@ -157,8 +157,9 @@ pub fn combinatorial(e: &[Vec3], lower: &[Real], rank: &Rank, out: &mut [Real]) 
                     if det.abs() <= 1e-12 {
                         continue;
                     }
-                    let ya = t.cross(&e[b]).dot(normal) / det;
-                    let yb = e[a].cross(&t).dot(normal) / det;
+                    let inv = 1.0 / det;
+                    let ya = t.cross(&e[b]).dot(normal) * inv;
+                    let yb = e[a].cross(&t).dot(normal) * inv;
                     consider([a, b, 0], [ya, yb, 0.0], 2);
                 }
             }
@@ -166,16 +167,18 @@ pub fn combinatorial(e: &[Vec3], lower: &[Real], rank: &Rank, out: &mut [Real]) 
         Rank::Three => {
             for a in 0..n {
                 for b in a + 1..n {
-                    let bxc_row = e[b];
+                    let ab = e[a].cross(&e[b]);
                     for c in b + 1..n {
-                        let bc = bxc_row.cross(&e[c]);
+                        let bc = e[b].cross(&e[c]);
                         let det = e[a].dot(&bc);
                         if det.abs() <= 1e-12 {
                             continue;
                         }
-                        let ya = t.dot(&bc) / det;
-                        let yb = t.dot(&e[c].cross(&e[a])) / det;
-                        let yc = t.dot(&e[a].cross(&e[b])) / det;
+                        // Cramer's rule with triple products.
+                        let inv = 1.0 / det;
+                        let ya = t.dot(&bc) * inv;
+                        let yb = t.dot(&e[c].cross(&e[a])) * inv;
+                        let yc = t.dot(&ab) * inv;
                         consider([a, b, c], [ya, yb, yc], 3);
                     }
                 }

@@ -37,8 +37,8 @@ pub fn check(contacts: &[Contact], load: &Load, options: &Options) -> Result<(),
             return Err(reason::MU);
         }
         if let Some(n) = c.normal {
-            let len = n.norm();
-            if !(len > 0.0 && len.is_finite()) {
+            let len2 = n.norm_squared();
+            if !(len2 > 0.0 && len2.is_finite()) {
                 return Err(reason::NORMAL);
             }
         }
