@@ -9,7 +9,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use graspd::force::optimal::{self, Objective};
-use graspd::force::{Contact, Interaction, Load, Method, Options, Status, Vec3, evaluate};
+use graspd::force::{
+    Contact, Evaluation, Interaction, Load, Method, Options, Status, Vec3, evaluate, evaluate_into,
+};
 use std::hint::black_box;
 
 struct Lcg(u64);
@@ -74,6 +76,28 @@ fn bench_sub_optimal(c: &mut Criterion, name: &str, n: usize, options: Options) 
     });
 }
 
+/// The same through [`evaluate_into`] with one reused [`Evaluation`]: how the search
+/// streams candidates (no 2.3 KB result moved per call).
+fn bench_sub_optimal_into(c: &mut Criterion, name: &str, n: usize, options: Options) {
+    let sets = sets(n);
+    let load = load();
+    let mut out = Evaluation::new();
+    let mut i = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            i = (i + 1) % sets.len();
+            evaluate_into(
+                black_box(&sets[i]),
+                black_box(&load),
+                black_box(&options),
+                None,
+                &mut out,
+            );
+            black_box(out.max_finger_force)
+        })
+    });
+}
+
 fn bench_socp(c: &mut Criterion, name: &str, n: usize) {
     let sets = sets(n);
     let load = load();
@@ -102,6 +126,9 @@ fn force(c: &mut Criterion) {
         interaction: Interaction::Combinatorial,
         safety: 1.0,
     };
+    bench_sub_optimal_into(c, "evaluate_into/n3_method_i", 3, method_i);
+    bench_sub_optimal_into(c, "evaluate_into/n4_method_i", 4, method_i);
+    bench_sub_optimal_into(c, "evaluate_into/n6_combinatorial", 6, method_i);
     bench_sub_optimal(c, "evaluate/n3_method_i", 3, method_i);
     bench_sub_optimal(c, "evaluate/n4_method_i", 4, method_i);
     bench_sub_optimal(c, "evaluate/n6_combinatorial", 6, method_i);

@@ -94,25 +94,44 @@ pub struct Evaluation {
     pub interaction_rank: u8,
 }
 
+impl Default for Evaluation {
+    fn default() -> Self {
+        Evaluation::new()
+    }
+}
+
 impl Evaluation {
     /// The per-finger results, in contact order.
     pub fn fingers(&self) -> &[Finger] {
         &self.fingers
     }
 
-    fn ill_posed(reason: &'static str, residual_force: Real, residual_moment: Real) -> Self {
-        let finite = |x: Real| if x.is_finite() { x } else { 0.0 };
+    /// An empty evaluation (ill-posed, no reason yet), to pass to [`evaluate_into`].
+    pub fn new() -> Self {
         Evaluation {
             status: Status::IllPosed,
-            reason: Some(reason),
+            reason: None,
             axis: None,
             fingers: ArrayVec::new(),
             max_finger_force: 0.0,
             max_interaction: 0.0,
-            residual_force: finite(residual_force),
-            residual_moment: finite(residual_moment),
+            residual_force: 0.0,
+            residual_moment: 0.0,
             interaction_rank: 0,
         }
+    }
+
+    fn set_ill_posed(&mut self, reason: &'static str, residual_force: Real, residual_moment: Real) {
+        let finite = |x: Real| if x.is_finite() { x } else { 0.0 };
+        self.status = Status::IllPosed;
+        self.reason = Some(reason);
+        self.axis = None;
+        self.fingers.clear();
+        self.max_finger_force = 0.0;
+        self.max_interaction = 0.0;
+        self.residual_force = finite(residual_force);
+        self.residual_moment = finite(residual_moment);
+        self.interaction_rank = 0;
     }
 
     fn is_finite(&self) -> bool {
@@ -141,7 +160,9 @@ impl Evaluation {
 /// `Σ F_i = f_vec`, `Σ p_i × F_i = r × f_vec + C`. Never panics, never allocates;
 /// an undefined problem comes back as `Status::IllPosed` with its reason.
 pub fn evaluate(contacts: &[Contact], load: &Load, options: &Options) -> Evaluation {
-    evaluate_with_x_axis(contacts, load, options, None)
+    let mut out = Evaluation::new();
+    evaluate_into(contacts, load, options, None, &mut out);
+    out
 }
 
 /// Like [`evaluate`], with `X_B` the part of `x_axis` perpendicular to the wrench
@@ -153,6 +174,22 @@ pub fn evaluate_with_x_axis(
     options: &Options,
     x_axis: Option<Vec3>,
 ) -> Evaluation {
+    let mut out = Evaluation::new();
+    evaluate_into(contacts, load, options, x_axis, &mut out);
+    out
+}
+
+/// Like [`evaluate`], writing into `out` (overwritten entirely). An [`Evaluation`]
+/// holds room for [`MAX_CONTACTS`] fingers (about 2.3 KB), so a caller streaming many
+/// contact sets saves copying it by reusing one. `x_axis` as in
+/// [`evaluate_with_x_axis`] (`None`: the spec's default `X_B`).
+pub fn evaluate_into(
+    contacts: &[Contact],
+    load: &Load,
+    options: &Options,
+    x_axis: Option<Vec3>,
+    out: &mut Evaluation,
+) {
     let whole_load = || {
         let c = frame::centroid(contacts.iter().map(|c| c.position));
         (load.force.norm(), moment_about(load, &c).norm())
@@ -163,14 +200,13 @@ pub fn evaluate_with_x_axis(
         } else {
             whole_load()
         };
-        return Evaluation::ill_posed(r, rf, rm);
+        out.set_ill_posed(r, rf, rm);
+        return;
     }
-    let ev = evaluate_checked(contacts, load, options, x_axis);
-    if ev.is_finite() {
-        ev
-    } else {
+    evaluate_checked(contacts, load, options, x_axis, out);
+    if !out.is_finite() {
         let (rf, rm) = whole_load();
-        Evaluation::ill_posed(ill::OVERFLOW, rf, rm)
+        out.set_ill_posed(ill::OVERFLOW, rf, rm);
     }
 }
 
@@ -179,7 +215,8 @@ fn evaluate_checked(
     load: &Load,
     options: &Options,
     x_axis: Option<Vec3>,
-) -> Evaluation {
+    out: &mut Evaluation,
+) {
     let n = contacts.len();
     let centroid = frame::centroid(contacts.iter().map(|c| c.position));
     let m_centroid = moment_about(load, &centroid);
@@ -189,7 +226,8 @@ fn evaluate_checked(
         } else {
             ill::OVERFLOW
         };
-        return Evaluation::ill_posed(r, load.force.norm(), m_centroid.norm());
+        out.set_ill_posed(r, load.force.norm(), m_centroid.norm());
+        return;
     };
     let frame = x_axis
         .and_then(|h| BodyFrame::with_x_hint(centroid, axis.direction, h))
@@ -197,17 +235,19 @@ fn evaluate_checked(
 
     // Body-frame contacts, their distances d_i and postulated normals e_i (eq (15)).
     // `r`: contacts relative to the centroid, world axes; `p`: the same in body axes.
-    let mut r = [Vec3::zeros(); MAX_CONTACTS];
-    let mut p = [Vec3::zeros(); MAX_CONTACTS];
-    let mut d = [0.0; MAX_CONTACTS];
-    let mut e = [Vec3::zeros(); MAX_CONTACTS];
-    let mut e_world = [Vec3::zeros(); MAX_CONTACTS];
+    // ArrayVecs rather than arrays: nothing to zero beyond the n entries used.
+    let mut r = ArrayVec::<Vec3, MAX_CONTACTS>::new();
+    let mut p = ArrayVec::<Vec3, MAX_CONTACTS>::new();
+    let mut d = ArrayVec::<Real, MAX_CONTACTS>::new();
     let mut spread: Real = 0.0;
-    for i in 0..n {
-        r[i] = contacts[i].position - centroid;
-        p[i] = frame.vector_to_body(&r[i]);
-        d[i] = p[i].norm();
-        spread = spread.max(d[i]);
+    for c in contacts {
+        let ri = c.position - centroid;
+        let pi = frame.vector_to_body(&ri);
+        let di = pi.norm();
+        spread = spread.max(di);
+        r.push(ri);
+        p.push(pi);
+        d.push(di);
     }
     // Relative to the coordinates: equal contacts far from the origin leave a
     // round-off spread after subtracting their centroid.
@@ -215,46 +255,51 @@ fn evaluate_checked(
         .iter()
         .fold(0.0, |m: Real, c| m.max(c.position.amax()));
     if !(spread > 1e-12 * magnitude) {
-        return Evaluation::ill_posed(ill::COINCIDENT, axis.force, m_centroid.norm());
+        out.set_ill_posed(ill::COINCIDENT, axis.force, m_centroid.norm());
+        return;
     }
+    let mut e = ArrayVec::<Vec3, MAX_CONTACTS>::new();
+    let mut e_world = ArrayVec::<Vec3, MAX_CONTACTS>::new();
+    let mut inv_d = ArrayVec::<Real, MAX_CONTACTS>::new();
     for i in 0..n {
         if !(d[i] > 1e-9 * spread) {
-            return Evaluation::ill_posed(ill::AT_CENTROID, axis.force, m_centroid.norm());
+            out.set_ill_posed(ill::AT_CENTROID, axis.force, m_centroid.norm());
+            return;
         }
         let inv = 1.0 / d[i];
-        e[i] = p[i] * inv;
-        e_world[i] = r[i] * inv;
+        e.push(p[i] * inv);
+        e_world.push(r[i] * inv);
+        inv_d.push(inv);
     }
 
     // Step A.
     let (xs, ys) = (frame.x.dot(&q_local), frame.y.dot(&q_local));
-    let mut feq = [Vec3::zeros(); MAX_CONTACTS];
+    let mut feq: ArrayVec<Vec3, MAX_CONTACTS> = (0..n).map(|_| Vec3::zeros()).collect();
     let mut status = Status::Ok;
     let mut why = None;
     let (f, c) = (axis.force, axis.moment);
-    if let Err(r) =
-        equilibrating::equilibrating(&p[..n], xs, ys, f, c, options.method, &mut feq[..n])
-    {
+    if let Err(r) = equilibrating::equilibrating(&p, xs, ys, f, c, options.method, &mut feq) {
         status = Status::Infeasible;
         why = Some(r);
     }
 
     // Step B.
-    let mut lower = [0.0; MAX_CONTACTS];
-    let mut resolved = [interaction::Resolved::default(); MAX_CONTACTS];
+    let mut lower = ArrayVec::<Real, MAX_CONTACTS>::new();
+    let mut resolved = ArrayVec::<interaction::Resolved, MAX_CONTACTS>::new();
     let inv_safety = 1.0 / options.safety;
     for i in 0..n {
-        resolved[i] = interaction::resolve(&feq[i], &e[i], contacts[i].mu * inv_safety);
-        lower[i] = resolved[i].lower;
+        let res = interaction::resolve(&feq[i], &e[i], contacts[i].mu * inv_safety);
+        lower.push(res.lower);
+        resolved.push(res);
     }
-    let rank = interaction::rank(&e[..n]);
-    let mut fi = [0.0; MAX_CONTACTS];
+    let rank = interaction::rank(&e);
+    let mut fi: ArrayVec<Real, MAX_CONTACTS> = (0..n).map(|_| 0.0).collect();
     if n - rank.k() == 1 || options.interaction == Interaction::Radial {
-        interaction::scale_direction(&d[..n], &lower[..n], &mut fi[..n]);
+        interaction::scale_direction_inv(&d, &inv_d, &lower, &mut fi);
     } else {
         match options.interaction {
             Interaction::Paper => {
-                if let Err(r) = interaction::paper(&e[..n], &lower[..n], &mut fi[..n])
+                if let Err(r) = interaction::paper(&e, &lower, &mut fi)
                     && status == Status::Ok
                 {
                     status = Status::InteractionFailed;
@@ -262,26 +307,29 @@ fn evaluate_checked(
                 }
             }
             _ => {
-                if !interaction::combinatorial(&e[..n], &lower[..n], &rank, &mut fi[..n]) {
-                    interaction::scale_direction(&d[..n], &lower[..n], &mut fi[..n]);
+                if !interaction::combinatorial(&e, &lower, &rank, &mut fi) {
+                    interaction::scale_direction_inv(&d, &inv_d, &lower, &mut fi);
                 }
             }
         }
     }
 
-    // Totals in the world frame, residual about the centroid.
-    let mut fingers = ArrayVec::<Finger, MAX_CONTACTS>::new();
+    // Totals in the world frame, residual about the centroid; friction: predicted on
+    // e_i (the interaction is along e_i, so F_n = F_iI − a_i and the tangential part
+    // is step A's), actual on the true normal.
+    out.fingers.clear();
     let (mut sum_f, mut sum_m) = (Vec3::zeros(), Vec3::zeros());
-    let (mut max_f, mut max_i): (Real, Real) = (0.0, 0.0);
+    // Squared norms for the maximum: one square root instead of n.
+    let (mut max_f2, mut max_i): (Real, Real) = (0.0, 0.0);
     for i in 0..n {
         let eq = frame.vector_to_world(&feq[i]);
         let int = e_world[i] * -fi[i];
         let total = eq + int;
         sum_f += total;
         sum_m += r[i].cross(&total);
-        max_f = max_f.max(total.norm());
+        max_f2 = max_f2.max(total.norm_squared());
         max_i = max_i.max(fi[i]);
-        fingers.push(Finger {
+        out.fingers.push(Finger {
             force: total,
             equilibrating_force: eq,
             interaction_force: int,
@@ -289,6 +337,27 @@ fn evaluate_checked(
             lower_bound: lower[i],
             ..Finger::default()
         });
+    }
+    let max_f = max_f2.sqrt();
+    let zero_tol = 1e-12 * max_f;
+    for (i, finger) in out.fingers.iter_mut().enumerate() {
+        let fn_ = fi[i] - resolved[i].along;
+        let predicted = friction::from_parts(fn_, resolved[i].tangential, zero_tol);
+        finger.tan_phi_predicted = predicted.tan_phi;
+        finger.normal_force = predicted.normal_force;
+        if let Some(nrm) = contacts[i].normal {
+            // Normals from the wire layer or a mesh are unit already.
+            let n2 = nrm.norm_squared();
+            let unit = if (n2 - 1.0).abs() <= 4.0 * Real::EPSILON {
+                nrm
+            } else {
+                nrm * (1.0 / n2.sqrt())
+            };
+            let actual = friction::resolve(&finger.force, &unit, zero_tol);
+            finger.tan_phi_actual = actual.tan_phi;
+            finger.normal_force = actual.normal_force;
+            finger.slips = Some(friction::slips(actual.tan_phi, contacts[i].mu));
+        }
     }
     let residual_force = (sum_f - load.force).norm();
     let residual_moment = (sum_m - m_centroid).norm();
@@ -305,32 +374,12 @@ fn evaluate_checked(
         });
     }
 
-    // Friction: predicted on e_i (the interaction is along e_i, so F_n = F_iI − a_i
-    // and the tangential part is step A's), actual on the true normal.
-    let zero_tol = 1e-12 * max_f;
-    for (i, finger) in fingers.iter_mut().enumerate() {
-        let fn_ = fi[i] - resolved[i].along;
-        let predicted = friction::from_parts(fn_, resolved[i].tangential, zero_tol);
-        finger.tan_phi_predicted = predicted.tan_phi;
-        finger.normal_force = predicted.normal_force;
-        if let Some(nrm) = contacts[i].normal {
-            let unit = nrm * (1.0 / nrm.norm());
-            let actual = friction::resolve(&finger.force, &unit, zero_tol);
-            finger.tan_phi_actual = actual.tan_phi;
-            finger.normal_force = actual.normal_force;
-            finger.slips = Some(friction::slips(actual.tan_phi, contacts[i].mu));
-        }
-    }
-
-    Evaluation {
-        status,
-        reason: why,
-        axis: Some(axis),
-        fingers,
-        max_finger_force: max_f,
-        max_interaction: max_i,
-        residual_force,
-        residual_moment,
-        interaction_rank: rank.k() as u8,
-    }
+    out.status = status;
+    out.reason = why;
+    out.axis = Some(axis);
+    out.max_finger_force = max_f;
+    out.max_interaction = max_i;
+    out.residual_force = residual_force;
+    out.residual_moment = residual_moment;
+    out.interaction_rank = rank.k() as u8;
 }

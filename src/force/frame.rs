@@ -28,7 +28,7 @@ impl BodyFrame {
         // The least aligned axis has |z · hint| <= 1/√3, so the projection has norm
         // >= √(2/3): always a valid frame.
         let xp = hint - z * z.dot(&hint);
-        let x = xp / xp.norm();
+        let x = xp * (1.0 / xp.norm());
         BodyFrame {
             origin,
             x,

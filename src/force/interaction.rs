@@ -104,6 +104,17 @@ pub fn scale_direction(d: &[Real], lower: &[Real], out: &mut [Real]) {
     }
 }
 
+/// [`scale_direction`] given the reciprocals `inv_d_i = 1 / d_i` too (no division).
+pub fn scale_direction_inv(d: &[Real], inv_d: &[Real], lower: &[Real], out: &mut [Real]) {
+    let s = inv_d
+        .iter()
+        .zip(lower)
+        .fold(0.0, |s: Real, (inv, li)| s.max(li * inv));
+    for (o, di) in out.iter_mut().zip(d) {
+        *o = s * di;
+    }
+}
+
 /// The combinatorial variant: for every set of `n − k` fingers at their bounds, solve
 /// the other `k` from eq (16); keep the solutions meeting every bound and write the
 /// one with the smallest maximum (ties: the smallest sum). Returns `false`, writing

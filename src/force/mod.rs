@@ -30,7 +30,7 @@ pub mod problem;
 pub mod validation;
 pub mod wrench_axis;
 
-pub use evaluate::{Evaluation, Finger, Status, evaluate, evaluate_with_x_axis};
+pub use evaluate::{Evaluation, Finger, Status, evaluate, evaluate_into, evaluate_with_x_axis};
 pub use frame::BodyFrame;
 pub use optimal::Optimal;
 pub use problem::{Contact, Interaction, Load, Method, Options};

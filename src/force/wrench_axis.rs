@@ -33,17 +33,19 @@ impl WrenchAxis {
         if !(f > 0.0 && f.is_finite()) {
             return None;
         }
-        let u = load.force / f;
+        // One division, reused: divisions dominate the cost of a small evaluation.
+        let inv_f = 1.0 / f;
+        let u = load.force * inv_f;
         let m_o = load.point.cross(&load.force) + load.couple;
         let c = m_o.dot(&u);
         let m_local = moment_about(load, origin);
-        let q_local = u.cross(&m_local) / f;
+        let q_local = u.cross(&m_local) * inv_f;
         let axis = WrenchAxis {
             direction: u,
-            point: u.cross(&m_o) / f,
+            point: u.cross(&m_o) * inv_f,
             force: f,
             moment: c,
-            pitch: c / f,
+            pitch: c * inv_f,
         };
         let finite = axis.direction.iter().all(|v| v.is_finite())
             && axis.point.iter().all(|v| v.is_finite())
