@@ -57,9 +57,61 @@ impl fmt::Display for WireError {
 
 impl std::error::Error for WireError {}
 
-/// Converts a serde_json error into a malformed-request error, pointing at the
-/// field where deserialisation stopped when serde_path_to_error-style paths are not
-/// available (line and column are kept in the message).
-pub fn from_json_error(err: &serde_json::Error) -> WireError {
-    WireError::malformed("", format!("invalid JSON: {err}"))
+/// Parses `bytes` as JSON into `T`; a failure names the field where it happened as
+/// a JSON pointer (`/contacts/2/mu`): a syntax error or a wrong type is malformed.
+pub fn parse_json<T: serde::de::DeserializeOwned>(bytes: &[u8]) -> Result<T, WireError> {
+    let mut de = serde_json::Deserializer::from_slice(bytes);
+    let value: T = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let pointer = pointer_of(e.path());
+        WireError::malformed(pointer, e.into_inner().to_string())
+    })?;
+    de.end().map_err(|e| WireError::malformed("", format!("trailing characters after the JSON value: {e}")))?;
+    Ok(value)
+}
+
+/// The JSON pointer (RFC 6901) of a serde_path_to_error path.
+fn pointer_of(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut out = String::new();
+    for segment in path.iter() {
+        match segment {
+            Segment::Seq { index } => out.push_str(&format!("/{index}")),
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                out.push('/');
+                out.push_str(&key.replace('~', "~0").replace('/', "~1"));
+            }
+            Segment::Unknown => {}
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(serde::Deserialize, Debug)]
+    #[allow(dead_code)]
+    struct Inner {
+        mu: f64,
+    }
+    #[derive(serde::Deserialize, Debug)]
+    #[allow(dead_code)]
+    struct Outer {
+        contacts: Vec<Inner>,
+    }
+
+    #[test]
+    fn pointer_names_the_field() {
+        let e = parse_json::<Outer>(br#"{"contacts": [{"mu": 1}, {"mu": "x"}]}"#).unwrap_err();
+        assert_eq!(e.pointer, "/contacts/1/mu");
+        assert_eq!(e.kind, WireErrorKind::Malformed);
+    }
+
+    #[test]
+    fn syntax_error_is_malformed() {
+        let e = parse_json::<Outer>(b"{").unwrap_err();
+        assert_eq!(e.kind, WireErrorKind::Malformed);
+        assert!(parse_json::<Outer>(br#"{"contacts": []} x"#).is_err());
+    }
 }
