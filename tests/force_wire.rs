@@ -149,7 +149,7 @@ fn invalid_json_and_trailing_bytes_are_malformed() {
         run(text.as_bytes())
             .unwrap_err()
             .message
-            .contains("invalid JSON")
+            .contains("trailing")
     );
 }
 

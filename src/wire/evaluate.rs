@@ -206,44 +206,9 @@ fn finite(v: &[Real; 3], pointer: &str) -> Result<(), WireError> {
 /// malformed (invalid JSON, wrong type or length, missing field) or invalid
 /// (nonsensical values).
 pub fn parse_request(bytes: &[u8]) -> Result<EvaluateRequest, WireError> {
-    let mut de = serde_json::Deserializer::from_slice(bytes);
-    let req: EvaluateRequest = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let pointer = pointer_of(e.path());
-        WireError::malformed(pointer, json_message(e.inner()))
-    })?;
-    de.end()
-        .map_err(|e| WireError::malformed("", json_message(&e)))?;
+    let req: EvaluateRequest = super::error::parse_json(bytes)?;
     req.validate()?;
     Ok(req)
-}
-
-/// RFC 6901 pointer of a serde_path_to_error path (`contacts[2].mu` → `/contacts/2/mu`).
-fn pointer_of(path: &serde_path_to_error::Path) -> String {
-    use serde_path_to_error::Segment;
-    let mut out = String::new();
-    for seg in path.iter() {
-        match seg {
-            Segment::Seq { index } => out.push_str(&format!("/{index}")),
-            Segment::Map { key } => {
-                out.push('/');
-                out.push_str(&key.replace('~', "~0").replace('/', "~1"));
-            }
-            Segment::Enum { variant } => {
-                out.push('/');
-                out.push_str(variant);
-            }
-            Segment::Unknown => {}
-        }
-    }
-    out
-}
-
-fn json_message(e: &serde_json::Error) -> String {
-    use serde_json::error::Category;
-    match e.classify() {
-        Category::Syntax | Category::Eof | Category::Io => format!("invalid JSON: {e}"),
-        Category::Data => format!("wrong shape: {e}"),
-    }
 }
 
 /// The wrench axis in a response.
@@ -333,8 +298,9 @@ pub struct EvaluateResponse {
     pub normals_source: String,
 }
 
+/// `v` as a JSON array, signed zeros made positive (`-0.0 + 0.0 = 0.0`).
 fn arr(v: &Vec3) -> [Real; 3] {
-    [v.x, v.y, v.z]
+    [v.x + 0.0, v.y + 0.0, v.z + 0.0]
 }
 
 fn fin(x: Option<Real>) -> Option<Real> {
