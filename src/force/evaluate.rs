@@ -72,7 +72,7 @@ pub struct Finger {
     pub slips: Option<bool>,
 }
 
-/// The result of [`evaluate`]. Never contains NaN or infinity.
+/// The result of [`evaluate`](fn@evaluate). Never contains NaN or infinity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Evaluation {
     pub status: Status,
@@ -165,7 +165,7 @@ pub fn evaluate(contacts: &[Contact], load: &Load, options: &Options) -> Evaluat
     out
 }
 
-/// Like [`evaluate`], with `X_B` the part of `x_axis` perpendicular to the wrench
+/// Like [`evaluate`](fn@evaluate), with `X_B` the part of `x_axis` perpendicular to the wrench
 /// axis instead of the spec's default (world results do not depend on it; a hint
 /// parallel to the axis falls back to the default).
 pub fn evaluate_with_x_axis(
@@ -179,7 +179,7 @@ pub fn evaluate_with_x_axis(
     out
 }
 
-/// Like [`evaluate`], writing into `out` (overwritten entirely). An [`Evaluation`]
+/// Like [`evaluate`](fn@evaluate), writing into `out` (overwritten entirely). An [`Evaluation`]
 /// holds room for [`MAX_CONTACTS`] fingers (about 2.3 KB), so a caller streaming many
 /// contact sets saves copying it by reusing one. `x_axis` as in
 /// [`evaluate_with_x_axis`] (`None`: the spec's default `X_B`).

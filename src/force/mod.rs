@@ -1,12 +1,12 @@
 //! Force distribution after Kumar & Waldron, *Sub-optimal algorithms for force
 //! distribution in multifingered grippers*, with the conventions of
 //! `shared/spec/force-distribution.md`: pure maths, no I/O, no allocation in
-//! [`evaluate`].
+//! [`evaluate`](fn@evaluate).
 //!
 //! INTERFACE CONTRACT (used by `search` and `wire`; add to it, do not rename):
 //! - [`Real`], [`Vec3`], [`MAX_CONTACTS`]
 //! - [`Contact`], [`Load`], [`Method`], [`Interaction`], [`Options`]
-//! - [`evaluate`]`(&[Contact], &Load, &Options) -> Evaluation`
+//! - [`evaluate`](fn@evaluate)`(&[Contact], &Load, &Options) -> Evaluation`
 //! - [`Evaluation`] with `status`, `reason`, `axis`, `fingers()`, `max_finger_force`,
 //!   `max_interaction`, `residual_force`, `residual_moment`
 //! - [`Finger`] fields as below.
@@ -40,5 +40,5 @@ pub use wrench_axis::WrenchAxis;
 pub type Real = f64;
 /// A 3-vector in the world frame unless a name says otherwise.
 pub type Vec3 = nalgebra::Vector3<Real>;
-/// The largest contact set [`evaluate`] accepts.
+/// The largest contact set [`evaluate`](fn@evaluate) accepts.
 pub const MAX_CONTACTS: usize = 16;

@@ -227,8 +227,8 @@ pub enum Objective {
 
 /// Solves the SOCP alone (no LP, no sub-optimal evaluation needed): the optimum of
 /// `objective` and the finger forces, with the status (`"optimal"`, `"infeasible"`,
-/// ...). Contacts must be valid (as [`evaluate`](super::evaluate) checks); the
-/// benchmarks compare this against [`evaluate`](super::evaluate).
+/// ...). Contacts must be valid (as [`evaluate`](fn@super::evaluate) checks); the
+/// benchmarks compare this against [`evaluate`](fn@super::evaluate).
 pub fn socp(
     contacts: &[Contact],
     load: &Load,

@@ -1,4 +1,4 @@
-//! Input checks of [`evaluate`](super::evaluate): everything that makes a problem
+//! Input checks of [`evaluate`](fn@super::evaluate): everything that makes a problem
 //! ill-posed before any maths runs.
 
 use super::{Contact, Load, MAX_CONTACTS, Options};

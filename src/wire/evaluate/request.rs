@@ -1,0 +1,203 @@
+//! The `evaluate` request: models, validation naming each field by JSON pointer, and
+//! the conversion to the force core's inputs.
+
+// `!(x > 0.0)` is deliberate throughout: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use crate::force::{Contact, Interaction, Load, MAX_CONTACTS, Method, Options, Real, Vec3};
+use crate::wire::WireError;
+use serde::{Deserialize, Serialize};
+
+/// One contact of a request.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+pub struct ContactRequest {
+    pub position: [Real; 3],
+    /// True outward surface normal (normalised here; zero length is invalid).
+    #[serde(default)]
+    pub normal: Option<[Real; 3]>,
+    pub mu: Real,
+}
+
+/// The load of a request: `force` applied at `point` (default origin) plus a free
+/// `couple` (default zero).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+pub struct LoadRequest {
+    pub force: [Real; 3],
+    #[serde(default)]
+    pub point: [Real; 3],
+    #[serde(default)]
+    pub couple: [Real; 3],
+}
+
+/// `{"contacts": [...], "load": {...}, "method", "interaction", "safety", "optimal",
+/// "object"}`. Unknown fields are ignored.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+pub struct EvaluateRequest {
+    pub contacts: Vec<ContactRequest>,
+    pub load: LoadRequest,
+    /// `"I" | "II"`, default `"I"`.
+    #[serde(default)]
+    pub method: Option<String>,
+    /// `"combinatorial" | "paper" | "radial"`, default `"combinatorial"`.
+    #[serde(default)]
+    pub interaction: Option<String>,
+    /// Default 1: the design mu is each contact's mu / safety.
+    #[serde(default)]
+    pub safety: Option<Real>,
+    /// Default false; true also solves the LP and the SOCP baselines.
+    #[serde(default)]
+    pub optimal: bool,
+    /// `"builtin:NAME"` or a stored object's id: the HTTP layer projects the contacts
+    /// onto that mesh (and takes its normals). Parsed and carried only.
+    #[serde(default)]
+    pub object: Option<String>,
+}
+
+/// What a request's `object` field names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ObjectRef<'a> {
+    /// `"builtin:NAME"`.
+    Builtin(&'a str),
+    /// A stored object's id.
+    Id(&'a str),
+}
+
+const METHODS: &str = "\"I\" or \"II\"";
+const INTERACTIONS: &str = "\"combinatorial\", \"paper\" or \"radial\"";
+
+impl EvaluateRequest {
+    /// Checks the values of a request that parsed (each error names its field).
+    pub fn validate(&self) -> Result<(), WireError> {
+        let n = self.contacts.len();
+        if n < 2 {
+            return Err(WireError::invalid(
+                "/contacts",
+                format!("at least 2 contacts are needed, got {n}"),
+            ));
+        }
+        if n > MAX_CONTACTS {
+            return Err(WireError::too_large(
+                "/contacts",
+                format!("at most {MAX_CONTACTS} contacts are accepted, got {n}"),
+            ));
+        }
+        for (i, c) in self.contacts.iter().enumerate() {
+            finite(&c.position, &format!("/contacts/{i}/position"))?;
+            if let Some(nrm) = &c.normal {
+                let ptr = format!("/contacts/{i}/normal");
+                finite(nrm, &ptr)?;
+                if !(Vec3::from(*nrm).norm() > 0.0) {
+                    return Err(WireError::invalid(ptr, "the normal must not be zero"));
+                }
+            }
+            if !(c.mu > 0.0 && c.mu.is_finite()) {
+                return Err(WireError::invalid(
+                    format!("/contacts/{i}/mu"),
+                    format!("mu must be a positive finite number, got {}", c.mu),
+                ));
+            }
+        }
+        finite(&self.load.force, "/load/force")?;
+        finite(&self.load.point, "/load/point")?;
+        finite(&self.load.couple, "/load/couple")?;
+        if let Some(s) = self.safety
+            && !(s > 0.0 && s.is_finite())
+        {
+            return Err(WireError::invalid(
+                "/safety",
+                format!("safety must be a positive finite number, got {s}"),
+            ));
+        }
+        self.method()?;
+        self.interaction()?;
+        if let Some(o) = &self.object {
+            let empty = o.is_empty() || o.strip_prefix("builtin:").is_some_and(str::is_empty);
+            if empty {
+                return Err(WireError::invalid(
+                    "/object",
+                    "object must be \"builtin:NAME\" or an object id",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The step-A method named by `method` (default I).
+    pub fn method(&self) -> Result<Method, WireError> {
+        match self.method.as_deref() {
+            None | Some("I") => Ok(Method::I),
+            Some("II") => Ok(Method::II),
+            Some(other) => Err(WireError::invalid(
+                "/method",
+                format!("unknown method {other:?}: expected {METHODS}"),
+            )),
+        }
+    }
+
+    /// The step-B variant named by `interaction` (default combinatorial).
+    pub fn interaction(&self) -> Result<Interaction, WireError> {
+        match self.interaction.as_deref() {
+            None | Some("combinatorial") => Ok(Interaction::Combinatorial),
+            Some("paper") => Ok(Interaction::Paper),
+            Some("radial") => Ok(Interaction::Radial),
+            Some(other) => Err(WireError::invalid(
+                "/interaction",
+                format!("unknown interaction {other:?}: expected {INTERACTIONS}"),
+            )),
+        }
+    }
+
+    /// What `object` names, if anything.
+    pub fn object_ref(&self) -> Option<ObjectRef<'_>> {
+        self.object
+            .as_deref()
+            .map(|o| match o.strip_prefix("builtin:") {
+                Some(name) => ObjectRef::Builtin(name),
+                None => ObjectRef::Id(o),
+            })
+    }
+
+    /// Turns a validated request into the force core's inputs and whether the
+    /// optimal baselines were asked for. Unvalidated names fall back to the defaults.
+    pub fn to_problem(&self) -> (Vec<Contact>, Load, Options, bool) {
+        let contacts = self
+            .contacts
+            .iter()
+            .map(|c| Contact {
+                position: Vec3::from(c.position),
+                normal: c.normal.map(|n| Vec3::from(n).normalize()),
+                mu: c.mu,
+            })
+            .collect();
+        let load = Load {
+            force: Vec3::from(self.load.force),
+            point: Vec3::from(self.load.point),
+            couple: Vec3::from(self.load.couple),
+        };
+        let options = Options {
+            method: self.method().unwrap_or_default(),
+            interaction: self.interaction().unwrap_or_default(),
+            safety: self.safety.unwrap_or(1.0),
+        };
+        (contacts, load, options, self.optimal)
+    }
+}
+
+fn finite(v: &[Real; 3], pointer: &str) -> Result<(), WireError> {
+    match v.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(j) => Err(WireError::invalid(
+            format!("{pointer}/{j}"),
+            "the number must be finite",
+        )),
+    }
+}
+
+/// Parses and validates one request. Errors name the field by JSON pointer:
+/// malformed (invalid JSON, wrong type or length, missing field) or invalid
+/// (nonsensical values).
+pub fn parse_request(bytes: &[u8]) -> Result<EvaluateRequest, WireError> {
+    let req: EvaluateRequest = crate::wire::error::parse_json(bytes)?;
+    req.validate()?;
+    Ok(req)
+}

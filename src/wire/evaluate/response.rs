@@ -1,0 +1,191 @@
+//! The `evaluate` response: models and their construction from an evaluation. Never
+//! holds NaN or infinity (the force core guarantees it; options are re-checked here).
+
+use crate::force::{Contact, Evaluation, Interaction, Method, Optimal, Options, Real, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// The wrench axis in a response.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WrenchAxisResponse {
+    pub direction: [Real; 3],
+    pub point: [Real; 3],
+    pub force: Real,
+    pub moment: Real,
+    pub pitch: Real,
+}
+
+/// One finger in a response (world frame, SI units).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FingerResponse {
+    pub force: [Real; 3],
+    pub equilibrating_force: [Real; 3],
+    pub interaction_force: [Real; 3],
+    pub interaction_magnitude: Real,
+    pub lower_bound: Real,
+    /// `null` when infinite (see `friction_note`).
+    pub tan_phi_predicted: Option<Real>,
+    /// `null` without a true normal, or when infinite (see `friction_note`).
+    pub tan_phi_actual: Option<Real>,
+    pub normal_force: Real,
+    /// `null` without a true normal.
+    pub slips: Option<bool>,
+    /// The real mu of the contact.
+    pub mu: Real,
+    /// `mu / safety`, the friction the forces were built for.
+    pub design_mu: Real,
+    /// Why a tan φ is `null`, when one is.
+    pub friction_note: Option<String>,
+}
+
+/// Residual of the full equilibrium, newtons and newton-metres.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ResidualResponse {
+    pub force: Real,
+    pub moment: Real,
+}
+
+/// The optimal baselines in a response.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OptimalResponse {
+    pub lp_max_interaction: Option<Real>,
+    pub socp_max_finger_force: Option<Real>,
+    pub socp_sum_normal: Option<Real>,
+    pub socp_status: String,
+    pub lp_status: String,
+    /// Sub-optimal `max_finger_force` / `socp_max_finger_force`.
+    pub finger_force_ratio: Option<Real>,
+    /// Sub-optimal `max_interaction` / `lp_max_interaction`.
+    pub interaction_ratio: Option<Real>,
+    /// Which normals the SOCP cones used: `"true" | "postulated" | "mixed"`.
+    pub normals_source: String,
+    /// The min-max SOCP's finger forces.
+    pub socp_forces: Option<Vec<[Real; 3]>>,
+}
+
+/// The response: `{"status", "reason", "wrench_axis", "fingers", "max_finger_force",
+/// "max_interaction", "residual", "optimal" (when asked), ...}`. Never holds NaN or
+/// infinity.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvaluateResponse {
+    /// `"ok" | "infeasible" | "ill_posed" | "interaction_failed"`.
+    pub status: String,
+    pub reason: Option<String>,
+    pub wrench_axis: Option<WrenchAxisResponse>,
+    pub fingers: Vec<FingerResponse>,
+    pub max_finger_force: Real,
+    pub max_interaction: Real,
+    pub residual: ResidualResponse,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimal: Option<OptimalResponse>,
+    /// `"I" | "II"`.
+    pub method: String,
+    /// `"combinatorial" | "paper" | "radial"`.
+    pub interaction: String,
+    /// The safety factor used (`null` only when a library caller passed a
+    /// non-finite one; requests are validated).
+    pub safety: Option<Real>,
+    /// `k = rank E` of eq (16); `n − k` interaction degrees of freedom.
+    pub interaction_rank: u8,
+    /// Where the true normals came from: `"request" | "postulated"` (none given) |
+    /// `"mixed"`; the HTTP layer sets `"mesh"` when it projected onto an object.
+    pub normals_source: String,
+}
+
+/// `v` as a JSON array, signed zeros made positive (`-0.0 + 0.0 = 0.0`).
+fn arr(v: &Vec3) -> [Real; 3] {
+    [v.x + 0.0, v.y + 0.0, v.z + 0.0]
+}
+
+fn fin(x: Option<Real>) -> Option<Real> {
+    x.filter(|v| v.is_finite())
+}
+
+/// Builds the response for `evaluation` of `contacts` under `options`, with the
+/// baselines when `optimal` is given.
+pub fn respond(
+    contacts: &[Contact],
+    options: &Options,
+    evaluation: &Evaluation,
+    optimal: Option<&Optimal>,
+) -> EvaluateResponse {
+    let fingers = evaluation
+        .fingers()
+        .iter()
+        .zip(contacts)
+        .map(|(f, c)| {
+            let note = if f.tan_phi_predicted.is_none() || (c.normal.is_some() && f.tan_phi_actual.is_none()) {
+                Some("infinite tan phi: no compressive normal force, the finger would slip at any friction".to_string())
+            } else if c.normal.is_none() {
+                Some("no true normal given: actual friction unknown".to_string())
+            } else {
+                None
+            };
+            FingerResponse {
+                force: arr(&f.force),
+                equilibrating_force: arr(&f.equilibrating_force),
+                interaction_force: arr(&f.interaction_force),
+                interaction_magnitude: f.interaction_magnitude,
+                lower_bound: f.lower_bound,
+                tan_phi_predicted: f.tan_phi_predicted,
+                tan_phi_actual: f.tan_phi_actual,
+                normal_force: f.normal_force,
+                slips: f.slips,
+                mu: c.mu,
+                design_mu: c.mu / options.safety,
+                friction_note: note,
+            }
+        })
+        .collect();
+    let known = contacts.iter().filter(|c| c.normal.is_some()).count();
+    let normals_source = match known {
+        0 => "postulated",
+        k if k == contacts.len() => "request",
+        _ => "mixed",
+    };
+    EvaluateResponse {
+        status: evaluation.status.as_str().to_string(),
+        reason: evaluation.reason.map(str::to_string),
+        wrench_axis: evaluation.axis.map(|a| WrenchAxisResponse {
+            direction: arr(&a.direction),
+            point: arr(&a.point),
+            force: a.force,
+            moment: a.moment,
+            pitch: a.pitch,
+        }),
+        fingers,
+        max_finger_force: evaluation.max_finger_force,
+        max_interaction: evaluation.max_interaction,
+        residual: ResidualResponse {
+            force: evaluation.residual_force,
+            moment: evaluation.residual_moment,
+        },
+        optimal: optimal.map(|o| OptimalResponse {
+            lp_max_interaction: fin(o.lp_max_interaction),
+            socp_max_finger_force: fin(o.socp_max_finger_force),
+            socp_sum_normal: fin(o.socp_sum_normal),
+            socp_status: o.socp_status.to_string(),
+            lp_status: o.lp_status.to_string(),
+            finger_force_ratio: fin(o.finger_force_ratio),
+            interaction_ratio: fin(o.interaction_ratio),
+            normals_source: o.normals_source.to_string(),
+            socp_forces: o.socp_forces.as_ref().and_then(|fs| {
+                let ok = fs.iter().all(|v| v.iter().all(|x| x.is_finite()));
+                ok.then(|| fs.iter().map(arr).collect())
+            }),
+        }),
+        method: match options.method {
+            Method::I => "I",
+            Method::II => "II",
+        }
+        .to_string(),
+        interaction: match options.interaction {
+            Interaction::Combinatorial => "combinatorial",
+            Interaction::Paper => "paper",
+            Interaction::Radial => "radial",
+        }
+        .to_string(),
+        safety: fin(Some(options.safety)),
+        interaction_rank: evaluation.interaction_rank,
+        normals_source: normals_source.to_string(),
+    }
+}
