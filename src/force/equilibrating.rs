@@ -216,7 +216,8 @@ fn pinv2_solve(a: Real, b: Real, d: Real, r0: Real, r1: Real) -> (Real, Real) {
     let tr = a + d;
     let det = a * d - b * b;
     if det > 1e-12 * tr * tr {
-        ((d * r0 - b * r1) / det, (a * r1 - b * r0) / det)
+        let inv = 1.0 / det;
+        ((d * r0 - b * r1) * inv, (a * r1 - b * r0) * inv)
     } else if tr > 0.0 {
         // Rank 1: eigenvector of the larger eigenvalue (≈ tr) at angle θ.
         let theta = 0.5 * (2.0 * b).atan2(a - d);

@@ -286,9 +286,14 @@ fn evaluate_checked(
     // Step B.
     let mut lower = ArrayVec::<Real, MAX_CONTACTS>::new();
     let mut resolved = ArrayVec::<interaction::Resolved, MAX_CONTACTS>::new();
-    let inv_safety = 1.0 / options.safety;
+    // 1 / (mu_i / safety), recomputed only when mu changes from one contact to the next.
+    let (mut last_mu, mut inv_mu) = (Real::NAN, 0.0);
     for i in 0..n {
-        let res = interaction::resolve(&feq[i], &e[i], contacts[i].mu * inv_safety);
+        if contacts[i].mu != last_mu {
+            last_mu = contacts[i].mu;
+            inv_mu = options.safety / last_mu;
+        }
+        let res = interaction::resolve_inv(&feq[i], &e[i], inv_mu);
         lower.push(res.lower);
         resolved.push(res);
     }

@@ -74,5 +74,5 @@ impl BodyFrame {
 pub fn centroid(points: impl ExactSizeIterator<Item = Vec3>) -> Vec3 {
     let n = points.len();
     let sum = points.fold(Vec3::zeros(), |acc, p| acc + p);
-    if n == 0 { sum } else { sum / n as Real }
+    if n == 0 { sum } else { sum * (1.0 / n as Real) }
 }

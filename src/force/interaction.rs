@@ -78,12 +78,17 @@ pub struct Resolved {
 
 /// Resolves `f_eq` on the unit `e` for the design friction `mu_design`.
 pub fn resolve(f_eq: &Vec3, e: &Vec3, mu_design: Real) -> Resolved {
+    resolve_inv(f_eq, e, 1.0 / mu_design)
+}
+
+/// [`resolve`] given `1 / mu_design` (contacts often share one mu: one division).
+pub fn resolve_inv(f_eq: &Vec3, e: &Vec3, inv_mu_design: Real) -> Resolved {
     let along = f_eq.dot(e);
     let tangential = (f_eq - e * along).norm();
     Resolved {
         along,
         tangential,
-        lower: (tangential / mu_design + along).max(0.0),
+        lower: (tangential * inv_mu_design + along).max(0.0),
     }
 }
 
