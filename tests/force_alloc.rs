@@ -70,6 +70,12 @@ fn evaluate_does_not_allocate() {
             evaluated += black_box(ev.fingers().len());
         }
     }
+    // The streaming entry point with a reused buffer.
+    let mut out = graspd::force::Evaluation::new();
+    for set in &sets[..7] {
+        graspd::force::evaluate_into(black_box(set), &load, &options[0], None, &mut out);
+        evaluated += black_box(out.fingers().len());
+    }
     // Ill-posed inputs take the early returns; they must not allocate either.
     let zero = Load {
         force: Vec3::zeros(),
