@@ -3,60 +3,49 @@
 //!
 //! INTERFACE CONTRACT (used by `search`, `wire` and `api`; add to it, do not rename):
 //! - [`PreparedObject`] with `id`, `name`, `mass`, `com`, `report`, and the queries
-//!   `sample_surface`, `project`, `cast_ray`, `aabb`, `triangle_count`.
+//!   `sample_surface`, `sample_point`, `project`, `cast_ray`, `aabb`, `triangle_count`,
+//!   `bounding_radius`, `surface_area`, `face_normal`.
 //! - [`SurfacePoint`].
-//! - `builtin::get(name_without_prefix) -> Option<Arc<PreparedObject>>`, `builtin::NAMES`.
+//! - `builtin::get(name_without_prefix) -> Option<Arc<PreparedObject>>`, `builtin::NAMES`,
+//!   `builtin::icosphere`, `builtin::uv_sphere`.
+//! - [`load_mesh`], [`load_urdf_bundle`], [`MeshFormat`], [`Units`], [`Limits`], [`LoadError`].
 //! - `store::ObjectStore` (open, put, get, list, delete).
 
-use crate::force::{Real, Vec3};
-use std::sync::Arc;
+pub mod builtin;
+pub mod error;
+pub mod formats;
+mod load;
+pub mod mesh;
+mod normals;
+pub mod prepared;
+pub mod report;
+mod shapes;
+mod sampler;
+pub mod store;
+pub mod urdf;
+pub mod units;
 
-/// A point on the object's surface with its true outward unit normal.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SurfacePoint {
-    pub position: Vec3,
-    pub normal: Vec3,
-    /// Index of the triangle the point lies on.
-    pub face: u32,
+pub use error::{LoadError, LoadErrorKind};
+pub use formats::MeshFormat;
+pub use load::load_mesh;
+pub use prepared::{PreparedObject, SurfacePoint};
+pub use report::ValidationReport;
+pub use units::Units;
+pub use urdf::load_urdf_bundle;
+
+/// Size limits on uploads, enforced before and while parsing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limits {
+    /// Triangles after triangulating polygons, before cleaning.
+    pub max_triangles: usize,
+    /// Bytes of one file, and of a whole bundle.
+    pub max_bytes: usize,
+    /// Files in a URDF bundle.
+    pub max_files: usize,
 }
 
-/// A validated, query-ready object (metres, object frame).
-pub struct PreparedObject {
-    pub id: String,
-    pub name: String,
-    /// kg, from a URDF, the built-in's data or the upload; `None` when unknown.
-    pub mass: Option<Real>,
-    /// Centre of mass: URDF/inertial data, else the closed mesh's volume centroid.
-    pub com: Option<Vec3>,
-}
-
-impl PreparedObject {
-    /// Draws `n` area-uniform surface points with true outward normals.
-    pub fn sample_surface(&self, _n: usize, _rng: &mut impl rand::Rng) -> Vec<SurfacePoint> {
-        unimplemented!("objects: issue 3")
-    }
-    /// Projects `point` onto the surface (closest point) with its true normal.
-    pub fn project(&self, _point: &Vec3) -> SurfacePoint {
-        unimplemented!("objects: issue 3")
-    }
-    /// First surface hit along `origin + t dir`, `0 <= t <= max_t`.
-    pub fn cast_ray(&self, _origin: &Vec3, _dir: &Vec3, _max_t: Real) -> Option<SurfacePoint> {
-        unimplemented!("objects: issue 3")
-    }
-    /// Axis-aligned bounding box `(min, max)`.
-    pub fn aabb(&self) -> (Vec3, Vec3) {
-        unimplemented!("objects: issue 3")
-    }
-}
-
-pub mod builtin {
-    //! Built-in objects.
-    use super::*;
-    /// Names of the built-ins, without the `builtin:` prefix.
-    pub const NAMES: &[&str] =
-        &["hex-nut", "unit-sphere", "ball-40mm", "can", "box", "mug", "screwdriver"];
-    /// The built-in named `name` (without the `builtin:` prefix).
-    pub fn get(_name: &str) -> Option<Arc<PreparedObject>> {
-        unimplemented!("objects: issue 3")
+impl Default for Limits {
+    fn default() -> Self {
+        Limits { max_triangles: 2_000_000, max_bytes: 256 << 20, max_files: 1024 }
     }
 }

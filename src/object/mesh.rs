@@ -1,0 +1,460 @@
+//! The raw indexed triangle mesh every format loads into, and its cleaning:
+//! duplicate vertices merged, degenerate triangles dropped, unused vertices
+//! removed, faces oriented consistently and outward.
+
+use super::error::{LoadError, LoadErrorKind};
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// An indexed triangle mesh as read from a file (any units until scaled).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RawMesh {
+    pub vertices: Vec<[f64; 3]>,
+    /// Counter-clockwise seen from outside, when the file is well oriented.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// What cleaning changed and found.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct CleanStats {
+    /// Vertices removed because another had the same coordinates.
+    pub duplicates_merged: usize,
+    /// Triangles removed for repeated corners or (numerically) zero area.
+    pub degenerate_removed: usize,
+    /// Vertices no triangle uses, removed.
+    pub unused_vertices_removed: usize,
+    /// Triangles whose orientation was reversed (inconsistent or inside out).
+    pub flipped: usize,
+    /// Edges used by one triangle only (holes).
+    pub boundary_edges: usize,
+    /// Edges shared by more than two triangles.
+    pub non_manifold_edges: usize,
+    /// Edges across which no consistent orientation exists (a Möbius-like surface).
+    pub orientation_conflicts: usize,
+    /// Edge-connected pieces.
+    pub components: usize,
+    /// Whether the whole surface is closed, manifold and consistently oriented.
+    pub watertight: bool,
+}
+
+/// A quick hash for vertex bit patterns (std's SipHash is 3x slower here and
+/// DoS resistance buys nothing: the worst case is a slow upload).
+#[derive(Default)]
+struct BitsHasher(u64);
+
+impl Hasher for BitsHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.write_u64(*b as u64);
+        }
+    }
+    #[inline]
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(23) ^ x).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+    #[inline]
+    fn finish(&self) -> u64 {
+        let mut h = self.0;
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+        h ^ (h >> 33)
+    }
+}
+
+const NONE: u32 = u32::MAX;
+
+impl RawMesh {
+    /// Checks that every coordinate is finite and every index in range, naming the first offender.
+    pub fn check(&self) -> Result<(), LoadError> {
+        for (i, v) in self.vertices.iter().enumerate() {
+            if let Some(axis) = v.iter().position(|c| !c.is_finite()) {
+                return Err(LoadError::new(
+                    LoadErrorKind::NonFinite,
+                    format!("coordinate {} is {}", ["x", "y", "z"][axis], v[axis]),
+                )
+                .at(format!("vertex {i}")));
+            }
+        }
+        let n = self.vertices.len();
+        for (t, tri) in self.triangles.iter().enumerate() {
+            if let Some(&bad) = tri.iter().find(|&&i| i as usize >= n) {
+                return Err(LoadError::new(
+                    LoadErrorKind::BadIndex,
+                    format!("vertex index {bad} (0-based) but the mesh has {n} vertices"),
+                )
+                .at(format!("triangle {t}")));
+            }
+        }
+        Ok(())
+    }
+
+    /// Axis-aligned bounds `(min, max)`; zeros for an empty mesh.
+    pub fn bounds(&self) -> ([f64; 3], [f64; 3]) {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for v in &self.vertices {
+            for k in 0..3 {
+                lo[k] = lo[k].min(v[k]);
+                hi[k] = hi[k].max(v[k]);
+            }
+        }
+        if self.vertices.is_empty() { ([0.0; 3], [0.0; 3]) } else { (lo, hi) }
+    }
+
+    /// The largest side of the bounding box.
+    pub fn extent(&self) -> f64 {
+        let (lo, hi) = self.bounds();
+        (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max)
+    }
+
+    /// Appends `other`, offsetting its indices.
+    pub fn append(&mut self, other: &RawMesh) {
+        let off = self.vertices.len() as u32;
+        self.vertices.extend_from_slice(&other.vertices);
+        self.triangles.extend(other.triangles.iter().map(|t| t.map(|i| i + off)));
+    }
+
+    /// Cleans the mesh (see the module doc). Fails only when no triangle is left.
+    pub fn clean(mut self) -> Result<(RawMesh, CleanStats), LoadError> {
+        let mut stats = CleanStats::default();
+        stats.duplicates_merged = self.merge_duplicates();
+        stats.degenerate_removed = self.drop_degenerate();
+        if self.triangles.is_empty() {
+            return Err(LoadError::new(
+                LoadErrorKind::AllDegenerate,
+                format!(
+                    "all {} triangles have zero area or repeated corners",
+                    stats.degenerate_removed
+                ),
+            ));
+        }
+        stats.unused_vertices_removed = self.drop_unused();
+        self.orient(&mut stats);
+        Ok((self, stats))
+    }
+
+    /// Merges vertices with bit-identical coordinates (-0 counts as 0); returns how many went.
+    fn merge_duplicates(&mut self) -> usize {
+        let key = |v: &[f64; 3]| {
+            let b = |x: f64| (x + 0.0).to_bits();
+            (b(v[0]), b(v[1]), b(v[2]))
+        };
+        let mut seen: HashMap<(u64, u64, u64), u32, BuildHasherDefault<BitsHasher>> =
+            HashMap::with_capacity_and_hasher(self.vertices.len(), Default::default());
+        let mut remap = Vec::with_capacity(self.vertices.len());
+        let mut kept = Vec::with_capacity(self.vertices.len());
+        for v in &self.vertices {
+            let next = kept.len() as u32;
+            let id = *seen.entry(key(v)).or_insert(next);
+            if id == next {
+                kept.push(*v);
+            }
+            remap.push(id);
+        }
+        let merged = self.vertices.len() - kept.len();
+        self.vertices = kept;
+        for t in &mut self.triangles {
+            *t = t.map(|i| remap[i as usize]);
+        }
+        merged
+    }
+
+    /// Drops triangles with repeated corners or an area that is zero relative to their size.
+    fn drop_degenerate(&mut self) -> usize {
+        let before = self.triangles.len();
+        let v = &self.vertices;
+        self.triangles.retain(|t| {
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                return false;
+            }
+            let [a, b, c] = t.map(|i| v[i as usize]);
+            let e1 = sub(b, a);
+            let e2 = sub(c, a);
+            let e3 = sub(c, b);
+            let longest = dot(e1, e1).max(dot(e2, e2)).max(dot(e3, e3));
+            // Scale-free: |e1 x e2| is twice the area; a sliver of aspect 1e12 is a line.
+            norm(cross(e1, e2)) > 1e-12 * longest
+        });
+        before - self.triangles.len()
+    }
+
+    fn drop_unused(&mut self) -> usize {
+        let mut new_id = vec![NONE; self.vertices.len()];
+        let mut kept = Vec::with_capacity(self.vertices.len());
+        for t in &mut self.triangles {
+            for i in t.iter_mut() {
+                let slot = &mut new_id[*i as usize];
+                if *slot == NONE {
+                    *slot = kept.len() as u32;
+                    kept.push(self.vertices[*i as usize]);
+                }
+                *i = *slot;
+            }
+        }
+        let removed = self.vertices.len() - kept.len();
+        self.vertices = kept;
+        removed
+    }
+
+    /// Classifies edges, orients each edge-connected piece consistently, then
+    /// turns every closed piece outward (inward for cavities inside another piece).
+    fn orient(&mut self, stats: &mut CleanStats) {
+        let n = self.triangles.len();
+        let tris = &self.triangles;
+        // Half-edges keyed by their undirected edge; corner c = 3 * face + k is the
+        // edge from tris[face][k] to tris[face][(k + 1) % 3].
+        let mut half: Vec<(u64, u32)> = Vec::with_capacity(3 * n);
+        for (f, t) in tris.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                let key = ((a.min(b) as u64) << 32) | a.max(b) as u64;
+                half.push((key, (3 * f + k) as u32));
+            }
+        }
+        half.sort_unstable();
+        let mut nbr = vec![NONE; 3 * n];
+        let mut open_face = vec![false; n];
+        let mut i = 0;
+        while i < half.len() {
+            let mut j = i + 1;
+            while j < half.len() && half[j].0 == half[i].0 {
+                j += 1;
+            }
+            match j - i {
+                1 => stats.boundary_edges += 1,
+                2 => {
+                    nbr[half[i].1 as usize] = half[i + 1].1;
+                    nbr[half[i + 1].1 as usize] = half[i].1;
+                }
+                _ => stats.non_manifold_edges += 1,
+            }
+            if j - i != 2 {
+                for h in &half[i..j] {
+                    open_face[(h.1 / 3) as usize] = true;
+                }
+            }
+            i = j;
+        }
+        drop(half);
+
+        // Flood fill: a neighbour traversing the shared edge the same way must flip.
+        let mut comp = vec![NONE; n];
+        let mut flip = vec![false; n];
+        let mut comp_open: Vec<bool> = Vec::new();
+        let mut conflicts = 0usize;
+        let mut stack = Vec::new();
+        for seed in 0..n {
+            if comp[seed] != NONE {
+                continue;
+            }
+            let id = comp_open.len() as u32;
+            comp_open.push(false);
+            comp[seed] = id;
+            stack.push(seed);
+            while let Some(f) = stack.pop() {
+                comp_open[id as usize] |= open_face[f];
+                for k in 0..3 {
+                    let c = nbr[3 * f + k];
+                    if c == NONE {
+                        continue;
+                    }
+                    let (g, kg) = ((c / 3) as usize, (c % 3) as usize);
+                    let same_dir = tris[f][k] == tris[g][kg];
+                    let want = flip[f] ^ same_dir;
+                    if comp[g] == NONE {
+                        comp[g] = id;
+                        flip[g] = want;
+                        stack.push(g);
+                    } else if flip[g] != want {
+                        conflicts += 1;
+                        comp_open[id as usize] = true;
+                    }
+                }
+            }
+        }
+        stats.orientation_conflicts = conflicts / 2;
+        stats.components = comp_open.len();
+        for (t, &fl) in self.triangles.iter_mut().zip(&flip) {
+            if fl {
+                t.swap(1, 2);
+            }
+        }
+
+        // Outward: a closed piece has positive signed volume unless it is a cavity.
+        let closed: Vec<u32> = (0..comp_open.len() as u32).filter(|&c| !comp_open[c as usize]).collect();
+        let mut vol6 = vec![0.0; comp_open.len()];
+        for (f, t) in self.triangles.iter().enumerate() {
+            let [a, b, c] = t.map(|i| self.vertices[i as usize]);
+            vol6[comp[f] as usize] += dot(a, cross(b, c));
+        }
+        let depth = self.nesting_depth(&comp, &closed);
+        let mut turn = vec![false; comp_open.len()];
+        for (&c, d) in closed.iter().zip(depth) {
+            let want_positive = d % 2 == 0;
+            turn[c as usize] = (vol6[c as usize] > 0.0) != want_positive;
+        }
+        let mut flipped = 0;
+        for (f, t) in self.triangles.iter_mut().enumerate() {
+            if turn[comp[f] as usize] {
+                t.swap(1, 2);
+                flip[f] = !flip[f];
+            }
+            flipped += flip[f] as usize;
+        }
+        stats.flipped = flipped;
+        stats.watertight =
+            stats.boundary_edges == 0 && stats.non_manifold_edges == 0 && stats.orientation_conflicts == 0;
+    }
+
+    /// For each closed piece, how many other closed pieces contain it (ray parity).
+    /// Brute force, so only done for a few pieces; many pieces are taken as disjoint.
+    fn nesting_depth(&self, comp: &[u32], closed: &[u32]) -> Vec<usize> {
+        if closed.len() < 2 || closed.len() > 16 {
+            return vec![0; closed.len()];
+        }
+        let tri = |f: usize| self.triangles[f].map(|i| self.vertices[i as usize]);
+        // A direction unlikely to graze an edge of a CAD mesh.
+        let dir = [0.5773, 0.5774, 0.5776];
+        closed
+            .iter()
+            .map(|&c| {
+                let Some(f0) = comp.iter().position(|&x| x == c) else { return 0 };
+                let [a, b, d] = tri(f0);
+                let origin = [0, 1, 2].map(|k| (a[k] + b[k] + d[k]) / 3.0);
+                closed
+                    .iter()
+                    .filter(|&&o| o != c)
+                    .filter(|&&o| {
+                        let hits = (0..self.triangles.len())
+                            .filter(|&f| comp[f] == o && ray_hits(origin, dir, tri(f)))
+                            .count();
+                        hits % 2 == 1
+                    })
+                    .count()
+            })
+            .collect()
+    }
+}
+
+/// Möller–Trumbore, `t > 0`.
+fn ray_hits(o: [f64; 3], d: [f64; 3], [a, b, c]: [[f64; 3]; 3]) -> bool {
+    let e1 = sub(b, a);
+    let e2 = sub(c, a);
+    let p = cross(d, e2);
+    let det = dot(e1, p);
+    if det.abs() < 1e-300 {
+        return false;
+    }
+    let s = sub(o, a);
+    let u = dot(s, p) / det;
+    if !(0.0..=1.0).contains(&u) {
+        return false;
+    }
+    let q = cross(s, e1);
+    let v = dot(d, q) / det;
+    if v < 0.0 || u + v > 1.0 {
+        return false;
+    }
+    dot(e2, q) / det > 0.0
+}
+
+#[inline]
+pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+#[inline]
+pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+#[inline]
+pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+#[inline]
+pub(crate) fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A unit cube, counter-clockwise from outside, 12 triangles.
+    pub(crate) fn cube() -> RawMesh {
+        let vertices = (0..8).map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64]).collect();
+        let triangles = vec![
+            [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
+            [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
+        ];
+        RawMesh { vertices, triangles }
+    }
+
+    fn volume(m: &RawMesh) -> f64 {
+        m.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| m.vertices[i as usize]);
+                dot(a, cross(b, c)) / 6.0
+            })
+            .sum()
+    }
+
+    #[test]
+    fn cube_is_clean_and_outward() {
+        let (m, s) = cube().clean().unwrap();
+        assert!(s.watertight);
+        assert_eq!((s.flipped, s.components, s.duplicates_merged), (0, 1, 0));
+        assert!((volume(&m) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn inside_out_and_inconsistent_faces_are_fixed() {
+        let mut m = cube();
+        for t in &mut m.triangles {
+            t.swap(1, 2);
+        }
+        m.triangles[3].swap(0, 1); // one face now disagrees with its neighbours
+        let (m, s) = m.clean().unwrap();
+        assert!(s.watertight);
+        assert_eq!(s.flipped, 11);
+        assert!((volume(&m) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn cavity_stays_inward() {
+        let mut m = cube();
+        let mut inner = cube();
+        for v in &mut inner.vertices {
+            *v = v.map(|x| 0.25 + 0.5 * x);
+        }
+        m.append(&inner);
+        let (m, s) = m.clean().unwrap();
+        assert_eq!(s.components, 2);
+        assert!((volume(&m) - (1.0 - 0.125)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn duplicates_degenerates_and_holes_are_counted() {
+        let mut m = cube();
+        // Unshare the first triangle's corners, add a sliver and drop a face.
+        let base = m.vertices.len() as u32;
+        let t0 = m.triangles[0];
+        m.vertices.extend(t0.map(|i| m.vertices[i as usize]));
+        m.triangles[0] = [base, base + 1, base + 2];
+        m.triangles.push([0, 0, 1]);
+        m.triangles.pop();
+        m.triangles.push([0, 1, 1]);
+        m.triangles.remove(1);
+        let (_, s) = m.clean().unwrap();
+        assert_eq!(s.duplicates_merged, 3);
+        assert_eq!(s.degenerate_removed, 1);
+        assert_eq!(s.boundary_edges, 3);
+        assert!(!s.watertight);
+    }
+
+    #[test]
+    fn all_degenerate_is_an_error() {
+        let m = RawMesh { vertices: vec![[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]], triangles: vec![[0, 1, 2]] };
+        assert_eq!(m.clean().unwrap_err().kind, LoadErrorKind::AllDegenerate);
+    }
+}

@@ -1,0 +1,84 @@
+//! Built-ins: the checked-in meshes equal what the generator writes, and each
+//! built-in loads as a clean, closed, outward mesh with mass and COM.
+
+use graspd::object::builtin;
+use graspd::object::formats::MeshFormat;
+use graspd::object::{load_mesh, Limits, Units};
+use std::path::Path;
+
+#[test]
+fn checked_in_meshes_equal_the_generator() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let write = std::env::var_os("GRASPD_WRITE_MESHES").is_some();
+    for name in builtin::NAMES {
+        let text = builtin::generate(name).expect("generator");
+        let path = dir.join(format!("{name}.obj"));
+        if write {
+            std::fs::write(&path, &text).unwrap();
+        }
+        let on_disk = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(on_disk == text, "{} differs from the generator: run GRASPD_WRITE_MESHES=1 cargo test --test object_builtin", path.display());
+        assert_eq!(builtin::embedded(name).unwrap(), text.as_bytes(), "{name}: embedded bytes are stale");
+    }
+}
+
+#[test]
+fn generated_meshes_are_clean_and_outward() {
+    for name in builtin::NAMES {
+        let text = builtin::generate(name).unwrap();
+        let obj = load_mesh(text.as_bytes(), MeshFormat::Obj, Units::M, &Limits::default(), name).unwrap();
+        let r = &obj.report;
+        assert!(r.watertight, "{name}: {r:?}");
+        assert_eq!((r.flipped, r.duplicates_merged, r.degenerate_removed), (0, 0, 0), "{name}");
+        assert!(r.volume.unwrap() > 0.0, "{name}");
+        assert!(r.warnings.is_empty(), "{name}: {:?}", r.warnings);
+    }
+}
+
+#[test]
+fn every_builtin_has_mass_and_com() {
+    for name in builtin::NAMES {
+        let obj = builtin::get(name).unwrap_or_else(|| panic!("{name}"));
+        assert_eq!(obj.id, format!("builtin:{name}"));
+        assert!(obj.mass.unwrap() > 0.0);
+        let com = obj.com.expect("com");
+        let (lo, hi) = obj.aabb();
+        assert!((0..3).all(|k| lo[k] < com[k] && com[k] < hi[k]), "{name}: COM {com:?} outside its box");
+        // Prepared once: the same Arc comes back.
+        assert!(std::sync::Arc::ptr_eq(&obj, &builtin::get(&format!("builtin:{name}")).unwrap()));
+    }
+    assert!(builtin::get("no-such-thing").is_none());
+}
+
+#[test]
+fn hex_nut_is_the_papers_hexagon() {
+    let nut = builtin::get("hex-nut").unwrap();
+    let s3 = 3f64.sqrt() / 2.0 * 0.025;
+    for corner in [[s3, -0.0125], [-s3, -0.0125], [0.0, 0.025]] {
+        for z in [-0.01, 0.01] {
+            let p = graspd::force::Vec3::new(corner[0], corner[1], z);
+            let q = nut.project(&p);
+            assert!((q.position - p).norm() < 1e-15, "corner {p:?} is not a vertex: {:?}", q.position);
+        }
+    }
+    let (lo, hi) = nut.aabb();
+    assert!((hi.y - 0.025).abs() < 1e-15 && (lo.y + 0.025).abs() < 1e-15);
+    assert!((hi.x - s3).abs() < 1e-15 && (hi.z - 0.01).abs() < 1e-15);
+    assert!(nut.com.unwrap().norm() < 1e-12);
+}
+
+#[test]
+fn unit_sphere_is_radius_one_at_the_origin() {
+    let s = builtin::get("unit-sphere").unwrap();
+    let (lo, hi) = s.aabb();
+    for k in 0..3 {
+        assert!((hi[k] - 1.0).abs() < 1e-12 && (lo[k] + 1.0).abs() < 1e-12);
+    }
+    // The paper's contacts are vertices, with radial normals.
+    for p in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]] {
+        let p = graspd::force::Vec3::from(p);
+        let q = s.project(&p);
+        assert!((q.position - p).norm() < 1e-12 && (q.normal - p).norm() < 1e-9, "{q:?}");
+    }
+    assert!(s.com.unwrap().norm() < 1e-9);
+}
