@@ -3,22 +3,36 @@
 
 use graspd::object::builtin;
 use graspd::object::formats::MeshFormat;
-use graspd::object::{load_mesh, Limits, Units};
+use graspd::object::{Limits, Units, load_mesh};
 use std::path::Path;
 
 #[test]
 fn checked_in_meshes_equal_the_generator() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
     let write = std::env::var_os("GRASPD_WRITE_MESHES").is_some();
+    if write {
+        for name in builtin::NAMES {
+            std::fs::write(
+                dir.join(format!("{name}.obj")),
+                builtin::generate(name).unwrap(),
+            )
+            .unwrap();
+        }
+    }
     for name in builtin::NAMES {
         let text = builtin::generate(name).expect("generator");
         let path = dir.join(format!("{name}.obj"));
-        if write {
-            std::fs::write(&path, &text).unwrap();
-        }
         let on_disk = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(on_disk == text, "{} differs from the generator: run GRASPD_WRITE_MESHES=1 cargo test --test object_builtin", path.display());
-        assert_eq!(builtin::embedded(name).unwrap(), text.as_bytes(), "{name}: embedded bytes are stale");
+        assert!(
+            on_disk == text,
+            "{} differs from the generator: run GRASPD_WRITE_MESHES=1 cargo test --test object_builtin",
+            path.display()
+        );
+        assert_eq!(
+            builtin::embedded(name).unwrap(),
+            text.as_bytes(),
+            "{name}: embedded bytes are stale"
+        );
     }
 }
 
@@ -26,10 +40,21 @@ fn checked_in_meshes_equal_the_generator() {
 fn generated_meshes_are_clean_and_outward() {
     for name in builtin::NAMES {
         let text = builtin::generate(name).unwrap();
-        let obj = load_mesh(text.as_bytes(), MeshFormat::Obj, Units::M, &Limits::default(), name).unwrap();
+        let obj = load_mesh(
+            text.as_bytes(),
+            MeshFormat::Obj,
+            Units::M,
+            &Limits::default(),
+            name,
+        )
+        .unwrap();
         let r = &obj.report;
         assert!(r.watertight, "{name}: {r:?}");
-        assert_eq!((r.flipped, r.duplicates_merged, r.degenerate_removed), (0, 0, 0), "{name}");
+        assert_eq!(
+            (r.flipped, r.duplicates_merged, r.degenerate_removed),
+            (0, 0, 0),
+            "{name}"
+        );
         assert!(r.volume.unwrap() > 0.0, "{name}");
         assert!(r.warnings.is_empty(), "{name}: {:?}", r.warnings);
     }
@@ -43,9 +68,15 @@ fn every_builtin_has_mass_and_com() {
         assert!(obj.mass.unwrap() > 0.0);
         let com = obj.com.expect("com");
         let (lo, hi) = obj.aabb();
-        assert!((0..3).all(|k| lo[k] < com[k] && com[k] < hi[k]), "{name}: COM {com:?} outside its box");
+        assert!(
+            (0..3).all(|k| lo[k] < com[k] && com[k] < hi[k]),
+            "{name}: COM {com:?} outside its box"
+        );
         // Prepared once: the same Arc comes back.
-        assert!(std::sync::Arc::ptr_eq(&obj, &builtin::get(&format!("builtin:{name}")).unwrap()));
+        assert!(std::sync::Arc::ptr_eq(
+            &obj,
+            &builtin::get(&format!("builtin:{name}")).unwrap()
+        ));
     }
     assert!(builtin::get("no-such-thing").is_none());
 }
@@ -58,7 +89,11 @@ fn hex_nut_is_the_papers_hexagon() {
         for z in [-0.01, 0.01] {
             let p = graspd::force::Vec3::new(corner[0], corner[1], z);
             let q = nut.project(&p);
-            assert!((q.position - p).norm() < 1e-15, "corner {p:?} is not a vertex: {:?}", q.position);
+            assert!(
+                (q.position - p).norm() < 1e-15,
+                "corner {p:?} is not a vertex: {:?}",
+                q.position
+            );
         }
     }
     let (lo, hi) = nut.aabb();
@@ -78,7 +113,10 @@ fn unit_sphere_is_radius_one_at_the_origin() {
     for p in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]] {
         let p = graspd::force::Vec3::from(p);
         let q = s.project(&p);
-        assert!((q.position - p).norm() < 1e-12 && (q.normal - p).norm() < 1e-9, "{q:?}");
+        assert!(
+            (q.position - p).norm() < 1e-12 && (q.normal - p).norm() < 1e-9,
+            "{q:?}"
+        );
     }
     assert!(s.com.unwrap().norm() < 1e-9);
 }

@@ -64,7 +64,11 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Options { method: Method::I, interaction: Interaction::Combinatorial, safety: 1.0 }
+        Options {
+            method: Method::I,
+            interaction: Interaction::Combinatorial,
+            safety: 1.0,
+        }
     }
 }
 

@@ -4,19 +4,27 @@
 //! --test object_builtin` rewrites them). The binary embeds the files, so the
 //! built-ins work from any directory.
 
+use super::Limits;
 use super::formats::MeshFormat;
 use super::mesh::RawMesh;
 use super::prepared::PreparedObject;
 use super::shapes;
 use super::units::Units;
-use super::Limits;
 use std::fmt::Write as _;
 use std::sync::{Arc, OnceLock};
 
 pub use super::shapes::{icosphere, octasphere, uv_sphere};
 
 /// Names of the built-ins, without the `builtin:` prefix.
-pub const NAMES: &[&str] = &["hex-nut", "unit-sphere", "ball-40mm", "can", "box", "mug", "screwdriver"];
+pub const NAMES: &[&str] = &[
+    "hex-nut",
+    "unit-sphere",
+    "ball-40mm",
+    "can",
+    "box",
+    "mug",
+    "screwdriver",
+];
 
 /// One built-in: how to make it and what it weighs.
 struct Spec {
@@ -84,7 +92,14 @@ const SPECS: [Spec; 7] = [
 fn mug() -> RawMesh {
     let (r, h, wall, bottom) = (0.04, 0.095, 0.005, 0.006);
     let z0 = -h / 2.0;
-    let profile = [(0.0, z0), (r, z0), (r, -z0), (r - wall, -z0), (r - wall, z0 + bottom), (0.0, z0 + bottom)];
+    let profile = [
+        (0.0, z0),
+        (r, z0),
+        (r, -z0),
+        (r - wall, -z0),
+        (r - wall, z0 + bottom),
+        (0.0, z0 + bottom),
+    ];
     let mut m = shapes::lathe(&profile, 64, |_, _| 1.0);
     // The handle's ends sit inside the wall (between r - wall and r).
     m.append(&shapes::handle([r - 0.003, 0.0, 0.0], 0.03, 0.006, 24, 16));
@@ -98,10 +113,23 @@ fn screwdriver() -> RawMesh {
         let a = std::f64::consts::FRAC_PI_8 * k as f64;
         (rh * a.sin(), rh * (1.0 - a.cos()))
     }));
-    profile.extend([(rh, 0.08), (0.008, 0.095), (0.003, 0.1), (0.003, 0.2), (0.0015, 0.205), (0.0, 0.205)]);
+    profile.extend([
+        (rh, 0.08),
+        (0.008, 0.095),
+        (0.003, 0.1),
+        (0.003, 0.2),
+        (0.0015, 0.205),
+        (0.0, 0.205),
+    ]);
     let fluted = [4, 5]; // the two rings of the straight handle
     let profile: Vec<(f64, f64)> = profile.into_iter().map(|(r, z)| (r, z - 0.1025)).collect();
-    shapes::lathe(&profile, 48, move |i, th| if fluted.contains(&i) { 1.0 - 0.04 * (1.0 + (6.0 * th).cos()) } else { 1.0 })
+    shapes::lathe(&profile, 48, move |i, th| {
+        if fluted.contains(&i) {
+            1.0 - 0.04 * (1.0 + (6.0 * th).cos())
+        } else {
+            1.0
+        }
+    })
 }
 
 /// The OBJ text of built-in `name` as the generator writes it (cleaned, metres).
@@ -141,7 +169,14 @@ pub fn get(name: &str) -> Option<Arc<PreparedObject>> {
 }
 
 fn prepare(spec: &Spec) -> Option<Arc<PreparedObject>> {
-    let mut obj = super::load_mesh(spec.file, MeshFormat::Obj, Units::M, &Limits::default(), spec.name).ok()?;
+    let mut obj = super::load_mesh(
+        spec.file,
+        MeshFormat::Obj,
+        Units::M,
+        &Limits::default(),
+        spec.name,
+    )
+    .ok()?;
     obj.set_mass_properties(Some(spec.mass), None).ok()?;
     obj.id = format!("builtin:{}", spec.name);
     Some(Arc::new(obj))

@@ -127,7 +127,9 @@ impl LoadErrorKind {
             NonFinite => "fix or remove the vertex named above in your CAD tool",
             BadIndex => "faces must refer to existing vertices (OBJ counts from 1)",
             AllDegenerate => "the mesh has no area: check the export settings",
-            TooSmall => "check the `units` field (a mesh in metres declared as mm is 1000x too small)",
+            TooSmall => {
+                "check the `units` field (a mesh in metres declared as mm is 1000x too small)"
+            }
             TooBig => "check the `units` field (a mesh in mm declared as m is 1000x too big)",
             TooManyTriangles => "decimate the mesh below the limit",
             BadUnits => "use one of m, cm, mm, in",
@@ -161,7 +163,12 @@ pub struct LoadError {
 impl LoadError {
     /// A failure of `kind` with `detail`; add `path` and `location` with the builders.
     pub fn new(kind: LoadErrorKind, detail: impl Into<String>) -> Self {
-        LoadError { kind, path: None, location: None, detail: detail.into() }
+        LoadError {
+            kind,
+            path: None,
+            location: None,
+            detail: detail.into(),
+        }
     }
 
     /// Sets the location inside the file.

@@ -1,13 +1,13 @@
 //! The loading pipeline shared by every input: parse, check, convert to
 //! metres, clean, check the extent, report, prepare.
 
+use super::Limits;
 use super::error::LoadError;
 use super::formats::MeshFormat;
 use super::mesh::RawMesh;
 use super::prepared::PreparedObject;
 use super::report::ValidationReport;
 use super::units::{self, Units};
-use super::Limits;
 use crate::force::{Real, Vec3};
 
 /// Loads one mesh file (`bytes` in `format`, coordinates in `units`) into a prepared object.

@@ -98,7 +98,11 @@ impl RawMesh {
                 hi[k] = hi[k].max(v[k]);
             }
         }
-        if self.vertices.is_empty() { ([0.0; 3], [0.0; 3]) } else { (lo, hi) }
+        if self.vertices.is_empty() {
+            ([0.0; 3], [0.0; 3])
+        } else {
+            (lo, hi)
+        }
     }
 
     /// The largest side of the bounding box.
@@ -111,7 +115,8 @@ impl RawMesh {
     pub fn append(&mut self, other: &RawMesh) {
         let off = self.vertices.len() as u32;
         self.vertices.extend_from_slice(&other.vertices);
-        self.triangles.extend(other.triangles.iter().map(|t| t.map(|i| i + off)));
+        self.triangles
+            .extend(other.triangles.iter().map(|t| t.map(|i| i + off)));
     }
 
     /// Cleans the mesh (see the module doc). Fails only when no triangle is left.
@@ -281,7 +286,9 @@ impl RawMesh {
         }
 
         // Outward: a closed piece has positive signed volume unless it is a cavity.
-        let closed: Vec<u32> = (0..comp_open.len() as u32).filter(|&c| !comp_open[c as usize]).collect();
+        let closed: Vec<u32> = (0..comp_open.len() as u32)
+            .filter(|&c| !comp_open[c as usize])
+            .collect();
         let mut vol6 = vec![0.0; comp_open.len()];
         for (f, t) in self.triangles.iter().enumerate() {
             let [a, b, c] = t.map(|i| self.vertices[i as usize]);
@@ -302,8 +309,9 @@ impl RawMesh {
             flipped += flip[f] as usize;
         }
         stats.flipped = flipped;
-        stats.watertight =
-            stats.boundary_edges == 0 && stats.non_manifold_edges == 0 && stats.orientation_conflicts == 0;
+        stats.watertight = stats.boundary_edges == 0
+            && stats.non_manifold_edges == 0
+            && stats.orientation_conflicts == 0;
     }
 
     /// For each closed piece, how many other closed pieces contain it (ray parity).
@@ -315,20 +323,40 @@ impl RawMesh {
         let tri = |f: usize| self.triangles[f].map(|i| self.vertices[i as usize]);
         // A direction unlikely to graze an edge of a CAD mesh.
         let dir = [0.5773, 0.5774, 0.5776];
+        let mut faces_of: std::collections::BTreeMap<u32, Vec<usize>> =
+            closed.iter().map(|&c| (c, Vec::new())).collect();
+        for (f, c) in comp.iter().enumerate() {
+            if let Some(list) = faces_of.get_mut(c) {
+                list.push(f);
+            }
+        }
         closed
             .iter()
             .map(|&c| {
-                let Some(f0) = comp.iter().position(|&x| x == c) else { return 0 };
-                let [a, b, d] = tri(f0);
-                let origin = [0, 1, 2].map(|k| (a[k] + b[k] + d[k]) / 3.0);
+                // Majority over a few faces spread through the piece, so that pieces that
+                // merely intersect (a mug's handle in its wall) are not taken as cavities.
+                let faces = &faces_of[&c];
+                let probes: Vec<[f64; 3]> = (0..7)
+                    .map(|k| {
+                        let [a, b, d] = tri(faces[k * (faces.len() - 1) / 6]);
+                        [0, 1, 2].map(|i| (a[i] + b[i] + d[i]) / 3.0)
+                    })
+                    .collect();
                 closed
                     .iter()
                     .filter(|&&o| o != c)
                     .filter(|&&o| {
-                        let hits = (0..self.triangles.len())
-                            .filter(|&f| comp[f] == o && ray_hits(origin, dir, tri(f)))
+                        let inside = probes
+                            .iter()
+                            .filter(|&&origin| {
+                                let hits = faces_of[&o]
+                                    .iter()
+                                    .filter(|&&f| ray_hits(origin, dir, tri(f)))
+                                    .count();
+                                hits % 2 == 1
+                            })
                             .count();
-                        hits % 2 == 1
+                        inside >= 4
                     })
                     .count()
             })
@@ -368,7 +396,11 @@ pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 #[inline]
 pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 #[inline]
 pub(crate) fn norm(a: [f64; 3]) -> f64 {
@@ -381,12 +413,27 @@ mod tests {
 
     /// A unit cube, counter-clockwise from outside, 12 triangles.
     pub(crate) fn cube() -> RawMesh {
-        let vertices = (0..8).map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64]).collect();
+        let vertices = (0..8)
+            .map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64])
+            .collect();
         let triangles = vec![
-            [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
-            [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
+            [0, 2, 1],
+            [1, 2, 3],
+            [4, 5, 6],
+            [5, 7, 6],
+            [0, 1, 4],
+            [1, 5, 4],
+            [2, 6, 3],
+            [3, 6, 7],
+            [0, 4, 2],
+            [2, 4, 6],
+            [1, 3, 5],
+            [3, 7, 5],
         ];
-        RawMesh { vertices, triangles }
+        RawMesh {
+            vertices,
+            triangles,
+        }
     }
 
     fn volume(m: &RawMesh) -> f64 {
@@ -454,7 +501,10 @@ mod tests {
 
     #[test]
     fn all_degenerate_is_an_error() {
-        let m = RawMesh { vertices: vec![[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]], triangles: vec![[0, 1, 2]] };
+        let m = RawMesh {
+            vertices: vec![[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]],
+            triangles: vec![[0, 1, 2]],
+        };
         assert_eq!(m.clean().unwrap_err().kind, LoadErrorKind::AllDegenerate);
     }
 }

@@ -19,11 +19,11 @@ pub mod mesh;
 mod normals;
 pub mod prepared;
 pub mod report;
-mod shapes;
 mod sampler;
+mod shapes;
 pub mod store;
-pub mod urdf;
 pub mod units;
+pub mod urdf;
 
 pub use error::{LoadError, LoadErrorKind};
 pub use formats::MeshFormat;
@@ -46,6 +46,10 @@ pub struct Limits {
 
 impl Default for Limits {
     fn default() -> Self {
-        Limits { max_triangles: 2_000_000, max_bytes: 256 << 20, max_files: 1024 }
+        Limits {
+            max_triangles: 2_000_000,
+            max_bytes: 256 << 20,
+            max_files: 1024,
+        }
     }
 }

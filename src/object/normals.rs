@@ -75,11 +75,19 @@ impl Normals {
                 })
             })
             .collect();
-        Normals { face, vertex, corner, area }
+        Normals {
+            face,
+            vertex,
+            corner,
+            area,
+        }
     }
 
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
-        self.face.capacity() * 24 + self.vertex.capacity() * 24 + self.corner.capacity() * 72 + self.area.capacity() * 8
+        self.face.capacity() * 24
+            + self.vertex.capacity() * 24
+            + self.corner.capacity() * 72
+            + self.area.capacity() * 8
     }
 }

@@ -66,15 +66,26 @@ impl PreparedObject {
         mass: Option<Real>,
         com: Option<Vec3>,
     ) -> Result<Self, LoadError> {
-        let verts: Vec<Vec3> = mesh.vertices.iter().map(|v| Vec3::new(v[0], v[1], v[2])).collect();
+        let verts: Vec<Vec3> = mesh
+            .vertices
+            .iter()
+            .map(|v| Vec3::new(v[0], v[1], v[2]))
+            .collect();
         let normals = Normals::new(&verts, &mesh.triangles);
         let area = normals.area.iter().sum();
         let sampler = AliasTable::new(&normals.area);
         let (lo, hi) = (Vec3::from(report.bbox_min), Vec3::from(report.bbox_max));
         let centre = (lo + hi) / 2.0;
-        let radius = verts.iter().map(|v| (v - centre).norm()).fold(0.0, f64::max);
-        let tri = TriMesh::new(verts.iter().map(to_d).collect(), mesh.triangles)
-            .map_err(|e| LoadError::new(LoadErrorKind::AllDegenerate, format!("no triangles left: {e}")))?;
+        let radius = verts
+            .iter()
+            .map(|v| (v - centre).norm())
+            .fold(0.0, f64::max);
+        let tri = TriMesh::new(verts.iter().map(to_d).collect(), mesh.triangles).map_err(|e| {
+            LoadError::new(
+                LoadErrorKind::AllDegenerate,
+                format!("no triangles left: {e}"),
+            )
+        })?;
         let mut obj = PreparedObject {
             id: String::new(),
             name: name.to_string(),
@@ -94,18 +105,28 @@ impl PreparedObject {
 
     /// Sets the mass (kg) and/or centre of mass (m) and recomputes the id.
     /// `None` keeps the current value.
-    pub fn set_mass_properties(&mut self, mass: Option<Real>, com: Option<Vec3>) -> Result<(), LoadError> {
+    pub fn set_mass_properties(
+        &mut self,
+        mass: Option<Real>,
+        com: Option<Vec3>,
+    ) -> Result<(), LoadError> {
         if let Some(m) = mass {
             if !(m.is_finite() && m > 0.0) {
-                return Err(LoadError::new(LoadErrorKind::BadMass, format!("mass {m} kg is not positive and finite"))
-                    .at("mass"));
+                return Err(LoadError::new(
+                    LoadErrorKind::BadMass,
+                    format!("mass {m} kg is not positive and finite"),
+                )
+                .at("mass"));
             }
             self.mass = Some(m);
         }
         if let Some(c) = com {
             if !c.iter().all(|x| x.is_finite()) {
-                return Err(LoadError::new(LoadErrorKind::BadCom, format!("centre of mass {c:?} is not finite"))
-                    .at("com"));
+                return Err(LoadError::new(
+                    LoadErrorKind::BadCom,
+                    format!("centre of mass {c:?} is not finite"),
+                )
+                .at("com"));
             }
             self.com = Some(c);
         }
@@ -120,7 +141,8 @@ impl PreparedObject {
         h.update(b"graspd-object-v1\0");
         h.update((self.name.len() as u64).to_le_bytes());
         h.update(self.name.as_bytes());
-        let mut buf = Vec::with_capacity(24 * self.mesh.vertices().len() + 12 * self.triangle_count());
+        let mut buf =
+            Vec::with_capacity(24 * self.mesh.vertices().len() + 12 * self.triangle_count());
         for v in self.mesh.vertices() {
             for x in [v.x, v.y, v.z] {
                 buf.extend_from_slice(&x.to_le_bytes());
@@ -133,7 +155,11 @@ impl PreparedObject {
         }
         h.update((self.mesh.vertices().len() as u64).to_le_bytes());
         h.update(&buf);
-        for x in self.mass.into_iter().chain(self.com.iter().flat_map(|c| [c.x, c.y, c.z])) {
+        for x in self
+            .mass
+            .into_iter()
+            .chain(self.com.iter().flat_map(|c| [c.x, c.y, c.z]))
+        {
             h.update(x.to_le_bytes());
         }
         h.update([self.mass.is_some() as u8, self.com.is_some() as u8]);
@@ -156,18 +182,34 @@ impl PreparedObject {
         }
         let bary = [1.0 - u - v, u, v];
         let [a, b, c] = self.corners(f);
-        SurfacePoint { position: a * bary[0] + b * bary[1] + c * bary[2], normal: self.normal_at(f, bary), face: f as u32 }
+        SurfacePoint {
+            position: a * bary[0] + b * bary[1] + c * bary[2],
+            normal: self.normal_at(f, bary),
+            face: f as u32,
+        }
     }
 
     /// Projects `point` onto the surface (closest point) with its true normal.
     /// A non-finite `point` is taken as the bounding-box centre.
     pub fn project(&self, point: &Vec3) -> SurfacePoint {
-        let p = if point.iter().all(|x| x.is_finite()) { *point } else { (self.aabb.0 + self.aabb.1) / 2.0 };
-        let (proj, (tri, loc)) = self.mesh.project_local_point_and_get_location(to_d(&p), false);
+        let p = if point.iter().all(|x| x.is_finite()) {
+            *point
+        } else {
+            (self.aabb.0 + self.aabb.1) / 2.0
+        };
+        let (proj, (tri, loc)) = self
+            .mesh
+            .project_local_point_and_get_location(to_d(&p), false);
         let f = (tri as usize).min(self.triangle_count() - 1);
         let position = to_n(proj.point);
-        let bary = loc.barycentric_coordinates().unwrap_or_else(|| self.barycentric(f, &position));
-        SurfacePoint { position, normal: self.normal_at(f, bary), face: f as u32 }
+        let bary = loc
+            .barycentric_coordinates()
+            .unwrap_or_else(|| self.barycentric(f, &position));
+        SurfacePoint {
+            position,
+            normal: self.normal_at(f, bary),
+            face: f as u32,
+        }
     }
 
     /// First surface hit along `origin + t dir`, `0 <= t <= max_t` (`t` in units of
@@ -178,11 +220,17 @@ impl PreparedObject {
             return None;
         }
         let ray = Ray::new(to_d(origin), to_d(dir));
-        let hit = self.mesh.cast_local_ray_and_get_normal(&ray, max_t, false)?;
+        let hit = self
+            .mesh
+            .cast_local_ray_and_get_normal(&ray, max_t, false)?;
         let f = (hit.subshape as usize).min(self.triangle_count() - 1);
         let position = origin + dir * hit.time_of_impact;
         let bary = self.barycentric(f, &position);
-        Some(SurfacePoint { position, normal: self.normal_at(f, bary), face: f as u32 })
+        Some(SurfacePoint {
+            position,
+            normal: self.normal_at(f, bary),
+            face: f as u32,
+        })
     }
 
     /// Axis-aligned bounding box `(min, max)`.
@@ -227,7 +275,10 @@ impl PreparedObject {
 
     /// Approximate heap bytes held (the store's cache budget counts these).
     pub fn memory_bytes(&self) -> usize {
-        std::mem::size_of::<Self>() + self.mesh.heap_memory_size() + self.normals.heap_bytes() + self.sampler.heap_bytes()
+        std::mem::size_of::<Self>()
+            + self.mesh.heap_memory_size()
+            + self.normals.heap_bytes()
+            + self.sampler.heap_bytes()
     }
 
     fn corners(&self, f: usize) -> [Vec3; 3] {
@@ -237,7 +288,9 @@ impl PreparedObject {
 
     fn normal_at(&self, f: usize, bary: [Real; 3]) -> Vec3 {
         let c = &self.normals.corner[f];
-        (c[0] * bary[0] + c[1] * bary[1] + c[2] * bary[2]).try_normalize(1e-12).unwrap_or(self.normals.face[f])
+        (c[0] * bary[0] + c[1] * bary[1] + c[2] * bary[2])
+            .try_normalize(1e-12)
+            .unwrap_or(self.normals.face[f])
     }
 
     /// Barycentric coordinates of `p` (assumed on the triangle's plane), clamped to it.

@@ -1,7 +1,7 @@
 //! The validation report returned with every object: what the mesh is, what
 //! cleaning changed, and what the user should know (warnings).
 
-use super::mesh::{cross, dot, CleanStats, RawMesh};
+use super::mesh::{CleanStats, RawMesh, cross, dot};
 use super::units::Units;
 
 /// Facts about a loaded object, all in metres. Every number is finite, so the
@@ -48,7 +48,12 @@ pub struct ValidationReport {
 
 impl ValidationReport {
     /// Measures a cleaned mesh (metres) and turns `stats` into warnings, after `warnings`.
-    pub fn build(mesh: &RawMesh, stats: &CleanStats, units: Units, mut warnings: Vec<String>) -> Self {
+    pub fn build(
+        mesh: &RawMesh,
+        stats: &CleanStats,
+        units: Units,
+        mut warnings: Vec<String>,
+    ) -> Self {
         let (lo, hi) = mesh.bounds();
         let centre = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
         let mut area2 = 0.0;
@@ -60,7 +65,10 @@ impl ValidationReport {
                 let v = mesh.vertices[i as usize];
                 [v[0] - centre[0], v[1] - centre[1], v[2] - centre[2]]
             });
-            let n = cross([b[0] - a[0], b[1] - a[1], b[2] - a[2]], [c[0] - a[0], c[1] - a[1], c[2] - a[2]]);
+            let n = cross(
+                [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+                [c[0] - a[0], c[1] - a[1], c[2] - a[2]],
+            );
             area2 += dot(n, n).sqrt();
             let v6 = dot(a, cross(b, c));
             vol6 += v6;
@@ -74,7 +82,10 @@ impl ValidationReport {
                 volume = Some(vol6 / 6.0);
                 centroid = Some([0, 1, 2].map(|k| centre[k] + moment[k] / vol6));
             } else {
-                warnings.push("the closed mesh encloses no volume; volume and centre of mass are unknown".into());
+                warnings.push(
+                    "the closed mesh encloses no volume; volume and centre of mass are unknown"
+                        .into(),
+                );
             }
         }
         if !stats.watertight {
@@ -86,7 +97,10 @@ impl ValidationReport {
                 why.push(format!("{} non-manifold edges", stats.non_manifold_edges));
             }
             if stats.orientation_conflicts > 0 {
-                why.push(format!("{} edges with no consistent orientation", stats.orientation_conflicts));
+                why.push(format!(
+                    "{} edges with no consistent orientation",
+                    stats.orientation_conflicts
+                ));
             }
             warnings.push(format!(
                 "the mesh is not watertight ({}): sampling and projection work, volume and centre of mass are unknown",
@@ -101,7 +115,10 @@ impl ValidationReport {
             ));
         }
         if stats.degenerate_removed > 0 {
-            warnings.push(format!("{} degenerate (zero-area) triangles were removed", stats.degenerate_removed));
+            warnings.push(format!(
+                "{} degenerate (zero-area) triangles were removed",
+                stats.degenerate_removed
+            ));
         }
         ValidationReport {
             triangle_count: mesh.triangles.len(),

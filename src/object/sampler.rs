@@ -18,7 +18,8 @@ impl AliasTable {
         let total: f64 = weights.iter().sum();
         let mut prob: Vec<f64> = weights.iter().map(|w| w * n as f64 / total).collect();
         let mut alias: Vec<u32> = (0..n as u32).collect();
-        let (mut small, mut large): (Vec<u32>, Vec<u32>) = (0..n as u32).partition(|&i| prob[i as usize] < 1.0);
+        let (mut small, mut large): (Vec<u32>, Vec<u32>) =
+            (0..n as u32).partition(|&i| prob[i as usize] < 1.0);
         while let (Some(s), Some(&l)) = (small.pop(), large.last()) {
             alias[s as usize] = l;
             prob[l as usize] -= 1.0 - prob[s as usize];
@@ -39,7 +40,11 @@ impl AliasTable {
     pub fn sample(&self, rng: &mut impl Rng) -> usize {
         let n = self.prob.len() as u64;
         let i = ((rng.next_u64() as u128 * n as u128) >> 64) as usize;
-        if rng.random::<f64>() < self.prob[i] { i } else { self.alias[i] as usize }
+        if rng.random::<f64>() < self.prob[i] {
+            i
+        } else {
+            self.alias[i] as usize
+        }
     }
 
     /// Heap bytes held.

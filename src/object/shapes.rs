@@ -11,16 +11,33 @@ pub fn cuboid(size: [f64; 3]) -> RawMesh {
         .map(|i: usize| [0, 1, 2].map(|k| if (i >> k) & 1 == 1 { h[k] } else { -h[k] }))
         .collect();
     let triangles = vec![
-        [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
-        [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
+        [0, 2, 1],
+        [1, 2, 3],
+        [4, 5, 6],
+        [5, 7, 6],
+        [0, 1, 4],
+        [1, 5, 4],
+        [2, 6, 3],
+        [3, 6, 7],
+        [0, 4, 2],
+        [2, 4, 6],
+        [1, 3, 5],
+        [3, 7, 5],
     ];
-    RawMesh { vertices, triangles }
+    RawMesh {
+        vertices,
+        triangles,
+    }
 }
 
 /// A surface of revolution about z. `profile` is a list of `(r, z)` from one
 /// pole (r = 0) to the other, with the solid on its left when walked; `ripple`
 /// scales the radius at profile point `i` and angle `theta` (1.0 for a plain lathe).
-pub fn lathe(profile: &[(f64, f64)], segments: usize, ripple: impl Fn(usize, f64) -> f64) -> RawMesh {
+pub fn lathe(
+    profile: &[(f64, f64)],
+    segments: usize,
+    ripple: impl Fn(usize, f64) -> f64,
+) -> RawMesh {
     let mut m = RawMesh::default();
     // ring[i][j]: vertex of profile point i at angle j (poles have one vertex).
     let mut ring: Vec<Vec<u32>> = Vec::with_capacity(profile.len());
@@ -58,7 +75,11 @@ pub fn lathe(profile: &[(f64, f64)], segments: usize, ripple: impl Fn(usize, f64
 /// A closed cylinder about z, centred at the origin.
 pub fn cylinder(radius: f64, length: f64, segments: usize) -> RawMesh {
     let h = length / 2.0;
-    lathe(&[(0.0, -h), (radius, -h), (radius, h), (0.0, h)], segments, |_, _| 1.0)
+    lathe(
+        &[(0.0, -h), (radius, -h), (radius, h), (0.0, h)],
+        segments,
+        |_, _| 1.0,
+    )
 }
 
 /// A capsule about z: a cylinder of `length` with hemispherical ends.
@@ -83,7 +104,11 @@ pub fn uv_sphere(radius: f64, rings: usize, segments: usize) -> RawMesh {
     let p: Vec<(f64, f64)> = (0..=rings)
         .map(|k| {
             let phi = PI * k as f64 / rings as f64;
-            if k == 0 || k == rings { (0.0, -radius * phi.cos()) } else { (radius * phi.sin(), -radius * phi.cos()) }
+            if k == 0 || k == rings {
+                (0.0, -radius * phi.cos())
+            } else {
+                (radius * phi.sin(), -radius * phi.cos())
+            }
         })
         .collect();
     lathe(&p, segments, |_, _| 1.0)
@@ -134,9 +159,18 @@ fn grid_face(m: &mut RawMesh, a: [f64; 3], b: [f64; 3], c: [f64; 3], n: usize, r
 pub fn icosphere(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
     let t = (1.0 + 5f64.sqrt()) / 2.0;
     let mut v: Vec<[f64; 3]> = vec![
-        [-1.0, t, 0.0], [1.0, t, 0.0], [-1.0, -t, 0.0], [1.0, -t, 0.0],
-        [0.0, -1.0, t], [0.0, 1.0, t], [0.0, -1.0, -t], [0.0, 1.0, -t],
-        [t, 0.0, -1.0], [t, 0.0, 1.0], [-t, 0.0, -1.0], [-t, 0.0, 1.0],
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
     ];
     let unit = |p: [f64; 3]| {
         let l = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
@@ -144,9 +178,26 @@ pub fn icosphere(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
     };
     v = v.into_iter().map(unit).collect();
     let mut f: Vec<[u32; 3]> = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4],
-        [11, 10, 2], [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8],
-        [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
     ];
     for _ in 0..subdivisions {
         let mut mid = std::collections::HashMap::new();
@@ -174,13 +225,24 @@ pub fn icosphere(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
 /// (±r√3/2, -r/2) and (0, r) are corners, exactly as in Kumar & Waldron's Example (a).
 pub fn hex_nut(r: f64, t: f64, hole: f64, per_side: usize) -> RawMesh {
     let s3 = 3f64.sqrt() / 2.0;
-    let corners = [[s3 * r, 0.5 * r], [0.0, r], [-s3 * r, 0.5 * r], [-s3 * r, -0.5 * r], [0.0, -r], [s3 * r, -0.5 * r]];
+    let corners = [
+        [s3 * r, 0.5 * r],
+        [0.0, r],
+        [-s3 * r, 0.5 * r],
+        [-s3 * r, -0.5 * r],
+        [0.0, -r],
+        [s3 * r, -0.5 * r],
+    ];
     let mut outer = Vec::new();
     for k in 0..6 {
         let (p, q) = (corners[k], corners[(k + 1) % 6]);
         for j in 0..per_side {
             let w = j as f64 / per_side as f64;
-            outer.push(if j == 0 { p } else { [p[0] + (q[0] - p[0]) * w, p[1] + (q[1] - p[1]) * w] });
+            outer.push(if j == 0 {
+                p
+            } else {
+                [p[0] + (q[0] - p[0]) * w, p[1] + (q[1] - p[1]) * w]
+            });
         }
     }
     let n = outer.len();
@@ -222,11 +284,18 @@ pub fn handle(centre: [f64; 3], ra: f64, rt: f64, along: usize, around: usize) -
     let mut m = RawMesh::default();
     for i in 0..=along {
         let u = -PI / 2.0 + PI * i as f64 / along as f64;
-        let (c, d) = ([centre[0] + ra * u.cos(), centre[2] + ra * u.sin()], [u.cos(), u.sin()]);
+        let (c, d) = (
+            [centre[0] + ra * u.cos(), centre[2] + ra * u.sin()],
+            [u.cos(), u.sin()],
+        );
         for j in 0..around {
             let v = 2.0 * PI * j as f64 / around as f64;
             // Circle in the plane spanned by the radial direction d (x-z) and y.
-            m.vertices.push([c[0] + rt * v.cos() * d[0], centre[1] + rt * v.sin(), c[1] + rt * v.cos() * d[1]]);
+            m.vertices.push([
+                c[0] + rt * v.cos() * d[0],
+                centre[1] + rt * v.sin(),
+                c[1] + rt * v.cos() * d[1],
+            ]);
         }
     }
     let id = |i: usize, j: usize| (i * around + j % around) as u32;

@@ -6,7 +6,9 @@ use std::fmt;
 use std::str::FromStr;
 
 /// The unit an uploaded file's coordinates are in. All internal work is in metres.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Units {
     #[default]
@@ -81,18 +83,29 @@ impl FromStr for Units {
 /// Refuses a mesh whose largest side `extent_m` (metres) is below 1 µm or above 1 km.
 pub fn check_extent(extent_m: f64, declared: Units) -> Result<(), LoadError> {
     let guess = guess_units(extent_m, declared)
-        .map(|u| format!(" (declared {declared}; {u} would make it {})", human(rescale(extent_m, declared, u))))
+        .map(|u| {
+            format!(
+                " (declared {declared}; {u} would make it {})",
+                human(rescale(extent_m, declared, u))
+            )
+        })
         .unwrap_or_default();
     if !(extent_m >= MIN_EXTENT) {
         return Err(LoadError::new(
             LoadErrorKind::TooSmall,
-            format!("the mesh is {} across, below the 1 µm minimum{guess}", human(extent_m)),
+            format!(
+                "the mesh is {} across, below the 1 µm minimum{guess}",
+                human(extent_m)
+            ),
         ));
     }
     if extent_m > MAX_EXTENT {
         return Err(LoadError::new(
             LoadErrorKind::TooBig,
-            format!("the mesh is {} across, above the 1 km maximum{guess}", human(extent_m)),
+            format!(
+                "the mesh is {} across, above the 1 km maximum{guess}",
+                human(extent_m)
+            ),
         ));
     }
     Ok(())
@@ -154,9 +167,18 @@ mod tests {
 
     #[test]
     fn extent_limits() {
-        assert_eq!(check_extent(5e-7, Units::M).unwrap_err().kind, LoadErrorKind::TooSmall);
-        assert_eq!(check_extent(2e3, Units::M).unwrap_err().kind, LoadErrorKind::TooBig);
-        assert_eq!(check_extent(f64::NAN, Units::M).unwrap_err().kind, LoadErrorKind::TooSmall);
+        assert_eq!(
+            check_extent(5e-7, Units::M).unwrap_err().kind,
+            LoadErrorKind::TooSmall
+        );
+        assert_eq!(
+            check_extent(2e3, Units::M).unwrap_err().kind,
+            LoadErrorKind::TooBig
+        );
+        assert_eq!(
+            check_extent(f64::NAN, Units::M).unwrap_err().kind,
+            LoadErrorKind::TooSmall
+        );
         assert!(check_extent(0.1, Units::M).is_ok());
     }
 

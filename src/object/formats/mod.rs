@@ -5,9 +5,9 @@ pub mod obj;
 pub mod ply;
 pub mod stl;
 
+use super::Limits;
 use super::error::{LoadError, LoadErrorKind};
 use super::mesh::RawMesh;
-use super::Limits;
 use std::fmt;
 use std::str::FromStr;
 
@@ -50,7 +50,11 @@ impl MeshFormat {
         if bytes.len() > limits.max_bytes {
             return Err(LoadError::new(
                 LoadErrorKind::TooLarge,
-                format!("{} bytes, above the limit of {}", bytes.len(), limits.max_bytes),
+                format!(
+                    "{} bytes, above the limit of {}",
+                    bytes.len(),
+                    limits.max_bytes
+                ),
             ));
         }
         let (mesh, warnings) = match self {
@@ -84,7 +88,12 @@ impl fmt::Display for MeshFormat {
 impl FromStr for MeshFormat {
     type Err = LoadError;
     fn from_str(s: &str) -> Result<Self, LoadError> {
-        match s.trim().trim_start_matches('.').to_ascii_lowercase().as_str() {
+        match s
+            .trim()
+            .trim_start_matches('.')
+            .to_ascii_lowercase()
+            .as_str()
+        {
             "stl" => Ok(MeshFormat::Stl),
             "obj" => Ok(MeshFormat::Obj),
             "ply" => Ok(MeshFormat::Ply),

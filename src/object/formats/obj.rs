@@ -9,9 +9,15 @@ use std::io::Cursor;
 /// Parses OBJ text into a mesh.
 pub fn parse(bytes: &[u8]) -> Result<RawMesh, LoadError> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
-        let line = 1 + bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count();
-        LoadError::new(LoadErrorKind::Syntax, "OBJ is text, but the file has bytes that are not UTF-8")
-            .at(format!("line {line}"))
+        let line = 1 + bytes[..e.valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        LoadError::new(
+            LoadErrorKind::Syntax,
+            "OBJ is text, but the file has bytes that are not UTF-8",
+        )
+        .at(format!("line {line}"))
     })?;
     prescan(text)?;
     let options = tobj::LoadOptions {
@@ -21,18 +27,28 @@ pub fn parse(bytes: &[u8]) -> Result<RawMesh, LoadError> {
         ignore_lines: true,
         ..Default::default()
     };
-    let (models, _materials) =
-        tobj::load_obj_buf(&mut Cursor::new(bytes), &options, |_| Err(tobj::LoadError::OpenFileFailed))
-            .map_err(|e| LoadError::new(LoadErrorKind::Syntax, format!("OBJ parser: {e}")))?;
+    let (models, _materials) = tobj::load_obj_buf(&mut Cursor::new(bytes), &options, |_| {
+        Err(tobj::LoadError::OpenFileFailed)
+    })
+    .map_err(|e| LoadError::new(LoadErrorKind::Syntax, format!("OBJ parser: {e}")))?;
     let mut mesh = RawMesh::default();
     for m in &models {
         let pos = &m.mesh.positions;
         let base = mesh.vertices.len() as u32;
-        mesh.vertices.extend(pos.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
-        mesh.triangles.extend(m.mesh.indices.chunks_exact(3).map(|t| [t[0] + base, t[1] + base, t[2] + base]));
+        mesh.vertices
+            .extend(pos.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+        mesh.triangles.extend(
+            m.mesh
+                .indices
+                .chunks_exact(3)
+                .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
+        );
     }
     if mesh.triangles.is_empty() {
-        return Err(LoadError::new(LoadErrorKind::Empty, "the OBJ has no faces (`f` lines)"));
+        return Err(LoadError::new(
+            LoadErrorKind::Empty,
+            "the OBJ has no faces (`f` lines)",
+        ));
     }
     Ok(mesh)
 }
@@ -49,16 +65,26 @@ fn prescan(text: &str) -> Result<(), LoadError> {
                 seen[0] += 1;
                 let coords: Vec<&str> = tok.take(3).collect();
                 if coords.len() < 3 {
-                    return Err(LoadError::new(LoadErrorKind::Syntax, "a vertex needs x y z").at(at()));
+                    return Err(
+                        LoadError::new(LoadErrorKind::Syntax, "a vertex needs x y z").at(at()),
+                    );
                 }
                 for (axis, t) in coords.into_iter().enumerate() {
                     let x: f64 = t.parse().map_err(|_| {
-                        LoadError::new(LoadErrorKind::Syntax, format!("vertex coordinate {t:?} is not a number")).at(at())
+                        LoadError::new(
+                            LoadErrorKind::Syntax,
+                            format!("vertex coordinate {t:?} is not a number"),
+                        )
+                        .at(at())
                     })?;
                     if !x.is_finite() {
                         return Err(LoadError::new(
                             LoadErrorKind::NonFinite,
-                            format!("vertex {} coordinate {} is {x}", seen[0], ["x", "y", "z"][axis]),
+                            format!(
+                                "vertex {} coordinate {} is {x}",
+                                seen[0],
+                                ["x", "y", "z"][axis]
+                            ),
                         )
                         .at(at()));
                     }
@@ -72,13 +98,22 @@ fn prescan(text: &str) -> Result<(), LoadError> {
                         if part.is_empty() && slot > 0 {
                             continue;
                         }
-                        let what = ["vertex", "texture", "normal"].get(slot).copied().ok_or_else(|| {
-                            LoadError::new(LoadErrorKind::Syntax, format!("face corner {corner:?} has more than 3 parts"))
+                        let what = ["vertex", "texture", "normal"]
+                            .get(slot)
+                            .copied()
+                            .ok_or_else(|| {
+                                LoadError::new(
+                                    LoadErrorKind::Syntax,
+                                    format!("face corner {corner:?} has more than 3 parts"),
+                                )
                                 .at(at())
-                        })?;
+                            })?;
                         let i: isize = part.parse().map_err(|_| {
-                            LoadError::new(LoadErrorKind::Syntax, format!("face corner {corner:?} is not v[/vt][/vn]"))
-                                .at(at())
+                            LoadError::new(
+                                LoadErrorKind::Syntax,
+                                format!("face corner {corner:?} is not v[/vt][/vn]"),
+                            )
+                            .at(at())
                         })?;
                         let ok = match i {
                             0 => false,
@@ -89,10 +124,16 @@ fn prescan(text: &str) -> Result<(), LoadError> {
                             let why = if i == 0 {
                                 "is 0, but OBJ indices start at 1".to_string()
                             } else {
-                                format!("is out of range: the file has {} {what} entries", totals[slot])
+                                format!(
+                                    "is out of range: the file has {} {what} entries",
+                                    totals[slot]
+                                )
                             };
-                            return Err(LoadError::new(LoadErrorKind::BadIndex, format!("{what} index {i} {why}"))
-                                .at(at()));
+                            return Err(LoadError::new(
+                                LoadErrorKind::BadIndex,
+                                format!("{what} index {i} {why}"),
+                            )
+                            .at(at()));
                         }
                     }
                 }

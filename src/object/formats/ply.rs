@@ -28,27 +28,45 @@ pub fn parse(bytes: &[u8]) -> Result<RawMesh, LoadError> {
     if verts.is_empty() || faces.is_empty() {
         return Err(LoadError::new(
             LoadErrorKind::Empty,
-            format!("the PLY has {} vertices and {} faces; it needs both", verts.len(), faces.len()),
+            format!(
+                "the PLY has {} vertices and {} faces; it needs both",
+                verts.len(),
+                faces.len()
+            ),
         ));
     }
-    let mut mesh = RawMesh { vertices: Vec::with_capacity(verts.len()), triangles: Vec::with_capacity(faces.len()) };
+    let mut mesh = RawMesh {
+        vertices: Vec::with_capacity(verts.len()),
+        triangles: Vec::with_capacity(faces.len()),
+    };
     for (i, v) in verts.iter().enumerate() {
         let mut p = [0.0; 3];
         for (k, name) in ["x", "y", "z"].iter().enumerate() {
             p[k] = v.get(*name).and_then(scalar).ok_or_else(|| {
-                LoadError::new(LoadErrorKind::Syntax, format!("vertex has no numeric property {name:?}"))
-                    .at(format!("vertex {i}"))
+                LoadError::new(
+                    LoadErrorKind::Syntax,
+                    format!("vertex has no numeric property {name:?}"),
+                )
+                .at(format!("vertex {i}"))
             })?;
         }
         mesh.vertices.push(p);
     }
     let n = verts.len();
     for (f, face) in faces.iter().enumerate() {
-        let list = face.get("vertex_indices").or_else(|| face.get("vertex_index")).ok_or_else(|| {
-            LoadError::new(LoadErrorKind::Syntax, "face has no vertex_indices list").at(format!("face {f}"))
-        })?;
+        let list = face
+            .get("vertex_indices")
+            .or_else(|| face.get("vertex_index"))
+            .ok_or_else(|| {
+                LoadError::new(LoadErrorKind::Syntax, "face has no vertex_indices list")
+                    .at(format!("face {f}"))
+            })?;
         let idx = index_list(list).ok_or_else(|| {
-            LoadError::new(LoadErrorKind::Syntax, "vertex_indices is not an integer list").at(format!("face {f}"))
+            LoadError::new(
+                LoadErrorKind::Syntax,
+                "vertex_indices is not an integer list",
+            )
+            .at(format!("face {f}"))
         })?;
         if let Some(&bad) = idx.iter().find(|&&i| i < 0 || i as usize >= n) {
             return Err(LoadError::new(
@@ -58,7 +76,8 @@ pub fn parse(bytes: &[u8]) -> Result<RawMesh, LoadError> {
             .at(format!("face {f}")));
         }
         for k in 1..idx.len().saturating_sub(1) {
-            mesh.triangles.push([idx[0] as u32, idx[k] as u32, idx[k + 1] as u32]);
+            mesh.triangles
+                .push([idx[0] as u32, idx[k] as u32, idx[k + 1] as u32]);
         }
     }
     Ok(mesh)

@@ -2,9 +2,9 @@
 //! whose size is exactly 84 + 50 × (its triangle count) is binary even when its
 //! header starts with "solid" (many CAD exporters write that).
 
+use super::super::Limits;
 use super::super::error::{LoadError, LoadErrorKind};
 use super::super::mesh::RawMesh;
-use super::super::Limits;
 use std::borrow::Cow;
 use std::io::Cursor;
 
@@ -16,14 +16,18 @@ pub fn parse(bytes: &[u8], limits: &Limits) -> Result<(RawMesh, Vec<String>), Lo
     let mut warnings = Vec::new();
     let announced = (bytes.len() >= HEADER)
         .then(|| u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize);
-    let exact_binary = announced.is_some_and(|n| HEADER as u64 + RECORD as u64 * n as u64 == bytes.len() as u64);
+    let exact_binary =
+        announced.is_some_and(|n| HEADER as u64 + RECORD as u64 * n as u64 == bytes.len() as u64);
     let looks_ascii = trim_start(bytes).starts_with(b"solid");
 
     let input: Cow<[u8]> = if exact_binary || !looks_ascii {
         let Some(n) = announced else {
             return Err(LoadError::new(
                 LoadErrorKind::Truncated,
-                format!("a binary STL starts with an 84-byte header; the file has {} bytes", bytes.len()),
+                format!(
+                    "a binary STL starts with an 84-byte header; the file has {} bytes",
+                    bytes.len()
+                ),
             )
             .at("header"));
         };
@@ -90,17 +94,24 @@ pub fn parse(bytes: &[u8], limits: &Limits) -> Result<(RawMesh, Vec<String>), Lo
             }
         }
         let base = mesh.vertices.len() as u32;
-        mesh.vertices.extend(tri.vertices.iter().map(|v| v.0.map(f64::from)));
+        mesh.vertices
+            .extend(tri.vertices.iter().map(|v| v.0.map(f64::from)));
         mesh.triangles.push([base, base + 1, base + 2]);
     }
     if mesh.triangles.is_empty() {
-        return Err(LoadError::new(LoadErrorKind::Empty, "the STL has no facets"));
+        return Err(LoadError::new(
+            LoadErrorKind::Empty,
+            "the STL has no facets",
+        ));
     }
     Ok((mesh, warnings))
 }
 
 fn trim_start(b: &[u8]) -> &[u8] {
-    let start = b.iter().position(|c| !c.is_ascii_whitespace()).unwrap_or(b.len());
+    let start = b
+        .iter()
+        .position(|c| !c.is_ascii_whitespace())
+        .unwrap_or(b.len());
     &b[start..]
 }
 
