@@ -12,6 +12,7 @@
 //! - `store::ObjectStore` (open, put, get, list, delete).
 
 pub mod builtin;
+pub mod bundle;
 pub mod error;
 pub mod formats;
 mod load;
