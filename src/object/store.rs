@@ -1,1 +1,459 @@
-//! store
+//! The content-addressed object store.
+//!
+//! Each object is one record file `DATA/objects/<id>.gobj`: a magic line, a
+//! JSON header line (name, source format, units, mass, COM, file list, SHA-256
+//! of the payload) and the payload, the original upload bytes, so nothing the
+//! user stored is lost. Records are written to a temp file, synced and renamed,
+//! so a crash leaves either the whole record or none (temp files are swept on
+//! open). A record whose payload hash or re-derived content id does not match
+//! is reported as corrupted and never served. Prepared objects are cached in
+//! memory under a byte budget, least recently used first out.
+
+use super::error::LoadError;
+use super::formats::MeshFormat;
+use super::prepared::PreparedObject;
+use super::units::Units;
+use super::{builtin, load_mesh, load_urdf_bundle, Limits};
+use crate::force::Vec3;
+use lru::LruCache;
+use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, RwLock};
+
+const MAGIC: &[u8] = b"GRASPD-OBJECT 1\n";
+const EXT: &str = "gobj";
+const TMP_PREFIX: &str = ".tmp-";
+
+/// What the user uploads.
+#[derive(Clone, Debug)]
+pub enum Source {
+    /// One mesh file.
+    Mesh { format: MeshFormat, bytes: Vec<u8> },
+    /// A URDF with its mesh files (path -> bytes).
+    Urdf { files: BTreeMap<String, Vec<u8>>, urdf_path: Option<String> },
+}
+
+/// An upload: the files and the parameters that go into the content id.
+#[derive(Clone, Debug)]
+pub struct Upload {
+    pub name: String,
+    pub source: Source,
+    pub units: Units,
+    /// kg; overrides a URDF's.
+    pub mass: Option<f64>,
+    /// m; overrides a URDF's and the mesh centroid.
+    pub com: Option<Vec3>,
+}
+
+/// One stored file of a record.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StoredFile {
+    pub path: String,
+    pub len: usize,
+    pub sha256: String,
+}
+
+/// The header of a stored record, as listed.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ObjectMeta {
+    pub id: String,
+    pub name: String,
+    /// "stl", "obj", "ply" or "urdf".
+    pub format: String,
+    pub units: Units,
+    pub mass: Option<f64>,
+    pub com: Option<[f64; 3]>,
+    pub urdf_path: Option<String>,
+    pub triangle_count: usize,
+    pub files: Vec<StoredFile>,
+    pub payload_sha256: String,
+    /// Seconds since the Unix epoch.
+    pub created: u64,
+}
+
+/// A store failure, naming the object or file.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    /// The upload could not be loaded.
+    #[error("{0}")]
+    Load(#[from] LoadError),
+    /// No object with this id.
+    #[error("object {0:?} not found; list objects to see the ids")]
+    NotFound(String),
+    /// The stored record failed its integrity check; it is kept on disk but never served.
+    #[error("object {id:?} is corrupted in {path}: {reason}; delete it and upload it again")]
+    Corrupted { id: String, path: String, reason: String },
+    /// The data directory could not be read or written.
+    #[error("store I/O on {path}: {message}")]
+    Io { path: String, message: String },
+}
+
+fn io_err(path: &Path, e: std::io::Error) -> StoreError {
+    StoreError::Io { path: path.display().to_string(), message: e.to_string() }
+}
+
+/// The result of a put.
+pub struct Put {
+    pub object: Arc<PreparedObject>,
+    pub meta: ObjectMeta,
+    /// False when the same object was already stored (same id).
+    pub created: bool,
+}
+
+struct Cache {
+    lru: LruCache<String, Arc<PreparedObject>>,
+    bytes: usize,
+    budget: usize,
+}
+
+impl Cache {
+    fn insert(&mut self, obj: Arc<PreparedObject>) {
+        if let Some(old) = self.lru.put(obj.id.clone(), obj.clone()) {
+            self.bytes -= old.memory_bytes();
+        }
+        self.bytes += obj.memory_bytes();
+        // Keep at least the newest entry even when it alone is over budget.
+        while self.bytes > self.budget && self.lru.len() > 1 {
+            if let Some((_, gone)) = self.lru.pop_lru() {
+                self.bytes -= gone.memory_bytes();
+            }
+        }
+    }
+    fn remove(&mut self, id: &str) {
+        if let Some(gone) = self.lru.pop(id) {
+            self.bytes -= gone.memory_bytes();
+        }
+    }
+}
+
+/// The object store. Share it behind an `Arc`; every method takes `&self`.
+pub struct ObjectStore {
+    dir: PathBuf,
+    limits: Limits,
+    index: RwLock<BTreeMap<String, ObjectMeta>>,
+    corrupted: Mutex<BTreeMap<String, StoreError>>,
+    cache: Mutex<Cache>,
+    tmp_seq: AtomicU64,
+    /// Serialises check-then-write of records (preparing runs outside it), so two
+    /// concurrent uploads of one object write it once.
+    write_lock: Mutex<()>,
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+fn sha256(bytes: &[u8]) -> String {
+    hex(&Sha256::digest(bytes))
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+impl ObjectStore {
+    /// Opens (creating if needed) the store under `data_dir`, sweeping temp files
+    /// left by a crash and checking every record's payload hash.
+    pub fn open(data_dir: &Path, limits: Limits, cache_budget_bytes: usize) -> Result<Self, StoreError> {
+        let dir = data_dir.join("objects");
+        std::fs::create_dir_all(&dir).map_err(|e| io_err(&dir, e))?;
+        let store = ObjectStore {
+            dir,
+            limits,
+            index: RwLock::new(BTreeMap::new()),
+            corrupted: Mutex::new(BTreeMap::new()),
+            cache: Mutex::new(Cache { lru: LruCache::unbounded(), bytes: 0, budget: cache_budget_bytes }),
+            tmp_seq: AtomicU64::new(0),
+            write_lock: Mutex::new(()),
+        };
+        let mut index = BTreeMap::new();
+        for entry in std::fs::read_dir(&store.dir).map_err(|e| io_err(&store.dir, e))? {
+            let entry = entry.map_err(|e| io_err(&store.dir, e))?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if name.starts_with(TMP_PREFIX) {
+                // An upload that never finished: it was never listed, so it goes.
+                let _ = std::fs::remove_file(entry.path());
+                continue;
+            }
+            let Some(id) = name.strip_suffix(&format!(".{EXT}")) else { continue };
+            match store.read_record(id) {
+                Ok((meta, _)) => {
+                    index.insert(id.to_string(), meta);
+                }
+                Err(e) => {
+                    lock(&store.corrupted).insert(id.to_string(), e);
+                }
+            }
+        }
+        *store.index.write().unwrap_or_else(|p| p.into_inner()) = index;
+        Ok(store)
+    }
+
+    /// Loads, prepares and stores an upload. Uploading the same object again
+    /// returns the same id with `created == false`.
+    pub fn put(&self, upload: &Upload) -> Result<Put, StoreError> {
+        let mut obj = prepare(upload, &self.limits)?;
+        obj.set_mass_properties(upload.mass, upload.com)?;
+        let obj = Arc::new(obj);
+        let id = obj.id.clone();
+        let _writing = lock(&self.write_lock);
+        if let Some(meta) = self.index.read().unwrap_or_else(|p| p.into_inner()).get(&id).cloned() {
+            lock(&self.cache).insert(obj.clone());
+            return Ok(Put { object: obj, meta, created: false });
+        }
+        let mesh_name;
+        let files: Vec<(&str, &[u8])> = match &upload.source {
+            Source::Mesh { format, bytes } => {
+                mesh_name = format!("upload.{format}");
+                vec![(mesh_name.as_str(), bytes.as_slice())]
+            }
+            Source::Urdf { files, .. } => files.iter().map(|(k, v)| (k.as_str(), v.as_slice())).collect(),
+        };
+        let mut body = Vec::with_capacity(files.iter().map(|f| f.1.len()).sum());
+        for (_, b) in &files {
+            body.extend_from_slice(b);
+        }
+        let meta = ObjectMeta {
+            id: id.clone(),
+            name: upload.name.clone(),
+            format: match &upload.source {
+                Source::Mesh { format, .. } => format.as_str().to_string(),
+                Source::Urdf { .. } => "urdf".to_string(),
+            },
+            units: upload.units,
+            mass: upload.mass,
+            com: upload.com.map(|c| [c.x, c.y, c.z]),
+            urdf_path: match &upload.source {
+                Source::Urdf { urdf_path, .. } => urdf_path.clone(),
+                Source::Mesh { .. } => None,
+            },
+            triangle_count: obj.triangle_count(),
+            files: files
+                .iter()
+                .map(|(p, b)| StoredFile { path: p.to_string(), len: b.len(), sha256: sha256(b) })
+                .collect(),
+            payload_sha256: sha256(&body),
+            created: std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|d| d.as_secs())
+                .unwrap_or(0),
+        };
+        self.write_record(&meta, &body)?;
+        let mut index = self.index.write().unwrap_or_else(|p| p.into_inner());
+        let created = !index.contains_key(&id);
+        let meta = index.entry(id.clone()).or_insert(meta).clone();
+        drop(index);
+        lock(&self.corrupted).remove(&id);
+        lock(&self.cache).insert(obj.clone());
+        Ok(Put { object: obj, meta, created })
+    }
+
+    /// The prepared object `id` (`builtin:NAME` included), from the cache or re-derived
+    /// from its record, which must hash to `id`.
+    pub fn get(&self, id: &str) -> Result<Arc<PreparedObject>, StoreError> {
+        if id.starts_with("builtin:") {
+            return builtin::get(id).ok_or_else(|| StoreError::NotFound(id.to_string()));
+        }
+        if !is_id(id) {
+            return Err(StoreError::NotFound(id.to_string()));
+        }
+        if let Some(obj) = lock(&self.cache).lru.get(id).cloned() {
+            return Ok(obj);
+        }
+        if let Some(e) = lock(&self.corrupted).get(id) {
+            return Err(clone_err(e));
+        }
+        if !self.index.read().unwrap_or_else(|p| p.into_inner()).contains_key(id) {
+            return Err(StoreError::NotFound(id.to_string()));
+        }
+        match self.read_record(id).and_then(|(meta, payload)| self.rebuild(&meta, &payload)) {
+            Ok(obj) => {
+                let obj = Arc::new(obj);
+                lock(&self.cache).insert(obj.clone());
+                Ok(obj)
+            }
+            Err(e @ StoreError::Io { .. }) => Err(e),
+            Err(e) => {
+                self.index.write().unwrap_or_else(|p| p.into_inner()).remove(id);
+                let out = clone_err(&e);
+                lock(&self.corrupted).insert(id.to_string(), e);
+                Err(out)
+            }
+        }
+    }
+
+    /// The header of stored object `id`.
+    pub fn meta(&self, id: &str) -> Option<ObjectMeta> {
+        self.index.read().unwrap_or_else(|p| p.into_inner()).get(id).cloned()
+    }
+
+    /// The original upload bytes of `id`: (path, bytes) per file.
+    pub fn original(&self, id: &str) -> Result<Vec<(String, Vec<u8>)>, StoreError> {
+        if let Some(e) = lock(&self.corrupted).get(id) {
+            return Err(clone_err(e));
+        }
+        let (meta, payload) = self.read_record(id)?;
+        Ok(split(&meta, &payload))
+    }
+
+    /// Every healthy stored object, by id.
+    pub fn list(&self) -> Vec<ObjectMeta> {
+        self.index.read().unwrap_or_else(|p| p.into_inner()).values().cloned().collect()
+    }
+
+    /// Records that failed their integrity check (id, reason); they are not listed or served.
+    pub fn corrupted(&self) -> Vec<(String, String)> {
+        lock(&self.corrupted).iter().map(|(k, v)| (k.clone(), v.to_string())).collect()
+    }
+
+    /// Deletes object `id` (healthy or corrupted); `Ok(false)` when there was none.
+    pub fn delete(&self, id: &str) -> Result<bool, StoreError> {
+        if !is_id(id) {
+            return Ok(false);
+        }
+        let known = self.index.write().unwrap_or_else(|p| p.into_inner()).remove(id).is_some();
+        let bad = lock(&self.corrupted).remove(id).is_some();
+        lock(&self.cache).remove(id);
+        let path = self.path(id);
+        match std::fs::remove_file(&path) {
+            Ok(()) => Ok(true),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(known || bad),
+            Err(e) => Err(io_err(&path, e)),
+        }
+    }
+
+    /// Bytes the cache holds now.
+    pub fn cached_bytes(&self) -> usize {
+        lock(&self.cache).bytes
+    }
+
+    /// Ids the cache holds now.
+    pub fn cached_ids(&self) -> Vec<String> {
+        lock(&self.cache).lru.iter().map(|(k, _)| k.clone()).collect()
+    }
+
+    fn path(&self, id: &str) -> PathBuf {
+        self.dir.join(format!("{id}.{EXT}"))
+    }
+
+    fn write_record(&self, meta: &ObjectMeta, body: &[u8]) -> Result<(), StoreError> {
+        let seq = self.tmp_seq.fetch_add(1, Ordering::Relaxed);
+        let tmp = self.dir.join(format!("{TMP_PREFIX}{}-{seq}-{}", std::process::id(), meta.id));
+        let header = serde_json::to_vec(meta).map_err(|e| StoreError::Io { path: tmp.display().to_string(), message: e.to_string() })?;
+        let write = || -> std::io::Result<()> {
+            let mut f = std::fs::File::create(&tmp)?;
+            f.write_all(MAGIC)?;
+            f.write_all(&header)?;
+            f.write_all(b"\n")?;
+            f.write_all(body)?;
+            f.sync_all()?;
+            std::fs::rename(&tmp, self.path(&meta.id))?;
+            // Make the rename itself durable.
+            if let Ok(d) = std::fs::File::open(&self.dir) {
+                let _ = d.sync_all();
+            }
+            Ok(())
+        };
+        write().map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            io_err(&tmp, e)
+        })
+    }
+
+    /// Reads and checks record `id`: magic, header, id, payload length and hash.
+    fn read_record(&self, id: &str) -> Result<(ObjectMeta, Vec<u8>), StoreError> {
+        let path = self.path(id);
+        let bad = |reason: String| StoreError::Corrupted { id: id.to_string(), path: path.display().to_string(), reason };
+        if !is_id(id) {
+            return Err(bad("the file name is not a content id".into()));
+        }
+        let data = std::fs::read(&path).map_err(|e| io_err(&path, e))?;
+        let rest = data.strip_prefix(MAGIC).ok_or_else(|| bad("no record header (magic line missing)".into()))?;
+        let nl = rest.iter().position(|&b| b == b'\n').ok_or_else(|| bad("header line is cut short".into()))?;
+        let meta: ObjectMeta =
+            serde_json::from_slice(&rest[..nl]).map_err(|e| bad(format!("header is not valid JSON: {e}")))?;
+        let payload = &rest[nl + 1..];
+        if meta.id != id {
+            return Err(bad(format!("header names id {:?}", meta.id)));
+        }
+        let want: usize = meta.files.iter().map(|f| f.len).sum();
+        if payload.len() != want {
+            return Err(bad(format!("payload has {} bytes, the header says {want} (a partial write?)", payload.len())));
+        }
+        let got = sha256(payload);
+        if got != meta.payload_sha256 {
+            return Err(bad(format!("payload hash mismatch: stored {}, computed {got}", meta.payload_sha256)));
+        }
+        Ok((meta, payload.to_vec()))
+    }
+
+    /// Re-derives the prepared object from a record and checks it hashes to its id.
+    fn rebuild(&self, meta: &ObjectMeta, payload: &[u8]) -> Result<PreparedObject, StoreError> {
+        let files = split(meta, payload);
+        let source = if meta.format == "urdf" {
+            Source::Urdf { files: files.into_iter().collect(), urdf_path: meta.urdf_path.clone() }
+        } else {
+            let format = meta.format.parse::<MeshFormat>()?;
+            Source::Mesh { format, bytes: files.into_iter().next().map(|f| f.1).unwrap_or_default() }
+        };
+        let upload = Upload {
+            name: meta.name.clone(),
+            source,
+            units: meta.units,
+            mass: meta.mass,
+            com: meta.com.map(Vec3::from),
+        };
+        let corrupt = |reason: String| StoreError::Corrupted {
+            id: meta.id.clone(),
+            path: self.path(&meta.id).display().to_string(),
+            reason,
+        };
+        let mut obj = prepare(&upload, &self.limits).map_err(|e| corrupt(format!("stored upload no longer loads: {e}")))?;
+        obj.set_mass_properties(upload.mass, upload.com).map_err(|e| corrupt(e.to_string()))?;
+        if obj.id != meta.id {
+            return Err(corrupt(format!("content hash mismatch: the stored files hash to {}", obj.id)));
+        }
+        Ok(obj)
+    }
+}
+
+fn prepare(upload: &Upload, limits: &Limits) -> Result<PreparedObject, LoadError> {
+    match &upload.source {
+        Source::Mesh { format, bytes } => load_mesh(bytes, *format, upload.units, limits, &upload.name),
+        Source::Urdf { files, urdf_path } => {
+            load_urdf_bundle(files, urdf_path.as_deref(), upload.units, limits, &upload.name)
+        }
+    }
+}
+
+fn split(meta: &ObjectMeta, payload: &[u8]) -> Vec<(String, Vec<u8>)> {
+    let mut at = 0;
+    meta.files
+        .iter()
+        .map(|f| {
+            let end = (at + f.len).min(payload.len());
+            let part = (f.path.clone(), payload[at.min(end)..end].to_vec());
+            at = end;
+            part
+        })
+        .collect()
+}
+
+/// Content ids are 32 lowercase hex digits (so an id can never name another path).
+fn is_id(id: &str) -> bool {
+    id.len() == 32 && id.bytes().all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+}
+
+fn clone_err(e: &StoreError) -> StoreError {
+    match e {
+        StoreError::Load(l) => StoreError::Load(l.clone()),
+        StoreError::NotFound(id) => StoreError::NotFound(id.clone()),
+        StoreError::Corrupted { id, path, reason } => {
+            StoreError::Corrupted { id: id.clone(), path: path.clone(), reason: reason.clone() }
+        }
+        StoreError::Io { path, message } => StoreError::Io { path: path.clone(), message: message.clone() },
+    }
+}
