@@ -211,7 +211,8 @@ fn mass_properties(
         }
         if !inertia.iter().all(|x| x.is_finite()) || inertia.cholesky().is_none() {
             let eig = if inertia.iter().all(|x| x.is_finite()) {
-                let e = inertia.symmetric_eigenvalues();
+                let mut e: Vec<f64> = inertia.symmetric_eigenvalues().iter().copied().collect();
+                e.sort_by(f64::total_cmp);
                 format!("; principal moments {:.3e}, {:.3e}, {:.3e}", e[0], e[1], e[2])
             } else {
                 String::new()
