@@ -3,7 +3,7 @@
 //! load with warnings.
 
 mod object_common;
-use graspd::object::{load_mesh, LoadError, LoadErrorKind as K, Limits, MeshFormat as F, Units};
+use graspd::object::{Limits, LoadError, LoadErrorKind as K, MeshFormat as F, Units, load_mesh};
 use object_common::*;
 use proptest::prelude::*;
 
@@ -35,7 +35,10 @@ fn truncated_binary_stl() {
     bytes.truncate(84 + 50 * 7 + 13);
     let e = err_m(&bytes, F::Stl);
     assert_eq!(e.kind, K::Truncated);
-    assert!(e.detail.contains("announces 20 triangles") && e.detail.contains("room for 7"), "{e}");
+    assert!(
+        e.detail.contains("announces 20 triangles") && e.detail.contains("room for 7"),
+        "{e}"
+    );
     assert_eq!(e.location.as_deref(), Some("triangle 7"));
     // Shorter than the header itself.
     assert_eq!(err_m(&[1u8; 40], F::Stl).kind, K::Truncated);
@@ -62,32 +65,59 @@ fn nan_or_infinite_coordinates() {
     assert!(e.location.as_deref().unwrap().starts_with("facet "), "{e}");
     v[4][1] = f64::INFINITY;
     let e = err_m(&obj(&v, &f), F::Obj);
-    assert_eq!((e.kind, e.location.as_deref()), (K::NonFinite, Some("line 7")), "{e}");
+    assert_eq!(
+        (e.kind, e.location.as_deref()),
+        (K::NonFinite, Some("line 7")),
+        "{e}"
+    );
     let e = err_m(&ply_binary(&v, &f), F::Ply);
-    assert_eq!((e.kind, e.location.as_deref()), (K::NonFinite, Some("vertex 4")), "{e}");
+    assert_eq!(
+        (e.kind, e.location.as_deref()),
+        (K::NonFinite, Some("vertex 4")),
+        "{e}"
+    );
     // ply-rs reads no "inf" in ASCII: a syntax error on the right line.
     let e = err_m(&ply_ascii(&v, &f), F::Ply);
-    assert_eq!((e.kind, e.location.as_deref()), (K::Syntax, Some("line 15")), "{e}");
+    assert_eq!(
+        (e.kind, e.location.as_deref()),
+        (K::Syntax, Some("line 15")),
+        "{e}"
+    );
 }
 
 #[test]
 fn obj_face_index_out_of_range() {
     let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n";
     let e = err_m(text.as_bytes(), F::Obj);
-    assert_eq!((e.kind, e.location.as_deref()), (K::BadIndex, Some("line 5")));
-    assert!(e.detail.contains("index 9") && e.detail.contains("3 vertex"), "{e}");
+    assert_eq!(
+        (e.kind, e.location.as_deref()),
+        (K::BadIndex, Some("line 5"))
+    );
+    assert!(
+        e.detail.contains("index 9") && e.detail.contains("3 vertex"),
+        "{e}"
+    );
     // Relative index reaching before the first vertex.
     let e = err_m(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n", F::Obj);
-    assert_eq!((e.kind, e.location.as_deref()), (K::BadIndex, Some("line 4")));
+    assert_eq!(
+        (e.kind, e.location.as_deref()),
+        (K::BadIndex, Some("line 4"))
+    );
     // Texture index out of range (tobj would overflow on it).
-    let e = err_m(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-5 2/1 3/1\n", F::Obj);
+    let e = err_m(
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-5 2/1 3/1\n",
+        F::Obj,
+    );
     assert_eq!(e.kind, K::BadIndex);
 }
 
 #[test]
 fn obj_face_index_zero() {
     let e = err_m(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", F::Obj);
-    assert_eq!((e.kind, e.location.as_deref()), (K::BadIndex, Some("line 4")));
+    assert_eq!(
+        (e.kind, e.location.as_deref()),
+        (K::BadIndex, Some("line 4"))
+    );
     assert!(e.detail.contains("start at 1"), "{e}");
 }
 
@@ -96,7 +126,10 @@ fn ply_face_index_out_of_range() {
     let (v, mut f) = l_block();
     f[3][1] = 99;
     let e = err_m(&ply_binary(&v, &f), F::Ply);
-    assert_eq!((e.kind, e.location.as_deref()), (K::BadIndex, Some("face 3")));
+    assert_eq!(
+        (e.kind, e.location.as_deref()),
+        (K::BadIndex, Some("face 3"))
+    );
 }
 
 #[test]
@@ -130,8 +163,16 @@ fn extent_above_a_kilometre() {
 #[test]
 fn more_triangles_than_the_limit() {
     let (v, f) = l_block();
-    let limits = Limits { max_triangles: 19, ..Limits::default() };
-    for (bytes, fmt) in [(stl_binary(&v, &f), F::Stl), (stl_ascii(&v, &f), F::Stl), (obj(&v, &f), F::Obj), (ply_ascii(&v, &f), F::Ply)] {
+    let limits = Limits {
+        max_triangles: 19,
+        ..Limits::default()
+    };
+    for (bytes, fmt) in [
+        (stl_binary(&v, &f), F::Stl),
+        (stl_ascii(&v, &f), F::Stl),
+        (obj(&v, &f), F::Obj),
+        (ply_ascii(&v, &f), F::Ply),
+    ] {
         let e = err(&bytes, fmt, Units::Mm, &limits);
         assert_eq!(e.kind, K::TooManyTriangles, "{fmt}");
         assert!(e.detail.contains("limit of 19"), "{e}");
@@ -141,8 +182,14 @@ fn more_triangles_than_the_limit() {
 #[test]
 fn upload_larger_than_the_byte_limit() {
     let (v, f) = l_block();
-    let limits = Limits { max_bytes: 100, ..Limits::default() };
-    assert_eq!(err(&obj(&v, &f), F::Obj, Units::Mm, &limits).kind, K::TooLarge);
+    let limits = Limits {
+        max_bytes: 100,
+        ..Limits::default()
+    };
+    assert_eq!(
+        err(&obj(&v, &f), F::Obj, Units::Mm, &limits).kind,
+        K::TooLarge
+    );
 }
 
 #[test]
@@ -151,12 +198,18 @@ fn unsupported_format() {
     assert_eq!(e.kind, K::UnsupportedFormat);
     assert!(e.to_string().contains("supported: stl, obj, ply"), "{e}");
     let e = F::from_path("meshes/part.step").unwrap_err();
-    assert_eq!((e.kind, e.path.as_deref()), (K::UnsupportedFormat, Some("meshes/part.step")));
+    assert_eq!(
+        (e.kind, e.path.as_deref()),
+        (K::UnsupportedFormat, Some("meshes/part.step"))
+    );
 }
 
 #[test]
 fn malformed_ply_header_names_the_line() {
-    let e = err_m(b"ply\nformat ascii 1.0\nelement vertex 3\nproperty flaot x\nend_header\n", F::Ply);
+    let e = err_m(
+        b"ply\nformat ascii 1.0\nelement vertex 3\nproperty flaot x\nend_header\n",
+        F::Ply,
+    );
     assert_eq!(e.kind, K::Syntax);
     assert!(e.location.is_some(), "{e}");
 }
@@ -169,7 +222,14 @@ fn open_mesh_loads_with_a_warning() {
     assert!(!o.report.watertight);
     assert_eq!(o.report.boundary_edges, 4);
     assert_eq!((o.report.volume, o.com), (None, None));
-    assert!(o.report.warnings.iter().any(|w| w.contains("not watertight")), "{:?}", o.report.warnings);
+    assert!(
+        o.report
+            .warnings
+            .iter()
+            .any(|w| w.contains("not watertight")),
+        "{:?}",
+        o.report.warnings
+    );
     let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1);
     assert_eq!(o.sample_surface(100, &mut rng).len(), 100);
 }
@@ -183,7 +243,14 @@ fn non_manifold_mesh_loads_with_a_warning() {
     let o = load_mesh(&obj(&v, &f), F::Obj, Units::Mm, &Limits::default(), "fin").unwrap();
     assert_eq!(o.report.non_manifold_edges, 1);
     assert!(!o.report.watertight);
-    assert!(o.report.warnings.iter().any(|w| w.contains("1 non-manifold edges")), "{:?}", o.report.warnings);
+    assert!(
+        o.report
+            .warnings
+            .iter()
+            .any(|w| w.contains("1 non-manifold edges")),
+        "{:?}",
+        o.report.warnings
+    );
 }
 
 #[test]
@@ -191,10 +258,16 @@ fn bad_request_mass_and_com() {
     let (v, f) = l_block();
     let mut o = load_mesh(&obj(&v, &f), F::Obj, Units::Mm, &Limits::default(), "m").unwrap();
     for m in [-1.0, 0.0, f64::NAN, f64::INFINITY] {
-        assert_eq!(o.set_mass_properties(Some(m), None).unwrap_err().kind, K::BadMass);
+        assert_eq!(
+            o.set_mass_properties(Some(m), None).unwrap_err().kind,
+            K::BadMass
+        );
     }
     let bad = graspd::force::Vec3::new(0.0, f64::NAN, 0.0);
-    assert_eq!(o.set_mass_properties(None, Some(bad)).unwrap_err().kind, K::BadCom);
+    assert_eq!(
+        o.set_mass_properties(None, Some(bad)).unwrap_err().kind,
+        K::BadCom
+    );
     let id = o.id.clone();
     o.set_mass_properties(Some(0.2), None).unwrap();
     assert_ne!(o.id, id, "mass is part of the content id");

@@ -2,7 +2,7 @@
 //! prepared object: same bounding box in metres to 1e-9, same area and volume.
 
 mod object_common;
-use graspd::object::{load_mesh, Limits, MeshFormat, PreparedObject, Units};
+use graspd::object::{Limits, MeshFormat, PreparedObject, Units, load_mesh};
 use object_common::*;
 
 fn load(bytes: &[u8], f: MeshFormat, u: Units) -> PreparedObject {
@@ -14,12 +14,34 @@ fn every_format_gives_the_same_object() {
     let (v, f) = l_block();
     let v_m: Vec<[f64; 3]> = v.iter().map(|p| p.map(|x| x / 1000.0)).collect();
     let cases: Vec<(&str, PreparedObject)> = vec![
-        ("stl binary mm", load(&stl_binary(&v, &f), MeshFormat::Stl, Units::Mm)),
-        ("stl ascii mm", load(&stl_ascii(&v, &f), MeshFormat::Stl, Units::Mm)),
+        (
+            "stl binary mm",
+            load(&stl_binary(&v, &f), MeshFormat::Stl, Units::Mm),
+        ),
+        (
+            "stl ascii mm",
+            load(&stl_ascii(&v, &f), MeshFormat::Stl, Units::Mm),
+        ),
         ("obj mm", load(&obj(&v, &f), MeshFormat::Obj, Units::Mm)),
-        ("ply ascii mm", load(&ply_ascii(&v, &f), MeshFormat::Ply, Units::Mm)),
-        ("ply binary mm", load(&ply_binary(&v, &f), MeshFormat::Ply, Units::Mm)),
-        ("obj cm", load(&obj(&v.iter().map(|p| p.map(|x| x / 10.0)).collect::<Vec<_>>(), &f), MeshFormat::Obj, Units::Cm)),
+        (
+            "ply ascii mm",
+            load(&ply_ascii(&v, &f), MeshFormat::Ply, Units::Mm),
+        ),
+        (
+            "ply binary mm",
+            load(&ply_binary(&v, &f), MeshFormat::Ply, Units::Mm),
+        ),
+        (
+            "obj cm",
+            load(
+                &obj(
+                    &v.iter().map(|p| p.map(|x| x / 10.0)).collect::<Vec<_>>(),
+                    &f,
+                ),
+                MeshFormat::Obj,
+                Units::Cm,
+            ),
+        ),
         ("obj m", load(&obj(&v_m, &f), MeshFormat::Obj, Units::M)),
     ];
     for (what, o) in &cases {
@@ -27,12 +49,27 @@ fn every_format_gives_the_same_object() {
         for k in 0..3 {
             assert!(lo[k].abs() < 1e-9, "{what}: min {lo:?}");
         }
-        assert!((hi - graspd::force::Vec3::new(0.06, 0.05, 0.03)).norm() < 1e-9, "{what}: max {hi:?}");
-        assert!((o.surface_area() - 0.0102).abs() < 1e-12, "{what}: area {}", o.surface_area());
+        assert!(
+            (hi - graspd::force::Vec3::new(0.06, 0.05, 0.03)).norm() < 1e-9,
+            "{what}: max {hi:?}"
+        );
+        assert!(
+            (o.surface_area() - 0.0102).abs() < 1e-12,
+            "{what}: area {}",
+            o.surface_area()
+        );
         let r = &o.report;
         assert!(r.watertight, "{what}: {r:?}");
-        assert_eq!((r.triangle_count, r.vertex_count, r.flipped), (20, 12, 0), "{what}");
-        assert!((r.volume.unwrap() - 5.4e-5).abs() < 1e-15, "{what}: volume {:?}", r.volume);
+        assert_eq!(
+            (r.triangle_count, r.vertex_count, r.flipped),
+            (20, 12, 0),
+            "{what}"
+        );
+        assert!(
+            (r.volume.unwrap() - 5.4e-5).abs() < 1e-15,
+            "{what}: volume {:?}",
+            r.volume
+        );
         let c = o.com.unwrap();
         let first = cases[0].1.com.unwrap();
         assert!((c - first).norm() < 1e-9, "{what}: COM {c:?} vs {first:?}");
@@ -55,8 +92,15 @@ fn binary_stl_whose_header_starts_with_solid_is_still_binary() {
 #[test]
 fn ascii_stl_without_a_name_loads() {
     let (v, f) = l_block();
-    let text = String::from_utf8(stl_ascii(&v, &f)).unwrap().replacen("solid test", "solid", 1);
-    assert_eq!(load(text.as_bytes(), MeshFormat::Stl, Units::Mm).report.triangle_count, 20);
+    let text = String::from_utf8(stl_ascii(&v, &f))
+        .unwrap()
+        .replacen("solid test", "solid", 1);
+    assert_eq!(
+        load(text.as_bytes(), MeshFormat::Stl, Units::Mm)
+            .report
+            .triangle_count,
+        20
+    );
 }
 
 #[test]
@@ -64,7 +108,14 @@ fn mm_mesh_declared_as_metres_is_flagged() {
     let (v, f) = l_block();
     // 60 "m" is implausible for a grasped object; the warning suggests mm.
     let o = load(&obj(&v, &f), MeshFormat::Obj, Units::M);
-    assert!(o.report.warnings.iter().any(|w| w.contains("declared units look wrong") && w.contains("in mm")), "{:?}", o.report.warnings);
+    assert!(
+        o.report
+            .warnings
+            .iter()
+            .any(|w| w.contains("declared units look wrong") && w.contains("in mm")),
+        "{:?}",
+        o.report.warnings
+    );
 }
 
 #[test]

@@ -3,7 +3,7 @@
 
 mod object_common;
 use graspd::force::Vec3;
-use graspd::object::{builtin, load_mesh, Limits, MeshFormat, PreparedObject, Units};
+use graspd::object::{Limits, MeshFormat, PreparedObject, Units, builtin, load_mesh};
 use object_common::*;
 use proptest::prelude::*;
 use rand::SeedableRng;
@@ -12,24 +12,62 @@ use rand_chacha::ChaCha8Rng;
 /// A 30 x 20 x 10 mm box, written inside out (every face reversed).
 fn flipped_box() -> PreparedObject {
     let (lx, ly, lz) = (30.0, 20.0, 10.0);
-    let v: Vec<[f64; 3]> = (0..8).map(|i| [lx * (i & 1) as f64, ly * ((i >> 1) & 1) as f64, lz * ((i >> 2) & 1) as f64]).collect();
-    let outward = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
-    let f: Vec<Vec<u32>> = outward.iter().map(|q| q.iter().rev().copied().collect()).collect();
-    load_mesh(&obj(&v, &f), MeshFormat::Obj, Units::Mm, &Limits::default(), "box").unwrap()
+    let v: Vec<[f64; 3]> = (0..8)
+        .map(|i| {
+            [
+                lx * (i & 1) as f64,
+                ly * ((i >> 1) & 1) as f64,
+                lz * ((i >> 2) & 1) as f64,
+            ]
+        })
+        .collect();
+    let outward = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    let f: Vec<Vec<u32>> = outward
+        .iter()
+        .map(|q| q.iter().rev().copied().collect())
+        .collect();
+    load_mesh(
+        &obj(&v, &f),
+        MeshFormat::Obj,
+        Units::Mm,
+        &Limits::default(),
+        "box",
+    )
+    .unwrap()
 }
 
 #[test]
 fn flipped_box_is_turned_outward() {
     let b = flipped_box();
     assert_eq!(b.report.flipped, 12);
-    assert!(b.report.warnings.iter().any(|w| w.contains("12 of 12 triangles")), "{:?}", b.report.warnings);
+    assert!(
+        b.report
+            .warnings
+            .iter()
+            .any(|w| w.contains("12 of 12 triangles")),
+        "{:?}",
+        b.report.warnings
+    );
     assert!((b.report.volume.unwrap() - 6e-6).abs() < 1e-18);
     let centre = Vec3::new(0.015, 0.01, 0.005);
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     for p in b.sample_surface(2000, &mut rng) {
         // The normal is the exact axis normal of the face the point lies on.
         let d = p.position - centre;
-        let k = (0..3).max_by(|&i, &j| (d[i] / [0.015, 0.01, 0.005][i]).abs().total_cmp(&(d[j] / [0.015, 0.01, 0.005][j]).abs())).unwrap();
+        let k = (0..3)
+            .max_by(|&i, &j| {
+                (d[i] / [0.015, 0.01, 0.005][i])
+                    .abs()
+                    .total_cmp(&(d[j] / [0.015, 0.01, 0.005][j]).abs())
+            })
+            .unwrap();
         let mut axis = Vec3::zeros();
         axis[k] = d[k].signum();
         assert!((p.normal - axis).norm() < 1e-12, "{p:?}");
@@ -77,7 +115,10 @@ fn samples_are_uniform_by_area() {
     // 5 degrees of freedom: P(chi2 > 20.5) = 0.001.
     assert!(chi2 < 20.5, "chi2 {chi2}, counts {counts:?}");
     // And within a face, uniform: the mean of x on the bottom face is its centre.
-    let mean_x: f64 = (0..20_000).map(|_| b.sample_point(&mut rng).position.x).sum::<f64>() / 20_000.0;
+    let mean_x: f64 = (0..20_000)
+        .map(|_| b.sample_point(&mut rng).position.x)
+        .sum::<f64>()
+        / 20_000.0;
     assert!((mean_x - 0.015).abs() < 3e-4, "{mean_x}");
 }
 
@@ -96,20 +137,45 @@ fn project_and_cast_ray_on_the_box() {
     let b = flipped_box();
     // Above the top face: projects straight down, normal +z.
     let q = b.project(&Vec3::new(0.01, 0.01, 0.02));
-    assert!((q.position - Vec3::new(0.01, 0.01, 0.01)).norm() < 1e-12 && (q.normal - Vec3::z()).norm() < 1e-12, "{q:?}");
+    assert!(
+        (q.position - Vec3::new(0.01, 0.01, 0.01)).norm() < 1e-12
+            && (q.normal - Vec3::z()).norm() < 1e-12,
+        "{q:?}"
+    );
     // From inside: the nearest face is x = 0 (1 mm away), normal -x.
     let q = b.project(&Vec3::new(0.001, 0.01, 0.005));
-    assert!((q.position - Vec3::new(0.0, 0.01, 0.005)).norm() < 1e-12 && (q.normal + Vec3::x()).norm() < 1e-12, "{q:?}");
+    assert!(
+        (q.position - Vec3::new(0.0, 0.01, 0.005)).norm() < 1e-12
+            && (q.normal + Vec3::x()).norm() < 1e-12,
+        "{q:?}"
+    );
     // A ray along +y from outside hits y = 0 at t = 0.05 (dir length 1).
-    let hit = b.cast_ray(&Vec3::new(0.01, -0.05, 0.005), &Vec3::y(), 1.0).unwrap();
-    assert!((hit.position - Vec3::new(0.01, 0.0, 0.005)).norm() < 1e-12 && (hit.normal + Vec3::y()).norm() < 1e-12);
+    let hit = b
+        .cast_ray(&Vec3::new(0.01, -0.05, 0.005), &Vec3::y(), 1.0)
+        .unwrap();
+    assert!(
+        (hit.position - Vec3::new(0.01, 0.0, 0.005)).norm() < 1e-12
+            && (hit.normal + Vec3::y()).norm() < 1e-12
+    );
     // Too short, pointing away, or degenerate: no hit.
-    assert!(b.cast_ray(&Vec3::new(0.01, -0.05, 0.005), &Vec3::y(), 0.04).is_none());
-    assert!(b.cast_ray(&Vec3::new(0.01, -0.05, 0.005), &-Vec3::y(), 1.0).is_none());
-    assert!(b.cast_ray(&Vec3::new(0.01, -0.05, 0.005), &Vec3::zeros(), 1.0).is_none());
+    assert!(
+        b.cast_ray(&Vec3::new(0.01, -0.05, 0.005), &Vec3::y(), 0.04)
+            .is_none()
+    );
+    assert!(
+        b.cast_ray(&Vec3::new(0.01, -0.05, 0.005), &-Vec3::y(), 1.0)
+            .is_none()
+    );
+    assert!(
+        b.cast_ray(&Vec3::new(0.01, -0.05, 0.005), &Vec3::zeros(), 1.0)
+            .is_none()
+    );
     // Non-finite input does not panic.
     let _ = b.project(&Vec3::new(f64::NAN, 0.0, 0.0));
-    assert!(b.cast_ray(&Vec3::new(f64::NAN, 0.0, 0.0), &Vec3::x(), 1.0).is_none());
+    assert!(
+        b.cast_ray(&Vec3::new(f64::NAN, 0.0, 0.0), &Vec3::x(), 1.0)
+            .is_none()
+    );
 }
 
 #[test]
@@ -118,7 +184,11 @@ fn queries_agree_with_the_report() {
     assert!((o.surface_area() - o.report.surface_area).abs() < 1e-15);
     assert_eq!(o.triangle_count(), o.report.triangle_count);
     // The rims are the farthest points from the box centre.
-    assert!((o.bounding_radius() - 0.033f64.hypot(0.061)).abs() < 1e-12, "{}", o.bounding_radius());
+    assert!(
+        (o.bounding_radius() - 0.033f64.hypot(0.061)).abs() < 1e-12,
+        "{}",
+        o.bounding_radius()
+    );
 }
 
 proptest! {

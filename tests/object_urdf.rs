@@ -3,7 +3,7 @@
 
 mod object_common;
 use graspd::force::Vec3;
-use graspd::object::{bundle, load_urdf_bundle, LoadError, LoadErrorKind as K, Limits, Units};
+use graspd::object::{Limits, LoadError, LoadErrorKind as K, Units, bundle, load_urdf_bundle};
 use object_common::*;
 use std::collections::BTreeMap;
 
@@ -15,7 +15,12 @@ fn robot(body: &str) -> String {
 
 fn link(name: &str, mass: Option<(f64, [f64; 3])>, geometry: &str) -> String {
     let inertial = mass
-        .map(|(m, c)| format!(r#"<inertial><origin xyz="{} {} {}"/><mass value="{m}"/>{INERTIA}</inertial>"#, c[0], c[1], c[2]))
+        .map(|(m, c)| {
+            format!(
+                r#"<inertial><origin xyz="{} {} {}"/><mass value="{m}"/>{INERTIA}</inertial>"#,
+                c[0], c[1], c[2]
+            )
+        })
         .unwrap_or_default();
     format!(r#"<link name="{name}">{inertial}{geometry}</link>"#)
 }
@@ -28,7 +33,10 @@ fn fixed(name: &str, parent: &str, child: &str, xyz: [f64; 3]) -> String {
 }
 
 fn bundle_of(files: &[(&str, Vec<u8>)]) -> BTreeMap<String, Vec<u8>> {
-    files.iter().map(|(k, v)| (k.to_string(), v.clone())).collect()
+    files
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.clone()))
+        .collect()
 }
 
 fn load(files: &BTreeMap<String, Vec<u8>>) -> Result<graspd::object::PreparedObject, LoadError> {
@@ -56,8 +64,18 @@ fn two_links_fixed_joint_mesh_and_primitive() {
         Some((0.1, [0.0, 0.0, 0.04])),
         r#"<collision><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><mesh filename="package://thing/meshes/block.stl" scale="0.001 0.001 0.001"/></geometry></collision>"#,
     );
-    let tip = link("tip", None, r#"<visual><origin xyz="0 0 0"/><geometry><mesh filename="../meshes/block.obj" scale="0.001 0.001 0.001"/></geometry></visual>"#);
-    let urdf = robot(&(base + &arm + &tip + &fixed("j1", "base", "arm", [0.1, 0.0, 0.0]) + &fixed("j2", "arm", "tip", [0.0, 0.2, 0.0])));
+    let tip = link(
+        "tip",
+        None,
+        r#"<visual><origin xyz="0 0 0"/><geometry><mesh filename="../meshes/block.obj" scale="0.001 0.001 0.001"/></geometry></visual>"#,
+    );
+    let urdf = robot(
+        &(base
+            + &arm
+            + &tip
+            + &fixed("j1", "base", "arm", [0.1, 0.0, 0.0])
+            + &fixed("j2", "arm", "tip", [0.0, 0.2, 0.0])),
+    );
     let files = bundle_of(&[
         ("urdf/thing.urdf", urdf.into_bytes()),
         ("thing/meshes/block.stl", stl_binary(&v, &f)),
@@ -66,67 +84,123 @@ fn two_links_fixed_joint_mesh_and_primitive() {
     let o = load(&files).unwrap();
     // Mass and COM: 0.3 kg at the root origin, 0.1 kg at (0.1, 0, 0.04).
     assert!((o.mass.unwrap() - 0.4).abs() < 1e-12);
-    assert!((o.com.unwrap() - Vec3::new(0.025, 0.0, 0.01)).norm() < 1e-12, "{:?}", o.com);
+    assert!(
+        (o.com.unwrap() - Vec3::new(0.025, 0.0, 0.01)).norm() < 1e-12,
+        "{:?}",
+        o.com
+    );
     let (lo, hi) = o.aabb();
     // Box (collision, not the 5 m visual sphere) from -0.01; arm block at x 0.1..0.16, z 0.01..0.04;
     // tip block (visual, no collision) at x 0.1..0.16, y 0.2..0.25.
-    assert!((lo - Vec3::new(-0.01, -0.01, -0.01)).norm() < 1e-9, "{lo:?}");
+    assert!(
+        (lo - Vec3::new(-0.01, -0.01, -0.01)).norm() < 1e-9,
+        "{lo:?}"
+    );
     assert!((hi - Vec3::new(0.16, 0.25, 0.04)).norm() < 1e-9, "{hi:?}");
     assert_eq!(o.report.components, 3);
-    assert!(o.report.warnings.iter().any(|w| w.contains("\"tip\" has no collision geometry")), "{:?}", o.report.warnings);
+    assert!(
+        o.report
+            .warnings
+            .iter()
+            .any(|w| w.contains("\"tip\" has no collision geometry")),
+        "{:?}",
+        o.report.warnings
+    );
 }
 
 #[test]
 fn rotated_origin_and_cylinder() {
     // A cylinder along z, turned 90° about x: it then runs along y.
-    let l = link("c", None, r#"<collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.01" length="0.1"/></geometry></collision>"#);
+    let l = link(
+        "c",
+        None,
+        r#"<collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.01" length="0.1"/></geometry></collision>"#,
+    );
     let o = load(&bundle_of(&[("c.urdf", robot(&l).into_bytes())])).unwrap();
     let (lo, hi) = o.aabb();
-    assert!((hi.y - 0.05).abs() < 1e-9 && (lo.y + 0.05).abs() < 1e-9, "{lo:?} {hi:?}");
+    assert!(
+        (hi.y - 0.05).abs() < 1e-9 && (lo.y + 0.05).abs() < 1e-9,
+        "{lo:?} {hi:?}"
+    );
     assert!(hi.z <= 0.01 + 1e-9 && hi.x <= 0.01 + 1e-9);
     assert!(o.report.watertight);
     assert_eq!((o.mass, o.report.flipped), (None, 0));
 }
 
 fn box_link(name: &str) -> String {
-    link(name, Some((0.2, [0.0; 3])), r#"<collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>"#)
+    link(
+        name,
+        Some((0.2, [0.0; 3])),
+        r#"<collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>"#,
+    )
 }
 
 #[test]
 fn malformed_xml() {
-    let e = err(&bundle_of(&[("a.urdf", b"<robot name='x'><link name='a'></robot>".to_vec())]));
+    let e = err(&bundle_of(&[(
+        "a.urdf",
+        b"<robot name='x'><link name='a'></robot>".to_vec(),
+    )]));
     assert_eq!((e.kind, e.path.as_deref()), (K::Xml, Some("a.urdf")));
 }
 
 #[test]
 fn no_links() {
-    assert_eq!(err(&bundle_of(&[("a.urdf", robot("").into_bytes())])).kind, K::NoLinks);
+    assert_eq!(
+        err(&bundle_of(&[("a.urdf", robot("").into_bytes())])).kind,
+        K::NoLinks
+    );
 }
 
 #[test]
 fn no_geometry() {
     let l = link("a", Some((1.0, [0.0; 3])), "");
-    assert_eq!(err(&bundle_of(&[("a.urdf", robot(&l).into_bytes())])).kind, K::NoGeometry);
+    assert_eq!(
+        err(&bundle_of(&[("a.urdf", robot(&l).into_bytes())])).kind,
+        K::NoGeometry
+    );
 }
 
 #[test]
 fn missing_mesh_file() {
-    let l = link("a", None, r#"<collision><geometry><mesh filename="meshes/gone.stl"/></geometry></collision>"#);
+    let l = link(
+        "a",
+        None,
+        r#"<collision><geometry><mesh filename="meshes/gone.stl"/></geometry></collision>"#,
+    );
     let e = err(&bundle_of(&[("robot/a.urdf", robot(&l).into_bytes())]));
     assert_eq!(e.kind, K::MissingFile);
     assert!(e.detail.contains("robot/meshes/gone.stl"), "{e}");
-    assert!(e.location.as_deref().unwrap().contains("link \"a\" collision 1"), "{e}");
+    assert!(
+        e.location
+            .as_deref()
+            .unwrap()
+            .contains("link \"a\" collision 1"),
+        "{e}"
+    );
 }
 
 #[test]
 fn mesh_path_escaping_the_bundle() {
-    for path in ["../../etc/passwd.stl", "/etc/passwd.stl", "file:///etc/x.stl", "package://p/../../x.stl"] {
-        let l = link("a", None, &format!(r#"<collision><geometry><mesh filename="{path}"/></geometry></collision>"#));
+    for path in [
+        "../../etc/passwd.stl",
+        "/etc/passwd.stl",
+        "file:///etc/x.stl",
+        "package://p/../../x.stl",
+    ] {
+        let l = link(
+            "a",
+            None,
+            &format!(r#"<collision><geometry><mesh filename="{path}"/></geometry></collision>"#),
+        );
         let e = err(&bundle_of(&[("a.urdf", robot(&l).into_bytes())]));
         assert_eq!(e.kind, K::PathEscape, "{path}: {e}");
     }
     // A bundle entry whose own name escapes.
-    let e = err(&bundle_of(&[("a.urdf", robot(&box_link("a")).into_bytes()), ("../x.stl", vec![1])]));
+    let e = err(&bundle_of(&[
+        ("a.urdf", robot(&box_link("a")).into_bytes()),
+        ("../x.stl", vec![1]),
+    ]));
     assert_eq!(e.kind, K::PathEscape);
 }
 
@@ -137,7 +211,10 @@ fn symlink_in_a_bundle_directory() {
     std::fs::write(dir.path().join("a.urdf"), robot(&box_link("a"))).unwrap();
     std::os::unix::fs::symlink("/etc/hostname", dir.path().join("mesh.stl")).unwrap();
     let e = bundle::read_dir(dir.path(), &Limits::default()).unwrap_err();
-    assert_eq!((e.kind, e.path.as_deref()), (K::PathEscape, Some("mesh.stl")));
+    assert_eq!(
+        (e.kind, e.path.as_deref()),
+        (K::PathEscape, Some("mesh.stl"))
+    );
     std::fs::remove_file(dir.path().join("mesh.stl")).unwrap();
     let files = bundle::read_dir(dir.path(), &Limits::default()).unwrap();
     assert!(load(&files).is_ok());
@@ -153,7 +230,10 @@ fn with_mass(mass: &str, inertia: &str) -> BTreeMap<String, Vec<u8>> {
 #[test]
 fn negative_mass() {
     let e = err(&with_mass("-1", INERTIA));
-    assert_eq!((e.kind, e.location.as_deref()), (K::BadMass, Some("link \"a\" <inertial>")));
+    assert_eq!(
+        (e.kind, e.location.as_deref()),
+        (K::BadMass, Some("link \"a\" <inertial>"))
+    );
 }
 
 #[test]
@@ -183,14 +263,23 @@ fn inertia_not_positive_definite() {
 #[test]
 fn moving_joint_is_refused() {
     let j = r#"<joint name="hinge" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#;
-    let e = err(&bundle_of(&[("a.urdf", robot(&(box_link("a") + &box_link("b") + j)).into_bytes())]));
-    assert_eq!((e.kind, e.location.as_deref()), (K::MovingJoint, Some("joint \"hinge\"")));
+    let e = err(&bundle_of(&[(
+        "a.urdf",
+        robot(&(box_link("a") + &box_link("b") + j)).into_bytes(),
+    )]));
+    assert_eq!(
+        (e.kind, e.location.as_deref()),
+        (K::MovingJoint, Some("joint \"hinge\""))
+    );
     assert!(e.detail.contains("revolute"), "{e}");
 }
 
 #[test]
 fn unjoined_links_are_refused() {
-    let e = err(&bundle_of(&[("a.urdf", robot(&(box_link("a") + &box_link("b"))).into_bytes())]));
+    let e = err(&bundle_of(&[(
+        "a.urdf",
+        robot(&(box_link("a") + &box_link("b"))).into_bytes(),
+    )]));
     assert_eq!(e.kind, K::Disconnected);
     assert!(e.detail.contains("a, b"), "{e}");
 }

@@ -1,15 +1,16 @@
 //! An uploaded bundle of files (path -> bytes) and path resolution that never
 //! leaves it: no `..` above its root, no absolute paths, no URLs, no symlinks.
 
-use super::error::{LoadError, LoadErrorKind};
 use super::Limits;
+use super::error::{LoadError, LoadErrorKind};
 use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Normalises a relative `/`-separated path, refusing anything that could leave the bundle.
 pub fn normalize(path: &str) -> Result<String, LoadError> {
     let escape = |why: &str| {
-        LoadError::new(LoadErrorKind::PathEscape, format!("path {path:?} {why}")).at(format!("path {path:?}"))
+        LoadError::new(LoadErrorKind::PathEscape, format!("path {path:?} {why}"))
+            .at(format!("path {path:?}"))
     };
     if path.is_empty() {
         return Err(escape("is empty"));
@@ -50,19 +51,29 @@ impl<'a> Bundle<'a> {
     /// Checks every path and the size limits.
     pub fn new(files: &'a BTreeMap<String, Vec<u8>>, limits: &Limits) -> Result<Self, LoadError> {
         if files.is_empty() {
-            return Err(LoadError::new(LoadErrorKind::Empty, "the bundle has no files"));
+            return Err(LoadError::new(
+                LoadErrorKind::Empty,
+                "the bundle has no files",
+            ));
         }
         if files.len() > limits.max_files {
             return Err(LoadError::new(
                 LoadErrorKind::TooLarge,
-                format!("{} files in the bundle, above the limit of {}", files.len(), limits.max_files),
+                format!(
+                    "{} files in the bundle, above the limit of {}",
+                    files.len(),
+                    limits.max_files
+                ),
             ));
         }
         let total: usize = files.values().map(Vec::len).sum();
         if total > limits.max_bytes {
             return Err(LoadError::new(
                 LoadErrorKind::TooLarge,
-                format!("the bundle has {total} bytes, above the limit of {}", limits.max_bytes),
+                format!(
+                    "the bundle has {total} bytes, above the limit of {}",
+                    limits.max_bytes
+                ),
             ));
         }
         let mut out = BTreeMap::new();
@@ -79,7 +90,11 @@ impl<'a> Bundle<'a> {
 
     /// Paths ending in `ext` (case-insensitive).
     pub fn with_extension(&self, ext: &str) -> Vec<&str> {
-        self.files.keys().filter(|k| k.to_ascii_lowercase().ends_with(ext)).map(String::as_str).collect()
+        self.files
+            .keys()
+            .filter(|k| k.to_ascii_lowercase().ends_with(ext))
+            .map(String::as_str)
+            .collect()
     }
 
     /// Resolves a URDF mesh `filename` (relative to the URDF's directory
@@ -90,19 +105,30 @@ impl<'a> Bundle<'a> {
             // The bundle may hold the package directory itself or just its contents.
             vec![normalize(&format!("{package}/{inner}"))?, normalize(inner)?]
         } else {
-            let joined = if base.is_empty() { filename.to_string() } else { format!("{base}/{filename}") };
+            let joined = if base.is_empty() {
+                filename.to_string()
+            } else {
+                format!("{base}/{filename}")
+            };
             if filename.starts_with('/') || filename.contains("://") {
                 return Err(normalize(filename).unwrap_err());
             }
             vec![normalize(&joined)?]
         };
-        candidates.iter().find(|c| self.files.contains_key(*c)).cloned().ok_or_else(|| {
-            LoadError::new(
-                LoadErrorKind::MissingFile,
-                format!("{filename:?} is not in the bundle (looked for {})", candidates.join(", ")),
-            )
-            .at(format!("mesh {filename:?}"))
-        })
+        candidates
+            .iter()
+            .find(|c| self.files.contains_key(*c))
+            .cloned()
+            .ok_or_else(|| {
+                LoadError::new(
+                    LoadErrorKind::MissingFile,
+                    format!(
+                        "{filename:?} is not in the bundle (looked for {})",
+                        candidates.join(", ")
+                    ),
+                )
+                .at(format!("mesh {filename:?}"))
+            })
     }
 }
 
@@ -118,26 +144,40 @@ pub fn read_dir(dir: &Path, limits: &Limits) -> Result<BTreeMap<String, Vec<u8>>
     let mut total = 0usize;
     let mut stack = vec![(dir.to_path_buf(), String::new())];
     let io = |p: &Path, e: std::io::Error| {
-        LoadError::new(LoadErrorKind::MissingFile, format!("cannot read: {e}")).in_file(p.display().to_string())
+        LoadError::new(LoadErrorKind::MissingFile, format!("cannot read: {e}"))
+            .in_file(p.display().to_string())
     };
     while let Some((path, rel)) = stack.pop() {
         for entry in std::fs::read_dir(&path).map_err(|e| io(&path, e))? {
             let entry = entry.map_err(|e| io(&path, e))?;
             let name = entry.file_name().to_string_lossy().into_owned();
-            let rel = if rel.is_empty() { name } else { format!("{rel}/{name}") };
+            let rel = if rel.is_empty() {
+                name
+            } else {
+                format!("{rel}/{name}")
+            };
             let meta = std::fs::symlink_metadata(entry.path()).map_err(|e| io(&entry.path(), e))?;
             if meta.file_type().is_symlink() {
-                return Err(LoadError::new(LoadErrorKind::PathEscape, "symlinks are not followed in a bundle")
-                    .in_file(rel));
+                return Err(LoadError::new(
+                    LoadErrorKind::PathEscape,
+                    "symlinks are not followed in a bundle",
+                )
+                .in_file(rel));
             }
             if meta.is_dir() {
                 stack.push((entry.path(), rel));
             } else {
                 total += meta.len() as usize;
                 if total > limits.max_bytes || out.len() >= limits.max_files {
-                    return Err(LoadError::new(LoadErrorKind::TooLarge, "the directory exceeds the bundle limits"));
+                    return Err(LoadError::new(
+                        LoadErrorKind::TooLarge,
+                        "the directory exceeds the bundle limits",
+                    ));
                 }
-                out.insert(rel, std::fs::read(entry.path()).map_err(|e| io(&entry.path(), e))?);
+                out.insert(
+                    rel,
+                    std::fs::read(entry.path()).map_err(|e| io(&entry.path(), e))?,
+                );
             }
         }
     }

@@ -13,7 +13,7 @@ use super::error::LoadError;
 use super::formats::MeshFormat;
 use super::prepared::PreparedObject;
 use super::units::Units;
-use super::{builtin, load_mesh, load_urdf_bundle, Limits};
+use super::{Limits, builtin, load_mesh, load_urdf_bundle};
 use crate::force::Vec3;
 use lru::LruCache;
 use sha2::{Digest, Sha256};
@@ -33,7 +33,10 @@ pub enum Source {
     /// One mesh file.
     Mesh { format: MeshFormat, bytes: Vec<u8> },
     /// A URDF with its mesh files (path -> bytes).
-    Urdf { files: BTreeMap<String, Vec<u8>>, urdf_path: Option<String> },
+    Urdf {
+        files: BTreeMap<String, Vec<u8>>,
+        urdf_path: Option<String>,
+    },
 }
 
 /// An upload: the files and the parameters that go into the content id.
@@ -85,14 +88,21 @@ pub enum StoreError {
     NotFound(String),
     /// The stored record failed its integrity check; it is kept on disk but never served.
     #[error("object {id:?} is corrupted in {path}: {reason}; delete it and upload it again")]
-    Corrupted { id: String, path: String, reason: String },
+    Corrupted {
+        id: String,
+        path: String,
+        reason: String,
+    },
     /// The data directory could not be read or written.
     #[error("store I/O on {path}: {message}")]
     Io { path: String, message: String },
 }
 
 fn io_err(path: &Path, e: std::io::Error) -> StoreError {
-    StoreError::Io { path: path.display().to_string(), message: e.to_string() }
+    StoreError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
 }
 
 /// The result of a put.
@@ -157,7 +167,11 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 impl ObjectStore {
     /// Opens (creating if needed) the store under `data_dir`, sweeping temp files
     /// left by a crash and checking every record's payload hash.
-    pub fn open(data_dir: &Path, limits: Limits, cache_budget_bytes: usize) -> Result<Self, StoreError> {
+    pub fn open(
+        data_dir: &Path,
+        limits: Limits,
+        cache_budget_bytes: usize,
+    ) -> Result<Self, StoreError> {
         let dir = data_dir.join("objects");
         std::fs::create_dir_all(&dir).map_err(|e| io_err(&dir, e))?;
         let store = ObjectStore {
@@ -165,7 +179,11 @@ impl ObjectStore {
             limits,
             index: RwLock::new(BTreeMap::new()),
             corrupted: Mutex::new(BTreeMap::new()),
-            cache: Mutex::new(Cache { lru: LruCache::unbounded(), bytes: 0, budget: cache_budget_bytes }),
+            cache: Mutex::new(Cache {
+                lru: LruCache::unbounded(),
+                bytes: 0,
+                budget: cache_budget_bytes,
+            }),
             tmp_seq: AtomicU64::new(0),
             write_lock: Mutex::new(()),
         };
@@ -178,7 +196,9 @@ impl ObjectStore {
                 let _ = std::fs::remove_file(entry.path());
                 continue;
             }
-            let Some(id) = name.strip_suffix(&format!(".{EXT}")) else { continue };
+            let Some(id) = name.strip_suffix(&format!(".{EXT}")) else {
+                continue;
+            };
             match store.read_record(id) {
                 Ok((meta, _)) => {
                     index.insert(id.to_string(), meta);
@@ -200,9 +220,19 @@ impl ObjectStore {
         let obj = Arc::new(obj);
         let id = obj.id.clone();
         let _writing = lock(&self.write_lock);
-        if let Some(meta) = self.index.read().unwrap_or_else(|p| p.into_inner()).get(&id).cloned() {
+        if let Some(meta) = self
+            .index
+            .read()
+            .unwrap_or_else(|p| p.into_inner())
+            .get(&id)
+            .cloned()
+        {
             lock(&self.cache).insert(obj.clone());
-            return Ok(Put { object: obj, meta, created: false });
+            return Ok(Put {
+                object: obj,
+                meta,
+                created: false,
+            });
         }
         let mesh_name;
         let files: Vec<(&str, &[u8])> = match &upload.source {
@@ -210,7 +240,10 @@ impl ObjectStore {
                 mesh_name = format!("upload.{format}");
                 vec![(mesh_name.as_str(), bytes.as_slice())]
             }
-            Source::Urdf { files, .. } => files.iter().map(|(k, v)| (k.as_str(), v.as_slice())).collect(),
+            Source::Urdf { files, .. } => files
+                .iter()
+                .map(|(k, v)| (k.as_str(), v.as_slice()))
+                .collect(),
         };
         let mut body = Vec::with_capacity(files.iter().map(|f| f.1.len()).sum());
         for (_, b) in &files {
@@ -233,7 +266,11 @@ impl ObjectStore {
             triangle_count: obj.triangle_count(),
             files: files
                 .iter()
-                .map(|(p, b)| StoredFile { path: p.to_string(), len: b.len(), sha256: sha256(b) })
+                .map(|(p, b)| StoredFile {
+                    path: p.to_string(),
+                    len: b.len(),
+                    sha256: sha256(b),
+                })
                 .collect(),
             payload_sha256: sha256(&body),
             created: std::time::SystemTime::now()
@@ -248,7 +285,11 @@ impl ObjectStore {
         drop(index);
         lock(&self.corrupted).remove(&id);
         lock(&self.cache).insert(obj.clone());
-        Ok(Put { object: obj, meta, created })
+        Ok(Put {
+            object: obj,
+            meta,
+            created,
+        })
     }
 
     /// The prepared object `id` (`builtin:NAME` included), from the cache or re-derived
@@ -266,10 +307,18 @@ impl ObjectStore {
         if let Some(e) = lock(&self.corrupted).get(id) {
             return Err(clone_err(e));
         }
-        if !self.index.read().unwrap_or_else(|p| p.into_inner()).contains_key(id) {
+        if !self
+            .index
+            .read()
+            .unwrap_or_else(|p| p.into_inner())
+            .contains_key(id)
+        {
             return Err(StoreError::NotFound(id.to_string()));
         }
-        match self.read_record(id).and_then(|(meta, payload)| self.rebuild(&meta, &payload)) {
+        match self
+            .read_record(id)
+            .and_then(|(meta, payload)| self.rebuild(&meta, &payload))
+        {
             Ok(obj) => {
                 let obj = Arc::new(obj);
                 lock(&self.cache).insert(obj.clone());
@@ -277,7 +326,10 @@ impl ObjectStore {
             }
             Err(e @ StoreError::Io { .. }) => Err(e),
             Err(e) => {
-                self.index.write().unwrap_or_else(|p| p.into_inner()).remove(id);
+                self.index
+                    .write()
+                    .unwrap_or_else(|p| p.into_inner())
+                    .remove(id);
                 let out = clone_err(&e);
                 lock(&self.corrupted).insert(id.to_string(), e);
                 Err(out)
@@ -287,7 +339,11 @@ impl ObjectStore {
 
     /// The header of stored object `id`.
     pub fn meta(&self, id: &str) -> Option<ObjectMeta> {
-        self.index.read().unwrap_or_else(|p| p.into_inner()).get(id).cloned()
+        self.index
+            .read()
+            .unwrap_or_else(|p| p.into_inner())
+            .get(id)
+            .cloned()
     }
 
     /// The original upload bytes of `id`: (path, bytes) per file.
@@ -301,12 +357,20 @@ impl ObjectStore {
 
     /// Every healthy stored object, by id.
     pub fn list(&self) -> Vec<ObjectMeta> {
-        self.index.read().unwrap_or_else(|p| p.into_inner()).values().cloned().collect()
+        self.index
+            .read()
+            .unwrap_or_else(|p| p.into_inner())
+            .values()
+            .cloned()
+            .collect()
     }
 
     /// Records that failed their integrity check (id, reason); they are not listed or served.
     pub fn corrupted(&self) -> Vec<(String, String)> {
-        lock(&self.corrupted).iter().map(|(k, v)| (k.clone(), v.to_string())).collect()
+        lock(&self.corrupted)
+            .iter()
+            .map(|(k, v)| (k.clone(), v.to_string()))
+            .collect()
     }
 
     /// Deletes object `id` (healthy or corrupted); `Ok(false)` when there was none.
@@ -314,7 +378,12 @@ impl ObjectStore {
         if !is_id(id) {
             return Ok(false);
         }
-        let known = self.index.write().unwrap_or_else(|p| p.into_inner()).remove(id).is_some();
+        let known = self
+            .index
+            .write()
+            .unwrap_or_else(|p| p.into_inner())
+            .remove(id)
+            .is_some();
         let bad = lock(&self.corrupted).remove(id).is_some();
         lock(&self.cache).remove(id);
         let path = self.path(id);
@@ -332,7 +401,11 @@ impl ObjectStore {
 
     /// Ids the cache holds now.
     pub fn cached_ids(&self) -> Vec<String> {
-        lock(&self.cache).lru.iter().map(|(k, _)| k.clone()).collect()
+        lock(&self.cache)
+            .lru
+            .iter()
+            .map(|(k, _)| k.clone())
+            .collect()
     }
 
     fn path(&self, id: &str) -> PathBuf {
@@ -341,8 +414,15 @@ impl ObjectStore {
 
     fn write_record(&self, meta: &ObjectMeta, body: &[u8]) -> Result<(), StoreError> {
         let seq = self.tmp_seq.fetch_add(1, Ordering::Relaxed);
-        let tmp = self.dir.join(format!("{TMP_PREFIX}{}-{seq}-{}", std::process::id(), meta.id));
-        let header = serde_json::to_vec(meta).map_err(|e| StoreError::Io { path: tmp.display().to_string(), message: e.to_string() })?;
+        let tmp = self.dir.join(format!(
+            "{TMP_PREFIX}{}-{seq}-{}",
+            std::process::id(),
+            meta.id
+        ));
+        let header = serde_json::to_vec(meta).map_err(|e| StoreError::Io {
+            path: tmp.display().to_string(),
+            message: e.to_string(),
+        })?;
         let write = || -> std::io::Result<()> {
             let mut f = std::fs::File::create(&tmp)?;
             f.write_all(MAGIC)?;
@@ -366,26 +446,41 @@ impl ObjectStore {
     /// Reads and checks record `id`: magic, header, id, payload length and hash.
     fn read_record(&self, id: &str) -> Result<(ObjectMeta, Vec<u8>), StoreError> {
         let path = self.path(id);
-        let bad = |reason: String| StoreError::Corrupted { id: id.to_string(), path: path.display().to_string(), reason };
+        let bad = |reason: String| StoreError::Corrupted {
+            id: id.to_string(),
+            path: path.display().to_string(),
+            reason,
+        };
         if !is_id(id) {
             return Err(bad("the file name is not a content id".into()));
         }
         let data = std::fs::read(&path).map_err(|e| io_err(&path, e))?;
-        let rest = data.strip_prefix(MAGIC).ok_or_else(|| bad("no record header (magic line missing)".into()))?;
-        let nl = rest.iter().position(|&b| b == b'\n').ok_or_else(|| bad("header line is cut short".into()))?;
-        let meta: ObjectMeta =
-            serde_json::from_slice(&rest[..nl]).map_err(|e| bad(format!("header is not valid JSON: {e}")))?;
+        let rest = data
+            .strip_prefix(MAGIC)
+            .ok_or_else(|| bad("no record header (magic line missing)".into()))?;
+        let nl = rest
+            .iter()
+            .position(|&b| b == b'\n')
+            .ok_or_else(|| bad("header line is cut short".into()))?;
+        let meta: ObjectMeta = serde_json::from_slice(&rest[..nl])
+            .map_err(|e| bad(format!("header is not valid JSON: {e}")))?;
         let payload = &rest[nl + 1..];
         if meta.id != id {
             return Err(bad(format!("header names id {:?}", meta.id)));
         }
         let want: usize = meta.files.iter().map(|f| f.len).sum();
         if payload.len() != want {
-            return Err(bad(format!("payload has {} bytes, the header says {want} (a partial write?)", payload.len())));
+            return Err(bad(format!(
+                "payload has {} bytes, the header says {want} (a partial write?)",
+                payload.len()
+            )));
         }
         let got = sha256(payload);
         if got != meta.payload_sha256 {
-            return Err(bad(format!("payload hash mismatch: stored {}, computed {got}", meta.payload_sha256)));
+            return Err(bad(format!(
+                "payload hash mismatch: stored {}, computed {got}",
+                meta.payload_sha256
+            )));
         }
         Ok((meta, payload.to_vec()))
     }
@@ -394,10 +489,16 @@ impl ObjectStore {
     fn rebuild(&self, meta: &ObjectMeta, payload: &[u8]) -> Result<PreparedObject, StoreError> {
         let files = split(meta, payload);
         let source = if meta.format == "urdf" {
-            Source::Urdf { files: files.into_iter().collect(), urdf_path: meta.urdf_path.clone() }
+            Source::Urdf {
+                files: files.into_iter().collect(),
+                urdf_path: meta.urdf_path.clone(),
+            }
         } else {
             let format = meta.format.parse::<MeshFormat>()?;
-            Source::Mesh { format, bytes: files.into_iter().next().map(|f| f.1).unwrap_or_default() }
+            Source::Mesh {
+                format,
+                bytes: files.into_iter().next().map(|f| f.1).unwrap_or_default(),
+            }
         };
         let upload = Upload {
             name: meta.name.clone(),
@@ -411,10 +512,15 @@ impl ObjectStore {
             path: self.path(&meta.id).display().to_string(),
             reason,
         };
-        let mut obj = prepare(&upload, &self.limits).map_err(|e| corrupt(format!("stored upload no longer loads: {e}")))?;
-        obj.set_mass_properties(upload.mass, upload.com).map_err(|e| corrupt(e.to_string()))?;
+        let mut obj = prepare(&upload, &self.limits)
+            .map_err(|e| corrupt(format!("stored upload no longer loads: {e}")))?;
+        obj.set_mass_properties(upload.mass, upload.com)
+            .map_err(|e| corrupt(e.to_string()))?;
         if obj.id != meta.id {
-            return Err(corrupt(format!("content hash mismatch: the stored files hash to {}", obj.id)));
+            return Err(corrupt(format!(
+                "content hash mismatch: the stored files hash to {}",
+                obj.id
+            )));
         }
         Ok(obj)
     }
@@ -422,10 +528,16 @@ impl ObjectStore {
 
 fn prepare(upload: &Upload, limits: &Limits) -> Result<PreparedObject, LoadError> {
     match &upload.source {
-        Source::Mesh { format, bytes } => load_mesh(bytes, *format, upload.units, limits, &upload.name),
-        Source::Urdf { files, urdf_path } => {
-            load_urdf_bundle(files, urdf_path.as_deref(), upload.units, limits, &upload.name)
+        Source::Mesh { format, bytes } => {
+            load_mesh(bytes, *format, upload.units, limits, &upload.name)
         }
+        Source::Urdf { files, urdf_path } => load_urdf_bundle(
+            files,
+            urdf_path.as_deref(),
+            upload.units,
+            limits,
+            &upload.name,
+        ),
     }
 }
 
@@ -444,16 +556,24 @@ fn split(meta: &ObjectMeta, payload: &[u8]) -> Vec<(String, Vec<u8>)> {
 
 /// Content ids are 32 lowercase hex digits (so an id can never name another path).
 fn is_id(id: &str) -> bool {
-    id.len() == 32 && id.bytes().all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+    id.len() == 32
+        && id
+            .bytes()
+            .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
 }
 
 fn clone_err(e: &StoreError) -> StoreError {
     match e {
         StoreError::Load(l) => StoreError::Load(l.clone()),
         StoreError::NotFound(id) => StoreError::NotFound(id.clone()),
-        StoreError::Corrupted { id, path, reason } => {
-            StoreError::Corrupted { id: id.clone(), path: path.clone(), reason: reason.clone() }
-        }
-        StoreError::Io { path, message } => StoreError::Io { path: path.clone(), message: message.clone() },
+        StoreError::Corrupted { id, path, reason } => StoreError::Corrupted {
+            id: id.clone(),
+            path: path.clone(),
+            reason: reason.clone(),
+        },
+        StoreError::Io { path, message } => StoreError::Io {
+            path: path.clone(),
+            message: message.clone(),
+        },
     }
 }

@@ -7,15 +7,15 @@
 //! Units: a URDF is in metres by definition; `units` applies to the
 //! coordinates inside the referenced mesh files (before the URDF `scale`).
 
+use super::Limits;
 use super::bundle::{self, Bundle};
 use super::error::{LoadError, LoadErrorKind};
-use super::formats::{check_triangle_limit, MeshFormat};
+use super::formats::{MeshFormat, check_triangle_limit};
 use super::load;
 use super::mesh::RawMesh;
 use super::prepared::PreparedObject;
 use super::shapes;
 use super::units::Units;
-use super::Limits;
 use crate::force::Vec3;
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion};
 use std::collections::{BTreeMap, VecDeque};
@@ -36,17 +36,30 @@ pub fn load_urdf_bundle(
         Some(p) => bundle::normalize(p)?,
         None => match bundle.with_extension(".urdf").as_slice() {
             [one] => one.to_string(),
-            [] => return Err(LoadError::new(LoadErrorKind::MissingFile, "the bundle has no .urdf file")),
+            [] => {
+                return Err(LoadError::new(
+                    LoadErrorKind::MissingFile,
+                    "the bundle has no .urdf file",
+                ));
+            }
             many => {
                 return Err(LoadError::new(
                     LoadErrorKind::MissingFile,
-                    format!("the bundle has {} .urdf files ({}); say which one to load", many.len(), many.join(", ")),
+                    format!(
+                        "the bundle has {} .urdf files ({}); say which one to load",
+                        many.len(),
+                        many.join(", ")
+                    ),
                 ));
             }
         },
     };
     let bytes = bundle.get(&path).ok_or_else(|| {
-        LoadError::new(LoadErrorKind::MissingFile, format!("{path:?} is not in the bundle")).in_file(path.clone())
+        LoadError::new(
+            LoadErrorKind::MissingFile,
+            format!("{path:?} is not in the bundle"),
+        )
+        .in_file(path.clone())
     })?;
     load_robot(&bundle, &path, bytes, units, limits, name).map_err(|e| e.in_file(path.clone()))
 }
@@ -60,14 +73,24 @@ fn load_robot(
     name: &str,
 ) -> Result<PreparedObject, LoadError> {
     if bytes.is_empty() {
-        return Err(LoadError::new(LoadErrorKind::Empty, "the URDF file has 0 bytes"));
+        return Err(LoadError::new(
+            LoadErrorKind::Empty,
+            "the URDF file has 0 bytes",
+        ));
     }
-    let text = std::str::from_utf8(bytes)
-        .map_err(|e| LoadError::new(LoadErrorKind::Xml, format!("not UTF-8 text (byte {})", e.valid_up_to())))?;
-    let robot =
-        urdf_rs::read_from_string(text).map_err(|e| LoadError::new(LoadErrorKind::Xml, format!("URDF parser: {e}")))?;
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        LoadError::new(
+            LoadErrorKind::Xml,
+            format!("not UTF-8 text (byte {})", e.valid_up_to()),
+        )
+    })?;
+    let robot = urdf_rs::read_from_string(text)
+        .map_err(|e| LoadError::new(LoadErrorKind::Xml, format!("URDF parser: {e}")))?;
     if robot.links.is_empty() {
-        return Err(LoadError::new(LoadErrorKind::NoLinks, "the <robot> has no <link> elements"));
+        return Err(LoadError::new(
+            LoadErrorKind::NoLinks,
+            "the <robot> has no <link> elements",
+        ));
     }
     let poses = link_poses(&robot)?;
     let mut warnings = Vec::new();
@@ -76,14 +99,26 @@ fn load_robot(
     let base = bundle::parent(path);
     let mut all = RawMesh::default();
     for (link, pose) in robot.links.iter().zip(&poses) {
-        let geoms: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry, &str, usize)> = if !link.collision.is_empty() {
-            link.collision.iter().enumerate().map(|(i, c)| (&c.origin, &c.geometry, "collision", i)).collect()
-        } else {
-            if !link.visual.is_empty() {
-                warnings.push(format!("link {:?} has no collision geometry; its visual geometry was used", link.name));
-            }
-            link.visual.iter().enumerate().map(|(i, v)| (&v.origin, &v.geometry, "visual", i)).collect()
-        };
+        let geoms: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry, &str, usize)> =
+            if !link.collision.is_empty() {
+                link.collision
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| (&c.origin, &c.geometry, "collision", i))
+                    .collect()
+            } else {
+                if !link.visual.is_empty() {
+                    warnings.push(format!(
+                        "link {:?} has no collision geometry; its visual geometry was used",
+                        link.name
+                    ));
+                }
+                link.visual
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| (&v.origin, &v.geometry, "visual", i))
+                    .collect()
+            };
         for (origin, geometry, what, i) in geoms {
             let at = format!("link {:?} {what} {}", link.name, i + 1);
             let mut part = geometry_mesh(bundle, base, geometry, units, limits).map_err(|e| {
@@ -103,14 +138,22 @@ fn load_robot(
         }
     }
     if all.triangles.is_empty() {
-        return Err(LoadError::new(LoadErrorKind::NoGeometry, "no link has collision or visual geometry"));
+        return Err(LoadError::new(
+            LoadErrorKind::NoGeometry,
+            "no link has collision or visual geometry",
+        ));
     }
     load::prepare(all, units, warnings, name, mass, com)
 }
 
 /// The pose of every link in the root link's frame; refuses moving joints and loose links.
 fn link_poses(robot: &urdf_rs::Robot) -> Result<Vec<Isometry3<f64>>, LoadError> {
-    let index: BTreeMap<&str, usize> = robot.links.iter().enumerate().map(|(i, l)| (l.name.as_str(), i)).collect();
+    let index: BTreeMap<&str, usize> = robot
+        .links
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.name.as_str(), i))
+        .collect();
     let mut parent: Vec<Option<(usize, &urdf_rs::Joint)>> = vec![None; robot.links.len()];
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
     for j in &robot.joints {
@@ -125,7 +168,11 @@ fn link_poses(robot: &urdf_rs::Robot) -> Result<Vec<Isometry3<f64>>, LoadError> 
         }
         let find = |l: &str| {
             index.get(l).copied().ok_or_else(|| {
-                LoadError::new(LoadErrorKind::Disconnected, format!("refers to link {l:?}, which does not exist")).at(at.clone())
+                LoadError::new(
+                    LoadErrorKind::Disconnected,
+                    format!("refers to link {l:?}, which does not exist"),
+                )
+                .at(at.clone())
             })
         };
         let (p, c) = (find(&j.parent.link)?, find(&j.child.link)?);
@@ -139,9 +186,14 @@ fn link_poses(robot: &urdf_rs::Robot) -> Result<Vec<Isometry3<f64>>, LoadError> 
         parent[c] = Some((p, j));
         children[p].push(c);
     }
-    let roots: Vec<usize> = (0..robot.links.len()).filter(|&i| parent[i].is_none()).collect();
+    let roots: Vec<usize> = (0..robot.links.len())
+        .filter(|&i| parent[i].is_none())
+        .collect();
     let [root] = roots[..] else {
-        let names: Vec<&str> = roots.iter().map(|&i| robot.links[i].name.as_str()).collect();
+        let names: Vec<&str> = roots
+            .iter()
+            .map(|&i| robot.links[i].name.as_str())
+            .collect();
         return Err(LoadError::new(
             LoadErrorKind::Disconnected,
             if names.is_empty() {
@@ -166,8 +218,11 @@ fn link_poses(robot: &urdf_rs::Robot) -> Result<Vec<Isometry3<f64>>, LoadError> 
         .enumerate()
         .map(|(i, p)| {
             p.ok_or_else(|| {
-                LoadError::new(LoadErrorKind::Disconnected, "link is not reachable from the root link")
-                    .at(format!("link {:?}", robot.links[i].name))
+                LoadError::new(
+                    LoadErrorKind::Disconnected,
+                    "link is not reachable from the root link",
+                )
+                .at(format!("link {:?}", robot.links[i].name))
             })
         })
         .collect()
@@ -177,7 +232,10 @@ fn link_poses(robot: &urdf_rs::Robot) -> Result<Vec<Isometry3<f64>>, LoadError> 
 fn isometry(p: &urdf_rs::Pose) -> Result<Isometry3<f64>, LoadError> {
     let (xyz, rpy) = (p.xyz.0, p.rpy.0);
     if !xyz.iter().chain(rpy.iter()).all(|x| x.is_finite()) {
-        return Err(LoadError::new(LoadErrorKind::NonFinite, format!("origin xyz {xyz:?} rpy {rpy:?} is not finite")));
+        return Err(LoadError::new(
+            LoadErrorKind::NonFinite,
+            format!("origin xyz {xyz:?} rpy {rpy:?} is not finite"),
+        ));
     }
     Ok(Isometry3::from_parts(
         Translation3::new(xyz[0], xyz[1], xyz[2]),
@@ -197,14 +255,24 @@ fn mass_properties(
         let at = format!("link {:?} <inertial>", link.name);
         let m = link.inertial.mass.value;
         let i = &link.inertial.inertia;
-        let inertia = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
+        let inertia = Matrix3::new(
+            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+        );
         if !m.is_finite() || m < 0.0 {
-            return Err(LoadError::new(LoadErrorKind::BadMass, format!("mass {m} kg is not a positive finite number")).at(at));
+            return Err(LoadError::new(
+                LoadErrorKind::BadMass,
+                format!("mass {m} kg is not a positive finite number"),
+            )
+            .at(at));
         }
         if m == 0.0 {
             // urdf-rs gives 0 for a link without <inertial>: a massless (dummy) link.
             if inertia.iter().any(|x| *x != 0.0) {
-                return Err(LoadError::new(LoadErrorKind::BadMass, "mass is 0 kg but the inertia is not").at(at));
+                return Err(LoadError::new(
+                    LoadErrorKind::BadMass,
+                    "mass is 0 kg but the inertia is not",
+                )
+                .at(at));
             }
             first_zero.get_or_insert(at);
             continue;
@@ -213,7 +281,10 @@ fn mass_properties(
             let eig = if inertia.iter().all(|x| x.is_finite()) {
                 let mut e: Vec<f64> = inertia.symmetric_eigenvalues().iter().copied().collect();
                 e.sort_by(f64::total_cmp);
-                format!("; principal moments {:.3e}, {:.3e}, {:.3e}", e[0], e[1], e[2])
+                format!(
+                    "; principal moments {:.3e}, {:.3e}, {:.3e}",
+                    e[0], e[1], e[2]
+                )
             } else {
                 String::new()
             };
@@ -228,7 +299,11 @@ fn mass_properties(
         }
         let o = link.inertial.origin.xyz.0;
         if !o.iter().all(|x| x.is_finite()) {
-            return Err(LoadError::new(LoadErrorKind::BadCom, format!("inertial origin {o:?} is not finite")).at(at));
+            return Err(LoadError::new(
+                LoadErrorKind::BadCom,
+                format!("inertial origin {o:?} is not finite"),
+            )
+            .at(at));
         }
         let c = pose * Point3::new(o[0], o[1], o[2]);
         total += m;
@@ -237,8 +312,11 @@ fn mass_properties(
     if total > 0.0 {
         Ok((Some(total), Some(moment / total)))
     } else if mass_given {
-        Err(LoadError::new(LoadErrorKind::BadMass, "the URDF gives a mass, but it is 0 kg")
-            .at(first_zero.unwrap_or_else(|| "<inertial>".into())))
+        Err(LoadError::new(
+            LoadErrorKind::BadMass,
+            "the URDF gives a mass, but it is 0 kg",
+        )
+        .at(first_zero.unwrap_or_else(|| "<inertial>".into())))
     } else {
         Ok((None, None))
     }
@@ -256,7 +334,10 @@ fn geometry_mesh(
         if xs.iter().all(|x| x.is_finite() && *x > 0.0) {
             Ok(())
         } else {
-            Err(LoadError::new(LoadErrorKind::Syntax, format!("{what} {xs:?} must be positive and finite")))
+            Err(LoadError::new(
+                LoadErrorKind::Syntax,
+                format!("{what} {xs:?} must be positive and finite"),
+            ))
         }
     };
     match g {
@@ -281,10 +362,15 @@ fn geometry_mesh(
             let bytes = bundle.get(&path).unwrap_or_default();
             let scale = scale.as_ref().map(|s| s.0).unwrap_or([1.0; 3]);
             if !scale.iter().all(|s| s.is_finite() && *s != 0.0) {
-                return Err(LoadError::new(LoadErrorKind::Syntax, format!("mesh scale {scale:?} must be finite and non-zero")));
+                return Err(LoadError::new(
+                    LoadErrorKind::Syntax,
+                    format!("mesh scale {scale:?} must be finite and non-zero"),
+                ));
             }
             let format = MeshFormat::from_path(&path)?;
-            let (raw, _) = format.parse(bytes, limits).map_err(|e| e.in_file(path.clone()))?;
+            let (raw, _) = format
+                .parse(bytes, limits)
+                .map_err(|e| e.in_file(path.clone()))?;
             raw.check().map_err(|e| e.in_file(path.clone()))?;
             let mut raw = load::scale(raw, units);
             for v in &mut raw.vertices {

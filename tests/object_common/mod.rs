@@ -5,7 +5,14 @@
 /// (0,0) (60,0) (60,20) (20,20) (20,50) (0,50) extruded 30 mm along z.
 /// Sides are quads, caps are triangles; all counter-clockwise from outside.
 pub fn l_block() -> (Vec<[f64; 3]>, Vec<Vec<u32>>) {
-    let outline = [[0.0, 0.0], [60.0, 0.0], [60.0, 20.0], [20.0, 20.0], [20.0, 50.0], [0.0, 50.0]];
+    let outline = [
+        [0.0, 0.0],
+        [60.0, 0.0],
+        [60.0, 20.0],
+        [20.0, 20.0],
+        [20.0, 50.0],
+        [0.0, 50.0],
+    ];
     let mut v = Vec::new();
     for z in [0.0, 30.0] {
         v.extend(outline.iter().map(|p| [p[0], p[1], z]));
@@ -25,7 +32,9 @@ pub fn l_block() -> (Vec<[f64; 3]>, Vec<Vec<u32>>) {
 
 /// Polygons as fan triangles.
 pub fn triangles(f: &[Vec<u32>]) -> Vec<[u32; 3]> {
-    f.iter().flat_map(|p| (1..p.len() - 1).map(move |k| [p[0], p[k], p[k + 1]])).collect()
+    f.iter()
+        .flat_map(|p| (1..p.len() - 1).map(move |k| [p[0], p[k], p[k + 1]]))
+        .collect()
 }
 
 pub fn stl_binary(v: &[[f64; 3]], f: &[Vec<u32>]) -> Vec<u8> {
@@ -111,6 +120,8 @@ pub fn ply_binary(v: &[[f64; 3]], f: &[Vec<u32>]) -> Vec<u8> {
 /// A minimal ASCII STL of triangles given as corner triples.
 pub fn stl_ascii_tris(tris: &[[[f64; 3]; 3]]) -> Vec<u8> {
     let v: Vec<[f64; 3]> = tris.iter().flatten().copied().collect();
-    let f: Vec<Vec<u32>> = (0..tris.len() as u32).map(|i| vec![3 * i, 3 * i + 1, 3 * i + 2]).collect();
+    let f: Vec<Vec<u32>> = (0..tris.len() as u32)
+        .map(|i| vec![3 * i, 3 * i + 1, 3 * i + 2])
+        .collect();
     stl_ascii(&v, &f)
 }
