@@ -1,1 +1,93 @@
-fn main() {}
+//! Object benchmarks: load a 100k-triangle binary STL (parse, validate, clean,
+//! prepare with BVH), sample 10k surface points, one closest-point projection
+//! and one ray cast on that mesh. Run with `cargo bench --bench object`.
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use graspd::force::Vec3;
+use graspd::object::{Limits, MeshFormat, PreparedObject, Units, builtin, load_mesh};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
+
+/// A 50 mm sphere of 100,352 triangles (octasphere, n = 112) as a binary STL.
+fn stl_100k() -> Vec<u8> {
+    let (v, f) = octasphere_arrays(0.05, 112);
+    let tris: Vec<stl_io::Triangle> = f
+        .iter()
+        .map(|t| stl_io::Triangle {
+            normal: stl_io::Normal::new([0.0; 3]),
+            vertices: t.map(|i| stl_io::Vertex::new(v[i as usize].map(|x| x as f32))),
+        })
+        .collect();
+    let mut out = Vec::new();
+    stl_io::write_stl(&mut out, tris.iter()).expect("in-memory write");
+    out
+}
+
+fn octasphere_arrays(r: f64, n: usize) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let m = builtin::octasphere(r, n);
+    (m.vertices, m.triangles)
+}
+
+fn prepared(bytes: &[u8]) -> PreparedObject {
+    load_mesh(
+        bytes,
+        MeshFormat::Stl,
+        Units::M,
+        &Limits::default(),
+        "bench",
+    )
+    .expect("bench mesh loads")
+}
+
+fn bench(c: &mut Criterion) {
+    let bytes = stl_100k();
+    let obj = prepared(&bytes);
+    assert_eq!(obj.triangle_count(), 100_352);
+
+    c.bench_function("object/load_stl_100k", |b| {
+        b.iter(|| prepared(black_box(&bytes)))
+    });
+
+    c.bench_function("object/sample_10k", |b| {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        b.iter(|| obj.sample_surface(black_box(10_000), &mut rng))
+    });
+
+    // Query points 0-20% off the surface, inside and out, cycled.
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let points: Vec<Vec3> = (0..1024)
+        .map(|_| {
+            let p = obj.sample_point(&mut rng);
+            p.position * rng.random_range(0.8..1.2)
+        })
+        .collect();
+    c.bench_function("object/project_100k", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % points.len();
+            obj.project(black_box(&points[i]))
+        })
+    });
+
+    c.bench_function("object/cast_ray_100k", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % points.len();
+            let o = points[i] * 3.0;
+            obj.cast_ray(black_box(&o), &(-o), 1.0)
+        })
+    });
+
+    c.bench_function("object/builtin_mug_prepare", |b| {
+        let bytes = builtin::embedded("mug").expect("mug");
+        b.iter_batched(
+            || bytes,
+            |m| load_mesh(m, MeshFormat::Obj, Units::M, &Limits::default(), "mug"),
+            BatchSize::SmallInput,
+        )
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -13,12 +13,15 @@
 
 pub mod builtin;
 pub mod bundle;
+mod cache;
 pub mod error;
 pub mod formats;
 mod load;
 pub mod mesh;
 mod normals;
+mod orient;
 pub mod prepared;
+mod record;
 pub mod report;
 mod sampler;
 mod shapes;

@@ -9,23 +9,20 @@
 //! is reported as corrupted and never served. Prepared objects are cached in
 //! memory under a byte budget, least recently used first out.
 
+use super::cache::Cache;
 use super::error::LoadError;
 use super::formats::MeshFormat;
 use super::prepared::PreparedObject;
+use super::record::{self, EXT, TMP_PREFIX, is_id, sha256, split};
+pub use super::record::{ObjectMeta, StoredFile};
 use super::units::Units;
 use super::{Limits, builtin, load_mesh, load_urdf_bundle};
 use crate::force::Vec3;
 use lru::LruCache;
-use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, RwLock};
-
-const MAGIC: &[u8] = b"GRASPD-OBJECT 1\n";
-const EXT: &str = "gobj";
-const TMP_PREFIX: &str = ".tmp-";
 
 /// What the user uploads.
 #[derive(Clone, Debug)]
@@ -49,32 +46,6 @@ pub struct Upload {
     pub mass: Option<f64>,
     /// m; overrides a URDF's and the mesh centroid.
     pub com: Option<Vec3>,
-}
-
-/// One stored file of a record.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct StoredFile {
-    pub path: String,
-    pub len: usize,
-    pub sha256: String,
-}
-
-/// The header of a stored record, as listed.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct ObjectMeta {
-    pub id: String,
-    pub name: String,
-    /// "stl", "obj", "ply" or "urdf".
-    pub format: String,
-    pub units: Units,
-    pub mass: Option<f64>,
-    pub com: Option<[f64; 3]>,
-    pub urdf_path: Option<String>,
-    pub triangle_count: usize,
-    pub files: Vec<StoredFile>,
-    pub payload_sha256: String,
-    /// Seconds since the Unix epoch.
-    pub created: u64,
 }
 
 /// A store failure, naming the object or file.
@@ -113,32 +84,6 @@ pub struct Put {
     pub created: bool,
 }
 
-struct Cache {
-    lru: LruCache<String, Arc<PreparedObject>>,
-    bytes: usize,
-    budget: usize,
-}
-
-impl Cache {
-    fn insert(&mut self, obj: Arc<PreparedObject>) {
-        if let Some(old) = self.lru.put(obj.id.clone(), obj.clone()) {
-            self.bytes -= old.memory_bytes();
-        }
-        self.bytes += obj.memory_bytes();
-        // Keep at least the newest entry even when it alone is over budget.
-        while self.bytes > self.budget && self.lru.len() > 1 {
-            if let Some((_, gone)) = self.lru.pop_lru() {
-                self.bytes -= gone.memory_bytes();
-            }
-        }
-    }
-    fn remove(&mut self, id: &str) {
-        if let Some(gone) = self.lru.pop(id) {
-            self.bytes -= gone.memory_bytes();
-        }
-    }
-}
-
 /// The object store. Share it behind an `Arc`; every method takes `&self`.
 pub struct ObjectStore {
     dir: PathBuf,
@@ -150,14 +95,6 @@ pub struct ObjectStore {
     /// Serialises check-then-write of records (preparing runs outside it), so two
     /// concurrent uploads of one object write it once.
     write_lock: Mutex<()>,
-}
-
-fn hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
-}
-
-fn sha256(bytes: &[u8]) -> String {
-    hex(&Sha256::digest(bytes))
 }
 
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
@@ -199,7 +136,7 @@ impl ObjectStore {
             let Some(id) = name.strip_suffix(&format!(".{EXT}")) else {
                 continue;
             };
-            match store.read_record(id) {
+            match record::read_record(&store.dir, id) {
                 Ok((meta, _)) => {
                     index.insert(id.to_string(), meta);
                 }
@@ -278,7 +215,12 @@ impl ObjectStore {
                 .map(|d| d.as_secs())
                 .unwrap_or(0),
         };
-        self.write_record(&meta, &body)?;
+        record::write_record(
+            &self.dir,
+            self.tmp_seq.fetch_add(1, Ordering::Relaxed),
+            &meta,
+            &body,
+        )?;
         let mut index = self.index.write().unwrap_or_else(|p| p.into_inner());
         let created = !index.contains_key(&id);
         let meta = index.entry(id.clone()).or_insert(meta).clone();
@@ -315,8 +257,7 @@ impl ObjectStore {
         {
             return Err(StoreError::NotFound(id.to_string()));
         }
-        match self
-            .read_record(id)
+        match record::read_record(&self.dir, id)
             .and_then(|(meta, payload)| self.rebuild(&meta, &payload))
         {
             Ok(obj) => {
@@ -351,7 +292,7 @@ impl ObjectStore {
         if let Some(e) = lock(&self.corrupted).get(id) {
             return Err(clone_err(e));
         }
-        let (meta, payload) = self.read_record(id)?;
+        let (meta, payload) = record::read_record(&self.dir, id)?;
         Ok(split(&meta, &payload))
     }
 
@@ -409,80 +350,7 @@ impl ObjectStore {
     }
 
     fn path(&self, id: &str) -> PathBuf {
-        self.dir.join(format!("{id}.{EXT}"))
-    }
-
-    fn write_record(&self, meta: &ObjectMeta, body: &[u8]) -> Result<(), StoreError> {
-        let seq = self.tmp_seq.fetch_add(1, Ordering::Relaxed);
-        let tmp = self.dir.join(format!(
-            "{TMP_PREFIX}{}-{seq}-{}",
-            std::process::id(),
-            meta.id
-        ));
-        let header = serde_json::to_vec(meta).map_err(|e| StoreError::Io {
-            path: tmp.display().to_string(),
-            message: e.to_string(),
-        })?;
-        let write = || -> std::io::Result<()> {
-            let mut f = std::fs::File::create(&tmp)?;
-            f.write_all(MAGIC)?;
-            f.write_all(&header)?;
-            f.write_all(b"\n")?;
-            f.write_all(body)?;
-            f.sync_all()?;
-            std::fs::rename(&tmp, self.path(&meta.id))?;
-            // Make the rename itself durable.
-            if let Ok(d) = std::fs::File::open(&self.dir) {
-                let _ = d.sync_all();
-            }
-            Ok(())
-        };
-        write().map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            io_err(&tmp, e)
-        })
-    }
-
-    /// Reads and checks record `id`: magic, header, id, payload length and hash.
-    fn read_record(&self, id: &str) -> Result<(ObjectMeta, Vec<u8>), StoreError> {
-        let path = self.path(id);
-        let bad = |reason: String| StoreError::Corrupted {
-            id: id.to_string(),
-            path: path.display().to_string(),
-            reason,
-        };
-        if !is_id(id) {
-            return Err(bad("the file name is not a content id".into()));
-        }
-        let data = std::fs::read(&path).map_err(|e| io_err(&path, e))?;
-        let rest = data
-            .strip_prefix(MAGIC)
-            .ok_or_else(|| bad("no record header (magic line missing)".into()))?;
-        let nl = rest
-            .iter()
-            .position(|&b| b == b'\n')
-            .ok_or_else(|| bad("header line is cut short".into()))?;
-        let meta: ObjectMeta = serde_json::from_slice(&rest[..nl])
-            .map_err(|e| bad(format!("header is not valid JSON: {e}")))?;
-        let payload = &rest[nl + 1..];
-        if meta.id != id {
-            return Err(bad(format!("header names id {:?}", meta.id)));
-        }
-        let want: usize = meta.files.iter().map(|f| f.len).sum();
-        if payload.len() != want {
-            return Err(bad(format!(
-                "payload has {} bytes, the header says {want} (a partial write?)",
-                payload.len()
-            )));
-        }
-        let got = sha256(payload);
-        if got != meta.payload_sha256 {
-            return Err(bad(format!(
-                "payload hash mismatch: stored {}, computed {got}",
-                meta.payload_sha256
-            )));
-        }
-        Ok((meta, payload.to_vec()))
+        record::record_path(&self.dir, id)
     }
 
     /// Re-derives the prepared object from a record and checks it hashes to its id.
@@ -539,27 +407,6 @@ fn prepare(upload: &Upload, limits: &Limits) -> Result<PreparedObject, LoadError
             &upload.name,
         ),
     }
-}
-
-fn split(meta: &ObjectMeta, payload: &[u8]) -> Vec<(String, Vec<u8>)> {
-    let mut at = 0;
-    meta.files
-        .iter()
-        .map(|f| {
-            let end = (at + f.len).min(payload.len());
-            let part = (f.path.clone(), payload[at.min(end)..end].to_vec());
-            at = end;
-            part
-        })
-        .collect()
-}
-
-/// Content ids are 32 lowercase hex digits (so an id can never name another path).
-fn is_id(id: &str) -> bool {
-    id.len() == 32
-        && id
-            .bytes()
-            .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
 }
 
 fn clone_err(e: &StoreError) -> StoreError {

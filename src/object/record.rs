@@ -1,0 +1,157 @@
+//! The on-disk record of a stored object: a magic line, one JSON header line
+//! ([`ObjectMeta`]) and the payload (the original upload bytes, concatenated in
+//! the header's file order). Written to a temp file, synced, then renamed.
+
+use super::store::StoreError;
+use super::units::Units;
+use sha2::{Digest, Sha256};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+pub(super) const MAGIC: &[u8] = b"GRASPD-OBJECT 1\n";
+pub(super) const EXT: &str = "gobj";
+pub(super) const TMP_PREFIX: &str = ".tmp-";
+
+/// One stored file of a record.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StoredFile {
+    pub path: String,
+    pub len: usize,
+    pub sha256: String,
+}
+
+/// The header of a stored record, as listed.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ObjectMeta {
+    pub id: String,
+    pub name: String,
+    /// "stl", "obj", "ply" or "urdf".
+    pub format: String,
+    pub units: Units,
+    pub mass: Option<f64>,
+    pub com: Option<[f64; 3]>,
+    pub urdf_path: Option<String>,
+    pub triangle_count: usize,
+    pub files: Vec<StoredFile>,
+    pub payload_sha256: String,
+    /// Seconds since the Unix epoch.
+    pub created: u64,
+}
+
+/// The record file of `id` in `dir`.
+pub(super) fn record_path(dir: &Path, id: &str) -> PathBuf {
+    dir.join(format!("{id}.{EXT}"))
+}
+
+fn io_err(path: &Path, e: std::io::Error) -> StoreError {
+    StoreError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+pub(super) fn write_record(
+    dir: &Path,
+    seq: u64,
+    meta: &ObjectMeta,
+    body: &[u8],
+) -> Result<(), StoreError> {
+    let tmp = dir.join(format!(
+        "{TMP_PREFIX}{}-{seq}-{}",
+        std::process::id(),
+        meta.id
+    ));
+    let header = serde_json::to_vec(meta).map_err(|e| StoreError::Io {
+        path: tmp.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let write = || -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(MAGIC)?;
+        f.write_all(&header)?;
+        f.write_all(b"\n")?;
+        f.write_all(body)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, record_path(dir, &meta.id))?;
+        // Make the rename itself durable.
+        if let Ok(d) = std::fs::File::open(dir) {
+            let _ = d.sync_all();
+        }
+        Ok(())
+    };
+    write().map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io_err(&tmp, e)
+    })
+}
+
+/// Reads and checks record `id`: magic, header, id, payload length and hash.
+pub(super) fn read_record(dir: &Path, id: &str) -> Result<(ObjectMeta, Vec<u8>), StoreError> {
+    let path = record_path(dir, id);
+    let bad = |reason: String| StoreError::Corrupted {
+        id: id.to_string(),
+        path: path.display().to_string(),
+        reason,
+    };
+    if !is_id(id) {
+        return Err(bad("the file name is not a content id".into()));
+    }
+    let data = std::fs::read(&path).map_err(|e| io_err(&path, e))?;
+    let rest = data
+        .strip_prefix(MAGIC)
+        .ok_or_else(|| bad("no record header (magic line missing)".into()))?;
+    let nl = rest
+        .iter()
+        .position(|&b| b == b'\n')
+        .ok_or_else(|| bad("header line is cut short".into()))?;
+    let meta: ObjectMeta = serde_json::from_slice(&rest[..nl])
+        .map_err(|e| bad(format!("header is not valid JSON: {e}")))?;
+    let payload = &rest[nl + 1..];
+    if meta.id != id {
+        return Err(bad(format!("header names id {:?}", meta.id)));
+    }
+    let want: usize = meta.files.iter().map(|f| f.len).sum();
+    if payload.len() != want {
+        return Err(bad(format!(
+            "payload has {} bytes, the header says {want} (a partial write?)",
+            payload.len()
+        )));
+    }
+    let got = sha256(payload);
+    if got != meta.payload_sha256 {
+        return Err(bad(format!(
+            "payload hash mismatch: stored {}, computed {got}",
+            meta.payload_sha256
+        )));
+    }
+    Ok((meta, payload.to_vec()))
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+pub(super) fn sha256(bytes: &[u8]) -> String {
+    hex(&Sha256::digest(bytes))
+}
+
+pub(super) fn split(meta: &ObjectMeta, payload: &[u8]) -> Vec<(String, Vec<u8>)> {
+    let mut at = 0;
+    meta.files
+        .iter()
+        .map(|f| {
+            let end = (at + f.len).min(payload.len());
+            let part = (f.path.clone(), payload[at.min(end)..end].to_vec());
+            at = end;
+            part
+        })
+        .collect()
+}
+
+/// Content ids are 32 lowercase hex digits (so an id can never name another path).
+pub(super) fn is_id(id: &str) -> bool {
+    id.len() == 32
+        && id
+            .bytes()
+            .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+}
