@@ -120,3 +120,29 @@ fn unit_sphere_is_radius_one_at_the_origin() {
     }
     assert!(s.com.unwrap().norm() < 1e-9);
 }
+
+#[test]
+fn benchmark_generators_give_closed_spheres() {
+    let (v, f) = builtin::icosphere(3);
+    assert_eq!(f.len(), 20 * 4usize.pow(3));
+    let ico = graspd::object::load_triangles(v, f, Units::M, &Limits::default(), "ico").unwrap();
+    assert!(ico.report.watertight && ico.report.flipped == 0);
+    assert!((ico.report.volume.unwrap() - 4.0 / 3.0 * std::f64::consts::PI).abs() < 0.1);
+    // About 40k triangles for the search benchmarks: 2 * 200 * 99.
+    let uv = builtin::uv_sphere(0.05, 100, 200);
+    assert_eq!(uv.triangles.len(), 39_600);
+    let uv = graspd::object::load_triangles(
+        uv.vertices,
+        uv.triangles,
+        Units::M,
+        &Limits::default(),
+        "uv",
+    )
+    .unwrap();
+    assert!(
+        uv.report.watertight && uv.report.flipped == 0,
+        "{:?}",
+        uv.report
+    );
+    assert_eq!(builtin::octasphere(1.0, 112).triangles.len(), 100_352);
+}

@@ -22,6 +22,24 @@ pub fn load_mesh(
     prepare(scale(raw, units), units, warnings, name, None, None)
 }
 
+/// Loads a mesh given as arrays (coordinates in `units`), e.g. from a generator:
+/// the same checks, cleaning and preparation as a file.
+pub fn load_triangles(
+    vertices: Vec<[f64; 3]>,
+    triangles: Vec<[u32; 3]>,
+    units: Units,
+    limits: &Limits,
+    name: &str,
+) -> Result<PreparedObject, LoadError> {
+    super::formats::check_triangle_limit(triangles.len(), limits)?;
+    let raw = RawMesh {
+        vertices,
+        triangles,
+    };
+    raw.check()?;
+    prepare(scale(raw, units), units, Vec::new(), name, None, None)
+}
+
 /// Converts `raw` from `units` to metres.
 pub fn scale(mut raw: RawMesh, units: Units) -> RawMesh {
     if units != Units::M {

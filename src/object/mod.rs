@@ -8,7 +8,7 @@
 //! - [`SurfacePoint`].
 //! - `builtin::get(name_without_prefix) -> Option<Arc<PreparedObject>>`, `builtin::NAMES`,
 //!   `builtin::icosphere`, `builtin::uv_sphere`.
-//! - [`load_mesh`], [`load_urdf_bundle`], [`MeshFormat`], [`Units`], [`Limits`], [`LoadError`].
+//! - [`load_mesh`], [`load_urdf_bundle`], [`load_triangles`], [`MeshFormat`], [`Units`], [`Limits`], [`LoadError`].
 //! - `store::ObjectStore` (open, put, get, list, delete).
 
 pub mod builtin;
@@ -31,7 +31,7 @@ pub mod urdf;
 
 pub use error::{LoadError, LoadErrorKind};
 pub use formats::MeshFormat;
-pub use load::load_mesh;
+pub use load::{load_mesh, load_triangles};
 pub use prepared::{PreparedObject, SurfacePoint};
 pub use report::ValidationReport;
 pub use units::Units;

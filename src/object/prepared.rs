@@ -71,21 +71,29 @@ impl PreparedObject {
             .iter()
             .map(|v| Vec3::new(v[0], v[1], v[2]))
             .collect();
-        let normals = Normals::new(&verts, &mesh.triangles);
-        let area = normals.area.iter().sum();
-        let sampler = AliasTable::new(&normals.area);
         let (lo, hi) = (Vec3::from(report.bbox_min), Vec3::from(report.bbox_max));
         let centre = (lo + hi) / 2.0;
-        let radius = verts
-            .iter()
-            .map(|v| (v - centre).norm())
-            .fold(0.0, f64::max);
-        let tri = TriMesh::new(verts.iter().map(to_d).collect(), mesh.triangles).map_err(|e| {
+        // The BVH build is the largest single cost: run it beside the normals and sampler.
+        let dverts: Vec<DVec3> = verts.iter().map(to_d).collect();
+        let ((normals, sampler, radius), tri) = rayon::join(
+            || {
+                let normals = Normals::new(&verts, &mesh.triangles);
+                let sampler = AliasTable::new(&normals.area);
+                let radius = verts
+                    .iter()
+                    .map(|v| (v - centre).norm())
+                    .fold(0.0, f64::max);
+                (normals, sampler, radius)
+            },
+            || TriMesh::new(dverts, mesh.triangles.clone()),
+        );
+        let tri = tri.map_err(|e| {
             LoadError::new(
                 LoadErrorKind::AllDegenerate,
                 format!("no triangles left: {e}"),
             )
         })?;
+        let area = normals.area.iter().sum();
         let mut obj = PreparedObject {
             id: String::new(),
             name: name.to_string(),

@@ -121,13 +121,14 @@ fn load_robot(
             };
         for (origin, geometry, what, i) in geoms {
             let at = format!("link {:?} {what} {}", link.name, i + 1);
-            let mut part = geometry_mesh(bundle, base, geometry, units, limits).map_err(|e| {
-                let inner = e.location.clone();
-                e.at(match inner {
-                    Some(l) => format!("{at}, {l}"),
-                    None => at.clone(),
-                })
-            })?;
+            let mut part = geometry_mesh(bundle, base, geometry, units, limits, &mut warnings)
+                .map_err(|e| {
+                    let inner = e.location.clone();
+                    e.at(match inner {
+                        Some(l) => format!("{at}, {l}"),
+                        None => at.clone(),
+                    })
+                })?;
             let iso = pose * isometry(origin).map_err(|e| e.at(at.clone()))?;
             for v in &mut part.vertices {
                 let p = iso * Point3::new(v[0], v[1], v[2]);
@@ -329,6 +330,7 @@ fn geometry_mesh(
     g: &urdf_rs::Geometry,
     units: Units,
     limits: &Limits,
+    warnings: &mut Vec<String>,
 ) -> Result<RawMesh, LoadError> {
     let positive = |what: &str, xs: &[f64]| {
         if xs.iter().all(|x| x.is_finite() && *x > 0.0) {
@@ -368,9 +370,10 @@ fn geometry_mesh(
                 ));
             }
             let format = MeshFormat::from_path(&path)?;
-            let (raw, _) = format
+            let (raw, file_warnings) = format
                 .parse(bytes, limits)
                 .map_err(|e| e.in_file(path.clone()))?;
+            warnings.extend(file_warnings.into_iter().map(|w| format!("{path}: {w}")));
             raw.check().map_err(|e| e.in_file(path.clone()))?;
             let mut raw = load::scale(raw, units);
             for v in &mut raw.vertices {
