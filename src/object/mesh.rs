@@ -121,9 +121,12 @@ impl RawMesh {
 
     /// Cleans the mesh (see the module doc). Fails only when no triangle is left.
     pub fn clean(mut self) -> Result<(RawMesh, CleanStats), LoadError> {
-        let mut stats = CleanStats::default();
-        stats.duplicates_merged = self.merge_duplicates();
-        stats.degenerate_removed = self.drop_degenerate();
+        let duplicates_merged = self.merge_duplicates();
+        let mut stats = CleanStats {
+            duplicates_merged,
+            degenerate_removed: self.drop_degenerate(),
+            ..CleanStats::default()
+        };
         if self.triangles.is_empty() {
             return Err(LoadError::new(
                 LoadErrorKind::AllDegenerate,

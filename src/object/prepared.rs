@@ -224,7 +224,7 @@ impl PreparedObject {
     /// `|dir|`), from either side; the normal is always the outward one.
     pub fn cast_ray(&self, origin: &Vec3, dir: &Vec3, max_t: Real) -> Option<SurfacePoint> {
         let finite = origin.iter().chain(dir.iter()).all(|x| x.is_finite());
-        if !finite || dir.norm_squared() == 0.0 || !(max_t >= 0.0) {
+        if !finite || dir.norm_squared() == 0.0 || max_t.is_nan() || max_t < 0.0 {
             return None;
         }
         let ray = Ray::new(to_d(origin), to_d(dir));
@@ -308,7 +308,7 @@ impl PreparedObject {
         let (d11, d12, d22) = (e1.dot(&e1), e1.dot(&e2), e2.dot(&e2));
         let (d1, d2) = (d.dot(&e1), d.dot(&e2));
         let den = d11 * d22 - d12 * d12;
-        if !(den > 0.0) {
+        if den.is_nan() || den <= 0.0 {
             return [1.0 / 3.0; 3];
         }
         let v = ((d22 * d1 - d12 * d2) / den).clamp(0.0, 1.0);

@@ -90,7 +90,7 @@ pub fn check_extent(extent_m: f64, declared: Units) -> Result<(), LoadError> {
             )
         })
         .unwrap_or_default();
-    if !(extent_m >= MIN_EXTENT) {
+    if extent_m.is_nan() || extent_m < MIN_EXTENT {
         return Err(LoadError::new(
             LoadErrorKind::TooSmall,
             format!(

@@ -25,7 +25,6 @@ pub fn parse(bytes: &[u8]) -> Result<RawMesh, LoadError> {
         single_index: false,
         ignore_points: true,
         ignore_lines: true,
-        ..Default::default()
     };
     let (models, _materials) = tobj::load_obj_buf(&mut Cursor::new(bytes), &options, |_| {
         Err(tobj::LoadError::OpenFileFailed)
