@@ -126,3 +126,13 @@ fn format_names_parse_and_list_the_supported_ones() {
     assert_eq!(e.kind, graspd::object::LoadErrorKind::UnsupportedFormat);
     assert!(e.to_string().contains("stl, obj, ply"), "{e}");
 }
+
+#[test]
+fn obj_with_materials_groups_and_negative_indices_loads() {
+    // A material library that is not uploaded is ignored; groups are merged; negative
+    // (relative) indices resolve against the vertices seen so far.
+    let text = "mtllib missing.mtl\no a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nusemtl red\ng one\nf 1 3 2\nf 1 2 4\ng two\nf -4 -1 -2\nf 2 3 4\n";
+    let o = load(text.as_bytes(), MeshFormat::Obj, Units::M);
+    assert!(o.report.watertight, "{:?}", o.report);
+    assert!((o.report.volume.unwrap() - 1.0 / 6.0).abs() < 1e-15);
+}
