@@ -6,7 +6,6 @@ use super::error::LoadError;
 use super::formats::MeshFormat;
 use super::mesh::RawMesh;
 use super::prepared::PreparedObject;
-use super::report::ValidationReport;
 use super::units::{self, Units};
 use crate::force::{Real, Vec3};
 
@@ -61,10 +60,9 @@ pub fn prepare(
     com: Option<Vec3>,
 ) -> Result<PreparedObject, LoadError> {
     raw.check()?;
-    let (mesh, stats) = raw.clean()?;
+    let (mesh, stats) = raw.clean_geometry()?;
     let extent = mesh.extent();
     units::check_extent(extent, units)?;
     warnings.extend(units::units_warning(extent, units));
-    let report = ValidationReport::build(&mesh, &stats, units, warnings);
-    PreparedObject::build(name, mesh, report, mass, com)
+    PreparedObject::build(name, mesh, stats, units, warnings, mass, com)
 }

@@ -120,7 +120,16 @@ impl RawMesh {
     }
 
     /// Cleans the mesh (see the module doc). Fails only when no triangle is left.
-    pub fn clean(mut self) -> Result<(RawMesh, CleanStats), LoadError> {
+    pub fn clean(self) -> Result<(RawMesh, CleanStats), LoadError> {
+        let (mut mesh, mut stats) = self.clean_geometry()?;
+        mesh.orient(&mut stats);
+        Ok((mesh, stats))
+    }
+
+    /// The first half of [`clean`](Self::clean): merges duplicates, drops degenerate
+    /// triangles and unused vertices. The triangle set is then final (orientation
+    /// only reorders corners), so the BVH can be built while the faces are oriented.
+    pub fn clean_geometry(mut self) -> Result<(RawMesh, CleanStats), LoadError> {
         let duplicates_merged = self.merge_duplicates();
         let mut stats = CleanStats {
             duplicates_merged,
@@ -137,7 +146,6 @@ impl RawMesh {
             ));
         }
         stats.unused_vertices_removed = self.drop_unused();
-        self.orient(&mut stats);
         Ok((self, stats))
     }
 

@@ -7,9 +7,10 @@ use super::mesh::{CleanStats, RawMesh, cross, dot, sub};
 const NONE: u32 = u32::MAX;
 
 impl RawMesh {
-    /// Classifies edges, orients each edge-connected piece consistently, then
+    /// The second half of cleaning (after [`clean_geometry`](Self::clean_geometry)):
+    /// classifies edges, orients each edge-connected piece consistently, then
     /// turns every closed piece outward (inward for cavities inside another piece).
-    pub(super) fn orient(&mut self, stats: &mut CleanStats) {
+    pub fn orient(&mut self, stats: &mut CleanStats) {
         let n = self.triangles.len();
         let tris = &self.triangles;
         // Half-edges bucketed by their smaller vertex (a counting sort: vertex ids are

@@ -3,10 +3,11 @@
 //! the evaluate endpoint need. Immutable once built; share it behind an `Arc`.
 
 use super::error::{LoadError, LoadErrorKind};
-use super::mesh::RawMesh;
+use super::mesh::{CleanStats, RawMesh};
 use super::normals::Normals;
 use super::report::ValidationReport;
 use super::sampler::AliasTable;
+use super::units::Units;
 use crate::force::{Real, Vec3};
 use parry3d_f64::math::Vector as DVec3;
 use parry3d_f64::query::{PointQueryWithLocation, Ray, RayCast};
@@ -39,7 +40,14 @@ pub struct PreparedObject {
     pub com: Option<Vec3>,
     /// What loading found and changed.
     pub report: ValidationReport,
+    /// BVH-backed queries. Its corner order may differ from `triangles` (it is
+    /// built before orientation), so only its triangle ids and points are used.
     mesh: TriMesh,
+    vertices: Vec<Vec3>,
+    /// Oriented outward.
+    triangles: Vec<[u32; 3]>,
+    /// SHA-256 of the canonical mesh (vertex bits and oriented indices).
+    mesh_digest: [u8; 32],
     normals: Normals,
     sampler: AliasTable,
     area: Real,
@@ -57,35 +65,46 @@ fn to_n(v: DVec3) -> Vec3 {
 }
 
 impl PreparedObject {
-    /// Builds the queries over a cleaned mesh in metres. `mass`/`com` override
-    /// what the mesh gives; the COM defaults to the volume centroid of a closed mesh.
+    /// Builds the object from a mesh in metres after
+    /// [`RawMesh::clean_geometry`]: orients it, reports on it and prepares the
+    /// queries. The BVH (the largest cost) is built in parallel with the rest.
+    /// `mass`/`com` override what the mesh gives; the COM defaults to the volume
+    /// centroid of a closed mesh.
     pub fn build(
         name: &str,
-        mesh: RawMesh,
-        report: ValidationReport,
+        mut mesh: RawMesh,
+        mut stats: CleanStats,
+        units: Units,
+        warnings: Vec<String>,
         mass: Option<Real>,
         com: Option<Vec3>,
     ) -> Result<Self, LoadError> {
-        let verts: Vec<Vec3> = mesh
+        let dverts: Vec<DVec3> = mesh
             .vertices
             .iter()
-            .map(|v| Vec3::new(v[0], v[1], v[2]))
+            .map(|v| DVec3::new(v[0], v[1], v[2]))
             .collect();
-        let (lo, hi) = (Vec3::from(report.bbox_min), Vec3::from(report.bbox_max));
-        let centre = (lo + hi) / 2.0;
-        // The BVH build is the largest single cost: run it beside the normals and sampler.
-        let dverts: Vec<DVec3> = verts.iter().map(to_d).collect();
-        let ((normals, sampler, radius), tri) = rayon::join(
+        let bvh_triangles = mesh.triangles.clone();
+        let (tri, (report, vertices, normals, sampler, radius, mesh_digest)) = rayon::join(
+            || TriMesh::new(dverts, bvh_triangles),
             || {
-                let normals = Normals::new(&verts, &mesh.triangles);
+                mesh.orient(&mut stats);
+                let report = ValidationReport::build(&mesh, &stats, units, warnings);
+                let vertices: Vec<Vec3> = mesh
+                    .vertices
+                    .iter()
+                    .map(|v| Vec3::new(v[0], v[1], v[2]))
+                    .collect();
+                let normals = Normals::new(&vertices, &mesh.triangles);
                 let sampler = AliasTable::new(&normals.area);
-                let radius = verts
+                let centre = (Vec3::from(report.bbox_min) + Vec3::from(report.bbox_max)) / 2.0;
+                let radius = vertices
                     .iter()
                     .map(|v| (v - centre).norm())
                     .fold(0.0, f64::max);
-                (normals, sampler, radius)
+                let digest = mesh_digest(&mesh);
+                (report, vertices, normals, sampler, radius, digest)
             },
-            || TriMesh::new(dverts, mesh.triangles.clone()),
         );
         let tri = tri.map_err(|e| {
             LoadError::new(
@@ -94,6 +113,7 @@ impl PreparedObject {
             )
         })?;
         let area = normals.area.iter().sum();
+        let aabb = (Vec3::from(report.bbox_min), Vec3::from(report.bbox_max));
         let mut obj = PreparedObject {
             id: String::new(),
             name: name.to_string(),
@@ -101,10 +121,13 @@ impl PreparedObject {
             com: report.volume_centroid.map(Vec3::from),
             report,
             mesh: tri,
+            vertices,
+            triangles: mesh.triangles,
+            mesh_digest,
             normals,
             sampler,
             area,
-            aabb: (lo, hi),
+            aabb,
             radius,
         };
         obj.set_mass_properties(mass, com)?;
@@ -142,27 +165,14 @@ impl PreparedObject {
         Ok(())
     }
 
-    /// The content address: SHA-256 over the canonical mesh (vertex bits and
-    /// indices after cleaning, in metres), the name, the mass and the COM.
+    /// The content address: SHA-256 over the name, the canonical mesh's digest
+    /// (vertex bits and oriented indices after cleaning, in metres), the mass and the COM.
     pub fn content_id(&self) -> String {
         let mut h = Sha256::new();
-        h.update(b"graspd-object-v1\0");
+        h.update(b"graspd-object-v2\0");
         h.update((self.name.len() as u64).to_le_bytes());
         h.update(self.name.as_bytes());
-        let mut buf =
-            Vec::with_capacity(24 * self.mesh.vertices().len() + 12 * self.triangle_count());
-        for v in self.mesh.vertices() {
-            for x in [v.x, v.y, v.z] {
-                buf.extend_from_slice(&x.to_le_bytes());
-            }
-        }
-        for t in self.mesh.indices() {
-            for i in t {
-                buf.extend_from_slice(&i.to_le_bytes());
-            }
-        }
-        h.update((self.mesh.vertices().len() as u64).to_le_bytes());
-        h.update(&buf);
+        h.update(self.mesh_digest);
         for x in self
             .mass
             .into_iter()
@@ -205,14 +215,13 @@ impl PreparedObject {
         } else {
             (self.aabb.0 + self.aabb.1) / 2.0
         };
-        let (proj, (tri, loc)) = self
+        let (proj, (tri, _)) = self
             .mesh
             .project_local_point_and_get_location(to_d(&p), false);
         let f = (tri as usize).min(self.triangle_count() - 1);
         let position = to_n(proj.point);
-        let bary = loc
-            .barycentric_coordinates()
-            .unwrap_or_else(|| self.barycentric(f, &position));
+        // Our own corner order (the BVH mesh's may differ), so barycentrics are ours too.
+        let bary = self.barycentric(f, &position);
         SurfacePoint {
             position,
             normal: self.normal_at(f, bary),
@@ -276,22 +285,23 @@ impl PreparedObject {
         ((face as usize) < self.triangle_count()).then(|| self.normal_at(face as usize, bary))
     }
 
-    /// Vertices (m) and triangles of the cleaned mesh.
-    pub fn mesh(&self) -> (&[DVec3], &[[u32; 3]]) {
-        (self.mesh.vertices(), self.mesh.indices())
+    /// Vertices (m) and outward-oriented triangles of the cleaned mesh.
+    pub fn mesh(&self) -> (&[Vec3], &[[u32; 3]]) {
+        (&self.vertices, &self.triangles)
     }
 
     /// Approximate heap bytes held (the store's cache budget counts these).
     pub fn memory_bytes(&self) -> usize {
         std::mem::size_of::<Self>()
             + self.mesh.heap_memory_size()
+            + self.vertices.capacity() * 24
+            + self.triangles.capacity() * 12
             + self.normals.heap_bytes()
             + self.sampler.heap_bytes()
     }
 
     fn corners(&self, f: usize) -> [Vec3; 3] {
-        let t = self.mesh.indices()[f];
-        t.map(|i| to_n(self.mesh.vertices()[i as usize]))
+        self.triangles[f].map(|i| self.vertices[i as usize])
     }
 
     fn normal_at(&self, f: usize, bary: [Real; 3]) -> Vec3 {
@@ -315,6 +325,23 @@ impl PreparedObject {
         let w = ((d11 * d2 - d12 * d1) / den).clamp(0.0, 1.0 - v);
         [1.0 - v - w, v, w]
     }
+}
+
+/// SHA-256 of a mesh's vertex bits and indices.
+fn mesh_digest(mesh: &RawMesh) -> [u8; 32] {
+    let mut buf = Vec::with_capacity(8 + 24 * mesh.vertices.len() + 12 * mesh.triangles.len());
+    buf.extend_from_slice(&(mesh.vertices.len() as u64).to_le_bytes());
+    for v in &mesh.vertices {
+        for x in v {
+            buf.extend_from_slice(&x.to_le_bytes());
+        }
+    }
+    for t in &mesh.triangles {
+        for i in t {
+            buf.extend_from_slice(&i.to_le_bytes());
+        }
+    }
+    Sha256::digest(&buf).into()
 }
 
 impl std::fmt::Debug for PreparedObject {
