@@ -1,6 +1,7 @@
 //! Object benchmarks: load a 100k-triangle binary STL (parse, validate, clean,
 //! prepare with BVH), sample 10k surface points, one closest-point projection
-//! and one ray cast on that mesh. Run with `cargo bench --bench object`.
+//! (near the surface, as contact points are, and far from it) and one ray cast
+//! on that mesh. Run with `cargo bench --bench object`.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use graspd::force::Vec3;
@@ -54,21 +55,30 @@ fn bench(c: &mut Criterion) {
         b.iter(|| obj.sample_surface(black_box(10_000), &mut rng))
     });
 
-    // Query points 0-20% off the surface, inside and out, cycled.
+    // Query points: contact points as users give them (within 1% of the radius,
+    // 0.5 mm, of the surface) and far ones (up to 20%, 10 mm, inside and out), cycled.
     let mut rng = ChaCha8Rng::seed_from_u64(2);
-    let points: Vec<Vec3> = (0..1024)
-        .map(|_| {
-            let p = obj.sample_point(&mut rng);
-            p.position * rng.random_range(0.8..1.2)
-        })
-        .collect();
-    c.bench_function("object/project_100k", |b| {
-        let mut i = 0;
-        b.iter(|| {
-            i = (i + 1) % points.len();
-            obj.project(black_box(&points[i]))
-        })
-    });
+    let mut around = |spread: f64| -> Vec<Vec3> {
+        (0..1024)
+            .map(|_| {
+                obj.sample_point(&mut rng).position * rng.random_range(1.0 - spread..1.0 + spread)
+            })
+            .collect()
+    };
+    let near = around(0.01);
+    let points = around(0.2);
+    for (name, pts) in [
+        ("object/project_100k", &near),
+        ("object/project_100k_far", &points),
+    ] {
+        c.bench_function(name, |b| {
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) % pts.len();
+                obj.project(black_box(&pts[i]))
+            })
+        });
+    }
 
     c.bench_function("object/cast_ray_100k", |b| {
         let mut i = 0;

@@ -216,3 +216,28 @@ proptest! {
         prop_assert!(hit.position.dot(&dir) > 0.99 && hit.normal.dot(&dir) > 0.999);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// The BVH projection finds the true closest point: brute force over every
+    /// triangle with parry's own triangle projection agrees (on the non-convex mug).
+    #[test]
+    fn projection_matches_brute_force(x in -0.08..0.12f64, y in -0.06..0.06f64, z in -0.07..0.07f64) {
+        use parry3d_f64::query::PointQuery;
+        let mug = builtin::get("mug").unwrap();
+        let p = Vec3::new(x, y, z);
+        let q = mug.project(&p);
+        let (v, t) = mug.mesh();
+        let d = |a: &Vec3| parry3d_f64::math::Vector::new(a.x, a.y, a.z);
+        let best = t
+            .iter()
+            .map(|t| {
+                let tri = parry3d_f64::shape::Triangle::new(d(&v[t[0] as usize]), d(&v[t[1] as usize]), d(&v[t[2] as usize]));
+                (tri.project_local_point(d(&p), false).point - d(&p)).length()
+            })
+            .fold(f64::INFINITY, f64::min);
+        prop_assert!(((q.position - p).norm() - best).abs() < 1e-12, "{} vs {best}", (q.position - p).norm());
+        prop_assert!((q.normal.norm() - 1.0).abs() < 1e-12);
+    }
+}

@@ -15,6 +15,7 @@ pub mod builtin;
 pub mod bundle;
 mod cache;
 pub mod error;
+mod faces;
 pub mod formats;
 mod load;
 pub mod mesh;

@@ -3,6 +3,7 @@
 //! the evaluate endpoint need. Immutable once built; share it behind an `Arc`.
 
 use super::error::{LoadError, LoadErrorKind};
+use super::faces::{Face, box_distance_squared};
 use super::mesh::{CleanStats, RawMesh};
 use super::normals::Normals;
 use super::report::ValidationReport;
@@ -10,7 +11,7 @@ use super::sampler::AliasTable;
 use super::units::Units;
 use crate::force::{Real, Vec3};
 use parry3d_f64::math::Vector as DVec3;
-use parry3d_f64::query::{PointQueryWithLocation, Ray, RayCast};
+use parry3d_f64::query::{Ray, RayCast};
 use parry3d_f64::shape::TriMesh;
 use rand::{Rng, RngExt};
 use sha2::{Digest, Sha256};
@@ -48,6 +49,8 @@ pub struct PreparedObject {
     triangles: Vec<[u32; 3]>,
     /// SHA-256 of the canonical mesh (vertex bits and oriented indices).
     mesh_digest: [u8; 32],
+    /// Packed per-face data for sampling and closest-point queries.
+    faces: Vec<Face>,
     normals: Normals,
     sampler: AliasTable,
     area: Real,
@@ -85,7 +88,7 @@ impl PreparedObject {
             .map(|v| DVec3::new(v[0], v[1], v[2]))
             .collect();
         let bvh_triangles = mesh.triangles.clone();
-        let (tri, (report, vertices, normals, sampler, radius, mesh_digest)) = rayon::join(
+        let (tri, (report, vertices, faces, normals, sampler, radius, mesh_digest)) = rayon::join(
             || TriMesh::new(dverts, bvh_triangles),
             || {
                 mesh.orient(&mut stats);
@@ -95,7 +98,14 @@ impl PreparedObject {
                     .iter()
                     .map(|v| Vec3::new(v[0], v[1], v[2]))
                     .collect();
-                let normals = Normals::new(&vertices, &mesh.triangles);
+                let mut normals = Normals::new(&vertices, &mesh.triangles);
+                let corners = std::mem::take(&mut normals.corner);
+                let faces: Vec<Face> = mesh
+                    .triangles
+                    .iter()
+                    .zip(corners)
+                    .map(|(t, n)| Face::new(&vertices, *t, n))
+                    .collect();
                 let sampler = AliasTable::new(&normals.area);
                 let centre = (Vec3::from(report.bbox_min) + Vec3::from(report.bbox_max)) / 2.0;
                 let radius = vertices
@@ -103,7 +113,7 @@ impl PreparedObject {
                     .map(|v| (v - centre).norm())
                     .fold(0.0, f64::max);
                 let digest = mesh_digest(&mesh);
-                (report, vertices, normals, sampler, radius, digest)
+                (report, vertices, faces, normals, sampler, radius, digest)
             },
         );
         let tri = tri.map_err(|e| {
@@ -124,6 +134,7 @@ impl PreparedObject {
             vertices,
             triangles: mesh.triangles,
             mesh_digest,
+            faces,
             normals,
             sampler,
             area,
@@ -198,11 +209,12 @@ impl PreparedObject {
         if u + v > 1.0 {
             (u, v) = (1.0 - u, 1.0 - v);
         }
-        let bary = [1.0 - u - v, u, v];
-        let [a, b, c] = self.corners(f);
+        let face = &self.faces[f];
         SurfacePoint {
-            position: a * bary[0] + b * bary[1] + c * bary[2],
-            normal: self.normal_at(f, bary),
+            position: to_n(face.point(u, v)),
+            normal: face
+                .normal([1.0 - u - v, u, v])
+                .unwrap_or_else(|| self.normals.face[f]),
             face: f as u32,
         }
     }
@@ -215,15 +227,24 @@ impl PreparedObject {
         } else {
             (self.aabb.0 + self.aabb.1) / 2.0
         };
-        let (proj, (tri, _)) = self
-            .mesh
-            .project_local_point_and_get_location(to_d(&p), false);
-        let f = (tri as usize).min(self.triangle_count() - 1);
-        let position = to_n(proj.point);
-        // Our own corner order (the BVH mesh's may differ), so barycentrics are ours too.
-        let bary = self.barycentric(f, &position);
+        // Parry's BVH, with our leaf test: squared distances throughout (no square
+        // roots) and barycentrics in our own (oriented) corner order.
+        let q = to_d(&p);
+        let best = self.mesh.bvh().find_best(
+            f64::MAX,
+            |node, _| box_distance_squared(q, node.mins(), node.maxs()),
+            |leaf, _| {
+                let (d2, point, bary) = self.faces.get(leaf as usize)?.closest(q);
+                Some((d2, (point, bary)))
+            },
+        );
+        let (f, (position, bary)) = match best {
+            Some((f, (_, hit))) => (f as usize, hit),
+            // Unreachable for a non-empty mesh; answer with a vertex rather than panic.
+            None => (0, (self.faces[0].a, [1.0, 0.0, 0.0])),
+        };
         SurfacePoint {
-            position,
+            position: to_n(position),
             normal: self.normal_at(f, bary),
             face: f as u32,
         }
@@ -297,6 +318,7 @@ impl PreparedObject {
             + self.vertices.capacity() * 24
             + self.triangles.capacity() * 12
             + self.normals.heap_bytes()
+            + self.faces.capacity() * std::mem::size_of::<Face>()
             + self.sampler.heap_bytes()
     }
 
@@ -305,10 +327,7 @@ impl PreparedObject {
     }
 
     fn normal_at(&self, f: usize, bary: [Real; 3]) -> Vec3 {
-        let c = &self.normals.corner[f];
-        (c[0] * bary[0] + c[1] * bary[1] + c[2] * bary[2])
-            .try_normalize(1e-12)
-            .unwrap_or(self.normals.face[f])
+        self.faces[f].normal(bary).unwrap_or(self.normals.face[f])
     }
 
     /// Barycentric coordinates of `p` (assumed on the triangle's plane), clamped to it.

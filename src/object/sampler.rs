@@ -6,9 +6,8 @@ use rand::{Rng, RngExt};
 /// Area-proportional index sampler.
 #[derive(Clone, Debug)]
 pub struct AliasTable {
-    /// Probability of keeping bucket i (else take `alias[i]`).
-    prob: Vec<f64>,
-    alias: Vec<u32>,
+    /// Per bucket: the probability of keeping it, else its alias (one cache line).
+    buckets: Vec<(f64, u32)>,
 }
 
 impl AliasTable {
@@ -32,24 +31,27 @@ impl AliasTable {
         for i in small.into_iter().chain(large) {
             prob[i as usize] = 1.0;
         }
-        AliasTable { prob, alias }
+        AliasTable {
+            buckets: prob.into_iter().zip(alias).collect(),
+        }
     }
 
     /// Draws an index.
     #[inline]
     pub fn sample(&self, rng: &mut impl Rng) -> usize {
-        let n = self.prob.len() as u64;
+        let n = self.buckets.len() as u64;
         let i = ((rng.next_u64() as u128 * n as u128) >> 64) as usize;
-        if rng.random::<f64>() < self.prob[i] {
+        let (keep, alias) = self.buckets[i];
+        if rng.random::<f64>() < keep {
             i
         } else {
-            self.alias[i] as usize
+            alias as usize
         }
     }
 
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
-        self.prob.capacity() * 8 + self.alias.capacity() * 4
+        self.buckets.capacity() * 16
     }
 }
 
