@@ -139,9 +139,13 @@ impl RawMesh {
     }
 
     /// For each closed piece, how many other closed pieces contain it (ray parity).
-    /// Brute force, so only done for a few pieces; many pieces are taken as disjoint.
+    /// Brute force (7 probe rays per piece against every other piece), so only done
+    /// while that stays under ~50M ray-triangle tests; beyond, pieces count as disjoint.
     fn nesting_depth(&self, comp: &[u32], closed: &[u32]) -> Vec<usize> {
-        if closed.len() < 2 || closed.len() > 16 {
+        if closed.len() < 2
+            || closed.len() > 16
+            || 7 * closed.len() * self.triangles.len() > 50_000_000
+        {
             return vec![0; closed.len()];
         }
         let tri = |f: usize| self.triangles[f].map(|i| self.vertices[i as usize]);
