@@ -9,6 +9,7 @@ use std::hash::{BuildHasherDefault, Hasher};
 /// An indexed triangle mesh as read from a file (any units until scaled).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RawMesh {
+    /// Vertex coordinates.
     pub vertices: Vec<[f64; 3]>,
     /// Counter-clockwise seen from outside, when the file is well oriented.
     pub triangles: Vec<[u32; 3]>,

@@ -11,6 +11,8 @@
 //! - [`load_mesh`], [`load_urdf_bundle`], [`load_triangles`], [`MeshFormat`], [`Units`], [`Limits`], [`LoadError`].
 //! - `store::ObjectStore` (open, put, get, list, delete).
 
+#![warn(missing_docs)]
+
 pub mod builtin;
 pub mod bundle;
 mod cache;

@@ -23,7 +23,9 @@ use sha2::{Digest, Sha256};
 /// surface it is interpolated across the triangle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfacePoint {
+    /// The point (m, object frame).
     pub position: Vec3,
+    /// Unit outward normal there.
     pub normal: Vec3,
     /// Index of the triangle the point lies on.
     pub face: u32,
@@ -34,6 +36,7 @@ pub struct PreparedObject {
     /// Content address (hex SHA-256 prefix of the canonical mesh and parameters),
     /// or `builtin:NAME` for a built-in.
     pub id: String,
+    /// The name given at upload (or the built-in's).
     pub name: String,
     /// kg, from a URDF, the built-in's data or the upload; `None` when unknown.
     pub mass: Option<Real>,

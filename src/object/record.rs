@@ -15,24 +15,36 @@ pub(super) const TMP_PREFIX: &str = ".tmp-";
 /// One stored file of a record.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StoredFile {
+    /// Path inside the upload (`upload.stl` for a single mesh).
     pub path: String,
+    /// Bytes.
     pub len: usize,
+    /// Hex SHA-256 of the bytes.
     pub sha256: String,
 }
 
 /// The header of a stored record, as listed.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ObjectMeta {
+    /// Content id.
     pub id: String,
+    /// Upload name.
     pub name: String,
     /// "stl", "obj", "ply" or "urdf".
     pub format: String,
+    /// Declared units of the upload.
     pub units: Units,
+    /// Mass given with the upload (kg).
     pub mass: Option<f64>,
+    /// Centre of mass given with the upload (m).
     pub com: Option<[f64; 3]>,
+    /// The URDF to load in a bundle, when named.
     pub urdf_path: Option<String>,
+    /// Triangles after cleaning.
     pub triangle_count: usize,
+    /// The stored files, in payload order.
     pub files: Vec<StoredFile>,
+    /// Hex SHA-256 of the whole payload.
     pub payload_sha256: String,
     /// Seconds since the Unix epoch.
     pub created: u64,

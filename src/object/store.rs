@@ -28,10 +28,17 @@ use std::sync::{Arc, Mutex, RwLock};
 #[derive(Clone, Debug)]
 pub enum Source {
     /// One mesh file.
-    Mesh { format: MeshFormat, bytes: Vec<u8> },
+    Mesh {
+        /// Its format.
+        format: MeshFormat,
+        /// Its bytes.
+        bytes: Vec<u8>,
+    },
     /// A URDF with its mesh files (path -> bytes).
     Urdf {
+        /// Path -> bytes.
         files: BTreeMap<String, Vec<u8>>,
+        /// The URDF to load (else the only `.urdf`).
         urdf_path: Option<String>,
     },
 }
@@ -39,8 +46,11 @@ pub enum Source {
 /// An upload: the files and the parameters that go into the content id.
 #[derive(Clone, Debug)]
 pub struct Upload {
+    /// A label; part of the content id.
     pub name: String,
+    /// The files.
     pub source: Source,
+    /// Units of the mesh coordinates.
     pub units: Units,
     /// kg; overrides a URDF's.
     pub mass: Option<f64>,
@@ -60,13 +70,21 @@ pub enum StoreError {
     /// The stored record failed its integrity check; it is kept on disk but never served.
     #[error("object {id:?} is corrupted in {path}: {reason}; delete it and upload it again")]
     Corrupted {
+        /// The object.
         id: String,
+        /// Its record file.
         path: String,
+        /// What check failed.
         reason: String,
     },
     /// The data directory could not be read or written.
     #[error("store I/O on {path}: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// The file or directory.
+        path: String,
+        /// The OS error.
+        message: String,
+    },
 }
 
 fn io_err(path: &Path, e: std::io::Error) -> StoreError {
@@ -78,7 +96,9 @@ fn io_err(path: &Path, e: std::io::Error) -> StoreError {
 
 /// The result of a put.
 pub struct Put {
+    /// The prepared object.
     pub object: Arc<PreparedObject>,
+    /// Its stored header.
     pub meta: ObjectMeta,
     /// False when the same object was already stored (same id).
     pub created: bool,

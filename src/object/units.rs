@@ -11,10 +11,14 @@ use std::str::FromStr;
 )]
 #[serde(rename_all = "lowercase")]
 pub enum Units {
+    /// Metres (the default).
     #[default]
     M,
+    /// Centimetres.
     Cm,
+    /// Millimetres.
     Mm,
+    /// Inches.
     In,
 }
 
