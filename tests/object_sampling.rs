@@ -130,6 +130,10 @@ fn sampling_is_deterministic_per_seed() {
     let c = s.sample_surface(500, &mut ChaCha8Rng::seed_from_u64(10));
     assert_eq!(a, b);
     assert_ne!(a, c);
+    // The batch is the same stream as one point at a time.
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let one_by_one: Vec<_> = (0..500).map(|_| s.sample_point(&mut rng)).collect();
+    assert_eq!(a, one_by_one);
 }
 
 #[test]

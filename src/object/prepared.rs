@@ -199,19 +199,38 @@ impl PreparedObject {
         d[..16].iter().map(|b| format!("{b:02x}")).collect()
     }
 
-    /// Draws `n` area-uniform surface points with true outward normals.
+    /// Draws `n` area-uniform surface points with true outward normals: the same
+    /// points, in the same order, as `n` calls of [`sample_point`](Self::sample_point).
     pub fn sample_surface(&self, n: usize, rng: &mut impl Rng) -> Vec<SurfacePoint> {
-        (0..n).map(|_| self.sample_point(rng)).collect()
+        // Memory latency, not arithmetic, bounds sampling a large mesh. Drawing every
+        // random number first, then resolving the alias table, then reading the faces,
+        // each in its own pass, leaves the loads independent so their misses overlap.
+        let mut draws: Vec<(usize, f64, f64, f64)> = (0..n)
+            .map(|_| {
+                let (bucket, coin) = self.sampler.draw(rng);
+                let (u, v) = unit_triangle(rng);
+                (bucket, coin, u, v)
+            })
+            .collect();
+        for d in &mut draws {
+            d.0 = self.sampler.resolve(d.0, d.1);
+        }
+        draws
+            .iter()
+            .map(|&(f, _, u, v)| self.point_on(f, u, v))
+            .collect()
     }
 
     /// Draws one area-uniform surface point (no allocation), deterministic for a seeded `rng`.
     #[inline]
     pub fn sample_point(&self, rng: &mut impl Rng) -> SurfacePoint {
         let f = self.sampler.sample(rng);
-        let (mut u, mut v) = (rng.random::<f64>(), rng.random::<f64>());
-        if u + v > 1.0 {
-            (u, v) = (1.0 - u, 1.0 - v);
-        }
+        let (u, v) = unit_triangle(rng);
+        self.point_on(f, u, v)
+    }
+
+    #[inline]
+    fn point_on(&self, f: usize, u: f64, v: f64) -> SurfacePoint {
         let face = &self.faces[f];
         SurfacePoint {
             position: to_n(face.point(u, v)),
@@ -346,6 +365,17 @@ impl PreparedObject {
         let v = ((d22 * d1 - d12 * d2) / den).clamp(0.0, 1.0);
         let w = ((d11 * d2 - d12 * d1) / den).clamp(0.0, 1.0 - v);
         [1.0 - v - w, v, w]
+    }
+}
+
+/// Uniform barycentric `(u, v)` on the unit triangle (the square folded along its diagonal).
+#[inline]
+fn unit_triangle(rng: &mut impl Rng) -> (f64, f64) {
+    let (u, v) = (rng.random::<f64>(), rng.random::<f64>());
+    if u + v > 1.0 {
+        (1.0 - u, 1.0 - v)
+    } else {
+        (u, v)
     }
 }
 

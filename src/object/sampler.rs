@@ -39,14 +39,23 @@ impl AliasTable {
     /// Draws an index.
     #[inline]
     pub fn sample(&self, rng: &mut impl Rng) -> usize {
+        let (bucket, coin) = self.draw(rng);
+        self.resolve(bucket, coin)
+    }
+
+    /// The random part of [`sample`](Self::sample): a bucket and a coin.
+    #[inline]
+    pub fn draw(&self, rng: &mut impl Rng) -> (usize, f64) {
         let n = self.buckets.len() as u64;
-        let i = ((rng.next_u64() as u128 * n as u128) >> 64) as usize;
-        let (keep, alias) = self.buckets[i];
-        if rng.random::<f64>() < keep {
-            i
-        } else {
-            alias as usize
-        }
+        let bucket = ((rng.next_u64() as u128 * n as u128) >> 64) as usize;
+        (bucket, rng.random::<f64>())
+    }
+
+    /// The table lookup of [`sample`](Self::sample).
+    #[inline]
+    pub fn resolve(&self, bucket: usize, coin: f64) -> usize {
+        let (keep, alias) = self.buckets[bucket];
+        if coin < keep { bucket } else { alias as usize }
     }
 
     /// Heap bytes held.
