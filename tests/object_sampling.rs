@@ -6,7 +6,7 @@ use graspd::force::Vec3;
 use graspd::object::{Limits, MeshFormat, PreparedObject, Units, builtin, load_mesh};
 use object_common::*;
 use proptest::prelude::*;
-use rand::SeedableRng;
+use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// A 30 x 20 x 10 mm box, written inside out (every face reversed).
@@ -243,5 +243,55 @@ proptest! {
             .fold(f64::INFINITY, f64::min);
         prop_assert!(((q.position - p).norm() - best).abs() < 1e-12, "{} vs {best}", (q.position - p).norm());
         prop_assert!((q.normal.norm() - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn queries_skip_triangles_cleaning_dropped() {
+    // Degenerate triangles first (so every later index shifts) and in the middle.
+    let (mut v, mut f) = object_common::l_block();
+    v.push([30.0, 0.0, 0.0]); // on the edge 0-1 of the bottom
+    let mut damaged = vec![vec![0u32, 12, 1], vec![3, 3, 4]];
+    damaged.extend(f.drain(..5));
+    damaged.push(vec![5, 5, 5]);
+    damaged.extend(f);
+    let o = load_mesh(
+        &obj(&v, &damaged),
+        MeshFormat::Obj,
+        Units::Mm,
+        &Limits::default(),
+        "d",
+    )
+    .unwrap();
+    assert_eq!(o.report.degenerate_removed, 3);
+    let clean = load_mesh(
+        &obj(&v, &object_common::l_block().1),
+        MeshFormat::Obj,
+        Units::Mm,
+        &Limits::default(),
+        "c",
+    )
+    .unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for _ in 0..200 {
+        let p = Vec3::new(
+            rng.random_range(-0.01..0.07),
+            rng.random_range(-0.01..0.06),
+            rng.random_range(-0.01..0.04),
+        );
+        let (a, b) = (o.project(&p), clean.project(&p));
+        assert!(((a.position - p).norm() - (b.position - p).norm()).abs() < 1e-15);
+        assert!((a.normal - o.face_normal(a.face).unwrap()).norm() < 1e-12);
+        let (ra, rb) = (
+            o.cast_ray(&(p * 10.0), &(-p), 1.0),
+            clean.cast_ray(&(p * 10.0), &(-p), 1.0),
+        );
+        assert_eq!(ra.is_some(), rb.is_some());
+        if let (Some(ra), Some(rb)) = (ra, rb) {
+            assert!(
+                (ra.position - rb.position).norm() < 1e-12
+                    && (ra.normal - rb.normal).norm() < 1e-12
+            );
+        }
     }
 }

@@ -6,7 +6,7 @@ use super::error::LoadError;
 use super::formats::MeshFormat;
 use super::mesh::RawMesh;
 use super::prepared::PreparedObject;
-use super::units::{self, Units};
+use super::units::Units;
 use crate::force::{Real, Vec3};
 
 /// Loads one mesh file (`bytes` in `format`, coordinates in `units`) into a prepared object.
@@ -54,15 +54,11 @@ pub fn scale(mut raw: RawMesh, units: Units) -> RawMesh {
 pub fn prepare(
     raw: RawMesh,
     units: Units,
-    mut warnings: Vec<String>,
+    warnings: Vec<String>,
     name: &str,
     mass: Option<Real>,
     com: Option<Vec3>,
 ) -> Result<PreparedObject, LoadError> {
     raw.check()?;
-    let (mesh, stats) = raw.clean_geometry()?;
-    let extent = mesh.extent();
-    units::check_extent(extent, units)?;
-    warnings.extend(units::units_warning(extent, units));
-    PreparedObject::build(name, mesh, stats, units, warnings, mass, com)
+    PreparedObject::build(name, raw, units, warnings, mass, com)
 }

@@ -128,13 +128,22 @@ impl RawMesh {
     }
 
     /// The first half of [`clean`](Self::clean): merges duplicates, drops degenerate
-    /// triangles and unused vertices. The triangle set is then final (orientation
-    /// only reorders corners), so the BVH can be built while the faces are oriented.
-    pub fn clean_geometry(mut self) -> Result<(RawMesh, CleanStats), LoadError> {
+    /// triangles and unused vertices. Orientation then only reorders corners.
+    pub fn clean_geometry(self) -> Result<(RawMesh, CleanStats), LoadError> {
+        self.clean_geometry_mapped().map(|(m, s, _)| (m, s))
+    }
+
+    /// [`clean_geometry`](Self::clean_geometry), also giving for each input triangle
+    /// its index in the output (`u32::MAX` if dropped); `None` when none was dropped.
+    /// Triangles keep their order, so a BVH built on the input serves the output.
+    pub fn clean_geometry_mapped(
+        mut self,
+    ) -> Result<(RawMesh, CleanStats, Option<Vec<u32>>), LoadError> {
         let duplicates_merged = self.merge_duplicates();
+        let (degenerate_removed, map) = self.drop_degenerate();
         let mut stats = CleanStats {
             duplicates_merged,
-            degenerate_removed: self.drop_degenerate(),
+            degenerate_removed,
             ..CleanStats::default()
         };
         if self.triangles.is_empty() {
@@ -147,7 +156,7 @@ impl RawMesh {
             ));
         }
         stats.unused_vertices_removed = self.drop_unused();
-        Ok((self, stats))
+        Ok((self, stats, map))
     }
 
     /// Merges vertices with bit-identical coordinates (-0 counts as 0); returns how many went.
@@ -177,22 +186,48 @@ impl RawMesh {
     }
 
     /// Drops triangles with repeated corners or an area that is zero relative to their size.
-    fn drop_degenerate(&mut self) -> usize {
+    /// Returns how many went and, if any did, the input-to-output index map.
+    fn drop_degenerate(&mut self) -> (usize, Option<Vec<u32>>) {
         let before = self.triangles.len();
         let v = &self.vertices;
-        self.triangles.retain(|t| {
-            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
-                return false;
-            }
-            let [a, b, c] = t.map(|i| v[i as usize]);
-            let e1 = sub(b, a);
-            let e2 = sub(c, a);
-            let e3 = sub(c, b);
-            let longest = dot(e1, e1).max(dot(e2, e2)).max(dot(e3, e3));
-            // Scale-free: |e1 x e2| is twice the area; a sliver of aspect 1e12 is a line.
-            norm(cross(e1, e2)) > 1e-12 * longest
+        let keep: Vec<bool> = self
+            .triangles
+            .iter()
+            .map(|t| {
+                if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                    return false;
+                }
+                let [a, b, c] = t.map(|i| v[i as usize]);
+                let e1 = sub(b, a);
+                let e2 = sub(c, a);
+                let e3 = sub(c, b);
+                let longest = dot(e1, e1).max(dot(e2, e2)).max(dot(e3, e3));
+                // Scale-free: |e1 x e2| is twice the area; a sliver of aspect 1e12 is a line.
+                norm(cross(e1, e2)) > 1e-12 * longest
+            })
+            .collect();
+        let kept = keep.iter().filter(|k| **k).count();
+        if kept == before {
+            return (0, None);
+        }
+        let mut next = 0u32;
+        let map = keep
+            .iter()
+            .map(|&k| {
+                if k {
+                    next += 1;
+                    next - 1
+                } else {
+                    NONE
+                }
+            })
+            .collect();
+        let mut i = 0;
+        self.triangles.retain(|_| {
+            i += 1;
+            keep[i - 1]
         });
-        before - self.triangles.len()
+        (before - kept, Some(map))
     }
 
     fn drop_unused(&mut self) -> usize {

@@ -4,11 +4,11 @@
 
 use super::error::{LoadError, LoadErrorKind};
 use super::faces::{Face, box_distance_squared};
-use super::mesh::{CleanStats, RawMesh};
+use super::mesh::RawMesh;
 use super::normals::Normals;
 use super::report::ValidationReport;
 use super::sampler::AliasTable;
-use super::units::Units;
+use super::units::{self, Units};
 use crate::force::{Real, Vec3};
 use parry3d_f64::math::Vector as DVec3;
 use parry3d_f64::query::{Ray, RayCast};
@@ -44,9 +44,11 @@ pub struct PreparedObject {
     pub com: Option<Vec3>,
     /// What loading found and changed.
     pub report: ValidationReport,
-    /// BVH-backed queries. Its corner order may differ from `triangles` (it is
-    /// built before orientation), so only its triangle ids and points are used.
+    /// BVH-backed queries over the input triangles (built before cleaning), so
+    /// only its triangle ids, mapped by `face_of_leaf`, and its points are used.
     mesh: TriMesh,
+    /// Input triangle -> face (`u32::MAX` if cleaning dropped it); `None`: identity.
+    face_of_leaf: Option<Vec<u32>>,
     vertices: Vec<Vec3>,
     /// Oriented outward.
     triangles: Vec<[u32; 3]>,
@@ -71,60 +73,49 @@ fn to_n(v: DVec3) -> Vec3 {
 }
 
 impl PreparedObject {
-    /// Builds the object from a mesh in metres after
-    /// [`RawMesh::clean_geometry`]: orients it, reports on it and prepares the
-    /// queries. The BVH (the largest cost) is built in parallel with the rest.
+    /// Builds the object from a checked mesh in metres: cleans, orients and
+    /// reports on it and prepares the queries. The BVH, the largest single cost,
+    /// is built from the input triangles in parallel with all of that (cleaning
+    /// keeps triangle order; `face_of_leaf` maps out the dropped ones).
+    /// `units` is what the user declared (for the report and the units check).
     /// `mass`/`com` override what the mesh gives; the COM defaults to the volume
     /// centroid of a closed mesh.
     pub fn build(
         name: &str,
-        mut mesh: RawMesh,
-        mut stats: CleanStats,
+        raw: RawMesh,
         units: Units,
         warnings: Vec<String>,
         mass: Option<Real>,
         com: Option<Vec3>,
     ) -> Result<Self, LoadError> {
-        let dverts: Vec<DVec3> = mesh
+        let dverts: Vec<DVec3> = raw
             .vertices
             .iter()
             .map(|v| DVec3::new(v[0], v[1], v[2]))
             .collect();
-        let bvh_triangles = mesh.triangles.clone();
-        let (tri, (report, vertices, faces, normals, sampler, radius, mesh_digest)) = rayon::join(
+        let bvh_triangles = raw.triangles.clone();
+        let (tri, parts) = rayon::join(
             || TriMesh::new(dverts, bvh_triangles),
-            || {
-                mesh.orient(&mut stats);
-                let report = ValidationReport::build(&mesh, &stats, units, warnings);
-                let vertices: Vec<Vec3> = mesh
-                    .vertices
-                    .iter()
-                    .map(|v| Vec3::new(v[0], v[1], v[2]))
-                    .collect();
-                let mut normals = Normals::new(&vertices, &mesh.triangles);
-                let corners = std::mem::take(&mut normals.corner);
-                let faces: Vec<Face> = mesh
-                    .triangles
-                    .iter()
-                    .zip(corners)
-                    .map(|(t, n)| Face::new(&vertices, *t, n))
-                    .collect();
-                let sampler = AliasTable::new(&normals.area);
-                let centre = (Vec3::from(report.bbox_min) + Vec3::from(report.bbox_max)) / 2.0;
-                let radius = vertices
-                    .iter()
-                    .map(|v| (v - centre).norm())
-                    .fold(0.0, f64::max);
-                let digest = mesh_digest(&mesh);
-                (report, vertices, faces, normals, sampler, radius, digest)
-            },
+            || Parts::new(raw, units, warnings),
         );
+        let parts = parts?;
         let tri = tri.map_err(|e| {
             LoadError::new(
                 LoadErrorKind::AllDegenerate,
                 format!("no triangles left: {e}"),
             )
         })?;
+        let Parts {
+            mesh,
+            face_of_leaf,
+            report,
+            vertices,
+            faces,
+            normals,
+            sampler,
+            radius,
+            mesh_digest,
+        } = parts;
         let area = normals.area.iter().sum();
         let aabb = (Vec3::from(report.bbox_min), Vec3::from(report.bbox_max));
         let mut obj = PreparedObject {
@@ -134,6 +125,7 @@ impl PreparedObject {
             com: report.volume_centroid.map(Vec3::from),
             report,
             mesh: tri,
+            face_of_leaf,
             vertices,
             triangles: mesh.triangles,
             mesh_digest,
@@ -256,14 +248,15 @@ impl PreparedObject {
             f64::MAX,
             |node, _| box_distance_squared(q, node.mins(), node.maxs()),
             |leaf, _| {
-                let (d2, point, bary) = self.faces.get(leaf as usize)?.closest(q);
-                Some((d2, (point, bary)))
+                let f = self.face_of(leaf)?;
+                let (d2, point, bary) = self.faces[f].closest(q);
+                Some((d2, (f, point, bary)))
             },
         );
-        let (f, (position, bary)) = match best {
-            Some((f, (_, hit))) => (f as usize, hit),
+        let (f, position, bary) = match best {
+            Some((_, (_, hit))) => hit,
             // Unreachable for a non-empty mesh; answer with a vertex rather than panic.
-            None => (0, (self.faces[0].a, [1.0, 0.0, 0.0])),
+            None => (0, self.faces[0].a, [1.0, 0.0, 0.0]),
         };
         SurfacePoint {
             position: to_n(position),
@@ -283,8 +276,12 @@ impl PreparedObject {
         let hit = self
             .mesh
             .cast_local_ray_and_get_normal(&ray, max_t, false)?;
-        let f = (hit.subshape as usize).min(self.triangle_count() - 1);
         let position = origin + dir * hit.time_of_impact;
+        // A hit on a triangle cleaning dropped (zero area, so on an edge of kept ones):
+        // the kept surface passes through the same point.
+        let Some(f) = self.face_of(hit.subshape) else {
+            return Some(self.project(&position));
+        };
         let bary = self.barycentric(f, &position);
         Some(SurfacePoint {
             position,
@@ -300,7 +297,7 @@ impl PreparedObject {
 
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
-        self.mesh.num_triangles()
+        self.triangles.len()
     }
 
     /// Radius of a sphere about the bounding-box centre that holds the whole mesh.
@@ -341,7 +338,21 @@ impl PreparedObject {
             + self.triangles.capacity() * 12
             + self.normals.heap_bytes()
             + self.faces.capacity() * std::mem::size_of::<Face>()
+            + self.face_of_leaf.as_ref().map_or(0, |m| m.capacity() * 4)
             + self.sampler.heap_bytes()
+    }
+
+    /// The face of BVH leaf `leaf`, unless cleaning dropped that triangle.
+    #[inline]
+    fn face_of(&self, leaf: u32) -> Option<usize> {
+        match &self.face_of_leaf {
+            None => ((leaf as usize) < self.faces.len()).then_some(leaf as usize),
+            Some(map) => map
+                .get(leaf as usize)
+                .copied()
+                .filter(|&f| f != u32::MAX)
+                .map(|f| f as usize),
+        }
     }
 
     fn corners(&self, f: usize) -> [Vec3; 3] {
@@ -365,6 +376,61 @@ impl PreparedObject {
         let v = ((d22 * d1 - d12 * d2) / den).clamp(0.0, 1.0);
         let w = ((d11 * d2 - d12 * d1) / den).clamp(0.0, 1.0 - v);
         [1.0 - v - w, v, w]
+    }
+}
+
+/// Everything but the BVH, built while the BVH is.
+struct Parts {
+    mesh: RawMesh,
+    face_of_leaf: Option<Vec<u32>>,
+    report: ValidationReport,
+    vertices: Vec<Vec3>,
+    faces: Vec<Face>,
+    normals: Normals,
+    sampler: AliasTable,
+    radius: Real,
+    mesh_digest: [u8; 32],
+}
+
+impl Parts {
+    fn new(raw: RawMesh, units: Units, mut warnings: Vec<String>) -> Result<Self, LoadError> {
+        let (mut mesh, mut stats, face_of_leaf) = raw.clean_geometry_mapped()?;
+        let extent = mesh.extent();
+        units::check_extent(extent, units)?;
+        warnings.extend(units::units_warning(extent, units));
+        mesh.orient(&mut stats);
+        let report = ValidationReport::build(&mesh, &stats, units, warnings);
+        let vertices: Vec<Vec3> = mesh
+            .vertices
+            .iter()
+            .map(|v| Vec3::new(v[0], v[1], v[2]))
+            .collect();
+        let mut normals = Normals::new(&vertices, &mesh.triangles);
+        let corners = std::mem::take(&mut normals.corner);
+        let faces: Vec<Face> = mesh
+            .triangles
+            .iter()
+            .zip(corners)
+            .map(|(t, n)| Face::new(&vertices, *t, n))
+            .collect();
+        let sampler = AliasTable::new(&normals.area);
+        let centre = (Vec3::from(report.bbox_min) + Vec3::from(report.bbox_max)) / 2.0;
+        let radius = vertices
+            .iter()
+            .map(|v| (v - centre).norm())
+            .fold(0.0, f64::max);
+        let mesh_digest = mesh_digest(&mesh);
+        Ok(Parts {
+            mesh,
+            face_of_leaf,
+            report,
+            vertices,
+            faces,
+            normals,
+            sampler,
+            radius,
+            mesh_digest,
+        })
     }
 }
 
