@@ -13,6 +13,7 @@
 
 #![warn(missing_docs)]
 
+mod build;
 pub mod builtin;
 pub mod bundle;
 mod cache;

@@ -1,20 +1,17 @@
 //! The prepared object: a cleaned mesh in metres with its BVH (parry3d-f64
 //! `TriMesh`), normals and area sampler, answering the queries the search and
-//! the evaluate endpoint need. Immutable once built; share it behind an `Arc`.
+//! the evaluate endpoint need. Immutable once built (see `build.rs`); share it
+//! behind an `Arc`.
 
-use super::error::{LoadError, LoadErrorKind};
 use super::faces::{Face, box_distance_squared};
-use super::mesh::RawMesh;
 use super::normals::Normals;
 use super::report::ValidationReport;
 use super::sampler::AliasTable;
-use super::units::{self, Units};
 use crate::force::{Real, Vec3};
 use parry3d_f64::math::Vector as DVec3;
 use parry3d_f64::query::{Ray, RayCast};
 use parry3d_f64::shape::TriMesh;
 use rand::{Rng, RngExt};
-use sha2::{Digest, Sha256};
 
 /// A point on the object's surface with its true outward unit normal.
 ///
@@ -46,21 +43,21 @@ pub struct PreparedObject {
     pub report: ValidationReport,
     /// BVH-backed queries over the input triangles (built before cleaning), so
     /// only its triangle ids, mapped by `face_of_leaf`, and its points are used.
-    mesh: TriMesh,
+    pub(super) mesh: TriMesh,
     /// Input triangle -> face (`u32::MAX` if cleaning dropped it); `None`: identity.
-    face_of_leaf: Option<Vec<u32>>,
-    vertices: Vec<Vec3>,
+    pub(super) face_of_leaf: Option<Vec<u32>>,
+    pub(super) vertices: Vec<Vec3>,
     /// Oriented outward.
-    triangles: Vec<[u32; 3]>,
+    pub(super) triangles: Vec<[u32; 3]>,
     /// SHA-256 of the canonical mesh (vertex bits and oriented indices).
-    mesh_digest: [u8; 32],
+    pub(super) mesh_digest: [u8; 32],
     /// Packed per-face data for sampling and closest-point queries.
-    faces: Vec<Face>,
-    normals: Normals,
-    sampler: AliasTable,
-    area: Real,
-    aabb: (Vec3, Vec3),
-    radius: Real,
+    pub(super) faces: Vec<Face>,
+    pub(super) normals: Normals,
+    pub(super) sampler: AliasTable,
+    pub(super) area: Real,
+    pub(super) aabb: (Vec3, Vec3),
+    pub(super) radius: Real,
 }
 
 #[inline]
@@ -73,124 +70,6 @@ fn to_n(v: DVec3) -> Vec3 {
 }
 
 impl PreparedObject {
-    /// Builds the object from a checked mesh in metres: cleans, orients and
-    /// reports on it and prepares the queries. The BVH, the largest single cost,
-    /// is built from the input triangles in parallel with all of that (cleaning
-    /// keeps triangle order; `face_of_leaf` maps out the dropped ones).
-    /// `units` is what the user declared (for the report and the units check).
-    /// `mass`/`com` override what the mesh gives; the COM defaults to the volume
-    /// centroid of a closed mesh.
-    pub fn build(
-        name: &str,
-        raw: RawMesh,
-        units: Units,
-        warnings: Vec<String>,
-        mass: Option<Real>,
-        com: Option<Vec3>,
-    ) -> Result<Self, LoadError> {
-        let dverts: Vec<DVec3> = raw
-            .vertices
-            .iter()
-            .map(|v| DVec3::new(v[0], v[1], v[2]))
-            .collect();
-        let bvh_triangles = raw.triangles.clone();
-        let (tri, parts) = rayon::join(
-            || TriMesh::new(dverts, bvh_triangles),
-            || Parts::new(raw, units, warnings),
-        );
-        let parts = parts?;
-        let tri = tri.map_err(|e| {
-            LoadError::new(
-                LoadErrorKind::AllDegenerate,
-                format!("no triangles left: {e}"),
-            )
-        })?;
-        let Parts {
-            mesh,
-            face_of_leaf,
-            report,
-            vertices,
-            faces,
-            normals,
-            sampler,
-            radius,
-            mesh_digest,
-        } = parts;
-        let area = normals.area.iter().sum();
-        let aabb = (Vec3::from(report.bbox_min), Vec3::from(report.bbox_max));
-        let mut obj = PreparedObject {
-            id: String::new(),
-            name: name.to_string(),
-            mass: None,
-            com: report.volume_centroid.map(Vec3::from),
-            report,
-            mesh: tri,
-            face_of_leaf,
-            vertices,
-            triangles: mesh.triangles,
-            mesh_digest,
-            faces,
-            normals,
-            sampler,
-            area,
-            aabb,
-            radius,
-        };
-        obj.set_mass_properties(mass, com)?;
-        Ok(obj)
-    }
-
-    /// Sets the mass (kg) and/or centre of mass (m) and recomputes the id.
-    /// `None` keeps the current value.
-    pub fn set_mass_properties(
-        &mut self,
-        mass: Option<Real>,
-        com: Option<Vec3>,
-    ) -> Result<(), LoadError> {
-        if let Some(m) = mass {
-            if !(m.is_finite() && m > 0.0) {
-                return Err(LoadError::new(
-                    LoadErrorKind::BadMass,
-                    format!("mass {m} kg is not positive and finite"),
-                )
-                .at("mass"));
-            }
-            self.mass = Some(m);
-        }
-        if let Some(c) = com {
-            if !c.iter().all(|x| x.is_finite()) {
-                return Err(LoadError::new(
-                    LoadErrorKind::BadCom,
-                    format!("centre of mass {c:?} is not finite"),
-                )
-                .at("com"));
-            }
-            self.com = Some(c);
-        }
-        self.id = self.content_id();
-        Ok(())
-    }
-
-    /// The content address: SHA-256 over the name, the canonical mesh's digest
-    /// (vertex bits and oriented indices after cleaning, in metres), the mass and the COM.
-    pub fn content_id(&self) -> String {
-        let mut h = Sha256::new();
-        h.update(b"graspd-object-v2\0");
-        h.update((self.name.len() as u64).to_le_bytes());
-        h.update(self.name.as_bytes());
-        h.update(self.mesh_digest);
-        for x in self
-            .mass
-            .into_iter()
-            .chain(self.com.iter().flat_map(|c| [c.x, c.y, c.z]))
-        {
-            h.update(x.to_le_bytes());
-        }
-        h.update([self.mass.is_some() as u8, self.com.is_some() as u8]);
-        let d = h.finalize();
-        d[..16].iter().map(|b| format!("{b:02x}")).collect()
-    }
-
     /// Draws `n` area-uniform surface points with true outward normals: the same
     /// points, in the same order, as `n` calls of [`sample_point`](Self::sample_point).
     pub fn sample_surface(&self, n: usize, rng: &mut impl Rng) -> Vec<SurfacePoint> {
@@ -379,61 +258,6 @@ impl PreparedObject {
     }
 }
 
-/// Everything but the BVH, built while the BVH is.
-struct Parts {
-    mesh: RawMesh,
-    face_of_leaf: Option<Vec<u32>>,
-    report: ValidationReport,
-    vertices: Vec<Vec3>,
-    faces: Vec<Face>,
-    normals: Normals,
-    sampler: AliasTable,
-    radius: Real,
-    mesh_digest: [u8; 32],
-}
-
-impl Parts {
-    fn new(raw: RawMesh, units: Units, mut warnings: Vec<String>) -> Result<Self, LoadError> {
-        let (mut mesh, mut stats, face_of_leaf) = raw.clean_geometry_mapped()?;
-        let extent = mesh.extent();
-        units::check_extent(extent, units)?;
-        warnings.extend(units::units_warning(extent, units));
-        mesh.orient(&mut stats);
-        let report = ValidationReport::build(&mesh, &stats, units, warnings);
-        let vertices: Vec<Vec3> = mesh
-            .vertices
-            .iter()
-            .map(|v| Vec3::new(v[0], v[1], v[2]))
-            .collect();
-        let mut normals = Normals::new(&vertices, &mesh.triangles);
-        let corners = std::mem::take(&mut normals.corner);
-        let faces: Vec<Face> = mesh
-            .triangles
-            .iter()
-            .zip(corners)
-            .map(|(t, n)| Face::new(&vertices, *t, n))
-            .collect();
-        let sampler = AliasTable::new(&normals.area);
-        let centre = (Vec3::from(report.bbox_min) + Vec3::from(report.bbox_max)) / 2.0;
-        let radius = vertices
-            .iter()
-            .map(|v| (v - centre).norm())
-            .fold(0.0, f64::max);
-        let mesh_digest = mesh_digest(&mesh);
-        Ok(Parts {
-            mesh,
-            face_of_leaf,
-            report,
-            vertices,
-            faces,
-            normals,
-            sampler,
-            radius,
-            mesh_digest,
-        })
-    }
-}
-
 /// Uniform barycentric `(u, v)` on the unit triangle (the square folded along its diagonal).
 #[inline]
 fn unit_triangle(rng: &mut impl Rng) -> (f64, f64) {
@@ -443,23 +267,6 @@ fn unit_triangle(rng: &mut impl Rng) -> (f64, f64) {
     } else {
         (u, v)
     }
-}
-
-/// SHA-256 of a mesh's vertex bits and indices.
-fn mesh_digest(mesh: &RawMesh) -> [u8; 32] {
-    let mut buf = Vec::with_capacity(8 + 24 * mesh.vertices.len() + 12 * mesh.triangles.len());
-    buf.extend_from_slice(&(mesh.vertices.len() as u64).to_le_bytes());
-    for v in &mesh.vertices {
-        for x in v {
-            buf.extend_from_slice(&x.to_le_bytes());
-        }
-    }
-    for t in &mesh.triangles {
-        for i in t {
-            buf.extend_from_slice(&i.to_le_bytes());
-        }
-    }
-    Sha256::digest(&buf).into()
 }
 
 impl std::fmt::Debug for PreparedObject {
