@@ -1,0 +1,103 @@
+//! Object benchmarks: load a 100k-triangle binary STL (parse, validate, clean,
+//! prepare with BVH), sample 10k surface points, one closest-point projection
+//! (near the surface, as contact points are, and far from it) and one ray cast
+//! on that mesh. Run with `cargo bench --bench object`.
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use graspd::force::Vec3;
+use graspd::object::{Limits, MeshFormat, PreparedObject, Units, builtin, load_mesh};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
+
+/// A 50 mm sphere of 100,352 triangles (octasphere, n = 112) as a binary STL.
+fn stl_100k() -> Vec<u8> {
+    let (v, f) = octasphere_arrays(0.05, 112);
+    let tris: Vec<stl_io::Triangle> = f
+        .iter()
+        .map(|t| stl_io::Triangle {
+            normal: stl_io::Normal::new([0.0; 3]),
+            vertices: t.map(|i| stl_io::Vertex::new(v[i as usize].map(|x| x as f32))),
+        })
+        .collect();
+    let mut out = Vec::new();
+    stl_io::write_stl(&mut out, tris.iter()).expect("in-memory write");
+    out
+}
+
+fn octasphere_arrays(r: f64, n: usize) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let m = builtin::octasphere(r, n);
+    (m.vertices, m.triangles)
+}
+
+fn prepared(bytes: &[u8]) -> PreparedObject {
+    load_mesh(
+        bytes,
+        MeshFormat::Stl,
+        Units::M,
+        &Limits::default(),
+        "bench",
+    )
+    .expect("bench mesh loads")
+}
+
+fn bench(c: &mut Criterion) {
+    let bytes = stl_100k();
+    let obj = prepared(&bytes);
+    assert_eq!(obj.triangle_count(), 100_352);
+
+    c.bench_function("object/load_stl_100k", |b| {
+        b.iter(|| prepared(black_box(&bytes)))
+    });
+
+    c.bench_function("object/sample_10k", |b| {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        b.iter(|| obj.sample_surface(black_box(10_000), &mut rng))
+    });
+
+    // Query points: contact points as users give them (within 1% of the radius,
+    // 0.5 mm, of the surface) and far ones (up to 20%, 10 mm, inside and out), cycled.
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let mut around = |spread: f64| -> Vec<Vec3> {
+        (0..1024)
+            .map(|_| {
+                obj.sample_point(&mut rng).position * rng.random_range(1.0 - spread..1.0 + spread)
+            })
+            .collect()
+    };
+    let near = around(0.01);
+    let points = around(0.2);
+    for (name, pts) in [
+        ("object/project_100k", &near),
+        ("object/project_100k_far", &points),
+    ] {
+        c.bench_function(name, |b| {
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) % pts.len();
+                obj.project(black_box(&pts[i]))
+            })
+        });
+    }
+
+    c.bench_function("object/cast_ray_100k", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % points.len();
+            let o = points[i] * 3.0;
+            obj.cast_ray(black_box(&o), &(-o), 1.0)
+        })
+    });
+
+    c.bench_function("object/builtin_mug_prepare", |b| {
+        let bytes = builtin::embedded("mug").expect("mug");
+        b.iter_batched(
+            || bytes,
+            |m| load_mesh(m, MeshFormat::Obj, Units::M, &Limits::default(), "mug"),
+            BatchSize::SmallInput,
+        )
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
