@@ -137,6 +137,19 @@ pub fn evaluate(_contacts: &[Contact], _load: &Load, _options: &Options) -> Eval
     unimplemented!("force core: issue 2")
 }
 
+/// The wrench axis of `load` (spec: "Wrench axis and body frame"), `None` when the
+/// load force is zero (placeholder until the force core lands).
+pub fn wrench_axis(load: &Load) -> Option<WrenchAxis> {
+    let f = load.force.norm();
+    if !(f > 0.0) || !f.is_finite() {
+        return None;
+    }
+    let u = load.force / f;
+    let m = load.point.cross(&load.force) + load.couple;
+    let c = m.dot(&u);
+    Some(WrenchAxis { direction: u, point: load.force.cross(&m) / (f * f), force: f, moment: c, pitch: c / f })
+}
+
 pub mod optimal {
     //! Optimal baselines (LP of the paper, SOCP over true friction cones).
     use super::*;

@@ -43,6 +43,10 @@ impl PreparedObject {
     pub fn cast_ray(&self, _origin: &Vec3, _dir: &Vec3, _max_t: Real) -> Option<SurfacePoint> {
         unimplemented!("objects: issue 3")
     }
+    /// Draws one area-uniform surface point with its true outward normal.
+    pub fn sample_point(&self, _rng: &mut impl rand::Rng) -> SurfacePoint {
+        unimplemented!("objects: issue 3")
+    }
     /// Axis-aligned bounding box `(min, max)`.
     pub fn aabb(&self) -> (Vec3, Vec3) {
         unimplemented!("objects: issue 3")

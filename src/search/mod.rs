@@ -1,1 +1,30 @@
-//! Grasp search: candidate contact sets, scores, constraints, ranking.
+//! Grasp search: sample contact sets on the object, keep those that satisfy the hand's
+//! constraints and hold by friction on the mesh's true normals, score and rank them.
+//!
+//! - [`params`]: the hand, the settings and the ranking weights.
+//! - [`load`]: the wrench the fingers must supply (gravity plus a task wrench).
+//! - [`candidates`]: uniform, antipodal and axis-guided generators.
+//! - [`constraints`]: hard filters and rejection counts by reason.
+//! - [`assess`]: one candidate through the constraints and the force core.
+//! - [`score`]: the separate scores and the combined ranking score.
+//! - [`rank`]: the bounded, diverse best list.
+//! - [`refine`]: local refinement of the best candidates.
+//! - [`hint`]: what to relax when nothing survived.
+//! - [`engine`]: the parallel, deterministic search itself.
+
+pub mod assess;
+pub mod candidates;
+pub mod constraints;
+pub mod engine;
+pub mod hint;
+pub mod load;
+pub mod params;
+pub mod rank;
+pub mod refine;
+pub mod score;
+
+pub use constraints::{Rejection, Rejections};
+pub use engine::{Grasp, Outcome, Problem, SearchError, Stats, run};
+pub use load::TaskLoad;
+pub use params::{Hand, HalfSpace, Settings, Strategy, Weights};
+pub use score::Scores;

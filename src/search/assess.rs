@@ -1,0 +1,56 @@
+//! Judging one candidate: constraints, the force solution on the true normals, scores.
+
+use super::candidates::ContactSet;
+use super::constraints::Rejections;
+use super::params::{Hand, MAX_FINGERS, Weights};
+use super::score::{Scores, combined, scores};
+use crate::force::{self, Contact, Evaluation, Load, Options, Real, WrenchAxis};
+use arrayvec::ArrayVec;
+
+/// What every assessment of one search shares.
+#[derive(Clone, Copy, Debug)]
+pub struct Judge<'a> {
+    pub load: &'a Load,
+    pub axis: &'a WrenchAxis,
+    pub hand: &'a Hand,
+    pub weights: &'a Weights,
+    pub options: Options,
+}
+
+/// A candidate that passed every constraint.
+#[derive(Clone, Debug)]
+pub struct Assessed {
+    pub evaluation: Evaluation,
+    pub scores: Scores,
+    pub score: Real,
+}
+
+impl Judge<'_> {
+    /// The force-core contacts of `set`: its true normals and the hand's real mu.
+    pub fn contacts(&self, set: &ContactSet) -> ArrayVec<Contact, MAX_FINGERS> {
+        set.iter()
+            .map(|p| Contact { position: p.position, normal: Some(p.normal), mu: self.hand.mu })
+            .collect()
+    }
+
+    /// Checks `set` against every constraint, counting a rejection in `rejections`, and
+    /// scores it when it passes. `evaluated` is incremented when the force core ran.
+    pub fn assess(
+        &self,
+        set: &ContactSet,
+        rejections: &mut Rejections,
+        evaluated: &mut u64,
+    ) -> Option<Assessed> {
+        if !rejections.check_geometry(set, self.hand) {
+            return None;
+        }
+        let evaluation = force::evaluate(&self.contacts(set), self.load, &self.options);
+        *evaluated += 1;
+        if !rejections.check_forces(&evaluation, self.hand) {
+            return None;
+        }
+        let scores = scores(set, &evaluation, self.axis, self.hand.mu);
+        let score = combined(&scores, self.weights, self.hand.mu);
+        Some(Assessed { evaluation, scores, score })
+    }
+}

@@ -1,0 +1,175 @@
+//! Candidate contact sets: uniform by area, antipodal-biased, and axis-guided (the
+//! paper's symmetry heuristic used as a generator).
+//!
+//! Every generator takes the random source it is given, so a chunk seeded from the
+//! request's seed always yields the same candidates, and writes into a caller-owned
+//! fixed-capacity set, so generation does not allocate.
+
+use super::params::{MAX_FINGERS, Strategy};
+use crate::force::{Real, Vec3, WrenchAxis};
+use crate::object::{PreparedObject, SurfacePoint};
+use arrayvec::ArrayVec;
+use rand::{Rng, RngExt};
+use std::f64::consts::TAU;
+
+/// One candidate: a contact per finger, on the surface, with true normals.
+pub type ContactSet = ArrayVec<SurfacePoint, MAX_FINGERS>;
+
+/// How many times the antipodal generator redraws a first point whose ray finds no
+/// opposing face inside the friction cone.
+const ANTIPODAL_TRIES: usize = 4;
+
+/// What generation needs to know about the object and the load's wrench axis.
+#[derive(Clone, Copy, Debug)]
+pub struct Geometry {
+    /// Unit direction of the wrench axis.
+    pub axis_dir: Vec3,
+    /// A point of the wrench axis.
+    pub axis_point: Vec3,
+    /// Two unit vectors completing `axis_dir` to a right-handed frame.
+    pub across: [Vec3; 2],
+    /// Centre and radius of the object's bounding sphere (of its box).
+    pub centre: Vec3,
+    pub radius: Real,
+    /// Half-angle of the real friction cone, `atan(mu)`.
+    pub cone_cos: Real,
+}
+
+impl Geometry {
+    /// Builds the generation frame for `object` under the load whose axis is `axis`,
+    /// for pads of real friction `mu`.
+    pub fn new(object: &PreparedObject, axis: &WrenchAxis, mu: Real) -> Geometry {
+        let (lo, hi) = object.aabb();
+        let centre = (lo + hi) * 0.5;
+        let radius = ((hi - lo) * 0.5).norm().max(Real::MIN_POSITIVE);
+        let u = axis.direction;
+        let x = least_aligned_axis(&u);
+        let a = (x - u * x.dot(&u)).normalize();
+        let b = u.cross(&a);
+        Geometry {
+            axis_dir: u,
+            axis_point: axis.point,
+            across: [a, b],
+            centre,
+            radius,
+            cone_cos: mu.atan().cos(),
+        }
+    }
+}
+
+/// The world axis least aligned with `u` (the spec's deterministic choice of X_B).
+fn least_aligned_axis(u: &Vec3) -> Vec3 {
+    let a = u.abs();
+    if a.x <= a.y && a.x <= a.z {
+        Vec3::x()
+    } else if a.y <= a.z {
+        Vec3::y()
+    } else {
+        Vec3::z()
+    }
+}
+
+/// Fills `out` with an `n`-contact candidate by `strategy` (not `Mixed`, which the
+/// engine resolves per candidate). Returns `false` when the geometry gave no set (a ray
+/// missed the object, no opposing face was found); `out` is then to be ignored.
+pub fn generate(
+    strategy: Strategy,
+    object: &PreparedObject,
+    geometry: &Geometry,
+    n: usize,
+    rng: &mut impl Rng,
+    out: &mut ContactSet,
+) -> bool {
+    out.clear();
+    match strategy {
+        Strategy::Uniform | Strategy::Mixed => {
+            fill_uniform(object, n, rng, out);
+            true
+        }
+        Strategy::Antipodal => antipodal(object, geometry, n, rng, out),
+        Strategy::Axis => around_axis(object, geometry, n, rng, out),
+    }
+}
+
+fn fill_uniform(object: &PreparedObject, n: usize, rng: &mut impl Rng, out: &mut ContactSet) {
+    while out.len() < n {
+        out.push(object.sample_point(rng));
+    }
+}
+
+/// A pair whose second point is where a ray from the first, into the object along its
+/// inward normal, leaves the object, accepted when the second normal lies inside the
+/// friction cone about the pair's line; the remaining fingers uniform.
+fn antipodal(
+    object: &PreparedObject,
+    geometry: &Geometry,
+    n: usize,
+    rng: &mut impl Rng,
+    out: &mut ContactSet,
+) -> bool {
+    let reach = 4.0 * geometry.radius;
+    for _ in 0..ANTIPODAL_TRIES {
+        let first = object.sample_point(rng);
+        let inward = -first.normal;
+        // Start just inside the surface so the ray does not hit its own face.
+        let start = first.position + inward * (1e-7 * geometry.radius);
+        let Some(second) = object.cast_ray(&start, &inward, reach) else { continue };
+        let line = second.position - first.position;
+        let len = line.norm();
+        if len <= 0.0 {
+            continue;
+        }
+        if second.normal.dot(&line) / len >= geometry.cone_cos {
+            out.push(first);
+            out.push(second);
+            fill_uniform(object, n, rng, out);
+            return true;
+        }
+    }
+    false
+}
+
+/// Contacts spread around the wrench axis on a plane across it: the plane's height is
+/// drawn along the part of the axis inside the bounding sphere, the first angle
+/// uniformly, the rest evenly spaced; half the candidates get a small jitter in angle and
+/// height so that the refinement has neighbours to start from.
+fn around_axis(
+    object: &PreparedObject,
+    g: &Geometry,
+    n: usize,
+    rng: &mut impl Rng,
+    out: &mut ContactSet,
+) -> bool {
+    let along = (g.centre - g.axis_point).dot(&g.axis_dir);
+    let nearest = g.axis_point + g.axis_dir * along;
+    let miss2 = (g.centre - nearest).norm_squared();
+    let half_chord2 = g.radius * g.radius - miss2;
+    if half_chord2 <= 0.0 {
+        return false; // the axis passes outside the object's bounding sphere
+    }
+    let half_chord = half_chord2.sqrt();
+    let height = rng.random_range(-1.0..1.0) * half_chord;
+    let theta0 = rng.random_range(0.0..TAU);
+    let jitter = rng.random_bool(0.5);
+    let step = TAU / n as Real;
+    let far = 2.0 * g.radius + (nearest - g.centre).norm();
+    for k in 0..n {
+        let (dtheta, dh) = if jitter {
+            (
+                rng.random_range(-0.25..0.25) * step,
+                rng.random_range(-0.1..0.1) * half_chord,
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let theta = theta0 + step * k as Real + dtheta;
+        let radial = g.across[0] * theta.cos() + g.across[1] * theta.sin();
+        let centre = nearest + g.axis_dir * (height + dh);
+        let origin = centre + radial * far;
+        match object.cast_ray(&origin, &(-radial), far) {
+            Some(hit) => out.push(hit),
+            None => return false,
+        }
+    }
+    true
+}

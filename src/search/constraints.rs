@@ -1,0 +1,209 @@
+//! Hard constraints on a candidate, and the count of rejections by reason.
+//!
+//! A candidate is counted under the first constraint it fails, in the order of
+//! [`Rejection::ALL`]: the cheap geometric checks first, then the force solution, then
+//! friction at the real mu, then the finger-force limit.
+
+use super::candidates::ContactSet;
+use super::params::Hand;
+use crate::force::{Evaluation, Real, Status};
+
+/// Why a candidate was rejected.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rejection {
+    /// A contact lies in a keep-out half-space (e.g. the table).
+    KeepOut,
+    /// Two contacts are closer than `hand.min_spacing`.
+    TooClose,
+    /// Two contacts are farther apart than `hand.max_span` (the aperture).
+    TooWide,
+    /// The force problem is undefined for these contacts (coincident contacts, a contact
+    /// at the centroid).
+    IllPosed,
+    /// The contacts cannot resist the load (collinear under a moment about their line...).
+    Infeasible,
+    /// No interaction forces meet the friction bounds (the `paper` variant only).
+    InteractionFailed,
+    /// Some finger's actual tan φ, on the mesh's true normal, exceeds the real mu.
+    Slips,
+    /// Some finger must push harder than `hand.max_finger_force`.
+    ForceLimit,
+}
+
+impl Rejection {
+    /// Every reason, in the order a candidate is checked.
+    pub const ALL: [Rejection; 8] = [
+        Rejection::KeepOut,
+        Rejection::TooClose,
+        Rejection::TooWide,
+        Rejection::IllPosed,
+        Rejection::Infeasible,
+        Rejection::InteractionFailed,
+        Rejection::Slips,
+        Rejection::ForceLimit,
+    ];
+
+    /// The wire name, a key of `stats.rejected`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Rejection::KeepOut => "keep_out",
+            Rejection::TooClose => "too_close",
+            Rejection::TooWide => "too_wide",
+            Rejection::IllPosed => "ill_posed",
+            Rejection::Infeasible => "infeasible",
+            Rejection::InteractionFailed => "interaction_failed",
+            Rejection::Slips => "slips",
+            Rejection::ForceLimit => "force_limit",
+        }
+    }
+
+    fn index(self) -> usize {
+        self as usize
+    }
+}
+
+/// Rejections by reason, with the nearest miss of each (what the hint quotes).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rejections {
+    counts: [u64; 8],
+    /// Smallest span among `too_wide` rejections, metres.
+    pub narrowest_span: Option<Real>,
+    /// Largest closest-pair distance among `too_close` rejections, metres.
+    pub widest_spacing: Option<Real>,
+    /// Smallest worst-finger actual tan φ among `slips` rejections: the mu the best of them needed.
+    pub least_mu_needed: Option<Real>,
+    /// Smallest largest finger force among `force_limit` rejections, newtons.
+    pub least_force_needed: Option<Real>,
+}
+
+fn keep_min(slot: &mut Option<Real>, v: Real) {
+    *slot = Some(slot.map_or(v, |s| s.min(v)));
+}
+
+fn keep_max(slot: &mut Option<Real>, v: Real) {
+    *slot = Some(slot.map_or(v, |s| s.max(v)));
+}
+
+impl Rejections {
+    /// Count for `reason`.
+    pub fn count(&self, reason: Rejection) -> u64 {
+        self.counts[reason.index()]
+    }
+
+    /// All rejections.
+    pub fn total(&self) -> u64 {
+        self.counts.iter().sum()
+    }
+
+    /// Counts `reason` once.
+    pub fn add(&mut self, reason: Rejection) {
+        self.counts[reason.index()] += 1;
+    }
+
+    /// Adds `other`'s counts and nearest misses to these.
+    pub fn merge(&mut self, other: &Rejections) {
+        for (a, b) in self.counts.iter_mut().zip(other.counts) {
+            *a += b;
+        }
+        if let Some(v) = other.narrowest_span {
+            keep_min(&mut self.narrowest_span, v);
+        }
+        if let Some(v) = other.widest_spacing {
+            keep_max(&mut self.widest_spacing, v);
+        }
+        if let Some(v) = other.least_mu_needed {
+            keep_min(&mut self.least_mu_needed, v);
+        }
+        if let Some(v) = other.least_force_needed {
+            keep_min(&mut self.least_force_needed, v);
+        }
+    }
+
+    /// Checks the geometric constraints (keep-out, spacing, span) and records a
+    /// rejection; `true` when the candidate passes.
+    pub fn check_geometry(&mut self, set: &ContactSet, hand: &Hand) -> bool {
+        if set.iter().any(|c| hand.keep_out.iter().any(|h| h.contains(&c.position))) {
+            self.add(Rejection::KeepOut);
+            return false;
+        }
+        let (closest, widest) = pair_extremes(set);
+        if closest < hand.min_spacing {
+            self.add(Rejection::TooClose);
+            keep_max(&mut self.widest_spacing, closest);
+            return false;
+        }
+        if let Some(span) = hand.max_span
+            && widest > span
+        {
+            self.add(Rejection::TooWide);
+            keep_min(&mut self.narrowest_span, widest);
+            return false;
+        }
+        true
+    }
+
+    /// Checks the force solution: its status, friction at the real mu on the true
+    /// normals, and the finger-force limit; records a rejection; `true` when it passes.
+    pub fn check_forces(&mut self, evaluation: &Evaluation, hand: &Hand) -> bool {
+        let reason = match evaluation.status {
+            Status::Ok => None,
+            Status::IllPosed => Some(Rejection::IllPosed),
+            Status::Infeasible => Some(Rejection::Infeasible),
+            Status::InteractionFailed => Some(Rejection::InteractionFailed),
+        };
+        if let Some(reason) = reason {
+            self.add(reason);
+            return false;
+        }
+        if let Some(needed) = worst_actual_tan_phi(evaluation, hand.mu) {
+            self.add(Rejection::Slips);
+            if needed.is_finite() {
+                keep_min(&mut self.least_mu_needed, needed);
+            }
+            return false;
+        }
+        if let Some(limit) = hand.max_finger_force
+            && evaluation.max_finger_force > limit
+        {
+            self.add(Rejection::ForceLimit);
+            keep_min(&mut self.least_force_needed, evaluation.max_finger_force);
+            return false;
+        }
+        true
+    }
+}
+
+/// The relative slack allowed on `tan φ <= mu`: the tightest finger sits exactly at the
+/// design mu by construction, so with `safety = 1` round-off must not reject it.
+pub const FRICTION_TOLERANCE: Real = 1e-9;
+
+/// `Some(worst tan φ)` when a finger slips at `mu` (infinite when a finger has no
+/// compressive normal force), `None` when every finger holds.
+fn worst_actual_tan_phi(evaluation: &Evaluation, mu: Real) -> Option<Real> {
+    let mut worst: Real = 0.0;
+    let mut slips = false;
+    for f in evaluation.fingers() {
+        match f.tan_phi_actual {
+            Some(t) => {
+                worst = worst.max(t);
+                slips |= t > mu * (1.0 + FRICTION_TOLERANCE);
+            }
+            None => return Some(Real::INFINITY),
+        }
+    }
+    slips.then_some(worst)
+}
+
+/// The smallest and the largest distance between two contacts of `set`.
+pub fn pair_extremes(set: &ContactSet) -> (Real, Real) {
+    let mut closest = Real::INFINITY;
+    let mut widest: Real = 0.0;
+    for i in 0..set.len() {
+        for j in i + 1..set.len() {
+            let d = (set[i].position - set[j].position).norm();
+            closest = closest.min(d);
+            widest = widest.max(d);
+        }
+    }
+    (closest, widest)
+}

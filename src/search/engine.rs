@@ -1,0 +1,276 @@
+//! The search: candidates in seeded chunks over rayon, the best kept per chunk, merged in
+//! chunk order, refined, re-ranked, and the optimum solved for the results.
+//!
+//! Determinism: chunk `j` of finger count `n` draws from its own generator seeded from
+//! `(seed, n, j)` and chunks are merged in index order, so the answer is the same
+//! whatever the number of threads.
+
+use super::assess::{Assessed, Judge};
+use super::candidates::{ContactSet, Geometry, generate};
+use super::constraints::Rejections;
+use super::hint::explain;
+use super::params::{Hand, Settings, Strategy};
+use super::rank::{Ranked, TopList};
+use super::refine::refine;
+use crate::force::optimal::{self, Optimal};
+use crate::force::{Interaction, Load, Method, Options, Real, WrenchAxis, wrench_axis};
+use crate::object::PreparedObject;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// Candidates generated per chunk: the unit of parallel work and of seeding.
+pub const CHUNK: usize = 256;
+
+/// What to search.
+#[derive(Clone, Copy)]
+pub struct Problem<'a> {
+    pub object: &'a PreparedObject,
+    /// The wrench the fingers must supply (see `load::TaskLoad::supplied`).
+    pub load: Load,
+    pub hand: &'a Hand,
+    pub settings: &'a Settings,
+}
+
+/// One ranked grasp.
+#[derive(Clone, Debug)]
+pub struct Grasp {
+    /// 1 for the best.
+    pub rank: usize,
+    pub contacts: ContactSet,
+    pub assessed: Assessed,
+    pub strategy: Strategy,
+    pub refined: bool,
+    /// The SOCP optimum on the true cones, when `settings.optimal`.
+    pub optimal: Option<Optimal>,
+}
+
+/// Counts of one search.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Stats {
+    /// Candidates asked for.
+    pub candidates: u64,
+    /// Contact sets placed on the surface.
+    pub generated: u64,
+    /// Candidates whose generator found no set (a ray missed, no opposing face).
+    pub generation_failed: u64,
+    /// Candidates the force core evaluated (those past the geometric checks).
+    pub evaluated: u64,
+    /// Candidates that passed every constraint.
+    pub feasible: u64,
+    pub rejected: Rejections,
+    /// Generated sets per strategy: uniform, antipodal, axis.
+    pub by_strategy: [u64; 3],
+    /// Results whose contacts the local refinement moved.
+    pub refined: u64,
+    pub elapsed: Duration,
+}
+
+/// A finished search.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    pub axis: WrenchAxis,
+    pub grasps: Vec<Grasp>,
+    pub stats: Stats,
+    /// What to relax, when no grasp survived.
+    pub hint: Option<String>,
+}
+
+/// Why a search could not start.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum SearchError {
+    /// The load has no force, so it has no wrench axis (Kumar & Waldron need one).
+    #[error(
+        "the load has no force, so its wrench axis is undefined; give gravity with a mass or a task force"
+    )]
+    NoLoadForce,
+}
+
+/// One chunk of work.
+#[derive(Clone, Copy, Debug)]
+struct Job {
+    fingers: usize,
+    chunk: u64,
+    /// Index of the chunk's first candidate among this finger count's candidates.
+    first: u64,
+    count: usize,
+}
+
+#[derive(Default)]
+struct ChunkResult {
+    stats: Stats,
+    best: Option<TopList>,
+}
+
+/// Splits `settings.candidates` evenly over the finger counts, then into chunks.
+fn plan(hand: &Hand, settings: &Settings) -> Vec<Job> {
+    let counts: Vec<usize> = (hand.fingers_min..=hand.fingers_max).collect();
+    let per = settings.candidates / counts.len();
+    let extra = settings.candidates % counts.len();
+    let mut jobs = Vec::new();
+    for (i, &fingers) in counts.iter().enumerate() {
+        let total = per + usize::from(i < extra);
+        let mut first = 0;
+        let mut chunk = 0;
+        while first < total {
+            let count = CHUNK.min(total - first);
+            jobs.push(Job { fingers, chunk, first: first as u64, count });
+            first += count;
+            chunk += 1;
+        }
+    }
+    jobs
+}
+
+/// The strategy of candidate `index` under `strategy` (mixed cycles through the three).
+fn strategy_of(strategy: Strategy, index: u64) -> Strategy {
+    match strategy {
+        Strategy::Mixed => [Strategy::Uniform, Strategy::Antipodal, Strategy::Axis][(index % 3) as usize],
+        s => s,
+    }
+}
+
+fn strategy_slot(s: Strategy) -> usize {
+    match s {
+        Strategy::Uniform | Strategy::Mixed => 0,
+        Strategy::Antipodal => 1,
+        Strategy::Axis => 2,
+    }
+}
+
+/// Mixes the request seed with a stream label (SplitMix64) so neighbouring chunks get
+/// unrelated generators.
+fn stream_seed(seed: u64, fingers: usize, chunk: u64, salt: u64) -> u64 {
+    let mut z = seed
+        ^ (fingers as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ chunk.wrapping_mul(0xD1B5_4A32_D192_ED03)
+        ^ salt.wrapping_mul(0x94D0_49BB_1331_11EB);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Global, unique candidate key: finger count in the top bits, index below.
+fn key_of(fingers: usize, index: u64) -> u64 {
+    ((fingers as u64) << 48) | index
+}
+
+/// The near-duplicate distance of a search.
+fn diversity(settings: &Settings, radius: Real) -> Real {
+    settings.diversity.unwrap_or(0.1 * radius)
+}
+
+/// Runs the search.
+pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
+    let started = Instant::now();
+    let axis = wrench_axis(&problem.load).ok_or(SearchError::NoLoadForce)?;
+    let hand = problem.hand;
+    let settings = problem.settings;
+    let geometry = Geometry::new(problem.object, &axis, hand.mu);
+    let judge = Judge {
+        load: &problem.load,
+        axis: &axis,
+        hand,
+        weights: &settings.weights,
+        options: Options { method: Method::I, interaction: Interaction::Combinatorial, safety: hand.safety },
+    };
+    let spread = diversity(settings, geometry.radius);
+    let keep = 4 * settings.top_k + 8;
+    let jobs = plan(hand, settings);
+    let chunks: Vec<ChunkResult> = jobs
+        .par_iter()
+        .map(|job| run_chunk(job, problem, &geometry, &judge, keep, spread))
+        .collect();
+
+    let mut stats = Stats { candidates: settings.candidates as u64, ..Stats::default() };
+    let mut best = TopList::new(keep, spread);
+    for c in chunks {
+        add_stats(&mut stats, &c.stats);
+        if let Some(list) = c.best {
+            best.merge(list);
+        }
+    }
+
+    let mut finalists = best.into_vec();
+    finalists.truncate(2 * settings.top_k);
+    if settings.refine {
+        finalists.par_iter_mut().for_each(|cand| {
+            let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(settings.seed, 0, cand.key, 1));
+            refine(cand, problem.object, &judge, geometry.radius, &mut rng);
+        });
+        stats.refined = finalists.iter().filter(|c| c.refined).count() as u64;
+    }
+    let mut ranked = TopList::new(settings.top_k, spread);
+    for f in finalists {
+        ranked.offer(f);
+    }
+    let grasps: Vec<Grasp> = ranked
+        .into_vec()
+        .into_par_iter()
+        .enumerate()
+        .filter_map(|(i, r)| finish(i + 1, r, problem, &judge))
+        .collect();
+    let hint = grasps.is_empty().then(|| explain(&stats.rejected, hand, stats.generated));
+    stats.elapsed = started.elapsed();
+    Ok(Outcome { axis, grasps, stats, hint })
+}
+
+fn add_stats(total: &mut Stats, s: &Stats) {
+    total.generated += s.generated;
+    total.generation_failed += s.generation_failed;
+    total.evaluated += s.evaluated;
+    total.feasible += s.feasible;
+    total.rejected.merge(&s.rejected);
+    for (a, b) in total.by_strategy.iter_mut().zip(s.by_strategy) {
+        *a += b;
+    }
+}
+
+fn run_chunk(
+    job: &Job,
+    problem: &Problem<'_>,
+    geometry: &Geometry,
+    judge: &Judge<'_>,
+    keep: usize,
+    spread: Real,
+) -> ChunkResult {
+    let settings = problem.settings;
+    let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(settings.seed, job.fingers, job.chunk, 0));
+    let mut stats = Stats::default();
+    let mut best = TopList::new(keep, spread);
+    let mut set = ContactSet::new();
+    for i in 0..job.count as u64 {
+        let index = job.first + i;
+        let strategy = strategy_of(settings.strategy, index);
+        if !generate(strategy, problem.object, geometry, job.fingers, &mut rng, &mut set) {
+            stats.generation_failed += 1;
+            continue;
+        }
+        stats.generated += 1;
+        stats.by_strategy[strategy_slot(strategy)] += 1;
+        if let Some(a) = judge.assess(&set, &mut stats.rejected, &mut stats.evaluated) {
+            stats.feasible += 1;
+            best.offer(Ranked {
+                score: a.score,
+                key: key_of(job.fingers, index),
+                contacts: set.clone(),
+                strategy,
+                refined: false,
+            });
+        }
+    }
+    ChunkResult { stats, best: Some(best) }
+}
+
+/// Re-assesses a ranked candidate for its full result and solves its optimum.
+fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> Option<Grasp> {
+    let mut scratch = Rejections::default();
+    let mut evaluated = 0;
+    let assessed = judge.assess(&r.contacts, &mut scratch, &mut evaluated)?;
+    let optimal = problem.settings.optimal.then(|| {
+        let contacts = judge.contacts(&r.contacts);
+        optimal::solve(&contacts, &problem.load, &judge.options, &assessed.evaluation)
+    });
+    Some(Grasp { rank, contacts: r.contacts, assessed, strategy: r.strategy, refined: r.refined, optimal })
+}

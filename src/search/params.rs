@@ -1,0 +1,127 @@
+//! The validated inputs of a search: the hand, the settings and the ranking weights.
+//!
+//! These are the engine's own types; `wire::search` turns JSON into them and names the
+//! offending field when it cannot.
+
+use crate::force::{Real, Vec3};
+
+/// The most fingers a search considers.
+pub const MAX_FINGERS: usize = 10;
+/// The fewest fingers a search considers.
+pub const MIN_FINGERS: usize = 2;
+
+/// A keep-out region: the closed half-space behind a plane. `normal` (unit) points out of
+/// the region, into free space; a table under the object is `point` on its top face and
+/// `normal` up.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HalfSpace {
+    pub point: Vec3,
+    pub normal: Vec3,
+}
+
+impl HalfSpace {
+    /// How close to the plane a contact may be before a finger counts as inside the region
+    /// (a finger cannot get between an object and the table it stands on).
+    pub const CLEARANCE: Real = 1e-6;
+
+    /// Whether `p` lies in the keep-out region (within [`Self::CLEARANCE`] of its plane included).
+    pub fn contains(&self, p: &Vec3) -> bool {
+        (p - self.point).dot(&self.normal) <= Self::CLEARANCE
+    }
+}
+
+/// What the hand can do.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Hand {
+    /// Inclusive range of finger counts to try, within `MIN_FINGERS..=MAX_FINGERS`.
+    pub fingers_min: usize,
+    pub fingers_max: usize,
+    /// Real friction coefficient of the finger pads on the object.
+    pub mu: Real,
+    /// The forces are built for the design mu `mu / safety` (>= 1 leaves a margin).
+    pub safety: Real,
+    /// Largest force one finger may push, newtons.
+    pub max_finger_force: Option<Real>,
+    /// Smallest distance between any two contacts, metres (0: no limit).
+    pub min_spacing: Real,
+    /// Largest distance between any two contacts (the hand's aperture), metres.
+    pub max_span: Option<Real>,
+    pub keep_out: Vec<HalfSpace>,
+}
+
+/// How candidate contact sets are generated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Strategy {
+    /// A third of the candidates from each of the other three.
+    Mixed,
+    /// Every contact uniform by area over the surface.
+    Uniform,
+    /// Two contacts with opposing normals (a ray through the object along the first
+    /// normal), the others uniform.
+    Antipodal,
+    /// Kumar & Waldron's heuristic as a generator: contacts around the wrench axis on a
+    /// plane across it, so that their centroid lies on the axis.
+    Axis,
+}
+
+impl Strategy {
+    /// The wire name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Strategy::Mixed => "mixed",
+            Strategy::Uniform => "uniform",
+            Strategy::Antipodal => "antipodal",
+            Strategy::Axis => "axis",
+        }
+    }
+}
+
+/// Weights of the combined ranking score (see `score::combined`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Weights {
+    pub friction: Real,
+    pub symmetry: Real,
+    pub force: Real,
+    pub alignment: Real,
+}
+
+impl Default for Weights {
+    fn default() -> Self {
+        Weights { friction: 1.0, symmetry: 1.0, force: 1.0, alignment: 1.0 }
+    }
+}
+
+/// How the search runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// Candidate contact sets to generate, over all finger counts.
+    pub candidates: usize,
+    pub seed: u64,
+    /// How many ranked grasps to return.
+    pub top_k: usize,
+    pub strategy: Strategy,
+    pub weights: Weights,
+    /// Two results are near-duplicates when every contact of one lies within this
+    /// distance (metres) of a contact of the other; `None`: 10% of the object's
+    /// bounding radius.
+    pub diversity: Option<Real>,
+    /// Local refinement of the best candidates (contacts moved over the surface).
+    pub refine: bool,
+    /// Solve the SOCP optimum (true cones) for the returned grasps.
+    pub optimal: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            candidates: 10_000,
+            seed: 1,
+            top_k: 10,
+            strategy: Strategy::Mixed,
+            weights: Weights::default(),
+            diversity: None,
+            refine: true,
+            optimal: true,
+        }
+    }
+}

@@ -1,0 +1,60 @@
+//! Local refinement: move one contact at a time over the surface and keep the move when
+//! the grasp stays valid and its combined score improves.
+
+use super::assess::Judge;
+use super::candidates::ContactSet;
+use super::constraints::Rejections;
+use super::rank::Ranked;
+use crate::force::{Real, Vec3};
+use crate::object::PreparedObject;
+use rand::{Rng, RngExt};
+
+/// Moves tried per refined candidate.
+pub const MOVES: usize = 24;
+/// First step length as a fraction of the object's bounding radius.
+const FIRST_STEP: Real = 0.05;
+/// Step shrink after a rejected move.
+const SHRINK: Real = 0.7;
+
+/// Refines `candidate` in place with `MOVES` tries drawn from `rng`; returns how many
+/// moves were kept.
+pub fn refine(
+    candidate: &mut Ranked,
+    object: &PreparedObject,
+    judge: &Judge<'_>,
+    radius: Real,
+    rng: &mut impl Rng,
+) -> usize {
+    let n = candidate.contacts.len();
+    let mut step = FIRST_STEP * radius;
+    let mut kept = 0;
+    let mut scratch = Rejections::default();
+    let mut evaluated = 0;
+    for m in 0..MOVES {
+        let finger = m % n;
+        let here = candidate.contacts[finger];
+        let offset = tangent_step(&here.normal, step, rng);
+        let moved = object.project(&(here.position + offset));
+        let mut trial: ContactSet = candidate.contacts.clone();
+        trial[finger] = moved;
+        match judge.assess(&trial, &mut scratch, &mut evaluated) {
+            Some(a) if a.score > candidate.score => {
+                candidate.contacts = trial;
+                candidate.score = a.score;
+                candidate.refined = true;
+                kept += 1;
+            }
+            _ => step *= SHRINK,
+        }
+    }
+    kept
+}
+
+/// A random vector of length `step` in the plane perpendicular to `normal`.
+fn tangent_step(normal: &Vec3, step: Real, rng: &mut impl Rng) -> Vec3 {
+    let helper = if normal.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
+    let a = normal.cross(&helper).normalize();
+    let b = normal.cross(&a);
+    let angle = rng.random_range(0.0..std::f64::consts::TAU);
+    (a * angle.cos() + b * angle.sin()) * step
+}
