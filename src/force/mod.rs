@@ -64,7 +64,11 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Options { method: Method::I, interaction: Interaction::Combinatorial, safety: 1.0 }
+        Options {
+            method: Method::I,
+            interaction: Interaction::Combinatorial,
+            safety: 1.0,
+        }
     }
 }
 
@@ -147,7 +151,13 @@ pub fn wrench_axis(load: &Load) -> Option<WrenchAxis> {
     let u = load.force / f;
     let m = load.point.cross(&load.force) + load.couple;
     let c = m.dot(&u);
-    Some(WrenchAxis { direction: u, point: load.force.cross(&m) / (f * f), force: f, moment: c, pitch: c / f })
+    Some(WrenchAxis {
+        direction: u,
+        point: load.force.cross(&m) / (f * f),
+        force: f,
+        moment: c,
+        pitch: c / f,
+    })
 }
 
 pub mod optimal {

@@ -57,8 +57,15 @@ pub mod builtin {
     //! Built-in objects.
     use super::*;
     /// Names of the built-ins, without the `builtin:` prefix.
-    pub const NAMES: &[&str] =
-        &["hex-nut", "unit-sphere", "ball-40mm", "can", "box", "mug", "screwdriver"];
+    pub const NAMES: &[&str] = &[
+        "hex-nut",
+        "unit-sphere",
+        "ball-40mm",
+        "can",
+        "box",
+        "mug",
+        "screwdriver",
+    ];
     /// The built-in named `name` (without the `builtin:` prefix).
     pub fn get(_name: &str) -> Option<Arc<PreparedObject>> {
         unimplemented!("objects: issue 3")

@@ -29,7 +29,11 @@ impl Judge<'_> {
     /// The force-core contacts of `set`: its true normals and the hand's real mu.
     pub fn contacts(&self, set: &ContactSet) -> ArrayVec<Contact, MAX_FINGERS> {
         set.iter()
-            .map(|p| Contact { position: p.position, normal: Some(p.normal), mu: self.hand.mu })
+            .map(|p| Contact {
+                position: p.position,
+                normal: Some(p.normal),
+                mu: self.hand.mu,
+            })
             .collect()
     }
 
@@ -51,6 +55,10 @@ impl Judge<'_> {
         }
         let scores = scores(set, &evaluation, self.axis, self.hand.mu);
         let score = combined(&scores, self.weights, self.hand.mu);
-        Some(Assessed { evaluation, scores, score })
+        Some(Assessed {
+            evaluation,
+            scores,
+            score,
+        })
     }
 }

@@ -113,7 +113,9 @@ fn antipodal(
         let inward = -first.normal;
         // Start just inside the surface so the ray does not hit its own face.
         let start = first.position + inward * (1e-7 * geometry.radius);
-        let Some(second) = object.cast_ray(&start, &inward, reach) else { continue };
+        let Some(second) = object.cast_ray(&start, &inward, reach) else {
+            continue;
+        };
         let line = second.position - first.position;
         let len = line.norm();
         if len <= 0.0 {

@@ -122,7 +122,10 @@ impl Rejections {
     /// Checks the geometric constraints (keep-out, spacing, span) and records a
     /// rejection; `true` when the candidate passes.
     pub fn check_geometry(&mut self, set: &ContactSet, hand: &Hand) -> bool {
-        if set.iter().any(|c| hand.keep_out.iter().any(|h| h.contains(&c.position))) {
+        if set
+            .iter()
+            .any(|c| hand.keep_out.iter().any(|h| h.contains(&c.position)))
+        {
             self.add(Rejection::KeepOut);
             return false;
         }

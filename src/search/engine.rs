@@ -115,7 +115,12 @@ fn plan(hand: &Hand, settings: &Settings) -> Vec<Job> {
         let mut chunk = 0;
         while first < total {
             let count = CHUNK.min(total - first);
-            jobs.push(Job { fingers, chunk, first: first as u64, count });
+            jobs.push(Job {
+                fingers,
+                chunk,
+                first: first as u64,
+                count,
+            });
             first += count;
             chunk += 1;
         }
@@ -126,7 +131,9 @@ fn plan(hand: &Hand, settings: &Settings) -> Vec<Job> {
 /// The strategy of candidate `index` under `strategy` (mixed cycles through the three).
 fn strategy_of(strategy: Strategy, index: u64) -> Strategy {
     match strategy {
-        Strategy::Mixed => [Strategy::Uniform, Strategy::Antipodal, Strategy::Axis][(index % 3) as usize],
+        Strategy::Mixed => {
+            [Strategy::Uniform, Strategy::Antipodal, Strategy::Axis][(index % 3) as usize]
+        }
         s => s,
     }
 }
@@ -173,7 +180,11 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         axis: &axis,
         hand,
         weights: &settings.weights,
-        options: Options { method: Method::I, interaction: Interaction::Combinatorial, safety: hand.safety },
+        options: Options {
+            method: Method::I,
+            interaction: Interaction::Combinatorial,
+            safety: hand.safety,
+        },
     };
     let spread = diversity(settings, geometry.radius);
     let keep = 4 * settings.top_k + 8;
@@ -183,7 +194,10 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         .map(|job| run_chunk(job, problem, &geometry, &judge, keep, spread))
         .collect();
 
-    let mut stats = Stats { candidates: settings.candidates as u64, ..Stats::default() };
+    let mut stats = Stats {
+        candidates: settings.candidates as u64,
+        ..Stats::default()
+    };
     let mut best = TopList::new(keep, spread);
     for c in chunks {
         add_stats(&mut stats, &c.stats);
@@ -211,9 +225,16 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         .enumerate()
         .filter_map(|(i, r)| finish(i + 1, r, problem, &judge))
         .collect();
-    let hint = grasps.is_empty().then(|| explain(&stats.rejected, hand, stats.generated));
+    let hint = grasps
+        .is_empty()
+        .then(|| explain(&stats.rejected, hand, stats.generated));
     stats.elapsed = started.elapsed();
-    Ok(Outcome { axis, grasps, stats, hint })
+    Ok(Outcome {
+        axis,
+        grasps,
+        stats,
+        hint,
+    })
 }
 
 fn add_stats(total: &mut Stats, s: &Stats) {
@@ -243,7 +264,14 @@ fn run_chunk(
     for i in 0..job.count as u64 {
         let index = job.first + i;
         let strategy = strategy_of(settings.strategy, index);
-        if !generate(strategy, problem.object, geometry, job.fingers, &mut rng, &mut set) {
+        if !generate(
+            strategy,
+            problem.object,
+            geometry,
+            job.fingers,
+            &mut rng,
+            &mut set,
+        ) {
             stats.generation_failed += 1;
             continue;
         }
@@ -260,7 +288,10 @@ fn run_chunk(
             });
         }
     }
-    ChunkResult { stats, best: Some(best) }
+    ChunkResult {
+        stats,
+        best: Some(best),
+    }
 }
 
 /// Re-assesses a ranked candidate for its full result and solves its optimum.
@@ -270,7 +301,19 @@ fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> O
     let assessed = judge.assess(&r.contacts, &mut scratch, &mut evaluated)?;
     let optimal = problem.settings.optimal.then(|| {
         let contacts = judge.contacts(&r.contacts);
-        optimal::solve(&contacts, &problem.load, &judge.options, &assessed.evaluation)
+        optimal::solve(
+            &contacts,
+            &problem.load,
+            &judge.options,
+            &assessed.evaluation,
+        )
     });
-    Some(Grasp { rank, contacts: r.contacts, assessed, strategy: r.strategy, refined: r.refined, optimal })
+    Some(Grasp {
+        rank,
+        contacts: r.contacts,
+        assessed,
+        strategy: r.strategy,
+        refined: r.refined,
+        optimal,
+    })
 }

@@ -21,9 +21,18 @@ pub fn explain(rejections: &Rejections, hand: &Hand, generated: u64) -> String {
     reasons.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.as_str().cmp(b.0.as_str())));
     let parts: Vec<String> = reasons
         .iter()
-        .map(|&(r, c)| format!("{} removed {c} ({})", r.as_str(), advice(r, rejections, hand)))
+        .map(|&(r, c)| {
+            format!(
+                "{} removed {c} ({})",
+                r.as_str(),
+                advice(r, rejections, hand)
+            )
+        })
         .collect();
-    format!("no grasp survived {generated} candidates: {}", parts.join("; "))
+    format!(
+        "no grasp survived {generated} candidates: {}",
+        parts.join("; ")
+    )
 }
 
 fn advice(reason: Rejection, r: &Rejections, hand: &Hand) -> String {

@@ -27,7 +27,11 @@ impl TaskLoad {
         let hold = -self.mass * self.gravity;
         let force = hold + self.force;
         let moment = self.com.cross(&hold) + self.point.cross(&self.force) + self.couple;
-        Load { force, point: Vec3::zeros(), couple: moment }
+        Load {
+            force,
+            point: Vec3::zeros(),
+            couple: moment,
+        }
     }
 }
 

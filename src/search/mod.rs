@@ -26,5 +26,5 @@ pub mod score;
 pub use constraints::{Rejection, Rejections};
 pub use engine::{Grasp, Outcome, Problem, SearchError, Stats, run};
 pub use load::TaskLoad;
-pub use params::{Hand, HalfSpace, Settings, Strategy, Weights};
+pub use params::{HalfSpace, Hand, Settings, Strategy, Weights};
 pub use score::Scores;

@@ -87,7 +87,12 @@ pub struct Weights {
 
 impl Default for Weights {
     fn default() -> Self {
-        Weights { friction: 1.0, symmetry: 1.0, force: 1.0, alignment: 1.0 }
+        Weights {
+            friction: 1.0,
+            symmetry: 1.0,
+            force: 1.0,
+            alignment: 1.0,
+        }
     }
 }
 

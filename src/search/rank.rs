@@ -26,7 +26,10 @@ pub struct Ranked {
 impl Ranked {
     /// The ranking order: `Less` means `self` ranks before `other`.
     pub fn rank_cmp(&self, other: &Ranked) -> Ordering {
-        other.score.total_cmp(&self.score).then(self.key.cmp(&other.key))
+        other
+            .score
+            .total_cmp(&self.score)
+            .then(self.key.cmp(&other.key))
     }
 }
 
@@ -34,7 +37,10 @@ impl Ranked {
 pub fn near_duplicate(a: &ContactSet, b: &ContactSet, d: Real) -> bool {
     let d2 = d * d;
     let covered = |x: &ContactSet, y: &ContactSet| {
-        x.iter().all(|p| y.iter().any(|q| (p.position - q.position).norm_squared() <= d2))
+        x.iter().all(|p| {
+            y.iter()
+                .any(|q| (p.position - q.position).norm_squared() <= d2)
+        })
     };
     a.len() == b.len() && covered(a, b) && covered(b, a)
 }
@@ -51,14 +57,21 @@ impl TopList {
     /// An empty list keeping at most `capacity` candidates, none near-duplicates at
     /// distance `diversity`.
     pub fn new(capacity: usize, diversity: Real) -> TopList {
-        TopList { capacity, diversity, items: Vec::with_capacity(capacity + 1) }
+        TopList {
+            capacity,
+            diversity,
+            items: Vec::with_capacity(capacity + 1),
+        }
     }
 
     /// Offers `candidate`: it is dropped when a better near-duplicate is kept or when
     /// it ranks below a full list; otherwise it displaces its worse near-duplicates.
     pub fn offer(&mut self, candidate: Ranked) {
         if self.items.len() == self.capacity
-            && self.items.last().is_some_and(|w| w.rank_cmp(&candidate) == Ordering::Less)
+            && self
+                .items
+                .last()
+                .is_some_and(|w| w.rank_cmp(&candidate) == Ordering::Less)
         {
             return;
         }
@@ -78,7 +91,9 @@ impl TopList {
         if dominated {
             return;
         }
-        let at = self.items.partition_point(|k| k.rank_cmp(&candidate) == Ordering::Less);
+        let at = self
+            .items
+            .partition_point(|k| k.rank_cmp(&candidate) == Ordering::Less);
         self.items.insert(at, candidate);
         self.items.truncate(self.capacity);
     }
@@ -114,7 +129,13 @@ mod tests {
     }
 
     fn ranked(score: Real, key: u64, xs: &[Real]) -> Ranked {
-        Ranked { score, key, contacts: set(xs), strategy: Strategy::Uniform, refined: false }
+        Ranked {
+            score,
+            key,
+            contacts: set(xs),
+            strategy: Strategy::Uniform,
+            refined: false,
+        }
     }
 
     #[test]

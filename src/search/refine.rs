@@ -52,7 +52,11 @@ pub fn refine(
 
 /// A random vector of length `step` in the plane perpendicular to `normal`.
 fn tangent_step(normal: &Vec3, step: Real, rng: &mut impl Rng) -> Vec3 {
-    let helper = if normal.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
+    let helper = if normal.x.abs() < 0.9 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
     let a = normal.cross(&helper).normalize();
     let b = normal.cross(&a);
     let angle = rng.random_range(0.0..std::f64::consts::TAU);

@@ -40,7 +40,11 @@ pub struct Scores {
 pub fn scores(set: &ContactSet, evaluation: &Evaluation, axis: &WrenchAxis, mu: Real) -> Scores {
     let n = set.len() as Real;
     let centroid = set.iter().fold(Vec3::zeros(), |s, c| s + c.position) / n;
-    let radius = (set.iter().map(|c| (c.position - centroid).norm_squared()).sum::<Real>() / n)
+    let radius = (set
+        .iter()
+        .map(|c| (c.position - centroid).norm_squared())
+        .sum::<Real>()
+        / n)
         .sqrt()
         .max(Real::MIN_POSITIVE);
     let from_axis = centroid - axis.point;
@@ -74,7 +78,10 @@ pub fn combined(s: &Scores, weights: &Weights, mu: Real) -> Real {
         (weights.friction, (s.friction_margin / mu).clamp(0.0, 1.0)),
         (weights.symmetry, 1.0 / (1.0 + s.axis_offset)),
         (weights.force, 1.0 / (1.0 + s.force_ratio)),
-        (weights.alignment, s.normal_misalignment_deg.to_radians().cos().max(0.0)),
+        (
+            weights.alignment,
+            s.normal_misalignment_deg.to_radians().cos().max(0.0),
+        ),
     ];
     let total: Real = terms.iter().map(|(w, _)| w).sum();
     if total <= 0.0 {

@@ -29,19 +29,35 @@ pub struct WireError {
 impl WireError {
     /// A malformed-request error at `pointer`.
     pub fn malformed(pointer: impl Into<String>, message: impl Into<String>) -> Self {
-        WireError { kind: WireErrorKind::Malformed, pointer: pointer.into(), message: message.into() }
+        WireError {
+            kind: WireErrorKind::Malformed,
+            pointer: pointer.into(),
+            message: message.into(),
+        }
     }
     /// An invalid-value error at `pointer`.
     pub fn invalid(pointer: impl Into<String>, message: impl Into<String>) -> Self {
-        WireError { kind: WireErrorKind::Invalid, pointer: pointer.into(), message: message.into() }
+        WireError {
+            kind: WireErrorKind::Invalid,
+            pointer: pointer.into(),
+            message: message.into(),
+        }
     }
     /// A not-found error at `pointer`.
     pub fn not_found(pointer: impl Into<String>, message: impl Into<String>) -> Self {
-        WireError { kind: WireErrorKind::NotFound, pointer: pointer.into(), message: message.into() }
+        WireError {
+            kind: WireErrorKind::NotFound,
+            pointer: pointer.into(),
+            message: message.into(),
+        }
     }
     /// An over-the-limit error at `pointer`.
     pub fn too_large(pointer: impl Into<String>, message: impl Into<String>) -> Self {
-        WireError { kind: WireErrorKind::TooLarge, pointer: pointer.into(), message: message.into() }
+        WireError {
+            kind: WireErrorKind::TooLarge,
+            pointer: pointer.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -65,7 +81,9 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(bytes: &[u8]) -> Result<T, Wir
         let pointer = pointer_of(e.path());
         WireError::malformed(pointer, e.into_inner().to_string())
     })?;
-    de.end().map_err(|e| WireError::malformed("", format!("trailing characters after the JSON value: {e}")))?;
+    de.end().map_err(|e| {
+        WireError::malformed("", format!("trailing characters after the JSON value: {e}"))
+    })?;
     Ok(value)
 }
 

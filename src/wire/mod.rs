@@ -2,5 +2,7 @@
 //! validation that names the offending field by JSON pointer.
 
 pub mod error;
+pub mod search;
+pub mod search_response;
 
 pub use error::WireError;

@@ -1,0 +1,307 @@
+//! The search answer on the wire. Every number is finite: values that can be undefined
+//! are `null` with the reason beside them.
+
+use super::search::Prepared;
+use crate::force::{Real, Vec3, WrenchAxis};
+use crate::object::PreparedObject;
+use crate::search::{Grasp, Outcome, Rejection};
+use serde::Serialize;
+
+/// The answer of `POST /v1/search` and `graspd search`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct SearchResponse {
+    pub object: ObjectOut,
+    /// Frame of every position, normal and force: the object's.
+    pub frame: &'static str,
+    pub units: &'static str,
+    pub wrench: WrenchOut,
+    pub hand: HandOut,
+    pub grasps: Vec<GraspOut>,
+    pub stats: StatsOut,
+    /// What to relax when no grasp survived; `null` otherwise.
+    pub hint: Option<String>,
+}
+
+/// The object searched.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ObjectOut {
+    pub id: String,
+    pub name: String,
+    /// The mass the load used, kg (0 when gravity was zero).
+    pub mass: Real,
+    /// The centre of mass the load used.
+    pub com: [Real; 3],
+    pub bounding_box: [[Real; 3]; 2],
+}
+
+/// The wrench the fingers together supply.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct WrenchOut {
+    pub force: [Real; 3],
+    /// About the object's origin.
+    pub moment: [Real; 3],
+    pub axis: AxisOut,
+}
+
+/// The wrench axis.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct AxisOut {
+    pub direction: [Real; 3],
+    /// Point of the axis nearest the object's origin.
+    pub point: [Real; 3],
+    pub force: Real,
+    pub moment: Real,
+    pub pitch: Real,
+}
+
+/// The hand as the search used it.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct HandOut {
+    pub fingers_min: usize,
+    pub fingers_max: usize,
+    pub mu: Real,
+    pub safety: Real,
+    /// The friction coefficient the forces are built for, `mu / safety`.
+    pub design_mu: Real,
+    pub max_finger_force: Option<Real>,
+    pub min_spacing: Real,
+    pub max_span: Option<Real>,
+}
+
+/// One ranked grasp.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct GraspOut {
+    pub rank: usize,
+    /// Combined ranking score in [0, 1].
+    pub score: Real,
+    pub scores: ScoresOut,
+    /// Status of the force solution (`ok` for every returned grasp).
+    pub status: &'static str,
+    pub fingers: usize,
+    /// The generator that proposed it.
+    pub strategy: &'static str,
+    /// Whether local refinement moved its contacts.
+    pub refined: bool,
+    pub centroid: [Real; 3],
+    pub contacts: Vec<ContactOut>,
+    pub max_finger_force: Real,
+    pub residual: ResidualOut,
+}
+
+/// The separate scores of a grasp.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ScoresOut {
+    pub friction_margin: Real,
+    pub axis_offset: Real,
+    pub axis_distance: Real,
+    pub force_ratio: Real,
+    pub normal_misalignment_deg: Real,
+    /// SOCP optimum of the largest finger force on the true cones (null when not solved).
+    pub socp_max_finger_force: Option<Real>,
+    pub socp_sum_normal: Option<Real>,
+    /// Sub-optimal largest finger force / SOCP optimum (>= 1).
+    pub suboptimal_to_optimal: Option<Real>,
+    /// `"not_requested"`, or the solver's status.
+    pub socp_status: &'static str,
+}
+
+/// One contact of a grasp.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ContactOut {
+    pub position: [Real; 3],
+    /// True outward normal of the mesh there.
+    pub normal: [Real; 3],
+    /// The force the finger exerts on the object (sub-optimal method), N.
+    pub force: [Real; 3],
+    /// The force of the SOCP optimum, when solved.
+    pub optimal_force: Option<[Real; 3]>,
+    pub tan_phi_actual: Real,
+    pub tan_phi_predicted: Option<Real>,
+    /// Real mu minus tan_phi_actual.
+    pub margin: Real,
+    /// Compressive force along the true normal, N.
+    pub normal_force: Real,
+}
+
+/// Equilibrium residual of a grasp's forces.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ResidualOut {
+    pub force: Real,
+    pub moment: Real,
+}
+
+/// Search statistics.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct StatsOut {
+    pub candidates: u64,
+    pub generated: u64,
+    pub generation_failed: u64,
+    pub evaluated: u64,
+    pub feasible: u64,
+    pub rejected: RejectedOut,
+    pub by_strategy: ByStrategyOut,
+    pub refined: u64,
+    /// Wall time; the one field that differs between runs of the same request.
+    pub elapsed_ms: Real,
+}
+
+/// Rejected candidates by reason, in the order they are checked.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct RejectedOut {
+    pub keep_out: u64,
+    pub too_close: u64,
+    pub too_wide: u64,
+    pub ill_posed: u64,
+    pub infeasible: u64,
+    pub interaction_failed: u64,
+    pub slips: u64,
+    pub force_limit: u64,
+}
+
+/// Generated candidates by strategy.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ByStrategyOut {
+    pub uniform: u64,
+    pub antipodal: u64,
+    pub axis: u64,
+}
+
+fn a(v: &Vec3) -> [Real; 3] {
+    [v.x, v.y, v.z]
+}
+
+fn axis_out(axis: &WrenchAxis) -> AxisOut {
+    AxisOut {
+        direction: a(&axis.direction),
+        point: a(&axis.point),
+        force: axis.force,
+        moment: axis.moment,
+        pitch: axis.pitch,
+    }
+}
+
+/// Builds the wire answer.
+pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) -> SearchResponse {
+    let load = prepared.task.supplied();
+    let (lo, hi) = object.aabb();
+    let hand = &prepared.hand;
+    let r = &outcome.stats.rejected;
+    SearchResponse {
+        object: ObjectOut {
+            id: object.id.clone(),
+            name: object.name.clone(),
+            mass: prepared.task.mass,
+            com: a(&prepared.task.com),
+            bounding_box: [a(&lo), a(&hi)],
+        },
+        frame: "object",
+        units: "m, kg, N, N·m",
+        wrench: WrenchOut {
+            force: a(&load.force),
+            moment: a(&load.couple),
+            axis: axis_out(&outcome.axis),
+        },
+        hand: HandOut {
+            fingers_min: hand.fingers_min,
+            fingers_max: hand.fingers_max,
+            mu: hand.mu,
+            safety: hand.safety,
+            design_mu: hand.mu / hand.safety,
+            max_finger_force: hand.max_finger_force,
+            min_spacing: hand.min_spacing,
+            max_span: hand.max_span,
+        },
+        grasps: outcome
+            .grasps
+            .iter()
+            .map(|g| grasp_out(g, hand.mu))
+            .collect(),
+        stats: StatsOut {
+            candidates: outcome.stats.candidates,
+            generated: outcome.stats.generated,
+            generation_failed: outcome.stats.generation_failed,
+            evaluated: outcome.stats.evaluated,
+            feasible: outcome.stats.feasible,
+            rejected: RejectedOut {
+                keep_out: r.count(Rejection::KeepOut),
+                too_close: r.count(Rejection::TooClose),
+                too_wide: r.count(Rejection::TooWide),
+                ill_posed: r.count(Rejection::IllPosed),
+                infeasible: r.count(Rejection::Infeasible),
+                interaction_failed: r.count(Rejection::InteractionFailed),
+                slips: r.count(Rejection::Slips),
+                force_limit: r.count(Rejection::ForceLimit),
+            },
+            by_strategy: ByStrategyOut {
+                uniform: outcome.stats.by_strategy[0],
+                antipodal: outcome.stats.by_strategy[1],
+                axis: outcome.stats.by_strategy[2],
+            },
+            refined: outcome.stats.refined,
+            elapsed_ms: outcome.stats.elapsed.as_secs_f64() * 1e3,
+        },
+        hint: outcome.hint.clone(),
+    }
+}
+
+fn grasp_out(g: &Grasp, mu: Real) -> GraspOut {
+    let e = &g.assessed.evaluation;
+    let s = &g.assessed.scores;
+    let n = g.contacts.len();
+    let centroid = g
+        .contacts
+        .iter()
+        .fold(Vec3::zeros(), |acc, c| acc + c.position)
+        / n as Real;
+    let optimal = g.optimal.as_ref();
+    let socp_max = optimal.and_then(|o| o.socp_max_finger_force);
+    let ratio = socp_max
+        .filter(|&m| m > 0.0)
+        .map(|m| e.max_finger_force / m);
+    let optimal_forces = optimal.and_then(|o| o.socp_forces.as_ref());
+    let contacts = g
+        .contacts
+        .iter()
+        .zip(e.fingers())
+        .enumerate()
+        .map(|(i, (c, f))| {
+            let tan = f.tan_phi_actual.unwrap_or(0.0);
+            ContactOut {
+                position: a(&c.position),
+                normal: a(&c.normal),
+                force: a(&f.force),
+                optimal_force: optimal_forces.and_then(|v| v.get(i)).map(a),
+                tan_phi_actual: tan,
+                tan_phi_predicted: f.tan_phi_predicted,
+                margin: mu - tan,
+                normal_force: f.normal_force,
+            }
+        })
+        .collect();
+    GraspOut {
+        rank: g.rank,
+        score: g.assessed.score,
+        scores: ScoresOut {
+            friction_margin: s.friction_margin,
+            axis_offset: s.axis_offset,
+            axis_distance: s.axis_distance,
+            force_ratio: s.force_ratio,
+            normal_misalignment_deg: s.normal_misalignment_deg,
+            socp_max_finger_force: socp_max,
+            socp_sum_normal: optimal.and_then(|o| o.socp_sum_normal),
+            suboptimal_to_optimal: ratio,
+            socp_status: optimal.map_or("not_requested", |o| o.socp_status),
+        },
+        status: "ok",
+        fingers: n,
+        strategy: g.strategy.as_str(),
+        refined: g.refined,
+        centroid: a(&centroid),
+        contacts,
+        max_finger_force: e.max_finger_force,
+        residual: ResidualOut {
+            force: e.residual_force,
+            moment: e.residual_moment,
+        },
+    }
+}
