@@ -1,0 +1,88 @@
+//! Shared helpers of the search tests: run a JSON request on the built-ins and check a
+//! returned grasp's physics independently of the code that produced it.
+#![allow(dead_code)]
+
+use graspd::object::{PreparedObject, builtin};
+use graspd::wire::WireError;
+use graspd::wire::search::{SearchLimits, SearchResponse, run};
+use serde_json::Value;
+use std::sync::Arc;
+
+/// Resolves `builtin:NAME` only.
+pub fn builtins(id: &str) -> Result<Arc<PreparedObject>, WireError> {
+    id.strip_prefix("builtin:")
+        .and_then(builtin::get)
+        .ok_or_else(|| WireError::not_found("/object", format!("no object {id:?}")))
+}
+
+/// Runs `request` against the built-ins.
+pub fn search(request: &Value) -> Result<SearchResponse, WireError> {
+    run(
+        request.to_string().as_bytes(),
+        &builtins,
+        &SearchLimits::default(),
+    )
+}
+
+/// Runs `request` against one given object (whatever the request's `object` says).
+pub fn search_on(
+    object: Arc<PreparedObject>,
+    request: &Value,
+) -> Result<SearchResponse, WireError> {
+    let resolve = move |_: &str| Ok(object.clone());
+    run(
+        request.to_string().as_bytes(),
+        &resolve,
+        &SearchLimits::default(),
+    )
+}
+
+fn v3(v: &[f64; 3]) -> nalgebra::Vector3<f64> {
+    nalgebra::Vector3::new(v[0], v[1], v[2])
+}
+
+/// Asserts every grasp of `r` is in equilibrium with the wrench (1e-9 relative) and that
+/// every contact force lies in its true friction cone at `mu`, recomputed from the JSON.
+pub fn assert_physically_valid(r: &SearchResponse, mu: f64) {
+    let f_load = v3(&r.wrench.force);
+    let m_load = v3(&r.wrench.moment);
+    for g in &r.grasps {
+        let mut f = nalgebra::Vector3::zeros();
+        let mut m = nalgebra::Vector3::zeros();
+        let mut scale: f64 = f_load.norm() + m_load.norm();
+        for c in &g.contacts {
+            let p = v3(&c.position);
+            let force = v3(&c.force);
+            f += force;
+            m += p.cross(&force);
+            scale = scale.max(force.norm());
+            let n = v3(&c.normal);
+            assert!((n.norm() - 1.0).abs() < 1e-9, "normal not unit: {n:?}");
+            let fn_ = -force.dot(&n);
+            let ft = (force + n * fn_).norm();
+            assert!(
+                fn_ > 0.0,
+                "grasp {} pulls on the object: F·n = {}",
+                g.rank,
+                -fn_
+            );
+            assert!(
+                ft <= mu * fn_ * (1.0 + 1e-9) + 1e-12,
+                "grasp {}: |Ft| {ft} > mu {mu} * Fn {fn_}",
+                g.rank
+            );
+        }
+        assert!(
+            (f - f_load).norm() <= 1e-9 * scale,
+            "grasp {}: force residual {}",
+            g.rank,
+            (f - f_load).norm()
+        );
+        assert!(
+            (m - m_load).norm() <= 1e-9 * scale.max(1.0),
+            "grasp {}: moment residual {}",
+            g.rank,
+            (m - m_load).norm()
+        );
+    }
+}
