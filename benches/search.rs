@@ -1,0 +1,215 @@
+//! Search benchmarks: 10,000 candidates, 3 fingers, a 40k-triangle mesh, top 10; the
+//! scoring throughput on one thread; the 1 -> 2 thread speed-up. Before timing, prints
+//! the best score of each strategy on the built-ins (the figures of BENCHMARKS.md).
+//!
+//! Run with `cargo bench --bench search`.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use graspd::force::Vec3;
+use graspd::object::{Limits, MeshFormat, PreparedObject, Units, builtin, load_mesh};
+use graspd::search::{self, Hand, Problem, Settings, Strategy, TaskLoad};
+use std::fmt::Write;
+use std::hint::black_box;
+
+/// A UV sphere of radius 5 cm with `rings * segments * 2` triangles (about), as OBJ.
+fn uv_sphere_obj(rings: usize, segments: usize) -> String {
+    let r = 0.05;
+    let mut s = String::new();
+    writeln!(s, "v 0 0 {r}").unwrap();
+    for i in 1..rings {
+        let theta = std::f64::consts::PI * i as f64 / rings as f64;
+        for j in 0..segments {
+            let phi = std::f64::consts::TAU * j as f64 / segments as f64;
+            let (x, y, z) = (
+                r * theta.sin() * phi.cos(),
+                r * theta.sin() * phi.sin(),
+                r * theta.cos(),
+            );
+            writeln!(s, "v {x} {y} {z}").unwrap();
+        }
+    }
+    writeln!(s, "v 0 0 {}", -r).unwrap();
+    let ring = |i: usize, j: usize| 2 + (i - 1) * segments + (j % segments);
+    let bottom = 2 + (rings - 1) * segments;
+    for j in 0..segments {
+        writeln!(s, "f 1 {} {}", ring(1, j), ring(1, j + 1)).unwrap();
+        writeln!(
+            s,
+            "f {bottom} {} {}",
+            ring(rings - 1, j + 1),
+            ring(rings - 1, j)
+        )
+        .unwrap();
+    }
+    for i in 1..rings - 1 {
+        for j in 0..segments {
+            let (a, b, c, d) = (
+                ring(i, j),
+                ring(i, j + 1),
+                ring(i + 1, j + 1),
+                ring(i + 1, j),
+            );
+            writeln!(s, "f {a} {d} {c}").unwrap();
+            writeln!(s, "f {a} {c} {b}").unwrap();
+        }
+    }
+    s
+}
+
+fn forty_k_mesh() -> PreparedObject {
+    // 100 rings x 200 segments: 2 * 200 * 99 = 39,600 triangles.
+    let obj = uv_sphere_obj(100, 200);
+    load_mesh(
+        obj.as_bytes(),
+        MeshFormat::Obj,
+        Units::M,
+        &Limits::default(),
+        "uv-sphere-40k",
+    )
+    .expect("the generated sphere loads")
+}
+
+fn hand(fingers: usize) -> Hand {
+    Hand {
+        fingers_min: fingers,
+        fingers_max: fingers,
+        mu: 0.5,
+        safety: 1.0,
+        max_finger_force: None,
+        min_spacing: 0.0,
+        max_span: None,
+        keep_out: Vec::new(),
+    }
+}
+
+fn gravity_on(object: &PreparedObject, mass: f64) -> TaskLoad {
+    TaskLoad {
+        gravity: Vec3::new(0.0, 0.0, -9.81),
+        mass,
+        com: object.com.unwrap_or_else(Vec3::zeros),
+        force: Vec3::zeros(),
+        point: Vec3::zeros(),
+        couple: Vec3::zeros(),
+    }
+}
+
+fn print_strategy_figures() {
+    eprintln!(
+        "best combined score by strategy (1,500 candidates, 3 fingers, mu 0.4, seed 9, no refinement):"
+    );
+    for name in [
+        "hex-nut",
+        "can",
+        "box",
+        "mug",
+        "unit-sphere",
+        "ball-40mm",
+        "screwdriver",
+    ] {
+        let object = builtin::get(name).expect("built-in");
+        let mut task = gravity_on(&object, 0.3);
+        if name == "hex-nut" || name == "unit-sphere" {
+            task = TaskLoad {
+                gravity: Vec3::zeros(),
+                force: Vec3::new(0.0, 0.0, 10.0),
+                couple: Vec3::new(0.0, 0.0, if name == "hex-nut" { 1.0 } else { 0.0 }),
+                ..task
+            };
+        }
+        let mut line = format!("  {name:12}");
+        for strategy in [
+            Strategy::Uniform,
+            Strategy::Antipodal,
+            Strategy::Axis,
+            Strategy::Mixed,
+        ] {
+            let hand = Hand { mu: 0.4, ..hand(3) };
+            let settings = Settings {
+                candidates: 1500,
+                seed: 9,
+                top_k: 1,
+                strategy,
+                refine: false,
+                optimal: false,
+                ..Settings::default()
+            };
+            let problem = Problem {
+                object: &object,
+                load: task.supplied(),
+                hand: &hand,
+                settings: &settings,
+            };
+            let best = search::run(&problem)
+                .ok()
+                .and_then(|o| o.grasps.first().map(|g| g.assessed.score));
+            write!(
+                line,
+                "  {}={}",
+                strategy.as_str(),
+                best.map_or("none".into(), |s| format!("{s:.4}"))
+            )
+            .unwrap();
+        }
+        eprintln!("{line}");
+    }
+}
+
+fn bench_search(c: &mut Criterion) {
+    print_strategy_figures();
+    let object = forty_k_mesh();
+    let task = gravity_on(&object, 0.3);
+    let load = task.supplied();
+    let h3 = hand(3);
+    let full = Settings {
+        candidates: 10_000,
+        seed: 1,
+        top_k: 10,
+        ..Settings::default()
+    };
+    let problem = Problem {
+        object: &object,
+        load,
+        hand: &h3,
+        settings: &full,
+    };
+
+    let mut group = c.benchmark_group("search");
+    group.sample_size(20);
+    group.bench_function("10k_candidates_3_fingers_40k_tris_top10", |b| {
+        b.iter(|| black_box(search::run(black_box(&problem)).unwrap()))
+    });
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        group.bench_function(
+            format!("10k_candidates_3_fingers_40k_tris_top10_{threads}_threads"),
+            |b| b.iter(|| pool.install(|| black_box(search::run(black_box(&problem)).unwrap()))),
+        );
+    }
+    // Scoring throughput: generation + constraints + force core + scores, no refinement and
+    // no SOCP, on one thread.
+    let bare = Settings {
+        refine: false,
+        optimal: false,
+        strategy: Strategy::Uniform,
+        ..full.clone()
+    };
+    let bare_problem = Problem {
+        settings: &bare,
+        ..problem
+    };
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    group.throughput(Throughput::Elements(10_000));
+    group.bench_function("scoring_throughput_3_fingers_1_thread", |b| {
+        b.iter(|| one.install(|| black_box(search::run(black_box(&bare_problem)).unwrap())))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_search);
+criterion_main!(benches);
