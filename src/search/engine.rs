@@ -13,7 +13,7 @@ use super::params::{Hand, Settings, Strategy};
 use super::rank::{Ranked, TopList};
 use super::refine::refine;
 use crate::force::optimal::{self, Optimal};
-use crate::force::{Interaction, Load, Method, Options, Real, WrenchAxis, wrench_axis};
+use crate::force::{Interaction, Load, Method, Options, Real, WrenchAxis};
 use crate::object::PreparedObject;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -171,7 +171,7 @@ fn diversity(settings: &Settings, radius: Real) -> Real {
 /// Runs the search.
 pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
     let started = Instant::now();
-    let axis = wrench_axis(&problem.load).ok_or(SearchError::NoLoadForce)?;
+    let axis = WrenchAxis::of_load(&problem.load).ok_or(SearchError::NoLoadForce)?;
     let hand = problem.hand;
     let settings = problem.settings;
     let geometry = Geometry::new(problem.object, &axis, hand.mu);
