@@ -125,19 +125,64 @@ fn box_under_gravity_with_two_fingers_is_gripped_on_opposite_side_faces() {
     assert_physically_valid(&r, 0.6);
 }
 
+/// A 200 x 150 x 3 mm plate lying flat, as OBJ.
+fn thin_plate() -> std::sync::Arc<graspd::object::PreparedObject> {
+    let (x, y, z) = (0.1, 0.075, 0.0015);
+    let mut obj = String::new();
+    for (sx, sy, sz) in [
+        (-1., -1., -1.),
+        (1., -1., -1.),
+        (1., 1., -1.),
+        (-1., 1., -1.),
+        (-1., -1., 1.),
+        (1., -1., 1.),
+        (1., 1., 1.),
+        (-1., 1., 1.),
+    ] {
+        obj.push_str(&format!("v {} {} {}\n", sx * x, sy * y, sz * z));
+    }
+    obj.push_str("f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
+    let limits = graspd::object::Limits::default();
+    std::sync::Arc::new(
+        graspd::object::load_mesh(
+            obj.as_bytes(),
+            graspd::object::MeshFormat::Obj,
+            graspd::object::Units::M,
+            &limits,
+            "plate",
+        )
+        .expect("plate loads"),
+    )
+}
+
 #[test]
 fn a_thin_plate_with_a_tight_aperture_and_low_friction_names_what_binds() {
-    let r = search(&json!({
-        "object": "builtin:box",
-        "load": {"mass": 2.0},
-        "hand": {"fingers": 2, "mu": 0.05, "max_span": 0.01, "max_finger_force": 5},
-        "search": {"candidates": 2000, "seed": 4}
-    }))
+    let r = search_on(
+        thin_plate(),
+        &json!({
+            "object": "plate",
+            "load": {"mass": 0.5},
+            "hand": {"fingers": 2, "mu": 0.1, "max_span": 0.05},
+            "search": {"candidates": 3000, "seed": 4}
+        }),
+    )
     .unwrap();
-    assert!(r.grasps.is_empty());
+    assert!(
+        r.grasps.is_empty(),
+        "a grasp survived: {:?}",
+        r.grasps[0].contacts
+    );
     let hint = r.hint.expect("a hint when nothing survived");
-    assert!(hint.contains("too_wide"), "{hint}");
-    assert!(hint.contains("hand.max_span"), "{hint}");
+    assert!(
+        hint.contains("too_wide") && hint.contains("hand.max_span"),
+        "{hint}"
+    );
+    assert!(
+        ["slips", "infeasible", "ill_posed"]
+            .iter()
+            .any(|reason| hint.contains(reason)),
+        "the friction side is not named: {hint}"
+    );
     let rejected = &r.stats.rejected;
     let total = rejected.keep_out
         + rejected.too_close
@@ -151,6 +196,23 @@ fn a_thin_plate_with_a_tight_aperture_and_low_friction_names_what_binds() {
         total, r.stats.generated,
         "every generated candidate is counted once"
     );
+    assert!(rejected.too_wide > 0);
+}
+
+#[test]
+fn the_same_plate_with_a_wide_hand_and_grippy_pads_is_held() {
+    let r = search_on(
+        thin_plate(),
+        &json!({
+            "object": "plate",
+            "load": {"mass": 0.5},
+            "hand": {"fingers": 3, "mu": 0.9, "max_span": 0.3},
+            "search": {"candidates": 3000, "seed": 4, "top_k": 3}
+        }),
+    )
+    .unwrap();
+    assert!(!r.grasps.is_empty(), "hint: {:?}", r.hint);
+    assert_physically_valid(&r, 0.9);
 }
 
 #[test]

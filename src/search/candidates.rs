@@ -131,10 +131,16 @@ fn antipodal(
     false
 }
 
-/// Contacts spread around the wrench axis on a plane across it: the plane's height is
-/// drawn along the part of the axis inside the bounding sphere, the first angle
-/// uniformly, the rest evenly spaced; half the candidates get a small jitter in angle and
-/// height so that the refinement has neighbours to start from.
+/// Largest tilt of the contact plane from the plane perpendicular to the wrench axis.
+const MAX_TILT: Real = 75.0 * std::f64::consts::PI / 180.0;
+
+/// Contacts spread around the wrench axis on a plane across it, cast inward towards one
+/// point of the axis, so that their centroid lies on (or near) the axis: the point is
+/// drawn along the part of the axis inside the bounding sphere; the plane is
+/// perpendicular to the axis for half the candidates and tilted (up to 75°, so that some
+/// contacts can push along the axis, e.g. from below against gravity) for the others;
+/// the first angle is uniform, the others evenly spaced. Half the candidates get a small
+/// jitter in angle and height so that the refinement has neighbours to start from.
 fn around_axis(
     object: &PreparedObject,
     g: &Geometry,
@@ -150,11 +156,22 @@ fn around_axis(
         return false; // the axis passes outside the object's bounding sphere
     }
     let half_chord = half_chord2.sqrt();
-    let height = rng.random_range(-1.0..1.0) * half_chord;
+    let pivot = nearest + g.axis_dir * (rng.random_range(-1.0..1.0) * half_chord);
+    let [mut a, mut b] = g.across;
+    if rng.random_bool(0.5) {
+        // Tilt the plane about a random line across the axis.
+        let tilt = rng.random_range(0.0..MAX_TILT);
+        let turn = rng.random_range(0.0..TAU);
+        let hinge = a * turn.cos() + b * turn.sin();
+        let other = g.axis_dir.cross(&hinge);
+        a = hinge;
+        b = other * tilt.cos() + g.axis_dir * tilt.sin();
+    }
+    let normal = a.cross(&b);
     let theta0 = rng.random_range(0.0..TAU);
     let jitter = rng.random_bool(0.5);
     let step = TAU / n as Real;
-    let far = 2.0 * g.radius + (nearest - g.centre).norm();
+    let far = 2.0 * g.radius + (pivot - g.centre).norm();
     for k in 0..n {
         let (dtheta, dh) = if jitter {
             (
@@ -165,9 +182,8 @@ fn around_axis(
             (0.0, 0.0)
         };
         let theta = theta0 + step * k as Real + dtheta;
-        let radial = g.across[0] * theta.cos() + g.across[1] * theta.sin();
-        let centre = nearest + g.axis_dir * (height + dh);
-        let origin = centre + radial * far;
+        let radial = a * theta.cos() + b * theta.sin();
+        let origin = pivot + normal * dh + radial * far;
         match object.cast_ray(&origin, &(-radial), far) {
             Some(hit) => out.push(hit),
             None => return false,

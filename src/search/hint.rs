@@ -60,11 +60,13 @@ fn advice(reason: Rejection, r: &Rejections, hand: &Hand) -> String {
         Rejection::InteractionFailed => "no interaction forces met the friction bounds".into(),
         Rejection::Slips => match r.least_mu_needed {
             Some(m) => format!(
-                "on the true normals the best needed mu {m:.3} against hand.mu {:.3}; \
-                 raise hand.mu (pads with more friction) or add fingers",
-                hand.mu
+                "on the true normals the best needed mu {m:.4} against hand.mu {:.4}; \
+                 raise hand.safety (now {}: forces built for a lower design mu squeeze harder \
+                 and tolerate normals that differ from the postulated ones), raise hand.mu \
+                 or add fingers",
+                hand.mu, hand.safety
             ),
-            None => "raise hand.mu or add fingers".into(),
+            None => "raise hand.safety, raise hand.mu or add fingers".into(),
         },
         Rejection::ForceLimit => match r.least_force_needed {
             Some(f) => format!(

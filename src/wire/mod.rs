@@ -6,4 +6,4 @@ pub mod evaluate;
 pub mod search;
 pub mod search_response;
 
-pub use error::WireError;
+pub use error::{WireError, WireErrorKind};

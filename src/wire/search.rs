@@ -106,8 +106,8 @@ pub struct HandSpec {
     /// Real friction coefficient of the pads; default 0.5.
     #[serde(default = "default_mu")]
     pub mu: Real,
-    /// Forces are built for `mu / safety`; default 1.
-    #[serde(default = "one")]
+    /// Forces are built for `mu / safety`; default 1.5 (see [`DEFAULT_SAFETY`]).
+    #[serde(default = "default_safety")]
     pub safety: Real,
     pub max_finger_force: Option<Real>,
     #[serde(default)]
@@ -123,6 +123,16 @@ fn default_fingers() -> Fingers {
 fn default_mu() -> Real {
     0.5
 }
+
+/// The search's default safety factor. Kumar & Waldron build the forces so that the
+/// tightest finger sits exactly at the design mu on its *postulated* normal; on a real
+/// mesh the true normal differs, so with a factor of 1 almost every grasp but the
+/// perfectly symmetric ones slips. 1.5 tolerates about 10° of misalignment at mu 0.5.
+pub const DEFAULT_SAFETY: Real = 1.5;
+
+fn default_safety() -> Real {
+    DEFAULT_SAFETY
+}
 fn one() -> Real {
     1.0
 }
@@ -132,7 +142,7 @@ impl Default for HandSpec {
         HandSpec {
             fingers: default_fingers(),
             mu: default_mu(),
-            safety: 1.0,
+            safety: DEFAULT_SAFETY,
             max_finger_force: None,
             min_spacing: 0.0,
             max_span: None,
