@@ -74,7 +74,7 @@ fn hand(fingers: usize) -> Hand {
         fingers_min: fingers,
         fingers_max: fingers,
         mu: 0.5,
-        safety: 1.0,
+        safety: graspd::wire::search::DEFAULT_SAFETY,
         max_finger_force: None,
         min_spacing: 0.0,
         max_span: None,
@@ -93,29 +93,26 @@ fn gravity_on(object: &PreparedObject, mass: f64) -> TaskLoad {
     }
 }
 
+/// Seeds the strategy figures average over (the best of 1,500 is a noisy tail statistic).
+const SEEDS: [u64; 8] = [1, 2, 3, 4, 5, 6, 7, 8];
+
 fn print_strategy_figures() {
     eprintln!(
-        "best combined score by strategy (1,500 candidates, 3 fingers, mu 0.4, seed 9, no refinement):"
+        "best combined score by strategy: mean over seeds 1-8 of the best of 1,500 candidates \
+         (3 fingers, mu 0.4, safety 1.5, no refinement; 0 when none survived)"
     );
-    for name in [
-        "hex-nut",
-        "can",
-        "box",
-        "mug",
-        "unit-sphere",
-        "ball-40mm",
-        "screwdriver",
-    ] {
+    for name in builtin::NAMES {
         let object = builtin::get(name).expect("built-in");
         let mut task = gravity_on(&object, 0.3);
-        if name == "hex-nut" || name == "unit-sphere" {
+        if *name == "hex-nut" || *name == "unit-sphere" {
             task = TaskLoad {
                 gravity: Vec3::zeros(),
                 force: Vec3::new(0.0, 0.0, 10.0),
-                couple: Vec3::new(0.0, 0.0, if name == "hex-nut" { 1.0 } else { 0.0 }),
+                couple: Vec3::new(0.0, 0.0, if *name == "hex-nut" { 1.0 } else { 0.0 }),
                 ..task
             };
         }
+        let hand = Hand { mu: 0.4, ..hand(3) };
         let mut line = format!("  {name:12}");
         for strategy in [
             Strategy::Uniform,
@@ -123,30 +120,33 @@ fn print_strategy_figures() {
             Strategy::Axis,
             Strategy::Mixed,
         ] {
-            let hand = Hand { mu: 0.4, ..hand(3) };
-            let settings = Settings {
-                candidates: 1500,
-                seed: 9,
-                top_k: 1,
-                strategy,
-                refine: false,
-                optimal: false,
-                ..Settings::default()
-            };
-            let problem = Problem {
-                object: &object,
-                load: task.supplied(),
-                hand: &hand,
-                settings: &settings,
-            };
-            let best = search::run(&problem)
-                .ok()
-                .and_then(|o| o.grasps.first().map(|g| g.assessed.score));
+            let mut total = 0.0;
+            for seed in SEEDS {
+                let settings = Settings {
+                    candidates: 1500,
+                    seed,
+                    top_k: 1,
+                    strategy,
+                    refine: false,
+                    optimal: false,
+                    ..Settings::default()
+                };
+                let problem = Problem {
+                    object: &object,
+                    load: task.supplied(),
+                    hand: &hand,
+                    settings: &settings,
+                };
+                let best = search::run(&problem)
+                    .ok()
+                    .and_then(|o| o.grasps.first().map(|g| g.assessed.score));
+                total += best.unwrap_or(0.0);
+            }
             write!(
                 line,
-                "  {}={}",
+                "  {}={:.4}",
                 strategy.as_str(),
-                best.map_or("none".into(), |s| format!("{s:.4}"))
+                total / SEEDS.len() as f64
             )
             .unwrap();
         }

@@ -217,29 +217,32 @@ fn the_same_plate_with_a_wide_hand_and_grippy_pads_is_held() {
 
 #[test]
 fn axis_guided_sampling_beats_uniform_on_the_builtins() {
-    for (object, load) in [
-        (
-            "builtin:hex-nut",
-            json!({"gravity": [0, 0, 0], "force": [0, 0, 10], "couple": [0, 0, 1]}),
-        ),
-        ("builtin:can", json!({"mass": 0.4})),
-        (
-            "builtin:unit-sphere",
-            json!({"gravity": [0, 0, 0], "force": [0, 0, 10]}),
-        ),
-    ] {
-        let best = |strategy: &str| {
-            let r = search(&json!({
-                "object": object, "load": load,
-                "hand": {"fingers": 3, "mu": 0.4},
-                "search": {"candidates": 1500, "seed": 9, "top_k": 1, "strategy": strategy,
-                           "refine": false, "optimal": false}
-            }))
-            .unwrap();
-            r.grasps.first().map_or(0.0, |g| g.score)
+    // The best of 1,500 candidates is a tail statistic: compare means over seeds.
+    for name in builtin::NAMES {
+        let load = match *name {
+            "hex-nut" => json!({"gravity": [0, 0, 0], "force": [0, 0, 10], "couple": [0, 0, 1]}),
+            "unit-sphere" => json!({"gravity": [0, 0, 0], "force": [0, 0, 10]}),
+            _ => json!({"mass": 0.3}),
         };
-        let (axis, uniform) = (best("axis"), best("uniform"));
-        assert!(axis > uniform, "{object}: axis {axis} <= uniform {uniform}");
+        let mean_best = |strategy: &str| {
+            let seeds = 1..=4u64;
+            let total: f64 = seeds
+                .clone()
+                .map(|seed| {
+                    let r = search(&json!({
+                        "object": format!("builtin:{name}"), "load": load,
+                        "hand": {"fingers": 3, "mu": 0.4},
+                        "search": {"candidates": 1500, "seed": seed, "top_k": 1, "strategy": strategy,
+                                   "refine": false, "optimal": false}
+                    }))
+                    .unwrap();
+                    r.grasps.first().map_or(0.0, |g| g.score)
+                })
+                .sum();
+            total / seeds.count() as f64
+        };
+        let (axis, uniform) = (mean_best("axis"), mean_best("uniform"));
+        assert!(axis > uniform, "{name}: axis {axis} <= uniform {uniform}");
     }
 }
 

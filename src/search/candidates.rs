@@ -31,8 +31,13 @@ pub struct Geometry {
     /// Centre and radius of the object's bounding sphere (of its box).
     pub centre: Vec3,
     pub radius: Real,
-    /// Half-angle of the real friction cone, `atan(mu)`.
+    /// Cosine of the half-angle of the real friction cone, `cos(atan(mu))`.
     pub cone_cos: Real,
+    /// The stretch of the wrench axis the axis generator draws its pivots from, as
+    /// `axis_point + axis_dir * t` for `t` in this range: between the axis's first hits
+    /// on the object from either end, or the chord of the bounding sphere when the axis
+    /// misses the object; `None` when it misses the bounding sphere too.
+    pub axis_span: Option<(Real, Real)>,
 }
 
 impl Geometry {
@@ -53,7 +58,36 @@ impl Geometry {
             centre,
             radius,
             cone_cos: mu.atan().cos(),
+            axis_span: axis_span(object, &axis.point, &u, &centre, radius),
         }
+    }
+}
+
+/// See [`Geometry::axis_span`].
+fn axis_span(
+    object: &PreparedObject,
+    point: &Vec3,
+    dir: &Vec3,
+    centre: &Vec3,
+    radius: Real,
+) -> Option<(Real, Real)> {
+    let along = (centre - point).dot(dir);
+    let nearest = point + dir * along;
+    let half_chord2 = radius * radius - (centre - nearest).norm_squared();
+    if half_chord2 <= 0.0 {
+        return None;
+    }
+    let half = half_chord2.sqrt();
+    let (lo, hi) = (along - half, along + half);
+    let reach = 2.0 * half;
+    let from_low = object.cast_ray(&(point + dir * lo), dir, reach);
+    let from_high = object.cast_ray(&(point + dir * hi), &(-dir), reach);
+    match (from_low, from_high) {
+        (Some(a), Some(b)) => {
+            let (ta, tb) = ((a.position - point).dot(dir), (b.position - point).dot(dir));
+            Some((ta.min(tb), ta.max(tb)))
+        }
+        _ => Some((lo, hi)),
     }
 }
 
@@ -131,6 +165,40 @@ fn antipodal(
     false
 }
 
+/// The other mode of the axis generator: `n − 1` contacts uniform by area, and the last
+/// where it puts the centroid exactly on the axis: it must lie on the line parallel to the
+/// axis through `n·pivot − Σ others`, so a ray along that line (from one end, drawn at
+/// random) finds it; for a load along gravity that finger pushes from below or above.
+fn close_on_axis(
+    object: &PreparedObject,
+    g: &Geometry,
+    n: usize,
+    pivot: &Vec3,
+    rng: &mut impl Rng,
+    out: &mut ContactSet,
+) -> bool {
+    fill_uniform(object, n - 1, rng, out);
+    let sum = out.iter().fold(Vec3::zeros(), |s, c| s + c.position);
+    let on_line = pivot * n as Real - sum;
+    let dir = if rng.random_bool(0.5) {
+        g.axis_dir
+    } else {
+        -g.axis_dir
+    };
+    let reach = 2.0 * g.radius + (on_line - g.centre).norm();
+    let from = on_line - dir * reach;
+    match object.cast_ray(&from, &dir, 2.0 * reach) {
+        Some(hit) => {
+            out.push(hit);
+            true
+        }
+        None => false,
+    }
+}
+
+/// Re-aims of the axis generator's rays that pull the contact centroid onto the axis.
+const CENTRING_PASSES: usize = 2;
+
 /// Largest tilt of the contact plane from the plane perpendicular to the wrench axis.
 const MAX_TILT: Real = 75.0 * std::f64::consts::PI / 180.0;
 
@@ -148,15 +216,14 @@ fn around_axis(
     rng: &mut impl Rng,
     out: &mut ContactSet,
 ) -> bool {
-    let along = (g.centre - g.axis_point).dot(&g.axis_dir);
-    let nearest = g.axis_point + g.axis_dir * along;
-    let miss2 = (g.centre - nearest).norm_squared();
-    let half_chord2 = g.radius * g.radius - miss2;
-    if half_chord2 <= 0.0 {
+    let Some((lo, hi)) = g.axis_span else {
         return false; // the axis passes outside the object's bounding sphere
+    };
+    let pivot = g.axis_point + g.axis_dir * rng.random_range(lo..=hi);
+    if rng.random_bool(1.0 / 3.0) {
+        return close_on_axis(object, g, n, &pivot, rng, out);
     }
-    let half_chord = half_chord2.sqrt();
-    let pivot = nearest + g.axis_dir * (rng.random_range(-1.0..1.0) * half_chord);
+    let half_chord = 0.5 * (hi - lo);
     let [mut a, mut b] = g.across;
     if rng.random_bool(0.5) {
         // Tilt the plane about a random line across the axis.
@@ -172,6 +239,7 @@ fn around_axis(
     let jitter = rng.random_bool(0.5);
     let step = TAU / n as Real;
     let far = 2.0 * g.radius + (pivot - g.centre).norm();
+    let mut offsets: ArrayVec<(Real, Real), MAX_FINGERS> = ArrayVec::new();
     for k in 0..n {
         let (dtheta, dh) = if jitter {
             (
@@ -181,13 +249,34 @@ fn around_axis(
         } else {
             (0.0, 0.0)
         };
-        let theta = theta0 + step * k as Real + dtheta;
-        let radial = a * theta.cos() + b * theta.sin();
-        let origin = pivot + normal * dh + radial * far;
-        match object.cast_ray(&origin, &(-radial), far) {
-            Some(hit) => out.push(hit),
-            None => return false,
-        }
+        offsets.push((theta0 + step * k as Real + dtheta, dh));
     }
+    // Cast towards the pivot, then move the pivot against the centroid's offset from the
+    // axis and cast again: on a cross-section that is not round (a box) evenly spaced
+    // rays do not centre the contacts by themselves.
+    let mut aim = pivot;
+    let mut best = ContactSet::new();
+    for _ in 0..=CENTRING_PASSES {
+        out.clear();
+        for &(theta, dh) in &offsets {
+            let radial = a * theta.cos() + b * theta.sin();
+            let origin = aim + normal * dh + radial * far;
+            match object.cast_ray(&origin, &(-radial), 2.0 * far) {
+                Some(hit) => out.push(hit),
+                None => break,
+            }
+        }
+        if out.len() < n {
+            break; // re-aimed off the object: keep the last complete set
+        }
+        best.clone_from(out);
+        let centroid = out.iter().fold(Vec3::zeros(), |s, c| s + c.position) / n as Real;
+        let rel = centroid - g.axis_point;
+        aim -= rel - g.axis_dir * rel.dot(&g.axis_dir);
+    }
+    if best.len() < n {
+        return false;
+    }
+    out.clone_from(&best);
     true
 }
