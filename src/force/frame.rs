@@ -28,7 +28,7 @@ impl BodyFrame {
         // The least aligned axis has |z · hint| <= 1/√3, so the projection has norm
         // >= √(2/3): always a valid frame.
         let xp = hint - z * z.dot(&hint);
-        let x = xp / xp.norm();
+        let x = xp * (1.0 / xp.norm());
         BodyFrame {
             origin,
             x,
@@ -74,5 +74,5 @@ impl BodyFrame {
 pub fn centroid(points: impl ExactSizeIterator<Item = Vec3>) -> Vec3 {
     let n = points.len();
     let sum = points.fold(Vec3::zeros(), |acc, p| acc + p);
-    if n == 0 { sum } else { sum / n as Real }
+    if n == 0 { sum } else { sum * (1.0 / n as Real) }
 }

@@ -38,10 +38,17 @@ impl Rank {
 }
 
 /// Finds `k = rank [e_1 … e_n]` for unit vectors `e` (non-empty), with [`RANK_TOL`].
+/// Assumes the `e_i` are postulated normals about the contacts' centroid, so that
+/// `n <= 3` contacts are coplanar with it and only collinearity needs a test (with
+/// three, `e_1 ∥ e_2` puts the third on their line too).
 pub fn rank(e: &[Vec3]) -> Rank {
     let e0 = e[0];
+    if e.len() <= 2 {
+        return Rank::One { dir: e0 };
+    }
+    let candidates = if e.len() == 3 { &e[1..2] } else { &e[1..] };
     let mut best = (0.0, Vec3::zeros());
-    for ej in &e[1..] {
+    for ej in candidates {
         let x = e0.cross(ej);
         let s = x.norm_squared();
         if s > best.0 {
@@ -51,21 +58,43 @@ pub fn rank(e: &[Vec3]) -> Rank {
     if best.0 <= RANK_TOL * RANK_TOL {
         return Rank::One { dir: e0 };
     }
-    let normal = best.1 / best.0.sqrt();
-    if e.iter().all(|ei| ei.dot(&normal).abs() <= RANK_TOL) {
+    let normal = best.1 * (1.0 / best.0.sqrt());
+    if e.len() == 3 || e.iter().all(|ei| ei.dot(&normal).abs() <= RANK_TOL) {
         Rank::Two { normal }
     } else {
         Rank::Three
     }
 }
 
-/// Returns the lower bound of eq (20), `L_i = max(F_if / mu_i + a_i, 0)`, with
-/// `a_i = F_eq,i · e_i` and `F_if = |F_eq,i − a_i e_i|` (the general form of
-/// eqs (17)-(18), which Method II needs).
+/// An equilibrating force resolved on its postulated normal: `a_i = F_eq,i · e_i`,
+/// `F_if = |F_eq,i − a_i e_i|` (the general form of eqs (17)-(18), which Method II
+/// needs), and the lower bound of eq (20), `L_i = max(F_if / mu_i + a_i, 0)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Resolved {
+    pub along: Real,
+    pub tangential: Real,
+    pub lower: Real,
+}
+
+/// Resolves `f_eq` on the unit `e` for the design friction `mu_design`.
+pub fn resolve(f_eq: &Vec3, e: &Vec3, mu_design: Real) -> Resolved {
+    resolve_inv(f_eq, e, 1.0 / mu_design)
+}
+
+/// [`resolve`] given `1 / mu_design` (contacts often share one mu: one division).
+pub fn resolve_inv(f_eq: &Vec3, e: &Vec3, inv_mu_design: Real) -> Resolved {
+    let along = f_eq.dot(e);
+    let tangential = (f_eq - e * along).norm();
+    Resolved {
+        along,
+        tangential,
+        lower: (tangential * inv_mu_design + along).max(0.0),
+    }
+}
+
+/// Returns the lower bound `L_i` of eq (20) (see [`resolve`]).
 pub fn lower_bound(f_eq: &Vec3, e: &Vec3, mu_design: Real) -> Real {
-    let a = f_eq.dot(e);
-    let tangential = (f_eq - e * a).norm();
-    (tangential / mu_design + a).max(0.0)
+    resolve(f_eq, e, mu_design).lower
 }
 
 /// Scales the direction `d` (positive entries) by the smallest factor meeting every
@@ -75,6 +104,17 @@ pub fn scale_direction(d: &[Real], lower: &[Real], out: &mut [Real]) {
         .iter()
         .zip(lower)
         .fold(0.0, |s: Real, (di, li)| s.max(li / di));
+    for (o, di) in out.iter_mut().zip(d) {
+        *o = s * di;
+    }
+}
+
+/// [`scale_direction`] given the reciprocals `inv_d_i = 1 / d_i` too (no division).
+pub fn scale_direction_inv(d: &[Real], inv_d: &[Real], lower: &[Real], out: &mut [Real]) {
+    let s = inv_d
+        .iter()
+        .zip(lower)
+        .fold(0.0, |s: Real, (inv, li)| s.max(li * inv));
     for (o, di) in out.iter_mut().zip(d) {
         *o = s * di;
     }
@@ -133,8 +173,9 @@ pub fn combinatorial(e: &[Vec3], lower: &[Real], rank: &Rank, out: &mut [Real]) 
                     if det.abs() <= 1e-12 {
                         continue;
                     }
-                    let ya = t.cross(&e[b]).dot(normal) / det;
-                    let yb = e[a].cross(&t).dot(normal) / det;
+                    let inv = 1.0 / det;
+                    let ya = t.cross(&e[b]).dot(normal) * inv;
+                    let yb = e[a].cross(&t).dot(normal) * inv;
                     consider([a, b, 0], [ya, yb, 0.0], 2);
                 }
             }
@@ -142,16 +183,18 @@ pub fn combinatorial(e: &[Vec3], lower: &[Real], rank: &Rank, out: &mut [Real]) 
         Rank::Three => {
             for a in 0..n {
                 for b in a + 1..n {
-                    let bxc_row = e[b];
+                    let ab = e[a].cross(&e[b]);
                     for c in b + 1..n {
-                        let bc = bxc_row.cross(&e[c]);
+                        let bc = e[b].cross(&e[c]);
                         let det = e[a].dot(&bc);
                         if det.abs() <= 1e-12 {
                             continue;
                         }
-                        let ya = t.dot(&bc) / det;
-                        let yb = t.dot(&e[c].cross(&e[a])) / det;
-                        let yc = t.dot(&e[a].cross(&e[b])) / det;
+                        // Cramer's rule with triple products.
+                        let inv = 1.0 / det;
+                        let ya = t.dot(&bc) * inv;
+                        let yb = t.dot(&e[c].cross(&e[a])) * inv;
+                        let yc = t.dot(&ab) * inv;
                         consider([a, b, c], [ya, yb, yc], 3);
                     }
                 }

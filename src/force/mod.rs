@@ -1,12 +1,12 @@
 //! Force distribution after Kumar & Waldron, *Sub-optimal algorithms for force
 //! distribution in multifingered grippers*, with the conventions of
 //! `shared/spec/force-distribution.md`: pure maths, no I/O, no allocation in
-//! [`evaluate`].
+//! [`evaluate`](fn@evaluate).
 //!
 //! INTERFACE CONTRACT (used by `search` and `wire`; add to it, do not rename):
 //! - [`Real`], [`Vec3`], [`MAX_CONTACTS`]
 //! - [`Contact`], [`Load`], [`Method`], [`Interaction`], [`Options`]
-//! - [`evaluate`]`(&[Contact], &Load, &Options) -> Evaluation`
+//! - [`evaluate`](fn@evaluate)`(&[Contact], &Load, &Options) -> Evaluation`
 //! - [`Evaluation`] with `status`, `reason`, `axis`, `fingers()`, `max_finger_force`,
 //!   `max_interaction`, `residual_force`, `residual_moment`
 //! - [`Finger`] fields as below.
@@ -15,6 +15,10 @@
 //! One file per step of the paper: [`wrench_axis`] and [`frame`] (§2.1),
 //! [`equilibrating`] (step A, §2.2), [`interaction`] (step B, §2.3), [`friction`],
 //! [`evaluate`](mod@evaluate) (all of it), [`optimal`] (the LP and SOCP baselines).
+
+// `!(x > 0.0)` is deliberate throughout: it is also true for NaN. Index loops run
+// over several parallel fixed-size arrays at once.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 pub mod equilibrating;
 pub mod evaluate;
@@ -26,7 +30,7 @@ pub mod problem;
 pub mod validation;
 pub mod wrench_axis;
 
-pub use evaluate::{Evaluation, Finger, Status, evaluate, evaluate_with_x_axis};
+pub use evaluate::{Evaluation, Finger, Status, evaluate, evaluate_into, evaluate_with_x_axis};
 pub use frame::BodyFrame;
 pub use optimal::Optimal;
 pub use problem::{Contact, Interaction, Load, Method, Options};
@@ -36,5 +40,5 @@ pub use wrench_axis::WrenchAxis;
 pub type Real = f64;
 /// A 3-vector in the world frame unless a name says otherwise.
 pub type Vec3 = nalgebra::Vector3<Real>;
-/// The largest contact set [`evaluate`] accepts.
+/// The largest contact set [`evaluate`](fn@evaluate) accepts.
 pub const MAX_CONTACTS: usize = 16;
