@@ -38,21 +38,33 @@ impl Judge<'_> {
     }
 
     /// Checks `set` against every constraint, counting a rejection in `rejections`, and
-    /// scores it when it passes. `evaluated` is incremented when the force core ran.
-    pub fn assess(
+    /// returns its combined score when it passes. The force solution is left in
+    /// `scratch` (reused, so streaming candidates copies no result); `evaluated` is
+    /// incremented when the force core ran.
+    pub fn score(
         &self,
         set: &ContactSet,
+        scratch: &mut Evaluation,
         rejections: &mut Rejections,
         evaluated: &mut u64,
-    ) -> Option<Assessed> {
+    ) -> Option<Real> {
         if !rejections.check_geometry(set, self.hand) {
             return None;
         }
-        let evaluation = force::evaluate(&self.contacts(set), self.load, &self.options);
+        force::evaluate_into(&self.contacts(set), self.load, &self.options, None, scratch);
         *evaluated += 1;
-        if !rejections.check_forces(&evaluation, self.hand) {
+        if !rejections.check_forces(scratch, self.hand) {
             return None;
         }
+        let scores = scores(set, scratch, self.axis, self.hand.mu);
+        Some(combined(&scores, self.weights, self.hand.mu))
+    }
+
+    /// Like [`Self::score`], keeping the whole result: for the few grasps returned.
+    pub fn assess(&self, set: &ContactSet, rejections: &mut Rejections) -> Option<Assessed> {
+        let mut evaluation = Evaluation::default();
+        let mut evaluated = 0;
+        self.score(set, &mut evaluation, rejections, &mut evaluated)?;
         let scores = scores(set, &evaluation, self.axis, self.hand.mu);
         let score = combined(&scores, self.weights, self.hand.mu);
         Some(Assessed {

@@ -13,7 +13,7 @@ use super::params::{Hand, Settings, Strategy};
 use super::rank::{Ranked, TopList};
 use super::refine::refine;
 use crate::force::optimal::{self, Optimal};
-use crate::force::{Interaction, Load, Method, Options, Real, WrenchAxis};
+use crate::force::{Evaluation, Interaction, Load, Method, Options, Real, WrenchAxis};
 use crate::object::PreparedObject;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -261,6 +261,7 @@ fn run_chunk(
     let mut stats = Stats::default();
     let mut best = TopList::new(keep, spread);
     let mut set = ContactSet::new();
+    let mut scratch = Evaluation::default();
     for i in 0..job.count as u64 {
         let index = job.first + i;
         let strategy = strategy_of(settings.strategy, index);
@@ -277,10 +278,15 @@ fn run_chunk(
         }
         stats.generated += 1;
         stats.by_strategy[strategy_slot(strategy)] += 1;
-        if let Some(a) = judge.assess(&set, &mut stats.rejected, &mut stats.evaluated) {
+        if let Some(score) = judge.score(
+            &set,
+            &mut scratch,
+            &mut stats.rejected,
+            &mut stats.evaluated,
+        ) {
             stats.feasible += 1;
             best.offer(Ranked {
-                score: a.score,
+                score,
                 key: key_of(job.fingers, index),
                 contacts: set.clone(),
                 strategy,
@@ -296,9 +302,7 @@ fn run_chunk(
 
 /// Re-assesses a ranked candidate for its full result and solves its optimum.
 fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> Option<Grasp> {
-    let mut scratch = Rejections::default();
-    let mut evaluated = 0;
-    let assessed = judge.assess(&r.contacts, &mut scratch, &mut evaluated)?;
+    let assessed = judge.assess(&r.contacts, &mut Rejections::default())?;
     let optimal = problem.settings.optimal.then(|| {
         let contacts = judge.contacts(&r.contacts);
         optimal::solve(

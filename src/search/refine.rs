@@ -5,7 +5,7 @@ use super::assess::Judge;
 use super::candidates::ContactSet;
 use super::constraints::Rejections;
 use super::rank::Ranked;
-use crate::force::{Real, Vec3};
+use crate::force::{Evaluation, Real, Vec3};
 use crate::object::PreparedObject;
 use rand::{Rng, RngExt};
 
@@ -28,7 +28,8 @@ pub fn refine(
     let n = candidate.contacts.len();
     let mut step = FIRST_STEP * radius;
     let mut kept = 0;
-    let mut scratch = Rejections::default();
+    let mut rejections = Rejections::default();
+    let mut scratch = Evaluation::default();
     let mut evaluated = 0;
     for m in 0..MOVES {
         let finger = m % n;
@@ -37,10 +38,10 @@ pub fn refine(
         let moved = object.project(&(here.position + offset));
         let mut trial: ContactSet = candidate.contacts.clone();
         trial[finger] = moved;
-        match judge.assess(&trial, &mut scratch, &mut evaluated) {
-            Some(a) if a.score > candidate.score => {
+        match judge.score(&trial, &mut scratch, &mut rejections, &mut evaluated) {
+            Some(score) if score > candidate.score => {
                 candidate.contacts = trial;
-                candidate.score = a.score;
+                candidate.score = score;
                 candidate.refined = true;
                 kept += 1;
             }
