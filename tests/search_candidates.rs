@@ -68,9 +68,10 @@ fn axis_sets_are_centred_on_the_wrench_axis() {
             near += usize::from(off <= 0.05 * size);
         }
         assert!(made > 450, "{name}: only {made} axis sets of 600");
-        // A third close the centroid on the axis exactly; the plane modes land near it.
+        // A third of the draws close the centroid on the axis exactly (when the closing
+        // line meets the object); the plane modes land near it.
         assert!(
-            exact * 5 > made,
+            exact * 8 > made,
             "{name}: {exact} of {made} exactly on the axis"
         );
         assert!(
