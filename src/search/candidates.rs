@@ -63,7 +63,9 @@ impl Geometry {
     }
 }
 
-/// See [`Geometry::axis_span`].
+/// See [`Geometry::axis_span`]. When the axis does not meet the object at both ends (it
+/// runs through a nut's hole, or misses a mug's body) the pivots are drawn over the
+/// object's extent along the axis instead.
 fn axis_span(
     object: &PreparedObject,
     point: &Vec3,
@@ -82,13 +84,18 @@ fn axis_span(
     let reach = 2.0 * half;
     let from_low = object.cast_ray(&(point + dir * lo), dir, reach);
     let from_high = object.cast_ray(&(point + dir * hi), &(-dir), reach);
-    match (from_low, from_high) {
-        (Some(a), Some(b)) => {
-            let (ta, tb) = ((a.position - point).dot(dir), (b.position - point).dot(dir));
-            Some((ta.min(tb), ta.max(tb)))
-        }
-        _ => Some((lo, hi)),
+    if let (Some(a), Some(b)) = (from_low, from_high) {
+        let (ta, tb) = ((a.position - point).dot(dir), (b.position - point).dot(dir));
+        return Some((ta.min(tb), ta.max(tb)));
     }
+    let (vertices, _) = object.mesh();
+    let extent = vertices
+        .iter()
+        .map(|v| (Vec3::new(v.x, v.y, v.z) - point).dot(dir));
+    let (min, max) = extent.fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), t| {
+        (a.min(t), b.max(t))
+    });
+    (min <= max).then_some((min, max))
 }
 
 /// The world axis least aligned with `u` (the spec's deterministic choice of X_B).
