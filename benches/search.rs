@@ -5,9 +5,12 @@
 //! Run with `cargo bench --bench search`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use graspd::force::Vec3;
+use graspd::force::optimal::{self, Objective};
+use graspd::force::{Contact, Evaluation, Options, Vec3, evaluate_into};
 use graspd::object::{Limits, MeshFormat, PreparedObject, Units, builtin, load_mesh};
 use graspd::search::{self, Hand, Problem, Settings, Strategy, TaskLoad};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use std::fmt::Write;
 use std::hint::black_box;
 
@@ -209,6 +212,52 @@ fn bench_search(c: &mut Criterion) {
         b.iter(|| one.install(|| black_box(search::run(black_box(&bare_problem)).unwrap())))
     });
     group.finish();
+
+    // Scoring a candidate with the sub-optimal method against scoring it with the optimum
+    // (the SOCP on the true cones), on the same 200 uniform contact sets of the 40k mesh.
+    let sets: Vec<Vec<Contact>> = {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        (0..200)
+            .map(|_| {
+                (0..3)
+                    .map(|_| {
+                        let p = object.sample_point(&mut rng);
+                        Contact {
+                            position: p.position,
+                            normal: Some(p.normal),
+                            mu: 0.5,
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    let options = Options::default();
+    let mut scoring = c.benchmark_group("candidate_scoring");
+    scoring.throughput(Throughput::Elements(sets.len() as u64));
+    scoring.bench_function("suboptimal_200_sets", |b| {
+        let mut out = Evaluation::default();
+        b.iter(|| {
+            for set in &sets {
+                evaluate_into(black_box(set), &load, &options, None, &mut out);
+                black_box(&out);
+            }
+        })
+    });
+    scoring.sample_size(10);
+    scoring.bench_function("socp_200_sets", |b| {
+        b.iter(|| {
+            for set in &sets {
+                black_box(optimal::socp(
+                    black_box(set),
+                    &load,
+                    &options,
+                    Objective::MaxForce,
+                ));
+            }
+        })
+    });
+    scoring.finish();
 }
 
 criterion_group!(benches, bench_search);
