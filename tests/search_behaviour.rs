@@ -1,11 +1,11 @@
 //! Grasp search: physical validity of every result, the paper's heuristic on the
 //! built-ins, constraints that explain themselves, determinism.
 
-mod search_util;
+mod search_common;
 
 use graspd::object::builtin;
 use graspd::wire::WireErrorKind;
-use search_util::*;
+use search_common::*;
 use serde_json::json;
 
 fn v3(v: &[f64; 3]) -> nalgebra::Vector3<f64> {
