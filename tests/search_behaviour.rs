@@ -368,6 +368,26 @@ fn bad_requests_name_the_field() {
 }
 
 #[test]
+fn design_mu_is_safety_by_another_name() {
+    let request = |hand: serde_json::Value| {
+        let mut r = search(
+            &json!({"object": "builtin:can", "load": {"mass": 0.4}, "hand": hand,
+                                   "search": {"candidates": 600, "top_k": 2}}),
+        )
+        .unwrap();
+        r.stats.elapsed_ms = 0.0;
+        r
+    };
+    let by_safety = request(json!({"mu": 0.6, "safety": 2.0}));
+    let by_design = request(json!({"mu": 0.6, "design_mu": 0.3}));
+    assert_eq!(by_safety.hand.design_mu, 0.3);
+    assert_eq!(
+        serde_json::to_string(&by_safety).unwrap(),
+        serde_json::to_string(&by_design).unwrap()
+    );
+}
+
+#[test]
 fn non_finite_numbers_are_refused() {
     let e = graspd::wire::search::run(
         br#"{"object": "builtin:can", "hand": {"mu": 1e999}}"#,

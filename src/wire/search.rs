@@ -107,8 +107,10 @@ pub struct HandSpec {
     #[serde(default = "default_mu")]
     pub mu: Real,
     /// Forces are built for `mu / safety`; default 1.5 (see [`DEFAULT_SAFETY`]).
-    #[serde(default = "default_safety")]
-    pub safety: Real,
+    pub safety: Option<Real>,
+    /// The friction coefficient the forces are built for, instead of `safety`
+    /// (`safety = mu / design_mu`).
+    pub design_mu: Option<Real>,
     pub max_finger_force: Option<Real>,
     #[serde(default)]
     pub min_spacing: Real,
@@ -130,9 +132,6 @@ fn default_mu() -> Real {
 /// perfectly symmetric ones slips. 1.5 tolerates about 10° of misalignment at mu 0.5.
 pub const DEFAULT_SAFETY: Real = 1.5;
 
-fn default_safety() -> Real {
-    DEFAULT_SAFETY
-}
 fn one() -> Real {
     1.0
 }
@@ -142,7 +141,8 @@ impl Default for HandSpec {
         HandSpec {
             fingers: default_fingers(),
             mu: default_mu(),
-            safety: DEFAULT_SAFETY,
+            safety: None,
+            design_mu: None,
             max_finger_force: None,
             min_spacing: 0.0,
             max_span: None,
@@ -357,7 +357,17 @@ impl SearchRequest {
             Fingers::Range { min, max } => range(min, max)?,
         };
         let mu = positive("/hand/mu", h.mu)?;
-        let safety = positive("/hand/safety", h.safety)?;
+        let safety = match (h.safety, h.design_mu) {
+            (Some(_), Some(_)) => {
+                return Err(WireError::invalid(
+                    "/hand/design_mu",
+                    "give hand.safety or hand.design_mu, not both (safety = mu / design_mu)",
+                ));
+            }
+            (Some(s), None) => positive("/hand/safety", s)?,
+            (None, Some(d)) => mu / positive("/hand/design_mu", d)?,
+            (None, None) => DEFAULT_SAFETY,
+        };
         let max_finger_force = h
             .max_finger_force
             .map(|f| positive("/hand/max_finger_force", f))
