@@ -1,6 +1,7 @@
 //! JSON request and response models shared by the CLI and the HTTP API, with
 //! validation that names the offending field by JSON pointer.
 
+pub mod check;
 pub mod error;
 pub mod evaluate;
 pub mod search;

@@ -5,6 +5,7 @@
 //! The response's `wrench` is what the fingers together must supply: `−m g` at the
 //! centre of mass plus the task wrench, its moment taken about the object's origin.
 
+use super::check::{finite, finite_vec3, positive};
 use super::error::{WireError, parse_json};
 use crate::force::{Real, Vec3};
 use crate::object::PreparedObject;
@@ -235,32 +236,6 @@ pub fn parse_request(bytes: &[u8]) -> Result<SearchRequest, WireError> {
     parse_json(bytes)
 }
 
-fn finite(pointer: &str, v: Real) -> Result<Real, WireError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(WireError::invalid(pointer, "must be a finite number"))
-    }
-}
-
-fn vec3(pointer: &str, v: &[Real; 3]) -> Result<Vec3, WireError> {
-    for (i, x) in v.iter().enumerate() {
-        finite(&format!("{pointer}/{i}"), *x)?;
-    }
-    Ok(Vec3::new(v[0], v[1], v[2]))
-}
-
-fn positive(pointer: &str, v: Real) -> Result<Real, WireError> {
-    if finite(pointer, v)? > 0.0 {
-        Ok(v)
-    } else {
-        Err(WireError::invalid(
-            pointer,
-            format!("must be greater than 0, got {v}"),
-        ))
-    }
-}
-
 /// The engine's inputs for one request on one object.
 #[derive(Clone, Debug)]
 pub struct Prepared {
@@ -285,10 +260,10 @@ impl SearchRequest {
 
     fn task_load(&self, object: &PreparedObject) -> Result<TaskLoad, WireError> {
         let l = &self.load;
-        let gravity = vec3("/load/gravity", &l.gravity)?;
-        let force = vec3("/load/force", &l.force)?;
-        let point = vec3("/load/point", &l.point)?;
-        let couple = vec3("/load/couple", &l.couple)?;
+        let gravity = finite_vec3("/load/gravity", &l.gravity)?;
+        let force = finite_vec3("/load/force", &l.force)?;
+        let point = finite_vec3("/load/point", &l.point)?;
+        let couple = finite_vec3("/load/couple", &l.couple)?;
         let (mass, com) = if gravity == Vec3::zeros() {
             (0.0, Vec3::zeros())
         } else {
@@ -303,7 +278,7 @@ impl SearchRequest {
                 })?,
             };
             let com = match &l.com {
-                Some(c) => vec3("/load/com", c)?,
+                Some(c) => finite_vec3("/load/com", c)?,
                 None => object.com.ok_or_else(|| {
                     WireError::invalid(
                         "/load/com",
@@ -385,8 +360,8 @@ impl SearchRequest {
             .transpose()?;
         let mut keep_out = Vec::with_capacity(h.keep_out.len());
         for (i, k) in h.keep_out.iter().enumerate() {
-            let point = vec3(&format!("/hand/keep_out/{i}/point"), &k.point)?;
-            let normal = vec3(&format!("/hand/keep_out/{i}/normal"), &k.normal)?;
+            let point = finite_vec3(&format!("/hand/keep_out/{i}/point"), &k.point)?;
+            let normal = finite_vec3(&format!("/hand/keep_out/{i}/normal"), &k.normal)?;
             let len = normal.norm();
             if len == 0.0 {
                 return Err(WireError::invalid(

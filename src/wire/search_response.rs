@@ -1,8 +1,10 @@
 //! The search answer on the wire. Every number is finite: values that can be undefined
 //! are `null` with the reason beside them.
 
+use super::check::array;
+use super::evaluate::WrenchAxisResponse;
 use super::search::Prepared;
-use crate::force::{Real, Vec3, WrenchAxis};
+use crate::force::{Real, Vec3};
 use crate::object::PreparedObject;
 use crate::search::{Grasp, Outcome, Rejection};
 use serde::Serialize;
@@ -40,18 +42,7 @@ pub struct WrenchOut {
     pub force: [Real; 3],
     /// About the object's origin.
     pub moment: [Real; 3],
-    pub axis: AxisOut,
-}
-
-/// The wrench axis.
-#[derive(Clone, Debug, Serialize, PartialEq)]
-pub struct AxisOut {
-    pub direction: [Real; 3],
-    /// Point of the axis nearest the object's origin.
-    pub point: [Real; 3],
-    pub force: Real,
-    pub moment: Real,
-    pub pitch: Real,
+    pub axis: WrenchAxisResponse,
 }
 
 /// The hand as the search used it.
@@ -166,20 +157,6 @@ pub struct ByStrategyOut {
     pub axis: u64,
 }
 
-fn a(v: &Vec3) -> [Real; 3] {
-    [v.x, v.y, v.z]
-}
-
-fn axis_out(axis: &WrenchAxis) -> AxisOut {
-    AxisOut {
-        direction: a(&axis.direction),
-        point: a(&axis.point),
-        force: axis.force,
-        moment: axis.moment,
-        pitch: axis.pitch,
-    }
-}
-
 /// Builds the wire answer.
 pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) -> SearchResponse {
     let load = prepared.task.supplied();
@@ -191,15 +168,15 @@ pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) 
             id: object.id.clone(),
             name: object.name.clone(),
             mass: prepared.task.mass,
-            com: a(&prepared.task.com),
-            bounding_box: [a(&lo), a(&hi)],
+            com: array(&prepared.task.com),
+            bounding_box: [array(&lo), array(&hi)],
         },
         frame: "object",
         units: "m, kg, N, N·m",
         wrench: WrenchOut {
-            force: a(&load.force),
-            moment: a(&load.couple),
-            axis: axis_out(&outcome.axis),
+            force: array(&load.force),
+            moment: array(&load.couple),
+            axis: WrenchAxisResponse::from(&outcome.axis),
         },
         hand: HandOut {
             fingers_min: hand.fingers_min,
@@ -267,10 +244,10 @@ fn grasp_out(g: &Grasp, mu: Real) -> GraspOut {
         .map(|(i, (c, f))| {
             let tan = f.tan_phi_actual.unwrap_or(0.0);
             ContactOut {
-                position: a(&c.position),
-                normal: a(&c.normal),
-                force: a(&f.force),
-                optimal_force: optimal_forces.and_then(|v| v.get(i)).map(a),
+                position: array(&c.position),
+                normal: array(&c.normal),
+                force: array(&f.force),
+                optimal_force: optimal_forces.and_then(|v| v.get(i)).map(array),
                 tan_phi_actual: tan,
                 tan_phi_predicted: f.tan_phi_predicted,
                 margin: mu - tan,
@@ -296,7 +273,7 @@ fn grasp_out(g: &Grasp, mu: Real) -> GraspOut {
         fingers: n,
         strategy: g.strategy.as_str(),
         refined: g.refined,
-        centroid: a(&centroid),
+        centroid: array(&centroid),
         contacts,
         max_finger_force: e.max_finger_force,
         residual: ResidualOut {

@@ -6,6 +6,7 @@
 
 use crate::force::{Contact, Interaction, Load, MAX_CONTACTS, Method, Options, Real, Vec3};
 use crate::wire::WireError;
+use crate::wire::check::finite_vec3;
 use serde::{Deserialize, Serialize};
 
 /// One contact of a request.
@@ -82,10 +83,10 @@ impl EvaluateRequest {
             ));
         }
         for (i, c) in self.contacts.iter().enumerate() {
-            finite(&c.position, &format!("/contacts/{i}/position"))?;
+            finite_vec3(&format!("/contacts/{i}/position"), &c.position)?;
             if let Some(nrm) = &c.normal {
                 let ptr = format!("/contacts/{i}/normal");
-                finite(nrm, &ptr)?;
+                finite_vec3(&ptr, nrm)?;
                 if !(Vec3::from(*nrm).norm() > 0.0) {
                     return Err(WireError::invalid(ptr, "the normal must not be zero"));
                 }
@@ -97,9 +98,9 @@ impl EvaluateRequest {
                 ));
             }
         }
-        finite(&self.load.force, "/load/force")?;
-        finite(&self.load.point, "/load/point")?;
-        finite(&self.load.couple, "/load/couple")?;
+        finite_vec3("/load/force", &self.load.force)?;
+        finite_vec3("/load/point", &self.load.point)?;
+        finite_vec3("/load/couple", &self.load.couple)?;
         if let Some(s) = self.safety
             && !(s > 0.0 && s.is_finite())
         {
@@ -180,16 +181,6 @@ impl EvaluateRequest {
             safety: self.safety.unwrap_or(1.0),
         };
         (contacts, load, options, self.optimal)
-    }
-}
-
-fn finite(v: &[Real; 3], pointer: &str) -> Result<(), WireError> {
-    match v.iter().position(|x| !x.is_finite()) {
-        None => Ok(()),
-        Some(j) => Err(WireError::invalid(
-            format!("{pointer}/{j}"),
-            "the number must be finite",
-        )),
     }
 }
 

@@ -1,7 +1,8 @@
 //! The `evaluate` response: models and their construction from an evaluation. Never
 //! holds NaN or infinity (the force core guarantees it; options are re-checked here).
 
-use crate::force::{Contact, Evaluation, Interaction, Method, Optimal, Options, Real, Vec3};
+use crate::force::{Contact, Evaluation, Interaction, Method, Optimal, Options, Real, WrenchAxis};
+use crate::wire::check::array;
 use serde::{Deserialize, Serialize};
 
 /// The wrench axis in a response.
@@ -12,6 +13,18 @@ pub struct WrenchAxisResponse {
     pub force: Real,
     pub moment: Real,
     pub pitch: Real,
+}
+
+impl From<&WrenchAxis> for WrenchAxisResponse {
+    fn from(a: &WrenchAxis) -> Self {
+        WrenchAxisResponse {
+            direction: array(&a.direction),
+            point: array(&a.point),
+            force: a.force,
+            moment: a.moment,
+            pitch: a.pitch,
+        }
+    }
 }
 
 /// One finger in a response (world frame, SI units).
@@ -91,11 +104,6 @@ pub struct EvaluateResponse {
     pub normals_source: String,
 }
 
-/// `v` as a JSON array, signed zeros made positive (`-0.0 + 0.0 = 0.0`).
-fn arr(v: &Vec3) -> [Real; 3] {
-    [v.x + 0.0, v.y + 0.0, v.z + 0.0]
-}
-
 fn fin(x: Option<Real>) -> Option<Real> {
     x.filter(|v| v.is_finite())
 }
@@ -121,9 +129,9 @@ pub fn respond(
                 None
             };
             FingerResponse {
-                force: arr(&f.force),
-                equilibrating_force: arr(&f.equilibrating_force),
-                interaction_force: arr(&f.interaction_force),
+                force: array(&f.force),
+                equilibrating_force: array(&f.equilibrating_force),
+                interaction_force: array(&f.interaction_force),
                 interaction_magnitude: f.interaction_magnitude,
                 lower_bound: f.lower_bound,
                 tan_phi_predicted: f.tan_phi_predicted,
@@ -145,13 +153,7 @@ pub fn respond(
     EvaluateResponse {
         status: evaluation.status.as_str().to_string(),
         reason: evaluation.reason.map(str::to_string),
-        wrench_axis: evaluation.axis.map(|a| WrenchAxisResponse {
-            direction: arr(&a.direction),
-            point: arr(&a.point),
-            force: a.force,
-            moment: a.moment,
-            pitch: a.pitch,
-        }),
+        wrench_axis: evaluation.axis.as_ref().map(WrenchAxisResponse::from),
         fingers,
         max_finger_force: evaluation.max_finger_force,
         max_interaction: evaluation.max_interaction,
@@ -170,7 +172,7 @@ pub fn respond(
             normals_source: o.normals_source.to_string(),
             socp_forces: o.socp_forces.as_ref().and_then(|fs| {
                 let ok = fs.iter().all(|v| v.iter().all(|x| x.is_finite()));
-                ok.then(|| fs.iter().map(arr).collect())
+                ok.then(|| fs.iter().map(array).collect())
             }),
         }),
         method: match options.method {
