@@ -295,3 +295,34 @@ fn queries_skip_triangles_cleaning_dropped() {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// The BVH ray cast finds the first hit: brute force with parry's triangle ray cast agrees.
+    #[test]
+    fn ray_cast_matches_brute_force(o in proptest::array::uniform3(-0.15..0.15f64), d in proptest::array::uniform3(-1.0..1.0f64)) {
+        use parry3d_f64::query::{Ray, RayCast};
+        let mug = builtin::get("mug").unwrap();
+        let (o, d) = (Vec3::from(o), Vec3::from(d));
+        prop_assume!(d.norm() > 0.1);
+        let (v, t) = mug.mesh();
+        let g = |a: &Vec3| parry3d_f64::math::Vector::new(a.x, a.y, a.z);
+        let ray = Ray::new(g(&o), g(&d));
+        let best = t
+            .iter()
+            .filter_map(|t| {
+                parry3d_f64::shape::Triangle::new(g(&v[t[0] as usize]), g(&v[t[1] as usize]), g(&v[t[2] as usize]))
+                    .cast_local_ray(&ray, 1.0, false)
+            })
+            .fold(f64::INFINITY, f64::min);
+        match mug.cast_ray(&o, &d, 1.0) {
+            Some(hit) => {
+                let t_hit = (hit.position - o).norm() / d.norm();
+                prop_assert!((t_hit - best).abs() < 1e-9, "{} vs {}", t_hit, best);
+                prop_assert!((hit.normal.norm() - 1.0).abs() < 1e-12);
+            }
+            None => prop_assert!(best.is_infinite(), "missed a hit at t = {}", best),
+        }
+    }
+}

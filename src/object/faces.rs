@@ -87,6 +87,32 @@ impl Face {
     }
 }
 
+impl Face {
+    /// Time of impact of the ray `o + t d` on the triangle (either side, edges
+    /// included), if `0 <= t <= max_t` (Möller–Trumbore).
+    #[inline]
+    pub fn ray(&self, o: DVec3, d: DVec3, max_t: f64) -> Option<f64> {
+        let p = d.cross(self.ac);
+        let det = self.ab.dot(p);
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        let inv = 1.0 / det;
+        let s = o - self.a;
+        let u = s.dot(p) * inv;
+        if !(0.0..=1.0).contains(&u) {
+            return None;
+        }
+        let q = s.cross(self.ab);
+        let v = d.dot(q) * inv;
+        if v < 0.0 || u + v > 1.0 {
+            return None;
+        }
+        let t = self.ac.dot(q) * inv;
+        (0.0..=max_t).contains(&t).then_some(t)
+    }
+}
+
 /// Squared distance from `p` to the box `[lo, hi]` (0 inside).
 #[inline]
 pub fn box_distance_squared(p: DVec3, lo: DVec3, hi: DVec3) -> f64 {

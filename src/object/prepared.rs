@@ -9,7 +9,7 @@ use super::report::ValidationReport;
 use super::sampler::AliasTable;
 use crate::force::{Real, Vec3};
 use parry3d_f64::math::Vector as DVec3;
-use parry3d_f64::query::{Ray, RayCast};
+use parry3d_f64::query::Ray;
 use parry3d_f64::shape::TriMesh;
 use rand::{Rng, RngExt};
 
@@ -151,16 +151,16 @@ impl PreparedObject {
         if !finite || dir.norm_squared() == 0.0 || max_t.is_nan() || max_t < 0.0 {
             return None;
         }
-        let ray = Ray::new(to_d(origin), to_d(dir));
-        let hit = self
+        // Parry's BVH with our triangle test, on our (cleaned) faces.
+        let (o, d) = (to_d(origin), to_d(dir));
+        let (leaf, t) = self
             .mesh
-            .cast_local_ray_and_get_normal(&ray, max_t, false)?;
-        let position = origin + dir * hit.time_of_impact;
-        // A hit on a triangle cleaning dropped (zero area, so on an edge of kept ones):
-        // the kept surface passes through the same point.
-        let Some(f) = self.face_of(hit.subshape) else {
-            return Some(self.project(&position));
-        };
+            .bvh()
+            .cast_ray(&Ray::new(o, d), max_t, |leaf, best| {
+                self.faces[self.face_of(leaf)?].ray(o, d, best)
+            })?;
+        let f = self.face_of(leaf)?;
+        let position = origin + dir * t;
         let bary = self.barycentric(f, &position);
         Some(SurfacePoint {
             position,
