@@ -2,5 +2,8 @@
 //! validation that names the offending field by JSON pointer.
 
 pub mod error;
+pub mod evaluate;
+pub mod search;
+pub mod search_response;
 
-pub use error::WireError;
+pub use error::{WireError, WireErrorKind};

@@ -1,0 +1,264 @@
+//! Search benchmarks: 10,000 candidates, 3 fingers, a 40k-triangle mesh, top 10; the
+//! scoring throughput on one thread; the 1 -> 2 thread speed-up. Before timing, prints
+//! the best score of each strategy on the built-ins (the figures of BENCHMARKS.md).
+//!
+//! Run with `cargo bench --bench search`.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use graspd::force::optimal::{self, Objective};
+use graspd::force::{Contact, Evaluation, Options, Vec3, evaluate_into};
+use graspd::object::{Limits, MeshFormat, PreparedObject, Units, builtin, load_mesh};
+use graspd::search::{self, Hand, Problem, Settings, Strategy, TaskLoad};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::fmt::Write;
+use std::hint::black_box;
+
+/// A UV sphere of radius 5 cm with `rings * segments * 2` triangles (about), as OBJ.
+fn uv_sphere_obj(rings: usize, segments: usize) -> String {
+    let r = 0.05;
+    let mut s = String::new();
+    writeln!(s, "v 0 0 {r}").unwrap();
+    for i in 1..rings {
+        let theta = std::f64::consts::PI * i as f64 / rings as f64;
+        for j in 0..segments {
+            let phi = std::f64::consts::TAU * j as f64 / segments as f64;
+            let (x, y, z) = (
+                r * theta.sin() * phi.cos(),
+                r * theta.sin() * phi.sin(),
+                r * theta.cos(),
+            );
+            writeln!(s, "v {x} {y} {z}").unwrap();
+        }
+    }
+    writeln!(s, "v 0 0 {}", -r).unwrap();
+    let ring = |i: usize, j: usize| 2 + (i - 1) * segments + (j % segments);
+    let bottom = 2 + (rings - 1) * segments;
+    for j in 0..segments {
+        writeln!(s, "f 1 {} {}", ring(1, j), ring(1, j + 1)).unwrap();
+        writeln!(
+            s,
+            "f {bottom} {} {}",
+            ring(rings - 1, j + 1),
+            ring(rings - 1, j)
+        )
+        .unwrap();
+    }
+    for i in 1..rings - 1 {
+        for j in 0..segments {
+            let (a, b, c, d) = (
+                ring(i, j),
+                ring(i, j + 1),
+                ring(i + 1, j + 1),
+                ring(i + 1, j),
+            );
+            writeln!(s, "f {a} {d} {c}").unwrap();
+            writeln!(s, "f {a} {c} {b}").unwrap();
+        }
+    }
+    s
+}
+
+fn forty_k_mesh() -> PreparedObject {
+    // 100 rings x 200 segments: 2 * 200 * 99 = 39,600 triangles.
+    let obj = uv_sphere_obj(100, 200);
+    load_mesh(
+        obj.as_bytes(),
+        MeshFormat::Obj,
+        Units::M,
+        &Limits::default(),
+        "uv-sphere-40k",
+    )
+    .expect("the generated sphere loads")
+}
+
+fn hand(fingers: usize) -> Hand {
+    Hand {
+        fingers_min: fingers,
+        fingers_max: fingers,
+        mu: 0.5,
+        safety: graspd::wire::search::DEFAULT_SAFETY,
+        max_finger_force: None,
+        min_spacing: 0.0,
+        max_span: None,
+        keep_out: Vec::new(),
+    }
+}
+
+fn gravity_on(object: &PreparedObject, mass: f64) -> TaskLoad {
+    TaskLoad {
+        gravity: Vec3::new(0.0, 0.0, -9.81),
+        mass,
+        com: object.com.unwrap_or_else(Vec3::zeros),
+        force: Vec3::zeros(),
+        point: Vec3::zeros(),
+        couple: Vec3::zeros(),
+    }
+}
+
+/// Seeds the strategy figures average over (the best of 1,500 is a noisy tail statistic).
+const SEEDS: [u64; 8] = [1, 2, 3, 4, 5, 6, 7, 8];
+
+fn print_strategy_figures() {
+    eprintln!(
+        "best combined score by strategy: mean over seeds 1-8 of the best of 1,500 candidates \
+         (3 fingers, mu 0.4, safety 1.5, no refinement; 0 when none survived)"
+    );
+    for name in builtin::NAMES {
+        let object = builtin::get(name).expect("built-in");
+        let mut task = gravity_on(&object, 0.3);
+        if *name == "hex-nut" || *name == "unit-sphere" {
+            task = TaskLoad {
+                gravity: Vec3::zeros(),
+                force: Vec3::new(0.0, 0.0, 10.0),
+                couple: Vec3::new(0.0, 0.0, if *name == "hex-nut" { 1.0 } else { 0.0 }),
+                ..task
+            };
+        }
+        let hand = Hand { mu: 0.4, ..hand(3) };
+        let mut line = format!("  {name:12}");
+        for strategy in [
+            Strategy::Uniform,
+            Strategy::Antipodal,
+            Strategy::Axis,
+            Strategy::Mixed,
+        ] {
+            let mut total = 0.0;
+            for seed in SEEDS {
+                let settings = Settings {
+                    candidates: 1500,
+                    seed,
+                    top_k: 1,
+                    strategy,
+                    refine: false,
+                    optimal: false,
+                    ..Settings::default()
+                };
+                let problem = Problem {
+                    object: &object,
+                    load: task.supplied(),
+                    hand: &hand,
+                    settings: &settings,
+                };
+                let best = search::run(&problem)
+                    .ok()
+                    .and_then(|o| o.grasps.first().map(|g| g.assessed.score));
+                total += best.unwrap_or(0.0);
+            }
+            write!(
+                line,
+                "  {}={:.4}",
+                strategy.as_str(),
+                total / SEEDS.len() as f64
+            )
+            .unwrap();
+        }
+        eprintln!("{line}");
+    }
+}
+
+fn bench_search(c: &mut Criterion) {
+    print_strategy_figures();
+    let object = forty_k_mesh();
+    let task = gravity_on(&object, 0.3);
+    let load = task.supplied();
+    let h3 = hand(3);
+    let full = Settings {
+        candidates: 10_000,
+        seed: 1,
+        top_k: 10,
+        ..Settings::default()
+    };
+    let problem = Problem {
+        object: &object,
+        load,
+        hand: &h3,
+        settings: &full,
+    };
+
+    let mut group = c.benchmark_group("search");
+    group.sample_size(20);
+    group.bench_function("10k_candidates_3_fingers_40k_tris_top10", |b| {
+        b.iter(|| black_box(search::run(black_box(&problem)).unwrap()))
+    });
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        group.bench_function(
+            format!("10k_candidates_3_fingers_40k_tris_top10_{threads}_threads"),
+            |b| b.iter(|| pool.install(|| black_box(search::run(black_box(&problem)).unwrap()))),
+        );
+    }
+    // Scoring throughput: generation + constraints + force core + scores, no refinement and
+    // no SOCP, on one thread.
+    let bare = Settings {
+        refine: false,
+        optimal: false,
+        strategy: Strategy::Uniform,
+        ..full.clone()
+    };
+    let bare_problem = Problem {
+        settings: &bare,
+        ..problem
+    };
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    group.throughput(Throughput::Elements(10_000));
+    group.bench_function("scoring_throughput_3_fingers_1_thread", |b| {
+        b.iter(|| one.install(|| black_box(search::run(black_box(&bare_problem)).unwrap())))
+    });
+    group.finish();
+
+    // Scoring a candidate with the sub-optimal method against scoring it with the optimum
+    // (the SOCP on the true cones), on the same 200 uniform contact sets of the 40k mesh.
+    let sets: Vec<Vec<Contact>> = {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        (0..200)
+            .map(|_| {
+                (0..3)
+                    .map(|_| {
+                        let p = object.sample_point(&mut rng);
+                        Contact {
+                            position: p.position,
+                            normal: Some(p.normal),
+                            mu: 0.5,
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    let options = Options::default();
+    let mut scoring = c.benchmark_group("candidate_scoring");
+    scoring.throughput(Throughput::Elements(sets.len() as u64));
+    scoring.bench_function("suboptimal_200_sets", |b| {
+        let mut out = Evaluation::default();
+        b.iter(|| {
+            for set in &sets {
+                evaluate_into(black_box(set), &load, &options, None, &mut out);
+                black_box(&out);
+            }
+        })
+    });
+    scoring.sample_size(10);
+    scoring.bench_function("socp_200_sets", |b| {
+        b.iter(|| {
+            for set in &sets {
+                black_box(optimal::socp(
+                    black_box(set),
+                    &load,
+                    &options,
+                    Objective::MaxForce,
+                ));
+            }
+        })
+    });
+    scoring.finish();
+}
+
+criterion_group!(benches, bench_search);
+criterion_main!(benches);
