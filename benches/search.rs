@@ -7,64 +7,19 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use graspd::force::optimal::{self, Objective};
 use graspd::force::{Contact, Evaluation, Options, Vec3, evaluate_into};
-use graspd::object::{Limits, MeshFormat, PreparedObject, Units, builtin, load_mesh};
+use graspd::object::{Limits, PreparedObject, Units, builtin, load_triangles};
 use graspd::search::{self, Hand, Problem, Settings, Strategy, TaskLoad};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::fmt::Write;
 use std::hint::black_box;
 
-/// A UV sphere of radius 5 cm with `rings * segments * 2` triangles (about), as OBJ.
-fn uv_sphere_obj(rings: usize, segments: usize) -> String {
-    let r = 0.05;
-    let mut s = String::new();
-    writeln!(s, "v 0 0 {r}").unwrap();
-    for i in 1..rings {
-        let theta = std::f64::consts::PI * i as f64 / rings as f64;
-        for j in 0..segments {
-            let phi = std::f64::consts::TAU * j as f64 / segments as f64;
-            let (x, y, z) = (
-                r * theta.sin() * phi.cos(),
-                r * theta.sin() * phi.sin(),
-                r * theta.cos(),
-            );
-            writeln!(s, "v {x} {y} {z}").unwrap();
-        }
-    }
-    writeln!(s, "v 0 0 {}", -r).unwrap();
-    let ring = |i: usize, j: usize| 2 + (i - 1) * segments + (j % segments);
-    let bottom = 2 + (rings - 1) * segments;
-    for j in 0..segments {
-        writeln!(s, "f 1 {} {}", ring(1, j), ring(1, j + 1)).unwrap();
-        writeln!(
-            s,
-            "f {bottom} {} {}",
-            ring(rings - 1, j + 1),
-            ring(rings - 1, j)
-        )
-        .unwrap();
-    }
-    for i in 1..rings - 1 {
-        for j in 0..segments {
-            let (a, b, c, d) = (
-                ring(i, j),
-                ring(i, j + 1),
-                ring(i + 1, j + 1),
-                ring(i + 1, j),
-            );
-            writeln!(s, "f {a} {d} {c}").unwrap();
-            writeln!(s, "f {a} {c} {b}").unwrap();
-        }
-    }
-    s
-}
-
 fn forty_k_mesh() -> PreparedObject {
-    // 100 rings x 200 segments: 2 * 200 * 99 = 39,600 triangles.
-    let obj = uv_sphere_obj(100, 200);
-    load_mesh(
-        obj.as_bytes(),
-        MeshFormat::Obj,
+    // 100 rings x 200 segments: 2 * 200 * 99 = 39,600 triangles, radius 5 cm.
+    let sphere = builtin::uv_sphere(0.05, 100, 200);
+    load_triangles(
+        sphere.vertices,
+        sphere.triangles,
         Units::M,
         &Limits::default(),
         "uv-sphere-40k",
