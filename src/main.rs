@@ -1,5 +1,107 @@
 //! The `graspd` command line: `serve`, `evaluate`, `search`.
-fn main() {
-    eprintln!("graspd: not yet built");
-    std::process::exit(2);
+//!
+//! `main` only dispatches. `evaluate` and `search` print one JSON response on
+//! stdout, or `graspd: <pointer>: <message>` on stderr with exit status 2 and
+//! nothing on stdout; any other failure exits 1.
+
+mod cli;
+
+use clap::Parser;
+use cli::{Cli, Command, FileArgs};
+use graspd::api::{ApiError, Limits, domain};
+use std::io::{Read, Write};
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Serve(args) => match serve(args) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("graspd: {e:#}");
+                ExitCode::from(1)
+            }
+        },
+        Command::Evaluate(args) => one_shot(&args, Kind::Evaluate),
+        Command::Search(args) => one_shot(&args, Kind::Search),
+    }
+}
+
+fn serve(args: cli::ServeArgs) -> anyhow::Result<()> {
+    let config = args.into_config()?;
+    init_logs(config.json_logs);
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()?;
+    rt.block_on(graspd::api::serve(config))
+}
+
+fn init_logs(json: bool) {
+    use tracing_subscriber::EnvFilter;
+    let filter = EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| EnvFilter::new("graspd=info,tower_http=info"));
+    let builder = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr);
+    if json {
+        builder.json().init();
+    } else {
+        builder.init();
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Kind {
+    Evaluate,
+    Search,
+}
+
+/// Runs one request from a file or stdin; see the module docs for the exit codes.
+fn one_shot(args: &FileArgs, kind: Kind) -> ExitCode {
+    let mut bytes = Vec::new();
+    let read = if args.file.as_os_str() == "-" {
+        std::io::stdin().read_to_end(&mut bytes).map(|_| ())
+    } else {
+        std::fs::read(&args.file).map(|b| bytes = b)
+    };
+    if let Err(e) = read {
+        eprintln!("graspd: cannot read {}: {e}", args.file.display());
+        return ExitCode::from(2);
+    }
+    let result =
+        domain::Backend::open(args.data_dir.as_deref(), Limits::default()).and_then(|backend| {
+            match kind {
+                Kind::Evaluate => domain::evaluate_plan(&backend, &bytes)?.run(),
+                Kind::Search => {
+                    let request = domain::search_check(&backend, &bytes)?;
+                    domain::search_run(&backend, request).map(|o| o.body)
+                }
+            }
+        });
+    match result {
+        Ok(body) => {
+            let mut out = std::io::stdout().lock();
+            // A closed pipe (`| head`) is not an error worth reporting.
+            let _ = out.write_all(&body).and_then(|_| out.write_all(b"\n"));
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            let (status, ..) = e.classify();
+            eprintln!("graspd: {}", cli_message(&e));
+            if status.is_client_error() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}
+
+/// `<pointer>: <message>` for input errors (just the message when the whole
+/// document is at fault), the error's text otherwise.
+fn cli_message(e: &ApiError) -> String {
+    match e {
+        ApiError::Wire(w) => w.to_string(),
+        other => other.to_string(),
+    }
 }

@@ -1,1 +1,219 @@
-//! The HTTP service (axum).
+//! The HTTP service (axum on tokio).
+//!
+//! [`app`] builds the router from [`ROUTES`], the one table of every route it
+//! serves (the openapi contract test compares the two), wrapped in the middleware
+//! of [`middleware`]. [`serve`] binds, marks the service ready and shuts down
+//! gracefully on SIGTERM or Ctrl-C. Domain calls go through [`domain`] only.
+
+pub mod config;
+pub mod cpu;
+pub mod domain;
+pub mod error;
+pub mod evaluate;
+pub mod extract;
+pub mod health;
+pub mod metrics;
+pub mod middleware;
+pub mod models;
+pub mod objects;
+pub mod search;
+pub mod state;
+
+pub use config::{Config, Limits};
+pub use error::ApiError;
+pub use state::AppState;
+
+use axum::Router;
+use axum::extract::DefaultBodyLimit;
+use axum::http::{Method, Uri};
+use axum::routing::{MethodRouter, delete, get, post};
+use std::future::Future;
+use tower_http::catch_panic::CatchPanicLayer;
+
+/// One route the router serves: method and path template.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Route {
+    pub method: &'static str,
+    pub path: &'static str,
+}
+
+/// Every route of the service, as the router registers them.
+pub const ROUTES: &[Route] = &[
+    Route {
+        method: "POST",
+        path: "/v1/evaluate",
+    },
+    Route {
+        method: "POST",
+        path: "/v1/search",
+    },
+    Route {
+        method: "POST",
+        path: "/v1/objects",
+    },
+    Route {
+        method: "GET",
+        path: "/v1/objects",
+    },
+    Route {
+        method: "GET",
+        path: "/v1/objects/{id}",
+    },
+    Route {
+        method: "DELETE",
+        path: "/v1/objects/{id}",
+    },
+    Route {
+        method: "GET",
+        path: "/healthz",
+    },
+    Route {
+        method: "GET",
+        path: "/readyz",
+    },
+    Route {
+        method: "GET",
+        path: "/metrics",
+    },
+    Route {
+        method: "GET",
+        path: "/openapi.yaml",
+    },
+];
+
+/// The handler of each entry of [`ROUTES`] (a `match`, so a route without a
+/// handler, or a handler without a route, does not compile unnoticed).
+fn handler(route: &Route, state: &AppState) -> MethodRouter<AppState> {
+    match (route.method, route.path) {
+        ("POST", "/v1/evaluate") => post(evaluate::evaluate_run),
+        ("POST", "/v1/search") => post(search::search_run),
+        // Multipart reads use axum's body limit; raw meshes are read by our own reader.
+        ("POST", "/v1/objects") => post(objects::objects_create)
+            .layer(DefaultBodyLimit::max(state.config.limits.upload_body_bytes)),
+        ("GET", "/v1/objects") => get(objects::objects_index),
+        ("GET", "/v1/objects/{id}") => get(objects::objects_show),
+        ("DELETE", "/v1/objects/{id}") => delete(objects::objects_delete),
+        ("GET", "/healthz") => get(health::health_show),
+        ("GET", "/readyz") => get(health::ready_show),
+        ("GET", "/metrics") => get(metrics::metrics_show),
+        ("GET", "/openapi.yaml") => get(health::openapi_show),
+        (m, p) => unreachable!("route {m} {p} in ROUTES has no handler"),
+    }
+}
+
+/// The route template a concrete path belongs to (the metrics label), or
+/// `"unmatched"`, so random paths cannot blow up the label set.
+pub fn route_template(path: &str) -> &'static str {
+    if let Some(r) = ROUTES.iter().find(|r| r.path == path) {
+        return r.path;
+    }
+    match path.strip_prefix("/v1/objects/") {
+        Some(rest) if !rest.is_empty() && !rest.contains('/') => "/v1/objects/{id}",
+        _ => "unmatched",
+    }
+}
+
+/// Builds the service's router (no server: tests drive it with `oneshot`).
+pub fn app(state: AppState) -> Router {
+    let mut router = Router::new();
+    for route in ROUTES {
+        router = router.route(route.path, handler(route, &state));
+    }
+    router
+        .fallback(route_not_found)
+        .method_not_allowed_fallback(method_not_allowed)
+        .layer(CatchPanicLayer::custom(middleware::panic_response))
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            middleware::auth,
+        ))
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            middleware::observe,
+        ))
+        .with_state(state)
+}
+
+async fn route_not_found(uri: Uri) -> ApiError {
+    ApiError::RouteNotFound {
+        path: uri.path().to_owned(),
+    }
+}
+
+async fn method_not_allowed(method: Method, uri: Uri) -> ApiError {
+    ApiError::MethodNotAllowed {
+        method: method.to_string(),
+        path: uri.path().to_owned(),
+    }
+}
+
+/// Binds `config.addr` and serves until SIGTERM or Ctrl-C.
+pub async fn serve(config: Config) -> anyhow::Result<()> {
+    let addr = config.addr;
+    let state = AppState::new(config).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let listener = tokio::net::TcpListener::bind(addr)
+        .await
+        .map_err(|e| anyhow::anyhow!("cannot listen on {addr}: {e}"))?;
+    tracing::info!(addr = %listener.local_addr()?, "graspd listening");
+    serve_on(listener, state, shutdown_signal()).await?;
+    tracing::info!("graspd stopped");
+    Ok(())
+}
+
+/// Serves `state` on `listener` until `shutdown` resolves, then stops accepting,
+/// lets in-flight requests finish (at most `shutdown_grace`) and returns.
+pub async fn serve_on(
+    listener: tokio::net::TcpListener,
+    state: AppState,
+    shutdown: impl Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
+    let grace = state.config.limits.shutdown_grace;
+    let (tx, rx) = tokio::sync::oneshot::channel::<()>();
+    let st = state.clone();
+    let signal = async move {
+        shutdown.await;
+        st.set_ready(false);
+        tracing::info!("shutting down: finishing in-flight requests");
+        let _ = tx.send(());
+    };
+    state.set_ready(true);
+    let server = axum::serve(listener, app(state)).with_graceful_shutdown(signal);
+    let server = std::pin::pin!(server.into_future());
+    // After the signal, in-flight requests get `grace`; then the process stops anyway.
+    let deadline = async move {
+        if rx.await.is_ok() {
+            tokio::time::sleep(grace).await;
+        } else {
+            std::future::pending::<()>().await;
+        }
+    };
+    tokio::select! {
+        r = server => r,
+        _ = deadline => {
+            tracing::warn!(?grace, "shutdown grace ran out; dropping remaining connections");
+            Ok(())
+        }
+    }
+}
+
+/// Resolves on Ctrl-C or SIGTERM.
+pub async fn shutdown_signal() {
+    let ctrl_c = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    #[cfg(unix)]
+    let term = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(_) => std::future::pending::<()>().await,
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    tokio::select! {
+        _ = ctrl_c => {},
+        _ = term => {},
+    }
+}

@@ -1,0 +1,39 @@
+//! `POST /v1/evaluate`: one contact set, one load, every finger's force.
+
+use super::cpu::CpuGate;
+use super::domain;
+use super::error::ApiError;
+use super::extract::JsonBody;
+use super::state::AppState;
+use axum::extract::State;
+use axum::http::{HeaderValue, header};
+use axum::response::{IntoResponse, Response};
+
+/// A serialised JSON success body.
+pub(crate) fn json_bytes(status: axum::http::StatusCode, body: Vec<u8>) -> Response {
+    let mut resp = (status, body).into_response();
+    resp.headers_mut().insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("application/json"),
+    );
+    resp
+}
+
+/// `POST /v1/evaluate`. A plain evaluation (sub-microsecond) runs inline; one with
+/// the optimal baselines or a mesh projection goes through the CPU gate.
+pub async fn evaluate_run(
+    State(state): State<AppState>,
+    JsonBody(body): JsonBody,
+) -> Result<Response, ApiError> {
+    let job = domain::evaluate_plan(&state.backend, &body)?;
+    let out = if job.is_heavy() {
+        run_heavy(&state.cpu, job).await?
+    } else {
+        job.run()?
+    };
+    Ok(json_bytes(axum::http::StatusCode::OK, out))
+}
+
+async fn run_heavy(cpu: &CpuGate, job: domain::EvalJob) -> Result<Vec<u8>, ApiError> {
+    cpu.run(move || job.run()).await?
+}

@@ -1,0 +1,81 @@
+//! Body and query readers that answer every failure as a problem document: the
+//! media type is checked first (415), then the size (413, from `Content-Length`
+//! when given, else while streaming), so no handler sees an unchecked body.
+
+use super::error::ApiError;
+use super::state::AppState;
+use axum::body::{Body, Bytes};
+use axum::extract::{FromRequest, Request};
+use axum::http::{HeaderMap, Uri, header};
+use http_body_util::{BodyExt, LengthLimitError, Limited};
+use std::collections::HashMap;
+
+/// The body of a JSON route, read whole within the JSON size limit.
+pub struct JsonBody(pub Bytes);
+
+impl FromRequest<AppState> for JsonBody {
+    type Rejection = ApiError;
+
+    async fn from_request(req: Request, state: &AppState) -> Result<Self, ApiError> {
+        let (parts, body) = req.into_parts();
+        require_json(&parts.headers)?;
+        let bytes = read_body(&parts.headers, body, state.config.limits.json_body_bytes).await?;
+        Ok(JsonBody(bytes))
+    }
+}
+
+/// The `Content-Type` header's media type, lowercase, without parameters.
+pub fn media_type(headers: &HeaderMap) -> Option<String> {
+    let v = headers.get(header::CONTENT_TYPE)?.to_str().ok()?;
+    Some(
+        v.split(';')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_ascii_lowercase(),
+    )
+}
+
+/// Accepts `application/json` and any `application/*+json`.
+pub fn require_json(headers: &HeaderMap) -> Result<(), ApiError> {
+    match media_type(headers) {
+        Some(m)
+            if m == "application/json"
+                || (m.starts_with("application/") && m.ends_with("+json")) =>
+        {
+            Ok(())
+        }
+        got => Err(ApiError::UnsupportedMediaType {
+            expected: "application/json",
+            got,
+        }),
+    }
+}
+
+/// Reads `body` whole, answering [`ApiError::BodyTooLarge`] past `limit` bytes.
+pub async fn read_body(headers: &HeaderMap, body: Body, limit: usize) -> Result<Bytes, ApiError> {
+    let declared = headers
+        .get(header::CONTENT_LENGTH)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.parse::<u64>().ok());
+    if declared.is_some_and(|n| n > limit as u64) {
+        return Err(ApiError::BodyTooLarge { limit });
+    }
+    match Limited::new(body, limit).collect().await {
+        Ok(collected) => Ok(collected.to_bytes()),
+        Err(e) if e.downcast_ref::<LengthLimitError>().is_some() => {
+            Err(ApiError::BodyTooLarge { limit })
+        }
+        Err(e) => Err(ApiError::BodyUnreadable(e.to_string())),
+    }
+}
+
+/// The query string as a map; a malformed encoding is a 400 naming the query.
+pub fn query_map(uri: &Uri) -> Result<HashMap<String, String>, ApiError> {
+    axum::extract::Query::<HashMap<String, String>>::try_from_uri(uri)
+        .map(|q| q.0)
+        .map_err(|e| ApiError::BadQuery {
+            parameter: String::new(),
+            message: e.body_text(),
+        })
+}

@@ -1,0 +1,43 @@
+//! Probes and the contract: `/healthz` (alive), `/readyz` (ready), `/openapi.yaml`.
+
+use super::error::ApiError;
+use super::models::Health;
+use super::state::AppState;
+use axum::Json;
+use axum::extract::State;
+use axum::http::{HeaderValue, header};
+use axum::response::{IntoResponse, Response};
+
+/// The OpenAPI document, compiled in so the served contract is the tested one.
+pub const OPENAPI_YAML: &str = include_str!("../../openapi.yaml");
+
+/// `GET /healthz`: the process answers. Touches nothing shared, so it stays fast
+/// while searches run.
+pub async fn health_show() -> Json<Health> {
+    Json(Health {
+        status: "ok",
+        version: env!("CARGO_PKG_VERSION"),
+    })
+}
+
+/// `GET /readyz`: 200 once started and until shutdown begins, 503 otherwise.
+pub async fn ready_show(State(state): State<AppState>) -> Result<Json<Health>, ApiError> {
+    if state.is_ready() {
+        Ok(Json(Health {
+            status: "ready",
+            version: env!("CARGO_PKG_VERSION"),
+        }))
+    } else {
+        Err(ApiError::NotReady)
+    }
+}
+
+/// `GET /openapi.yaml`.
+pub async fn openapi_show() -> Response {
+    let mut resp = OPENAPI_YAML.into_response();
+    resp.headers_mut().insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("application/yaml"),
+    );
+    resp
+}

@@ -1,0 +1,227 @@
+//! Prometheus metrics, written by hand (text exposition format 0.0.4): requests by
+//! route, method and status, latency histograms per route, candidates evaluated,
+//! CPU-slot use and the object store's size.
+//!
+//! A mutex-guarded map is plenty here: one short lock per request, and routes are
+//! labelled by their template (`/v1/objects/{id}`), so the label set stays small.
+
+use super::state::AppState;
+use axum::extract::State;
+use axum::http::{HeaderValue, header};
+use axum::response::{IntoResponse, Response};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+/// Upper bounds of the latency buckets, seconds.
+const BUCKETS: [f64; 14] = [
+    0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0, 10.0,
+];
+
+#[derive(Default)]
+struct RouteStats {
+    by_status: BTreeMap<u16, u64>,
+    buckets: [u64; BUCKETS.len()],
+    count: u64,
+    sum_seconds: f64,
+}
+
+/// The service's counters; one per process, shared through [`AppState`].
+pub struct Metrics {
+    started: Instant,
+    routes: Mutex<BTreeMap<(String, String), RouteStats>>,
+    candidates_evaluated: AtomicU64,
+    cpu_rejected_busy: AtomicU64,
+    cpu_rejected_overloaded: AtomicU64,
+    timeouts: AtomicU64,
+}
+
+impl Default for Metrics {
+    fn default() -> Self {
+        Metrics {
+            started: Instant::now(),
+            routes: Mutex::new(BTreeMap::new()),
+            candidates_evaluated: AtomicU64::new(0),
+            cpu_rejected_busy: AtomicU64::new(0),
+            cpu_rejected_overloaded: AtomicU64::new(0),
+            timeouts: AtomicU64::new(0),
+        }
+    }
+}
+
+impl Metrics {
+    /// Records one finished request.
+    pub fn record(&self, route: &str, method: &str, status: u16, latency: Duration) {
+        let secs = latency.as_secs_f64();
+        let mut routes = self.routes.lock().unwrap_or_else(|p| p.into_inner());
+        let stats = routes
+            .entry((route.to_owned(), method.to_owned()))
+            .or_default();
+        *stats.by_status.entry(status).or_default() += 1;
+        stats.count += 1;
+        stats.sum_seconds += secs;
+        if let Some(i) = BUCKETS.iter().position(|&b| secs <= b) {
+            stats.buckets[i] += 1;
+        }
+    }
+
+    /// Adds to the number of candidate contact sets scored by searches.
+    pub fn add_candidates(&self, n: u64) {
+        self.candidates_evaluated.fetch_add(n, Ordering::Relaxed);
+    }
+
+    /// Counts a request refused for want of a CPU slot (`busy`: queue full, 429;
+    /// otherwise the queue wait ran out, 503).
+    pub fn cpu_rejected(&self, busy: bool) {
+        let c = if busy {
+            &self.cpu_rejected_busy
+        } else {
+            &self.cpu_rejected_overloaded
+        };
+        c.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Counts a request that ran past the request timeout.
+    pub fn timed_out(&self) {
+        self.timeouts.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Total requests recorded so far (all routes).
+    pub fn requests_total(&self) -> u64 {
+        let routes = self.routes.lock().unwrap_or_else(|p| p.into_inner());
+        routes.values().map(|s| s.count).sum()
+    }
+
+    /// Renders every metric in the Prometheus text format.
+    pub fn render(&self, gauges: &Gauges) -> String {
+        let mut out = String::with_capacity(4096);
+        let routes = self.routes.lock().unwrap_or_else(|p| p.into_inner());
+        out.push_str("# HELP graspd_http_requests_total HTTP requests by route template, method and status.\n");
+        out.push_str("# TYPE graspd_http_requests_total counter\n");
+        for ((route, method), s) in routes.iter() {
+            for (status, n) in &s.by_status {
+                let _ = writeln!(
+                    out,
+                    "graspd_http_requests_total{{route=\"{route}\",method=\"{method}\",status=\"{status}\"}} {n}"
+                );
+            }
+        }
+        out.push_str("# HELP graspd_http_request_duration_seconds Time from request to response, by route.\n");
+        out.push_str("# TYPE graspd_http_request_duration_seconds histogram\n");
+        for ((route, method), s) in routes.iter() {
+            let labels = format!("route=\"{route}\",method=\"{method}\"");
+            let mut cumulative = 0;
+            for (b, n) in BUCKETS.iter().zip(s.buckets) {
+                cumulative += n;
+                let _ = writeln!(
+                    out,
+                    "graspd_http_request_duration_seconds_bucket{{{labels},le=\"{b}\"}} {cumulative}"
+                );
+            }
+            let _ = writeln!(
+                out,
+                "graspd_http_request_duration_seconds_bucket{{{labels},le=\"+Inf\"}} {}",
+                s.count
+            );
+            let _ = writeln!(
+                out,
+                "graspd_http_request_duration_seconds_sum{{{labels}}} {}",
+                s.sum_seconds
+            );
+            let _ = writeln!(
+                out,
+                "graspd_http_request_duration_seconds_count{{{labels}}} {}",
+                s.count
+            );
+        }
+        drop(routes);
+        let counters = [
+            (
+                "graspd_candidates_evaluated_total",
+                "Candidate contact sets scored by searches.",
+                self.candidates_evaluated.load(Ordering::Relaxed),
+            ),
+            (
+                "graspd_cpu_rejected_busy_total",
+                "CPU-heavy requests answered 429 because the wait queue was full.",
+                self.cpu_rejected_busy.load(Ordering::Relaxed),
+            ),
+            (
+                "graspd_cpu_rejected_overloaded_total",
+                "CPU-heavy requests answered 503 because no slot freed in time.",
+                self.cpu_rejected_overloaded.load(Ordering::Relaxed),
+            ),
+            (
+                "graspd_request_timeouts_total",
+                "Requests answered 503 after the request timeout.",
+                self.timeouts.load(Ordering::Relaxed),
+            ),
+        ];
+        for (name, help, v) in counters {
+            let _ = writeln!(
+                out,
+                "# HELP {name} {help}\n# TYPE {name} counter\n{name} {v}"
+            );
+        }
+        let gauges = [
+            (
+                "graspd_objects_stored",
+                "Objects in the store (uploads, not built-ins).",
+                gauges.objects_stored as f64,
+            ),
+            (
+                "graspd_object_store_bytes",
+                "Bytes of stored object files.",
+                gauges.store_bytes as f64,
+            ),
+            (
+                "graspd_cpu_jobs_running",
+                "CPU-heavy requests running now.",
+                gauges.cpu_running as f64,
+            ),
+            (
+                "graspd_cpu_jobs_waiting",
+                "CPU-heavy requests waiting for a slot.",
+                gauges.cpu_waiting as f64,
+            ),
+            (
+                "graspd_uptime_seconds",
+                "Seconds since the service started.",
+                self.started.elapsed().as_secs_f64(),
+            ),
+        ];
+        for (name, help, v) in gauges {
+            let _ = writeln!(out, "# HELP {name} {help}\n# TYPE {name} gauge\n{name} {v}");
+        }
+        out
+    }
+}
+
+/// Point-in-time values read when `/metrics` is scraped.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Gauges {
+    pub objects_stored: usize,
+    pub store_bytes: u64,
+    pub cpu_running: usize,
+    pub cpu_waiting: usize,
+}
+
+/// `GET /metrics`.
+pub async fn metrics_show(State(state): State<AppState>) -> Response {
+    let (objects_stored, store_bytes) = state.backend.objects.store_size();
+    let gauges = Gauges {
+        objects_stored,
+        store_bytes,
+        cpu_running: state.cpu.running(),
+        cpu_waiting: state.cpu.waiting(),
+    };
+    let body = state.metrics.render(&gauges);
+    let mut resp = body.into_response();
+    resp.headers_mut().insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("text/plain; version=0.0.4; charset=utf-8"),
+    );
+    resp
+}

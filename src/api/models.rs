@@ -1,0 +1,98 @@
+//! Response models of the object routes (`/v1/objects...`). Evaluate and search
+//! bodies are the wire layer's (`crate::wire`), shared with the CLI; these are the
+//! HTTP layer's own, kept apart from the handlers as in qdrant's `rest/models.rs`.
+//! Every float goes through [`finite`], so no NaN or infinity reaches JSON.
+
+use serde::Serialize;
+
+/// Replaces a non-finite float by `None` (JSON `null`).
+pub fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+/// Replaces a vector with any non-finite component by `None`.
+pub fn finite3(v: [f64; 3]) -> Option<[f64; 3]> {
+    v.iter().all(|x| x.is_finite()).then_some(v)
+}
+
+/// One line of `GET /v1/objects`.
+#[derive(Clone, Debug, Serialize)]
+pub struct ObjectSummary {
+    /// `builtin:NAME` or the content address of an upload.
+    pub id: String,
+    pub name: String,
+    /// Built-ins are always there and cannot be deleted.
+    pub builtin: bool,
+    pub triangles: Option<u64>,
+    /// kg, when known.
+    pub mass: Option<f64>,
+    /// Centre of mass in the object frame, metres, when known.
+    pub com: Option<[f64; 3]>,
+}
+
+/// `GET /v1/objects` answer.
+#[derive(Clone, Debug, Serialize)]
+pub struct ObjectList {
+    pub objects: Vec<ObjectSummary>,
+}
+
+/// Axis-aligned bounding box, metres.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Aabb {
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+}
+
+/// The validation report of a loaded object.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct ObjectReport {
+    pub triangles: u64,
+    pub vertices: u64,
+    pub bbox: Option<Aabb>,
+    /// m².
+    pub area: Option<f64>,
+    /// m³, only for closed meshes.
+    pub volume: Option<f64>,
+    /// Centre of mass (URDF inertial data, else uniform density when closed), metres.
+    pub com: Option<[f64; 3]>,
+    pub mass: Option<f64>,
+    pub watertight: bool,
+    pub non_manifold_edges: u64,
+    pub degenerate_removed: u64,
+    pub duplicates_merged: u64,
+    /// The mesh was inside out and has been flipped.
+    pub flipped: bool,
+    /// The units the upload was declared in.
+    pub units: String,
+    pub warnings: Vec<String>,
+}
+
+/// `GET /v1/objects/{id}` answer.
+#[derive(Clone, Debug, Serialize)]
+pub struct ObjectDetail {
+    #[serde(flatten)]
+    pub summary: ObjectSummary,
+    pub report: ObjectReport,
+}
+
+/// `POST /v1/objects` answer (201 when new, 200 when already stored).
+#[derive(Clone, Debug, Serialize)]
+pub struct UploadResponse {
+    pub id: String,
+    pub name: String,
+    pub report: ObjectReport,
+}
+
+/// `DELETE /v1/objects/{id}` answer.
+#[derive(Clone, Debug, Serialize)]
+pub struct Deleted {
+    pub id: String,
+    pub deleted: bool,
+}
+
+/// `GET /healthz` and `GET /readyz` answer.
+#[derive(Clone, Debug, Serialize)]
+pub struct Health {
+    pub status: &'static str,
+    pub version: &'static str,
+}

@@ -1,0 +1,298 @@
+//! The object routes: upload a mesh or a URDF bundle, list, show, delete.
+
+use super::domain::{BundlePart, Stored, UploadFormat, UploadUnits};
+use super::error::ApiError;
+use super::evaluate::json_bytes;
+use super::extract::{media_type, query_map, read_body};
+use super::models::{Deleted, ObjectList, UploadResponse};
+use super::state::AppState;
+use crate::wire::WireError;
+use axum::Json;
+use axum::extract::{FromRequest, Multipart, Path, Request, State};
+use axum::http::{HeaderValue, StatusCode, header};
+use axum::response::Response;
+
+/// Longest accepted `name`, and longest path of a bundle part.
+const MAX_NAME: usize = 200;
+
+/// Media types accepted for a raw mesh body (anything that is plainly not a mesh,
+/// such as JSON, a form or multipart, is refused with 415).
+const MESH_MEDIA: &[&str] = &[
+    "application/octet-stream",
+    "application/sla",
+    "application/vnd.ms-pki.stl",
+    "application/x-ply",
+    "text/plain",
+];
+
+fn bad_query(parameter: &str, message: impl Into<String>) -> ApiError {
+    ApiError::BadQuery {
+        parameter: parameter.to_owned(),
+        message: message.into(),
+    }
+}
+
+/// Checks a bundle part's path: relative, `/`-separated, no `.`/`..`/empty
+/// components, no backslashes, drive letters or control characters. The object
+/// loader resolves paths only inside the bundle as well; this refuses escapes
+/// before any byte is looked at, so nothing can ever name a file outside it.
+pub fn check_part_path(path: &str) -> Result<(), String> {
+    if path.is_empty() {
+        return Err("a part has no name; name each part by its path in the bundle".into());
+    }
+    if path.len() > MAX_NAME {
+        return Err(format!("part name longer than {MAX_NAME} bytes"));
+    }
+    if path
+        .chars()
+        .any(|c| c.is_control() || c == '\\' || c == ':')
+    {
+        return Err(format!(
+            "part name {path:?} has a control character, '\\' or ':'"
+        ));
+    }
+    if path.starts_with('/') {
+        return Err(format!(
+            "part name {path:?} is absolute; use a path relative to the bundle"
+        ));
+    }
+    if path
+        .split('/')
+        .any(|c| c.is_empty() || c == "." || c == "..")
+    {
+        return Err(format!(
+            "part name {path:?} has an empty, '.' or '..' component"
+        ));
+    }
+    Ok(())
+}
+
+/// `POST /v1/objects?format=stl|obj|ply|urdf&units=m|cm|mm|in&name=...`.
+pub async fn objects_create(
+    State(state): State<AppState>,
+    req: Request,
+) -> Result<Response, ApiError> {
+    let query = query_map(req.uri())?;
+    for key in query.keys() {
+        if !matches!(key.as_str(), "format" | "units" | "name") {
+            return Err(bad_query(
+                key,
+                format!("unknown parameter {key:?}; accepted: format, units, name"),
+            ));
+        }
+    }
+    let format = match query.get("format") {
+        None => {
+            return Err(bad_query(
+                "format",
+                format!("missing; one of {}", UploadFormat::ACCEPTED),
+            ));
+        }
+        Some(f) => UploadFormat::parse(f).ok_or_else(|| {
+            bad_query(
+                "format",
+                format!("{f:?} is not supported; one of {}", UploadFormat::ACCEPTED),
+            )
+        })?,
+    };
+    let units = match query.get("units") {
+        None => UploadUnits::M,
+        Some(u) => UploadUnits::parse(u).ok_or_else(|| {
+            bad_query(
+                "units",
+                format!("{u:?} is not a unit; one of {}", UploadUnits::ACCEPTED),
+            )
+        })?,
+    };
+    let name = query.get("name").cloned();
+    if let Some(n) = &name
+        && (n.is_empty() || n.len() > MAX_NAME || n.chars().any(char::is_control))
+    {
+        return Err(bad_query(
+            "name",
+            format!("must be 1 to {MAX_NAME} printable characters"),
+        ));
+    }
+    let limit = state.config.limits.upload_body_bytes;
+    let backend = state.backend.clone();
+    let stored: Stored = if format == UploadFormat::Urdf {
+        let parts = read_bundle(&state, req).await?;
+        state
+            .cpu
+            .run(move || {
+                backend
+                    .objects
+                    .put_urdf(parts, units, name.as_deref(), &backend.limits)
+            })
+            .await??
+    } else {
+        let got = media_type(req.headers());
+        if let Some(m) = &got
+            && !MESH_MEDIA.contains(&m.as_str())
+            && !m.starts_with("model/")
+        {
+            return Err(ApiError::UnsupportedMediaType {
+                expected: "application/octet-stream (or model/*, text/plain) with the raw mesh file",
+                got,
+            });
+        }
+        let (parts, body) = req.into_parts();
+        let bytes = read_body(&parts.headers, body, limit).await?;
+        state
+            .cpu
+            .run(move || {
+                backend
+                    .objects
+                    .put_mesh(&bytes, format, units, name.as_deref(), &backend.limits)
+            })
+            .await??
+    };
+    let body = UploadResponse {
+        id: stored.detail.summary.id.clone(),
+        name: stored.detail.summary.name.clone(),
+        report: stored.detail.report,
+    };
+    let status = if stored.created {
+        StatusCode::CREATED
+    } else {
+        StatusCode::OK
+    };
+    let mut resp = json_bytes(
+        status,
+        serde_json::to_vec(&body).map_err(|e| ApiError::Internal(e.to_string()))?,
+    );
+    if let Ok(loc) = HeaderValue::from_str(&format!("/v1/objects/{}", body.id)) {
+        resp.headers_mut().insert(header::LOCATION, loc);
+    }
+    Ok(resp)
+}
+
+/// Reads a `multipart/form-data` URDF bundle: each part named by its path.
+async fn read_bundle(state: &AppState, req: Request) -> Result<Vec<BundlePart>, ApiError> {
+    let got = media_type(req.headers());
+    if got.as_deref() != Some("multipart/form-data") {
+        return Err(ApiError::UnsupportedMediaType {
+            expected: "multipart/form-data (the URDF and its mesh files, each part named by its path)",
+            got,
+        });
+    }
+    let limit = state.config.limits.upload_body_bytes;
+    let declared = req
+        .headers()
+        .get(header::CONTENT_LENGTH)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.parse::<u64>().ok());
+    if declared.is_some_and(|n| n > limit as u64) {
+        return Err(ApiError::BodyTooLarge { limit });
+    }
+    let mut multipart = Multipart::from_request(req, state)
+        .await
+        .map_err(|e| ApiError::BodyUnreadable(e.body_text()))?;
+    let multipart_err = |e: axum::extract::multipart::MultipartError| {
+        if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
+            ApiError::BodyTooLarge { limit }
+        } else {
+            ApiError::BodyUnreadable(e.body_text())
+        }
+    };
+    let mut parts: Vec<BundlePart> = Vec::new();
+    let mut total = 0usize;
+    while let Some(field) = multipart.next_field().await.map_err(multipart_err)? {
+        let index = parts.len();
+        let path = field.name().unwrap_or("").to_owned();
+        check_part_path(&path).map_err(|m| WireError::invalid(format!("/parts/{index}"), m))?;
+        if parts.iter().any(|p| p.path == path) {
+            return Err(WireError::invalid(
+                format!("/parts/{index}"),
+                format!("part {path:?} appears twice"),
+            )
+            .into());
+        }
+        let bytes = field.bytes().await.map_err(multipart_err)?;
+        total += bytes.len();
+        if total > limit {
+            return Err(ApiError::BodyTooLarge { limit });
+        }
+        parts.push(BundlePart {
+            path,
+            bytes: bytes.to_vec(),
+        });
+    }
+    let urdfs = parts
+        .iter()
+        .filter(|p| p.path.to_ascii_lowercase().ends_with(".urdf"))
+        .count();
+    if urdfs != 1 {
+        return Err(WireError::invalid(
+            "/parts",
+            format!("a bundle needs exactly one part whose name ends in .urdf; found {urdfs}"),
+        )
+        .into());
+    }
+    Ok(parts)
+}
+
+/// `GET /v1/objects`.
+pub async fn objects_index(State(state): State<AppState>) -> Result<Json<ObjectList>, ApiError> {
+    let backend = state.backend.clone();
+    let objects = blocking(move || backend.objects.list()).await?;
+    Ok(Json(ObjectList { objects }))
+}
+
+/// `GET /v1/objects/{id}`.
+pub async fn objects_show(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Response, ApiError> {
+    let backend = state.backend.clone();
+    let detail = blocking(move || backend.objects.get(&id)).await?;
+    let body = serde_json::to_vec(&detail).map_err(|e| ApiError::Internal(e.to_string()))?;
+    Ok(json_bytes(StatusCode::OK, body))
+}
+
+/// `DELETE /v1/objects/{id}`.
+pub async fn objects_delete(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<Deleted>, ApiError> {
+    let backend = state.backend.clone();
+    let id2 = id.clone();
+    blocking(move || backend.objects.delete(&id2)).await?;
+    Ok(Json(Deleted { id, deleted: true }))
+}
+
+/// Store I/O (small, but blocking file system calls) on tokio's blocking pool.
+async fn blocking<T: Send + 'static>(
+    f: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
+) -> Result<T, ApiError> {
+    tokio::task::spawn_blocking(f)
+        .await
+        .map_err(|e| ApiError::Internal(format!("store task: {e}")))?
+}
+
+#[cfg(test)]
+mod tests {
+    use super::check_part_path;
+
+    macro_rules! part {
+        ($name:ident, $path:expr, $ok:expr) => {
+            #[test]
+            fn $name() {
+                assert_eq!(check_part_path($path).is_ok(), $ok, "{:?}", $path);
+            }
+        };
+    }
+    part!(plain, "robot.urdf", true);
+    part!(nested, "meshes/nut.stl", true);
+    part!(package_dir, "my_pkg/meshes/a.obj", true);
+    part!(dotdot, "../etc/passwd", false);
+    part!(inner_dotdot, "meshes/../../x.stl", false);
+    part!(absolute, "/etc/passwd", false);
+    part!(backslash, "..\\x.stl", false);
+    part!(drive, "C:/x.stl", false);
+    part!(dot, "./x.stl", false);
+    part!(double_slash, "meshes//x.stl", false);
+    part!(empty, "", false);
+    part!(nul, "x\0.stl", false);
+    part!(newline, "x\n.stl", false);
+}

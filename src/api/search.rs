@@ -1,0 +1,25 @@
+//! `POST /v1/search`: where should the fingers go on this object under this load.
+
+use super::domain;
+use super::error::ApiError;
+use super::evaluate::json_bytes;
+use super::extract::JsonBody;
+use super::state::AppState;
+use axum::extract::State;
+use axum::response::Response;
+
+/// `POST /v1/search`. Limits are checked before a CPU slot is taken; the search
+/// itself always runs through the CPU gate.
+pub async fn search_run(
+    State(state): State<AppState>,
+    JsonBody(body): JsonBody,
+) -> Result<Response, ApiError> {
+    let request = domain::search_check(&state.backend, &body)?;
+    let backend = state.backend.clone();
+    let out = state
+        .cpu
+        .run(move || domain::search_run(&backend, request))
+        .await??;
+    state.metrics.add_candidates(out.evaluated);
+    Ok(json_bytes(axum::http::StatusCode::OK, out.body))
+}

@@ -1,0 +1,115 @@
+//! Command-line arguments as clap parses them (ripgrep's "low args"), then turned
+//! into the service's [`Config`] (the "high args").
+
+use clap::{Args, Parser, Subcommand};
+use graspd::api::{Config, Limits};
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// Grasp evaluation for multifingered grippers (Kumar & Waldron force distribution).
+#[derive(Debug, Parser)]
+#[command(name = "graspd", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// What to do.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Serve the HTTP API.
+    Serve(ServeArgs),
+    /// Evaluate one contact set: read a JSON request from FILE (or `-` for stdin),
+    /// print the JSON response.
+    Evaluate(FileArgs),
+    /// Search grasps on an object: read a JSON request from FILE (or `-`), print the
+    /// JSON response.
+    Search(FileArgs),
+}
+
+/// `graspd evaluate` / `graspd search` arguments.
+#[derive(Debug, Args)]
+pub struct FileArgs {
+    /// The request file, or `-` for standard input.
+    pub file: PathBuf,
+    /// Object store to resolve stored object ids in (built-ins need none).
+    #[arg(long, env = "GRASPD_DATA_DIR")]
+    pub data_dir: Option<PathBuf>,
+}
+
+/// `graspd serve` arguments; every one also as a `GRASPD_*` variable.
+#[derive(Debug, Args)]
+pub struct ServeArgs {
+    /// Address to listen on.
+    #[arg(long, env = "GRASPD_ADDR", default_value = "127.0.0.1:8080")]
+    pub addr: SocketAddr,
+    /// Directory of the object store (created when missing).
+    #[arg(long, env = "GRASPD_DATA_DIR", default_value = "data")]
+    pub data_dir: PathBuf,
+    /// Log one JSON object per line.
+    #[arg(long, env = "GRASPD_JSON_LOGS")]
+    pub json_logs: bool,
+    /// Bearer token every route but /healthz and /readyz requires (prefer the
+    /// variable: a flag shows in `ps`).
+    #[arg(long, env = "GRASPD_TOKEN", hide_env_values = true)]
+    pub token: Option<String>,
+    /// Largest JSON request body, bytes.
+    #[arg(long, env = "GRASPD_MAX_JSON_BYTES", default_value_t = Limits::default().json_body_bytes)]
+    pub max_json_bytes: usize,
+    /// Largest upload body, bytes.
+    #[arg(long, env = "GRASPD_MAX_UPLOAD_BYTES", default_value_t = Limits::default().upload_body_bytes)]
+    pub max_upload_bytes: usize,
+    /// Largest number of triangles per object.
+    #[arg(long, env = "GRASPD_MAX_TRIANGLES", default_value_t = Limits::default().max_triangles)]
+    pub max_triangles: usize,
+    /// Largest number of candidates per search.
+    #[arg(long, env = "GRASPD_MAX_CANDIDATES", default_value_t = Limits::default().max_candidates)]
+    pub max_candidates: usize,
+    /// Longest time one request may take, milliseconds.
+    #[arg(long, env = "GRASPD_REQUEST_TIMEOUT_MS", default_value_t = 30_000)]
+    pub request_timeout_ms: u64,
+    /// CPU-heavy requests running at once (default: the number of cores).
+    #[arg(long, env = "GRASPD_CPU_JOBS")]
+    pub cpu_jobs: Option<usize>,
+    /// CPU-heavy requests allowed to wait for a slot (default: 4 per slot).
+    #[arg(long, env = "GRASPD_CPU_QUEUE")]
+    pub cpu_queue: Option<usize>,
+    /// Longest wait for a CPU slot before answering 503, milliseconds.
+    #[arg(long, env = "GRASPD_QUEUE_WAIT_MS", default_value_t = 2_000)]
+    pub queue_wait_ms: u64,
+    /// Time in-flight requests get after SIGTERM / Ctrl-C, milliseconds.
+    #[arg(long, env = "GRASPD_SHUTDOWN_GRACE_MS", default_value_t = 10_000)]
+    pub shutdown_grace_ms: u64,
+}
+
+impl ServeArgs {
+    /// The validated service configuration.
+    pub fn into_config(self) -> anyhow::Result<Config> {
+        let d = Limits::default();
+        let cpu_jobs = self.cpu_jobs.unwrap_or(d.cpu_jobs);
+        if cpu_jobs == 0 {
+            anyhow::bail!("--cpu-jobs must be at least 1");
+        }
+        if self.request_timeout_ms == 0 {
+            anyhow::bail!("--request-timeout-ms must be at least 1");
+        }
+        Ok(Config {
+            addr: self.addr,
+            data_dir: Some(self.data_dir),
+            token: self.token.filter(|t| !t.is_empty()),
+            json_logs: self.json_logs,
+            limits: Limits {
+                json_body_bytes: self.max_json_bytes,
+                upload_body_bytes: self.max_upload_bytes,
+                max_triangles: self.max_triangles,
+                max_candidates: self.max_candidates,
+                request_timeout: Duration::from_millis(self.request_timeout_ms),
+                cpu_jobs,
+                cpu_queue: self.cpu_queue.unwrap_or(4 * cpu_jobs),
+                queue_wait: Duration::from_millis(self.queue_wait_ms),
+                shutdown_grace: Duration::from_millis(self.shutdown_grace_ms),
+            },
+        })
+    }
+}
