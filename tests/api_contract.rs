@@ -1,0 +1,192 @@
+//! openapi.yaml both ways: every route the router serves is documented (and every
+//! documented route is served), and real responses of every route, success and
+//! error, validate against the documented schemas.
+
+mod util;
+
+use graspd::api::{Config, ROUTES};
+use std::collections::BTreeSet;
+use util::contract::Contract;
+use util::{EXAMPLE_A, oneshot, ready_state};
+
+#[test]
+fn every_served_route_is_documented_and_back() {
+    let contract = Contract::load();
+    let served: BTreeSet<(String, String)> =
+        ROUTES.iter().map(|r| (r.method.to_owned(), r.path.to_owned())).collect();
+    let documented = contract.routes();
+    let undocumented: Vec<_> = served.difference(&documented).collect();
+    let unserved: Vec<_> = documented.difference(&served).collect();
+    assert!(undocumented.is_empty(), "served but not in openapi.yaml: {undocumented:?}");
+    assert!(unserved.is_empty(), "in openapi.yaml but not served: {unserved:?}");
+}
+
+#[test]
+fn openapi_document_is_well_formed() {
+    let contract = Contract::load();
+    assert_eq!(contract.doc["openapi"], "3.1.0");
+    // Every local $ref resolves.
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/openapi.yaml")).unwrap();
+    for r in text.split("$ref: '").skip(1) {
+        let target = r.split('\'').next().unwrap();
+        let pointer = target.strip_prefix('#').expect("only local refs");
+        assert!(contract.doc.pointer(pointer).is_some(), "dangling $ref {target}");
+    }
+    // Every schema compiles.
+    for (name, _) in contract.doc["components"]["schemas"].as_object().unwrap() {
+        let schema = serde_json::json!({ "$ref": format!("#/components/schemas/{name}") });
+        let mut root = schema.as_object().unwrap().clone();
+        root.insert("components".into(), contract.doc["components"].clone());
+        jsonschema::validator_for(&serde_json::Value::Object(root))
+            .unwrap_or_else(|e| panic!("schema {name} does not compile: {e}"));
+    }
+}
+
+/// The concrete path of a route template.
+fn concrete(path: &str) -> String {
+    path.replace("{id}", "builtin:box")
+}
+
+#[tokio::test]
+async fn every_route_is_served_by_the_router() {
+    let state = ready_state(Config::default());
+    for route in ROUTES {
+        let resp = oneshot(&state, route.method, &concrete(route.path), &[], vec![]).await;
+        let slug = resp.json_type();
+        assert!(
+            slug != "urn:graspd:problem:no-route" && slug != "urn:graspd:problem:method",
+            "{} {} is in ROUTES but the router answered {}",
+            route.method,
+            route.path,
+            resp.text()
+        );
+    }
+}
+
+/// One request of the validation table.
+struct Case {
+    method: &'static str,
+    template: &'static str,
+    path: &'static str,
+    headers: &'static [(&'static str, &'static str)],
+    body: Vec<u8>,
+    status: u16,
+}
+
+const JSON: &[(&str, &str)] = &[("content-type", "application/json")];
+const OCTET: &[(&str, &str)] = &[("content-type", "application/octet-stream")];
+const NONE: &[(&str, &str)] = &[];
+
+fn case(
+    method: &'static str,
+    template: &'static str,
+    path: &'static str,
+    headers: &'static [(&'static str, &'static str)],
+    body: &[u8],
+    status: u16,
+) -> Case {
+    Case { method, template, path, headers, body: body.to_vec(), status }
+}
+
+/// Requests whose answer does not depend on the domain modules.
+fn infrastructure_cases() -> Vec<Case> {
+    let huge = vec![b' '; 2 << 20];
+    vec![
+        case("GET", "/healthz", "/healthz", NONE, b"", 200),
+        case("GET", "/readyz", "/readyz", NONE, b"", 200),
+        case("GET", "/metrics", "/metrics", NONE, b"", 200),
+        case("GET", "/openapi.yaml", "/openapi.yaml", NONE, b"", 200),
+        case("POST", "/v1/evaluate", "/v1/evaluate", JSON, b"{\"contacts\": [", 400),
+        case("POST", "/v1/evaluate", "/v1/evaluate", JSON, b"[1, 2]", 400),
+        case("POST", "/v1/evaluate", "/v1/evaluate", NONE, EXAMPLE_A.as_bytes(), 415),
+        case("POST", "/v1/evaluate", "/v1/evaluate", &[("content-type", "text/plain")], b"{}", 415),
+        case("POST", "/v1/evaluate", "/v1/evaluate", JSON, &huge, 413),
+        case("PUT", "/v1/evaluate", "/v1/evaluate", JSON, b"{}", 405),
+        case("POST", "/v1/search", "/v1/search", JSON, b"not json", 400),
+        case("POST", "/v1/search", "/v1/search", &[("content-type", "application/xml")], b"<a/>", 415),
+        case("POST", "/v1/search", "/v1/search", JSON, &huge, 413),
+        case(
+            "POST",
+            "/v1/search",
+            "/v1/search",
+            JSON,
+            br#"{"object": "builtin:box", "search": {"candidates": 1000000000}}"#,
+            413,
+        ),
+        case("GET", "/v1/objects", "/v1/objects", NONE, b"", 200),
+        case("GET", "/v1/objects/{id}", "/v1/objects/builtin:box", NONE, b"", 200),
+        case("GET", "/v1/objects/{id}", "/v1/objects/no-such-object", NONE, b"", 404),
+        case("GET", "/v1/objects/{id}", "/v1/objects/builtin:no-such", NONE, b"", 404),
+        case("DELETE", "/v1/objects/{id}", "/v1/objects/builtin:box", NONE, b"", 403),
+        case("DELETE", "/v1/objects/{id}", "/v1/objects/no-such-object", NONE, b"", 404),
+        case("POST", "/v1/objects", "/v1/objects", OCTET, b"solid x\nendsolid x\n", 400),
+        case("POST", "/v1/objects", "/v1/objects?format=gltf", OCTET, b"x", 400),
+        case("POST", "/v1/objects", "/v1/objects?format=stl&units=furlong", OCTET, b"x", 400),
+        case("POST", "/v1/objects", "/v1/objects?format=stl&colour=red", OCTET, b"x", 400),
+        case("POST", "/v1/objects", "/v1/objects?format=stl", JSON, b"{}", 415),
+        case("POST", "/v1/objects", "/v1/objects?format=urdf", OCTET, b"<robot/>", 415),
+        case(
+            "POST",
+            "/v1/objects",
+            "/v1/objects?format=urdf",
+            &[("content-type", "multipart/form-data; boundary=XX")],
+            b"--XX\r\nContent-Disposition: form-data; name=\"../../etc/passwd\"\r\n\r\nroot\r\n--XX--\r\n",
+            422,
+        ),
+        case(
+            "POST",
+            "/v1/objects",
+            "/v1/objects?format=urdf",
+            &[("content-type", "multipart/form-data; boundary=XX")],
+            b"--XX\r\nContent-Disposition: form-data; name=\"meshes/a.stl\"\r\n\r\nsolid\r\n--XX--\r\n",
+            422,
+        ),
+    ]
+}
+
+#[tokio::test]
+async fn infrastructure_responses_match_the_contract() {
+    let contract = Contract::load();
+    let mut config = Config::default();
+    config.limits.json_body_bytes = 1 << 20;
+    let state = ready_state(config);
+    for c in infrastructure_cases() {
+        let resp = oneshot(&state, c.method, c.path, c.headers, c.body.clone()).await;
+        assert_eq!(resp.status, c.status, "{} {}: {}", c.method, c.path, resp.text());
+        if c.status == 405 {
+            // An undocumented method on a documented path: a problem all the same.
+            assert_eq!(resp.header("content-type"), Some("application/problem+json"));
+            contract.validate_named("Problem", &resp.json());
+        } else {
+            contract.check(c.method, c.template, &resp);
+        }
+    }
+}
+
+#[tokio::test]
+async fn not_ready_and_unauthorized_match_the_contract() {
+    let contract = Contract::load();
+    let state = graspd::api::AppState::new(Config::default()).unwrap();
+    let resp = oneshot(&state, "GET", "/readyz", NONE, vec![]).await;
+    assert_eq!(resp.status, 503);
+    contract.check("GET", "/readyz", &resp);
+
+    let config = Config { token: Some("s3cret".into()), ..Config::default() };
+    let state = ready_state(config);
+    for route in ROUTES.iter().filter(|r| r.path != "/healthz" && r.path != "/readyz") {
+        let resp = oneshot(&state, route.method, &concrete(route.path), NONE, vec![]).await;
+        assert_eq!(resp.status, 401, "{} {} without a token", route.method, route.path);
+        contract.check(route.method, route.path, &resp);
+    }
+}
+
+/// Answers that need the force core, the objects and the search (issues 2-4).
+#[tokio::test]
+#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
+async fn domain_responses_match_the_contract() {
+    let contract = Contract::load();
+    let state = ready_state(Config::default());
+    let resp = oneshot(&state, "POST", "/v1/evaluate", JSON, EXAMPLE_A.as_bytes().to_vec()).await;
+    assert_eq!(resp.status, 200, "{}", resp.text());
+    contract.check("POST", "/v1/evaluate", &resp);
+}
