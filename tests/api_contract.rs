@@ -12,13 +12,21 @@ use util::{EXAMPLE_A, oneshot, ready_state};
 #[test]
 fn every_served_route_is_documented_and_back() {
     let contract = Contract::load();
-    let served: BTreeSet<(String, String)> =
-        ROUTES.iter().map(|r| (r.method.to_owned(), r.path.to_owned())).collect();
+    let served: BTreeSet<(String, String)> = ROUTES
+        .iter()
+        .map(|r| (r.method.to_owned(), r.path.to_owned()))
+        .collect();
     let documented = contract.routes();
     let undocumented: Vec<_> = served.difference(&documented).collect();
     let unserved: Vec<_> = documented.difference(&served).collect();
-    assert!(undocumented.is_empty(), "served but not in openapi.yaml: {undocumented:?}");
-    assert!(unserved.is_empty(), "in openapi.yaml but not served: {unserved:?}");
+    assert!(
+        undocumented.is_empty(),
+        "served but not in openapi.yaml: {undocumented:?}"
+    );
+    assert!(
+        unserved.is_empty(),
+        "in openapi.yaml but not served: {unserved:?}"
+    );
 }
 
 #[test]
@@ -26,11 +34,15 @@ fn openapi_document_is_well_formed() {
     let contract = Contract::load();
     assert_eq!(contract.doc["openapi"], "3.1.0");
     // Every local $ref resolves.
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/openapi.yaml")).unwrap();
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/openapi.yaml")).unwrap();
     for r in text.split("$ref: '").skip(1) {
         let target = r.split('\'').next().unwrap();
         let pointer = target.strip_prefix('#').expect("only local refs");
-        assert!(contract.doc.pointer(pointer).is_some(), "dangling $ref {target}");
+        assert!(
+            contract.doc.pointer(pointer).is_some(),
+            "dangling $ref {target}"
+        );
     }
     // Every schema compiles.
     for (name, _) in contract.doc["components"]["schemas"].as_object().unwrap() {
@@ -85,7 +97,14 @@ fn case(
     body: &[u8],
     status: u16,
 ) -> Case {
-    Case { method, template, path, headers, body: body.to_vec(), status }
+    Case {
+        method,
+        template,
+        path,
+        headers,
+        body: body.to_vec(),
+        status,
+    }
 }
 
 /// Requests whose answer does not depend on the domain modules.
@@ -152,10 +171,20 @@ async fn infrastructure_responses_match_the_contract() {
     let state = ready_state(config);
     for c in infrastructure_cases() {
         let resp = oneshot(&state, c.method, c.path, c.headers, c.body.clone()).await;
-        assert_eq!(resp.status, c.status, "{} {}: {}", c.method, c.path, resp.text());
+        assert_eq!(
+            resp.status,
+            c.status,
+            "{} {}: {}",
+            c.method,
+            c.path,
+            resp.text()
+        );
         if c.status == 405 {
             // An undocumented method on a documented path: a problem all the same.
-            assert_eq!(resp.header("content-type"), Some("application/problem+json"));
+            assert_eq!(
+                resp.header("content-type"),
+                Some("application/problem+json")
+            );
             contract.validate_named("Problem", &resp.json());
         } else {
             contract.check(c.method, c.template, &resp);
@@ -171,11 +200,21 @@ async fn not_ready_and_unauthorized_match_the_contract() {
     assert_eq!(resp.status, 503);
     contract.check("GET", "/readyz", &resp);
 
-    let config = Config { token: Some("s3cret".into()), ..Config::default() };
+    let config = Config {
+        token: Some("s3cret".into()),
+        ..Config::default()
+    };
     let state = ready_state(config);
-    for route in ROUTES.iter().filter(|r| r.path != "/healthz" && r.path != "/readyz") {
+    for route in ROUTES
+        .iter()
+        .filter(|r| r.path != "/healthz" && r.path != "/readyz")
+    {
         let resp = oneshot(&state, route.method, &concrete(route.path), NONE, vec![]).await;
-        assert_eq!(resp.status, 401, "{} {} without a token", route.method, route.path);
+        assert_eq!(
+            resp.status, 401,
+            "{} {} without a token",
+            route.method, route.path
+        );
         contract.check(route.method, route.path, &resp);
     }
 }
@@ -186,7 +225,14 @@ async fn not_ready_and_unauthorized_match_the_contract() {
 async fn domain_responses_match_the_contract() {
     let contract = Contract::load();
     let state = ready_state(Config::default());
-    let resp = oneshot(&state, "POST", "/v1/evaluate", JSON, EXAMPLE_A.as_bytes().to_vec()).await;
+    let resp = oneshot(
+        &state,
+        "POST",
+        "/v1/evaluate",
+        JSON,
+        EXAMPLE_A.as_bytes().to_vec(),
+    )
+    .await;
     assert_eq!(resp.status, 200, "{}", resp.text());
     contract.check("POST", "/v1/evaluate", &resp);
 }

@@ -26,7 +26,10 @@ impl Contract {
         let mut out = BTreeSet::new();
         for (path, item) in self.doc["paths"].as_object().expect("paths") {
             for (method, _) in item.as_object().expect("path item") {
-                if matches!(method.as_str(), "get" | "post" | "put" | "patch" | "delete" | "head" | "options") {
+                if matches!(
+                    method.as_str(),
+                    "get" | "post" | "put" | "patch" | "delete" | "head" | "options"
+                ) {
                     out.insert((method.to_ascii_uppercase(), path.clone()));
                 }
             }
@@ -56,7 +59,10 @@ impl Contract {
             .get(&status)
             .or_else(|| op["responses"].get("default"))
             .unwrap_or_else(|| {
-                panic!("{method} {path} answered {status}, not documented in openapi.yaml: {}", resp.text())
+                panic!(
+                    "{method} {path} answered {status}, not documented in openapi.yaml: {}",
+                    resp.text()
+                )
             });
         let response = self.resolve(response);
         if let Some(headers) = response.get("headers").and_then(Value::as_object) {
@@ -69,18 +75,27 @@ impl Contract {
         }
         let media = resp
             .header("content-type")
-            .map(|c| c.split(';').next().unwrap_or("").trim().to_ascii_lowercase())
+            .map(|c| {
+                c.split(';')
+                    .next()
+                    .unwrap_or("")
+                    .trim()
+                    .to_ascii_lowercase()
+            })
             .unwrap_or_default();
-        let content = response["content"]
-            .get(&media)
-            .unwrap_or_else(|| panic!("{method} {path} {status}: media type {media:?} not documented"));
+        let content = response["content"].get(&media).unwrap_or_else(|| {
+            panic!("{method} {path} {status}: media type {media:?} not documented")
+        });
         let schema = &content["schema"];
         if media.ends_with("json") {
             let instance: Value = serde_json::from_slice(&resp.body)
                 .unwrap_or_else(|e| panic!("{method} {path} {status}: body is not JSON ({e})"));
             self.validate(schema, &instance, &format!("{method} {path} {status}"));
         } else {
-            assert!(!resp.body.is_empty(), "{method} {path} {status}: empty {media} body");
+            assert!(
+                !resp.body.is_empty(),
+                "{method} {path} {status}: empty {media} body"
+            );
             if media == "application/yaml" {
                 let _: Value = serde_norway::from_slice(&resp.body).expect("served YAML parses");
             }
@@ -93,13 +108,23 @@ impl Contract {
             Value::Object(m) => m.clone(),
             _ => panic!("{what}: schema is not an object"),
         };
-        root.insert("$schema".into(), json!("https://json-schema.org/draft/2020-12/schema"));
+        root.insert(
+            "$schema".into(),
+            json!("https://json-schema.org/draft/2020-12/schema"),
+        );
         root.insert("components".into(), self.doc["components"].clone());
         let root = Value::Object(root);
-        let validator = jsonschema::validator_for(&root).unwrap_or_else(|e| panic!("{what}: bad schema: {e}"));
-        let errors: Vec<String> =
-            validator.iter_errors(instance).map(|e| format!("{} at {}", e, e.instance_path())).collect();
-        assert!(errors.is_empty(), "{what}: response does not match openapi.yaml:\n{}\nbody: {instance}", errors.join("\n"));
+        let validator =
+            jsonschema::validator_for(&root).unwrap_or_else(|e| panic!("{what}: bad schema: {e}"));
+        let errors: Vec<String> = validator
+            .iter_errors(instance)
+            .map(|e| format!("{} at {}", e, e.instance_path()))
+            .collect();
+        assert!(
+            errors.is_empty(),
+            "{what}: response does not match openapi.yaml:\n{}\nbody: {instance}",
+            errors.join("\n")
+        );
     }
 
     /// Validates `instance` against `#/components/schemas/<name>`.
