@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Every test of graspd: `cargo test` (unit, integration, contract, CLI), then the
+# curl suite against the binary those tests built.
+#
+#   bash tests/run-all.sh             # release build (what CI runs)
+#   GRASPD_PROFILE=debug bash tests/run-all.sh   # quicker to compile while developing
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+profile=${GRASPD_PROFILE:-release}
+target=${CARGO_TARGET_DIR:-$PWD/target}
+flags=()
+[ "$profile" = release ] && flags+=(--release)
+
+echo "== cargo test ${flags[*]:-}"
+cargo test --locked "${flags[@]}"
+
+# The binary the integration tests ran is the one the curl suite drives.
+echo "== cargo build ${flags[*]:-} --bin graspd"
+cargo build --locked "${flags[@]}" --bin graspd
+
+echo "== curl suite"
+GRASPD_BIN="$target/$profile/graspd" bash tests/curl/run.sh
