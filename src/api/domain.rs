@@ -27,30 +27,10 @@ impl Backend {
     }
 }
 
-/// Parses `body` as JSON into `T`, naming the offending field by JSON pointer.
+/// Parses `body` as JSON into `T`, naming the offending field by JSON pointer
+/// (the wire layer's parser, so the CLI and HTTP report the same place).
 pub fn parse_json<T: serde::de::DeserializeOwned>(body: &[u8]) -> Result<T, WireError> {
-    let de = &mut serde_json::Deserializer::from_slice(body);
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let pointer = path_to_pointer(e.path());
-        WireError::malformed(pointer, e.into_inner().to_string())
-    })
-}
-
-/// Converts a serde path (`contacts[2].mu`) to a JSON pointer (`/contacts/2/mu`).
-fn path_to_pointer(path: &serde_path_to_error::Path) -> String {
-    use serde_path_to_error::Segment;
-    let mut out = String::new();
-    for seg in path.iter() {
-        match seg {
-            Segment::Seq { index } => out.push_str(&format!("/{index}")),
-            Segment::Map { key } | Segment::Enum { variant: key } => {
-                out.push('/');
-                out.push_str(&key.replace('~', "~0").replace('/', "~1"));
-            }
-            Segment::Unknown => {}
-        }
-    }
-    out
+    crate::wire::error::parse_json(body)
 }
 
 // ---------------------------------------------------------------- evaluate
