@@ -1,0 +1,390 @@
+//! The whole sub-optimal method for one contact set: wrench axis, body frame,
+//! step A, step B, friction, residuals, status. No heap allocation.
+
+use super::equilibrating;
+use super::frame::{self, BodyFrame};
+use super::friction;
+use super::interaction::{self, Rank};
+use super::validation::{self, reason as ill};
+use super::wrench_axis::{WrenchAxis, moment_about};
+use super::{Contact, Interaction, Load, MAX_CONTACTS, Options, Real, Vec3};
+use arrayvec::ArrayVec;
+
+/// A step-A residual above this fraction of the load (force: of `f`; moment: of
+/// `|M| + f · spread`) makes the grasp infeasible.
+pub const RESIDUAL_TOL: Real = 1e-6;
+
+/// Reasons for `Status::Infeasible` found after step A.
+pub mod reason {
+    pub const COLLINEAR: &str = "the contacts are collinear and the load has a moment about \
+         their line, which no finger force can supply";
+    pub const RESIDUAL: &str = "the equilibrating forces of this method do not balance the load \
+         (the residual of the full equilibrium is not zero)";
+}
+
+/// Outcome class of one evaluation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Forces found; every finger meets its design mu on its postulated normal.
+    Ok,
+    /// The contacts cannot supply the load (by this method); forces are still reported.
+    Infeasible,
+    /// The problem is undefined (bad numbers, zero load force, coincident contacts);
+    /// no forces are reported.
+    IllPosed,
+    /// The paper's pseudo-inverse variant found no interaction forces; the
+    /// equilibrating forces are reported with zero interaction.
+    InteractionFailed,
+}
+
+impl Status {
+    /// The wire name: `"ok" | "infeasible" | "ill_posed" | "interaction_failed"`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Infeasible => "infeasible",
+            Status::IllPosed => "ill_posed",
+            Status::InteractionFailed => "interaction_failed",
+        }
+    }
+}
+
+/// Per-finger result, world frame.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Finger {
+    /// `F_i = F_eq,i − F_iI e_i`, exerted by the finger on the object.
+    pub force: Vec3,
+    /// Step A's `F_eq,i`.
+    pub equilibrating_force: Vec3,
+    /// `−F_iI e_i` (points inward: a squeeze).
+    pub interaction_force: Vec3,
+    /// `F_iI ≥ 0`.
+    pub interaction_magnitude: Real,
+    /// `L_i` of eq (20), for the design mu.
+    pub lower_bound: Real,
+    /// `None` when infinite (no compressive normal force but a tangential one).
+    pub tan_phi_predicted: Option<Real>,
+    /// `None` without a true normal, or when infinite.
+    pub tan_phi_actual: Option<Real>,
+    /// Compressive normal force on the true normal when known, else on the postulated one.
+    pub normal_force: Real,
+    /// Whether the finger slips at its real mu on its true normal (`None` without one).
+    pub slips: Option<bool>,
+}
+
+/// The result of [`evaluate`](fn@evaluate). Never contains NaN or infinity.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluation {
+    pub status: Status,
+    /// A reason a person understands, when `status != Ok`.
+    pub reason: Option<&'static str>,
+    /// `None` when the load force is zero (ill-posed).
+    pub axis: Option<WrenchAxis>,
+    pub fingers: ArrayVec<Finger, MAX_CONTACTS>,
+    /// `max_i |F_i|`, newtons.
+    pub max_finger_force: Real,
+    /// `max_i F_iI`, newtons.
+    pub max_interaction: Real,
+    /// `|Σ F_i − f_vec|`, newtons (the whole load when no forces were computed;
+    /// zero when the input itself was not finite).
+    pub residual_force: Real,
+    /// `|Σ p_i × F_i − (r × f_vec + C)|`, newton-metres, about the contact centroid.
+    pub residual_moment: Real,
+    /// `k = rank E` of eq (16) (0 when not computed); `n − k` is step B's freedom.
+    pub interaction_rank: u8,
+}
+
+impl Default for Evaluation {
+    fn default() -> Self {
+        Evaluation::new()
+    }
+}
+
+impl Evaluation {
+    /// The per-finger results, in contact order.
+    pub fn fingers(&self) -> &[Finger] {
+        &self.fingers
+    }
+
+    /// An empty evaluation (ill-posed, no reason yet), to pass to [`evaluate_into`].
+    pub fn new() -> Self {
+        Evaluation {
+            status: Status::IllPosed,
+            reason: None,
+            axis: None,
+            fingers: ArrayVec::new(),
+            max_finger_force: 0.0,
+            max_interaction: 0.0,
+            residual_force: 0.0,
+            residual_moment: 0.0,
+            interaction_rank: 0,
+        }
+    }
+
+    fn set_ill_posed(&mut self, reason: &'static str, residual_force: Real, residual_moment: Real) {
+        let finite = |x: Real| if x.is_finite() { x } else { 0.0 };
+        self.status = Status::IllPosed;
+        self.reason = Some(reason);
+        self.axis = None;
+        self.fingers.clear();
+        self.max_finger_force = 0.0;
+        self.max_interaction = 0.0;
+        self.residual_force = finite(residual_force);
+        self.residual_moment = finite(residual_moment);
+        self.interaction_rank = 0;
+    }
+
+    fn is_finite(&self) -> bool {
+        let v = |v: &Vec3| v.iter().all(|x| x.is_finite());
+        let o = |x: Option<Real>| x.is_none_or(|x| x.is_finite());
+        self.axis.is_none_or(|a| {
+            v(&a.direction) && v(&a.point) && a.force.is_finite() && a.moment.is_finite()
+        }) && self.fingers.iter().all(|f| {
+            v(&f.force)
+                && v(&f.equilibrating_force)
+                && v(&f.interaction_force)
+                && f.interaction_magnitude.is_finite()
+                && f.lower_bound.is_finite()
+                && o(f.tan_phi_predicted)
+                && o(f.tan_phi_actual)
+                && f.normal_force.is_finite()
+        }) && self.max_finger_force.is_finite()
+            && self.max_interaction.is_finite()
+            && self.residual_force.is_finite()
+            && self.residual_moment.is_finite()
+    }
+}
+
+/// Computes every finger's force for `contacts` under `load` by the sub-optimal
+/// method of Kumar & Waldron: the fingers supply the load,
+/// `Σ F_i = f_vec`, `Σ p_i × F_i = r × f_vec + C`. Never panics, never allocates;
+/// an undefined problem comes back as `Status::IllPosed` with its reason.
+pub fn evaluate(contacts: &[Contact], load: &Load, options: &Options) -> Evaluation {
+    let mut out = Evaluation::new();
+    evaluate_into(contacts, load, options, None, &mut out);
+    out
+}
+
+/// Like [`evaluate`](fn@evaluate), with `X_B` the part of `x_axis` perpendicular to the wrench
+/// axis instead of the spec's default (world results do not depend on it; a hint
+/// parallel to the axis falls back to the default).
+pub fn evaluate_with_x_axis(
+    contacts: &[Contact],
+    load: &Load,
+    options: &Options,
+    x_axis: Option<Vec3>,
+) -> Evaluation {
+    let mut out = Evaluation::new();
+    evaluate_into(contacts, load, options, x_axis, &mut out);
+    out
+}
+
+/// Like [`evaluate`](fn@evaluate), writing into `out` (overwritten entirely). An [`Evaluation`]
+/// holds room for [`MAX_CONTACTS`] fingers (about 2.3 KB), so a caller streaming many
+/// contact sets saves copying it by reusing one. `x_axis` as in
+/// [`evaluate_with_x_axis`] (`None`: the spec's default `X_B`).
+pub fn evaluate_into(
+    contacts: &[Contact],
+    load: &Load,
+    options: &Options,
+    x_axis: Option<Vec3>,
+    out: &mut Evaluation,
+) {
+    let whole_load = || {
+        let c = frame::centroid(contacts.iter().map(|c| c.position));
+        (load.force.norm(), moment_about(load, &c).norm())
+    };
+    if let Err(r) = validation::check(contacts, load, options) {
+        let (rf, rm) = if r == ill::NON_FINITE {
+            (0.0, 0.0)
+        } else {
+            whole_load()
+        };
+        out.set_ill_posed(r, rf, rm);
+        return;
+    }
+    evaluate_checked(contacts, load, options, x_axis, out);
+    if !out.is_finite() {
+        let (rf, rm) = whole_load();
+        out.set_ill_posed(ill::OVERFLOW, rf, rm);
+    }
+}
+
+fn evaluate_checked(
+    contacts: &[Contact],
+    load: &Load,
+    options: &Options,
+    x_axis: Option<Vec3>,
+    out: &mut Evaluation,
+) {
+    let n = contacts.len();
+    let centroid = frame::centroid(contacts.iter().map(|c| c.position));
+    let m_centroid = moment_about(load, &centroid);
+    let Some((axis, q_local)) = WrenchAxis::about(load, &centroid) else {
+        let r = if load.force == Vec3::zeros() {
+            ill::ZERO_FORCE
+        } else {
+            ill::OVERFLOW
+        };
+        out.set_ill_posed(r, load.force.norm(), m_centroid.norm());
+        return;
+    };
+    let frame = x_axis
+        .and_then(|h| BodyFrame::with_x_hint(centroid, axis.direction, h))
+        .unwrap_or_else(|| BodyFrame::new(centroid, axis.direction));
+
+    // Body-frame contacts, their distances d_i and postulated normals e_i (eq (15)).
+    // `r`: contacts relative to the centroid, world axes; `p`: the same in body axes.
+    // ArrayVecs rather than arrays: nothing to zero beyond the n entries used.
+    let mut r = ArrayVec::<Vec3, MAX_CONTACTS>::new();
+    let mut p = ArrayVec::<Vec3, MAX_CONTACTS>::new();
+    let mut d = ArrayVec::<Real, MAX_CONTACTS>::new();
+    let mut spread: Real = 0.0;
+    for c in contacts {
+        let ri = c.position - centroid;
+        let pi = frame.vector_to_body(&ri);
+        let di = pi.norm();
+        spread = spread.max(di);
+        r.push(ri);
+        p.push(pi);
+        d.push(di);
+    }
+    // Relative to the coordinates: equal contacts far from the origin leave a
+    // round-off spread after subtracting their centroid.
+    let magnitude = contacts
+        .iter()
+        .fold(0.0, |m: Real, c| m.max(c.position.amax()));
+    if !(spread > 1e-12 * magnitude) {
+        out.set_ill_posed(ill::COINCIDENT, axis.force, m_centroid.norm());
+        return;
+    }
+    let mut e = ArrayVec::<Vec3, MAX_CONTACTS>::new();
+    let mut e_world = ArrayVec::<Vec3, MAX_CONTACTS>::new();
+    let mut inv_d = ArrayVec::<Real, MAX_CONTACTS>::new();
+    for i in 0..n {
+        if !(d[i] > 1e-9 * spread) {
+            out.set_ill_posed(ill::AT_CENTROID, axis.force, m_centroid.norm());
+            return;
+        }
+        let inv = 1.0 / d[i];
+        e.push(p[i] * inv);
+        e_world.push(r[i] * inv);
+        inv_d.push(inv);
+    }
+
+    // Step A.
+    let (xs, ys) = (frame.x.dot(&q_local), frame.y.dot(&q_local));
+    let mut feq: ArrayVec<Vec3, MAX_CONTACTS> = (0..n).map(|_| Vec3::zeros()).collect();
+    let mut status = Status::Ok;
+    let mut why = None;
+    let (f, c) = (axis.force, axis.moment);
+    if let Err(r) = equilibrating::equilibrating(&p, xs, ys, f, c, options.method, &mut feq) {
+        status = Status::Infeasible;
+        why = Some(r);
+    }
+
+    // Step B.
+    let mut lower = ArrayVec::<Real, MAX_CONTACTS>::new();
+    let mut resolved = ArrayVec::<interaction::Resolved, MAX_CONTACTS>::new();
+    // 1 / (mu_i / safety), recomputed only when mu changes from one contact to the next.
+    let (mut last_mu, mut inv_mu) = (Real::NAN, 0.0);
+    for i in 0..n {
+        if contacts[i].mu != last_mu {
+            last_mu = contacts[i].mu;
+            inv_mu = options.safety / last_mu;
+        }
+        let res = interaction::resolve_inv(&feq[i], &e[i], inv_mu);
+        lower.push(res.lower);
+        resolved.push(res);
+    }
+    let rank = interaction::rank(&e);
+    let mut fi: ArrayVec<Real, MAX_CONTACTS> = (0..n).map(|_| 0.0).collect();
+    if n - rank.k() == 1 || options.interaction == Interaction::Radial {
+        interaction::scale_direction_inv(&d, &inv_d, &lower, &mut fi);
+    } else {
+        match options.interaction {
+            Interaction::Paper => {
+                if let Err(r) = interaction::paper(&e, &lower, &mut fi)
+                    && status == Status::Ok
+                {
+                    status = Status::InteractionFailed;
+                    why = Some(r);
+                }
+            }
+            _ => {
+                if !interaction::combinatorial(&e, &lower, &rank, &mut fi) {
+                    interaction::scale_direction_inv(&d, &inv_d, &lower, &mut fi);
+                }
+            }
+        }
+    }
+
+    // Totals in the world frame, residual about the centroid; friction: predicted on
+    // e_i (the interaction is along e_i, so F_n = F_iI − a_i and the tangential part
+    // is step A's), actual on the true normal.
+    out.fingers.clear();
+    let (mut sum_f, mut sum_m) = (Vec3::zeros(), Vec3::zeros());
+    // Squared norms for the maximum: one square root instead of n.
+    let (mut max_f2, mut max_i): (Real, Real) = (0.0, 0.0);
+    for i in 0..n {
+        let eq = frame.vector_to_world(&feq[i]);
+        let int = e_world[i] * -fi[i];
+        let total = eq + int;
+        sum_f += total;
+        sum_m += r[i].cross(&total);
+        max_f2 = max_f2.max(total.norm_squared());
+        max_i = max_i.max(fi[i]);
+        out.fingers.push(Finger {
+            force: total,
+            equilibrating_force: eq,
+            interaction_force: int,
+            interaction_magnitude: fi[i],
+            lower_bound: lower[i],
+            ..Finger::default()
+        });
+    }
+    let max_f = max_f2.sqrt();
+    let zero_tol = 1e-12 * max_f;
+    for (i, finger) in out.fingers.iter_mut().enumerate() {
+        let fn_ = fi[i] - resolved[i].along;
+        let predicted = friction::from_parts(fn_, resolved[i].tangential, zero_tol);
+        finger.tan_phi_predicted = predicted.tan_phi;
+        finger.normal_force = predicted.normal_force;
+        if let Some(nrm) = contacts[i].normal {
+            // Normals from the wire layer or a mesh are unit already.
+            let n2 = nrm.norm_squared();
+            let unit = if (n2 - 1.0).abs() <= 4.0 * Real::EPSILON {
+                nrm
+            } else {
+                nrm * (1.0 / n2.sqrt())
+            };
+            let actual = friction::resolve(&finger.force, &unit, zero_tol);
+            finger.tan_phi_actual = actual.tan_phi;
+            finger.normal_force = actual.normal_force;
+            finger.slips = Some(friction::slips(actual.tan_phi, contacts[i].mu));
+        }
+    }
+    let residual_force = (sum_f - load.force).norm();
+    let residual_moment = (sum_m - m_centroid).norm();
+    if status == Status::Ok
+        && (residual_force > RESIDUAL_TOL * f
+            || residual_moment > RESIDUAL_TOL * (m_centroid.norm() + f * spread))
+    {
+        status = Status::Infeasible;
+        why = Some(match rank {
+            Rank::One { dir } if m_centroid.dot(&dir).abs() > RESIDUAL_TOL * m_centroid.norm() => {
+                reason::COLLINEAR
+            }
+            _ => reason::RESIDUAL,
+        });
+    }
+
+    out.status = status;
+    out.reason = why;
+    out.axis = Some(axis);
+    out.max_finger_force = max_f;
+    out.max_interaction = max_i;
+    out.residual_force = residual_force;
+    out.residual_moment = residual_moment;
+    out.interaction_rank = rank.k() as u8;
+}
