@@ -219,9 +219,8 @@ async fn not_ready_and_unauthorized_match_the_contract() {
     }
 }
 
-/// Answers that need the force core, the objects and the search (issues 2-4).
+/// A real evaluate answer (the other domain routes: tests/api_domain.rs).
 #[tokio::test]
-#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
 async fn domain_responses_match_the_contract() {
     let contract = Contract::load();
     let state = ready_state(Config::default());
@@ -235,4 +234,56 @@ async fn domain_responses_match_the_contract() {
     .await;
     assert_eq!(resp.status, 200, "{}", resp.text());
     contract.check("POST", "/v1/evaluate", &resp);
+}
+
+/// The saturated answers (hard to provoke through the router on demand; the CPU
+/// gate that produces them is tested in api_server.rs) match the documented ones.
+#[tokio::test]
+async fn saturation_answers_match_the_contract() {
+    use axum::response::IntoResponse;
+    use graspd::api::ApiError;
+    use std::time::Duration;
+    let contract = Contract::load();
+    for (err, status) in [
+        (ApiError::Busy { retry_after: 1 }, 429),
+        (
+            ApiError::Overloaded {
+                waited: Duration::from_secs(2),
+                retry_after: 2,
+            },
+            503,
+        ),
+        (
+            ApiError::Timeout {
+                limit: Duration::from_secs(30),
+            },
+            503,
+        ),
+        (ApiError::Internal("a test cause".into()), 500),
+    ] {
+        let resp = err.into_response();
+        let headers = resp
+            .headers()
+            .iter()
+            .map(|(k, v)| (k.as_str().to_owned(), v.to_str().unwrap_or("").to_owned()))
+            .collect();
+        let code = resp.status().as_u16();
+        let body = axum::body::to_bytes(resp.into_body(), usize::MAX)
+            .await
+            .unwrap()
+            .to_vec();
+        let resp = util::Resp {
+            status: code,
+            headers,
+            body,
+        };
+        assert_eq!(resp.status, status);
+        assert!(
+            !resp.text().contains("a test cause"),
+            "internal causes are never sent"
+        );
+        for path in ["/v1/evaluate", "/v1/search", "/v1/objects"] {
+            contract.check("POST", path, &resp);
+        }
+    }
 }

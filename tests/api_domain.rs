@@ -36,7 +36,6 @@ fn example_a() -> Value {
 }
 
 #[test]
-#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
 fn example_a_reproduces_the_paper_through_http() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -64,7 +63,6 @@ fn example_a_reproduces_the_paper_through_http() {
 }
 
 #[test]
-#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
 fn optimal_baselines_ride_along_and_agree_when_n_minus_k_is_1() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -91,7 +89,7 @@ fn optimal_baselines_ride_along_and_agree_when_n_minus_k_is_1() {
 }
 
 #[test]
-#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
+#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn evaluate_errors_name_the_field() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -148,7 +146,7 @@ fn example_b(object: Option<&str>, scale: f64) -> Value {
 }
 
 #[test]
-#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
+#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn an_object_projects_the_contacts_and_supplies_true_normals() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -193,7 +191,7 @@ fn search_request() -> Value {
 }
 
 #[test]
-#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
+#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn search_ranks_grasps_deterministically_and_counts_candidates() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -219,7 +217,7 @@ fn search_ranks_grasps_deterministically_and_counts_candidates() {
 }
 
 #[test]
-#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
+#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn search_errors_name_the_field() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -277,7 +275,7 @@ fn cube_stl(side: f32) -> Vec<u8> {
 const OCTET: &[(&str, &str)] = &[("content-type", "application/octet-stream")];
 
 #[test]
-#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
+#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn uploads_are_content_addressed_listed_shown_deleted_and_survive_a_restart() {
     let dir = tempfile::tempdir().unwrap();
     let config = || Config {
@@ -346,7 +344,7 @@ fn uploads_are_content_addressed_listed_shown_deleted_and_survive_a_restart() {
 }
 
 #[test]
-#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
+#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn bad_uploads_are_4xx_problems() {
     let mut config = Config::default();
     config.limits.max_triangles = 10;
@@ -386,7 +384,7 @@ fn multipart(parts: &[(&str, &[u8])]) -> Vec<u8> {
 const MULTIPART: &[(&str, &str)] = &[("content-type", "multipart/form-data; boundary=BOUNDARY")];
 
 #[test]
-#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
+#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn urdf_bundles_load_from_their_own_parts_only() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -418,7 +416,7 @@ fn urdf_bundles_load_from_their_own_parts_only() {
 }
 
 #[test]
-#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
+#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn builtins_have_reports_and_mass_properties() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -433,7 +431,7 @@ fn builtins_have_reports_and_mass_properties() {
 }
 
 #[test]
-#[ignore = "needs the force core, objects and search merged (issues 2-4)"]
+#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn cli_evaluate_prints_the_same_json_as_the_api() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("a.json");

@@ -158,11 +158,15 @@ fn uploads_have_their_own_limit() {
 #[test]
 fn malformed_json_names_the_place() {
     let s = server();
-    let r = s.post_json("/v1/evaluate", "[1, 2, 3]");
+    // A wrong type: the pointer names the field.
+    let r = s.post_json(
+        "/v1/evaluate",
+        r#"{"contacts": "three", "load": {"force": [0, 0, 1]}}"#,
+    );
     assert_eq!(r.status, 400);
     let p = r.json();
     assert_eq!(p["type"], "urn:graspd:problem:malformed");
-    assert_eq!(p["pointer"], "");
+    assert_eq!(p["pointer"], "/contacts");
     assert!(p["detail"].as_str().unwrap().contains("expected"), "{p}");
     // Not JSON at all: the detail says where it broke.
     let r = s.post_json("/v1/search", "{\"object\": builtin}");

@@ -9,6 +9,7 @@ use super::config::Limits;
 use super::error::ApiError;
 use super::models::{ObjectDetail, ObjectReport, ObjectSummary};
 use crate::wire::WireError;
+use crate::wire::evaluate::EvaluateRequest;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -35,10 +36,10 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(body: &[u8]) -> Result<T, Wire
 
 // ---------------------------------------------------------------- evaluate
 
-/// A parsed evaluate request, ready to run on or off the runtime.
+/// A parsed and validated evaluate request, ready to run on or off the runtime.
 pub struct EvalJob {
     backend: Arc<Backend>,
-    request: serde_json::Map<String, serde_json::Value>,
+    request: EvaluateRequest,
 }
 
 impl EvalJob {
@@ -46,23 +47,26 @@ impl EvalJob {
     /// projection onto a mesh. A plain evaluation takes well under a microsecond,
     /// less than handing it to another thread would.
     pub fn is_heavy(&self) -> bool {
-        self.request
-            .get("optimal")
-            .and_then(|v| v.as_bool())
-            .unwrap_or(false)
-            || self.request.get("object").is_some_and(|v| !v.is_null())
+        self.request.optimal || self.request.object.is_some()
     }
 
     /// Evaluates the request and serialises the response.
     pub fn run(self) -> Result<Vec<u8>, ApiError> {
-        let _ = (&self.backend, &self.request);
-        Err(ApiError::Unimplemented("POST /v1/evaluate (force core)"))
+        if self.request.object.is_some() {
+            let _ = &self.backend;
+            return Err(ApiError::Unimplemented(
+                "projection onto an object (object store)",
+            ));
+        }
+        let response = crate::wire::evaluate::run_request(&self.request);
+        serde_json::to_vec(&response)
+            .map_err(|e| ApiError::Internal(format!("serialising a response: {e}")))
     }
 }
 
 /// Parses and validates an evaluate request.
 pub fn evaluate_plan(backend: &Arc<Backend>, body: &[u8]) -> Result<EvalJob, ApiError> {
-    let request: serde_json::Map<String, serde_json::Value> = parse_json(body)?;
+    let request = crate::wire::evaluate::parse_request(body)?;
     Ok(EvalJob {
         backend: backend.clone(),
         request,
