@@ -7,11 +7,5 @@ wrk.body = [[{"contacts": [
  {"position": [0.0, 0.025, 0.0], "normal": [0.0, 1.0, 0.0], "mu": 0.25}],
  "load": {"force": [0, 0, 10], "point": [0, 0, 0], "couple": [0, 0, 1]}}]]
 
--- Count non-2xx answers so "no errors" is checked, not assumed.
-local bad = 0
-function response(status, headers, body)
-  if status ~= 200 then bad = bad + 1 end
-end
-function done(summary, latency, requests)
-  io.write(string.format("non-200 answers (last thread): %d\n", bad))
-end
+-- No response() callback: it makes wrk parse every answer in Lua and slows it
+-- down; wrk itself reports "Non-2xx or 3xx responses" when there are any.

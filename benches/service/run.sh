@@ -27,22 +27,23 @@ echo "start to /readyz: $(( (t1 - t0) / 1000000 )) ms"
 sleep 1
 echo "idle RSS: $(awk '/VmRSS/ {print $2, $3}' /proc/$pid/status)"
 
-probe() { # /healthz every 100 ms while wrk runs; prints the slowest
-    local end=$(( $(date +%s) + secs )) worst=0 t
+probe() { # /healthz every 100 ms while wrk runs; prints the slowest answer
+    local end=$(( $(date +%s) + secs )) out=$tmp/probe.$1
+    : > "$out"
     while [ "$(date +%s)" -lt "$end" ]; do
-        t=$(curl -s -o /dev/null -w '%{time_total}' "$base/healthz")
-        worst=$(python3 -c "print(max($worst, $t))")
+        curl -s -o /dev/null -w '%{http_code} %{time_total}\n' "$base/healthz" >> "$out"
         sleep 0.1
     done
-    echo "slowest /healthz during the run: $(python3 -c "print(round($worst * 1000, 2))") ms"
+    sort -k2 -g "$out" | tail -1 | awk -v n="$(wc -l < "$out")" \
+        '{ printf "slowest of %d /healthz probes during the run: %.1f ms (status %s)\n", n, $2 * 1000, $1 }'
 }
 
 echo "== /v1/evaluate, 3 fingers, 32 connections, ${secs} s"
-probe & ppid=$!
+probe evaluate & ppid=$!
 wrk -t2 -c32 -d"${secs}s" --latency -s "$here/evaluate.lua" "$base/v1/evaluate"
 wait $ppid
 echo "== /v1/search, 1000 candidates, 8 connections, ${secs} s"
-probe & ppid=$!
+probe search & ppid=$!
 wrk -t2 -c8 -d"${secs}s" --latency --timeout 10s -s "$here/search.lua" "$base/v1/search"
 wait $ppid
 echo "RSS after load: $(awk '/VmRSS/ {print $2, $3}' /proc/$pid/status)"
