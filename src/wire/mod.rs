@@ -3,5 +3,7 @@
 
 pub mod error;
 pub mod evaluate;
+pub mod search;
+pub mod search_response;
 
-pub use error::WireError;
+pub use error::{WireError, WireErrorKind};

@@ -1,0 +1,282 @@
+//! The prepared object: a cleaned mesh in metres with its BVH (parry3d-f64
+//! `TriMesh`), normals and area sampler, answering the queries the search and
+//! the evaluate endpoint need. Immutable once built (see `build.rs`); share it
+//! behind an `Arc`.
+
+use super::faces::{Face, box_distance_squared};
+use super::normals::Normals;
+use super::report::ValidationReport;
+use super::sampler::AliasTable;
+use crate::force::{Real, Vec3};
+use parry3d_f64::math::Vector as DVec3;
+use parry3d_f64::query::{Ray, RayCast};
+use parry3d_f64::shape::TriMesh;
+use rand::{Rng, RngExt};
+
+/// A point on the object's surface with its true outward unit normal.
+///
+/// The normal is the crease-aware smooth normal (see `normals.rs`): on flat
+/// faces and at sharp edges it is the face normal, on a tessellated curved
+/// surface it is interpolated across the triangle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The point (m, object frame).
+    pub position: Vec3,
+    /// Unit outward normal there.
+    pub normal: Vec3,
+    /// Index of the triangle the point lies on.
+    pub face: u32,
+}
+
+/// A validated, query-ready object (metres, object frame).
+pub struct PreparedObject {
+    /// Content address (hex SHA-256 prefix of the canonical mesh and parameters),
+    /// or `builtin:NAME` for a built-in.
+    pub id: String,
+    /// The name given at upload (or the built-in's).
+    pub name: String,
+    /// kg, from a URDF, the built-in's data or the upload; `None` when unknown.
+    pub mass: Option<Real>,
+    /// Centre of mass: URDF/inertial data or the upload, else the closed mesh's volume centroid.
+    pub com: Option<Vec3>,
+    /// What loading found and changed.
+    pub report: ValidationReport,
+    /// BVH-backed queries over the input triangles (built before cleaning), so
+    /// only its triangle ids, mapped by `face_of_leaf`, and its points are used.
+    pub(super) mesh: TriMesh,
+    /// Input triangle -> face (`u32::MAX` if cleaning dropped it); `None`: identity.
+    pub(super) face_of_leaf: Option<Vec<u32>>,
+    pub(super) vertices: Vec<Vec3>,
+    /// Oriented outward.
+    pub(super) triangles: Vec<[u32; 3]>,
+    /// SHA-256 of the canonical mesh (vertex bits and oriented indices).
+    pub(super) mesh_digest: [u8; 32],
+    /// Packed per-face data for sampling and closest-point queries.
+    pub(super) faces: Vec<Face>,
+    pub(super) normals: Normals,
+    pub(super) sampler: AliasTable,
+    pub(super) area: Real,
+    pub(super) aabb: (Vec3, Vec3),
+    pub(super) radius: Real,
+}
+
+#[inline]
+fn to_d(v: &Vec3) -> DVec3 {
+    DVec3::new(v.x, v.y, v.z)
+}
+#[inline]
+fn to_n(v: DVec3) -> Vec3 {
+    Vec3::new(v.x, v.y, v.z)
+}
+
+impl PreparedObject {
+    /// Draws `n` area-uniform surface points with true outward normals: the same
+    /// points, in the same order, as `n` calls of [`sample_point`](Self::sample_point).
+    pub fn sample_surface(&self, n: usize, rng: &mut impl Rng) -> Vec<SurfacePoint> {
+        // Memory latency, not arithmetic, bounds sampling a large mesh. Drawing every
+        // random number first, then resolving the alias table, then reading the faces,
+        // each in its own pass, leaves the loads independent so their misses overlap.
+        let mut draws: Vec<(usize, f64, f64, f64)> = (0..n)
+            .map(|_| {
+                let (bucket, coin) = self.sampler.draw(rng);
+                let (u, v) = unit_triangle(rng);
+                (bucket, coin, u, v)
+            })
+            .collect();
+        for d in &mut draws {
+            d.0 = self.sampler.resolve(d.0, d.1);
+        }
+        draws
+            .iter()
+            .map(|&(f, _, u, v)| self.point_on(f, u, v))
+            .collect()
+    }
+
+    /// Draws one area-uniform surface point (no allocation), deterministic for a seeded `rng`.
+    #[inline]
+    pub fn sample_point(&self, rng: &mut impl Rng) -> SurfacePoint {
+        let f = self.sampler.sample(rng);
+        let (u, v) = unit_triangle(rng);
+        self.point_on(f, u, v)
+    }
+
+    #[inline]
+    fn point_on(&self, f: usize, u: f64, v: f64) -> SurfacePoint {
+        let face = &self.faces[f];
+        SurfacePoint {
+            position: to_n(face.point(u, v)),
+            normal: face
+                .normal([1.0 - u - v, u, v])
+                .unwrap_or_else(|| self.normals.face[f]),
+            face: f as u32,
+        }
+    }
+
+    /// Projects `point` onto the surface (closest point) with its true normal.
+    /// A non-finite `point` is taken as the bounding-box centre.
+    pub fn project(&self, point: &Vec3) -> SurfacePoint {
+        let p = if point.iter().all(|x| x.is_finite()) {
+            *point
+        } else {
+            (self.aabb.0 + self.aabb.1) / 2.0
+        };
+        // Parry's BVH, with our leaf test: squared distances throughout (no square
+        // roots) and barycentrics in our own (oriented) corner order.
+        let q = to_d(&p);
+        let best = self.mesh.bvh().find_best(
+            f64::MAX,
+            |node, _| box_distance_squared(q, node.mins(), node.maxs()),
+            |leaf, _| {
+                let f = self.face_of(leaf)?;
+                let (d2, point, bary) = self.faces[f].closest(q);
+                Some((d2, (f, point, bary)))
+            },
+        );
+        let (f, position, bary) = match best {
+            Some((_, (_, hit))) => hit,
+            // Unreachable for a non-empty mesh; answer with a vertex rather than panic.
+            None => (0, self.faces[0].a, [1.0, 0.0, 0.0]),
+        };
+        SurfacePoint {
+            position: to_n(position),
+            normal: self.normal_at(f, bary),
+            face: f as u32,
+        }
+    }
+
+    /// First surface hit along `origin + t dir`, `0 <= t <= max_t` (`t` in units of
+    /// `|dir|`), from either side; the normal is always the outward one.
+    pub fn cast_ray(&self, origin: &Vec3, dir: &Vec3, max_t: Real) -> Option<SurfacePoint> {
+        let finite = origin.iter().chain(dir.iter()).all(|x| x.is_finite());
+        if !finite || dir.norm_squared() == 0.0 || max_t.is_nan() || max_t < 0.0 {
+            return None;
+        }
+        let ray = Ray::new(to_d(origin), to_d(dir));
+        let hit = self
+            .mesh
+            .cast_local_ray_and_get_normal(&ray, max_t, false)?;
+        let position = origin + dir * hit.time_of_impact;
+        // A hit on a triangle cleaning dropped (zero area, so on an edge of kept ones):
+        // the kept surface passes through the same point.
+        let Some(f) = self.face_of(hit.subshape) else {
+            return Some(self.project(&position));
+        };
+        let bary = self.barycentric(f, &position);
+        Some(SurfacePoint {
+            position,
+            normal: self.normal_at(f, bary),
+            face: f as u32,
+        })
+    }
+
+    /// Axis-aligned bounding box `(min, max)`.
+    pub fn aabb(&self) -> (Vec3, Vec3) {
+        self.aabb
+    }
+
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// Radius of a sphere about the bounding-box centre that holds the whole mesh.
+    pub fn bounding_radius(&self) -> Real {
+        self.radius
+    }
+
+    /// Total surface area (m²).
+    pub fn surface_area(&self) -> Real {
+        self.area
+    }
+
+    /// The unit outward normal of triangle `face`, `None` if out of range.
+    pub fn face_normal(&self, face: u32) -> Option<Vec3> {
+        self.normals.face.get(face as usize).copied()
+    }
+
+    /// The area-weighted unit normal of vertex `vertex`, `None` if out of range.
+    pub fn vertex_normal(&self, vertex: u32) -> Option<Vec3> {
+        self.normals.vertex.get(vertex as usize).copied()
+    }
+
+    /// The true normal at barycentric coordinates `bary` of triangle `face`.
+    pub fn normal_at_face(&self, face: u32, bary: [Real; 3]) -> Option<Vec3> {
+        ((face as usize) < self.triangle_count()).then(|| self.normal_at(face as usize, bary))
+    }
+
+    /// Vertices (m) and outward-oriented triangles of the cleaned mesh.
+    pub fn mesh(&self) -> (&[Vec3], &[[u32; 3]]) {
+        (&self.vertices, &self.triangles)
+    }
+
+    /// Approximate heap bytes held (the store's cache budget counts these).
+    pub fn memory_bytes(&self) -> usize {
+        std::mem::size_of::<Self>()
+            + self.mesh.heap_memory_size()
+            + self.vertices.capacity() * 24
+            + self.triangles.capacity() * 12
+            + self.normals.heap_bytes()
+            + self.faces.capacity() * std::mem::size_of::<Face>()
+            + self.face_of_leaf.as_ref().map_or(0, |m| m.capacity() * 4)
+            + self.sampler.heap_bytes()
+    }
+
+    /// The face of BVH leaf `leaf`, unless cleaning dropped that triangle.
+    #[inline]
+    fn face_of(&self, leaf: u32) -> Option<usize> {
+        match &self.face_of_leaf {
+            None => ((leaf as usize) < self.faces.len()).then_some(leaf as usize),
+            Some(map) => map
+                .get(leaf as usize)
+                .copied()
+                .filter(|&f| f != u32::MAX)
+                .map(|f| f as usize),
+        }
+    }
+
+    fn corners(&self, f: usize) -> [Vec3; 3] {
+        self.triangles[f].map(|i| self.vertices[i as usize])
+    }
+
+    fn normal_at(&self, f: usize, bary: [Real; 3]) -> Vec3 {
+        self.faces[f].normal(bary).unwrap_or(self.normals.face[f])
+    }
+
+    /// Barycentric coordinates of `p` (assumed on the triangle's plane), clamped to it.
+    fn barycentric(&self, f: usize, p: &Vec3) -> [Real; 3] {
+        let [a, b, c] = self.corners(f);
+        let (e1, e2, d) = (b - a, c - a, p - a);
+        let (d11, d12, d22) = (e1.dot(&e1), e1.dot(&e2), e2.dot(&e2));
+        let (d1, d2) = (d.dot(&e1), d.dot(&e2));
+        let den = d11 * d22 - d12 * d12;
+        if den.is_nan() || den <= 0.0 {
+            return [1.0 / 3.0; 3];
+        }
+        let v = ((d22 * d1 - d12 * d2) / den).clamp(0.0, 1.0);
+        let w = ((d11 * d2 - d12 * d1) / den).clamp(0.0, 1.0 - v);
+        [1.0 - v - w, v, w]
+    }
+}
+
+/// Uniform barycentric `(u, v)` on the unit triangle (the square folded along its diagonal).
+#[inline]
+fn unit_triangle(rng: &mut impl Rng) -> (f64, f64) {
+    let (u, v) = (rng.random::<f64>(), rng.random::<f64>());
+    if u + v > 1.0 {
+        (1.0 - u, 1.0 - v)
+    } else {
+        (u, v)
+    }
+}
+
+impl std::fmt::Debug for PreparedObject {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PreparedObject")
+            .field("id", &self.id)
+            .field("name", &self.name)
+            .field("mass", &self.mass)
+            .field("com", &self.com)
+            .field("triangles", &self.triangle_count())
+            .finish_non_exhaustive()
+    }
+}
