@@ -50,7 +50,6 @@ paths:
         '422': { $ref: '#/components/responses/Unprocessable' }
         '429': { $ref: '#/components/responses/TooManyRequests' }
         '500': { $ref: '#/components/responses/Internal' }
-        '501': { $ref: '#/components/responses/NotImplemented' }
         '503': { $ref: '#/components/responses/Unavailable' }
   /v1/search:
     post:
@@ -75,7 +74,6 @@ paths:
         '422': { $ref: '#/components/responses/Unprocessable' }
         '429': { $ref: '#/components/responses/TooManyRequests' }
         '500': { $ref: '#/components/responses/Internal' }
-        '501': { $ref: '#/components/responses/NotImplemented' }
         '503': { $ref: '#/components/responses/Unavailable' }
   /v1/objects:
     post:
@@ -133,7 +131,6 @@ paths:
         '422': { $ref: '#/components/responses/Unprocessable' }
         '429': { $ref: '#/components/responses/TooManyRequests' }
         '500': { $ref: '#/components/responses/Internal' }
-        '501': { $ref: '#/components/responses/NotImplemented' }
         '503': { $ref: '#/components/responses/Unavailable' }
     get:
       operationId: objects_index
@@ -298,11 +295,6 @@ components:
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
-    NotImplemented:
-      description: The operation's backend is not part of this build.
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
     Internal:
       description: A bug or an I/O failure on the service's side, logged with the request's x-request-id.
       content:
@@ -338,6 +330,18 @@ components:
         parameter:
           type: string
           description: The query parameter at fault, for query errors.
+        code:
+          type: string
+          description: For object load errors, the stable failure code (truncated, path_escape, too_many_triangles...).
+        file:
+          type: string
+          description: For object load errors, the file inside the upload or bundle.
+        location:
+          type: string
+          description: For object load errors, where in the file (a line, a triangle, a link).
+        hint:
+          type: string
+          description: How to fix it.
     Health:
       type: object
       required: [status, version]
@@ -400,6 +404,9 @@ components:
         tan_phi_actual: { $ref: '#/components/schemas/NullableNumber' }
         normal_force: { type: number }
         slips: { type: [boolean, 'null'] }
+        mu: { type: number, description: The contact's real friction coefficient. }
+        design_mu: { type: number, description: 'mu / safety: the friction the forces were built for.' }
+        friction_note: { type: [string, 'null'], description: Why a tan phi is null, when one is. }
     Optimal:
       type: object
       required: [lp_max_interaction, socp_max_finger_force, socp_sum_normal, socp_status]
@@ -408,6 +415,14 @@ components:
         socp_max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
         socp_sum_normal: { $ref: '#/components/schemas/NullableNumber' }
         socp_status: { type: string }
+        lp_status: { type: string }
+        finger_force_ratio: { $ref: '#/components/schemas/NullableNumber' }
+        interaction_ratio: { $ref: '#/components/schemas/NullableNumber' }
+        normals_source: { type: string, enum: ['true', postulated, mixed] }
+        socp_forces:
+          oneOf:
+            - { type: array, items: { $ref: '#/components/schemas/Vec3' } }
+            - { type: 'null' }
     EvaluateResponse:
       type: object
       required: [status, reason, fingers, max_finger_force, max_interaction, residual]
@@ -433,6 +448,22 @@ components:
           oneOf:
             - { $ref: '#/components/schemas/Optimal' }
             - { type: 'null' }
+        method: { type: string, enum: ['I', 'II'] }
+        interaction: { type: string, enum: [combinatorial, paper, radial] }
+        safety: { $ref: '#/components/schemas/NullableNumber' }
+        interaction_rank: { type: integer, minimum: 0, description: 'k = rank E of eq (16); n - k interaction degrees of freedom.' }
+        normals_source: { type: string, enum: [request, postulated, mixed, mesh] }
+        object: { type: string, description: The object the contacts were projected onto (requests with `object`). }
+        projections:
+          type: array
+          description: Where each given contact landed on the object's surface, with the true normal there (requests with `object`).
+          items:
+            type: object
+            required: [position, normal, distance]
+            properties:
+              position: { $ref: '#/components/schemas/NullableVec3' }
+              normal: { $ref: '#/components/schemas/NullableVec3' }
+              distance: { $ref: '#/components/schemas/NullableNumber' }
     SearchRequest:
       type: object
       required: [object]
@@ -443,6 +474,7 @@ components:
           properties:
             gravity: { $ref: '#/components/schemas/Vec3' }
             mass: { type: number, exclusiveMinimum: 0, description: Overrides the object's mass, kg. }
+            com: { $ref: '#/components/schemas/Vec3' }
             force: { $ref: '#/components/schemas/Vec3' }
             point: { $ref: '#/components/schemas/Vec3' }
             couple: { $ref: '#/components/schemas/Vec3' }
@@ -477,6 +509,17 @@ components:
             seed: { type: integer, minimum: 0 }
             top_k: { type: integer, minimum: 1 }
             strategy: { type: string, enum: [mixed, uniform, antipodal, axis] }
+            weights:
+              type: object
+              description: Weights of the combined score (each >= 0, default 1).
+              properties:
+                friction: { type: number, minimum: 0 }
+                symmetry: { type: number, minimum: 0 }
+                force: { type: number, minimum: 0 }
+                alignment: { type: number, minimum: 0 }
+            diversity: { type: number, minimum: 0, description: 'Near-duplicate distance, m (default 10% of the bounding radius).' }
+            refine: { type: boolean, default: true }
+            optimal: { type: boolean, default: true, description: Solve the SOCP optimum for the returned grasps. }
     GraspContact:
       type: object
       required: [position, normal, force, tan_phi_actual, margin]
@@ -484,21 +527,46 @@ components:
         position: { $ref: '#/components/schemas/Vec3' }
         normal: { $ref: '#/components/schemas/Vec3' }
         force: { $ref: '#/components/schemas/Vec3' }
-        tan_phi_actual: { $ref: '#/components/schemas/NullableNumber' }
-        margin: { $ref: '#/components/schemas/NullableNumber' }
+        optimal_force: { $ref: '#/components/schemas/NullableVec3' }
+        tan_phi_actual: { type: number }
+        tan_phi_predicted: { $ref: '#/components/schemas/NullableNumber' }
+        margin: { type: number, description: Real mu minus the actual tan phi. }
+        normal_force: { type: number }
+    Scores:
+      type: object
+      required: [friction_margin, axis_offset, force_ratio, normal_misalignment_deg]
+      properties:
+        friction_margin: { type: number, description: Real mu minus actual tan phi at the worst finger. }
+        axis_offset: { type: number, description: Distance of the contact centroid from the wrench axis / grasp radius. }
+        axis_distance: { type: number, description: That distance in metres. }
+        force_ratio: { type: number, description: Largest finger force / load force. }
+        normal_misalignment_deg: { type: number, description: Largest angle between postulated and true normals. }
+        socp_max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
+        socp_sum_normal: { $ref: '#/components/schemas/NullableNumber' }
+        suboptimal_to_optimal: { $ref: '#/components/schemas/NullableNumber' }
+        socp_status: { type: string }
     Grasp:
       type: object
       required: [rank, score, scores, status, contacts]
       properties:
         rank: { type: integer, minimum: 1 }
         score: { type: number }
-        scores:
-          type: object
-          additionalProperties: { $ref: '#/components/schemas/NullableNumber' }
+        scores: { $ref: '#/components/schemas/Scores' }
         status: { type: string }
+        fingers: { type: integer, minimum: 2 }
+        strategy: { type: string }
+        refined: { type: boolean }
+        centroid: { $ref: '#/components/schemas/Vec3' }
         contacts:
           type: array
           items: { $ref: '#/components/schemas/GraspContact' }
+        max_finger_force: { type: number }
+        residual:
+          type: object
+          required: [force, moment]
+          properties:
+            force: { type: number }
+            moment: { type: number }
     SearchResponse:
       type: object
       required: [object, wrench, grasps, stats, hint]
@@ -508,6 +576,16 @@ components:
           required: [id]
           properties:
             id: { type: string }
+            name: { type: string }
+            mass: { type: number }
+            com: { $ref: '#/components/schemas/Vec3' }
+            bounding_box:
+              type: array
+              items: { $ref: '#/components/schemas/Vec3' }
+              minItems: 2
+              maxItems: 2
+        frame: { type: string }
+        units: { type: string }
         wrench:
           type: object
           required: [force, moment]
@@ -518,6 +596,9 @@ components:
               oneOf:
                 - { $ref: '#/components/schemas/WrenchAxis' }
                 - { type: 'null' }
+        hand:
+          type: object
+          description: The hand as the search used it.
         grasps:
           type: array
           items: { $ref: '#/components/schemas/Grasp' }
@@ -526,49 +607,54 @@ components:
           required: [candidates, evaluated, rejected, elapsed_ms]
           properties:
             candidates: { type: integer, minimum: 0 }
+            generated: { type: integer, minimum: 0 }
+            generation_failed: { type: integer, minimum: 0 }
             evaluated: { type: integer, minimum: 0 }
+            feasible: { type: integer, minimum: 0 }
             rejected:
               type: object
               additionalProperties: { type: integer, minimum: 0 }
+            by_strategy:
+              type: object
+              additionalProperties: { type: integer, minimum: 0 }
+            refined: { type: integer, minimum: 0 }
             elapsed_ms: { type: number, minimum: 0 }
         hint: { type: [string, 'null'] }
-    Aabb:
-      type: object
-      required: [min, max]
-      properties:
-        min: { $ref: '#/components/schemas/Vec3' }
-        max: { $ref: '#/components/schemas/Vec3' }
     ObjectReport:
       type: object
-      required: [triangles, vertices, bbox, area, volume, com, mass, watertight, non_manifold_edges,
-                 degenerate_removed, duplicates_merged, flipped, units, warnings]
+      description: The validation report of a loaded object, all lengths in metres.
+      required: [triangle_count, vertex_count, bbox_min, bbox_max, surface_area, volume, volume_centroid,
+                 watertight, boundary_edges, non_manifold_edges, orientation_conflicts, components,
+                 degenerate_removed, duplicates_merged, unused_vertices_removed, flipped, units, warnings]
       properties:
-        triangles: { type: integer, minimum: 0 }
-        vertices: { type: integer, minimum: 0 }
-        bbox:
-          oneOf:
-            - { $ref: '#/components/schemas/Aabb' }
-            - { type: 'null' }
-        area: { $ref: '#/components/schemas/NullableNumber' }
-        volume: { $ref: '#/components/schemas/NullableNumber' }
-        com: { $ref: '#/components/schemas/NullableVec3' }
-        mass: { $ref: '#/components/schemas/NullableNumber' }
-        watertight: { type: boolean }
+        triangle_count: { type: integer, minimum: 0, description: Triangles after cleaning. }
+        vertex_count: { type: integer, minimum: 0 }
+        bbox_min: { $ref: '#/components/schemas/Vec3' }
+        bbox_max: { $ref: '#/components/schemas/Vec3' }
+        surface_area: { type: number, minimum: 0, description: m². }
+        volume: { type: [number, 'null'], description: 'm³, when the mesh is watertight.' }
+        volume_centroid: { $ref: '#/components/schemas/NullableVec3' }
+        watertight: { type: boolean, description: Closed, manifold and consistently oriented. }
+        boundary_edges: { type: integer, minimum: 0, description: Edges with one triangle (holes). }
         non_manifold_edges: { type: integer, minimum: 0 }
+        orientation_conflicts: { type: integer, minimum: 0 }
+        components: { type: integer, minimum: 0 }
         degenerate_removed: { type: integer, minimum: 0 }
         duplicates_merged: { type: integer, minimum: 0 }
-        flipped: { type: boolean, description: The mesh was inside out and has been flipped. }
-        units: { type: string, enum: [m, cm, mm, in] }
+        unused_vertices_removed: { type: integer, minimum: 0 }
+        flipped: { type: integer, minimum: 0, description: Triangles flipped to face outward (an inside-out mesh is flipped whole). }
+        units: { type: string, enum: [m, cm, mm, in], description: The units the upload was declared in. }
         warnings:
           type: array
           items: { type: string }
     ObjectSummary:
       type: object
-      required: [id, name, builtin, triangles, mass, com]
+      required: [id, name, builtin, format, triangles, mass, com]
       properties:
         id: { type: string }
         name: { type: string }
         builtin: { type: boolean }
+        format: { type: string, enum: [builtin, stl, obj, ply, urdf] }
         triangles: { type: [integer, 'null'], minimum: 0 }
         mass: { $ref: '#/components/schemas/NullableNumber' }
         com: { $ref: '#/components/schemas/NullableVec3' }
@@ -587,12 +673,9 @@ components:
           properties:
             report: { $ref: '#/components/schemas/ObjectReport' }
     UploadResponse:
-      type: object
-      required: [id, name, report]
-      properties:
-        id: { type: string }
-        name: { type: string }
-        report: { $ref: '#/components/schemas/ObjectReport' }
+      description: The same document as GET /v1/objects/{id}.
+      allOf:
+        - { $ref: '#/components/schemas/ObjectDetail' }
     Deleted:
       type: object
       required: [id, deleted]

@@ -95,7 +95,7 @@ def main():
                   f"{len(grasp['contacts'])} contacts")
         if args.upload:
             up = g.upload(args.upload, units=args.units)
-            print("uploaded:", up["id"], up["report"]["triangles"], "triangles")
+            print("uploaded:", up["id"], up["triangles"], "triangles")
     except GraspdError as e:
         print("graspd:", e, file=sys.stderr)
         return 2

@@ -75,10 +75,7 @@ fn one_shot(args: &FileArgs, kind: Kind) -> ExitCode {
         domain::Backend::open(args.data_dir.as_deref(), Limits::default()).and_then(|backend| {
             match kind {
                 Kind::Evaluate => domain::evaluate_plan(&backend, &bytes)?.run(),
-                Kind::Search => {
-                    let request = domain::search_check(&backend, &bytes)?;
-                    domain::search_run(&backend, request).map(|o| o.body)
-                }
+                Kind::Search => domain::search_run(&backend, &bytes).map(|o| o.body),
             }
         });
     match result {

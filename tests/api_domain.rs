@@ -89,7 +89,6 @@ fn optimal_baselines_ride_along_and_agree_when_n_minus_k_is_1() {
 }
 
 #[test]
-#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn evaluate_errors_name_the_field() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -146,7 +145,6 @@ fn example_b(object: Option<&str>, scale: f64) -> Value {
 }
 
 #[test]
-#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn an_object_projects_the_contacts_and_supplies_true_normals() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -191,7 +189,6 @@ fn search_request() -> Value {
 }
 
 #[test]
-#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn search_ranks_grasps_deterministically_and_counts_candidates() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -217,7 +214,6 @@ fn search_ranks_grasps_deterministically_and_counts_candidates() {
 }
 
 #[test]
-#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn search_errors_name_the_field() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -275,7 +271,6 @@ fn cube_stl(side: f32) -> Vec<u8> {
 const OCTET: &[(&str, &str)] = &[("content-type", "application/octet-stream")];
 
 #[test]
-#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn uploads_are_content_addressed_listed_shown_deleted_and_survive_a_restart() {
     let dir = tempfile::tempdir().unwrap();
     let config = || Config {
@@ -344,7 +339,6 @@ fn uploads_are_content_addressed_listed_shown_deleted_and_survive_a_restart() {
 }
 
 #[test]
-#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn bad_uploads_are_4xx_problems() {
     let mut config = Config::default();
     config.limits.max_triangles = 10;
@@ -384,7 +378,6 @@ fn multipart(parts: &[(&str, &[u8])]) -> Vec<u8> {
 const MULTIPART: &[(&str, &str)] = &[("content-type", "multipart/form-data; boundary=BOUNDARY")];
 
 #[test]
-#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn urdf_bundles_load_from_their_own_parts_only() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -416,7 +409,6 @@ fn urdf_bundles_load_from_their_own_parts_only() {
 }
 
 #[test]
-#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn builtins_have_reports_and_mass_properties() {
     let s = TestServer::start(Config::default());
     let c = Contract::load();
@@ -431,7 +423,6 @@ fn builtins_have_reports_and_mass_properties() {
 }
 
 #[test]
-#[ignore = "needs the objects and the search merged (issues 3-4)"]
 fn cli_evaluate_prints_the_same_json_as_the_api() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("a.json");
@@ -469,4 +460,78 @@ fn cli_evaluate_prints_the_same_json_as_the_api() {
     assert!(out.status.success());
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(!v["grasps"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn a_corrupted_stored_object_is_reported_never_served() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = || Config {
+        data_dir: Some(dir.path().to_path_buf()),
+        ..Config::default()
+    };
+    let s = TestServer::start(config());
+    let r = s.call(
+        "POST",
+        "/v1/objects?format=stl&units=mm",
+        OCTET,
+        &cube_stl(20.0),
+    );
+    assert_eq!(r.status, 201);
+    let id = r.json()["id"].as_str().unwrap().to_owned();
+    s.stop();
+    // Flip one byte of the stored record's payload.
+    let record = walk(dir.path())
+        .into_iter()
+        .find(|p| p.to_string_lossy().contains(&id))
+        .expect("record file");
+    let mut bytes = std::fs::read(&record).unwrap();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 0xff;
+    std::fs::write(&record, bytes).unwrap();
+
+    let s = TestServer::start(config());
+    let c = Contract::load();
+    let r = s.get(&format!("/v1/objects/{id}"));
+    c.check("GET", "/v1/objects/{id}", &r);
+    // Not the client's mistake, so a 5xx; but named, with what to do about it.
+    assert_eq!(r.status, 500, "{}", r.text());
+    assert_eq!(r.json()["type"], "urn:graspd:problem:corrupted");
+    assert!(
+        r.json()["detail"]
+            .as_str()
+            .unwrap()
+            .contains("upload it again")
+    );
+    let mut req = search_request();
+    req["object"] = json!(id);
+    let r = s.post_json("/v1/search", &req.to_string());
+    assert_eq!(
+        r.status,
+        500,
+        "a corrupted object is never searched: {}",
+        r.text()
+    );
+    assert_eq!(r.json()["type"], "urn:graspd:problem:corrupted");
+    let listed = s.get("/v1/objects").text();
+    assert!(!listed.contains(&id), "not listed either");
+    // Deleting it is how the user recovers.
+    assert_eq!(
+        s.call("DELETE", &format!("/v1/objects/{id}"), &[], b"")
+            .status,
+        200
+    );
+    assert_eq!(s.get(&format!("/v1/objects/{id}")).status, 404);
+}
+
+fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
 }

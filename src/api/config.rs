@@ -11,7 +11,8 @@ use std::time::Duration;
 pub struct Config {
     /// Address to listen on.
     pub addr: SocketAddr,
-    /// Directory of the object store; `None` keeps uploads in memory only (tests, CLI).
+    /// Directory of the object store; `None`: a scratch directory of its own, removed
+    /// when the service stops (tests).
     pub data_dir: Option<PathBuf>,
     /// When set, every route except `/healthz` and `/readyz` needs
     /// `Authorization: Bearer <token>`.

@@ -1,16 +1,19 @@
 //! The seam between HTTP and the domain modules (force core, objects, search).
 //!
-//! Handlers and the CLI call only these functions, so wiring the domain in is a
-//! change to this file alone. Until `crate::wire::{evaluate, search}` and
-//! `crate::object::store` land, the calls parse and validate their input (so every
-//! HTTP-level behaviour is real and tested) and answer `501 Not Implemented`.
+//! Handlers and the CLI call only these functions: `crate::wire::evaluate` (force
+//! core), `crate::wire::search` (grasp search) and `crate::object::store` (uploads,
+//! built-ins). Each call is synchronous; the handlers decide where it runs.
 
 use super::config::Limits;
 use super::error::ApiError;
-use super::models::{ObjectDetail, ObjectReport, ObjectSummary};
+use super::models::{ObjectDetail, ObjectSummary, finite, finite3};
+use crate::force::Vec3;
+use crate::object::store::{ObjectMeta, ObjectStore, Source, StoreError, Upload};
+use crate::object::{MeshFormat, PreparedObject, Units, builtin};
 use crate::wire::WireError;
-use crate::wire::evaluate::EvaluateRequest;
-use std::path::{Path, PathBuf};
+use crate::wire::evaluate::{EvaluateRequest, ObjectRef};
+use std::collections::BTreeMap;
+use std::path::Path;
 use std::sync::Arc;
 
 /// What the domain calls need: limits and the object store.
@@ -20,10 +23,10 @@ pub struct Backend {
 }
 
 impl Backend {
-    /// Opens the object store under `data_dir` (created when missing; `None` keeps
-    /// uploads in memory).
+    /// Opens the object store under `data_dir` (created when missing; `None`: the
+    /// built-ins only, as the CLI uses without `--data-dir`).
     pub fn open(data_dir: Option<&Path>, limits: Limits) -> Result<Arc<Backend>, ApiError> {
-        let objects = Objects::open(data_dir)?;
+        let objects = Objects::open(data_dir, &limits)?;
         Ok(Arc::new(Backend { limits, objects }))
     }
 }
@@ -50,18 +53,45 @@ impl EvalJob {
         self.request.optimal || self.request.object.is_some()
     }
 
-    /// Evaluates the request and serialises the response.
-    pub fn run(self) -> Result<Vec<u8>, ApiError> {
-        if self.request.object.is_some() {
-            let _ = &self.backend;
-            return Err(ApiError::Unimplemented(
-                "projection onto an object (object store)",
-            ));
+    /// Evaluates the request and serialises the response. With an object, each
+    /// contact is first projected onto its surface and takes the true normal there;
+    /// the response then says `"normals_source": "mesh"` and lists the projections.
+    pub fn run(mut self) -> Result<Vec<u8>, ApiError> {
+        let Some(object) = self.request.object_ref().map(|r| match r {
+            ObjectRef::Builtin(name) => format!("{BUILTIN_PREFIX}{name}"),
+            ObjectRef::Id(id) => id.to_owned(),
+        }) else {
+            let response = crate::wire::evaluate::run_request(&self.request);
+            return to_json(&response);
+        };
+        let obj = self.backend.objects.resolve(&object, "/object")?;
+        let mut projections = Vec::with_capacity(self.request.contacts.len());
+        for c in &mut self.request.contacts {
+            let given = Vec3::from(c.position);
+            let sp = obj.project(&given);
+            projections.push(serde_json::json!({
+                "position": finite3([sp.position.x, sp.position.y, sp.position.z]),
+                "normal": finite3([sp.normal.x, sp.normal.y, sp.normal.z]),
+                "distance": finite((sp.position - given).norm()),
+            }));
+            c.position = [sp.position.x, sp.position.y, sp.position.z];
+            c.normal = Some([sp.normal.x, sp.normal.y, sp.normal.z]);
         }
-        let response = crate::wire::evaluate::run_request(&self.request);
-        serde_json::to_vec(&response)
-            .map_err(|e| ApiError::Internal(format!("serialising a response: {e}")))
+        let mut response = crate::wire::evaluate::run_request(&self.request);
+        response.normals_source = "mesh".to_owned();
+        let mut value =
+            serde_json::to_value(&response).map_err(|e| ApiError::Internal(e.to_string()))?;
+        if let Some(map) = value.as_object_mut() {
+            map.insert("object".into(), serde_json::Value::String(obj.id.clone()));
+            map.insert("projections".into(), serde_json::Value::Array(projections));
+        }
+        to_json(&value)
     }
+}
+
+fn to_json<T: serde::Serialize>(value: &T) -> Result<Vec<u8>, ApiError> {
+    serde_json::to_vec(value)
+        .map_err(|e| ApiError::Internal(format!("serialising a response: {e}")))
 }
 
 /// Parses and validates an evaluate request.
@@ -81,31 +111,34 @@ pub struct SearchOutput {
     pub evaluated: u64,
 }
 
-/// Checks a search request against the service's limits before any work starts.
-pub fn search_check(backend: &Backend, body: &[u8]) -> Result<serde_json::Value, ApiError> {
-    let request: serde_json::Map<String, serde_json::Value> = parse_json(body)?;
-    if let Some(c) = request
-        .get("search")
-        .and_then(|s| s.get("candidates"))
-        .and_then(|c| c.as_u64())
-        && c > backend.limits.max_candidates as u64
-    {
-        return Err(WireError::too_large(
-            "/search/candidates",
-            format!(
-                "{c} candidates asked for; this service allows at most {}",
-                backend.limits.max_candidates
-            ),
-        )
-        .into());
-    }
-    Ok(serde_json::Value::Object(request))
-}
-
 /// Runs a search (CPU-heavy: call it through the CPU gate).
-pub fn search_run(backend: &Backend, request: serde_json::Value) -> Result<SearchOutput, ApiError> {
-    let _ = (backend, request);
-    Err(ApiError::Unimplemented("POST /v1/search (grasp search)"))
+pub fn search_run(backend: &Backend, body: &[u8]) -> Result<SearchOutput, ApiError> {
+    let limits = crate::wire::search::SearchLimits {
+        max_candidates: backend.limits.max_candidates,
+        ..Default::default()
+    };
+    // A store failure other than "no such object" is ours, not the client's: keep it
+    // aside so it is answered as what it is, not as a 404.
+    let failure = std::cell::RefCell::new(None);
+    let resolve = |id: &str| -> Result<Arc<PreparedObject>, WireError> {
+        backend.objects.resolve(id, "/object").map_err(|e| match e {
+            ApiError::Wire(w) => w,
+            other => {
+                let w = WireError::invalid("/object", other.to_string());
+                *failure.borrow_mut() = Some(other);
+                w
+            }
+        })
+    };
+    let result = crate::wire::search::run(body, &resolve, &limits);
+    if let Some(e) = failure.into_inner() {
+        return Err(e);
+    }
+    let response = result?;
+    Ok(SearchOutput {
+        evaluated: response.stats.evaluated,
+        body: to_json(&response)?,
+    })
 }
 
 // ---------------------------------------------------------------- objects
@@ -159,13 +192,12 @@ impl UploadUnits {
         }
     }
 
-    /// The query spelling.
-    pub fn as_str(self) -> &'static str {
+    fn units(self) -> Units {
         match self {
-            Self::M => "m",
-            Self::Cm => "cm",
-            Self::Mm => "mm",
-            Self::In => "in",
+            Self::M => Units::M,
+            Self::Cm => Units::Cm,
+            Self::Mm => Units::Mm,
+            Self::In => Units::In,
         }
     }
 }
@@ -184,64 +216,150 @@ pub struct Stored {
 
 /// The object store behind the object routes, plus the built-ins.
 pub struct Objects {
-    data_dir: Option<PathBuf>,
+    /// `None`: built-ins only (the CLI without `--data-dir`).
+    store: Option<ObjectStore>,
 }
 
 /// Prefix of built-in object ids.
 pub const BUILTIN_PREFIX: &str = "builtin:";
 
+/// Prepared objects kept in memory, bytes (LRU beyond it).
+const CACHE_BUDGET_BYTES: usize = 256 << 20;
+
 impl Objects {
     /// Opens (creating) the store under `data_dir`.
-    pub fn open(data_dir: Option<&Path>) -> Result<Self, ApiError> {
-        if let Some(dir) = data_dir {
-            std::fs::create_dir_all(dir).map_err(|e| {
-                ApiError::Internal(format!("cannot create data dir {}: {e}", dir.display()))
-            })?;
-        }
-        Ok(Objects {
-            data_dir: data_dir.map(Path::to_path_buf),
-        })
+    pub fn open(data_dir: Option<&Path>, limits: &Limits) -> Result<Self, ApiError> {
+        let store = match data_dir {
+            None => None,
+            Some(dir) => Some(ObjectStore::open(
+                dir,
+                object_limits(limits),
+                CACHE_BUDGET_BYTES,
+            )?),
+        };
+        Ok(Objects { store })
     }
 
-    fn builtin_summary(name: &str) -> ObjectSummary {
+    /// Prepares every built-in (they are built lazily; this takes their first-use
+    /// cost off the first requests).
+    pub fn warm_up(&self) {
+        for name in builtin::NAMES {
+            let _ = builtin::get(name);
+        }
+    }
+
+    /// The prepared object `id` (`builtin:NAME` or a stored id); a missing one is a
+    /// not-found error at `pointer`.
+    pub fn resolve(&self, id: &str, pointer: &str) -> Result<Arc<PreparedObject>, ApiError> {
+        let missing = || {
+            WireError::not_found(
+                pointer,
+                format!(
+                    "no object {id:?}; GET /v1/objects lists them (built-ins are builtin:NAME)"
+                ),
+            )
+        };
+        if id.starts_with(BUILTIN_PREFIX) {
+            return builtin::get(id).ok_or_else(|| missing().into());
+        }
+        match &self.store {
+            None => Err(missing().into()),
+            Some(store) => match store.get(id) {
+                Ok(obj) => Ok(obj),
+                Err(StoreError::NotFound(_)) => Err(missing().into()),
+                Err(e) => Err(e.into()),
+            },
+        }
+    }
+
+    fn builtin_summary(obj: &PreparedObject, name: &str) -> ObjectSummary {
         ObjectSummary {
             id: format!("{BUILTIN_PREFIX}{name}"),
             name: name.to_owned(),
             builtin: true,
-            triangles: None,
-            mass: None,
-            com: None,
+            format: "builtin".to_owned(),
+            triangles: Some(obj.triangle_count() as u64),
+            mass: obj.mass.and_then(finite),
+            com: obj.com.and_then(|c| finite3([c.x, c.y, c.z])),
+        }
+    }
+
+    fn stored_summary(meta: &ObjectMeta, obj: Option<&PreparedObject>) -> ObjectSummary {
+        ObjectSummary {
+            id: meta.id.clone(),
+            name: meta.name.clone(),
+            builtin: false,
+            format: meta.format.clone(),
+            triangles: Some(meta.triangle_count as u64),
+            mass: obj.and_then(|o| o.mass).or(meta.mass).and_then(finite),
+            com: obj
+                .and_then(|o| o.com.map(|c| [c.x, c.y, c.z]))
+                .or(meta.com)
+                .and_then(finite3),
         }
     }
 
     /// Every object: built-ins first, then uploads by id.
     pub fn list(&self) -> Result<Vec<ObjectSummary>, ApiError> {
-        Ok(crate::object::builtin::NAMES
+        let mut out: Vec<ObjectSummary> = builtin::NAMES
             .iter()
-            .map(|n| Self::builtin_summary(n))
-            .collect())
+            .filter_map(|n| builtin::get(n).map(|o| Self::builtin_summary(&o, n)))
+            .collect();
+        if let Some(store) = &self.store {
+            out.extend(store.list().iter().map(|m| Self::stored_summary(m, None)));
+        }
+        Ok(out)
     }
 
     /// Metadata and report of one object.
     pub fn get(&self, id: &str) -> Result<ObjectDetail, ApiError> {
-        match id.strip_prefix(BUILTIN_PREFIX) {
-            Some(name) if crate::object::builtin::NAMES.contains(&name) => Ok(ObjectDetail {
-                summary: Self::builtin_summary(name),
-                report: ObjectReport {
-                    units: "m".to_owned(),
-                    ..Default::default()
-                },
-            }),
-            _ => Err(ApiError::ObjectNotFound { id: id.to_owned() }),
+        let not_found = || ApiError::ObjectNotFound { id: id.to_owned() };
+        if let Some(name) = id.strip_prefix(BUILTIN_PREFIX) {
+            let obj = builtin::get(name).ok_or_else(not_found)?;
+            return Ok(ObjectDetail {
+                summary: Self::builtin_summary(&obj, name),
+                report: obj.report.clone(),
+            });
         }
+        let store = self.store.as_ref().ok_or_else(not_found)?;
+        let obj = match store.get(id) {
+            Ok(o) => o,
+            Err(StoreError::NotFound(_)) => return Err(not_found()),
+            Err(e) => return Err(e.into()),
+        };
+        let meta = store.meta(id).ok_or_else(not_found)?;
+        Ok(ObjectDetail {
+            summary: Self::stored_summary(&meta, Some(&obj)),
+            report: obj.report.clone(),
+        })
     }
 
     /// Deletes an upload; built-ins are read-only.
     pub fn delete(&self, id: &str) -> Result<(), ApiError> {
-        if id.starts_with(BUILTIN_PREFIX) && self.get(id).is_ok() {
-            return Err(ApiError::ReadOnly { id: id.to_owned() });
+        if let Some(name) = id.strip_prefix(BUILTIN_PREFIX) {
+            if builtin::NAMES.contains(&name) {
+                return Err(ApiError::ReadOnly { id: id.to_owned() });
+            }
+            return Err(ApiError::ObjectNotFound { id: id.to_owned() });
         }
-        Err(ApiError::ObjectNotFound { id: id.to_owned() })
+        match &self.store {
+            Some(store) if store.delete(id)? => Ok(()),
+            _ => Err(ApiError::ObjectNotFound { id: id.to_owned() }),
+        }
+    }
+
+    fn put(&self, upload: Upload) -> Result<Stored, ApiError> {
+        let store = self.store.as_ref().ok_or_else(|| {
+            ApiError::Internal("uploads need a data directory (--data-dir)".to_owned())
+        })?;
+        let put = store.put(&upload)?;
+        Ok(Stored {
+            created: put.created,
+            detail: ObjectDetail {
+                summary: Self::stored_summary(&put.meta, Some(&put.object)),
+                report: put.object.report.clone(),
+            },
+        })
     }
 
     /// Loads, validates and stores a mesh upload (CPU-heavy).
@@ -251,17 +369,26 @@ impl Objects {
         format: UploadFormat,
         units: UploadUnits,
         name: Option<&str>,
-        limits: &Limits,
+        _limits: &Limits,
     ) -> Result<Stored, ApiError> {
-        let _ = (
-            bytes,
-            format,
-            units,
-            name,
-            limits.max_triangles,
-            &self.data_dir,
-        );
-        Err(ApiError::Unimplemented("POST /v1/objects (object store)"))
+        let format = match format {
+            UploadFormat::Stl => MeshFormat::Stl,
+            UploadFormat::Obj => MeshFormat::Obj,
+            UploadFormat::Ply => MeshFormat::Ply,
+            UploadFormat::Urdf => {
+                return Err(ApiError::Internal("a URDF is not a single mesh".to_owned()));
+            }
+        };
+        self.put(Upload {
+            name: name.unwrap_or("upload").to_owned(),
+            source: Source::Mesh {
+                format,
+                bytes: bytes.to_vec(),
+            },
+            units: units.units(),
+            mass: None,
+            com: None,
+        })
     }
 
     /// Loads, validates and stores a URDF bundle (CPU-heavy). Part paths have been
@@ -271,16 +398,46 @@ impl Objects {
         parts: Vec<BundlePart>,
         units: UploadUnits,
         name: Option<&str>,
-        limits: &Limits,
+        _limits: &Limits,
     ) -> Result<Stored, ApiError> {
-        let _ = (parts, units, name, limits.max_triangles);
-        Err(ApiError::Unimplemented(
-            "POST /v1/objects?format=urdf (object store)",
-        ))
+        let urdf_path = parts
+            .iter()
+            .find(|p| p.path.to_ascii_lowercase().ends_with(".urdf"))
+            .map(|p| p.path.clone());
+        let default_name = urdf_path.clone().unwrap_or_else(|| "upload".to_owned());
+        let files: BTreeMap<String, Vec<u8>> =
+            parts.into_iter().map(|p| (p.path, p.bytes)).collect();
+        self.put(Upload {
+            name: name.map(str::to_owned).unwrap_or(default_name),
+            source: Source::Urdf { files, urdf_path },
+            units: units.units(),
+            mass: None,
+            com: None,
+        })
     }
 
-    /// `(uploads stored, bytes on disk)`.
+    /// `(uploads stored, bytes of their files)`.
     pub fn store_size(&self) -> (usize, u64) {
-        (0, 0)
+        match &self.store {
+            None => (0, 0),
+            Some(store) => {
+                let list = store.list();
+                let bytes = list
+                    .iter()
+                    .flat_map(|m| m.files.iter())
+                    .map(|f| f.len as u64)
+                    .sum();
+                (list.len(), bytes)
+            }
+        }
+    }
+}
+
+/// The object module's limits from the service's.
+fn object_limits(limits: &Limits) -> crate::object::Limits {
+    crate::object::Limits {
+        max_triangles: limits.max_triangles,
+        max_bytes: limits.upload_body_bytes,
+        ..Default::default()
     }
 }

@@ -7,6 +7,8 @@
 //! real cause in the response extensions, where the `observe` middleware logs it
 //! with the request id (the conversion itself has no side effects).
 
+use crate::object::store::StoreError;
+use crate::object::{LoadError, LoadErrorKind};
 use crate::wire::error::{WireError, WireErrorKind};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
@@ -23,6 +25,12 @@ pub enum ApiError {
     /// or asked for too much; the wire layer says which and where.
     #[error("{0}")]
     Wire(#[from] WireError),
+    /// An uploaded object could not be loaded (bad mesh, bad URDF, over a limit).
+    #[error("{0}")]
+    Load(#[from] LoadError),
+    /// A stored object failed its integrity check; it is never served.
+    #[error("{0}")]
+    Corrupted(String),
     /// A query parameter is missing or has a value outside the accepted set.
     #[error("query parameter {parameter}: {message}")]
     BadQuery { parameter: String, message: String },
@@ -65,9 +73,6 @@ pub enum ApiError {
     /// The service is starting or shutting down.
     #[error("service is not ready")]
     NotReady,
-    /// The operation exists in the contract but its backend is not built in.
-    #[error("{0} is not available in this build")]
-    Unimplemented(&'static str),
     /// A bug or an I/O failure on our side. The string is logged, never sent.
     #[error("internal error: {0}")]
     Internal(String),
@@ -86,6 +91,46 @@ pub struct Problem {
     /// The query parameter at fault, for query errors.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub parameter: Option<String>,
+    /// For object load errors: the stable failure code (`truncated`, `path_escape`...).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub code: Option<&'static str>,
+    /// For object load errors: the file inside the upload or bundle.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// For object load errors: where in the file (a line, a triangle, a link).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub location: Option<String>,
+    /// How to fix it, when known.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hint: Option<&'static str>,
+}
+
+/// Status, slug and title of an object load failure: over a limit is 413, every
+/// other unusable upload is 422 (it arrived intact; its content makes no sense).
+fn load_status(kind: LoadErrorKind) -> (StatusCode, &'static str, &'static str) {
+    use LoadErrorKind::*;
+    use StatusCode as S;
+    match kind {
+        TooLarge | TooManyTriangles => (S::PAYLOAD_TOO_LARGE, "too-large", "Object over a limit"),
+        Empty | UnsupportedFormat | Truncated | Syntax | NonFinite | BadIndex | AllDegenerate
+        | TooSmall | TooBig | BadUnits | Xml | NoLinks | NoGeometry | MissingFile | PathEscape
+        | BadMass | BadInertia | BadCom | MovingJoint | Disconnected => (
+            S::UNPROCESSABLE_ENTITY,
+            "unusable-object",
+            "Object cannot be used",
+        ),
+    }
+}
+
+impl From<StoreError> for ApiError {
+    fn from(e: StoreError) -> Self {
+        match e {
+            StoreError::Load(l) => ApiError::Load(l),
+            StoreError::NotFound(id) => ApiError::ObjectNotFound { id },
+            c @ StoreError::Corrupted { .. } => ApiError::Corrupted(c.to_string()),
+            io @ StoreError::Io { .. } => ApiError::Internal(io.to_string()),
+        }
+    }
 }
 
 /// Internal cause of a 5xx, left in the response extensions for the logger.
@@ -107,6 +152,12 @@ impl ApiError {
                 WireErrorKind::NotFound => (S::NOT_FOUND, "not-found", "Unknown object"),
                 WireErrorKind::TooLarge => (S::PAYLOAD_TOO_LARGE, "too-large", "Over a limit"),
             },
+            ApiError::Load(e) => load_status(e.kind),
+            ApiError::Corrupted(_) => (
+                S::INTERNAL_SERVER_ERROR,
+                "corrupted",
+                "Stored object is corrupted",
+            ),
             ApiError::BadQuery { .. } => (S::BAD_REQUEST, "bad-query", "Bad query parameter"),
             ApiError::UnsupportedMediaType { .. } => (
                 S::UNSUPPORTED_MEDIA_TYPE,
@@ -130,7 +181,6 @@ impl ApiError {
             ApiError::Overloaded { .. } => (S::SERVICE_UNAVAILABLE, "overloaded", "Overloaded"),
             ApiError::Timeout { .. } => (S::SERVICE_UNAVAILABLE, "timeout", "Request timed out"),
             ApiError::NotReady => (S::SERVICE_UNAVAILABLE, "not-ready", "Not ready"),
-            ApiError::Unimplemented(_) => (S::NOT_IMPLEMENTED, "unimplemented", "Not implemented"),
             ApiError::Internal(_) => (S::INTERNAL_SERVER_ERROR, "internal", "Internal error"),
         }
     }
@@ -138,8 +188,18 @@ impl ApiError {
     /// The problem document this error answers with.
     pub fn problem(&self) -> Problem {
         let (status, slug, title) = self.classify();
+        let mut extra = (None, None, None, None);
         let (detail, pointer, parameter) = match self {
             ApiError::Wire(e) => (e.message.clone(), e.pointer.clone(), None),
+            ApiError::Load(e) => {
+                extra = (
+                    Some(e.kind.code()),
+                    e.path.clone(),
+                    e.location.clone(),
+                    Some(e.hint()),
+                );
+                (e.to_string(), String::new(), None)
+            }
             ApiError::BadQuery { parameter, message } => {
                 (message.clone(), String::new(), Some(parameter.clone()))
             }
@@ -160,6 +220,10 @@ impl ApiError {
             detail,
             pointer,
             parameter,
+            code: extra.0,
+            file: extra.1,
+            location: extra.2,
+            hint: extra.3,
         }
     }
 
@@ -191,8 +255,11 @@ impl IntoResponse for ApiError {
         if matches!(self, ApiError::Unauthorized) {
             headers.insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));
         }
-        if let ApiError::Internal(cause) = self {
-            resp.extensions_mut().insert(InternalCause(cause));
+        match self {
+            ApiError::Internal(cause) | ApiError::Corrupted(cause) => {
+                resp.extensions_mut().insert(InternalCause(cause));
+            }
+            _ => {}
         }
         resp
     }

@@ -177,6 +177,10 @@ pub async fn serve_on(
         let _ = tx.send(());
     };
     state.set_ready(true);
+    // Built-ins are prepared on first use; do it now, off the runtime, so the first
+    // requests do not pay for it.
+    let backend = state.backend.clone();
+    tokio::task::spawn_blocking(move || backend.objects.warm_up());
     let server = axum::serve(listener, app(state)).with_graceful_shutdown(signal);
     let server = std::pin::pin!(server.into_future());
     // After the signal, in-flight requests get `grace`; then the process stops anyway.

@@ -3,6 +3,7 @@
 //! HTTP layer's own, kept apart from the handlers as in qdrant's `rest/models.rs`.
 //! Every float goes through [`finite`], so no NaN or infinity reaches JSON.
 
+use crate::object::ValidationReport;
 use serde::Serialize;
 
 /// Replaces a non-finite float by `None` (JSON `null`).
@@ -23,6 +24,8 @@ pub struct ObjectSummary {
     pub name: String,
     /// Built-ins are always there and cannot be deleted.
     pub builtin: bool,
+    /// `builtin`, `stl`, `obj`, `ply` or `urdf`.
+    pub format: String,
     pub triangles: Option<u64>,
     /// kg, when known.
     pub mass: Option<f64>,
@@ -36,52 +39,17 @@ pub struct ObjectList {
     pub objects: Vec<ObjectSummary>,
 }
 
-/// Axis-aligned bounding box, metres.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct Aabb {
-    pub min: [f64; 3],
-    pub max: [f64; 3],
-}
-
-/// The validation report of a loaded object.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct ObjectReport {
-    pub triangles: u64,
-    pub vertices: u64,
-    pub bbox: Option<Aabb>,
-    /// m².
-    pub area: Option<f64>,
-    /// m³, only for closed meshes.
-    pub volume: Option<f64>,
-    /// Centre of mass (URDF inertial data, else uniform density when closed), metres.
-    pub com: Option<[f64; 3]>,
-    pub mass: Option<f64>,
-    pub watertight: bool,
-    pub non_manifold_edges: u64,
-    pub degenerate_removed: u64,
-    pub duplicates_merged: u64,
-    /// The mesh was inside out and has been flipped.
-    pub flipped: bool,
-    /// The units the upload was declared in.
-    pub units: String,
-    pub warnings: Vec<String>,
-}
-
 /// `GET /v1/objects/{id}` answer.
 #[derive(Clone, Debug, Serialize)]
 pub struct ObjectDetail {
     #[serde(flatten)]
     pub summary: ObjectSummary,
-    pub report: ObjectReport,
+    pub report: ValidationReport,
 }
 
-/// `POST /v1/objects` answer (201 when new, 200 when already stored).
-#[derive(Clone, Debug, Serialize)]
-pub struct UploadResponse {
-    pub id: String,
-    pub name: String,
-    pub report: ObjectReport,
-}
+/// `POST /v1/objects` answer (201 when new, 200 when already stored): the same
+/// document as `GET /v1/objects/{id}`.
+pub type UploadResponse = ObjectDetail;
 
 /// `DELETE /v1/objects/{id}` answer.
 #[derive(Clone, Debug, Serialize)]

@@ -147,11 +147,7 @@ pub async fn objects_create(
             })
             .await??
     };
-    let body = UploadResponse {
-        id: stored.detail.summary.id.clone(),
-        name: stored.detail.summary.name.clone(),
-        report: stored.detail.report,
-    };
+    let body: UploadResponse = stored.detail;
     let status = if stored.created {
         StatusCode::CREATED
     } else {
@@ -161,7 +157,7 @@ pub async fn objects_create(
         status,
         serde_json::to_vec(&body).map_err(|e| ApiError::Internal(e.to_string()))?,
     );
-    if let Ok(loc) = HeaderValue::from_str(&format!("/v1/objects/{}", body.id)) {
+    if let Ok(loc) = HeaderValue::from_str(&format!("/v1/objects/{}", body.summary.id)) {
         resp.headers_mut().insert(header::LOCATION, loc);
     }
     Ok(resp)

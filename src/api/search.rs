@@ -8,17 +8,16 @@ use super::state::AppState;
 use axum::extract::State;
 use axum::response::Response;
 
-/// `POST /v1/search`. Limits are checked before a CPU slot is taken; the search
-/// itself always runs through the CPU gate.
+/// `POST /v1/search`. Parsing, validation against the object and the search itself
+/// run through the CPU gate (resolving a stored object may rebuild it from disk).
 pub async fn search_run(
     State(state): State<AppState>,
     JsonBody(body): JsonBody,
 ) -> Result<Response, ApiError> {
-    let request = domain::search_check(&state.backend, &body)?;
     let backend = state.backend.clone();
     let out = state
         .cpu
-        .run(move || domain::search_run(&backend, request))
+        .run(move || domain::search_run(&backend, &body))
         .await??;
     state.metrics.add_candidates(out.evaluated);
     Ok(json_bytes(axum::http::StatusCode::OK, out.body))

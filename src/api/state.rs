@@ -17,6 +17,9 @@ pub struct AppState {
     pub metrics: Arc<Metrics>,
     pub cpu: CpuGate,
     ready: Arc<AtomicBool>,
+    /// The scratch data directory used when the config names none, removed with the
+    /// last clone of the state.
+    _scratch: Option<Arc<ScratchDir>>,
     /// SHA-256 of the bearer token: comparing fixed-length digests in constant time
     /// does not leak the token's length either.
     token_digest: Option<Arc<[u8; 32]>>,
@@ -26,7 +29,15 @@ impl AppState {
     /// Opens the object store and builds the state; not ready until
     /// [`AppState::set_ready`].
     pub fn new(config: Config) -> Result<AppState, ApiError> {
-        let backend = Backend::open(config.data_dir.as_deref(), config.limits.clone())?;
+        let scratch = match &config.data_dir {
+            Some(_) => None,
+            None => Some(Arc::new(ScratchDir::new()?)),
+        };
+        let dir = config
+            .data_dir
+            .as_deref()
+            .or(scratch.as_deref().map(|s| s.0.as_path()));
+        let backend = Backend::open(dir, config.limits.clone())?;
         let metrics = Arc::new(Metrics::default());
         let l = &config.limits;
         let cpu = CpuGate::new(l.cpu_jobs, l.cpu_queue, l.queue_wait, metrics.clone());
@@ -41,6 +52,7 @@ impl AppState {
             metrics,
             cpu,
             ready: Arc::new(AtomicBool::new(false)),
+            _scratch: scratch,
             token_digest,
         })
     }
@@ -72,4 +84,30 @@ impl AppState {
 
 fn digest(bytes: &[u8]) -> [u8; 32] {
     Sha256::digest(bytes).into()
+}
+
+/// A data directory of its own under the system temp dir (tests, `Config::default`).
+struct ScratchDir(std::path::PathBuf);
+
+impl ScratchDir {
+    fn new() -> Result<ScratchDir, ApiError> {
+        static SEQ: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.subsec_nanos());
+        let dir = std::env::temp_dir().join(format!(
+            "graspd-{}-{nanos}-{}",
+            std::process::id(),
+            SEQ.fetch_add(1, Ordering::Relaxed)
+        ));
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| ApiError::Internal(format!("cannot create {}: {e}", dir.display())))?;
+        Ok(ScratchDir(dir))
+    }
+}
+
+impl Drop for ScratchDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
 }
