@@ -251,7 +251,9 @@ fn healthz_answers_while_the_cpu_gate_is_full_and_excess_work_is_refused() {
     let mut config = Config::default();
     config.limits.cpu_jobs = 2;
     config.limits.cpu_queue = 1;
-    config.limits.queue_wait = Duration::from_millis(100);
+    // Long enough that the waiter is surely still queued when the fourth arrives,
+    // however slow the machine.
+    config.limits.queue_wait = Duration::from_secs(2);
     let s = TestServer::start(config);
     let gate = s.state.cpu.clone();
     let rt = tokio::runtime::Builder::new_multi_thread()
@@ -406,8 +408,11 @@ fn shutdown_finishes_in_flight_requests_and_refuses_new_ones() {
     conn.write_all(&body[..4]).unwrap();
     std::thread::sleep(Duration::from_millis(100));
     s.signal_shutdown();
-    // Readiness drops as soon as shutdown begins (new connections may already be refused).
-    std::thread::sleep(Duration::from_millis(100));
+    // Readiness drops as soon as shutdown begins.
+    let t = std::time::Instant::now();
+    while s.state.is_ready() && t.elapsed() < Duration::from_secs(10) {
+        std::thread::sleep(Duration::from_millis(10));
+    }
     assert!(!s.state.is_ready());
     conn.write_all(&body[4..]).unwrap();
     let r = read_response(&mut conn);
