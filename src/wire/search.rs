@@ -5,6 +5,7 @@
 //! The response's `wrench` is what the fingers together must supply: `−m g` at the
 //! centre of mass plus the task wrench, its moment taken about the object's origin.
 
+use super::check::{finite, finite_vec3, positive};
 use super::error::{WireError, parse_json};
 use crate::force::{Real, Vec3};
 use crate::object::PreparedObject;
@@ -107,8 +108,10 @@ pub struct HandSpec {
     #[serde(default = "default_mu")]
     pub mu: Real,
     /// Forces are built for `mu / safety`; default 1.5 (see [`DEFAULT_SAFETY`]).
-    #[serde(default = "default_safety")]
-    pub safety: Real,
+    pub safety: Option<Real>,
+    /// The friction coefficient the forces are built for, instead of `safety`
+    /// (`safety = mu / design_mu`).
+    pub design_mu: Option<Real>,
     pub max_finger_force: Option<Real>,
     #[serde(default)]
     pub min_spacing: Real,
@@ -130,9 +133,6 @@ fn default_mu() -> Real {
 /// perfectly symmetric ones slips. 1.5 tolerates about 10° of misalignment at mu 0.5.
 pub const DEFAULT_SAFETY: Real = 1.5;
 
-fn default_safety() -> Real {
-    DEFAULT_SAFETY
-}
 fn one() -> Real {
     1.0
 }
@@ -142,7 +142,8 @@ impl Default for HandSpec {
         HandSpec {
             fingers: default_fingers(),
             mu: default_mu(),
-            safety: DEFAULT_SAFETY,
+            safety: None,
+            design_mu: None,
             max_finger_force: None,
             min_spacing: 0.0,
             max_span: None,
@@ -235,32 +236,6 @@ pub fn parse_request(bytes: &[u8]) -> Result<SearchRequest, WireError> {
     parse_json(bytes)
 }
 
-fn finite(pointer: &str, v: Real) -> Result<Real, WireError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(WireError::invalid(pointer, "must be a finite number"))
-    }
-}
-
-fn vec3(pointer: &str, v: &[Real; 3]) -> Result<Vec3, WireError> {
-    for (i, x) in v.iter().enumerate() {
-        finite(&format!("{pointer}/{i}"), *x)?;
-    }
-    Ok(Vec3::new(v[0], v[1], v[2]))
-}
-
-fn positive(pointer: &str, v: Real) -> Result<Real, WireError> {
-    if finite(pointer, v)? > 0.0 {
-        Ok(v)
-    } else {
-        Err(WireError::invalid(
-            pointer,
-            format!("must be greater than 0, got {v}"),
-        ))
-    }
-}
-
 /// The engine's inputs for one request on one object.
 #[derive(Clone, Debug)]
 pub struct Prepared {
@@ -285,10 +260,10 @@ impl SearchRequest {
 
     fn task_load(&self, object: &PreparedObject) -> Result<TaskLoad, WireError> {
         let l = &self.load;
-        let gravity = vec3("/load/gravity", &l.gravity)?;
-        let force = vec3("/load/force", &l.force)?;
-        let point = vec3("/load/point", &l.point)?;
-        let couple = vec3("/load/couple", &l.couple)?;
+        let gravity = finite_vec3("/load/gravity", &l.gravity)?;
+        let force = finite_vec3("/load/force", &l.force)?;
+        let point = finite_vec3("/load/point", &l.point)?;
+        let couple = finite_vec3("/load/couple", &l.couple)?;
         let (mass, com) = if gravity == Vec3::zeros() {
             (0.0, Vec3::zeros())
         } else {
@@ -303,7 +278,7 @@ impl SearchRequest {
                 })?,
             };
             let com = match &l.com {
-                Some(c) => vec3("/load/com", c)?,
+                Some(c) => finite_vec3("/load/com", c)?,
                 None => object.com.ok_or_else(|| {
                     WireError::invalid(
                         "/load/com",
@@ -357,7 +332,17 @@ impl SearchRequest {
             Fingers::Range { min, max } => range(min, max)?,
         };
         let mu = positive("/hand/mu", h.mu)?;
-        let safety = positive("/hand/safety", h.safety)?;
+        let safety = match (h.safety, h.design_mu) {
+            (Some(_), Some(_)) => {
+                return Err(WireError::invalid(
+                    "/hand/design_mu",
+                    "give hand.safety or hand.design_mu, not both (safety = mu / design_mu)",
+                ));
+            }
+            (Some(s), None) => positive("/hand/safety", s)?,
+            (None, Some(d)) => mu / positive("/hand/design_mu", d)?,
+            (None, None) => DEFAULT_SAFETY,
+        };
         let max_finger_force = h
             .max_finger_force
             .map(|f| positive("/hand/max_finger_force", f))
@@ -375,8 +360,8 @@ impl SearchRequest {
             .transpose()?;
         let mut keep_out = Vec::with_capacity(h.keep_out.len());
         for (i, k) in h.keep_out.iter().enumerate() {
-            let point = vec3(&format!("/hand/keep_out/{i}/point"), &k.point)?;
-            let normal = vec3(&format!("/hand/keep_out/{i}/normal"), &k.normal)?;
+            let point = finite_vec3(&format!("/hand/keep_out/{i}/point"), &k.point)?;
+            let normal = finite_vec3(&format!("/hand/keep_out/{i}/normal"), &k.normal)?;
             let len = normal.norm();
             if len == 0.0 {
                 return Err(WireError::invalid(
