@@ -490,7 +490,8 @@ components:
                     min: { type: integer, minimum: 2, maximum: 10 }
                     max: { type: integer, minimum: 2, maximum: 10 }
             mu: { type: number, exclusiveMinimum: 0 }
-            safety: { type: number, exclusiveMinimum: 0 }
+            safety: { type: number, exclusiveMinimum: 0, description: The forces are built for mu / safety (default 1). }
+            design_mu: { type: number, exclusiveMinimum: 0, description: 'Alternative to safety: the friction the forces are built for (at most mu).' }
             max_finger_force: { type: number, exclusiveMinimum: 0 }
             min_spacing: { type: number, minimum: 0 }
             max_span: { type: number, exclusiveMinimum: 0 }
