@@ -1,0 +1,685 @@
+openapi: 3.1.0
+info:
+  title: graspd
+  version: 0.1.0
+  summary: Grasp evaluation for multifingered grippers (Kumar & Waldron force distribution).
+  description: |
+    Every request and response body is JSON unless stated. Every error is an RFC 9457
+    `application/problem+json` document (`Problem`) whose `pointer` is the RFC 6901 JSON
+    pointer of the offending field (`""` for the whole request). Units are SI: metres,
+    newtons, newton-metres, kilograms. No number in a response is NaN or infinite: an
+    undefined value is `null`.
+
+    When the service is started with a token (`GRASPD_TOKEN`), every route except
+    `/healthz` and `/readyz` needs `Authorization: Bearer <token>`.
+  license:
+    name: MIT OR Apache-2.0
+servers:
+  - url: http://127.0.0.1:8080
+security:
+  - {}
+  - bearer: []
+paths:
+  /v1/evaluate:
+    post:
+      operationId: evaluate
+      summary: Compute every finger's force for one contact set and load.
+      description: |
+        Kumar & Waldron's sub-optimal force distribution: equilibrating forces (step A,
+        Method I or II) plus interaction forces (step B) that make every finger hold by
+        friction at its design mu (`mu / safety`). With `object`, the given contact
+        positions are projected onto that object's surface and its true normals are used.
+        With `optimal: true`, the paper's LP and the SOCP over true friction cones are
+        solved too.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/EvaluateRequest' }
+      responses:
+        '200':
+          description: The force distribution (its `status` says whether it is usable).
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/EvaluateResponse' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '413': { $ref: '#/components/responses/TooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Unprocessable' }
+        '429': { $ref: '#/components/responses/TooManyRequests' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /v1/search:
+    post:
+      operationId: search
+      summary: Find ranked grasps (contact sets and forces) on an object under a load.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/SearchRequest' }
+      responses:
+        '200':
+          description: Ranked grasps with their scores, and statistics of the search.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SearchResponse' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '413': { $ref: '#/components/responses/TooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Unprocessable' }
+        '429': { $ref: '#/components/responses/TooManyRequests' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /v1/objects:
+    post:
+      operationId: objects_create
+      summary: Upload a mesh (raw body) or a URDF bundle (multipart).
+      description: |
+        `format=stl|obj|ply`: the request body is the raw mesh file
+        (`Content-Type: application/octet-stream`, `model/*` or `text/plain`).
+        `format=urdf`: `multipart/form-data`, one part per file of the bundle, each part's
+        *name* its path inside the bundle (`robot.urdf`, `meshes/nut.stl`); exactly one part
+        ends in `.urdf`. Part names that are absolute or contain `..`, `.`, empty
+        components, backslashes, colons or control characters are refused (422).
+        Objects are content-addressed: uploading the same object again answers 200 with the
+        same id.
+      parameters:
+        - name: format
+          in: query
+          required: true
+          schema: { type: string, enum: [stl, obj, ply, urdf] }
+        - name: units
+          in: query
+          required: false
+          schema: { type: string, enum: [m, cm, mm, in], default: m }
+        - name: name
+          in: query
+          required: false
+          schema: { type: string, minLength: 1, maxLength: 200 }
+      requestBody:
+        required: true
+        content:
+          application/octet-stream:
+            schema: { type: string, contentMediaType: application/octet-stream }
+          multipart/form-data:
+            schema:
+              type: object
+              additionalProperties: { type: string, contentMediaType: application/octet-stream }
+      responses:
+        '200':
+          description: This object was stored before; its id and report.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/UploadResponse' }
+        '201':
+          description: Stored; `Location` names the new object.
+          headers:
+            Location:
+              schema: { type: string }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/UploadResponse' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/TooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Unprocessable' }
+        '429': { $ref: '#/components/responses/TooManyRequests' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+    get:
+      operationId: objects_index
+      summary: List every object, built-ins (`builtin:NAME`) first.
+      responses:
+        '200':
+          description: The objects.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/ObjectList' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /v1/objects/{id}:
+    parameters:
+      - name: id
+        in: path
+        required: true
+        description: '`builtin:NAME` or the id an upload answered.'
+        schema: { type: string }
+    get:
+      operationId: objects_show
+      summary: Metadata and validation report of one object.
+      responses:
+        '200':
+          description: The object.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/ObjectDetail' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+    delete:
+      operationId: objects_delete
+      summary: Delete an uploaded object (built-ins cannot be deleted).
+      responses:
+        '200':
+          description: Deleted.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Deleted' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '403': { $ref: '#/components/responses/Forbidden' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /healthz:
+    get:
+      operationId: health_show
+      summary: Liveness. Never needs the token; answers while searches run.
+      security: []
+      responses:
+        '200':
+          description: The process is alive.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Health' }
+  /readyz:
+    get:
+      operationId: ready_show
+      summary: Readiness. 503 while starting and once shutdown has begun.
+      security: []
+      responses:
+        '200':
+          description: Ready to serve.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Health' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /metrics:
+    get:
+      operationId: metrics_show
+      summary: Prometheus metrics (text exposition format 0.0.4).
+      description: |
+        `graspd_http_requests_total{route,method,status}`,
+        `graspd_http_request_duration_seconds{route,method}` (histogram),
+        `graspd_candidates_evaluated_total`, `graspd_objects_stored`,
+        `graspd_object_store_bytes`, `graspd_cpu_jobs_running`, `graspd_cpu_jobs_waiting`,
+        `graspd_cpu_rejected_busy_total`, `graspd_cpu_rejected_overloaded_total`,
+        `graspd_request_timeouts_total`, `graspd_uptime_seconds`.
+      responses:
+        '200':
+          description: The metrics.
+          content:
+            text/plain:
+              schema: { type: string }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+  /openapi.yaml:
+    get:
+      operationId: openapi_show
+      summary: This document.
+      responses:
+        '200':
+          description: The OpenAPI document.
+          content:
+            application/yaml:
+              schema: { type: string }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+  responses:
+    BadRequest:
+      description: Malformed JSON, a wrong type, a missing field, or a bad query parameter.
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    Unauthorized:
+      description: A token is configured and the request has none or a wrong one.
+      headers:
+        WWW-Authenticate:
+          schema: { type: string, const: Bearer }
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    Forbidden:
+      description: The object is a built-in and cannot be deleted.
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    NotFound:
+      description: Unknown object id (or no such route).
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    MethodNotAllowed:
+      description: The path exists, not with this method.
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    TooLarge:
+      description: The body is over the size limit, or the request asks for more than a limit allows (candidates, triangles).
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    UnsupportedMediaType:
+      description: The body's Content-Type is not one the route accepts.
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    Unprocessable:
+      description: Well-formed JSON (or a well-formed upload) whose values make no sense, e.g. mu <= 0, one contact, a path-traversal part name, a mesh with no usable triangle.
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    TooManyRequests:
+      description: Every CPU slot is busy and the wait queue is full.
+      headers:
+        Retry-After:
+          schema: { type: integer }
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    Unavailable:
+      description: No CPU slot freed within the queue wait, the request ran past the request timeout, or the service is not ready.
+      headers:
+        Retry-After:
+          schema: { type: integer }
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    Internal:
+      description: A bug or an I/O failure on the service's side, logged with the request's x-request-id.
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+  schemas:
+    Vec3:
+      type: array
+      items: { type: number }
+      minItems: 3
+      maxItems: 3
+    NullableVec3:
+      oneOf:
+        - { $ref: '#/components/schemas/Vec3' }
+        - { type: 'null' }
+    NullableNumber:
+      type: [number, 'null']
+    Problem:
+      type: object
+      description: RFC 9457 problem details, plus the JSON pointer of the offending field.
+      required: [type, title, status, detail, pointer]
+      properties:
+        type:
+          type: string
+          description: '`urn:graspd:problem:<slug>`, one per kind of error.'
+          pattern: '^urn:graspd:problem:[a-z-]+$'
+        title: { type: string }
+        status: { type: integer, minimum: 400, maximum: 599 }
+        detail: { type: string, minLength: 1 }
+        pointer:
+          type: string
+          description: RFC 6901 pointer of the offending field; "" for the whole request.
+        parameter:
+          type: string
+          description: The query parameter at fault, for query errors.
+        code:
+          type: string
+          description: For object load errors, the stable failure code (truncated, path_escape, too_many_triangles...).
+        file:
+          type: string
+          description: For object load errors, the file inside the upload or bundle.
+        location:
+          type: string
+          description: For object load errors, where in the file (a line, a triangle, a link).
+        hint:
+          type: string
+          description: How to fix it.
+    Health:
+      type: object
+      required: [status, version]
+      properties:
+        status: { type: string, enum: [ok, ready] }
+        version: { type: string }
+    Contact:
+      type: object
+      required: [position, mu]
+      properties:
+        position: { $ref: '#/components/schemas/Vec3' }
+        normal:
+          $ref: '#/components/schemas/Vec3'
+          description: True outward unit surface normal, when the geometry is known.
+        mu: { type: number, exclusiveMinimum: 0, description: Real friction coefficient. }
+    Load:
+      type: object
+      description: The wrench the fingers together must supply, a force at a point plus a free couple.
+      properties:
+        force: { $ref: '#/components/schemas/Vec3' }
+        point: { $ref: '#/components/schemas/Vec3' }
+        couple: { $ref: '#/components/schemas/Vec3' }
+    EvaluateRequest:
+      type: object
+      required: [contacts, load]
+      properties:
+        contacts:
+          type: array
+          minItems: 2
+          maxItems: 16
+          items: { $ref: '#/components/schemas/Contact' }
+        load: { $ref: '#/components/schemas/Load' }
+        method: { type: string, enum: ['I', 'II'], default: 'I' }
+        interaction: { type: string, enum: [combinatorial, paper, radial], default: combinatorial }
+        safety: { type: number, exclusiveMinimum: 0, default: 1, description: The forces are built for mu / safety. }
+        optimal: { type: boolean, default: false }
+        object:
+          type: string
+          description: Project the contacts onto this object (`builtin:NAME` or a stored id) and use its true normals.
+    WrenchAxis:
+      type: object
+      required: [direction, point, force, moment, pitch]
+      properties:
+        direction: { $ref: '#/components/schemas/Vec3' }
+        point: { $ref: '#/components/schemas/Vec3' }
+        force: { type: number }
+        moment: { type: number }
+        pitch: { type: number }
+    Finger:
+      type: object
+      required: [force, equilibrating_force, interaction_force, interaction_magnitude, lower_bound,
+                 tan_phi_predicted, tan_phi_actual, normal_force, slips]
+      properties:
+        force: { $ref: '#/components/schemas/Vec3' }
+        equilibrating_force: { $ref: '#/components/schemas/Vec3' }
+        interaction_force: { $ref: '#/components/schemas/Vec3' }
+        interaction_magnitude: { type: number }
+        lower_bound: { type: number }
+        tan_phi_predicted: { $ref: '#/components/schemas/NullableNumber' }
+        tan_phi_actual: { $ref: '#/components/schemas/NullableNumber' }
+        normal_force: { type: number }
+        slips: { type: [boolean, 'null'] }
+        mu: { type: number, description: The contact's real friction coefficient. }
+        design_mu: { type: number, description: 'mu / safety: the friction the forces were built for.' }
+        friction_note: { type: [string, 'null'], description: Why a tan phi is null, when one is. }
+    Optimal:
+      type: object
+      required: [lp_max_interaction, socp_max_finger_force, socp_sum_normal, socp_status]
+      properties:
+        lp_max_interaction: { $ref: '#/components/schemas/NullableNumber' }
+        socp_max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
+        socp_sum_normal: { $ref: '#/components/schemas/NullableNumber' }
+        socp_status: { type: string }
+        lp_status: { type: string }
+        finger_force_ratio: { $ref: '#/components/schemas/NullableNumber' }
+        interaction_ratio: { $ref: '#/components/schemas/NullableNumber' }
+        normals_source: { type: string, enum: ['true', postulated, mixed] }
+        socp_forces:
+          oneOf:
+            - { type: array, items: { $ref: '#/components/schemas/Vec3' } }
+            - { type: 'null' }
+    EvaluateResponse:
+      type: object
+      required: [status, reason, fingers, max_finger_force, max_interaction, residual]
+      properties:
+        status: { type: string, enum: [ok, infeasible, ill_posed, interaction_failed] }
+        reason: { type: [string, 'null'] }
+        wrench_axis:
+          oneOf:
+            - { $ref: '#/components/schemas/WrenchAxis' }
+            - { type: 'null' }
+        fingers:
+          type: array
+          items: { $ref: '#/components/schemas/Finger' }
+        max_finger_force: { type: number }
+        max_interaction: { type: number }
+        residual:
+          type: object
+          required: [force, moment]
+          properties:
+            force: { type: number }
+            moment: { type: number }
+        optimal:
+          oneOf:
+            - { $ref: '#/components/schemas/Optimal' }
+            - { type: 'null' }
+        method: { type: string, enum: ['I', 'II'] }
+        interaction: { type: string, enum: [combinatorial, paper, radial] }
+        safety: { $ref: '#/components/schemas/NullableNumber' }
+        interaction_rank: { type: integer, minimum: 0, description: 'k = rank E of eq (16); n - k interaction degrees of freedom.' }
+        normals_source: { type: string, enum: [request, postulated, mixed, mesh] }
+        object: { type: string, description: The object the contacts were projected onto (requests with `object`). }
+        projections:
+          type: array
+          description: Where each given contact landed on the object's surface, with the true normal there (requests with `object`).
+          items:
+            type: object
+            required: [position, normal, distance]
+            properties:
+              position: { $ref: '#/components/schemas/NullableVec3' }
+              normal: { $ref: '#/components/schemas/NullableVec3' }
+              distance: { $ref: '#/components/schemas/NullableNumber' }
+    SearchRequest:
+      type: object
+      required: [object]
+      properties:
+        object: { type: string, description: '`builtin:NAME` or a stored id.' }
+        load:
+          type: object
+          properties:
+            gravity: { $ref: '#/components/schemas/Vec3' }
+            mass: { type: number, exclusiveMinimum: 0, description: Overrides the object's mass, kg. }
+            com: { $ref: '#/components/schemas/Vec3' }
+            force: { $ref: '#/components/schemas/Vec3' }
+            point: { $ref: '#/components/schemas/Vec3' }
+            couple: { $ref: '#/components/schemas/Vec3' }
+        hand:
+          type: object
+          properties:
+            fingers:
+              oneOf:
+                - { type: integer, minimum: 2, maximum: 10 }
+                - type: object
+                  required: [min, max]
+                  properties:
+                    min: { type: integer, minimum: 2, maximum: 10 }
+                    max: { type: integer, minimum: 2, maximum: 10 }
+            mu: { type: number, exclusiveMinimum: 0 }
+            safety: { type: number, exclusiveMinimum: 0, description: The forces are built for mu / safety (default 1). }
+            design_mu: { type: number, exclusiveMinimum: 0, description: 'Alternative to safety: the friction the forces are built for (at most mu).' }
+            max_finger_force: { type: number, exclusiveMinimum: 0 }
+            min_spacing: { type: number, minimum: 0 }
+            max_span: { type: number, exclusiveMinimum: 0 }
+            keep_out:
+              type: array
+              items:
+                type: object
+                required: [point, normal]
+                properties:
+                  point: { $ref: '#/components/schemas/Vec3' }
+                  normal: { $ref: '#/components/schemas/Vec3' }
+        search:
+          type: object
+          properties:
+            candidates: { type: integer, minimum: 1, description: At most the service's --max-candidates. }
+            seed: { type: integer, minimum: 0 }
+            top_k: { type: integer, minimum: 1 }
+            strategy: { type: string, enum: [mixed, uniform, antipodal, axis] }
+            weights:
+              type: object
+              description: Weights of the combined score (each >= 0, default 1).
+              properties:
+                friction: { type: number, minimum: 0 }
+                symmetry: { type: number, minimum: 0 }
+                force: { type: number, minimum: 0 }
+                alignment: { type: number, minimum: 0 }
+            diversity: { type: number, minimum: 0, description: 'Near-duplicate distance, m (default 10% of the bounding radius).' }
+            refine: { type: boolean, default: true }
+            optimal: { type: boolean, default: true, description: Solve the SOCP optimum for the returned grasps. }
+    GraspContact:
+      type: object
+      required: [position, normal, force, tan_phi_actual, margin]
+      properties:
+        position: { $ref: '#/components/schemas/Vec3' }
+        normal: { $ref: '#/components/schemas/Vec3' }
+        force: { $ref: '#/components/schemas/Vec3' }
+        optimal_force: { $ref: '#/components/schemas/NullableVec3' }
+        tan_phi_actual: { type: number }
+        tan_phi_predicted: { $ref: '#/components/schemas/NullableNumber' }
+        margin: { type: number, description: Real mu minus the actual tan phi. }
+        normal_force: { type: number }
+    Scores:
+      type: object
+      required: [friction_margin, axis_offset, force_ratio, normal_misalignment_deg]
+      properties:
+        friction_margin: { type: number, description: Real mu minus actual tan phi at the worst finger. }
+        axis_offset: { type: number, description: Distance of the contact centroid from the wrench axis / grasp radius. }
+        axis_distance: { type: number, description: That distance in metres. }
+        force_ratio: { type: number, description: Largest finger force / load force. }
+        normal_misalignment_deg: { type: number, description: Largest angle between postulated and true normals. }
+        socp_max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
+        socp_sum_normal: { $ref: '#/components/schemas/NullableNumber' }
+        suboptimal_to_optimal: { $ref: '#/components/schemas/NullableNumber' }
+        socp_status: { type: string }
+    Grasp:
+      type: object
+      required: [rank, score, scores, status, contacts]
+      properties:
+        rank: { type: integer, minimum: 1 }
+        score: { type: number }
+        scores: { $ref: '#/components/schemas/Scores' }
+        status: { type: string }
+        fingers: { type: integer, minimum: 2 }
+        strategy: { type: string }
+        refined: { type: boolean }
+        centroid: { $ref: '#/components/schemas/Vec3' }
+        contacts:
+          type: array
+          items: { $ref: '#/components/schemas/GraspContact' }
+        max_finger_force: { type: number }
+        residual:
+          type: object
+          required: [force, moment]
+          properties:
+            force: { type: number }
+            moment: { type: number }
+    SearchResponse:
+      type: object
+      required: [object, wrench, grasps, stats, hint]
+      properties:
+        object:
+          type: object
+          required: [id]
+          properties:
+            id: { type: string }
+            name: { type: string }
+            mass: { type: number }
+            com: { $ref: '#/components/schemas/Vec3' }
+            bounding_box:
+              type: array
+              items: { $ref: '#/components/schemas/Vec3' }
+              minItems: 2
+              maxItems: 2
+        frame: { type: string }
+        units: { type: string }
+        wrench:
+          type: object
+          required: [force, moment]
+          properties:
+            force: { $ref: '#/components/schemas/Vec3' }
+            moment: { $ref: '#/components/schemas/Vec3' }
+            axis:
+              oneOf:
+                - { $ref: '#/components/schemas/WrenchAxis' }
+                - { type: 'null' }
+        hand:
+          type: object
+          description: The hand as the search used it.
+        grasps:
+          type: array
+          items: { $ref: '#/components/schemas/Grasp' }
+        stats:
+          type: object
+          required: [candidates, evaluated, rejected, elapsed_ms]
+          properties:
+            candidates: { type: integer, minimum: 0 }
+            generated: { type: integer, minimum: 0 }
+            generation_failed: { type: integer, minimum: 0 }
+            evaluated: { type: integer, minimum: 0 }
+            feasible: { type: integer, minimum: 0 }
+            rejected:
+              type: object
+              additionalProperties: { type: integer, minimum: 0 }
+            by_strategy:
+              type: object
+              additionalProperties: { type: integer, minimum: 0 }
+            refined: { type: integer, minimum: 0 }
+            elapsed_ms: { type: number, minimum: 0 }
+        hint: { type: [string, 'null'] }
+    ObjectReport:
+      type: object
+      description: The validation report of a loaded object, all lengths in metres.
+      required: [triangle_count, vertex_count, bbox_min, bbox_max, surface_area, volume, volume_centroid,
+                 watertight, boundary_edges, non_manifold_edges, orientation_conflicts, components,
+                 degenerate_removed, duplicates_merged, unused_vertices_removed, flipped, units, warnings]
+      properties:
+        triangle_count: { type: integer, minimum: 0, description: Triangles after cleaning. }
+        vertex_count: { type: integer, minimum: 0 }
+        bbox_min: { $ref: '#/components/schemas/Vec3' }
+        bbox_max: { $ref: '#/components/schemas/Vec3' }
+        surface_area: { type: number, minimum: 0, description: m². }
+        volume: { type: [number, 'null'], description: 'm³, when the mesh is watertight.' }
+        volume_centroid: { $ref: '#/components/schemas/NullableVec3' }
+        watertight: { type: boolean, description: Closed, manifold and consistently oriented. }
+        boundary_edges: { type: integer, minimum: 0, description: Edges with one triangle (holes). }
+        non_manifold_edges: { type: integer, minimum: 0 }
+        orientation_conflicts: { type: integer, minimum: 0 }
+        components: { type: integer, minimum: 0 }
+        degenerate_removed: { type: integer, minimum: 0 }
+        duplicates_merged: { type: integer, minimum: 0 }
+        unused_vertices_removed: { type: integer, minimum: 0 }
+        flipped: { type: integer, minimum: 0, description: Triangles flipped to face outward (an inside-out mesh is flipped whole). }
+        units: { type: string, enum: [m, cm, mm, in], description: The units the upload was declared in. }
+        warnings:
+          type: array
+          items: { type: string }
+    ObjectSummary:
+      type: object
+      required: [id, name, builtin, format, triangles, mass, com]
+      properties:
+        id: { type: string }
+        name: { type: string }
+        builtin: { type: boolean }
+        format: { type: string, enum: [builtin, stl, obj, ply, urdf] }
+        triangles: { type: [integer, 'null'], minimum: 0 }
+        mass: { $ref: '#/components/schemas/NullableNumber' }
+        com: { $ref: '#/components/schemas/NullableVec3' }
+    ObjectList:
+      type: object
+      required: [objects]
+      properties:
+        objects:
+          type: array
+          items: { $ref: '#/components/schemas/ObjectSummary' }
+    ObjectDetail:
+      allOf:
+        - { $ref: '#/components/schemas/ObjectSummary' }
+        - type: object
+          required: [report]
+          properties:
+            report: { $ref: '#/components/schemas/ObjectReport' }
+    UploadResponse:
+      description: The same document as GET /v1/objects/{id}.
+      allOf:
+        - { $ref: '#/components/schemas/ObjectDetail' }
+    Deleted:
+      type: object
+      required: [id, deleted]
+      properties:
+        id: { type: string }
+        deleted: { type: boolean, const: true }
