@@ -83,8 +83,12 @@ pub async fn observe(State(state): State<AppState>, mut req: Request, next: Next
             cause,
             "request failed"
         );
+    } else if status.is_client_error() {
+        tracing::info!(status = status.as_u16(), latency_ms = ms, "request refused");
     } else {
-        tracing::info!(status = status.as_u16(), latency_ms = ms, "request");
+        // A line per successful request is the largest single cost of a fast request
+        // (about 40% of `/v1/evaluate` throughput); `/metrics` counts them anyway.
+        tracing::debug!(status = status.as_u16(), latency_ms = ms, "request");
     }
     if let Ok(v) = HeaderValue::from_str(&id) {
         resp.headers_mut().insert(REQUEST_ID, v);
