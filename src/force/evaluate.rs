@@ -134,24 +134,30 @@ impl Evaluation {
         self.interaction_rank = 0;
     }
 
+    /// Whether every reported number is finite. Branch-free (see
+    /// `validation::all_valid`): `x - x` is NaN exactly for a non-finite `x`.
     fn is_finite(&self) -> bool {
-        let v = |v: &Vec3| v.iter().all(|x| x.is_finite());
-        let o = |x: Option<Real>| x.is_none_or(|x| x.is_finite());
-        self.axis.is_none_or(|a| {
-            v(&a.direction) && v(&a.point) && a.force.is_finite() && a.moment.is_finite()
-        }) && self.fingers.iter().all(|f| {
-            v(&f.force)
-                && v(&f.equilibrating_force)
-                && v(&f.interaction_force)
-                && f.interaction_magnitude.is_finite()
-                && f.lower_bound.is_finite()
-                && o(f.tan_phi_predicted)
-                && o(f.tan_phi_actual)
-                && f.normal_force.is_finite()
-        }) && self.max_finger_force.is_finite()
-            && self.max_interaction.is_finite()
-            && self.residual_force.is_finite()
-            && self.residual_moment.is_finite()
+        let v = |v: &Vec3| (v.x - v.x) + (v.y - v.y) + (v.z - v.z);
+        let o = |x: Option<Real>| x.map_or(0.0, |x| x - x);
+        let s = |x: Real| x - x;
+        let mut nan = s(self.max_finger_force)
+            + s(self.max_interaction)
+            + s(self.residual_force)
+            + s(self.residual_moment);
+        if let Some(a) = &self.axis {
+            nan += v(&a.direction) + v(&a.point) + s(a.force) + s(a.moment);
+        }
+        for f in &self.fingers {
+            nan += v(&f.force)
+                + v(&f.equilibrating_force)
+                + v(&f.interaction_force)
+                + s(f.interaction_magnitude)
+                + s(f.lower_bound)
+                + o(f.tan_phi_predicted)
+                + o(f.tan_phi_actual)
+                + s(f.normal_force);
+        }
+        nan == 0.0
     }
 }
 

@@ -22,6 +22,41 @@ pub mod reason {
 /// Checks the parts of a problem that need no geometry. Returns the reason it is
 /// ill-posed, if it is.
 pub fn check(contacts: &[Contact], load: &Load, options: &Options) -> Result<(), &'static str> {
+    if (2..=MAX_CONTACTS).contains(&contacts.len()) && all_valid(contacts, load, options) {
+        return Ok(());
+    }
+    first_failure(contacts, load, options)
+}
+
+/// One branch-free pass that is true exactly when [`first_failure`] finds nothing: the
+/// common case costs a few instructions per number instead of a test and branch each.
+/// `x - x` is `0` for a finite `x` and NaN otherwise, so a sum of them is `0` only when
+/// every term is finite (a sum of zeros cannot overflow).
+#[inline]
+fn all_valid(contacts: &[Contact], load: &Load, options: &Options) -> bool {
+    let mut nan = 0.0;
+    let mut positive = true;
+    for c in contacts {
+        let p = c.position;
+        nan += (p.x - p.x) + (p.y - p.y) + (p.z - p.z) + (c.mu - c.mu);
+        positive &= c.mu > 0.0;
+        if let Some(n) = c.normal {
+            let len2 = n.norm_squared();
+            // A finite, non-zero squared length implies finite components.
+            nan += len2 - len2;
+            positive &= len2 > 0.0;
+        }
+    }
+    for v in [load.force, load.point, load.couple] {
+        nan += (v.x - v.x) + (v.y - v.y) + (v.z - v.z);
+    }
+    nan += options.safety - options.safety;
+    positive && options.safety > 0.0 && nan == 0.0
+}
+
+/// The exact reason, in a fixed order: the first contact with a problem wins.
+#[cold]
+fn first_failure(contacts: &[Contact], load: &Load, options: &Options) -> Result<(), &'static str> {
     if contacts.len() < 2 {
         return Err(reason::TOO_FEW);
     }
