@@ -37,6 +37,7 @@ pub struct Moments {
 
 impl Moments {
     /// Computes the second moments of `p`.
+    #[inline]
     pub fn of(p: &[Vec3]) -> Moments {
         let mut m = Moments {
             n: p.len() as Real,
@@ -54,11 +55,13 @@ impl Moments {
     }
 
     /// `nI = Σ (x_i² + y_i²)` of eq (4).
+    #[inline]
     pub fn n_i(&self) -> Real {
         self.sxx + self.syy
     }
 
     /// `Σ |p_i|²`, the scale the degeneracy tolerances are relative to.
+    #[inline]
     pub fn spread(&self) -> Real {
         self.sxx + self.syy + self.szz
     }
@@ -70,6 +73,7 @@ impl Moments {
 ///
 /// Fails when every contact is on the line through the centroid parallel to the
 /// axis (`nI ≈ 0`) and `c ≠ 0`.
+#[inline]
 pub fn method_i_xy(p: &[Vec3], m: &Moments, c: Real, out: &mut [Vec3]) -> Result<(), &'static str> {
     let ni = m.n_i();
     if ni <= DEGENERATE_TOL * m.spread() {
@@ -92,6 +96,7 @@ pub fn method_i_xy(p: &[Vec3], m: &Moments, c: Real, out: &mut [Vec3]) -> Result
 /// `F_ix = c (−y_i S_zz + z_i S_yz) / den`, `F_iy = c (x_i S_zz − z_i S_xz) / den`,
 /// `den = nI S_zz − S_yz² − S_xz²`. Planar contacts (`S_zz ≈ 0`) fall back to
 /// Method I, which eq (9) then is.
+#[inline]
 pub fn method_ii_xy(
     p: &[Vec3],
     m: &Moments,
@@ -129,6 +134,7 @@ pub fn method_ii_xy(
 /// `F_iz = f/n + λ_x x_i + λ_y y_i` with `S λ = (Σ z F_x + x_$ f, Σ z F_y + y_$ f)`,
 /// `S = [S_xx S_xy; S_xy S_yy]` (pseudo-inverted when the contacts project onto a line).
 /// Reads `x, y` of `out`, writes `z`.
+#[inline]
 pub fn axial_pinv(p: &[Vec3], m: &Moments, xs: Real, ys: Real, f: Real, out: &mut [Vec3]) {
     let (mut bx, mut by) = (0.0, 0.0);
     for (o, q) in out.iter().zip(p) {
@@ -183,6 +189,7 @@ pub fn axial_eq12(p: &[Vec3], xs: Real, ys: Real, f: Real, out: &mut [Vec3]) -> 
 /// - `p`: body-frame contacts (centroid at the origin).
 /// - `xs, ys`: where the wrench axis crosses `z_B = 0`.
 /// - `f, c`: the load force and the moment about the axis.
+#[inline]
 pub fn equilibrating(
     p: &[Vec3],
     xs: Real,
@@ -212,6 +219,7 @@ pub fn equilibrating(
 
 /// Solves `[a b; b d] λ = r` by pseudo-inverse: the inverse when well conditioned,
 /// the rank-1 pseudo-inverse when the matrix is (nearly) singular, zero when it is zero.
+#[inline]
 fn pinv2_solve(a: Real, b: Real, d: Real, r0: Real, r1: Real) -> (Real, Real) {
     let tr = a + d;
     let det = a * d - b * b;
@@ -229,6 +237,7 @@ fn pinv2_solve(a: Real, b: Real, d: Real, r0: Real, r1: Real) -> (Real, Real) {
     }
 }
 
+#[inline]
 fn zero(out: &mut [Vec3]) {
     out.iter_mut().for_each(|o| *o = Vec3::zeros());
 }

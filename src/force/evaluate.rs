@@ -209,21 +209,34 @@ pub fn evaluate_into(
         out.set_ill_posed(r, rf, rm);
         return;
     }
-    evaluate_checked(contacts, load, options, x_axis, out);
+    // One copy of the hot path per small n: the scratch arrays are exactly n long (no
+    // zeroing of 16 entries, no length checks) and the loops unroll.
+    match contacts.len() {
+        2 => evaluate_checked::<2>(contacts, load, options, x_axis, out),
+        3 => evaluate_checked::<3>(contacts, load, options, x_axis, out),
+        4 => evaluate_checked::<4>(contacts, load, options, x_axis, out),
+        5 => evaluate_checked::<5>(contacts, load, options, x_axis, out),
+        6 => evaluate_checked::<6>(contacts, load, options, x_axis, out),
+        7..=8 => evaluate_checked::<8>(contacts, load, options, x_axis, out),
+        _ => evaluate_checked::<MAX_CONTACTS>(contacts, load, options, x_axis, out),
+    }
     if !out.is_finite() {
         let (rf, rm) = whole_load();
         out.set_ill_posed(ill::OVERFLOW, rf, rm);
     }
 }
 
-fn evaluate_checked(
+/// The hot path for `contacts.len() <= N` (exactly `N` when `N <= 6`, which makes `n`
+/// a constant there).
+fn evaluate_checked<const N: usize>(
     contacts: &[Contact],
     load: &Load,
     options: &Options,
     x_axis: Option<Vec3>,
     out: &mut Evaluation,
 ) {
-    let n = contacts.len();
+    let n = if N <= 6 { N } else { contacts.len().min(N) };
+    let contacts = &contacts[..n];
     let centroid = frame::centroid(contacts.iter().map(|c| c.position));
     let m_centroid = moment_about(load, &centroid);
     let Some((axis, q_local)) = WrenchAxis::about(load, &centroid) else {
@@ -241,20 +254,18 @@ fn evaluate_checked(
 
     // Body-frame contacts, their distances d_i and postulated normals e_i (eq (15)).
     // `r`: contacts relative to the centroid, world axes; `p`: the same in body axes.
-    // ArrayVecs rather than arrays: nothing to zero beyond the n entries used.
-    let mut r = ArrayVec::<Vec3, MAX_CONTACTS>::new();
-    let mut p = ArrayVec::<Vec3, MAX_CONTACTS>::new();
-    let mut d = ArrayVec::<Real, MAX_CONTACTS>::new();
+    // Arrays of N: small, on the stack, indexed without length checks.
+    let mut r = [Vec3::zeros(); N];
+    let mut p = [Vec3::zeros(); N];
+    let mut d = [0.0; N];
     let mut spread: Real = 0.0;
-    for c in contacts {
-        let ri = c.position - centroid;
-        let pi = frame.vector_to_body(&ri);
-        let di = pi.norm();
-        spread = spread.max(di);
-        r.push(ri);
-        p.push(pi);
-        d.push(di);
+    for i in 0..n {
+        r[i] = contacts[i].position - centroid;
+        p[i] = frame.vector_to_body(&r[i]);
+        d[i] = p[i].norm();
+        spread = spread.max(d[i]);
     }
+    let (r, p, d) = (&r[..n], &p[..n], &d[..n]);
     // Relative to the coordinates: equal contacts far from the origin leave a
     // round-off spread after subtracting their centroid.
     let magnitude = contacts
@@ -264,34 +275,36 @@ fn evaluate_checked(
         out.set_ill_posed(ill::COINCIDENT, axis.force, m_centroid.norm());
         return;
     }
-    let mut e = ArrayVec::<Vec3, MAX_CONTACTS>::new();
-    let mut e_world = ArrayVec::<Vec3, MAX_CONTACTS>::new();
-    let mut inv_d = ArrayVec::<Real, MAX_CONTACTS>::new();
+    let mut e = [Vec3::zeros(); N];
+    let mut e_world = [Vec3::zeros(); N];
+    let mut inv_d = [0.0; N];
     for i in 0..n {
         if !(d[i] > 1e-9 * spread) {
             out.set_ill_posed(ill::AT_CENTROID, axis.force, m_centroid.norm());
             return;
         }
         let inv = 1.0 / d[i];
-        e.push(p[i] * inv);
-        e_world.push(r[i] * inv);
-        inv_d.push(inv);
+        e[i] = p[i] * inv;
+        e_world[i] = r[i] * inv;
+        inv_d[i] = inv;
     }
+    let (e, e_world, inv_d) = (&e[..n], &e_world[..n], &inv_d[..n]);
 
     // Step A.
     let (xs, ys) = (frame.x.dot(&q_local), frame.y.dot(&q_local));
-    let mut feq: ArrayVec<Vec3, MAX_CONTACTS> = (0..n).map(|_| Vec3::zeros()).collect();
+    let mut feq = [Vec3::zeros(); N];
+    let feq = &mut feq[..n];
     let mut status = Status::Ok;
     let mut why = None;
     let (f, c) = (axis.force, axis.moment);
-    if let Err(r) = equilibrating::equilibrating(&p, xs, ys, f, c, options.method, &mut feq) {
+    if let Err(r) = equilibrating::equilibrating(p, xs, ys, f, c, options.method, feq) {
         status = Status::Infeasible;
         why = Some(r);
     }
 
     // Step B.
-    let mut lower = ArrayVec::<Real, MAX_CONTACTS>::new();
-    let mut resolved = ArrayVec::<interaction::Resolved, MAX_CONTACTS>::new();
+    let mut lower = [0.0; N];
+    let mut resolved = [interaction::Resolved::default(); N];
     // 1 / (mu_i / safety), recomputed only when mu changes from one contact to the next.
     let (mut last_mu, mut inv_mu) = (Real::NAN, 0.0);
     for i in 0..n {
@@ -299,18 +312,19 @@ fn evaluate_checked(
             last_mu = contacts[i].mu;
             inv_mu = options.safety / last_mu;
         }
-        let res = interaction::resolve_inv(&feq[i], &e[i], inv_mu);
-        lower.push(res.lower);
-        resolved.push(res);
+        resolved[i] = interaction::resolve_inv(&feq[i], &e[i], inv_mu);
+        lower[i] = resolved[i].lower;
     }
-    let rank = interaction::rank(&e);
-    let mut fi: ArrayVec<Real, MAX_CONTACTS> = (0..n).map(|_| 0.0).collect();
+    let lower = &lower[..n];
+    let rank = interaction::rank(e);
+    let mut fi = [0.0; N];
+    let fi = &mut fi[..n];
     if n - rank.k() == 1 || options.interaction == Interaction::Radial {
-        interaction::scale_direction_inv(&d, &inv_d, &lower, &mut fi);
+        interaction::scale_direction_inv(d, inv_d, lower, fi);
     } else {
         match options.interaction {
             Interaction::Paper => {
-                if let Err(r) = interaction::paper(&e, &lower, &mut fi)
+                if let Err(r) = interaction::paper(e, lower, fi)
                     && status == Status::Ok
                 {
                     status = Status::InteractionFailed;
@@ -318,8 +332,8 @@ fn evaluate_checked(
                 }
             }
             _ => {
-                if !interaction::combinatorial(&e, &lower, &rank, &mut fi) {
-                    interaction::scale_direction_inv(&d, &inv_d, &lower, &mut fi);
+                if !interaction::combinatorial(e, lower, &rank, fi) {
+                    interaction::scale_direction_inv(d, inv_d, lower, fi);
                 }
             }
         }

@@ -16,6 +16,7 @@ pub struct BodyFrame {
 impl BodyFrame {
     /// Builds the frame with `Z_B = z` (unit) and the spec's deterministic `X_B`: the
     /// world axis least aligned with `z`, projected perpendicular to `z` and normalised.
+    #[inline]
     pub fn new(origin: Vec3, z: Vec3) -> BodyFrame {
         let a = z.abs();
         let hint = if a.x <= a.y && a.x <= a.z {
@@ -39,6 +40,7 @@ impl BodyFrame {
 
     /// Builds the frame with `Z_B = z` (unit) and `X_B` the part of `x_hint`
     /// perpendicular to `z`. Returns `None` when `x_hint` is (nearly) parallel to `z`.
+    #[inline]
     pub fn with_x_hint(origin: Vec3, z: Vec3, x_hint: Vec3) -> Option<BodyFrame> {
         let xp = x_hint - z * z.dot(&x_hint);
         let norm = xp.norm();
@@ -55,22 +57,26 @@ impl BodyFrame {
     }
 
     /// Expresses the world point `p` in body coordinates, `R (p − p̄)`.
+    #[inline]
     pub fn point_to_body(&self, p: &Vec3) -> Vec3 {
         self.vector_to_body(&(p - self.origin))
     }
 
     /// Expresses the world vector `v` in body coordinates, `R v`.
+    #[inline]
     pub fn vector_to_body(&self, v: &Vec3) -> Vec3 {
         Vec3::new(self.x.dot(v), self.y.dot(v), self.z.dot(v))
     }
 
     /// Expresses the body vector `v` in world coordinates, `Rᵀ v`.
+    #[inline]
     pub fn vector_to_world(&self, v: &Vec3) -> Vec3 {
         self.x * v.x + self.y * v.y + self.z * v.z
     }
 }
 
 /// Returns the centroid `p̄` of `points` (zero for an empty slice).
+#[inline]
 pub fn centroid(points: impl ExactSizeIterator<Item = Vec3>) -> Vec3 {
     let n = points.len();
     let sum = points.fold(Vec3::zeros(), |acc, p| acc + p);

@@ -20,6 +20,7 @@ pub struct Friction {
 /// # Arguments
 /// - `zero_tol`: a force with both parts below this (newtons) is no force at all,
 ///   `tan φ = 0` (not 0/0).
+#[inline]
 pub fn resolve(force: &Vec3, normal: &Vec3, zero_tol: Real) -> Friction {
     let fn_ = -force.dot(normal);
     let ft = (force + normal * fn_).norm();
@@ -28,6 +29,7 @@ pub fn resolve(force: &Vec3, normal: &Vec3, zero_tol: Real) -> Friction {
 
 /// Builds the friction of a force with compressive normal part `fn_` and tangential
 /// magnitude `ft` (see [`resolve`]).
+#[inline]
 pub fn from_parts(fn_: Real, ft: Real, zero_tol: Real) -> Friction {
     let tan_phi = if ft <= zero_tol && fn_.abs() <= zero_tol {
         Some(0.0)
@@ -45,6 +47,7 @@ pub fn from_parts(fn_: Real, ft: Real, zero_tol: Real) -> Friction {
 
 /// Whether a finger with `tan_phi` slips at friction `mu` (a relative 1e-9 of
 /// round-off allowed, so a finger built exactly at `mu` holds).
+#[inline]
 pub fn slips(tan_phi: Option<Real>, mu: Real) -> bool {
     tan_phi.is_none_or(|t| t > mu * (1.0 + 1e-9))
 }

@@ -28,6 +28,7 @@ pub enum Rank {
 
 impl Rank {
     /// `k`.
+    #[inline]
     pub fn k(&self) -> usize {
         match self {
             Rank::One { .. } => 1,
@@ -41,6 +42,7 @@ impl Rank {
 /// Assumes the `e_i` are postulated normals about the contacts' centroid, so that
 /// `n <= 3` contacts are coplanar with it and only collinearity needs a test (with
 /// three, `e_1 ∥ e_2` puts the third on their line too).
+#[inline]
 pub fn rank(e: &[Vec3]) -> Rank {
     let e0 = e[0];
     if e.len() <= 2 {
@@ -82,6 +84,7 @@ pub fn resolve(f_eq: &Vec3, e: &Vec3, mu_design: Real) -> Resolved {
 }
 
 /// [`resolve`] given `1 / mu_design` (contacts often share one mu: one division).
+#[inline]
 pub fn resolve_inv(f_eq: &Vec3, e: &Vec3, inv_mu_design: Real) -> Resolved {
     let along = f_eq.dot(e);
     let tangential = (f_eq - e * along).norm();
@@ -110,6 +113,7 @@ pub fn scale_direction(d: &[Real], lower: &[Real], out: &mut [Real]) {
 }
 
 /// [`scale_direction`] given the reciprocals `inv_d_i = 1 / d_i` too (no division).
+#[inline]
 pub fn scale_direction_inv(d: &[Real], inv_d: &[Real], lower: &[Real], out: &mut [Real]) {
     let s = inv_d
         .iter()

@@ -21,6 +21,7 @@ pub mod reason {
 
 /// Checks the parts of a problem that need no geometry. Returns the reason it is
 /// ill-posed, if it is.
+#[inline]
 pub fn check(contacts: &[Contact], load: &Load, options: &Options) -> Result<(), &'static str> {
     if (2..=MAX_CONTACTS).contains(&contacts.len()) && all_valid(contacts, load, options) {
         return Ok(());

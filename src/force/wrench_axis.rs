@@ -28,6 +28,7 @@ impl WrenchAxis {
     /// Like [`WrenchAxis::of_load`], and also returns the axis point nearest `origin`
     /// relative to `origin` (`u × M_o / f`, perpendicular to `u`). Working about the
     /// contact centroid keeps round-off small when the world origin is far away.
+    #[inline]
     pub fn about(load: &Load, origin: &Vec3) -> Option<(WrenchAxis, Vec3)> {
         let f = load.force.norm();
         if !(f > 0.0 && f.is_finite()) {
@@ -57,6 +58,7 @@ impl WrenchAxis {
 }
 
 /// Returns the load's total moment about `origin`: `(r − o) × f_vec + C`.
+#[inline]
 pub fn moment_about(load: &Load, origin: &Vec3) -> Vec3 {
     (load.point - origin).cross(&load.force) + load.couple
 }
