@@ -201,10 +201,7 @@ pub fn equilibrating(
 ) -> Result<(), &'static str> {
     let m = Moments::of(p);
     match method {
-        Method::I => {
-            method_i_xy(p, &m, c, out)?;
-            axial_pinv(p, &m, xs, ys, f, out);
-        }
+        Method::I => method_i(p, &m, xs, ys, f, c, out)?,
         Method::II => {
             method_ii_xy(p, &m, c, out)?;
             // Eq (12) gives the same F_z (tested), but its A and D are differences of
@@ -213,6 +210,37 @@ pub fn equilibrating(
             // The centroid form of eq (8) has no such cancellation, and is cheaper.
             axial_pinv(p, &m, xs, ys, f, out);
         }
+    }
+    Ok(())
+}
+
+/// [`method_i_xy`] then [`axial_pinv`] in one pass over the contacts: with
+/// `F_ix = −k y_i`, `F_iy = k x_i` (`k = c / nI`), the right-hand side of eq (8) is
+/// `Σ z_i F_ix = −k S_yz`, `Σ z_i F_iy = k S_xz`, known from the moments.
+#[inline]
+fn method_i(
+    p: &[Vec3],
+    m: &Moments,
+    xs: Real,
+    ys: Real,
+    f: Real,
+    c: Real,
+    out: &mut [Vec3],
+) -> Result<(), &'static str> {
+    let ni = m.n_i();
+    let k = if ni <= DEGENERATE_TOL * m.spread() {
+        if c != 0.0 {
+            zero(out);
+            return Err(reason::ON_AXIS);
+        }
+        0.0
+    } else {
+        c / ni
+    };
+    let (lx, ly) = pinv2_solve(m.sxx, m.sxy, m.syy, -k * m.syz + xs * f, k * m.sxz + ys * f);
+    let f0 = f / m.n;
+    for (o, q) in out.iter_mut().zip(p) {
+        *o = Vec3::new(-k * q.y, k * q.x, f0 + lx * q.x + ly * q.y);
     }
     Ok(())
 }

@@ -48,12 +48,11 @@ impl WrenchAxis {
             moment: c,
             pitch: c * inv_f,
         };
-        let finite = axis.direction.iter().all(|v| v.is_finite())
-            && axis.point.iter().all(|v| v.is_finite())
-            && q_local.iter().all(|v| v.is_finite())
-            && c.is_finite()
-            && axis.pitch.is_finite();
-        finite.then_some((axis, q_local))
+        // Branch-free: `x - x` is NaN exactly for a non-finite `x`.
+        let v = |v: &Vec3| (v.x - v.x) + (v.y - v.y) + (v.z - v.z);
+        let nan =
+            v(&axis.direction) + v(&axis.point) + v(&q_local) + (c - c) + (axis.pitch - axis.pitch);
+        (nan == 0.0).then_some((axis, q_local))
     }
 }
 
