@@ -211,7 +211,7 @@ pub fn evaluate_into(
     }
     // One copy of the hot path per small n: the scratch arrays are exactly n long (no
     // zeroing of 16 entries, no length checks) and the loops unroll.
-    match contacts.len() {
+    let finite = match contacts.len() {
         2 => evaluate_checked::<2>(contacts, load, options, x_axis, out),
         3 => evaluate_checked::<3>(contacts, load, options, x_axis, out),
         4 => evaluate_checked::<4>(contacts, load, options, x_axis, out),
@@ -219,8 +219,10 @@ pub fn evaluate_into(
         6 => evaluate_checked::<6>(contacts, load, options, x_axis, out),
         7..=8 => evaluate_checked::<8>(contacts, load, options, x_axis, out),
         _ => evaluate_checked::<MAX_CONTACTS>(contacts, load, options, x_axis, out),
-    }
-    if !out.is_finite() {
+    };
+    // The hot path's own guard must agree with the full one (checked in tests).
+    debug_assert_eq!(finite, out.is_finite());
+    if !finite {
         let (rf, rm) = whole_load();
         out.set_ill_posed(ill::OVERFLOW, rf, rm);
     }
@@ -234,7 +236,7 @@ fn evaluate_checked<const N: usize>(
     options: &Options,
     x_axis: Option<Vec3>,
     out: &mut Evaluation,
-) {
+) -> bool {
     let n = if N <= 6 { N } else { contacts.len().min(N) };
     let contacts = &contacts[..n];
     let centroid = frame::centroid(contacts.iter().map(|c| c.position));
@@ -246,7 +248,7 @@ fn evaluate_checked<const N: usize>(
             ill::OVERFLOW
         };
         out.set_ill_posed(r, load.force.norm(), m_centroid.norm());
-        return;
+        return true;
     };
     let frame = x_axis
         .and_then(|h| BodyFrame::with_x_hint(centroid, axis.direction, h))
@@ -273,7 +275,7 @@ fn evaluate_checked<const N: usize>(
         .fold(0.0, |m: Real, c| m.max(c.position.amax()));
     if !(spread > 1e-12 * magnitude) {
         out.set_ill_posed(ill::COINCIDENT, axis.force, m_centroid.norm());
-        return;
+        return true;
     }
     let mut e = [Vec3::zeros(); N];
     let mut e_world = [Vec3::zeros(); N];
@@ -281,7 +283,7 @@ fn evaluate_checked<const N: usize>(
     for i in 0..n {
         if !(d[i] > 1e-9 * spread) {
             out.set_ill_posed(ill::AT_CENTROID, axis.force, m_centroid.norm());
-            return;
+            return true;
         }
         let inv = 1.0 / d[i];
         e[i] = p[i] * inv;
@@ -342,53 +344,74 @@ fn evaluate_checked<const N: usize>(
     // Totals in the world frame, residual about the centroid; friction: predicted on
     // e_i (the interaction is along e_i, so F_n = F_iI − a_i and the tangential part
     // is step A's), actual on the true normal.
-    out.fingers.clear();
+    let mut eq = [Vec3::zeros(); N];
+    let mut int = [Vec3::zeros(); N];
+    let mut total = [Vec3::zeros(); N];
     let (mut sum_f, mut sum_m) = (Vec3::zeros(), Vec3::zeros());
     // Squared norms for the maximum: one square root instead of n.
     let (mut max_f2, mut max_i): (Real, Real) = (0.0, 0.0);
     for i in 0..n {
-        let eq = frame.vector_to_world(&feq[i]);
-        let int = e_world[i] * -fi[i];
-        let total = eq + int;
-        sum_f += total;
-        sum_m += r[i].cross(&total);
-        max_f2 = max_f2.max(total.norm_squared());
+        eq[i] = frame.vector_to_world(&feq[i]);
+        int[i] = e_world[i] * -fi[i];
+        total[i] = eq[i] + int[i];
+        sum_f += total[i];
+        sum_m += r[i].cross(&total[i]);
+        max_f2 = max_f2.max(total[i].norm_squared());
         max_i = max_i.max(fi[i]);
-        out.fingers.push(Finger {
-            force: total,
-            equilibrating_force: eq,
-            interaction_force: int,
-            interaction_magnitude: fi[i],
-            lower_bound: lower[i],
-            ..Finger::default()
-        });
     }
     let max_f = max_f2.sqrt();
     let zero_tol = 1e-12 * max_f;
-    for (i, finger) in out.fingers.iter_mut().enumerate() {
+    // The finiteness guard, accumulated as the fingers are written (`x - x` is NaN
+    // exactly for a non-finite `x`). tan φ values are finite by construction
+    // (`friction::from_parts`), the axis by `WrenchAxis::about`.
+    let v = |v: &Vec3| (v.x - v.x) + (v.y - v.y) + (v.z - v.z);
+    let mut nan = max_f - max_f;
+    out.fingers.clear();
+    for i in 0..n {
         let fn_ = fi[i] - resolved[i].along;
         let predicted = friction::from_parts(fn_, resolved[i].tangential, zero_tol);
-        finger.tan_phi_predicted = predicted.tan_phi;
-        finger.normal_force = predicted.normal_force;
-        if let Some(nrm) = contacts[i].normal {
-            // Normals from the wire layer or a mesh are unit already.
-            let n2 = nrm.norm_squared();
-            let unit = if (n2 - 1.0).abs() <= 4.0 * Real::EPSILON {
-                nrm
-            } else {
-                nrm * (1.0 / n2.sqrt())
-            };
-            let actual = friction::resolve(&finger.force, &unit, zero_tol);
-            finger.tan_phi_actual = actual.tan_phi;
-            finger.normal_force = actual.normal_force;
-            finger.slips = Some(friction::slips(actual.tan_phi, contacts[i].mu));
-        }
+        let (tan_phi_actual, normal_force, slips) = match contacts[i].normal {
+            Some(nrm) => {
+                // Normals from the wire layer or a mesh are unit already.
+                let n2 = nrm.norm_squared();
+                let unit = if (n2 - 1.0).abs() <= 4.0 * Real::EPSILON {
+                    nrm
+                } else {
+                    nrm * (1.0 / n2.sqrt())
+                };
+                let actual = friction::resolve(&total[i], &unit, zero_tol);
+                let slips = friction::slips(actual.tan_phi, contacts[i].mu);
+                (actual.tan_phi, actual.normal_force, Some(slips))
+            }
+            None => (None, predicted.normal_force, None),
+        };
+        nan += v(&total[i])
+            + v(&eq[i])
+            + v(&int[i])
+            + (fi[i] - fi[i])
+            + (lower[i] - lower[i])
+            + (normal_force - normal_force);
+        out.fingers.push(Finger {
+            force: total[i],
+            equilibrating_force: eq[i],
+            interaction_force: int[i],
+            interaction_magnitude: fi[i],
+            lower_bound: lower[i],
+            tan_phi_predicted: predicted.tan_phi,
+            tan_phi_actual,
+            normal_force,
+            slips,
+        });
     }
     let residual_force = (sum_f - load.force).norm();
     let residual_moment = (sum_m - m_centroid).norm();
+    nan += (residual_force - residual_force) + (residual_moment - residual_moment);
+    // The moment test's bound is at least RESIDUAL_TOL · f · spread: below that, no
+    // square root for |M| is needed.
     if status == Status::Ok
         && (residual_force > RESIDUAL_TOL * f
-            || residual_moment > RESIDUAL_TOL * (m_centroid.norm() + f * spread))
+            || (residual_moment > RESIDUAL_TOL * (f * spread)
+                && residual_moment > RESIDUAL_TOL * (m_centroid.norm() + f * spread)))
     {
         status = Status::Infeasible;
         why = Some(match rank {
@@ -407,4 +430,5 @@ fn evaluate_checked<const N: usize>(
     out.residual_force = residual_force;
     out.residual_moment = residual_moment;
     out.interaction_rank = rank.k() as u8;
+    nan == 0.0
 }
