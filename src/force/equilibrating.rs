@@ -189,7 +189,9 @@ pub fn axial_eq12(p: &[Vec3], xs: Real, ys: Real, f: Real, out: &mut [Vec3]) -> 
 /// - `p`: body-frame contacts (centroid at the origin).
 /// - `xs, ys`: where the wrench axis crosses `z_B = 0`.
 /// - `f, c`: the load force and the moment about the axis.
-#[inline]
+// Always inlined: called once per evaluation, and inside the hot path's copy for a
+// given n its loops unroll.
+#[inline(always)]
 pub fn equilibrating(
     p: &[Vec3],
     xs: Real,

@@ -318,7 +318,7 @@ fn evaluate_checked<const N: usize>(
         lower[i] = resolved[i].lower;
     }
     let lower = &lower[..n];
-    let rank = interaction::rank(e);
+    let mut rank = interaction::rank_unnormalised(e);
     let mut fi = [0.0; N];
     let fi = &mut fi[..n];
     if n - rank.k() == 1 || options.interaction == Interaction::Radial {
@@ -334,6 +334,9 @@ fn evaluate_checked<const N: usize>(
                 }
             }
             _ => {
+                if let Rank::Two { normal } = &mut rank {
+                    *normal = interaction::unit_normal(normal);
+                }
                 if !interaction::combinatorial(e, lower, &rank, fi) {
                     interaction::scale_direction_inv(d, inv_d, lower, fi);
                 }

@@ -44,6 +44,19 @@ impl Rank {
 /// three, `e_1 ∥ e_2` puts the third on their line too).
 #[inline]
 pub fn rank(e: &[Vec3]) -> Rank {
+    match rank_unnormalised(e) {
+        Rank::Two { normal } => Rank::Two {
+            normal: unit_normal(&normal),
+        },
+        r => r,
+    }
+}
+
+/// [`rank`] with the plane's normal of [`Rank::Two`] left unnormalised (the cross
+/// product of two of the `e_i`): the `n − k = 1` path never needs it, so it costs no
+/// square root and division there. [`unit_normal`] finishes it.
+#[inline]
+pub fn rank_unnormalised(e: &[Vec3]) -> Rank {
     let e0 = e[0];
     if e.len() <= 2 {
         return Rank::One { dir: e0 };
@@ -60,12 +73,20 @@ pub fn rank(e: &[Vec3]) -> Rank {
     if best.0 <= RANK_TOL * RANK_TOL {
         return Rank::One { dir: e0 };
     }
-    let normal = best.1 * (1.0 / best.0.sqrt());
-    if e.len() == 3 || e.iter().all(|ei| ei.dot(&normal).abs() <= RANK_TOL) {
-        Rank::Two { normal }
+    let (s, x) = best;
+    // |e_i · x / |x|| <= RANK_TOL, squared.
+    let tol2 = RANK_TOL * RANK_TOL * s;
+    if e.len() == 3 || e.iter().all(|ei| ei.dot(&x).powi(2) <= tol2) {
+        Rank::Two { normal: x }
     } else {
         Rank::Three
     }
+}
+
+/// The unit normal of a [`rank_unnormalised`] plane normal.
+#[inline]
+pub fn unit_normal(x: &Vec3) -> Vec3 {
+    x * (1.0 / x.norm())
 }
 
 /// An equilibrating force resolved on its postulated normal: `a_i = F_eq,i · e_i`,
