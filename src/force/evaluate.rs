@@ -240,6 +240,24 @@ fn evaluate_checked<const N: usize>(
     let n = if N <= 6 { N } else { contacts.len().min(N) };
     let contacts = &contacts[..n];
     let centroid = frame::centroid(contacts.iter().map(|c| c.position));
+    // Contacts relative to the centroid (world axes) `r`, their distances `d_i` and
+    // world postulated normals first: they need only the centroid, so their square
+    // roots and divisions overlap with the wrench axis → body frame chain (`|R r| = |r|`).
+    // Arrays of N: small, on the stack, indexed without length checks.
+    let mut r = [Vec3::zeros(); N];
+    let mut d = [0.0; N];
+    let mut inv_d = [0.0; N];
+    let mut e_world = [Vec3::zeros(); N];
+    let mut spread: Real = 0.0;
+    for i in 0..n {
+        r[i] = contacts[i].position - centroid;
+        d[i] = r[i].norm();
+        spread = spread.max(d[i]);
+        // Infinite for a contact at the centroid: then unused (ill-posed below).
+        inv_d[i] = 1.0 / d[i];
+        e_world[i] = r[i] * inv_d[i];
+    }
+    let (r, d, inv_d, e_world) = (&r[..n], &d[..n], &inv_d[..n], &e_world[..n]);
     let m_centroid = moment_about(load, &centroid);
     let Some((axis, q_local)) = WrenchAxis::about(load, &centroid) else {
         let r = if load.force == Vec3::zeros() {
@@ -250,24 +268,6 @@ fn evaluate_checked<const N: usize>(
         out.set_ill_posed(r, load.force.norm(), m_centroid.norm());
         return true;
     };
-    let frame = x_axis
-        .and_then(|h| BodyFrame::with_x_hint(centroid, axis.direction, h))
-        .unwrap_or_else(|| BodyFrame::new(centroid, axis.direction));
-
-    // Body-frame contacts, their distances d_i and postulated normals e_i (eq (15)).
-    // `r`: contacts relative to the centroid, world axes; `p`: the same in body axes.
-    // Arrays of N: small, on the stack, indexed without length checks.
-    let mut r = [Vec3::zeros(); N];
-    let mut p = [Vec3::zeros(); N];
-    let mut d = [0.0; N];
-    let mut spread: Real = 0.0;
-    for i in 0..n {
-        r[i] = contacts[i].position - centroid;
-        p[i] = frame.vector_to_body(&r[i]);
-        d[i] = p[i].norm();
-        spread = spread.max(d[i]);
-    }
-    let (r, p, d) = (&r[..n], &p[..n], &d[..n]);
     // Relative to the coordinates: equal contacts far from the origin leave a
     // round-off spread after subtracting their centroid.
     let magnitude = contacts
@@ -277,20 +277,22 @@ fn evaluate_checked<const N: usize>(
         out.set_ill_posed(ill::COINCIDENT, axis.force, m_centroid.norm());
         return true;
     }
-    let mut e = [Vec3::zeros(); N];
-    let mut e_world = [Vec3::zeros(); N];
-    let mut inv_d = [0.0; N];
-    for i in 0..n {
-        if !(d[i] > 1e-9 * spread) {
-            out.set_ill_posed(ill::AT_CENTROID, axis.force, m_centroid.norm());
-            return true;
-        }
-        let inv = 1.0 / d[i];
-        e[i] = p[i] * inv;
-        e_world[i] = r[i] * inv;
-        inv_d[i] = inv;
+    if d.iter().any(|di| !(*di > 1e-9 * spread)) {
+        out.set_ill_posed(ill::AT_CENTROID, axis.force, m_centroid.norm());
+        return true;
     }
-    let (e, e_world, inv_d) = (&e[..n], &e_world[..n], &inv_d[..n]);
+    let frame = x_axis
+        .and_then(|h| BodyFrame::with_x_hint(centroid, axis.direction, h))
+        .unwrap_or_else(|| BodyFrame::new(centroid, axis.direction));
+
+    // Body-frame contacts and postulated normals e_i (eq (15)).
+    let mut p = [Vec3::zeros(); N];
+    let mut e = [Vec3::zeros(); N];
+    for i in 0..n {
+        p[i] = frame.vector_to_body(&r[i]);
+        e[i] = p[i] * inv_d[i];
+    }
+    let (p, e) = (&p[..n], &e[..n]);
 
     // Step A.
     let (xs, ys) = (frame.x.dot(&q_local), frame.y.dot(&q_local));
