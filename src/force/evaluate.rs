@@ -7,7 +7,7 @@ use super::friction;
 use super::interaction::{self, Rank};
 use super::validation::{self, reason as ill};
 use super::wrench_axis::{WrenchAxis, moment_about};
-use super::{Contact, Interaction, Load, MAX_CONTACTS, Options, Real, Vec3};
+use super::{Contact, Interaction, Load, MAX_CONTACTS, Options, Real, Vec3, fmax};
 use arrayvec::ArrayVec;
 
 /// A step-A residual above this fraction of the load (force: of `f`; moment: of
@@ -248,18 +248,20 @@ fn evaluate_checked<const N: usize>(
     let mut d = [0.0; N];
     let mut inv_d = [0.0; N];
     let mut e_world = [Vec3::zeros(); N];
-    let mut spread: Real = 0.0;
+    let (mut spread, mut magnitude): (Real, Real) = (0.0, 0.0);
     for i in 0..n {
-        r[i] = contacts[i].position - centroid;
+        let q = contacts[i].position;
+        magnitude = fmax(fmax(fmax(magnitude, q.x.abs()), q.y.abs()), q.z.abs());
+        r[i] = q - centroid;
         d[i] = r[i].norm();
-        spread = spread.max(d[i]);
+        spread = fmax(spread, d[i]);
         // Infinite for a contact at the centroid: then unused (ill-posed below).
         inv_d[i] = 1.0 / d[i];
         e_world[i] = r[i] * inv_d[i];
     }
     let (r, d, inv_d, e_world) = (&r[..n], &d[..n], &inv_d[..n], &e_world[..n]);
     let m_centroid = moment_about(load, &centroid);
-    let Some((axis, q_local)) = WrenchAxis::about(load, &centroid) else {
+    let Some((axis, q_local)) = WrenchAxis::about_with_moment(load, &m_centroid) else {
         let r = if load.force == Vec3::zeros() {
             ill::ZERO_FORCE
         } else {
@@ -268,11 +270,8 @@ fn evaluate_checked<const N: usize>(
         out.set_ill_posed(r, load.force.norm(), m_centroid.norm());
         return true;
     };
-    // Relative to the coordinates: equal contacts far from the origin leave a
-    // round-off spread after subtracting their centroid.
-    let magnitude = contacts
-        .iter()
-        .fold(0.0, |m: Real, c| m.max(c.position.amax()));
+    // Relative to the coordinates (`magnitude`): equal contacts far from the origin
+    // leave a round-off spread after subtracting their centroid.
     if !(spread > 1e-12 * magnitude) {
         out.set_ill_posed(ill::COINCIDENT, axis.force, m_centroid.norm());
         return true;
@@ -361,8 +360,8 @@ fn evaluate_checked<const N: usize>(
         total[i] = eq[i] + int[i];
         sum_f += total[i];
         sum_m += r[i].cross(&total[i]);
-        max_f2 = max_f2.max(total[i].norm_squared());
-        max_i = max_i.max(fi[i]);
+        max_f2 = fmax(max_f2, total[i].norm_squared());
+        max_i = fmax(max_i, fi[i]);
     }
     let max_f = max_f2.sqrt();
     let zero_tol = 1e-12 * max_f;

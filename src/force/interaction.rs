@@ -139,7 +139,7 @@ pub fn scale_direction_inv(d: &[Real], inv_d: &[Real], lower: &[Real], out: &mut
     let s = inv_d
         .iter()
         .zip(lower)
-        .fold(0.0, |s: Real, (inv, li)| s.max(li * inv));
+        .fold(0.0, |s: Real, (inv, li)| super::fmax(s, li * inv));
     for (o, di) in out.iter_mut().zip(d) {
         *o = s * di;
     }

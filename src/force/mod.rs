@@ -42,3 +42,11 @@ pub type Real = f64;
 pub type Vec3 = nalgebra::Vector3<Real>;
 /// The largest contact set [`evaluate`](fn@evaluate) accepts.
 pub const MAX_CONTACTS: usize = 16;
+
+/// `max(a, b)` as one `maxsd`: `f64::max` also orders NaN, which costs a few
+/// instructions per call on x86-64. For the hot path, where the operands are finite
+/// or a NaN is caught by the finiteness guard either way.
+#[inline(always)]
+pub(crate) fn fmax(a: Real, b: Real) -> Real {
+    if a > b { a } else { b }
+}

@@ -30,6 +30,13 @@ impl WrenchAxis {
     /// contact centroid keeps round-off small when the world origin is far away.
     #[inline]
     pub fn about(load: &Load, origin: &Vec3) -> Option<(WrenchAxis, Vec3)> {
+        Self::about_with_moment(load, &moment_about(load, origin))
+    }
+
+    /// [`WrenchAxis::about`] given the load's moment about `origin`
+    /// ([`moment_about`]), for a caller that needs that moment too.
+    #[inline]
+    pub fn about_with_moment(load: &Load, m_local: &Vec3) -> Option<(WrenchAxis, Vec3)> {
         let f = load.force.norm();
         if !(f > 0.0 && f.is_finite()) {
             return None;
@@ -39,8 +46,7 @@ impl WrenchAxis {
         let u = load.force * inv_f;
         let m_o = load.point.cross(&load.force) + load.couple;
         let c = m_o.dot(&u);
-        let m_local = moment_about(load, origin);
-        let q_local = u.cross(&m_local) * inv_f;
+        let q_local = u.cross(m_local) * inv_f;
         let axis = WrenchAxis {
             direction: u,
             point: u.cross(&m_o) * inv_f,
