@@ -282,7 +282,7 @@ fn evaluate_checked<const N: usize>(
     }
     let frame = x_axis
         .and_then(|h| BodyFrame::with_x_hint(centroid, axis.direction, h))
-        .unwrap_or_else(|| BodyFrame::new(centroid, axis.direction));
+        .unwrap_or_else(|| BodyFrame::for_force(centroid, &load.force, axis.direction, axis.force));
 
     // Body-frame contacts and postulated normals e_i (eq (15)).
     let mut p = [Vec3::zeros(); N];

@@ -38,6 +38,30 @@ impl BodyFrame {
         }
     }
 
+    /// [`BodyFrame::new`] for `z = u = force / f` (`f = |force|`, the wrench axis of a
+    /// load), with the normalisation of `X_B` taken from `force` directly:
+    /// `|hint − u u_h| = √(F_a² + F_b²) / f` (`a`, `b` the two other axes), so its
+    /// square root and division need not wait for `u`. Same frame up to round-off.
+    #[inline]
+    pub fn for_force(origin: Vec3, force: &Vec3, u: Vec3, f: Real) -> BodyFrame {
+        let a = u.abs();
+        let (hint, rest2) = if a.x <= a.y && a.x <= a.z {
+            (Vec3::x(), force.y * force.y + force.z * force.z)
+        } else if a.y <= a.z {
+            (Vec3::y(), force.x * force.x + force.z * force.z)
+        } else {
+            (Vec3::z(), force.x * force.x + force.y * force.y)
+        };
+        // The least aligned axis has |u_h| <= 1/√3, so rest2 >= 2 f² / 3 > 0.
+        let x = (hint - u * u.dot(&hint)) * (f / rest2.sqrt());
+        BodyFrame {
+            origin,
+            x,
+            y: u.cross(&x),
+            z: u,
+        }
+    }
+
     /// Builds the frame with `Z_B = z` (unit) and `X_B` the part of `x_hint`
     /// perpendicular to `z`. Returns `None` when `x_hint` is (nearly) parallel to `z`.
     #[inline]
