@@ -219,7 +219,7 @@ pub fn equilibrating(
 /// [`method_i_xy`] then [`axial_pinv`] in one pass over the contacts: with
 /// `F_ix = −k y_i`, `F_iy = k x_i` (`k = c / nI`), the right-hand side of eq (8) is
 /// `Σ z_i F_ix = −k S_yz`, `Σ z_i F_iy = k S_xz`, known from the moments.
-#[inline]
+#[inline(always)]
 fn method_i(
     p: &[Vec3],
     m: &Moments,

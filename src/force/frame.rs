@@ -42,7 +42,7 @@ impl BodyFrame {
     /// load), with the normalisation of `X_B` taken from `force` directly:
     /// `|hint − u u_h| = √(F_a² + F_b²) / f` (`a`, `b` the two other axes), so its
     /// square root and division need not wait for `u`. Same frame up to round-off.
-    #[inline]
+    #[inline(always)]
     pub fn for_force(origin: Vec3, force: &Vec3, u: Vec3, f: Real) -> BodyFrame {
         let a = u.abs();
         let (hint, rest2) = if a.x <= a.y && a.x <= a.z {

@@ -35,7 +35,7 @@ impl WrenchAxis {
 
     /// [`WrenchAxis::about`] given the load's moment about `origin`
     /// ([`moment_about`]), for a caller that needs that moment too.
-    #[inline]
+    #[inline(always)]
     pub fn about_with_moment(load: &Load, m_local: &Vec3) -> Option<(WrenchAxis, Vec3)> {
         let f = load.force.norm();
         if !(f > 0.0 && f.is_finite()) {
