@@ -5,9 +5,10 @@
 //! outward normals (radial), mu = 0.5, holding 1 kg against gravity at a point
 //! near the centre plus a small task couple. Points are drawn one per equal-area
 //! band and jittered, so every set surrounds the centre (force closure) and the
-//! SOCP is feasible. Run with `cargo bench --bench force`.
+//! SOCP is feasible. Run with `cargo bench --bench force`; see [`cpu_loop`] for the
+//! CPU-time mode.
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use graspd::force::optimal::{self, Objective};
 use graspd::force::{
     Contact, Evaluation, Interaction, Load, Method, Options, Status, Vec3, evaluate, evaluate_into,
@@ -148,4 +149,44 @@ fn force(c: &mut Criterion) {
 }
 
 criterion_group!(benches, force);
-criterion_main!(benches);
+
+/// With `FORCE_CPU_LOOP=n` (n = 3, 4, 6 or 8; 0 for an empty loop), runs
+/// `FORCE_CPU_ITERS` (default 4 million) `evaluate_into` calls on the benchmark's
+/// size-n sets instead of criterion, for `perf stat -e task-clock`: on a shared
+/// machine the process's own CPU time is steadier than criterion's wall clock.
+fn cpu_loop(n: usize) {
+    let iters: usize = std::env::var("FORCE_CPU_ITERS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(4_000_000);
+    let sets = sets(n.max(2));
+    let load = load();
+    let options = Options::default();
+    let mut out = Evaluation::new();
+    let mut acc = 0.0;
+    for k in 0..iters {
+        if n > 0 {
+            evaluate_into(
+                black_box(&sets[k % sets.len()]),
+                black_box(&load),
+                black_box(&options),
+                None,
+                &mut out,
+            );
+        }
+        acc += black_box(out.max_finger_force);
+    }
+    println!("{iters} calls, checksum {acc}");
+}
+
+fn main() {
+    if let Some(n) = std::env::var("FORCE_CPU_LOOP")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        cpu_loop(n);
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}
