@@ -136,6 +136,7 @@ impl Evaluation {
 
     /// Whether every reported number is finite. Branch-free (see
     /// `validation::all_valid`): `x - x` is NaN exactly for a non-finite `x`.
+    #[allow(clippy::eq_op)] // `x - x` on purpose: 0 for finite x, NaN otherwise.
     fn is_finite(&self) -> bool {
         let v = |v: &Vec3| (v.x - v.x) + (v.y - v.y) + (v.z - v.z);
         let o = |x: Option<Real>| x.map_or(0.0, |x| x - x);
@@ -230,6 +231,7 @@ pub fn evaluate_into(
 
 /// The hot path for `contacts.len() <= N` (exactly `N` when `N <= 6`, which makes `n`
 /// a constant there).
+#[allow(clippy::eq_op)] // `x - x` on purpose: 0 for finite x, NaN otherwise.
 fn evaluate_checked<const N: usize>(
     contacts: &[Contact],
     load: &Load,

@@ -35,6 +35,7 @@ impl WrenchAxis {
 
     /// [`WrenchAxis::about`] given the load's moment about `origin`
     /// ([`moment_about`]), for a caller that needs that moment too.
+    #[allow(clippy::eq_op)] // `x - x` on purpose: 0 for finite x, NaN otherwise.
     #[inline(always)]
     pub fn about_with_moment(load: &Load, m_local: &Vec3) -> Option<(WrenchAxis, Vec3)> {
         let f = load.force.norm();
