@@ -7,7 +7,7 @@ use super::friction;
 use super::interaction::{self, Rank};
 use super::validation::{self, reason as ill};
 use super::wrench_axis::{WrenchAxis, moment_about};
-use super::{Contact, Interaction, Load, MAX_CONTACTS, Options, Real, Vec3};
+use super::{Contact, Interaction, Load, MAX_CONTACTS, Options, Real, Vec3, fmax};
 use arrayvec::ArrayVec;
 
 /// A step-A residual above this fraction of the load (force: of `f`; moment: of
@@ -134,24 +134,31 @@ impl Evaluation {
         self.interaction_rank = 0;
     }
 
+    /// Whether every reported number is finite. Branch-free (see
+    /// `validation::all_valid`): `x - x` is NaN exactly for a non-finite `x`.
+    #[allow(clippy::eq_op)] // `x - x` on purpose: 0 for finite x, NaN otherwise.
     fn is_finite(&self) -> bool {
-        let v = |v: &Vec3| v.iter().all(|x| x.is_finite());
-        let o = |x: Option<Real>| x.is_none_or(|x| x.is_finite());
-        self.axis.is_none_or(|a| {
-            v(&a.direction) && v(&a.point) && a.force.is_finite() && a.moment.is_finite()
-        }) && self.fingers.iter().all(|f| {
-            v(&f.force)
-                && v(&f.equilibrating_force)
-                && v(&f.interaction_force)
-                && f.interaction_magnitude.is_finite()
-                && f.lower_bound.is_finite()
-                && o(f.tan_phi_predicted)
-                && o(f.tan_phi_actual)
-                && f.normal_force.is_finite()
-        }) && self.max_finger_force.is_finite()
-            && self.max_interaction.is_finite()
-            && self.residual_force.is_finite()
-            && self.residual_moment.is_finite()
+        let v = |v: &Vec3| (v.x - v.x) + (v.y - v.y) + (v.z - v.z);
+        let o = |x: Option<Real>| x.map_or(0.0, |x| x - x);
+        let s = |x: Real| x - x;
+        let mut nan = s(self.max_finger_force)
+            + s(self.max_interaction)
+            + s(self.residual_force)
+            + s(self.residual_moment);
+        if let Some(a) = &self.axis {
+            nan += v(&a.direction) + v(&a.point) + s(a.force) + s(a.moment);
+        }
+        for f in &self.fingers {
+            nan += v(&f.force)
+                + v(&f.equilibrating_force)
+                + v(&f.interaction_force)
+                + s(f.interaction_magnitude)
+                + s(f.lower_bound)
+                + o(f.tan_phi_predicted)
+                + o(f.tan_phi_actual)
+                + s(f.normal_force);
+        }
+        nan == 0.0
     }
 }
 
@@ -203,89 +210,106 @@ pub fn evaluate_into(
         out.set_ill_posed(r, rf, rm);
         return;
     }
-    evaluate_checked(contacts, load, options, x_axis, out);
-    if !out.is_finite() {
+    // One copy of the hot path per small n: the scratch arrays are exactly n long (no
+    // zeroing of 16 entries, no length checks) and the loops unroll.
+    let finite = match contacts.len() {
+        2 => evaluate_checked::<2>(contacts, load, options, x_axis, out),
+        3 => evaluate_checked::<3>(contacts, load, options, x_axis, out),
+        4 => evaluate_checked::<4>(contacts, load, options, x_axis, out),
+        5 => evaluate_checked::<5>(contacts, load, options, x_axis, out),
+        6 => evaluate_checked::<6>(contacts, load, options, x_axis, out),
+        7..=8 => evaluate_checked::<8>(contacts, load, options, x_axis, out),
+        _ => evaluate_checked::<MAX_CONTACTS>(contacts, load, options, x_axis, out),
+    };
+    // The hot path's own guard must agree with the full one (checked in tests).
+    debug_assert_eq!(finite, out.is_finite());
+    if !finite {
         let (rf, rm) = whole_load();
         out.set_ill_posed(ill::OVERFLOW, rf, rm);
     }
 }
 
-fn evaluate_checked(
+/// The hot path for `contacts.len() <= N` (exactly `N` when `N <= 6`, which makes `n`
+/// a constant there).
+#[allow(clippy::eq_op)] // `x - x` on purpose: 0 for finite x, NaN otherwise.
+fn evaluate_checked<const N: usize>(
     contacts: &[Contact],
     load: &Load,
     options: &Options,
     x_axis: Option<Vec3>,
     out: &mut Evaluation,
-) {
-    let n = contacts.len();
+) -> bool {
+    let n = if N <= 6 { N } else { contacts.len().min(N) };
+    let contacts = &contacts[..n];
     let centroid = frame::centroid(contacts.iter().map(|c| c.position));
+    // Contacts relative to the centroid (world axes) `r`, their distances `d_i` and
+    // world postulated normals first: they need only the centroid, so their square
+    // roots and divisions overlap with the wrench axis → body frame chain (`|R r| = |r|`).
+    // Arrays of N: small, on the stack, indexed without length checks.
+    let mut r = [Vec3::zeros(); N];
+    let mut d = [0.0; N];
+    let mut inv_d = [0.0; N];
+    let mut e_world = [Vec3::zeros(); N];
+    let (mut spread, mut magnitude): (Real, Real) = (0.0, 0.0);
+    for i in 0..n {
+        let q = contacts[i].position;
+        magnitude = fmax(fmax(fmax(magnitude, q.x.abs()), q.y.abs()), q.z.abs());
+        r[i] = q - centroid;
+        d[i] = r[i].norm();
+        spread = fmax(spread, d[i]);
+        // Infinite for a contact at the centroid: then unused (ill-posed below).
+        inv_d[i] = 1.0 / d[i];
+        e_world[i] = r[i] * inv_d[i];
+    }
+    let (r, d, inv_d, e_world) = (&r[..n], &d[..n], &inv_d[..n], &e_world[..n]);
     let m_centroid = moment_about(load, &centroid);
-    let Some((axis, q_local)) = WrenchAxis::about(load, &centroid) else {
+    let Some((axis, q_local)) = WrenchAxis::about_with_moment(load, &m_centroid) else {
         let r = if load.force == Vec3::zeros() {
             ill::ZERO_FORCE
         } else {
             ill::OVERFLOW
         };
         out.set_ill_posed(r, load.force.norm(), m_centroid.norm());
-        return;
+        return true;
     };
-    let frame = x_axis
-        .and_then(|h| BodyFrame::with_x_hint(centroid, axis.direction, h))
-        .unwrap_or_else(|| BodyFrame::new(centroid, axis.direction));
-
-    // Body-frame contacts, their distances d_i and postulated normals e_i (eq (15)).
-    // `r`: contacts relative to the centroid, world axes; `p`: the same in body axes.
-    // ArrayVecs rather than arrays: nothing to zero beyond the n entries used.
-    let mut r = ArrayVec::<Vec3, MAX_CONTACTS>::new();
-    let mut p = ArrayVec::<Vec3, MAX_CONTACTS>::new();
-    let mut d = ArrayVec::<Real, MAX_CONTACTS>::new();
-    let mut spread: Real = 0.0;
-    for c in contacts {
-        let ri = c.position - centroid;
-        let pi = frame.vector_to_body(&ri);
-        let di = pi.norm();
-        spread = spread.max(di);
-        r.push(ri);
-        p.push(pi);
-        d.push(di);
-    }
-    // Relative to the coordinates: equal contacts far from the origin leave a
-    // round-off spread after subtracting their centroid.
-    let magnitude = contacts
-        .iter()
-        .fold(0.0, |m: Real, c| m.max(c.position.amax()));
+    // Relative to the coordinates (`magnitude`): equal contacts far from the origin
+    // leave a round-off spread after subtracting their centroid.
     if !(spread > 1e-12 * magnitude) {
         out.set_ill_posed(ill::COINCIDENT, axis.force, m_centroid.norm());
-        return;
+        return true;
     }
-    let mut e = ArrayVec::<Vec3, MAX_CONTACTS>::new();
-    let mut e_world = ArrayVec::<Vec3, MAX_CONTACTS>::new();
-    let mut inv_d = ArrayVec::<Real, MAX_CONTACTS>::new();
+    if d.iter().any(|di| !(*di > 1e-9 * spread)) {
+        out.set_ill_posed(ill::AT_CENTROID, axis.force, m_centroid.norm());
+        return true;
+    }
+    let frame = x_axis
+        .and_then(|h| BodyFrame::with_x_hint(centroid, axis.direction, h))
+        .unwrap_or_else(|| BodyFrame::for_force(centroid, &load.force, axis.direction, axis.force));
+
+    // Body-frame contacts and postulated normals e_i (eq (15)).
+    let mut p = [Vec3::zeros(); N];
+    let mut e = [Vec3::zeros(); N];
     for i in 0..n {
-        if !(d[i] > 1e-9 * spread) {
-            out.set_ill_posed(ill::AT_CENTROID, axis.force, m_centroid.norm());
-            return;
-        }
-        let inv = 1.0 / d[i];
-        e.push(p[i] * inv);
-        e_world.push(r[i] * inv);
-        inv_d.push(inv);
+        p[i] = frame.vector_to_body(&r[i]);
+        e[i] = p[i] * inv_d[i];
     }
+    let (p, e) = (&p[..n], &e[..n]);
 
     // Step A.
     let (xs, ys) = (frame.x.dot(&q_local), frame.y.dot(&q_local));
-    let mut feq: ArrayVec<Vec3, MAX_CONTACTS> = (0..n).map(|_| Vec3::zeros()).collect();
+    let mut feq = [Vec3::zeros(); N];
+    let feq = &mut feq[..n];
     let mut status = Status::Ok;
     let mut why = None;
     let (f, c) = (axis.force, axis.moment);
-    if let Err(r) = equilibrating::equilibrating(&p, xs, ys, f, c, options.method, &mut feq) {
+    if let Err(r) = equilibrating::equilibrating(p, xs, ys, f, c, options.method, feq) {
         status = Status::Infeasible;
         why = Some(r);
     }
 
     // Step B.
-    let mut lower = ArrayVec::<Real, MAX_CONTACTS>::new();
-    let mut resolved = ArrayVec::<interaction::Resolved, MAX_CONTACTS>::new();
+    let mut lower = [0.0; N];
+    let mut resolved = [interaction::Resolved::default(); N];
     // 1 / (mu_i / safety), recomputed only when mu changes from one contact to the next.
     let (mut last_mu, mut inv_mu) = (Real::NAN, 0.0);
     for i in 0..n {
@@ -293,18 +317,19 @@ fn evaluate_checked(
             last_mu = contacts[i].mu;
             inv_mu = options.safety / last_mu;
         }
-        let res = interaction::resolve_inv(&feq[i], &e[i], inv_mu);
-        lower.push(res.lower);
-        resolved.push(res);
+        resolved[i] = interaction::resolve_inv(&feq[i], &e[i], inv_mu);
+        lower[i] = resolved[i].lower;
     }
-    let rank = interaction::rank(&e);
-    let mut fi: ArrayVec<Real, MAX_CONTACTS> = (0..n).map(|_| 0.0).collect();
+    let lower = &lower[..n];
+    let mut rank = interaction::rank_unnormalised(e);
+    let mut fi = [0.0; N];
+    let fi = &mut fi[..n];
     if n - rank.k() == 1 || options.interaction == Interaction::Radial {
-        interaction::scale_direction_inv(&d, &inv_d, &lower, &mut fi);
+        interaction::scale_direction_inv(d, inv_d, lower, fi);
     } else {
         match options.interaction {
             Interaction::Paper => {
-                if let Err(r) = interaction::paper(&e, &lower, &mut fi)
+                if let Err(r) = interaction::paper(e, lower, fi)
                     && status == Status::Ok
                 {
                     status = Status::InteractionFailed;
@@ -312,8 +337,11 @@ fn evaluate_checked(
                 }
             }
             _ => {
-                if !interaction::combinatorial(&e, &lower, &rank, &mut fi) {
-                    interaction::scale_direction_inv(&d, &inv_d, &lower, &mut fi);
+                if let Rank::Two { normal } = &mut rank {
+                    *normal = interaction::unit_normal(normal);
+                }
+                if !interaction::combinatorial(e, lower, &rank, fi) {
+                    interaction::scale_direction_inv(d, inv_d, lower, fi);
                 }
             }
         }
@@ -322,53 +350,74 @@ fn evaluate_checked(
     // Totals in the world frame, residual about the centroid; friction: predicted on
     // e_i (the interaction is along e_i, so F_n = F_iI − a_i and the tangential part
     // is step A's), actual on the true normal.
-    out.fingers.clear();
+    let mut eq = [Vec3::zeros(); N];
+    let mut int = [Vec3::zeros(); N];
+    let mut total = [Vec3::zeros(); N];
     let (mut sum_f, mut sum_m) = (Vec3::zeros(), Vec3::zeros());
     // Squared norms for the maximum: one square root instead of n.
     let (mut max_f2, mut max_i): (Real, Real) = (0.0, 0.0);
     for i in 0..n {
-        let eq = frame.vector_to_world(&feq[i]);
-        let int = e_world[i] * -fi[i];
-        let total = eq + int;
-        sum_f += total;
-        sum_m += r[i].cross(&total);
-        max_f2 = max_f2.max(total.norm_squared());
-        max_i = max_i.max(fi[i]);
-        out.fingers.push(Finger {
-            force: total,
-            equilibrating_force: eq,
-            interaction_force: int,
-            interaction_magnitude: fi[i],
-            lower_bound: lower[i],
-            ..Finger::default()
-        });
+        eq[i] = frame.vector_to_world(&feq[i]);
+        int[i] = e_world[i] * -fi[i];
+        total[i] = eq[i] + int[i];
+        sum_f += total[i];
+        sum_m += r[i].cross(&total[i]);
+        max_f2 = fmax(max_f2, total[i].norm_squared());
+        max_i = fmax(max_i, fi[i]);
     }
     let max_f = max_f2.sqrt();
     let zero_tol = 1e-12 * max_f;
-    for (i, finger) in out.fingers.iter_mut().enumerate() {
+    // The finiteness guard, accumulated as the fingers are written (`x - x` is NaN
+    // exactly for a non-finite `x`). tan φ values are finite by construction
+    // (`friction::from_parts`), the axis by `WrenchAxis::about`.
+    let v = |v: &Vec3| (v.x - v.x) + (v.y - v.y) + (v.z - v.z);
+    let mut nan = max_f - max_f;
+    out.fingers.clear();
+    for i in 0..n {
         let fn_ = fi[i] - resolved[i].along;
         let predicted = friction::from_parts(fn_, resolved[i].tangential, zero_tol);
-        finger.tan_phi_predicted = predicted.tan_phi;
-        finger.normal_force = predicted.normal_force;
-        if let Some(nrm) = contacts[i].normal {
-            // Normals from the wire layer or a mesh are unit already.
-            let n2 = nrm.norm_squared();
-            let unit = if (n2 - 1.0).abs() <= 4.0 * Real::EPSILON {
-                nrm
-            } else {
-                nrm * (1.0 / n2.sqrt())
-            };
-            let actual = friction::resolve(&finger.force, &unit, zero_tol);
-            finger.tan_phi_actual = actual.tan_phi;
-            finger.normal_force = actual.normal_force;
-            finger.slips = Some(friction::slips(actual.tan_phi, contacts[i].mu));
-        }
+        let (tan_phi_actual, normal_force, slips) = match contacts[i].normal {
+            Some(nrm) => {
+                // Normals from the wire layer or a mesh are unit already.
+                let n2 = nrm.norm_squared();
+                let unit = if (n2 - 1.0).abs() <= 4.0 * Real::EPSILON {
+                    nrm
+                } else {
+                    nrm * (1.0 / n2.sqrt())
+                };
+                let actual = friction::resolve(&total[i], &unit, zero_tol);
+                let slips = friction::slips(actual.tan_phi, contacts[i].mu);
+                (actual.tan_phi, actual.normal_force, Some(slips))
+            }
+            None => (None, predicted.normal_force, None),
+        };
+        nan += v(&total[i])
+            + v(&eq[i])
+            + v(&int[i])
+            + (fi[i] - fi[i])
+            + (lower[i] - lower[i])
+            + (normal_force - normal_force);
+        out.fingers.push(Finger {
+            force: total[i],
+            equilibrating_force: eq[i],
+            interaction_force: int[i],
+            interaction_magnitude: fi[i],
+            lower_bound: lower[i],
+            tan_phi_predicted: predicted.tan_phi,
+            tan_phi_actual,
+            normal_force,
+            slips,
+        });
     }
     let residual_force = (sum_f - load.force).norm();
     let residual_moment = (sum_m - m_centroid).norm();
+    nan += (residual_force - residual_force) + (residual_moment - residual_moment);
+    // The moment test's bound is at least RESIDUAL_TOL · f · spread: below that, no
+    // square root for |M| is needed.
     if status == Status::Ok
         && (residual_force > RESIDUAL_TOL * f
-            || residual_moment > RESIDUAL_TOL * (m_centroid.norm() + f * spread))
+            || (residual_moment > RESIDUAL_TOL * (f * spread)
+                && residual_moment > RESIDUAL_TOL * (m_centroid.norm() + f * spread)))
     {
         status = Status::Infeasible;
         why = Some(match rank {
@@ -387,4 +436,5 @@ fn evaluate_checked(
     out.residual_force = residual_force;
     out.residual_moment = residual_moment;
     out.interaction_rank = rank.k() as u8;
+    nan == 0.0
 }

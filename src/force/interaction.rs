@@ -28,6 +28,7 @@ pub enum Rank {
 
 impl Rank {
     /// `k`.
+    #[inline]
     pub fn k(&self) -> usize {
         match self {
             Rank::One { .. } => 1,
@@ -41,7 +42,21 @@ impl Rank {
 /// Assumes the `e_i` are postulated normals about the contacts' centroid, so that
 /// `n <= 3` contacts are coplanar with it and only collinearity needs a test (with
 /// three, `e_1 ∥ e_2` puts the third on their line too).
+#[inline]
 pub fn rank(e: &[Vec3]) -> Rank {
+    match rank_unnormalised(e) {
+        Rank::Two { normal } => Rank::Two {
+            normal: unit_normal(&normal),
+        },
+        r => r,
+    }
+}
+
+/// [`rank`] with the plane's normal of [`Rank::Two`] left unnormalised (the cross
+/// product of two of the `e_i`): the `n − k = 1` path never needs it, so it costs no
+/// square root and division there. [`unit_normal`] finishes it.
+#[inline]
+pub fn rank_unnormalised(e: &[Vec3]) -> Rank {
     let e0 = e[0];
     if e.len() <= 2 {
         return Rank::One { dir: e0 };
@@ -58,12 +73,20 @@ pub fn rank(e: &[Vec3]) -> Rank {
     if best.0 <= RANK_TOL * RANK_TOL {
         return Rank::One { dir: e0 };
     }
-    let normal = best.1 * (1.0 / best.0.sqrt());
-    if e.len() == 3 || e.iter().all(|ei| ei.dot(&normal).abs() <= RANK_TOL) {
-        Rank::Two { normal }
+    let (s, x) = best;
+    // |e_i · x / |x|| <= RANK_TOL, squared.
+    let tol2 = RANK_TOL * RANK_TOL * s;
+    if e.len() == 3 || e.iter().all(|ei| ei.dot(&x).powi(2) <= tol2) {
+        Rank::Two { normal: x }
     } else {
         Rank::Three
     }
+}
+
+/// The unit normal of a [`rank_unnormalised`] plane normal.
+#[inline]
+pub fn unit_normal(x: &Vec3) -> Vec3 {
+    x * (1.0 / x.norm())
 }
 
 /// An equilibrating force resolved on its postulated normal: `a_i = F_eq,i · e_i`,
@@ -82,6 +105,7 @@ pub fn resolve(f_eq: &Vec3, e: &Vec3, mu_design: Real) -> Resolved {
 }
 
 /// [`resolve`] given `1 / mu_design` (contacts often share one mu: one division).
+#[inline]
 pub fn resolve_inv(f_eq: &Vec3, e: &Vec3, inv_mu_design: Real) -> Resolved {
     let along = f_eq.dot(e);
     let tangential = (f_eq - e * along).norm();
@@ -110,11 +134,12 @@ pub fn scale_direction(d: &[Real], lower: &[Real], out: &mut [Real]) {
 }
 
 /// [`scale_direction`] given the reciprocals `inv_d_i = 1 / d_i` too (no division).
+#[inline]
 pub fn scale_direction_inv(d: &[Real], inv_d: &[Real], lower: &[Real], out: &mut [Real]) {
     let s = inv_d
         .iter()
         .zip(lower)
-        .fold(0.0, |s: Real, (inv, li)| s.max(li * inv));
+        .fold(0.0, |s: Real, (inv, li)| super::fmax(s, li * inv));
     for (o, di) in out.iter_mut().zip(d) {
         *o = s * di;
     }

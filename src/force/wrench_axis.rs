@@ -28,7 +28,16 @@ impl WrenchAxis {
     /// Like [`WrenchAxis::of_load`], and also returns the axis point nearest `origin`
     /// relative to `origin` (`u × M_o / f`, perpendicular to `u`). Working about the
     /// contact centroid keeps round-off small when the world origin is far away.
+    #[inline]
     pub fn about(load: &Load, origin: &Vec3) -> Option<(WrenchAxis, Vec3)> {
+        Self::about_with_moment(load, &moment_about(load, origin))
+    }
+
+    /// [`WrenchAxis::about`] given the load's moment about `origin`
+    /// ([`moment_about`]), for a caller that needs that moment too.
+    #[allow(clippy::eq_op)] // `x - x` on purpose: 0 for finite x, NaN otherwise.
+    #[inline(always)]
+    pub fn about_with_moment(load: &Load, m_local: &Vec3) -> Option<(WrenchAxis, Vec3)> {
         let f = load.force.norm();
         if !(f > 0.0 && f.is_finite()) {
             return None;
@@ -38,8 +47,7 @@ impl WrenchAxis {
         let u = load.force * inv_f;
         let m_o = load.point.cross(&load.force) + load.couple;
         let c = m_o.dot(&u);
-        let m_local = moment_about(load, origin);
-        let q_local = u.cross(&m_local) * inv_f;
+        let q_local = u.cross(m_local) * inv_f;
         let axis = WrenchAxis {
             direction: u,
             point: u.cross(&m_o) * inv_f,
@@ -47,16 +55,16 @@ impl WrenchAxis {
             moment: c,
             pitch: c * inv_f,
         };
-        let finite = axis.direction.iter().all(|v| v.is_finite())
-            && axis.point.iter().all(|v| v.is_finite())
-            && q_local.iter().all(|v| v.is_finite())
-            && c.is_finite()
-            && axis.pitch.is_finite();
-        finite.then_some((axis, q_local))
+        // Branch-free: `x - x` is NaN exactly for a non-finite `x`.
+        let v = |v: &Vec3| (v.x - v.x) + (v.y - v.y) + (v.z - v.z);
+        let nan =
+            v(&axis.direction) + v(&axis.point) + v(&q_local) + (c - c) + (axis.pitch - axis.pitch);
+        (nan == 0.0).then_some((axis, q_local))
     }
 }
 
 /// Returns the load's total moment about `origin`: `(r − o) × f_vec + C`.
+#[inline]
 pub fn moment_about(load: &Load, origin: &Vec3) -> Vec3 {
     (load.point - origin).cross(&load.force) + load.couple
 }
