@@ -204,7 +204,7 @@ fn close_on_axis(
 }
 
 /// Re-aims of the axis generator's rays that pull the contact centroid onto the axis.
-const CENTRING_PASSES: usize = 2;
+const CENTRING_PASSES: usize = 1;
 
 /// Largest tilt of the contact plane from the plane perpendicular to the wrench axis.
 const MAX_TILT: Real = 75.0 * std::f64::consts::PI / 180.0;
