@@ -39,12 +39,12 @@ fn advice(reason: Rejection, r: &Rejections, hand: &Hand) -> String {
     match reason {
         Rejection::KeepOut => "contacts fell in a keep-out half-space; check hand.keep_out".into(),
         Rejection::TooClose => match r.widest_spacing {
-            Some(s) => format!("the best spacing found was {s:.4} m; lower hand.min_spacing"),
+            Some(s) => format!("the best spacing found was {s:.6} m; lower hand.min_spacing"),
             None => "lower hand.min_spacing".into(),
         },
         Rejection::TooWide => match r.narrowest_span {
             Some(s) => format!(
-                "the narrowest span found was {s:.4} m against hand.max_span {:.4} m; \
+                "the narrowest span found was {s:.6} m against hand.max_span {:.6} m; \
                  raise hand.max_span or use more fingers",
                 hand.max_span.unwrap_or(0.0)
             ),
