@@ -7,6 +7,7 @@
 
 pub mod api;
 pub mod force;
+pub mod hand;
 pub mod object;
 pub mod search;
 pub mod wire;

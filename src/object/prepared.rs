@@ -204,6 +204,12 @@ impl PreparedObject {
         ((face as usize) < self.triangle_count()).then(|| self.normal_at(face as usize, bary))
     }
 
+    /// The parry3d-f64 `TriMesh` with its BVH, for collision queries (hand boxes):
+    /// built from the input triangles, so it covers the same surface as [`mesh`](Self::mesh).
+    pub fn trimesh(&self) -> &TriMesh {
+        &self.mesh
+    }
+
     /// Vertices (m) and outward-oriented triangles of the cleaned mesh.
     pub fn mesh(&self) -> (&[Vec3], &[[u32; 3]]) {
         (&self.vertices, &self.triangles)

@@ -1,0 +1,225 @@
+//! Collision checks of a simple hand model (finger and palm boxes) against the object's
+//! mesh and keep-out half-spaces, and the reasons a pose is refused.
+//!
+//! The model is deliberately coarse: one box per jaw finger and one for the palm (for a
+//! multi-finger hand only the palm; its articulated links are not modelled). A pad may
+//! touch the object at its contact: the finger box starts a small `pad_gap` outside the
+//! contact along the closing axis and extends away from the object, so only real
+//! interpenetration counts.
+
+use super::description::HandDescription;
+use super::pose::Pose;
+use crate::force::Vec3;
+use crate::object::PreparedObject;
+use crate::search::params::HalfSpace;
+use parry3d_f64::math::{Pose as PPose, Rotation as PRot, Vector as PVec};
+use parry3d_f64::query::intersection_test;
+use parry3d_f64::shape::Cuboid;
+
+/// A part of the hand model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// The palm (hand body).
+    Palm,
+    /// Jaw finger `0` (at -X, closing towards +X) or `1` (at +X).
+    Finger(usize),
+}
+
+/// Why a grasp pose was refused. [`reason`](Rejection::reason) gives the wire name, for
+/// counting rejections by reason.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Rejection {
+    /// The opening (or, for a multi-finger hand, the largest span between contacts) is
+    /// outside `[min_aperture, max_aperture]`.
+    Aperture {
+        /// The opening the grasp needs (m).
+        width: f64,
+    },
+    /// A hand part interpenetrates the object.
+    Collision {
+        /// Which part.
+        part: Part,
+    },
+    /// A hand part enters a keep-out half-space.
+    KeepOut {
+        /// Which part.
+        part: Part,
+        /// Index of the half-space in the list given.
+        plane: usize,
+    },
+    /// Some contact lies outside every finger's workspace (or its pad would pull).
+    Workspace,
+    /// More contacts than the hand has fingers (or fewer than two for a jaw).
+    Fingers {
+        /// Contacts given.
+        contacts: usize,
+    },
+    /// Coincident contacts or non-finite input: no pose is defined.
+    Degenerate,
+}
+
+impl Rejection {
+    /// The wire name: `aperture`, `collision`, `keep_out`, `workspace`, `fingers`, `degenerate`.
+    pub fn reason(&self) -> &'static str {
+        match self {
+            Rejection::Aperture { .. } => "aperture",
+            Rejection::Collision { .. } => "collision",
+            Rejection::KeepOut { .. } => "keep_out",
+            Rejection::Workspace => "workspace",
+            Rejection::Fingers { .. } => "fingers",
+            Rejection::Degenerate => "degenerate",
+        }
+    }
+}
+
+/// An oriented box of the hand model, in the object frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HandBox {
+    /// Which part it models.
+    pub part: Part,
+    /// Box centre and orientation in the object frame (its axes are the TCP axes).
+    pub pose: Pose,
+    /// Half extents along the box's own X, Y, Z (m).
+    pub half: Vec3,
+}
+
+impl HandBox {
+    /// A box spanning `[lo, hi]` in the frame `frame` (e.g. the TCP frame).
+    fn spanning(part: Part, frame: &Pose, lo: Vec3, hi: Vec3) -> HandBox {
+        let centre = frame.to_parent(&((lo + hi) / 2.0));
+        let mut pose = *frame;
+        pose.iso.translation.vector = centre;
+        HandBox {
+            part,
+            pose,
+            half: (hi - lo) / 2.0,
+        }
+    }
+
+    /// The 8 corners in the object frame.
+    pub fn corners(&self) -> [Vec3; 8] {
+        std::array::from_fn(|k| {
+            let s = |bit: usize| if k & (1 << bit) == 0 { -1.0 } else { 1.0 };
+            let local = Vec3::new(s(0) * self.half.x, s(1) * self.half.y, s(2) * self.half.z);
+            self.pose.to_parent(&local)
+        })
+    }
+
+    /// Whether the object-frame point `p` lies inside the box (closed).
+    pub fn contains(&self, p: &Vec3) -> bool {
+        let q = self.pose.to_local(p);
+        (0..3).all(|k| q[k].abs() <= self.half[k])
+    }
+}
+
+/// The three boxes of a parallel jaw at TCP pose `tcp` with opening `width`: finger 0
+/// at -X, finger 1 at +X, each starting `pad_gap` outside the pad plane, and the palm
+/// behind the finger roots. Extents follow [`HandDescription`] (see its frame docs).
+pub fn jaw_boxes(desc: &HandDescription, tcp: &Pose, width: f64, pad_gap: f64) -> [HandBox; 3] {
+    let half_w = width / 2.0 + pad_gap;
+    let (fy, tip) = (desc.finger_width / 2.0, desc.pad_length / 2.0);
+    let root = tip - desc.finger_depth;
+    let t = desc.finger_thickness;
+    let finger = |i: usize, sign: f64| {
+        let (a, b) = (sign * half_w, sign * (half_w + t));
+        HandBox::spanning(
+            Part::Finger(i),
+            tcp,
+            Vec3::new(a.min(b), -fy, root),
+            Vec3::new(a.max(b), fy, tip),
+        )
+    };
+    let palm = HandBox::spanning(
+        Part::Palm,
+        tcp,
+        Vec3::new(-desc.palm.x / 2.0, -desc.palm.y / 2.0, root - desc.palm.z),
+        Vec3::new(desc.palm.x / 2.0, desc.palm.y / 2.0, root),
+    );
+    [finger(0, -1.0), finger(1, 1.0), palm]
+}
+
+/// The palm box of a multi-finger hand at palm pose `palm`: the palm face is the plane
+/// `z = 0` of the palm frame and the box lies behind it.
+pub fn palm_box(desc: &HandDescription, palm: &Pose) -> HandBox {
+    HandBox::spanning(
+        Part::Palm,
+        palm,
+        Vec3::new(-desc.palm.x / 2.0, -desc.palm.y / 2.0, -desc.palm.z),
+        Vec3::new(desc.palm.x / 2.0, desc.palm.y / 2.0, 0.0),
+    )
+}
+
+/// Checks boxes against keep-out half-spaces (any corner inside: the box, convex,
+/// enters the half-space) and against the object: a box collides when it overlaps a
+/// triangle (parry3d `intersection_test`, solid box against the mesh) or lies wholly
+/// inside the closed mesh (no triangle overlap, one corner inside by ray parity).
+pub fn check_boxes(
+    object: &PreparedObject,
+    boxes: &[HandBox],
+    keep_out: &[HalfSpace],
+) -> Result<(), Rejection> {
+    for b in boxes {
+        for (plane, h) in keep_out.iter().enumerate() {
+            if b.corners().iter().any(|c| h.contains(c)) {
+                return Err(Rejection::KeepOut {
+                    part: b.part,
+                    plane,
+                });
+            }
+        }
+    }
+    let mesh = object.trimesh();
+    let identity = PPose::IDENTITY;
+    for b in boxes {
+        if !b.pose.is_finite() || !b.half.iter().all(|v| v.is_finite() && *v >= 0.0) {
+            return Err(Rejection::Degenerate);
+        }
+        let cuboid = Cuboid::new(PVec::new(b.half.x, b.half.y, b.half.z));
+        let t = b.pose.iso.translation.vector;
+        let q = b.pose.iso.rotation.quaternion();
+        let pose = PPose::from_parts(
+            PVec::new(t.x, t.y, t.z),
+            PRot::from_xyzw(q.i, q.j, q.k, q.w),
+        );
+        // Cuboid against TriMesh is a supported pair; treat "unsupported" as a hit so a
+        // parry change can only make the check stricter, never silently pass.
+        let hit = intersection_test(&pose, &cuboid, &identity, mesh)
+            .map(|r| r.intersecting)
+            .unwrap_or(true);
+        if hit || point_inside(object, &b.corners()[0]) {
+            return Err(Rejection::Collision { part: b.part });
+        }
+    }
+    Ok(())
+}
+
+/// Whether `p` lies inside the closed mesh: the parity of surface crossings along a
+/// fixed ray. The direction is deliberately not axis-aligned, so the ray does not run
+/// along the edges and faces of axis-aligned meshes.
+pub fn point_inside(object: &PreparedObject, p: &Vec3) -> bool {
+    let dir = Vec3::new(0.5273, 0.6131, 0.5883).normalize();
+    let reach = 4.0 * object.bounding_radius() + (p - centre(object)).norm();
+    let mut origin = *p;
+    let mut crossings = 0usize;
+    let mut travelled = 0.0;
+    // A tiny step past each hit so the next cast does not find the same triangle.
+    let step = 1e-9 * (1.0 + object.bounding_radius());
+    for _ in 0..1024 {
+        let Some(hit) = object.cast_ray(&origin, &dir, reach - travelled) else {
+            break;
+        };
+        crossings += 1;
+        let t = (hit.position - origin).norm() + step;
+        travelled += t;
+        origin += dir * t;
+        if travelled >= reach {
+            break;
+        }
+    }
+    crossings % 2 == 1
+}
+
+fn centre(object: &PreparedObject) -> Vec3 {
+    let (lo, hi) = object.aabb();
+    (lo + hi) / 2.0
+}

@@ -1,0 +1,419 @@
+//! The hand description: what a gripper looks like to the grasp planner, in SI units,
+//! read from JSON or YAML and validated with errors that name the field.
+//!
+//! # Frame convention (the tool-centre-point frame, TCP)
+//!
+//! As in GraspGen and MoveIt Grasps:
+//! - **+Z is the approach direction**: it points from the palm towards the object, along
+//!   the fingers.
+//! - **+X is the closing direction**: for a parallel jaw, the line through the two pads;
+//!   the finger at `-X` closes towards `+X` and the one at `+X` towards `-X`.
+//! - **+Y = Z x X** completes a right-handed frame (across the finger width).
+//! - **The origin** is the centre between the pads, at the middle of the pad along Z
+//!   (`pad_length / 2` behind the fingertips). A grasp pose `T_obj_tcp` places this frame
+//!   in the object frame, so the object's contacts sit at `x = ±width/2`, `y = z = 0`.
+//!
+//! For a `multi_finger` hand the same axes describe the **palm frame**: the origin is at
+//! the centre of the palm face, +Z is the palm normal (towards the object) and the
+//! fingertip workspaces are given in that frame.
+//!
+//! All lengths are metres, forces newtons, angles degrees.
+
+use crate::wire::WireError;
+use crate::wire::error::parse_json;
+use serde::{Deserialize, Serialize};
+
+/// The kind of hand.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HandKind {
+    /// Two opposed flat pads on a linear (or linearised) stroke.
+    ParallelJaw,
+    /// Three or more articulated fingers around a palm.
+    MultiFinger,
+}
+
+/// A gripper, as the planner models it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HandDescription {
+    /// A name for messages and for MoveIt joint names.
+    pub name: String,
+    /// `parallel_jaw` or `multi_finger`.
+    #[serde(rename = "type")]
+    pub kind: HandKind,
+    /// The declared axes of the TCP frame. Only the convention above is accepted; the
+    /// field exists so a description says which one it assumes.
+    #[serde(default)]
+    pub frame: FrameConvention,
+    /// Smallest opening between the pads (m), `>= 0`.
+    pub min_aperture: f64,
+    /// Largest opening between the pads (m), the stroke for a parallel jaw.
+    pub max_aperture: f64,
+    /// Finger size across the closing direction, along Y (m).
+    pub finger_width: f64,
+    /// Finger length from the palm face to the fingertip, along Z (m).
+    pub finger_depth: f64,
+    /// Finger thickness along the closing direction X, behind the pad (m).
+    pub finger_thickness: f64,
+    /// Length of the pad at the fingertip along Z (m), `<= finger_depth`; the TCP is at its middle.
+    pub pad_length: f64,
+    /// Palm (hand body) box behind the fingers, in the TCP frame.
+    pub palm: PalmSize,
+    /// Largest force one finger may push (N).
+    pub max_force: f64,
+    /// Real Coulomb friction coefficient of the pads on typical objects.
+    pub mu: f64,
+    /// The fingertips of a `multi_finger` hand (required there, absent for a parallel jaw).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fingertips: Option<Fingertips>,
+}
+
+/// The declared TCP axes; see the module documentation.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameConvention {
+    /// Must be `"+z"`.
+    pub approach: String,
+    /// Must be `"+x"`.
+    pub closing: String,
+}
+
+impl Default for FrameConvention {
+    fn default() -> Self {
+        FrameConvention {
+            approach: "+z".into(),
+            closing: "+x".into(),
+        }
+    }
+}
+
+/// The palm box (m): `x` along the closing axis, `y` across, `z` its thickness along the
+/// approach axis. It sits right behind the finger roots, centred on the Z axis.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PalmSize {
+    /// Extent along X (m).
+    pub x: f64,
+    /// Extent along Y (m).
+    pub y: f64,
+    /// Extent along Z (m).
+    pub z: f64,
+}
+
+/// The fingertips of a multi-finger hand, in the palm frame.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fingertips {
+    /// Number of fingers; must equal `fingers.len()`.
+    pub count: usize,
+    /// Largest angle (degrees, in `(0, 180]`) between a finger's pad normal and the
+    /// direction it pushes into the object (the contact's inward normal). 90 only asks
+    /// that the pad push into the surface rather than pull.
+    #[serde(default = "default_pad_cone")]
+    pub pad_cone_deg: f64,
+    /// One entry per finger.
+    pub fingers: Vec<Finger>,
+}
+
+fn default_pad_cone() -> f64 {
+    90.0
+}
+
+/// One finger of a multi-finger hand.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Finger {
+    /// Name (MoveIt joint or link name prefix).
+    pub name: String,
+    /// Where this fingertip can reach, in the palm frame.
+    pub workspace: Workspace,
+    /// The direction the pad pushes, in the palm frame.
+    pub pad_normal: PadNormal,
+}
+
+/// A fingertip's reachable region, in the palm frame. A simple stand-in for the
+/// finger's kinematics: a contact is reachable when it lies inside.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Workspace {
+    /// An annulus around the palm axis Z: `r_min <= sqrt(x² + y²) <= r_max`,
+    /// `z_min <= z <= z_max`, and optionally the azimuth `atan2(y, x)` (degrees) within
+    /// `[azimuth_deg[0], azimuth_deg[1]]` (taken counter-clockwise, may wrap past 180).
+    Annulus {
+        /// Inner radius (m), `>= 0`.
+        r_min: f64,
+        /// Outer radius (m), `> r_min`.
+        r_max: f64,
+        /// Lowest height above the palm (m).
+        z_min: f64,
+        /// Highest height above the palm (m), `> z_min`.
+        z_max: f64,
+        /// Optional azimuth sector (degrees); absent: the whole circle.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        azimuth_deg: Option<[f64; 2]>,
+    },
+    /// An axis-aligned box in the palm frame.
+    Box {
+        /// Lower corner (m).
+        min: [f64; 3],
+        /// Upper corner (m), each coordinate `> min`.
+        max: [f64; 3],
+    },
+}
+
+/// The direction a pad pushes, in the palm frame.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PadNormal {
+    /// Towards the palm axis at the fingertip's position (fingers that close around Z).
+    Radial,
+    /// A fixed direction (normalised on use), e.g. `[0, 0, -1]` for a pad facing the palm.
+    Fixed([f64; 3]),
+}
+
+impl HandDescription {
+    /// Parses a JSON description and validates it; errors carry the JSON pointer.
+    pub fn from_json(bytes: &[u8]) -> Result<Self, WireError> {
+        let d: HandDescription = parse_json(bytes)?;
+        d.validate()?;
+        Ok(d)
+    }
+
+    /// Parses a YAML description and validates it; errors carry the JSON pointer of the
+    /// field (the same pointer the JSON form would have).
+    pub fn from_yaml(text: &str) -> Result<Self, WireError> {
+        let de = serde_norway::Deserializer::from_str(text);
+        let d: HandDescription = serde_path_to_error::deserialize(de).map_err(|e| {
+            let pointer = yaml_pointer(e.path());
+            WireError::malformed(pointer, e.into_inner().to_string())
+        })?;
+        d.validate()?;
+        Ok(d)
+    }
+
+    /// The description as YAML.
+    pub fn to_yaml(&self) -> String {
+        // Serialising plain structs of finite numbers cannot fail.
+        serde_norway::to_string(self).unwrap_or_default()
+    }
+
+    /// Number of fingers: 2 for a parallel jaw, `fingertips.count` otherwise.
+    pub fn finger_count(&self) -> usize {
+        match (&self.kind, &self.fingertips) {
+            (HandKind::ParallelJaw, _) => 2,
+            (HandKind::MultiFinger, Some(f)) => f.count,
+            (HandKind::MultiFinger, None) => 0,
+        }
+    }
+
+    /// Checks every value; the error names the first offending field by JSON pointer.
+    pub fn validate(&self) -> Result<(), WireError> {
+        if self.name.trim().is_empty() {
+            return Err(WireError::invalid("/name", "must not be empty"));
+        }
+        if self.frame.approach != "+z" {
+            return Err(WireError::invalid(
+                "/frame/approach",
+                "only \"+z\" is supported (approach along +Z of the TCP frame)",
+            ));
+        }
+        if self.frame.closing != "+x" {
+            return Err(WireError::invalid(
+                "/frame/closing",
+                "only \"+x\" is supported (closing along +X of the TCP frame)",
+            ));
+        }
+        nonneg("/min_aperture", self.min_aperture)?;
+        positive("/max_aperture", self.max_aperture)?;
+        if self.min_aperture > self.max_aperture {
+            return Err(WireError::invalid(
+                "/min_aperture",
+                format!(
+                    "must be <= max_aperture ({} m), got {} m",
+                    self.max_aperture, self.min_aperture
+                ),
+            ));
+        }
+        positive("/finger_width", self.finger_width)?;
+        positive("/finger_depth", self.finger_depth)?;
+        positive("/finger_thickness", self.finger_thickness)?;
+        positive("/pad_length", self.pad_length)?;
+        if self.pad_length > self.finger_depth {
+            return Err(WireError::invalid(
+                "/pad_length",
+                "must be <= finger_depth (the pad is part of the finger)",
+            ));
+        }
+        positive("/palm/x", self.palm.x)?;
+        positive("/palm/y", self.palm.y)?;
+        positive("/palm/z", self.palm.z)?;
+        positive("/max_force", self.max_force)?;
+        positive("/mu", self.mu)?;
+        match (self.kind, &self.fingertips) {
+            (HandKind::ParallelJaw, None) => Ok(()),
+            (HandKind::ParallelJaw, Some(_)) => Err(WireError::invalid(
+                "/fingertips",
+                "only a multi_finger hand has fingertips",
+            )),
+            (HandKind::MultiFinger, None) => Err(WireError::invalid(
+                "/fingertips",
+                "a multi_finger hand needs its fingertips",
+            )),
+            (HandKind::MultiFinger, Some(f)) => f.validate(),
+        }
+    }
+}
+
+impl Fingertips {
+    fn validate(&self) -> Result<(), WireError> {
+        if self.count == 0 {
+            return Err(WireError::invalid(
+                "/fingertips/count",
+                "must be at least 1",
+            ));
+        }
+        if self.count > super::MAX_HAND_FINGERS {
+            return Err(WireError::invalid(
+                "/fingertips/count",
+                format!("at most {} fingers are supported", super::MAX_HAND_FINGERS),
+            ));
+        }
+        if self.fingers.len() != self.count {
+            return Err(WireError::invalid(
+                "/fingertips/fingers",
+                format!(
+                    "count is {} but {} fingers are described",
+                    self.count,
+                    self.fingers.len()
+                ),
+            ));
+        }
+        if !self.pad_cone_deg.is_finite() || self.pad_cone_deg <= 0.0 || self.pad_cone_deg > 180.0 {
+            return Err(WireError::invalid(
+                "/fingertips/pad_cone_deg",
+                "must be in (0, 180] degrees",
+            ));
+        }
+        for (i, f) in self.fingers.iter().enumerate() {
+            let at = format!("/fingertips/fingers/{i}");
+            if f.name.trim().is_empty() {
+                return Err(WireError::invalid(
+                    format!("{at}/name"),
+                    "must not be empty",
+                ));
+            }
+            f.workspace.validate(&format!("{at}/workspace"))?;
+            if let PadNormal::Fixed(n) = f.pad_normal {
+                let p = format!("{at}/pad_normal/fixed");
+                for (k, v) in n.iter().enumerate() {
+                    finite(&format!("{p}/{k}"), *v)?;
+                }
+                if n.iter().map(|v| v * v).sum::<f64>() < 1e-12 {
+                    return Err(WireError::invalid(p, "must not be the zero vector"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Workspace {
+    fn validate(&self, at: &str) -> Result<(), WireError> {
+        match *self {
+            Workspace::Annulus {
+                r_min,
+                r_max,
+                z_min,
+                z_max,
+                azimuth_deg,
+            } => {
+                let a = format!("{at}/annulus");
+                nonneg(&format!("{a}/r_min"), r_min)?;
+                positive(&format!("{a}/r_max"), r_max)?;
+                finite(&format!("{a}/z_min"), z_min)?;
+                finite(&format!("{a}/z_max"), z_max)?;
+                if r_max <= r_min {
+                    return Err(WireError::invalid(
+                        format!("{a}/r_max"),
+                        "must be > r_min (the workspace is empty)",
+                    ));
+                }
+                if z_max <= z_min {
+                    return Err(WireError::invalid(
+                        format!("{a}/z_max"),
+                        "must be > z_min (the workspace is empty)",
+                    ));
+                }
+                if let Some([lo, hi]) = azimuth_deg {
+                    finite(&format!("{a}/azimuth_deg/0"), lo)?;
+                    finite(&format!("{a}/azimuth_deg/1"), hi)?;
+                    if hi <= lo || hi - lo > 360.0 {
+                        return Err(WireError::invalid(
+                            format!("{a}/azimuth_deg"),
+                            "needs lo < hi <= lo + 360 degrees",
+                        ));
+                    }
+                }
+                Ok(())
+            }
+            Workspace::Box { min, max } => {
+                let b = format!("{at}/box");
+                for k in 0..3 {
+                    finite(&format!("{b}/min/{k}"), min[k])?;
+                    finite(&format!("{b}/max/{k}"), max[k])?;
+                    if max[k] <= min[k] {
+                        return Err(WireError::invalid(
+                            format!("{b}/max/{k}"),
+                            "must be > min (the workspace is empty)",
+                        ));
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+fn finite(at: &str, v: f64) -> Result<(), WireError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(WireError::invalid(at, "must be a finite number"))
+    }
+}
+
+fn positive(at: &str, v: f64) -> Result<(), WireError> {
+    finite(at, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(WireError::invalid(at, format!("must be > 0, got {v}")))
+    }
+}
+
+fn nonneg(at: &str, v: f64) -> Result<(), WireError> {
+    finite(at, v)?;
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(WireError::invalid(at, format!("must be >= 0, got {v}")))
+    }
+}
+
+/// JSON pointer of a serde_path_to_error path (same rules as the JSON parser's).
+fn yaml_pointer(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut out = String::new();
+    for segment in path.iter() {
+        match segment {
+            Segment::Seq { index } => out.push_str(&format!("/{index}")),
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                out.push('/');
+                out.push_str(&key.replace('~', "~0").replace('/', "~1"));
+            }
+            Segment::Unknown => {}
+        }
+    }
+    out
+}

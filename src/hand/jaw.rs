@@ -1,0 +1,133 @@
+//! Parallel jaw: an antipodal contact pair becomes a TCP pose `T_obj_tcp`, an opening
+//! width and the approach/retreat motions, checked against the object and keep-outs.
+//!
+//! Geometry: the TCP origin is the pair's midpoint, +X runs from contact `a` to contact
+//! `b` (finger 0 closes on `a` from -X, finger 1 on `b` from +X), the opening is the pair
+//! distance, and the approach +Z is one of `k` directions perpendicular to X, evenly
+//! spaced around X starting from the one nearest a caller's `hint`. Everything is built
+//! from the inputs alone, so moving the object, the contacts and the hint by a rigid
+//! motion `T` moves every candidate pose by exactly `T`.
+
+use super::collision::{Rejection, check_boxes, jaw_boxes};
+use super::description::{HandDescription, HandKind};
+use super::pose::{GripperTranslation, Motions, Pose, perpendicular};
+use crate::force::Vec3;
+use crate::object::PreparedObject;
+use crate::search::params::HalfSpace;
+use nalgebra::{Unit, UnitQuaternion};
+
+/// Options of [`plan_jaw`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JawOptions {
+    /// How many approach directions around the closing axis to try (`>= 1`).
+    pub approach_samples: usize,
+    /// How far outside the contacts the finger boxes start (m): pads may touch the
+    /// object, so only interpenetration deeper than this counts.
+    pub pad_gap: f64,
+    /// Approach and retreat distances.
+    pub motions: Motions,
+}
+
+impl Default for JawOptions {
+    fn default() -> Self {
+        JawOptions {
+            // 30 degree steps: coarse enough to be cheap, fine enough to find a gap
+            // between a mug's handle and its body.
+            approach_samples: 12,
+            pad_gap: 1e-4,
+            motions: Motions::default(),
+        }
+    }
+}
+
+/// A planned parallel-jaw grasp.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JawGrasp {
+    /// `T_obj_tcp`.
+    pub pose: Pose,
+    /// Opening between the pads at the grasp (m): the contact distance.
+    pub width: f64,
+    /// Which of the approach samples was taken (0: nearest the hint).
+    pub approach_index: usize,
+    /// The pre-grasp approach (along +Z of the TCP).
+    pub pre_grasp_approach: GripperTranslation,
+    /// The post-grasp retreat (along -Z of the TCP).
+    pub post_grasp_retreat: GripperTranslation,
+}
+
+/// The candidate TCP poses for contacts `a`, `b`, in order of preference: sample `j`
+/// is the approach turned by `2 pi j' / k` about X from the direction nearest `hint`,
+/// with `j'` = 0, +1, -1, +2, -2, ... (nearest the hint first). `None` if the contacts
+/// coincide or are not finite.
+pub fn jaw_poses(a: &Vec3, b: &Vec3, hint: &Vec3, k: usize) -> Option<Vec<Pose>> {
+    let d = b - a;
+    let width = d.norm();
+    if !(width.is_finite() && width > 1e-12) || !hint.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let x = d / width;
+    let centre = (a + b) / 2.0;
+    let z0 = perpendicular(&x, hint);
+    let k = k.max(1);
+    let axis = Unit::new_unchecked(x);
+    Some(
+        (0..k)
+            .map(|j| {
+                // 0, +1, -1, +2, -2, ...: alternate sides so the nearest ones come first.
+                let step = j.div_ceil(2) as f64 * if j % 2 == 1 { 1.0 } else { -1.0 };
+                let angle = std::f64::consts::TAU * step / k as f64;
+                let z = UnitQuaternion::from_axis_angle(&axis, angle) * z0;
+                // Right-handed: X x Y = Z, so Y = Z x X.
+                Pose::from_axes(centre, x, z.cross(&x), z)
+            })
+            .collect(),
+    )
+}
+
+/// Plans a parallel-jaw grasp on contacts `a`, `b` (object frame): refused with
+/// `aperture` if their distance is outside the hand's aperture, else the first
+/// collision-free candidate of [`jaw_poses`]; when none is free, `collision` if any
+/// candidate hit the object, else `keep_out`.
+pub fn plan_jaw(
+    desc: &HandDescription,
+    object: &PreparedObject,
+    a: &Vec3,
+    b: &Vec3,
+    hint: &Vec3,
+    keep_out: &[HalfSpace],
+    options: &JawOptions,
+) -> Result<JawGrasp, Rejection> {
+    if desc.kind != HandKind::ParallelJaw {
+        return Err(Rejection::Fingers { contacts: 2 });
+    }
+    let width = (b - a).norm();
+    if !width.is_finite() {
+        return Err(Rejection::Degenerate);
+    }
+    if width > desc.max_aperture || width < desc.min_aperture {
+        return Err(Rejection::Aperture { width });
+    }
+    let poses = jaw_poses(a, b, hint, options.approach_samples).ok_or(Rejection::Degenerate)?;
+    let mut worst: Option<Rejection> = None;
+    for (approach_index, pose) in poses.into_iter().enumerate() {
+        let boxes = jaw_boxes(desc, &pose, width, options.pad_gap);
+        match check_boxes(object, &boxes, keep_out) {
+            Ok(()) => {
+                return Ok(JawGrasp {
+                    pose,
+                    width,
+                    approach_index,
+                    pre_grasp_approach: options.motions.pre_grasp_approach(),
+                    post_grasp_retreat: options.motions.post_grasp_retreat(),
+                });
+            }
+            Err(r) => {
+                // Report a collision over a keep-out: it is the more telling reason.
+                if !matches!(worst, Some(Rejection::Collision { .. })) {
+                    worst = Some(r);
+                }
+            }
+        }
+    }
+    Err(worst.unwrap_or(Rejection::Degenerate))
+}
