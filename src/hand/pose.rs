@@ -15,12 +15,19 @@ pub struct Pose {
 
 impl Pose {
     /// The pose with origin `position` and the frame whose columns are `x`, `y`, `z`
-    /// (orthonormal, right-handed; re-orthonormalised so round-off cannot creep in).
-    pub fn from_axes(position: Vec3, x: Vec3, y: Vec3, z: Vec3) -> Pose {
-        let m = Matrix3::from_columns(&[x, y, z]);
-        let r = Rotation3::from_matrix_eps(&m, 1e-12, 32, Rotation3::identity());
+    /// (orthonormal, right-handed). Re-orthonormalised from `x` and `z` (Gram-Schmidt,
+    /// `y = z x x`) so round-off cannot creep into the quaternion; `y` only fixes nothing
+    /// and is accepted for readability at the call sites.
+    pub fn from_axes(position: Vec3, x: Vec3, _y: Vec3, z: Vec3) -> Pose {
+        let x = x.normalize();
+        let z = (z - x * x.dot(&z)).normalize();
+        let y = z.cross(&x);
+        let r = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]));
         Pose {
-            iso: Isometry3::from_parts(Translation3::from(position), UnitQuaternion::from(r)),
+            iso: Isometry3::from_parts(
+                Translation3::from(position),
+                UnitQuaternion::from_rotation_matrix(&r),
+            ),
         }
     }
 
