@@ -139,17 +139,17 @@ fn barrett_bh8() -> HandDescription {
                 Finger {
                     name: "finger_1".into(),
                     workspace: annulus([-10.0, 110.0]),
-                    pad_normal: PadNormal::Radial,
+                    pad_normal: PadNormal::RADIAL,
                 },
                 Finger {
                     name: "finger_2".into(),
                     workspace: annulus([-110.0, 10.0]),
-                    pad_normal: PadNormal::Radial,
+                    pad_normal: PadNormal::RADIAL,
                 },
                 Finger {
                     name: "finger_3".into(),
                     workspace: annulus([145.0, 215.0]),
-                    pad_normal: PadNormal::Radial,
+                    pad_normal: PadNormal::RADIAL,
                 },
             ],
         }),

@@ -134,8 +134,12 @@ pub struct Finger {
 
 /// A fingertip's reachable region, in the palm frame. A simple stand-in for the
 /// finger's kinematics: a contact is reachable when it lies inside.
+///
+/// Written with a `shape` tag, the same in JSON and YAML:
+/// `{"shape": "annulus", "r_min": 0, "r_max": 0.1, "z_min": 0.02, "z_max": 0.15}` or
+/// `{"shape": "box", "min": [..], "max": [..]}`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
+#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Workspace {
     /// An annulus around the palm axis Z: `r_min <= sqrt(x² + y²) <= r_max`,
     /// `z_min <= z <= z_max`, and optionally the azimuth `atan2(y, x)` (degrees) within
@@ -162,14 +166,29 @@ pub enum Workspace {
     },
 }
 
-/// The direction a pad pushes, in the palm frame.
+/// The direction a pad pushes, in the palm frame: the string `"radial"` or a vector
+/// `[x, y, z]` (the same in JSON and YAML).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(untagged)]
 pub enum PadNormal {
-    /// Towards the palm axis at the fingertip's position (fingers that close around Z).
-    Radial,
+    /// `"radial"`: towards the palm axis at the fingertip's position (fingers that
+    /// close around Z).
+    Radial(Radial),
     /// A fixed direction (normalised on use), e.g. `[0, 0, -1]` for a pad facing the palm.
     Fixed([f64; 3]),
+}
+
+/// The one name of [`PadNormal::Radial`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Radial {
+    /// `"radial"`.
+    Radial,
+}
+
+impl PadNormal {
+    /// `"radial"`.
+    pub const RADIAL: PadNormal = PadNormal::Radial(Radial::Radial);
 }
 
 impl HandDescription {
@@ -305,7 +324,7 @@ impl Fingertips {
             }
             f.workspace.validate(&format!("{at}/workspace"))?;
             if let PadNormal::Fixed(n) = f.pad_normal {
-                let p = format!("{at}/pad_normal/fixed");
+                let p = format!("{at}/pad_normal");
                 for (k, v) in n.iter().enumerate() {
                     finite(&format!("{p}/{k}"), *v)?;
                 }
@@ -328,7 +347,7 @@ impl Workspace {
                 z_max,
                 azimuth_deg,
             } => {
-                let a = format!("{at}/annulus");
+                let a = at;
                 nonneg(&format!("{a}/r_min"), r_min)?;
                 positive(&format!("{a}/r_max"), r_max)?;
                 finite(&format!("{a}/z_min"), z_min)?;
@@ -358,7 +377,7 @@ impl Workspace {
                 Ok(())
             }
             Workspace::Box { min, max } => {
-                let b = format!("{at}/box");
+                let b = at;
                 for k in 0..3 {
                     finite(&format!("{b}/min/{k}"), min[k])?;
                     finite(&format!("{b}/max/{k}"), max[k])?;

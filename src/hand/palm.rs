@@ -95,7 +95,7 @@ pub fn in_workspace(w: &Workspace, p: &Vec3) -> bool {
 pub fn pad_pushes(f: &Finger, p: &Vec3, n: &Vec3, cone_deg: f64) -> bool {
     let pad = match f.pad_normal {
         PadNormal::Fixed(v) => Vec3::new(v[0], v[1], v[2]).normalize(),
-        PadNormal::Radial => {
+        PadNormal::Radial(_) => {
             let r = Vec3::new(-p.x, -p.y, 0.0);
             if r.norm() < 1e-9 {
                 return true;
