@@ -125,7 +125,9 @@ proptest! {
     fn planned_grasps_move_with_the_object(t in rigid(), seed in 0u64..1000) {
         let can = objects::get("can").unwrap();
         let moved_can = moved_object(&can, &t);
-        let hint = Vec3::new(0.3, -0.2, -1.0);
+        // A level hint: the first sample across a side pair is then level, where the
+        // 33 mm can clears the palm (35 mm behind the TCP); a steep one may not fit.
+        let hint = Vec3::new(1.0, 0.5, 0.0);
         let th = t.rotation * hint;
         // Parallel jaw on an antipodal pair.
         let robotiq = builtin::get("robotiq-2f-85").unwrap();

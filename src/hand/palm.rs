@@ -91,19 +91,21 @@ pub fn in_workspace(w: &Workspace, p: &Vec3) -> bool {
 }
 
 /// Whether finger `f`'s pad, at palm-frame point `p`, pushes into a surface of outward
-/// normal `n` (palm frame) within `cone_deg`.
+/// normal `n` (palm frame) within `cone_deg`. Strict: a pad sliding along the surface
+/// (exactly at the cone's edge, e.g. perpendicular for 90 degrees) does not push.
 pub fn pad_pushes(f: &Finger, p: &Vec3, n: &Vec3, cone_deg: f64) -> bool {
     let pad = match f.pad_normal {
         PadNormal::Fixed(v) => Vec3::new(v[0], v[1], v[2]).normalize(),
         PadNormal::Radial(_) => {
             let r = Vec3::new(-p.x, -p.y, 0.0);
+            // On the palm axis "towards the axis" has no direction: refuse rather than guess.
             if r.norm() < 1e-9 {
-                return true;
+                return false;
             }
             r.normalize()
         }
     };
-    pad.dot(&-n) >= cone_deg.to_radians().cos() - 1e-12
+    cone_deg >= 180.0 || pad.dot(&-n) > cone_deg.to_radians().cos() + 1e-9
 }
 
 /// Plans a palm pose and fingertip targets for `contacts` (object frame). `centre` is
