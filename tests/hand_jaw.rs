@@ -6,7 +6,7 @@
 mod hand_common;
 
 use graspd::force::Vec3;
-use graspd::hand::jaw::{JawOptions, jaw_poses, plan_jaw};
+use graspd::hand::jaw::{ApproachCone, JawOptions, jaw_poses, plan_jaw};
 use graspd::hand::{Part, Rejection, builtin};
 use graspd::object::{PreparedObject, builtin as objects};
 use graspd::search::params::HalfSpace;
@@ -44,6 +44,8 @@ fn check_object(obj: &PreparedObject, seed: u64, pairs: usize) -> (usize, usize)
         let w = (b.position - a.position).norm();
         assert!((g.width - w).abs() < 1e-12);
         assert!(g.width >= hand.min_aperture && g.width <= hand.max_aperture);
+        assert!(g.open_width >= g.width && g.open_width <= hand.max_aperture);
+        assert!((g.open_width - (g.width + 0.02).min(hand.max_aperture)).abs() < 1e-15);
         // Frame: X along the pair, Z perpendicular, right-handed.
         let (x, y, z) = (g.pose.closing(), g.pose.lateral(), g.pose.approach());
         assert!((x - (b.position - a.position) / w).norm() < 1e-9);
@@ -56,7 +58,7 @@ fn check_object(obj: &PreparedObject, seed: u64, pairs: usize) -> (usize, usize)
         assert!((lb - Vec3::new(w / 2.0, 0.0, 0.0)).norm() < 1e-9, "{lb}");
         // Collision-free, independently: grid points of every box outside the mesh, and
         // no surface sample or mesh vertex strictly inside a box.
-        for (lo, hi) in jaw_boxes_local(&hand, g.width, opts.pad_gap) {
+        for (lo, hi) in jaw_boxes_local(&hand, g.width, g.open_width, opts.pad_gap) {
             for p in grid(&g.pose, &lo, &hi, 6) {
                 assert!(!inside(obj, &p), "box point {p} inside {}", obj.name);
             }
@@ -188,7 +190,7 @@ fn a_table_keep_out_forces_an_approach_from_above() {
     )
     .unwrap();
     assert!(g.pose.approach().z < -0.99, "{}", g.pose.approach());
-    for (lo, hi) in jaw_boxes_local(&hand, g.width, 1e-4) {
+    for (lo, hi) in jaw_boxes_local(&hand, g.width, g.open_width, 1e-4) {
         for p in grid(&g.pose, &lo, &hi, 2) {
             assert!(p.z > -0.02, "{p} below the table");
         }
@@ -218,4 +220,80 @@ fn approach_samples_are_perpendicular_distinct_and_nearest_the_hint_first() {
     assert!((poses[0].approach() - h).norm() < 1e-12);
     assert!(jaw_poses(&a, &a, &hint, 4).is_none());
     assert!(jaw_poses(&a, &Vec3::new(f64::NAN, 0.0, 0.0), &hint, 4).is_none());
+}
+
+#[test]
+fn approaches_outside_the_cone_are_never_taken() {
+    let obj = objects::get("box").unwrap();
+    let hand = builtin::get("robotiq-2f-85").unwrap();
+    // Across the 60 mm (y) faces; allowed: within 20 degrees of straight down.
+    let (a, b) = (Vec3::new(0.0, -0.03, 0.0), Vec3::new(0.0, 0.03, 0.0));
+    let down = ApproachCone {
+        axis: -Vec3::z(),
+        half_angle_deg: 20.0,
+    };
+    let opts = JawOptions {
+        approach_cone: Some(down),
+        ..JawOptions::default()
+    };
+    // Even with the hint sideways, the taken approach is inside the cone.
+    let g = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &[], &opts).unwrap();
+    assert!(g.pose.approach().dot(&-Vec3::z()) >= 20f64.to_radians().cos() - 1e-12);
+    // A cone around the closing axis holds no approach (all are perpendicular to it).
+    let along = ApproachCone {
+        axis: Vec3::y(),
+        half_angle_deg: 45.0,
+    };
+    let opts = JawOptions {
+        approach_cone: Some(along),
+        ..JawOptions::default()
+    };
+    let r = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &[], &opts).unwrap_err();
+    assert_eq!(r.reason(), "approach");
+    // A cone whose only approaches collide reports the collision: across the 40 mm
+    // faces, approaching along the 100 mm side.
+    let (a, b) = (Vec3::new(0.0, 0.0, -0.02), Vec3::new(0.0, 0.0, 0.02));
+    let side = ApproachCone {
+        axis: Vec3::x(),
+        half_angle_deg: 10.0,
+    };
+    let opts = JawOptions {
+        approach_cone: Some(side),
+        ..JawOptions::default()
+    };
+    let r = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &[], &opts).unwrap_err();
+    assert_eq!(r.reason(), "collision");
+}
+
+#[test]
+fn the_closing_stroke_is_checked_too() {
+    // Two 20 mm plates 10 mm apart (a slot); the contacts on the slot's inner faces
+    // would need the pads inside the plates: with the stroke swept, that is a collision
+    // even though the pads at the contacts alone would sit in the slot.
+    let hand = builtin::get("robotiq-2f-85").unwrap();
+    let obj = box_object([0.03, 0.1, 0.02], "plate");
+    // Contacts on the plate's two big faces: x = +-15 mm; the clearance sweep covers
+    // x out to 25 mm; the plate itself is inside the pads, so this is free.
+    let (a, b) = (Vec3::new(-0.015, 0.0, 0.0), Vec3::new(0.015, 0.0, 0.0));
+    let g = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &-Vec3::z(),
+        &[],
+        &JawOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(g.open_width, 0.05);
+    // Contacts inside the plate (a 10 mm "width" within it): the finger boxes at the
+    // contacts lie inside the solid, which the containment test catches.
+    let (a, b) = (Vec3::new(-0.005, 0.0, 0.0), Vec3::new(0.005, 0.0, 0.0));
+    let one = JawOptions {
+        open_clearance: None,
+        approach_samples: 1,
+        ..JawOptions::default()
+    };
+    let r = plan_jaw(&hand, &obj, &a, &b, &-Vec3::z(), &[], &one).unwrap_err();
+    assert_eq!(r.reason(), "collision");
 }

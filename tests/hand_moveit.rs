@@ -80,12 +80,11 @@ fn a_planned_jaw_grasp_becomes_a_moveit_grasp() {
         v["grasp_posture"]["points"][0]["effort"],
         serde_json::json!([12.5, 12.5])
     );
-    assert_eq!(
-        v["pre_grasp_posture"]["points"][0]["positions"][0]
-            .as_f64()
-            .unwrap(),
-        0.085
-    );
+    // Pre-grasp: 10 mm clearance a side.
+    let open = v["pre_grasp_posture"]["points"][0]["positions"][0]
+        .as_f64()
+        .unwrap();
+    assert!((open - 0.08).abs() < 1e-15, "{open}");
     assert_eq!(
         v["grasp_posture"]["joint_names"][0],
         "robotiq-2f-85/aperture"

@@ -54,12 +54,22 @@ pub enum Rejection {
         /// Contacts given.
         contacts: usize,
     },
+    /// No approach sample lies inside the requested approach cone.
+    Approach,
+    /// A finger would have to push more than the hand's `max_force`.
+    ForceLimit {
+        /// The finger (contact index for a jaw, finger index for a multi-finger hand).
+        finger: usize,
+        /// The force it would need (N).
+        force: f64,
+    },
     /// Coincident contacts or non-finite input: no pose is defined.
     Degenerate,
 }
 
 impl Rejection {
-    /// The wire name: `aperture`, `collision`, `keep_out`, `workspace`, `fingers`, `degenerate`.
+    /// The wire name: `aperture`, `collision`, `keep_out`, `workspace`, `fingers`,
+    /// `approach`, `force_limit`, `degenerate`.
     pub fn reason(&self) -> &'static str {
         match self {
             Rejection::Aperture { .. } => "aperture",
@@ -67,6 +77,8 @@ impl Rejection {
             Rejection::KeepOut { .. } => "keep_out",
             Rejection::Workspace => "workspace",
             Rejection::Fingers { .. } => "fingers",
+            Rejection::Approach => "approach",
+            Rejection::ForceLimit { .. } => "force_limit",
             Rejection::Degenerate => "degenerate",
         }
     }
@@ -116,12 +128,25 @@ impl HandBox {
 /// at -X, finger 1 at +X, each starting `pad_gap` outside the pad plane, and the palm
 /// behind the finger roots. Extents follow [`HandDescription`] (see its frame docs).
 pub fn jaw_boxes(desc: &HandDescription, tcp: &Pose, width: f64, pad_gap: f64) -> [HandBox; 3] {
-    let half_w = width / 2.0 + pad_gap;
+    jaw_boxes_swept(desc, tcp, width, width, pad_gap)
+}
+
+/// As [`jaw_boxes`], with each finger box covering its whole closing stroke from the
+/// pre-grasp opening `open` (`>= width`) down to the contact: material there would stop
+/// the pad before it reaches its contact.
+pub fn jaw_boxes_swept(
+    desc: &HandDescription,
+    tcp: &Pose,
+    width: f64,
+    open: f64,
+    pad_gap: f64,
+) -> [HandBox; 3] {
+    let inner = width / 2.0 + pad_gap;
+    let outer = open.max(width) / 2.0 + pad_gap + desc.finger_thickness;
     let (fy, tip) = (desc.finger_width / 2.0, desc.pad_length / 2.0);
     let root = tip - desc.finger_depth;
-    let t = desc.finger_thickness;
     let finger = |i: usize, sign: f64| {
-        let (a, b) = (sign * half_w, sign * (half_w + t));
+        let (a, b) = (sign * inner, sign * outer);
         HandBox::spanning(
             Part::Finger(i),
             tcp,

@@ -8,7 +8,7 @@
 //! from the inputs alone, so moving the object, the contacts and the hint by a rigid
 //! motion `T` moves every candidate pose by exactly `T`.
 
-use super::collision::{Rejection, check_boxes, jaw_boxes};
+use super::collision::{Rejection, check_boxes, jaw_boxes_swept};
 use super::description::{HandDescription, HandKind};
 use super::pose::{GripperTranslation, Motions, Pose, perpendicular};
 use crate::force::Vec3;
@@ -26,6 +26,29 @@ pub struct JawOptions {
     pub pad_gap: f64,
     /// Approach and retreat distances.
     pub motions: Motions,
+    /// Pre-grasp clearance per side (m): the jaw opens to `width + 2 * clearance`
+    /// (at most `max_aperture`) before closing, and the finger boxes cover that stroke.
+    /// `None`: only the fingers at the grasp are checked.
+    pub open_clearance: Option<f64>,
+    /// Only approaches inside this cone are taken (object frame).
+    pub approach_cone: Option<ApproachCone>,
+}
+
+/// A cone of allowed approach directions (the TCP's +Z).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ApproachCone {
+    /// Unit axis (object frame).
+    pub axis: Vec3,
+    /// Half-angle (degrees).
+    pub half_angle_deg: f64,
+}
+
+impl ApproachCone {
+    /// Whether unit `approach` lies inside the cone (its boundary included).
+    pub fn contains(&self, approach: &Vec3) -> bool {
+        let axis = self.axis.normalize();
+        approach.dot(&axis) >= self.half_angle_deg.to_radians().cos() - 1e-12
+    }
 }
 
 impl Default for JawOptions {
@@ -36,6 +59,10 @@ impl Default for JawOptions {
             approach_samples: 12,
             pad_gap: 1e-4,
             motions: Motions::default(),
+            // 10 mm a side: room for pad compliance and pose error, as grippers open a
+            // little wider than the object before closing.
+            open_clearance: Some(0.01),
+            approach_cone: None,
         }
     }
 }
@@ -47,6 +74,8 @@ pub struct JawGrasp {
     pub pose: Pose,
     /// Opening between the pads at the grasp (m): the contact distance.
     pub width: f64,
+    /// Opening at the pre-grasp (m): `width` plus the clearance, at most `max_aperture`.
+    pub open_width: f64,
     /// Which of the approach samples was taken (0: nearest the hint).
     pub approach_index: usize,
     /// The pre-grasp approach (along +Z of the TCP).
@@ -86,8 +115,10 @@ pub fn jaw_poses(a: &Vec3, b: &Vec3, hint: &Vec3, k: usize) -> Option<Vec<Pose>>
 
 /// Plans a parallel-jaw grasp on contacts `a`, `b` (object frame): refused with
 /// `aperture` if their distance is outside the hand's aperture, else the first
-/// collision-free candidate of [`jaw_poses`]; when none is free, `collision` if any
-/// candidate hit the object, else `keep_out`.
+/// candidate of [`jaw_poses`] inside the approach cone whose hand boxes (swept over the
+/// closing stroke) are collision-free; when none is, `approach` if no candidate lay in
+/// the cone, else `collision` if any candidate hit the object, else `keep_out`.
+/// Pass the cone's axis as `hint` to try the directions nearest it first.
 pub fn plan_jaw(
     desc: &HandDescription,
     object: &PreparedObject,
@@ -108,14 +139,24 @@ pub fn plan_jaw(
         return Err(Rejection::Aperture { width });
     }
     let poses = jaw_poses(a, b, hint, options.approach_samples).ok_or(Rejection::Degenerate)?;
+    let open = match options.open_clearance {
+        Some(c) if c.is_finite() && c > 0.0 => (width + 2.0 * c).min(desc.max_aperture),
+        _ => width,
+    };
     let mut worst: Option<Rejection> = None;
     for (approach_index, pose) in poses.into_iter().enumerate() {
-        let boxes = jaw_boxes(desc, &pose, width, options.pad_gap);
+        if let Some(cone) = &options.approach_cone
+            && !cone.contains(&pose.approach())
+        {
+            continue;
+        }
+        let boxes = jaw_boxes_swept(desc, &pose, width, open, options.pad_gap);
         match check_boxes(object, &boxes, keep_out) {
             Ok(()) => {
                 return Ok(JawGrasp {
                     pose,
                     width,
+                    open_width: open,
                     approach_index,
                     pre_grasp_approach: options.motions.pre_grasp_approach(),
                     post_grasp_retreat: options.motions.post_grasp_retreat(),
@@ -129,5 +170,5 @@ pub fn plan_jaw(
             }
         }
     }
-    Err(worst.unwrap_or(Rejection::Degenerate))
+    Err(worst.unwrap_or(Rejection::Approach))
 }

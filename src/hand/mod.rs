@@ -10,6 +10,7 @@
 //! - [`palm`]: a contact set -> palm pose and fingertip targets (multi-finger).
 //! - [`collision`]: finger and palm boxes against the mesh and keep-out half-spaces;
 //!   [`Rejection`] says why a pose was refused.
+//! - [`effort`]: finger efforts from the force core, checked against `max_force`.
 //! - [`moveit`]: a `moveit_msgs/Grasp`-shaped message.
 
 #![warn(missing_docs)]
@@ -17,6 +18,7 @@
 pub mod builtin;
 pub mod collision;
 pub mod description;
+pub mod effort;
 pub mod jaw;
 pub mod moveit;
 pub mod palm;

@@ -168,7 +168,7 @@ pub struct GraspMsgInput<'a> {
     pub tcp_frame_id: &'a str,
     /// The hand's name (for the pseudo-joint).
     pub hand: &'a str,
-    /// Opening when open (m): the hand's largest aperture.
+    /// Opening at the pre-grasp (m).
     pub open_width: f64,
     /// Opening at the grasp (m).
     pub width: f64,
@@ -250,10 +250,12 @@ impl Grasp {
         }
     }
 
-    /// The message for a planned parallel-jaw grasp (`input.width` is taken from it).
+    /// The message for a planned parallel-jaw grasp (`input.width` and
+    /// `input.open_width` are taken from it).
     pub fn from_jaw(jaw: &JawGrasp, input: GraspMsgInput<'_>) -> Grasp {
         let input = GraspMsgInput {
             width: jaw.width,
+            open_width: jaw.open_width,
             ..input
         };
         Grasp::build(

@@ -96,21 +96,17 @@ pub fn inside(obj: &PreparedObject, p: &Vec3) -> bool {
 }
 
 /// The finger and palm boxes of a parallel jaw, rebuilt from the description's numbers
-/// (not from `graspd::hand::collision`): `(lo, hi)` corners in the TCP frame.
-pub fn jaw_boxes_local(d: &HandDescription, width: f64, gap: f64) -> Vec<(Vec3, Vec3)> {
+/// (not from `graspd::hand::collision`): `(lo, hi)` corners in the TCP frame. The
+/// fingers cover the closing stroke from the opening `open` down to `width`.
+pub fn jaw_boxes_local(d: &HandDescription, width: f64, open: f64, gap: f64) -> Vec<(Vec3, Vec3)> {
     let top = d.pad_length / 2.0;
     let root = top - d.finger_depth;
     let fy = d.finger_width / 2.0;
     let h = width / 2.0 + gap;
+    let o = open / 2.0 + gap + d.finger_thickness;
     vec![
-        (
-            Vec3::new(-h - d.finger_thickness, -fy, root),
-            Vec3::new(-h, fy, top),
-        ),
-        (
-            Vec3::new(h, -fy, root),
-            Vec3::new(h + d.finger_thickness, fy, top),
-        ),
+        (Vec3::new(-o, -fy, root), Vec3::new(-h, fy, top)),
+        (Vec3::new(h, -fy, root), Vec3::new(o, fy, top)),
         (
             Vec3::new(-d.palm.x / 2.0, -d.palm.y / 2.0, root - d.palm.z),
             Vec3::new(d.palm.x / 2.0, d.palm.y / 2.0, root),
