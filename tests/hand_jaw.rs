@@ -265,35 +265,84 @@ fn approaches_outside_the_cone_are_never_taken() {
     assert_eq!(r.reason(), "collision");
 }
 
+/// Two boxes in one mesh, `(min, max)` corners each.
+fn two_boxes(boxes: [([f64; 3], [f64; 3]); 2]) -> std::sync::Arc<PreparedObject> {
+    let mut obj = String::new();
+    for (k, (lo, hi)) in boxes.iter().enumerate() {
+        for (sx, sy, sz) in [
+            (0, 0, 0),
+            (1, 0, 0),
+            (1, 1, 0),
+            (0, 1, 0),
+            (0, 0, 1),
+            (1, 0, 1),
+            (1, 1, 1),
+            (0, 1, 1),
+        ] {
+            let pick = |s: i32, i: usize| if s == 0 { lo[i] } else { hi[i] };
+            obj.push_str(&format!(
+                "v {} {} {}\n",
+                pick(sx, 0),
+                pick(sy, 1),
+                pick(sz, 2)
+            ));
+        }
+        let o = 8 * k;
+        for f in [
+            [1, 4, 3, 2],
+            [5, 6, 7, 8],
+            [1, 2, 6, 5],
+            [2, 3, 7, 6],
+            [3, 4, 8, 7],
+            [4, 1, 5, 8],
+        ] {
+            obj.push_str(&format!(
+                "f {} {} {} {}\n",
+                f[0] + o,
+                f[1] + o,
+                f[2] + o,
+                f[3] + o
+            ));
+        }
+    }
+    std::sync::Arc::new(
+        graspd::object::load_mesh(
+            obj.as_bytes(),
+            graspd::object::MeshFormat::Obj,
+            graspd::object::Units::M,
+            &graspd::object::Limits::default(),
+            "two-boxes",
+        )
+        .unwrap(),
+    )
+}
+
 #[test]
 fn the_closing_stroke_is_checked_too() {
-    // Two 20 mm plates 10 mm apart (a slot); the contacts on the slot's inner faces
-    // would need the pads inside the plates: with the stroke swept, that is a collision
-    // even though the pads at the contacts alone would sit in the slot.
+    // A 30 mm block with a wall 11.5 mm beside it. At the grasp the finger (10 mm
+    // thick, 0.1 mm off the contact) ends at x = 25.1 mm, short of the wall at 26.5 mm;
+    // opened 10 mm wider a side before closing, it would reach 35.1 mm, into the wall.
     let hand = builtin::get("robotiq-2f-85").unwrap();
-    let obj = box_object([0.03, 0.1, 0.02], "plate");
-    // Contacts on the plate's two big faces: x = +-15 mm; the clearance sweep covers
-    // x out to 25 mm; the plate itself is inside the pads, so this is free.
+    let obj = two_boxes([
+        ([-0.015, -0.05, -0.01], [0.015, 0.05, 0.01]),
+        ([0.0265, -0.05, -0.01], [0.03, 0.05, 0.01]),
+    ]);
     let (a, b) = (Vec3::new(-0.015, 0.0, 0.0), Vec3::new(0.015, 0.0, 0.0));
-    let g = plan_jaw(
-        &hand,
-        &obj,
-        &a,
-        &b,
-        &-Vec3::z(),
-        &[],
-        &JawOptions::default(),
-    )
-    .unwrap();
-    assert_eq!(g.open_width, 0.05);
-    // Contacts inside the plate (a 10 mm "width" within it): the finger boxes at the
-    // contacts lie inside the solid, which the containment test catches.
-    let (a, b) = (Vec3::new(-0.005, 0.0, 0.0), Vec3::new(0.005, 0.0, 0.0));
-    let one = JawOptions {
-        open_clearance: None,
+    let one = |open_clearance| JawOptions {
+        open_clearance,
         approach_samples: 1,
         ..JawOptions::default()
     };
-    let r = plan_jaw(&hand, &obj, &a, &b, &-Vec3::z(), &[], &one).unwrap_err();
-    assert_eq!(r.reason(), "collision");
+    let g = plan_jaw(&hand, &obj, &a, &b, &-Vec3::z(), &[], &one(None)).unwrap();
+    assert_eq!(g.open_width, g.width);
+    let r = plan_jaw(&hand, &obj, &a, &b, &-Vec3::z(), &[], &one(Some(0.01))).unwrap_err();
+    assert_eq!(
+        r,
+        Rejection::Collision {
+            part: Part::Finger(1)
+        }
+    );
+    // 1 mm of clearance fits.
+    let g = plan_jaw(&hand, &obj, &a, &b, &-Vec3::z(), &[], &one(Some(0.001))).unwrap();
+    assert!((g.open_width - 0.032).abs() < 1e-15);
 }
