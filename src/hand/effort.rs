@@ -37,7 +37,7 @@ pub fn check_efforts(desc: &HandDescription, efforts: &[f64]) -> Result<(), Reje
     match efforts
         .iter()
         .enumerate()
-        .find(|(_, e)| !(**e <= desc.max_force))
+        .find(|(_, e)| e.is_nan() || **e > desc.max_force)
     {
         Some((finger, &force)) => Err(Rejection::ForceLimit { finger, force }),
         None => Ok(()),

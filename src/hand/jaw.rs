@@ -91,7 +91,7 @@ pub struct JawGrasp {
 pub fn jaw_poses(a: &Vec3, b: &Vec3, hint: &Vec3, k: usize) -> Option<Vec<Pose>> {
     let d = b - a;
     let width = d.norm();
-    if !(width.is_finite() && width > 1e-12) || !hint.iter().all(|v| v.is_finite()) {
+    if !(width.is_finite() && width > 1e-12 && hint.iter().all(|v| v.is_finite())) {
         return None;
     }
     let x = d / width;

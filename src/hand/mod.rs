@@ -23,6 +23,7 @@ pub mod jaw;
 pub mod moveit;
 pub mod palm;
 pub mod pose;
+mod validate;
 
 pub use collision::{HandBox, Part, Rejection};
 pub use description::{HandDescription, HandKind};

@@ -322,7 +322,8 @@ fn solve_offset(fingers: &[Finger], assign: &[usize], q: &[Vec3]) -> Option<Vec3
             return None;
         }
         t[k] = if k < 2 && (annulus || !lo[k].is_finite() || !hi[k].is_finite()) {
-            0.0_f64.clamp(lo[k], hi[k].max(lo[k]))
+            // max/min, not clamp: clamp panics on NaN bounds (an unvalidated description).
+            0.0_f64.max(lo[k]).min(hi[k].max(lo[k]))
         } else {
             (lo[k] + hi[k]) / 2.0
         };

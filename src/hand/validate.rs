@@ -1,0 +1,200 @@
+//! Validation of hand descriptions: every value checked, the first bad one named by
+//! its JSON pointer (the same pointer for a JSON and a YAML description).
+
+use super::description::{Fingertips, HandDescription, HandKind, PadNormal, Workspace};
+use crate::wire::WireError;
+
+impl HandDescription {
+    /// Checks every value; the error names the first offending field by JSON pointer.
+    pub fn validate(&self) -> Result<(), WireError> {
+        if self.name.trim().is_empty() {
+            return Err(WireError::invalid("/name", "must not be empty"));
+        }
+        if self.frame.approach != "+z" {
+            return Err(WireError::invalid(
+                "/frame/approach",
+                "only \"+z\" is supported (approach along +Z of the TCP frame)",
+            ));
+        }
+        if self.frame.closing != "+x" {
+            return Err(WireError::invalid(
+                "/frame/closing",
+                "only \"+x\" is supported (closing along +X of the TCP frame)",
+            ));
+        }
+        nonneg("/min_aperture", self.min_aperture)?;
+        positive("/max_aperture", self.max_aperture)?;
+        if self.min_aperture > self.max_aperture {
+            return Err(WireError::invalid(
+                "/min_aperture",
+                format!(
+                    "must be <= max_aperture ({} m), got {} m",
+                    self.max_aperture, self.min_aperture
+                ),
+            ));
+        }
+        positive("/finger_width", self.finger_width)?;
+        positive("/finger_depth", self.finger_depth)?;
+        positive("/finger_thickness", self.finger_thickness)?;
+        positive("/pad_length", self.pad_length)?;
+        if self.pad_length > self.finger_depth {
+            return Err(WireError::invalid(
+                "/pad_length",
+                "must be <= finger_depth (the pad is part of the finger)",
+            ));
+        }
+        positive("/palm/x", self.palm.x)?;
+        positive("/palm/y", self.palm.y)?;
+        positive("/palm/z", self.palm.z)?;
+        positive("/max_force", self.max_force)?;
+        positive("/mu", self.mu)?;
+        match (self.kind, &self.fingertips) {
+            (HandKind::ParallelJaw, None) => Ok(()),
+            (HandKind::ParallelJaw, Some(_)) => Err(WireError::invalid(
+                "/fingertips",
+                "only a multi_finger hand has fingertips",
+            )),
+            (HandKind::MultiFinger, None) => Err(WireError::invalid(
+                "/fingertips",
+                "a multi_finger hand needs its fingertips",
+            )),
+            (HandKind::MultiFinger, Some(f)) => f.validate(),
+        }
+    }
+}
+
+impl Fingertips {
+    pub(super) fn validate(&self) -> Result<(), WireError> {
+        if self.count == 0 {
+            return Err(WireError::invalid(
+                "/fingertips/count",
+                "must be at least 1",
+            ));
+        }
+        if self.count > super::MAX_HAND_FINGERS {
+            return Err(WireError::invalid(
+                "/fingertips/count",
+                format!("at most {} fingers are supported", super::MAX_HAND_FINGERS),
+            ));
+        }
+        if self.fingers.len() != self.count {
+            return Err(WireError::invalid(
+                "/fingertips/fingers",
+                format!(
+                    "count is {} but {} fingers are described",
+                    self.count,
+                    self.fingers.len()
+                ),
+            ));
+        }
+        if !self.pad_cone_deg.is_finite() || self.pad_cone_deg <= 0.0 || self.pad_cone_deg > 180.0 {
+            return Err(WireError::invalid(
+                "/fingertips/pad_cone_deg",
+                "must be in (0, 180] degrees",
+            ));
+        }
+        for (i, f) in self.fingers.iter().enumerate() {
+            let at = format!("/fingertips/fingers/{i}");
+            if f.name.trim().is_empty() {
+                return Err(WireError::invalid(
+                    format!("{at}/name"),
+                    "must not be empty",
+                ));
+            }
+            f.workspace.validate(&format!("{at}/workspace"))?;
+            if let PadNormal::Fixed(n) = f.pad_normal {
+                let p = format!("{at}/pad_normal");
+                for (k, v) in n.iter().enumerate() {
+                    finite(&format!("{p}/{k}"), *v)?;
+                }
+                if n.iter().map(|v| v * v).sum::<f64>() < 1e-12 {
+                    return Err(WireError::invalid(p, "must not be the zero vector"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Workspace {
+    pub(super) fn validate(&self, at: &str) -> Result<(), WireError> {
+        match *self {
+            Workspace::Annulus {
+                r_min,
+                r_max,
+                z_min,
+                z_max,
+                azimuth_deg,
+            } => {
+                let a = at;
+                nonneg(&format!("{a}/r_min"), r_min)?;
+                positive(&format!("{a}/r_max"), r_max)?;
+                finite(&format!("{a}/z_min"), z_min)?;
+                finite(&format!("{a}/z_max"), z_max)?;
+                if r_max <= r_min {
+                    return Err(WireError::invalid(
+                        format!("{a}/r_max"),
+                        "must be > r_min (the workspace is empty)",
+                    ));
+                }
+                if z_max <= z_min {
+                    return Err(WireError::invalid(
+                        format!("{a}/z_max"),
+                        "must be > z_min (the workspace is empty)",
+                    ));
+                }
+                if let Some([lo, hi]) = azimuth_deg {
+                    finite(&format!("{a}/azimuth_deg/0"), lo)?;
+                    finite(&format!("{a}/azimuth_deg/1"), hi)?;
+                    if hi <= lo || hi - lo > 360.0 {
+                        return Err(WireError::invalid(
+                            format!("{a}/azimuth_deg"),
+                            "needs lo < hi <= lo + 360 degrees",
+                        ));
+                    }
+                }
+                Ok(())
+            }
+            Workspace::Box { min, max } => {
+                let b = at;
+                for k in 0..3 {
+                    finite(&format!("{b}/min/{k}"), min[k])?;
+                    finite(&format!("{b}/max/{k}"), max[k])?;
+                    if max[k] <= min[k] {
+                        return Err(WireError::invalid(
+                            format!("{b}/max/{k}"),
+                            "must be > min (the workspace is empty)",
+                        ));
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+fn finite(at: &str, v: f64) -> Result<(), WireError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(WireError::invalid(at, "must be a finite number"))
+    }
+}
+
+fn positive(at: &str, v: f64) -> Result<(), WireError> {
+    finite(at, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(WireError::invalid(at, format!("must be > 0, got {v}")))
+    }
+}
+
+fn nonneg(at: &str, v: f64) -> Result<(), WireError> {
+    finite(at, v)?;
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(WireError::invalid(at, format!("must be >= 0, got {v}")))
+    }
+}
