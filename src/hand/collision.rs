@@ -12,9 +12,9 @@ use super::pose::Pose;
 use crate::force::Vec3;
 use crate::object::PreparedObject;
 use crate::search::params::HalfSpace;
-use parry3d_f64::math::{Pose as PPose, Rotation as PRot, Vector as PVec};
-use parry3d_f64::query::intersection_test;
-use parry3d_f64::shape::Cuboid;
+use parry3d_f64::math::{Pose as PPose, Vector as PVec};
+use parry3d_f64::query::details::intersection_test_cuboid_triangle;
+use parry3d_f64::shape::{Cuboid, TriMesh, Triangle};
 
 /// A part of the hand model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -176,8 +176,9 @@ pub fn palm_box(desc: &HandDescription, palm: &Pose) -> HandBox {
 
 /// Checks boxes against keep-out half-spaces (any corner inside: the box, convex,
 /// enters the half-space) and against the object: a box collides when it overlaps a
-/// triangle (parry3d `intersection_test`, solid box against the mesh) or lies wholly
-/// inside the closed mesh (no triangle overlap, one corner inside by ray parity).
+/// triangle (parry3d's cuboid-triangle separating-axis test on the triangles the BVH
+/// finds near the box) or lies wholly inside the closed mesh (no triangle overlap, one
+/// corner inside by ray parity).
 pub fn check_boxes(
     object: &PreparedObject,
     boxes: &[HandBox],
@@ -193,29 +194,60 @@ pub fn check_boxes(
             }
         }
     }
-    let mesh = object.trimesh();
-    let identity = PPose::IDENTITY;
     for b in boxes {
         if !b.pose.is_finite() || !b.half.iter().all(|v| v.is_finite() && *v >= 0.0) {
             return Err(Rejection::Degenerate);
         }
-        let cuboid = Cuboid::new(PVec::new(b.half.x, b.half.y, b.half.z));
-        let t = b.pose.iso.translation.vector;
-        let q = b.pose.iso.rotation.quaternion();
-        let pose = PPose::from_parts(
-            PVec::new(t.x, t.y, t.z),
-            PRot::from_xyzw(q.i, q.j, q.k, q.w),
-        );
-        // Cuboid against TriMesh is a supported pair; treat "unsupported" as a hit so a
-        // parry change can only make the check stricter, never silently pass.
-        let hit = intersection_test(&pose, &cuboid, &identity, mesh)
-            .map(|r| r.intersecting)
-            .unwrap_or(true);
-        if hit || point_inside(object, &b.corners()[0]) {
+        if box_hits_mesh(object.trimesh(), b) || point_inside(object, &b.corners()[0]) {
             return Err(Rejection::Collision { part: b.part });
         }
     }
     Ok(())
+}
+
+/// Whether the solid box overlaps any triangle of `mesh`. parry's own composite test
+/// culls BVH nodes with the box's world AABB, which for a tilted palm box covers most
+/// of a nearby object (thousands of triangle tests); culling with the box itself (a
+/// separating-axis test on the box's and the node's face axes, exact enough to never
+/// drop an overlapping node) keeps it to the triangles near the box.
+fn box_hits_mesh(mesh: &TriMesh, b: &HandBox) -> bool {
+    let rot = b.pose.iso.rotation.to_rotation_matrix();
+    let r = rot.matrix(); // columns: the box axes in the object frame
+    let abs_r = r.abs();
+    let c = b.pose.position();
+    let h = b.half;
+    // The box's world half-extents: its world AABB, for the node test on world axes.
+    let world_half = abs_r * h;
+    let node_overlaps = |mins: PVec, maxs: PVec| {
+        let ca = Vec3::new(mins.x + maxs.x, mins.y + maxs.y, mins.z + maxs.z) / 2.0;
+        let ha = Vec3::new(maxs.x - mins.x, maxs.y - mins.y, maxs.z - mins.z) / 2.0;
+        let d = c - ca;
+        // Separated along a world axis?
+        if (0..3).any(|i| d[i].abs() > ha[i] + world_half[i]) {
+            return false;
+        }
+        // Separated along a box axis?
+        let node_in_box = abs_r.transpose() * ha;
+        let d_box = r.transpose() * d;
+        !(0..3).any(|k| d_box[k].abs() > h[k] + node_in_box[k])
+    };
+    let cuboid = Cuboid::new(PVec::new(h.x, h.y, h.z));
+    let to_box = |v: PVec| {
+        let q = b.pose.to_local(&Vec3::new(v.x, v.y, v.z));
+        PVec::new(q.x, q.y, q.z)
+    };
+    mesh.bvh()
+        .leaves(|node| node_overlaps(node.mins(), node.maxs()))
+        .any(|leaf| {
+            let t = mesh.triangle(leaf);
+            let local = Triangle::new(to_box(t.a), to_box(t.b), to_box(t.c));
+            // Cheap reject first: all three corners beyond one face of the box.
+            let beyond = (0..3).any(|k| {
+                let v = [local.a[k], local.b[k], local.c[k]];
+                v.iter().all(|x| *x > h[k]) || v.iter().all(|x| *x < -h[k])
+            });
+            !beyond && intersection_test_cuboid_triangle(&PPose::IDENTITY, &cuboid, &local)
+        })
 }
 
 /// Whether `p` lies inside the closed mesh: the parity of surface crossings along a
