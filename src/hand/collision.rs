@@ -126,7 +126,11 @@ impl HandBox {
 
 /// The three boxes of a parallel jaw at TCP pose `tcp` with opening `width`: finger 0
 /// at -X, finger 1 at +X, each starting `pad_gap` outside the pad plane, and the palm
-/// behind the finger roots. Extents follow [`HandDescription`] (see its frame docs).
+/// behind the finger roots. In the TCP frame, with `tip = pad_length / 2` and
+/// `root = tip - finger_depth`:
+/// - finger 1: `x in [w/2 + gap, w/2 + gap + finger_thickness]`, `|y| <= finger_width/2`,
+///   `z in [root, tip]` (finger 0 mirrored in x);
+/// - palm: `|x| <= palm.x/2`, `|y| <= palm.y/2`, `z in [root - palm.z, root]`.
 pub fn jaw_boxes(desc: &HandDescription, tcp: &Pose, width: f64, pad_gap: f64) -> [HandBox; 3] {
     jaw_boxes_swept(desc, tcp, width, width, pad_gap)
 }

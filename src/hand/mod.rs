@@ -12,6 +12,18 @@
 //!   [`Rejection`] says why a pose was refused.
 //! - [`effort`]: finger efforts from the force core, checked against `max_force`.
 //! - [`moveit`]: a `moveit_msgs/Grasp`-shaped message.
+//!
+//! # What `T_obj_tcp` means, by example
+//!
+//! A Robotiq 2F-85 closing on the built-in box's 60 mm faces at `(0, -0.03, 0)` and
+//! `(0, 0.03, 0)`, approaching from above: the TCP origin is `(0, 0, 0)` (the
+//! contacts' midpoint), +X (closing) is the object's +Y, +Z (approach) is the object's
+//! -Z, so +Y of the TCP is `Z x X` = the object's +X. `T_obj_tcp` maps TCP coordinates
+//! to object coordinates: the pads sit at TCP `(-+0.03, 0, 0)`, the palm face at TCP
+//! `z = pad_length/2 - finger_depth` = -35 mm, i.e. 35 mm above the box centre. The
+//! opening (`width`) is 60 mm; the pre-grasp opening adds the clearance. With the
+//! object at pose `T_world_obj` in a planning frame, the grasp there is
+//! `T_world_obj * T_obj_tcp` ([`Pose::transformed`]).
 
 #![warn(missing_docs)]
 
