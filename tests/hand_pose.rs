@@ -171,3 +171,30 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn suppression_keeps_the_best_of_near_poses_and_knows_the_jaw_symmetry() {
+    use graspd::hand::suppress::{pose_distance, suppress};
+    let at = |x: f64, turn_deg: f64| Pose {
+        iso: Isometry3::from_parts(
+            Translation3::new(x, 0.0, 0.0),
+            UnitQuaternion::from_axis_angle(&Vec3::z_axis(), turn_deg.to_radians()),
+        ),
+    };
+    let (dt, dr) = pose_distance(&at(0.0, 0.0), &at(0.003, 30.0), false);
+    assert!((dt - 0.003).abs() < 1e-15 && (dr - 30.0).abs() < 1e-9);
+    // Half a turn about the approach axis: different frames, the same jaw grasp.
+    assert!((pose_distance(&at(0.0, 0.0), &at(0.0, 180.0), false).1 - 180.0).abs() < 1e-9);
+    assert!(pose_distance(&at(0.0, 0.0), &at(0.0, 180.0), true).1 < 1e-9);
+    assert!((pose_distance(&at(0.0, 0.0), &at(0.0, 170.0), true).1 - 10.0).abs() < 1e-9);
+    let poses = [
+        at(0.0, 0.0),
+        at(0.004, 10.0),
+        at(0.02, 0.0),
+        at(0.001, 90.0),
+        at(0.0, 180.0),
+    ];
+    assert_eq!(suppress(&poses, 0.005, 15.0, false), vec![0, 2, 3, 4]);
+    assert_eq!(suppress(&poses, 0.005, 15.0, true), vec![0, 2, 3]);
+    assert_eq!(suppress(&poses, 0.0, 0.0, false), vec![0, 1, 2, 3, 4]);
+}

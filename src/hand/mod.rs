@@ -11,6 +11,7 @@
 //! - [`collision`]: finger and palm boxes against the mesh and keep-out half-spaces;
 //!   [`Rejection`] says why a pose was refused.
 //! - [`effort`]: finger efforts from the force core, checked against `max_force`.
+//! - [`suppress`]: pose-level non-maximum suppression.
 //! - [`moveit`]: a `moveit_msgs/Grasp`-shaped message.
 //!
 //! # What `T_obj_tcp` means, by example
@@ -35,6 +36,7 @@ pub mod jaw;
 pub mod moveit;
 pub mod palm;
 pub mod pose;
+pub mod suppress;
 mod validate;
 
 pub use collision::{HandBox, Part, Rejection};
