@@ -95,8 +95,8 @@ proptest! {
         prop_assert_eq!(m[3], [0.0, 0.0, 0.0, 1.0]);
         prop_assert!((pose.closing().cross(&pose.lateral()) - pose.approach()).norm() < 1e-12);
         prop_assert!((pose.to_local(&pose.to_parent(&p)) - p).norm() < 1e-12);
-        // from_axes rebuilds the same pose from its own axes.
-        let again = Pose::from_axes(pose.position(), pose.closing(), pose.lateral(), pose.approach());
+        // from_xz rebuilds the same pose from its own X and Z axes.
+        let again = Pose::from_xz(pose.position(), pose.closing(), pose.approach());
         prop_assert!(gap(&again, &pose) < 1e-12);
     }
 

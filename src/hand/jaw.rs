@@ -107,7 +107,7 @@ pub fn jaw_poses(a: &Vec3, b: &Vec3, hint: &Vec3, k: usize) -> Option<Vec<Pose>>
                 let angle = std::f64::consts::TAU * step / k as f64;
                 let z = UnitQuaternion::from_axis_angle(&axis, angle) * z0;
                 // Right-handed: X x Y = Z, so Y = Z x X.
-                Pose::from_axes(centre, x, z.cross(&x), z)
+                Pose::from_xz(centre, x, z)
             })
             .collect(),
     )

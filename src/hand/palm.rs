@@ -161,7 +161,7 @@ pub fn plan_palm(
         for j in 0..options.azimuth_samples.max(1) {
             let turn = std::f64::consts::TAU * j as f64 / options.azimuth_samples.max(1) as f64;
             let x = UnitQuaternion::from_axis_angle(&axis, turn) * x0;
-            let frame = Pose::from_axes(c, x, z.cross(&x), z);
+            let frame = Pose::from_xz(c, x, z);
             // Contacts relative to the centroid, in the turned frame.
             let q: Vec<Vec3> = contacts
                 .iter()
@@ -184,7 +184,7 @@ pub fn plan_palm(
                 if !ok {
                     continue;
                 }
-                let pose = Pose::from_axes(frame.to_parent(&t), x, z.cross(&x), z);
+                let pose = Pose::from_xz(frame.to_parent(&t), x, z);
                 match check_boxes(object, &[palm_box(desc, &pose)], keep_out) {
                     Ok(()) => {
                         let targets = assign

@@ -14,11 +14,12 @@ pub struct Pose {
 }
 
 impl Pose {
-    /// The pose with origin `position` and the frame whose columns are `x`, `y`, `z`
-    /// (orthonormal, right-handed). Re-orthonormalised from `x` and `z` (Gram-Schmidt,
-    /// `y = z x x`) so round-off cannot creep into the quaternion; `y` only fixes nothing
-    /// and is accepted for readability at the call sites.
-    pub fn from_axes(position: Vec3, x: Vec3, _y: Vec3, z: Vec3) -> Pose {
+    /// The pose with origin `position`, X axis along `x` and Z axis along `z` (the
+    /// closing and approach axes; `z` need only be roughly perpendicular to `x`).
+    /// Orthonormalised by Gram-Schmidt with `y = z x x`, so round-off cannot creep into
+    /// the quaternion and the frame is right-handed by construction. A zero `x`, or a
+    /// `z` parallel to it, gives a non-finite pose (see [`is_finite`](Self::is_finite)).
+    pub fn from_xz(position: Vec3, x: Vec3, z: Vec3) -> Pose {
         let x = x.normalize();
         let z = (z - x * x.dot(&z)).normalize();
         let y = z.cross(&x);
