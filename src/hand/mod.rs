@@ -1,0 +1,49 @@
+//! Hands: from a gripper description to planner-ready grasp poses.
+//!
+//! - [`description`]: the hand description (JSON/YAML, validated; the TCP frame
+//!   convention: +Z approach, +X closing, as GraspGen and MoveIt Grasps use).
+//! - [`builtin`]: `builtin:robotiq-2f-85`, `builtin:franka-hand`, `builtin:barrett-bh8`,
+//!   `builtin:allegro`, with their data-sheet figures.
+//! - [`pose`]: [`Pose`] (`T_obj_tcp`: position, quaternion x,y,z,w, 4x4 matrix) and the
+//!   approach/retreat motions.
+//! - [`jaw`]: an antipodal pair -> TCP pose, width, approach and retreat (parallel jaw).
+//! - [`palm`]: a contact set -> palm pose and fingertip targets (multi-finger).
+//! - [`collision`]: finger and palm boxes against the mesh and keep-out half-spaces;
+//!   [`Rejection`] says why a pose was refused.
+//! - [`effort`]: finger efforts from the force core, checked against `max_force`.
+//! - [`suppress`]: pose-level non-maximum suppression.
+//! - [`moveit`]: a `moveit_msgs/Grasp`-shaped message.
+//!
+//! # What `T_obj_tcp` means, by example
+//!
+//! A Robotiq 2F-85 closing on the built-in box's 60 mm faces at `(0, -0.03, 0)` and
+//! `(0, 0.03, 0)`, approaching from above: the TCP origin is `(0, 0, 0)` (the
+//! contacts' midpoint), +X (closing) is the object's +Y, +Z (approach) is the object's
+//! -Z, so +Y of the TCP is `Z x X` = the object's +X. `T_obj_tcp` maps TCP coordinates
+//! to object coordinates: the pads sit at TCP `(-+0.03, 0, 0)`, the palm face at TCP
+//! `z = pad_length/2 - finger_depth` = -35 mm, i.e. 35 mm above the box centre. The
+//! opening (`width`) is 60 mm; the pre-grasp opening adds the clearance. With the
+//! object at pose `T_world_obj` in a planning frame, the grasp there is
+//! `T_world_obj * T_obj_tcp` ([`Pose::transformed`]).
+
+#![warn(missing_docs)]
+
+pub mod builtin;
+pub mod collision;
+pub mod description;
+pub mod effort;
+pub mod jaw;
+pub mod moveit;
+pub mod palm;
+pub mod pose;
+pub mod suppress;
+mod validate;
+
+pub use collision::{HandBox, Part, Rejection};
+pub use description::{HandDescription, HandKind};
+pub use jaw::{JawGrasp, JawOptions, plan_jaw};
+pub use palm::{FingertipTarget, PalmGrasp, PalmOptions, plan_palm};
+pub use pose::{GripperTranslation, Motions, Pose};
+
+/// The most fingers a hand description may have (the search's own limit).
+pub const MAX_HAND_FINGERS: usize = crate::search::params::MAX_FINGERS;
