@@ -204,7 +204,7 @@ impl HandDescription {
     pub fn from_yaml(text: &str) -> Result<Self, WireError> {
         let de = serde_norway::Deserializer::from_str(text);
         let d: HandDescription = serde_path_to_error::deserialize(de).map_err(|e| {
-            let pointer = yaml_pointer(e.path());
+            let pointer = crate::wire::error::pointer_of(e.path());
             WireError::malformed(pointer, e.into_inner().to_string())
         })?;
         d.validate()?;
@@ -225,21 +225,4 @@ impl HandDescription {
             (HandKind::MultiFinger, None) => 0,
         }
     }
-}
-
-/// JSON pointer of a serde_path_to_error path (same rules as the JSON parser's).
-fn yaml_pointer(path: &serde_path_to_error::Path) -> String {
-    use serde_path_to_error::Segment;
-    let mut out = String::new();
-    for segment in path.iter() {
-        match segment {
-            Segment::Seq { index } => out.push_str(&format!("/{index}")),
-            Segment::Map { key } | Segment::Enum { variant: key } => {
-                out.push('/');
-                out.push_str(&key.replace('~', "~0").replace('/', "~1"));
-            }
-            Segment::Unknown => {}
-        }
-    }
-    out
 }
