@@ -125,34 +125,18 @@ fn box_under_gravity_with_two_fingers_is_gripped_on_opposite_side_faces() {
     assert_physically_valid(&r, 0.6);
 }
 
-/// A 200 x 150 x 3 mm plate lying flat, as OBJ.
+/// A 200 x 150 x 3 mm plate lying flat.
 fn thin_plate() -> std::sync::Arc<graspd::object::PreparedObject> {
-    let (x, y, z) = (0.1, 0.075, 0.0015);
-    let mut obj = String::new();
-    for (sx, sy, sz) in [
-        (-1., -1., -1.),
-        (1., -1., -1.),
-        (1., 1., -1.),
-        (-1., 1., -1.),
-        (-1., -1., 1.),
-        (1., -1., 1.),
-        (1., 1., 1.),
-        (-1., 1., 1.),
-    ] {
-        obj.push_str(&format!("v {} {} {}\n", sx * x, sy * y, sz * z));
-    }
-    obj.push_str("f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
+    let mesh = builtin::cuboid([0.2, 0.15, 0.003]);
     let limits = graspd::object::Limits::default();
-    std::sync::Arc::new(
-        graspd::object::load_mesh(
-            obj.as_bytes(),
-            graspd::object::MeshFormat::Obj,
-            graspd::object::Units::M,
-            &limits,
-            "plate",
-        )
-        .expect("plate loads"),
-    )
+    let plate = graspd::object::load_triangles(
+        mesh.vertices,
+        mesh.triangles,
+        graspd::object::Units::M,
+        &limits,
+        "plate",
+    );
+    std::sync::Arc::new(plate.expect("plate loads"))
 }
 
 #[test]

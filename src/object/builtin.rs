@@ -13,7 +13,7 @@ use super::units::Units;
 use std::fmt::Write as _;
 use std::sync::{Arc, OnceLock};
 
-pub use super::shapes::{icosphere, octasphere, uv_sphere};
+pub use super::shapes::{cuboid, icosphere, octasphere, uv_sphere};
 
 /// Names of the built-ins, without the `builtin:` prefix.
 pub const NAMES: &[&str] = &[

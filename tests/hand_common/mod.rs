@@ -9,33 +9,18 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
 
-/// A box of full sizes `d` (m) centred at the origin, loaded from OBJ text.
+/// A box of full sizes `d` (m) centred at the origin.
 pub fn box_object(d: [f64; 3], name: &str) -> Arc<PreparedObject> {
-    let (x, y, z) = (d[0] / 2.0, d[1] / 2.0, d[2] / 2.0);
-    let mut obj = String::new();
-    for (sx, sy, sz) in [
-        (-1., -1., -1.),
-        (1., -1., -1.),
-        (1., 1., -1.),
-        (-1., 1., -1.),
-        (-1., -1., 1.),
-        (1., -1., 1.),
-        (1., 1., 1.),
-        (-1., 1., 1.),
-    ] {
-        obj.push_str(&format!("v {} {} {}\n", sx * x, sy * y, sz * z));
-    }
-    obj.push_str("f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
-    Arc::new(
-        graspd::object::load_mesh(
-            obj.as_bytes(),
-            graspd::object::MeshFormat::Obj,
-            graspd::object::Units::M,
-            &graspd::object::Limits::default(),
-            name,
-        )
-        .expect("box loads"),
-    )
+    let mesh = graspd::object::builtin::cuboid(d);
+    let limits = graspd::object::Limits::default();
+    let object = graspd::object::load_triangles(
+        mesh.vertices,
+        mesh.triangles,
+        graspd::object::Units::M,
+        &limits,
+        name,
+    );
+    Arc::new(object.expect("box loads"))
 }
 
 /// Up to `n` antipodal pairs: a random surface point `a` and the outer surface point
