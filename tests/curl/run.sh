@@ -189,7 +189,12 @@ problem "evaluate: text/plain is 415" 415 media-type
 req POST /v1/evaluate "${AUTH[@]}" --data-binary "$EXAMPLE_A"
 problem "evaluate: a form content type is 415" 415 media-type
 head -c 200000 /dev/zero | tr '\0' ' ' > "$tmp/huge.json"
-req POST /v1/evaluate "${J[@]}" --data-binary @"$tmp/huge.json"
+# Over-limit bodies go with `Expect: 100-continue`, as a client uploading a large body
+# should: the server answers 413 from Content-Length before any body byte is sent.
+# Without it curl races the server's early close and now and then sees a reset instead
+# of the 413 (status 000).
+HUGE=(-H 'Expect: 100-continue' --data-binary @"$tmp/huge.json")
+req POST /v1/evaluate "${J[@]}" "${HUGE[@]}"
 problem "evaluate: a 200 kB body over the 64 kB limit is 413" 413 body-too-large
 
 # --- /v1/search ----------------------------------------------------------------------
@@ -226,7 +231,7 @@ problem "search: candidates over --max-candidates is 413 at /search/candidates" 
 req POST /v1/search "${J[@]}" --data-binary '{"object": ';          problem "search: truncated JSON is 400" 400 malformed
 req POST /v1/search "${AUTH[@]}" -H 'content-type: application/xml' --data-binary '<search/>'
 problem "search: application/xml is 415" 415 media-type
-req POST /v1/search "${J[@]}" --data-binary @"$tmp/huge.json"; problem "search: body over the limit is 413" 413 body-too-large
+req POST /v1/search "${J[@]}" "${HUGE[@]}"; problem "search: body over the limit is 413" 413 body-too-large
 
 # --- objects -------------------------------------------------------------------------
 req GET /v1/objects "${AUTH[@]}"
@@ -326,7 +331,7 @@ req POST "/v1/objects?format=stl&units=furlong" "${OCT[@]}" --data-binary @"$tmp
 req POST "/v1/objects?format=stl" "${J[@]}" --data-binary '{}';                 problem "objects: a JSON body for an STL is 415" 415 media-type
 req POST "/v1/objects?format=urdf" "${OCT[@]}" --data-binary @"$tmp/robot.urdf" 2>/dev/null; problem "objects: a URDF not as multipart is 415" 415 media-type
 head -c 2000000 /dev/zero > "$tmp/huge.stl"
-req POST "/v1/objects?format=stl" "${OCT[@]}" --data-binary @"$tmp/huge.stl";   problem "objects: a 2 MB upload over the 1 MB limit is 413" 413 body-too-large
+req POST "/v1/objects?format=stl" "${OCT[@]}" -H 'Expect: 100-continue' --data-binary @"$tmp/huge.stl";   problem "objects: a 2 MB upload over the 1 MB limit is 413" 413 body-too-large
 
 # --- no 500 anywhere, every answer counted -------------------------------------------------
 req GET /metrics "${AUTH[@]}"
