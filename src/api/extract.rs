@@ -9,6 +9,7 @@ use axum::extract::{FromRequest, Request};
 use axum::http::{HeaderMap, Uri, header};
 use http_body_util::{BodyExt, LengthLimitError, Limited};
 use std::collections::HashMap;
+use std::time::Duration;
 
 /// The body of a JSON route, read whole within the JSON size limit.
 pub struct JsonBody(pub Bytes);
@@ -52,13 +53,39 @@ pub fn require_json(headers: &HeaderMap) -> Result<(), ApiError> {
     }
 }
 
-/// Reads `body` whole, answering [`ApiError::BodyTooLarge`] past `limit` bytes.
-pub async fn read_body(headers: &HeaderMap, body: Body, limit: usize) -> Result<Bytes, ApiError> {
-    let declared = headers
+/// Most bytes of a refused body read and thrown away before answering 413.
+const DRAIN_BYTES: usize = 8 << 20;
+/// Longest time spent throwing a refused body away.
+const DRAIN_TIME: Duration = Duration::from_secs(2);
+
+/// The body length a request declares in `Content-Length`, if any.
+pub fn declared_length(headers: &HeaderMap) -> Option<u64> {
+    headers
         .get(header::CONTENT_LENGTH)
         .and_then(|v| v.to_str().ok())
-        .and_then(|v| v.parse::<u64>().ok());
-    if declared.is_some_and(|n| n > limit as u64) {
+        .and_then(|v| v.parse::<u64>().ok())
+}
+
+/// Reads and throws away a body refused from its declared length, so that the client
+/// reads the 413: a server that closes the connection with unread data in it makes the
+/// kernel answer with a reset, and a client still sending its body then often sees the
+/// reset instead of the answer. Bounded by [`DRAIN_BYTES`] and [`DRAIN_TIME`]; a client
+/// that sent `Expect: 100-continue` is waiting for the answer and sends nothing, so its
+/// body is not asked for.
+pub async fn drain_refused(headers: &HeaderMap, body: Body) {
+    let expects_continue = headers
+        .get(header::EXPECT)
+        .is_some_and(|v| v.as_bytes().eq_ignore_ascii_case(b"100-continue"));
+    let small_enough = declared_length(headers).is_some_and(|n| n <= DRAIN_BYTES as u64);
+    if !expects_continue && small_enough {
+        let _ = tokio::time::timeout(DRAIN_TIME, Limited::new(body, DRAIN_BYTES).collect()).await;
+    }
+}
+
+/// Reads `body` whole, answering [`ApiError::BodyTooLarge`] past `limit` bytes.
+pub async fn read_body(headers: &HeaderMap, body: Body, limit: usize) -> Result<Bytes, ApiError> {
+    if declared_length(headers).is_some_and(|n| n > limit as u64) {
+        drain_refused(headers, body).await;
         return Err(ApiError::BodyTooLarge { limit });
     }
     match Limited::new(body, limit).collect().await {

@@ -3,7 +3,7 @@
 use super::domain::{BundlePart, Stored, UploadFormat, UploadUnits};
 use super::error::ApiError;
 use super::evaluate::json_bytes;
-use super::extract::{media_type, query_map, read_body};
+use super::extract::{declared_length, drain_refused, media_type, query_map, read_body};
 use super::models::{Deleted, ObjectList, UploadResponse};
 use super::state::AppState;
 use crate::wire::WireError;
@@ -173,12 +173,9 @@ async fn read_bundle(state: &AppState, req: Request) -> Result<Vec<BundlePart>, 
         });
     }
     let limit = state.config.limits.upload_body_bytes;
-    let declared = req
-        .headers()
-        .get(header::CONTENT_LENGTH)
-        .and_then(|v| v.to_str().ok())
-        .and_then(|v| v.parse::<u64>().ok());
-    if declared.is_some_and(|n| n > limit as u64) {
+    if declared_length(req.headers()).is_some_and(|n| n > limit as u64) {
+        let (parts, body) = req.into_parts();
+        drain_refused(&parts.headers, body).await;
         return Err(ApiError::BodyTooLarge { limit });
     }
     let mut multipart = Multipart::from_request(req, state)

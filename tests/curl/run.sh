@@ -189,13 +189,14 @@ problem "evaluate: text/plain is 415" 415 media-type
 req POST /v1/evaluate "${AUTH[@]}" --data-binary "$EXAMPLE_A"
 problem "evaluate: a form content type is 415" 415 media-type
 head -c 200000 /dev/zero | tr '\0' ' ' > "$tmp/huge.json"
-# Over-limit bodies go with `Expect: 100-continue`, as a client uploading a large body
-# should: the server answers 413 from Content-Length before any body byte is sent.
-# Without it curl races the server's early close and now and then sees a reset instead
-# of the 413 (status 000).
+# Over-limit bodies: without `Expect: 100-continue` the server reads and throws away
+# the refused body (up to 8 MiB) before answering, so curl reads the 413 rather than a
+# reset; with it, the server answers before any body byte is sent.
 HUGE=(-H 'Expect: 100-continue' --data-binary @"$tmp/huge.json")
+req POST /v1/evaluate "${J[@]}" -H 'Expect:' --data-binary @"$tmp/huge.json"
+problem "evaluate: a 200 kB body over the 64 kB limit is 413 (body sent)" 413 body-too-large
 req POST /v1/evaluate "${J[@]}" "${HUGE[@]}"
-problem "evaluate: a 200 kB body over the 64 kB limit is 413" 413 body-too-large
+problem "evaluate: a 200 kB body over the 64 kB limit is 413 (Expect: 100-continue)" 413 body-too-large
 
 # --- /v1/search ----------------------------------------------------------------------
 SEARCH='{"object": "builtin:unit-sphere", "load": {"force": [0, 0, 1]},
