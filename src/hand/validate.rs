@@ -3,6 +3,7 @@
 
 use super::description::{Fingertips, HandDescription, HandKind, PadNormal, Workspace};
 use crate::wire::WireError;
+use crate::wire::check::{finite, positive};
 
 impl HandDescription {
     /// Checks every value; the error names the first offending field by JSON pointer.
@@ -170,23 +171,6 @@ impl Workspace {
                 Ok(())
             }
         }
-    }
-}
-
-fn finite(at: &str, v: f64) -> Result<(), WireError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(WireError::invalid(at, "must be a finite number"))
-    }
-}
-
-fn positive(at: &str, v: f64) -> Result<(), WireError> {
-    finite(at, v)?;
-    if v > 0.0 {
-        Ok(())
-    } else {
-        Err(WireError::invalid(at, format!("must be > 0, got {v}")))
     }
 }
 
