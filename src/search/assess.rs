@@ -38,16 +38,16 @@ impl Judge<'_> {
     }
 
     /// Checks `set` against every constraint, counting a rejection in `rejections`, and
-    /// returns its combined score when it passes. The force solution is left in
+    /// returns its separate scores when it passes. The force solution is left in
     /// `scratch` (reused, so streaming candidates copies no result); `evaluated` is
     /// incremented when the force core ran.
-    pub fn score(
+    fn check(
         &self,
         set: &ContactSet,
         scratch: &mut Evaluation,
         rejections: &mut Rejections,
         evaluated: &mut u64,
-    ) -> Option<Real> {
+    ) -> Option<Scores> {
         if !rejections.check_geometry(set, self.hand) {
             return None;
         }
@@ -56,16 +56,27 @@ impl Judge<'_> {
         if !rejections.check_forces(scratch, self.hand) {
             return None;
         }
-        let scores = scores(set, scratch, self.axis, self.hand.mu);
+        Some(scores(set, scratch, self.axis, self.hand.mu))
+    }
+
+    /// Like [`Self::assess`], returning only the combined score: for streaming
+    /// candidates through one reused `scratch` result.
+    pub fn score(
+        &self,
+        set: &ContactSet,
+        scratch: &mut Evaluation,
+        rejections: &mut Rejections,
+        evaluated: &mut u64,
+    ) -> Option<Real> {
+        let scores = self.check(set, scratch, rejections, evaluated)?;
         Some(combined(&scores, self.weights, self.hand.mu))
     }
 
-    /// Like [`Self::score`], keeping the whole result: for the few grasps returned.
+    /// Checks `set` against every constraint (a rejection is counted in `rejections`)
+    /// and keeps the whole result: for the few grasps returned.
     pub fn assess(&self, set: &ContactSet, rejections: &mut Rejections) -> Option<Assessed> {
         let mut evaluation = Evaluation::default();
-        let mut evaluated = 0;
-        self.score(set, &mut evaluation, rejections, &mut evaluated)?;
-        let scores = scores(set, &evaluation, self.axis, self.hand.mu);
+        let scores = self.check(set, &mut evaluation, rejections, &mut 0)?;
         let score = combined(&scores, self.weights, self.hand.mu);
         Some(Assessed {
             evaluation,
