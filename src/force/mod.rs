@@ -14,7 +14,8 @@
 //!
 //! One file per step of the paper: [`wrench_axis`] and [`frame`] (§2.1),
 //! [`equilibrating`] (step A, §2.2), [`interaction`] (step B, §2.3), [`friction`],
-//! [`evaluate`](mod@evaluate) (all of it), [`optimal`] (the LP and SOCP baselines).
+//! [`evaluate`](mod@evaluate) (all of it; its hot path in `kernel`), [`optimal`] (the LP
+//! and SOCP baselines).
 
 // `!(x > 0.0)` is deliberate throughout: it is also true for NaN. Index loops run
 // over several parallel fixed-size arrays at once.
@@ -25,6 +26,7 @@ pub mod evaluate;
 pub mod frame;
 pub mod friction;
 pub mod interaction;
+mod kernel;
 pub mod optimal;
 pub mod problem;
 pub mod validation;
