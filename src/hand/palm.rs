@@ -171,14 +171,8 @@ pub fn plan_palm(
             let x = UnitQuaternion::from_axis_angle(&axis, turn) * x0;
             let frame = Pose::from_xz(c, x, z);
             // Contacts relative to the centroid, in the turned frame.
-            let q: Vec<Vec3> = contacts
-                .iter()
-                .map(|p| frame.to_local(&p.position))
-                .collect();
-            let nrm: Vec<Vec3> = contacts
-                .iter()
-                .map(|p| frame.iso.rotation.inverse() * p.normal)
-                .collect();
+            let local = in_frame(&frame, contacts);
+            let q: Vec<Vec3> = local.iter().map(|(p, _)| *p).collect();
             for assign in &assignments {
                 let Some(t) = solve_offset(&tips.fingers, assign, &q) else {
                     continue;
@@ -187,7 +181,7 @@ pub fn plan_palm(
                     let p = q[i] - t;
                     let finger = &tips.fingers[f];
                     in_workspace(&finger.workspace, &p)
-                        && pad_pushes(finger, &p, &nrm[i], tips.pad_cone_deg)
+                        && pad_pushes(finger, &p, &local[i].1, tips.pad_cone_deg)
                 });
                 if !ok {
                     continue;
@@ -195,19 +189,9 @@ pub fn plan_palm(
                 let pose = Pose::from_xz(frame.to_parent(&t), x, z);
                 match check_boxes(object, &[palm_box(desc, &pose)], keep_out) {
                     Ok(()) => {
-                        let targets = assign
-                            .iter()
-                            .enumerate()
-                            .map(|(i, &f)| FingertipTarget {
-                                finger: f,
-                                contact: i,
-                                position: pose.to_local(&contacts[i].position),
-                                normal: pose.iso.rotation.inverse() * contacts[i].normal,
-                            })
-                            .collect();
                         return Ok(PalmGrasp {
                             pose,
-                            targets,
+                            targets: targets(assign, &in_frame(&pose, contacts)),
                             span,
                         });
                     }
@@ -356,15 +340,7 @@ pub fn palm_at(
         return Err(Rejection::Degenerate);
     }
     let span = span_within_aperture(desc, contacts)?;
-    let local: Vec<(Vec3, Vec3)> = contacts
-        .iter()
-        .map(|c| {
-            (
-                pose.to_local(&c.position),
-                pose.iso.rotation.inverse() * c.normal,
-            )
-        })
-        .collect();
+    let local = in_frame(pose, contacts);
     let fits = |assign: &Vec<usize>| {
         assign.iter().enumerate().all(|(i, &f)| {
             let finger = &tips.fingers[f];
@@ -377,19 +353,34 @@ pub fn palm_at(
         .find(fits)
         .ok_or(Rejection::Workspace)?;
     check_boxes(object, &[palm_box(desc, pose)], keep_out)?;
-    let targets = assign
-        .iter()
-        .enumerate()
-        .map(|(i, &f)| FingertipTarget {
-            finger: f,
-            contact: i,
-            position: local[i].0,
-            normal: local[i].1,
-        })
-        .collect();
     Ok(PalmGrasp {
         pose: *pose,
-        targets,
+        targets: targets(&assign, &local),
         span,
     })
+}
+
+/// Each contact's position and normal in the frame `frame` (`T_obj_frame`).
+fn in_frame(frame: &Pose, contacts: &[SurfacePoint]) -> Vec<(Vec3, Vec3)> {
+    let to_frame = frame.iso.rotation.inverse();
+    contacts
+        .iter()
+        .map(|c| (frame.to_local(&c.position), to_frame * c.normal))
+        .collect()
+}
+
+/// The fingertip targets of `assign` (the finger of each contact) for contacts given in
+/// the palm frame by [`in_frame`].
+fn targets(assign: &[usize], local: &[(Vec3, Vec3)]) -> Vec<FingertipTarget> {
+    assign
+        .iter()
+        .zip(local)
+        .enumerate()
+        .map(|(i, (&f, &(position, normal)))| FingertipTarget {
+            finger: f,
+            contact: i,
+            position,
+            normal,
+        })
+        .collect()
 }
