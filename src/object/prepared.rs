@@ -7,7 +7,7 @@ use super::faces::{Face, box_distance_squared};
 use super::normals::Normals;
 use super::report::ValidationReport;
 use super::sampler::AliasTable;
-use crate::force::{Real, Vec3};
+use crate::force::{Contact, Real, Vec3};
 use parry3d_f64::math::Vector as DVec3;
 use parry3d_f64::query::Ray;
 use parry3d_f64::shape::TriMesh;
@@ -26,6 +26,18 @@ pub struct SurfacePoint {
     pub normal: Vec3,
     /// Index of the triangle the point lies on.
     pub face: u32,
+}
+
+impl SurfacePoint {
+    /// The force core's contact here: this point, its true normal and friction `mu`.
+    #[inline]
+    pub fn contact(&self, mu: Real) -> Contact {
+        Contact {
+            position: self.position,
+            normal: Some(self.normal),
+            mu,
+        }
+    }
 }
 
 /// A validated, query-ready object (metres, object frame).

@@ -28,13 +28,7 @@ pub struct Assessed {
 impl Judge<'_> {
     /// The force-core contacts of `set`: its true normals and the hand's real mu.
     pub fn contacts(&self, set: &ContactSet) -> ArrayVec<Contact, MAX_FINGERS> {
-        set.iter()
-            .map(|p| Contact {
-                position: p.position,
-                normal: Some(p.normal),
-                mu: self.hand.mu,
-            })
-            .collect()
+        set.iter().map(|p| p.contact(self.hand.mu)).collect()
     }
 
     /// Checks `set` against every constraint, counting a rejection in `rejections`, and

@@ -241,14 +241,7 @@ impl Checker<'_> {
         width: Real,
         fingers: &[usize],
     ) -> PoseResult {
-        let input: Vec<Contact> = contacts
-            .iter()
-            .map(|c| Contact {
-                position: c.position,
-                normal: Some(c.normal),
-                mu: self.mu,
-            })
-            .collect();
+        let input: Vec<Contact> = contacts.iter().map(|c| c.contact(self.mu)).collect();
         let e = force::evaluate(&input, &self.load, &self.options);
         let per_contact = contact_efforts(&e);
         let efforts = match self.hand.kind {
