@@ -12,7 +12,9 @@
 use super::error::ApiError;
 use super::models::HandSummary;
 use crate::hand::{HandDescription, builtin};
-use crate::object::record::{TMP_PREFIX, is_id, sha256, sweep_ids, write_atomic};
+use crate::object::record::{
+    TMP_PREFIX, is_id, remove_if_present, sha256, sweep_ids, write_atomic,
+};
 use crate::wire::WireError;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -224,16 +226,11 @@ impl Hands {
             .is_some();
         let bad = lock(&store.corrupted).remove(id).is_some();
         let path = store.dir.join(format!("{id}.{EXT}"));
-        match std::fs::remove_file(&path) {
-            Ok(()) => Ok(()),
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                if known || bad {
-                    Ok(())
-                } else {
-                    Err(not_found())
-                }
-            }
-            Err(e) => Err(io_err(&path, e)),
+        let removed = remove_if_present(&path).map_err(|e| io_err(&path, e))?;
+        if removed || known || bad {
+            Ok(())
+        } else {
+            Err(not_found())
         }
     }
 

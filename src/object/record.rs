@@ -106,6 +106,16 @@ pub(crate) fn sweep_ids(dir: &Path, ext: &str) -> std::io::Result<Vec<String>> {
     Ok(ids)
 }
 
+/// Removes the file at `path`; `Ok(false)` when there was none (a store's delete then
+/// decides from its index whether the id existed).
+pub(crate) fn remove_if_present(path: &Path) -> std::io::Result<bool> {
+    match std::fs::remove_file(path) {
+        Ok(()) => Ok(true),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(false),
+        Err(e) => Err(e),
+    }
+}
+
 pub(crate) fn write_atomic(tmp: &Path, path: &Path, parts: &[&[u8]]) -> std::io::Result<()> {
     let write = || -> std::io::Result<()> {
         let mut f = std::fs::File::create(tmp)?;

@@ -13,7 +13,7 @@ use super::cache::Cache;
 use super::error::LoadError;
 use super::formats::MeshFormat;
 use super::prepared::PreparedObject;
-use super::record::{self, EXT, is_id, sha256, split};
+use super::record::{self, EXT, is_id, remove_if_present, sha256, split};
 pub use super::record::{ObjectMeta, StoredFile};
 use super::units::Units;
 use super::{Limits, builtin, load_mesh, load_urdf_bundle};
@@ -339,11 +339,8 @@ impl ObjectStore {
         let bad = lock(&self.corrupted).remove(id).is_some();
         lock(&self.cache).remove(id);
         let path = self.path(id);
-        match std::fs::remove_file(&path) {
-            Ok(()) => Ok(true),
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(known || bad),
-            Err(e) => Err(io_err(&path, e)),
-        }
+        let removed = remove_if_present(&path).map_err(|e| io_err(&path, e))?;
+        Ok(removed || known || bad)
     }
 
     /// Bytes the cache holds now.
