@@ -11,7 +11,8 @@
 use criterion::{Criterion, criterion_group};
 use graspd::force::optimal::{self, Objective};
 use graspd::force::{
-    Contact, Evaluation, Interaction, Load, Method, Options, Status, Vec3, evaluate, evaluate_into,
+    Contact, ContactModel, Evaluation, Interaction, Load, Method, Options, Status, Vec3, evaluate,
+    evaluate_into,
 };
 use std::hint::black_box;
 
@@ -42,6 +43,7 @@ fn contact_set(rng: &mut Lcg, n: usize) -> Vec<Contact> {
                 position: u * radius,
                 normal: Some(u),
                 mu: 0.5,
+                model: ContactModel::Point,
             }
         })
         .collect()

@@ -6,7 +6,7 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use graspd::force::optimal::{self, Objective};
-use graspd::force::{Contact, Evaluation, Options, Vec3, evaluate_into};
+use graspd::force::{Contact, ContactModel, Evaluation, Options, Vec3, evaluate_into};
 use graspd::object::{Limits, PreparedObject, Units, builtin, load_triangles};
 use graspd::search::{self, Hand, Problem, Settings, Strategy, TaskLoad};
 use rand::SeedableRng;
@@ -259,6 +259,7 @@ fn bench_search(c: &mut Criterion) {
                             position: p.position,
                             normal: Some(p.normal),
                             mu: 0.5,
+                            model: ContactModel::Point,
                         }
                     })
                     .collect()

@@ -1,7 +1,7 @@
 //! `force::evaluate` does not touch the heap for n <= 8 (nor up to MAX_CONTACTS):
 //! a counting global allocator, in this test binary only, sees no allocation.
 
-use graspd::force::{Contact, Interaction, Load, Method, Options, Vec3, evaluate};
+use graspd::force::{Contact, ContactModel, Interaction, Load, Method, Options, Vec3, evaluate};
 use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
 use std::alloc::System;
 use std::hint::black_box;
@@ -22,6 +22,7 @@ fn contacts(n: usize) -> Vec<Contact> {
                 position: p,
                 normal: Some(p),
                 mu: 0.5,
+                model: ContactModel::Point,
             }
         })
         .collect()

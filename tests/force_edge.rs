@@ -1,13 +1,16 @@
 //! The degenerate-input table of the spec: every status with its reason, one case a
 //! line.
 
-use graspd::force::{Contact, Interaction, Load, Method, Options, Status, Vec3, evaluate};
+use graspd::force::{
+    Contact, ContactModel, Interaction, Load, Method, Options, Status, Vec3, evaluate,
+};
 
 fn c(x: f64, y: f64, z: f64) -> Contact {
     Contact {
         position: Vec3::new(x, y, z),
         normal: None,
         mu: 0.5,
+        model: ContactModel::Point,
     }
 }
 

@@ -6,7 +6,7 @@
 mod force_common;
 
 use force_common::{moment_about_centroid, problem};
-use graspd::force::{Contact, Load, Options, Status, Vec3, evaluate, optimal};
+use graspd::force::{Contact, ContactModel, Load, Options, Status, Vec3, evaluate, optimal};
 use proptest::prelude::*;
 
 proptest! {
@@ -104,6 +104,7 @@ fn two_contacts_under_a_twist_about_their_line() {
         position: Vec3::new(x, 0.0, 0.0),
         normal: Some(Vec3::new(x, 0.0, 0.0)),
         mu: 0.5,
+        model: ContactModel::Point,
     });
     let load = Load {
         force: Vec3::new(0.0, 0.0, -1.0),
@@ -127,6 +128,7 @@ fn pinch_matches_the_textbook_optimum() {
         position: Vec3::new(0.05 * x, 0.0, 0.0),
         normal: Some(Vec3::new(x, 0.0, 0.0)),
         mu,
+        model: ContactModel::Point,
     });
     let load = Load {
         force: Vec3::new(0.0, 0.0, 9.81),

@@ -2,7 +2,8 @@
 //! as they reproduce").
 
 use graspd::force::{
-    Contact, Evaluation, Interaction, Load, Method, Options, Status, Vec3, evaluate, optimal,
+    Contact, ContactModel, Evaluation, Interaction, Load, Method, Options, Status, Vec3, evaluate,
+    optimal,
 };
 
 const TOL: f64 = 0.01;
@@ -37,6 +38,7 @@ fn example_a() -> (Vec<Contact>, Load) {
                 position: p,
                 normal: Some(p.normalize()),
                 mu: 0.25,
+                model: ContactModel::Point,
             }
         })
         .collect();
@@ -63,6 +65,7 @@ fn example_b() -> (Vec<Contact>, Load) {
             position: Vec3::from(*p),
             normal: Some(Vec3::from(*p)),
             mu: 0.25,
+            model: ContactModel::Point,
         })
         .collect();
     let load = Load {

@@ -5,7 +5,8 @@ mod force_common;
 
 use force_common::{Problem, moment_about_centroid, problem, scale, spread};
 use graspd::force::{
-    Contact, Evaluation, Interaction, Load, Options, Status, Vec3, evaluate, evaluate_with_x_axis,
+    Contact, ContactModel, Evaluation, Interaction, Load, Options, Status, Vec3, evaluate,
+    evaluate_with_x_axis,
 };
 use nalgebra::{Rotation3, Unit};
 use proptest::prelude::*;
@@ -105,6 +106,7 @@ proptest! {
                 position: rot * c.position + t,
                 normal: c.normal.map(|n| rot * n),
                 mu: c.mu,
+                model: ContactModel::Point,
             }).collect(),
             load: Load { force: rot * p.load.force, point: rot * p.load.point + t, couple: rot * p.load.couple },
             options: p.options,

@@ -105,7 +105,7 @@ proptest! {
         interaction in prop_oneof![Just(Interaction::Combinatorial), Just(Interaction::Paper), Just(Interaction::Radial)],
     ) {
         let contacts: Vec<Contact> = positions.iter()
-            .map(|(p, n, mu)| Contact { position: *p, normal: *n, mu: *mu })
+            .map(|(p, n, mu)| Contact::point(*p, *n, *mu))
             .collect();
         let load = Load { force, point, couple };
         let options = Options { method, interaction, safety };
@@ -131,7 +131,7 @@ proptest! {
     ) {
         use graspd::force::validation::{check, reason};
         let contacts: Vec<Contact> = positions.iter()
-            .map(|(p, n, mu)| Contact { position: *p, normal: *n, mu: *mu })
+            .map(|(p, n, mu)| Contact::point(*p, *n, *mu))
             .collect();
         let load = Load { force, point, couple };
         let options = Options { safety, ..Options::default() };
@@ -154,7 +154,7 @@ proptest! {
     /// All contacts at one point, whatever the load.
     #[test]
     fn all_equal_points_are_ill_posed(p in v3(), n in 2usize..10, force in v3()) {
-        let contacts = vec![Contact { position: p, normal: None, mu: 0.5 }; n];
+        let contacts = vec![Contact::point(p, None, 0.5); n];
         let load = Load { force, point: Vec3::zeros(), couple: Vec3::zeros() };
         let ev = evaluate(&contacts, &load, &Options::default());
         prop_assert_eq!(ev.status, graspd::force::Status::IllPosed);

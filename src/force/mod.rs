@@ -35,7 +35,7 @@ pub mod wrench_axis;
 pub use evaluate::{Evaluation, Finger, Status, evaluate, evaluate_into, evaluate_with_x_axis};
 pub use frame::BodyFrame;
 pub use optimal::Optimal;
-pub use problem::{Contact, Interaction, Load, Method, Options};
+pub use problem::{Contact, ContactModel, Interaction, Load, Method, Options};
 pub use wrench_axis::WrenchAxis;
 
 /// The scalar type of all force maths.

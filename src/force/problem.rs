@@ -12,6 +12,47 @@ pub struct Contact {
     pub normal: Option<Vec3>,
     /// Real friction coefficient `mu_i > 0`; the forces are built for `mu_i / safety`.
     pub mu: Real,
+    /// How the finger touches: a hard point, or a soft pad that also resists a twist
+    /// about the normal (docs/contact-models.md).
+    pub model: ContactModel,
+}
+
+impl Contact {
+    /// A hard point contact (the paper's model) at `position`.
+    pub fn point(position: Vec3, normal: Option<Vec3>, mu: Real) -> Self {
+        Contact {
+            position,
+            normal,
+            mu,
+            model: ContactModel::Point,
+        }
+    }
+}
+
+/// The contact model of one finger (docs/contact-models.md).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum ContactModel {
+    /// A hard finger with Coulomb friction: `|F_t| ≤ mu F_n`, no moment.
+    #[default]
+    Point,
+    /// A soft finger: also a torsional moment `tau` about the normal, with the limit
+    /// `(|F_t| / mu)² + (|tau| / gamma)² ≤ F_n²`. `gamma ≥ 0` is the torsional
+    /// friction length in metres (`(2/3)·mu·a` for a uniformly pressed disc of radius `a`).
+    Soft {
+        /// The torsional friction length, metres.
+        gamma: Real,
+    },
+}
+
+impl ContactModel {
+    /// The torsional friction length: 0 for a point contact.
+    #[inline]
+    pub fn gamma(&self) -> Real {
+        match self {
+            ContactModel::Point => 0.0,
+            ContactModel::Soft { gamma } => *gamma,
+        }
+    }
 }
 
 /// The load the fingers together must supply (spec: "the fingers supply it"):

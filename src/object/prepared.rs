@@ -7,7 +7,7 @@ use super::faces::{Face, box_distance_squared};
 use super::normals::Normals;
 use super::report::ValidationReport;
 use super::sampler::AliasTable;
-use crate::force::{Contact, Real, Vec3};
+use crate::force::{Contact, ContactModel, Real, Vec3};
 use parry3d_f64::math::Vector as DVec3;
 use parry3d_f64::query::Ray;
 use parry3d_f64::shape::TriMesh;
@@ -36,6 +36,7 @@ impl SurfacePoint {
             position: self.position,
             normal: Some(self.normal),
             mu,
+            model: ContactModel::Point,
         }
     }
 }

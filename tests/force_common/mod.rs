@@ -2,7 +2,7 @@
 //! options (proptest strategies), and comparisons.
 #![allow(dead_code)]
 
-use graspd::force::{Contact, Evaluation, Interaction, Load, Method, Options, Vec3};
+use graspd::force::{Contact, ContactModel, Evaluation, Interaction, Load, Method, Options, Vec3};
 use proptest::prelude::*;
 
 /// A random problem: 2..=8 contacts in a 2 m box, a load of 0.1..20 N with its point
@@ -52,6 +52,7 @@ pub fn contacts(
                     position: *p,
                     normal: with_normals.then_some(normal),
                     mu: *mu,
+                    model: ContactModel::Point,
                 }
             })
             .collect()

@@ -4,7 +4,9 @@
 // `!(x > 0.0)` is deliberate throughout: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::force::{Contact, Interaction, Load, MAX_CONTACTS, Method, Options, Real, Vec3};
+use crate::force::{
+    Contact, ContactModel, Interaction, Load, MAX_CONTACTS, Method, Options, Real, Vec3,
+};
 use crate::wire::WireError;
 use crate::wire::check::finite_vec3;
 use serde::{Deserialize, Serialize};
@@ -168,6 +170,7 @@ impl EvaluateRequest {
                 position: Vec3::from(c.position),
                 normal: c.normal.map(|n| Vec3::from(n).normalize()),
                 mu: c.mu,
+                model: ContactModel::Point,
             })
             .collect();
         let load = Load {
