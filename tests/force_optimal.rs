@@ -4,6 +4,8 @@
 //! the same friction cones.
 
 mod force_common;
+#[path = "force_optimal/soft.rs"]
+mod soft;
 
 use force_common::{moment_about_centroid, problem};
 use graspd::force::{Contact, ContactModel, Load, Options, Status, Vec3, evaluate, optimal};

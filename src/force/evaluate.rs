@@ -4,6 +4,7 @@
 
 use super::frame;
 use super::kernel;
+use super::soft;
 use super::validation::{self, reason as ill};
 use super::wrench_axis::{WrenchAxis, moment_about};
 use super::{Contact, Load, MAX_CONTACTS, Options, Real, Vec3};
@@ -67,8 +68,12 @@ pub struct Finger {
     pub tan_phi_actual: Option<Real>,
     /// Compressive normal force on the true normal when known, else on the postulated one.
     pub normal_force: Real,
-    /// Whether the finger slips at its real mu on its true normal (`None` without one).
+    /// Whether the finger slips at its real mu on its true normal (`None` without one);
+    /// for a soft contact, at its real mu and gamma (`friction::grip`).
     pub slips: Option<bool>,
+    /// `tau_i`, the torsional moment a soft contact exerts about its true normal (the
+    /// postulated one without it), newton-metres; 0 for a point contact.
+    pub torsion: Real,
 }
 
 /// The result of [`evaluate`](fn@evaluate). Never contains NaN or infinity.
@@ -160,7 +165,8 @@ impl Evaluation {
                 + s(f.lower_bound)
                 + o(f.tan_phi_predicted)
                 + o(f.tan_phi_actual)
-                + s(f.normal_force);
+                + s(f.normal_force)
+                + s(f.torsion);
         }
         nan == 0.0
     }
@@ -203,20 +209,19 @@ pub fn evaluate_into(
 ) {
     // The length first (it picks the copy of the hot path), the rest of the input check
     // inside that copy, where its loop over the contacts unrolls.
-    let finite = match contacts.len() {
-        2 => kernel::evaluate_checked::<2>(contacts, load, options, x_axis, out),
-        3 => kernel::evaluate_checked::<3>(contacts, load, options, x_axis, out),
-        4 => kernel::evaluate_checked::<4>(contacts, load, options, x_axis, out),
-        5 => kernel::evaluate_checked::<5>(contacts, load, options, x_axis, out),
-        6 => kernel::evaluate_checked::<6>(contacts, load, options, x_axis, out),
-        7..=8 => kernel::evaluate_checked::<8>(contacts, load, options, x_axis, out),
-        9..=MAX_CONTACTS => {
-            kernel::evaluate_checked::<MAX_CONTACTS>(contacts, load, options, x_axis, out)
-        }
-        _ => {
+    // Point-only sets (the paper's model) take a copy without any torsion code.
+    let finite = if soft::any_soft(contacts) {
+        if !soft::gammas_valid(contacts) {
+            // `validation::check` names the contact's gamma (or an earlier problem).
             ill_posed_input(contacts, load, options, out);
             return;
         }
+        dispatch::<true>(contacts, load, options, x_axis, out)
+    } else {
+        dispatch::<false>(contacts, load, options, x_axis, out)
+    };
+    let Some(finite) = finite else {
+        return;
     };
     // The hot path's own guard must agree with the full one (checked in tests).
     debug_assert_eq!(finite, out.is_finite());
@@ -224,6 +229,33 @@ pub fn evaluate_into(
         let (rf, rm) = whole_load(contacts, load);
         out.set_ill_posed(ill::OVERFLOW, rf, rm);
     }
+}
+
+/// The copy of the hot path for the contact count; `None` (the ill-posed answer written)
+/// for a count outside `2..=MAX_CONTACTS`.
+#[inline(always)]
+fn dispatch<const SOFT: bool>(
+    contacts: &[Contact],
+    load: &Load,
+    options: &Options,
+    x_axis: Option<Vec3>,
+    out: &mut Evaluation,
+) -> Option<bool> {
+    Some(match contacts.len() {
+        2 => kernel::evaluate_checked::<2, SOFT>(contacts, load, options, x_axis, out),
+        3 => kernel::evaluate_checked::<3, SOFT>(contacts, load, options, x_axis, out),
+        4 => kernel::evaluate_checked::<4, SOFT>(contacts, load, options, x_axis, out),
+        5 => kernel::evaluate_checked::<5, SOFT>(contacts, load, options, x_axis, out),
+        6 => kernel::evaluate_checked::<6, SOFT>(contacts, load, options, x_axis, out),
+        7..=8 => kernel::evaluate_checked::<8, SOFT>(contacts, load, options, x_axis, out),
+        9..=MAX_CONTACTS => {
+            kernel::evaluate_checked::<MAX_CONTACTS, SOFT>(contacts, load, options, x_axis, out)
+        }
+        _ => {
+            ill_posed_input(contacts, load, options, out);
+            return None;
+        }
+    })
 }
 
 /// The load's force and moment about the contact centroid, as the residuals of an

@@ -77,3 +77,69 @@ pub fn tan_phi_inv(fn_: Real, inv_fn: Real, ft: Real) -> Option<Real> {
 pub fn slips(tan_phi: Option<Real>, mu: Real) -> bool {
     tan_phi.is_none_or(|t| t > mu * (1.0 + 1e-9))
 }
+
+/// How much of its friction a finger uses, and how much it has to spare
+/// (docs/contact-models.md).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grip {
+    /// The left-hand side over the right of the finger's limit, 1 at the limit. A
+    /// point contact's limit is `|F_t| ≤ mu F_n`, so this is `tan φ / mu`; a soft
+    /// contact's is `(|F_t| / mu)² + (|tau| / gamma)² ≤ F_n²`, so this is
+    /// `sqrt((tan φ / mu)² + (tau / (gamma F_n))²)`. `None` when infinite (no
+    /// compressive normal force, or a torsion with `gamma = 0`).
+    pub usage: Option<Real>,
+    /// The friction to spare in the units of `mu`, `mu (1 − usage)`: exactly
+    /// `mu − tan φ` without torsion. Negative when the finger slips.
+    pub margin: Option<Real>,
+}
+
+impl Grip {
+    /// Whether the finger slips: usage above 1 by more than a relative 1e-9 of
+    /// round-off (as [`slips`], so a finger built exactly at its limit holds), or
+    /// infinite.
+    #[inline]
+    pub fn slips(&self) -> bool {
+        self.usage.is_none_or(|u| u > 1.0 + 1e-9)
+    }
+}
+
+/// The [`Grip`] of a finger with friction `tan_phi` and compressive `normal_force` on
+/// its true normal and a moment `torsion` about it (0 for a point contact).
+#[inline]
+pub fn grip(
+    tan_phi: Option<Real>,
+    normal_force: Real,
+    torsion: Real,
+    mu: Real,
+    gamma: Real,
+) -> Grip {
+    let Some(tan_phi) = tan_phi else {
+        return Grip {
+            usage: None,
+            margin: None,
+        };
+    };
+    if torsion == 0.0 {
+        return Grip {
+            usage: Some(tan_phi / mu).filter(|u| u.is_finite()),
+            margin: Some(mu - tan_phi),
+        };
+    }
+    if !(normal_force > 0.0 && gamma > 0.0) {
+        return Grip {
+            usage: None,
+            margin: None,
+        };
+    }
+    let usage = (tan_phi / mu).hypot(torsion.abs() / (gamma * normal_force));
+    if !usage.is_finite() {
+        return Grip {
+            usage: None,
+            margin: None,
+        };
+    }
+    Grip {
+        usage: Some(usage),
+        margin: Some(mu * (1.0 - usage)),
+    }
+}

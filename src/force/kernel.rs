@@ -8,17 +8,19 @@ use super::evaluate::{Evaluation, Finger, RESIDUAL_TOL, Status, ill_posed_input,
 use super::frame::{self, BodyFrame};
 use super::friction;
 use super::interaction::{self, Rank};
+use super::soft;
 use super::validation::{self, reason as ill};
 use super::wrench_axis::{WrenchAxis, moment_about};
 use super::{Contact, Interaction, Load, Method, Options, Real, Vec3, fmax};
 
 /// The hot path for `contacts.len() <= N` (exactly `N` when `N <= 6`, which makes `n`
-/// a constant there).
+/// a constant there). `SOFT`: some contact is soft (its gamma checked by the caller);
+/// the point-only copy has no torsion code at all.
 #[allow(clippy::eq_op)]
 // `x - x` on purpose: 0 for finite x, NaN otherwise.
 // Inlined into `evaluate_into` (one function, as when both lived in one module).
 #[inline]
-pub(super) fn evaluate_checked<const N: usize>(
+pub(super) fn evaluate_checked<const N: usize, const SOFT: bool>(
     contacts: &[Contact],
     load: &Load,
     options: &Options,
@@ -58,7 +60,24 @@ pub(super) fn evaluate_checked<const N: usize>(
         inv_d[i] = 1.0 / d[i];
     }
     let (r, d, inv_d) = (&r[..n], &d[..n], &inv_d[..n]);
-    let m_centroid = moment_about(load, &centroid);
+    let m_load = moment_about(load, &centroid);
+    // With soft contacts, torsions take the moment about the contacts' line (if they
+    // are collinear) and the point forces the rest: `m_centroid` is what they supply.
+    let torsion = if SOFT {
+        Some(soft::torsions::<N>(
+            contacts,
+            r,
+            inv_d,
+            &normal_len2[..n],
+            &m_load,
+        ))
+    } else {
+        None
+    };
+    let m_centroid = match &torsion {
+        Some(t) => m_load - t.moment,
+        None => m_load,
+    };
     let Some((axis, q_local)) = WrenchAxis::about_with_moment(load, &m_centroid) else {
         // A non-finite load (or contact) comes here too.
         if ill_posed_input(contacts, load, options, out) {
@@ -101,7 +120,12 @@ pub(super) fn evaluate_checked<const N: usize>(
     let feq = &mut feq[..n];
     let mut status = Status::Ok;
     let mut why = None;
-    let (f, c) = (axis.force, axis.moment);
+    // The moment about the axis the point forces supply (the axis itself is the load's).
+    let c = match &torsion {
+        Some(t) => axis.moment - t.moment.dot(&axis.direction),
+        None => axis.moment,
+    };
+    let f = axis.force;
     if let Err(r) = equilibrating::equilibrating(p, xs, ys, f, c, options.method, feq) {
         status = Status::Infeasible;
         why = Some(r);
@@ -123,6 +147,15 @@ pub(super) fn evaluate_checked<const N: usize>(
         } else {
             interaction::resolve_inv(&feq[i], &e[i], inv_mu)
         };
+        if let Some(t) = &torsion
+            && t.tau[i] != 0.0
+        {
+            // The soft limit on the postulated normal: F_n ≥ sqrt((F_t/mu)² + (tau/gamma)²),
+            // design mu and gamma both divided by the safety factor.
+            let gamma_design = contacts[i].model.gamma() / options.safety;
+            let need = (resolved[i].tangential * inv_mu).hypot(t.tau[i] / gamma_design);
+            resolved[i].lower = (need + resolved[i].along).max(0.0);
+        }
         lower[i] = resolved[i].lower;
     }
     let lower = &lower[..n];
@@ -185,6 +218,7 @@ pub(super) fn evaluate_checked<const N: usize>(
         // first is larger); a NaN `F_t` comes only with a non-finite force, which the
         // guard catches.
         small[i].0 = fmax(ft, fn_.abs());
+        let tau = torsion.as_ref().map_or(0.0, |t| t.tau[i]);
         let (tan_phi_actual, normal_force, slips) = match contacts[i].normal {
             Some(nrm) => {
                 // Normals from the wire layer or a mesh are unit already.
@@ -201,7 +235,13 @@ pub(super) fn evaluate_checked<const N: usize>(
                 let at = (total + unit * an).norm();
                 small[i].1 = fmax(at, an.abs());
                 let tan_phi = friction::tan_phi_inv(an, inv_an, at);
-                (tan_phi, an, Some(friction::slips(tan_phi, contacts[i].mu)))
+                let slips = if SOFT && tau != 0.0 {
+                    let gamma = contacts[i].model.gamma();
+                    friction::grip(tan_phi, an, tau, contacts[i].mu, gamma).slips()
+                } else {
+                    friction::slips(tan_phi, contacts[i].mu)
+                };
+                (tan_phi, an, Some(slips))
             }
             None => {
                 small[i].1 = Real::INFINITY;
@@ -210,6 +250,9 @@ pub(super) fn evaluate_checked<const N: usize>(
         };
         nan_v += zero(&total) + zero(&eq) + zero(&int);
         nan += (fi[i] - fi[i]) + (lower[i] - lower[i]) + (normal_force - normal_force);
+        if SOFT {
+            nan += tau - tau;
+        }
         out.fingers.push(Finger {
             force: total,
             equilibrating_force: eq,
@@ -220,6 +263,7 @@ pub(super) fn evaluate_checked<const N: usize>(
             tan_phi_actual,
             normal_force,
             slips,
+            torsion: tau,
         });
     }
     let max_f = max_f2.sqrt();
@@ -231,8 +275,11 @@ pub(super) fn evaluate_checked<const N: usize>(
         }
         if *actual <= zero_tol {
             finger.tan_phi_actual = Some(0.0);
-            // `friction::slips(Some(0.0), mu)` for `mu > 0`.
-            finger.slips = Some(false);
+            // `friction::slips(Some(0.0), mu)` for `mu > 0`; a torsion with no normal
+            // force keeps its verdict (it slips).
+            if !SOFT || finger.torsion == 0.0 {
+                finger.slips = Some(false);
+            }
         }
     }
     let residual_force = (sum_f - load.force).norm();

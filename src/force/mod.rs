@@ -29,6 +29,7 @@ pub mod interaction;
 mod kernel;
 pub mod optimal;
 pub mod problem;
+mod soft;
 pub mod validation;
 pub mod wrench_axis;
 

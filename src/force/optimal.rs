@@ -6,6 +6,9 @@
 //!   `|(I − n_i n_iᵀ) F_i| ≤ mu_i (−n_i · F_i)` with the design `mu_i = mu / safety`,
 //!   minimising `max_i |F_i|` (and, separately, `Σ_i −n_i · F_i`). True normals where
 //!   the contacts have them, postulated `e_i` elsewhere (`normals_source` says which).
+//!   A soft contact adds a torsion `tau_i` about its normal to the moment balance, and
+//!   its cone becomes `|(F_t / mu_i, tau_i / gamma_i)| ≤ −n_i · F_i` (design gamma
+//!   `gamma / safety`), the second-order cone of its limit (docs/contact-models.md).
 //!
 //! These allocate (clarabel's sparse matrices): they are yardsticks, not the hot path.
 
@@ -32,6 +35,8 @@ pub struct Optimal {
     pub socp_status: &'static str,
     /// Optimal finger forces of the min-max SOCP, when solved.
     pub socp_forces: Option<Vec<Vec3>>,
+    /// The optimal torsions about the normals (N·m, 0 for point contacts), when solved.
+    pub socp_torsions: Option<Vec<Real>>,
     /// The LP's status, same vocabulary as `socp_status`.
     pub lp_status: &'static str,
     /// `"true" | "postulated" | "mixed"`: which normals the SOCP cones used.
@@ -58,6 +63,7 @@ pub fn solve(
         socp_sum_normal: None,
         socp_status: "skipped",
         socp_forces: None,
+        socp_torsions: None,
         lp_status: "skipped",
         normals_source,
         finger_force_ratio: None,
@@ -81,12 +87,13 @@ pub fn solve(
     let problem = Socp::new(contacts, load, options);
     let (status, minmax) = problem.solve(Objective::MaxForce);
     out.socp_status = status;
-    if let Some((value, forces)) = minmax {
-        out.socp_max_finger_force = Some(value);
-        out.finger_force_ratio = ratio(evaluation.max_finger_force, Some(value));
-        out.socp_forces = Some(forces);
+    if let Some(solution) = minmax {
+        out.socp_max_finger_force = Some(solution.value);
+        out.finger_force_ratio = ratio(evaluation.max_finger_force, Some(solution.value));
+        out.socp_forces = Some(solution.forces);
+        out.socp_torsions = Some(solution.torsions);
     }
-    out.socp_sum_normal = problem.solve(Objective::SumNormal).1.map(|(v, _)| v);
+    out.socp_sum_normal = problem.solve(Objective::SumNormal).1.map(|s| s.value);
     out
 }
 
@@ -238,7 +245,15 @@ pub fn socp(
     if super::validation::check(contacts, load, options).is_err() {
         return ("skipped", None);
     }
-    Socp::new(contacts, load, options).solve(objective)
+    let (status, solution) = Socp::new(contacts, load, options).solve(objective);
+    (status, solution.map(|s| (s.value, s.forces)))
+}
+
+/// One SOCP solution: the optimum and the finger forces and torsions at it.
+struct Solution {
+    value: Real,
+    forces: Vec<Vec3>,
+    torsions: Vec<Real>,
 }
 
 struct Socp {
@@ -246,6 +261,8 @@ struct Socp {
     r: Vec<Vec3>,
     normals: Vec<Vec3>,
     mus: Vec<Real>,
+    /// Design torsional friction lengths; 0 for point contacts (no torsion variable).
+    gammas: Vec<Real>,
     force: Vec3,
     /// Load moment about the centroid.
     moment: Vec3,
@@ -264,6 +281,10 @@ impl Socp {
                 })
                 .collect(),
             mus: contacts.iter().map(|c| c.mu / options.safety).collect(),
+            gammas: contacts
+                .iter()
+                .map(|c| c.model.gamma() / options.safety)
+                .collect(),
             force: load.force,
             moment: moment_about(load, &centroid),
         }
@@ -273,14 +294,18 @@ impl Socp {
     /// `1/spread` so clarabel sees numbers near 1. The equilibrium rows are projected
     /// on the row space of the 6 × 3n grasp matrix (SVD), dropping redundant rows;
     /// a load outside its range is infeasible outright.
-    fn solve(&self, objective: Objective) -> (&'static str, Option<(Real, Vec<Vec3>)>) {
+    fn solve(&self, objective: Objective) -> (&'static str, Option<Solution>) {
         let n = self.r.len();
+        // Torsion variables (scaled by 1/(f spread)) follow the forces: one per soft
+        // contact with gamma > 0, in contact order.
+        let soft: Vec<usize> = (0..n).filter(|&i| self.gammas[i] > 0.0).collect();
+        let nf = 3 * n + soft.len();
         let f = self.force.norm();
         let spread = self.r.iter().fold(0.0, |a: Real, r| a.max(r.norm()));
         if !(f > 0.0) || !(spread > 0.0) {
             return ("skipped", None);
         }
-        let mut g = nalgebra::DMatrix::<Real>::zeros(6, 3 * n);
+        let mut g = nalgebra::DMatrix::<Real>::zeros(6, nf);
         for (i, r) in self.r.iter().enumerate() {
             let r = r / spread;
             for a in 0..3 {
@@ -292,6 +317,11 @@ impl Socp {
                 for b in 0..3 {
                     g[(3 + a, 3 * i + b)] = cross[(a, b)];
                 }
+            }
+        }
+        for (k, &i) in soft.iter().enumerate() {
+            for a in 0..3 {
+                g[(3 + a, 3 * n + k)] = self.normals[i][a];
             }
         }
         let mut w = nalgebra::DVector::<Real>::zeros(6);
@@ -321,12 +351,12 @@ impl Socp {
         }
 
         let with_t = matches!(objective, Objective::MaxForce);
-        let nvar = 3 * n + usize::from(with_t);
+        let nvar = nf + usize::from(with_t);
         let mut rows = Rows::new();
         for &j in &keep {
             let uj = u.column(j);
             let row_g = uj.transpose() * &g;
-            let entries: Vec<(usize, Real)> = (0..3 * n).map(|c| (c, row_g[c])).collect();
+            let entries: Vec<(usize, Real)> = (0..nf).map(|c| (c, row_g[c])).collect();
             rows.push(&entries, uj.dot(&w));
         }
         let mut cones = vec![ZeroConeT(keep.len())];
@@ -337,23 +367,30 @@ impl Socp {
             let col = |v: &Vec3, k: Real| -> Vec<(usize, Real)> {
                 (0..3).map(|a| (3 * i + a, k * v[a])).collect()
             };
-            // s0 = mu (−n · F) >= |(t1 · F, t2 · F)|.
+            // s0 = mu (−n · F) >= |(t1 · F, t2 · F)|, and for a soft contact
+            // >= |(t1 · F, t2 · F, (mu / gamma) tau)| (tau = τ̃ f spread).
             rows.push(&col(&nrm, mu), 0.0);
             rows.push(&col(&t1, -1.0), 0.0);
             rows.push(&col(&t2, -1.0), 0.0);
-            cones.push(SecondOrderConeT(3));
+            match soft.iter().position(|&j| j == i) {
+                Some(k) => {
+                    rows.push(&[(3 * n + k, -(mu / self.gammas[i]) * spread)], 0.0);
+                    cones.push(SecondOrderConeT(4));
+                }
+                None => cones.push(SecondOrderConeT(3)),
+            }
         }
         let mut q = vec![0.0; nvar];
         if with_t {
             for i in 0..n {
                 // s = (t, F_i) in the cone: t >= |F_i|.
-                rows.push(&[(3 * n, -1.0)], 0.0);
+                rows.push(&[(nf, -1.0)], 0.0);
                 for a in 0..3 {
                     rows.push(&[(3 * i + a, -1.0)], 0.0);
                 }
                 cones.push(SecondOrderConeT(4));
             }
-            q[3 * n] = 1.0;
+            q[nf] = 1.0;
         } else {
             for i in 0..n {
                 for a in 0..3 {
@@ -368,11 +405,22 @@ impl Socp {
         let forces: Vec<Vec3> = (0..n)
             .map(|i| Vec3::new(x[3 * i], x[3 * i + 1], x[3 * i + 2]) * f)
             .collect();
+        let mut torsions = vec![0.0; n];
+        for (k, &i) in soft.iter().enumerate() {
+            torsions[i] = x[3 * n + k] * f * spread;
+        }
         let value = match objective {
             Objective::MaxForce => forces.iter().fold(0.0, |a: Real, v| a.max(v.norm())),
             Objective::SumNormal => obj * f,
         };
-        (status, Some((value, forces)))
+        (
+            status,
+            Some(Solution {
+                value,
+                forces,
+                torsions,
+            }),
+        )
     }
 }
 

@@ -11,6 +11,8 @@ pub mod reason {
     pub const MU: &str = "every contact's mu must be positive and finite";
     pub const SAFETY: &str = "the safety factor must be positive and finite";
     pub const NORMAL: &str = "a contact normal has zero (or overflowing) length";
+    pub const GAMMA: &str = "every soft contact's gamma (torsional friction length) must be \
+         finite and not negative";
     pub const ZERO_FORCE: &str = "the load force is zero, so the load has no wrench axis \
          (the construction of the paper is undefined)";
     pub const COINCIDENT: &str = "all contacts coincide";
@@ -46,6 +48,10 @@ pub(crate) fn all_valid(contacts: &[Contact], load: &Load, options: &Options) ->
         nan_v += zero(&c.position);
         nan += c.mu - c.mu;
         positive &= c.mu > 0.0;
+        if let super::ContactModel::Soft { gamma } = c.model {
+            nan += gamma - gamma;
+            positive &= gamma >= 0.0;
+        }
         if let Some(n) = c.normal {
             let len2 = n.norm_squared();
             // A finite, non-zero squared length implies finite components.
@@ -106,6 +112,11 @@ fn first_failure(contacts: &[Contact], load: &Load, options: &Options) -> Result
             if !(len2 > 0.0 && len2.is_finite()) {
                 return Err(reason::NORMAL);
             }
+        }
+        if let super::ContactModel::Soft { gamma } = c.model
+            && !(gamma >= 0.0 && gamma.is_finite())
+        {
+            return Err(reason::GAMMA);
         }
     }
     if !finite(&load.force) || !finite(&load.point) || !finite(&load.couple) {
