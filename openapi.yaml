@@ -471,6 +471,14 @@ components:
           $ref: '#/components/schemas/Vec3'
           description: True outward unit surface normal, when the geometry is known.
         mu: { type: number, exclusiveMinimum: 0, description: Real friction coefficient. }
+        model:
+          $ref: '#/components/schemas/ContactModel'
+          description: 'Default point; a `gamma` alone means soft.'
+        gamma: { type: number, minimum: 0, description: 'A soft contact''s torsional friction length, m (2/3 mu a for a pad pressed over a disc of radius a). Only with model soft (or no model).' }
+    ContactModel:
+      type: string
+      enum: [point, soft]
+      description: 'point - a hard finger, |F_t| <= mu F_n; soft - a pad that also resists a twist tau about its normal, (|F_t|/mu)^2 + (|tau|/gamma)^2 <= F_n^2 (docs/contact-models.md).'
     Load:
       type: object
       description: The wrench the fingers together must supply, a force at a point plus a free couple.
@@ -521,6 +529,11 @@ components:
         mu: { type: number, description: The contact's real friction coefficient. }
         design_mu: { type: number, description: 'mu / safety: the friction the forces were built for.' }
         friction_note: { type: [string, 'null'], description: Why a tan phi is null, when one is. }
+        model: { $ref: '#/components/schemas/ContactModel' }
+        gamma: { type: [number, 'null'], minimum: 0, description: A soft contact's torsional friction length (m); null for a point contact. }
+        torsion: { type: number, description: 'Torsional moment about the true normal (the postulated one without it), N m; 0 for a point contact.' }
+        friction_use: { type: [number, 'null'], minimum: 0, description: 'Left-hand side over right of the friction limit on the true normal at the real mu (and gamma): 1 at the limit, tan_phi_actual / mu for a point contact; null without a true normal or when infinite.' }
+        margin: { type: [number, 'null'], description: 'Friction to spare, mu (1 - friction_use): mu - tan_phi_actual for a point contact.' }
     Optimal:
       type: object
       required: [lp_max_interaction, socp_max_finger_force, socp_sum_normal, socp_status]
@@ -536,6 +549,11 @@ components:
         socp_forces:
           oneOf:
             - { type: array, items: { $ref: '#/components/schemas/Vec3' } }
+            - { type: 'null' }
+        socp_torsions:
+          description: The min-max SOCP's torsions about the normals (N m; 0 for point contacts).
+          oneOf:
+            - { type: array, items: { type: number } }
             - { type: 'null' }
     EvaluateResponse:
       type: object
@@ -633,9 +651,11 @@ components:
             mu: { type: number, exclusiveMinimum: 0 }
             safety: { type: number, exclusiveMinimum: 0, description: The forces are built for mu / safety (default 1.5). }
             design_mu: { type: number, exclusiveMinimum: 0, description: 'Alternative to safety: the friction the forces are built for (at most mu).' }
-            max_finger_force: { type: number, exclusiveMinimum: 0 }
-            min_spacing: { type: number, minimum: 0 }
+            max_finger_force: { type: number, exclusiveMinimum: 0, description: 'N; default the hand model''s max_force, or 100 N for a bare finger count.' }
+            min_spacing: { type: number, minimum: 0, description: 'm; default the hand model''s finger_width (0 for a parallel jaw), or 0.01 for a bare finger count.' }
             max_span: { type: number, exclusiveMinimum: 0 }
+            contact_model: { $ref: '#/components/schemas/ContactModel' }
+            torsion_gamma: { type: number, minimum: 0, description: 'A soft pad''s torsional friction length, m; default the hand model''s (2/3) mu patch_radius.' }
             keep_out:
               type: array
               items:
@@ -651,6 +671,11 @@ components:
             seed: { type: integer, minimum: 0 }
             top_k: { type: integer, minimum: 1 }
             strategy: { type: string, enum: [mixed, uniform, antipodal, axis] }
+            objective:
+              type: string
+              enum: [load, closure, both]
+              default: both
+              description: 'load - hold the load, ranked by the paper''s scores; closure - force closure ranked by epsilon, no particular load; both - hold the load, epsilon joins the ranking.'
             weights:
               type: object
               description: Weights of the combined score (each >= 0, default 1).
@@ -659,6 +684,8 @@ components:
                 symmetry: { type: number, minimum: 0 }
                 force: { type: number, minimum: 0 }
                 alignment: { type: number, minimum: 0 }
+                quality: { type: number, minimum: 0, description: Ferrari-Canny epsilon (objective both). }
+                stability: { type: number, minimum: 0, description: 'Two-contact grasps under gravity: hanging below the pads'' line beats balancing above it.' }
             diversity: { type: number, minimum: 0, description: 'Near-duplicate distance, m (default 10% of the bounding radius).' }
             refine: { type: boolean, default: true }
             optimal: { type: boolean, default: true, description: Solve the SOCP optimum for the returned grasps. }
@@ -672,8 +699,10 @@ components:
         optimal_force: { $ref: '#/components/schemas/NullableVec3' }
         tan_phi_actual: { type: number }
         tan_phi_predicted: { $ref: '#/components/schemas/NullableNumber' }
-        margin: { type: number, description: Real mu minus the actual tan phi. }
+        margin: { type: number, description: 'Friction to spare, mu (1 - friction_use): real mu minus the actual tan phi for a point contact.' }
         normal_force: { type: number }
+        torsion: { type: number, description: Torsion about the true normal (N m); 0 for a point contact. }
+        friction_use: { type: number, minimum: 0, description: 'Share of the friction limit used, 1 at the limit; tan_phi_actual / mu for a point contact.' }
     Scores:
       type: object
       required: [friction_margin, axis_offset, force_ratio, normal_misalignment_deg]
@@ -683,6 +712,7 @@ components:
         axis_distance: { type: number, description: That distance in metres. }
         force_ratio: { type: number, description: Largest finger force / load force. }
         normal_misalignment_deg: { type: number, description: Largest angle between postulated and true normals. }
+        com_above_contact_line: { type: [number, 'null'], description: 'Two contacts under gravity: height of the centre of mass above the line between them, along -gravity (m; negative - it hangs below).' }
         socp_max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
         socp_sum_normal: { $ref: '#/components/schemas/NullableNumber' }
         suboptimal_to_optimal: { $ref: '#/components/schemas/NullableNumber' }
@@ -908,6 +938,8 @@ components:
         load: { type: object, description: As in SearchRequest (object frame). }
         mu: { type: number, exclusiveMinimum: 0 }
         safety: { type: number, exclusiveMinimum: 0 }
+        contact_model: { $ref: '#/components/schemas/ContactModel' }
+        torsion_gamma: { type: number, minimum: 0 }
         clearance: { type: number, minimum: 0 }
         keep_out: { type: array, items: { type: object } }
     PoseEvaluateResponse:
@@ -930,7 +962,7 @@ components:
             required: [index, status, reason, width, contacts, efforts, max_finger_force]
             properties:
               index: { type: integer, minimum: 0 }
-              status: { type: string, enum: [ok, collision, aperture, force_limit, slips, infeasible, reach] }
+              status: { type: string, enum: [ok, collision, aperture, force_limit, slips, unstable, infeasible, reach] }
               reason: { type: [string, 'null'] }
               width: { $ref: '#/components/schemas/NullableNumber' }
               contacts:
@@ -944,8 +976,11 @@ components:
                     normal: { $ref: '#/components/schemas/Vec3' }
                     force: { $ref: '#/components/schemas/NullableVec3' }
                     tan_phi_actual: { $ref: '#/components/schemas/NullableNumber' }
+                    torsion: { $ref: '#/components/schemas/NullableNumber' }
+                    friction_use: { $ref: '#/components/schemas/NullableNumber' }
               efforts: { type: array, items: { type: number, minimum: 0 } }
               max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
+              com_above_contact_line: { $ref: '#/components/schemas/NullableNumber' }
         counts:
           type: object
           additionalProperties: { type: integer, minimum: 1 }
@@ -1174,6 +1209,13 @@ components:
             z: { type: number, exclusiveMinimum: 0 }
         max_force: { type: number, exclusiveMinimum: 0 }
         mu: { type: number, exclusiveMinimum: 0 }
+        contact:
+          type: object
+          additionalProperties: false
+          description: 'How a pad touches: point (default) or soft with its contact patch; a soft pad''s torsional friction length is gamma = (2/3) mu patch_radius.'
+          properties:
+            model: { $ref: '#/components/schemas/ContactModel' }
+            patch_radius: { type: number, exclusiveMinimum: 0, description: 'Radius of the disc a pad presses on an object (m); required for soft.' }
         fingertips:
           type: object
           additionalProperties: false

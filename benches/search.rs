@@ -32,6 +32,7 @@ fn hand(fingers: usize) -> Hand {
         fingers_min: fingers,
         fingers_max: fingers,
         mu: 0.5,
+        contact: ContactModel::Point,
         safety: graspd::wire::search::DEFAULT_SAFETY,
         max_finger_force: None,
         min_spacing: 0.0,
@@ -98,6 +99,7 @@ fn print_strategy_figures() {
                     gripper: None,
                     object: &object,
                     load: task.supplied(),
+                    stability: task.stability(),
                     hand: &hand,
                     settings: &settings,
                 };
@@ -139,6 +141,7 @@ fn bench_hand_search(c: &mut Criterion) {
         mu: description.mu,
         max_finger_force: Some(description.max_force),
         aperture: Some((description.min_aperture, description.max_aperture)),
+        contact: description.contact_model(),
         ..hand(2)
     };
     let gripper = graspd::search::Gripper {
@@ -160,6 +163,7 @@ fn bench_hand_search(c: &mut Criterion) {
         gripper: Some(&gripper),
         object: &object,
         load,
+        stability: task.stability(),
         hand: &jaw,
         settings: &settings,
     };
@@ -205,6 +209,7 @@ fn bench_search(c: &mut Criterion) {
         gripper: None,
         object: &object,
         load,
+        stability: task.stability(),
         hand: &h3,
         settings: &full,
     };

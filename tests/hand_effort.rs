@@ -26,7 +26,10 @@ fn barrett_efforts_are_the_force_cores_finger_forces() {
         &PalmOptions::default(),
     )
     .unwrap();
-    let fc: Vec<Contact> = contacts.iter().map(|c| c.contact(hand.mu)).collect();
+    let fc: Vec<Contact> = contacts
+        .iter()
+        .map(|c| c.contact(hand.mu, hand.contact_model()))
+        .collect();
     // The can's weight (0.37 kg) at its centre.
     let load = Load {
         force: Vec3::new(0.0, 0.0, -0.37 * 9.81),

@@ -37,13 +37,14 @@ fn each_status_of_a_jaw_pose_on_the_box() {
     let across = tcp([0.0, 0.0, 0.0], y, -z); // across the 60 mm side, from above
     let along = tcp([0.0, 0.0, 0.0], x, -z); // across the 100 mm side: wider than 85 mm
     let side = tcp([0.0, 0.0, 0.0], z, x); // from the side: the palm goes through the box
-    let off_line = tcp([0.03, 0.0, 0.0], y, -z); // contact line misses the centre of mass
+    // The contact line misses the centre of mass by 30 mm: only the pads' torsion holds it.
+    let off_line = tcp([0.03, 0.0, 0.0], y, -z);
     let nothing = tcp([1.0, 0.0, 0.0], y, -z); // nothing between the pads
     let r = evaluate(&jaw_request(vec![
         across.clone(),
         along,
         side,
-        off_line,
+        off_line.clone(),
         nothing,
     ]))
     .unwrap();
@@ -53,9 +54,33 @@ fn each_status_of_a_jaw_pose_on_the_box() {
         .iter()
         .map(|p| p["status"].as_str().unwrap())
         .collect();
+    assert_eq!(status, ["ok", "aperture", "collision", "ok", "infeasible"]);
+    // The built-in Robotiq's pads are soft: the off-line grasp holds by torsion alone,
+    // the two torsions carrying the weight's moment about the pads' line,
+    // 0.25 kg · 9.81 · 0.03 m, between them (each about its own normal, ±y).
+    let held = &r["results"][3]["contacts"];
+    let twist: f64 = (0..2)
+        .map(|k| held[k]["torsion"].as_f64().unwrap() * held[k]["normal"][1].as_f64().unwrap())
+        .sum();
+    assert!((twist.abs() - 0.25 * 9.81 * 0.03).abs() < 1e-9, "{twist}");
+    for k in 0..2 {
+        let used = held[k]["friction_use"].as_f64().unwrap();
+        assert!(used > 0.0 && used <= 1.0, "{used}");
+    }
+    // As point contacts the same pose cannot hold: nothing resists the twist.
+    let mut point = jaw_request(vec![off_line]);
+    point["contact_model"] = json!("point");
+    let r_point = evaluate(&point).unwrap();
     assert_eq!(
-        status,
-        ["ok", "aperture", "collision", "infeasible", "infeasible"]
+        r_point["results"][0]["status"], "infeasible",
+        "{}",
+        r_point["results"][0]
+    );
+    assert!(
+        r_point["results"][0]["reason"]
+            .as_str()
+            .unwrap()
+            .contains("collinear")
     );
     let ok = &r["results"][0];
     assert!(ok["reason"].is_null());
@@ -82,8 +107,8 @@ fn each_status_of_a_jaw_pose_on_the_box() {
             .unwrap()
             .contains("nothing")
     );
-    assert_eq!(r["counts"]["infeasible"], 2);
-    assert_eq!(r["counts"]["ok"], 1);
+    assert_eq!(r["counts"]["infeasible"], 1);
+    assert_eq!(r["counts"]["ok"], 2);
 
     // Forces built for more friction than the pads have slip ...
     let mut slipping = jaw_request(vec![across.clone()]);
@@ -175,8 +200,17 @@ fn multi_finger_poses_are_checked_for_reach() {
     .unwrap();
     assert_eq!(r["results"][0]["status"], "ok", "{}", r["results"][0]);
     assert_eq!(r["results"][1]["status"], "reach", "{}", r["results"][1]);
-    // Same contacts, same force core: the efforts the search reported.
-    assert_eq!(r["results"][0]["efforts"], g["efforts"]);
+    // Same contacts (projected onto the mesh once more, which may move them by an ulp),
+    // same force core: the efforts the search reported.
+    let (checked, searched) = (
+        r["results"][0]["efforts"].as_array().unwrap(),
+        g["efforts"].as_array().unwrap(),
+    );
+    assert_eq!(checked.len(), searched.len());
+    for (a, b) in checked.iter().zip(searched) {
+        let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+        assert!((a - b).abs() <= 1e-12 * b.abs(), "{a} vs {b}");
+    }
 }
 
 #[test]

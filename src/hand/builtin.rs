@@ -9,7 +9,8 @@
 //! more friction than a typical pad gives.
 
 use super::description::{
-    Finger, Fingertips, FrameConvention, HandDescription, HandKind, PadNormal, PalmSize, Workspace,
+    ContactKind, Finger, Fingertips, FrameConvention, HandDescription, HandKind, PadContact,
+    PadNormal, PalmSize, Workspace,
 };
 
 /// Names of the built-in hands, without the `builtin:` prefix.
@@ -17,6 +18,10 @@ pub const NAMES: &[&str] = &["robotiq-2f-85", "franka-hand", "barrett-bh8", "all
 
 /// The assumed pad friction coefficient (see the module documentation).
 pub const ASSUMED_PAD_MU: f64 = 0.5;
+
+/// The contact patch radius assumed for the parallel jaws' soft pads, metres (see
+/// [`robotiq_2f_85`]); the multi-finger hands' fingertips stay point contacts.
+pub const ASSUMED_PAD_PATCH_RADIUS: f64 = 0.005;
 
 /// The built-in hand `name` (with or without the `builtin:` prefix).
 pub fn get(name: &str) -> Option<HandDescription> {
@@ -56,6 +61,14 @@ fn robotiq_2f_85() -> HandDescription {
         // Spec table: grip force 20..235 N; each pad pushes the whole grip force.
         max_force: 235.0,
         mu: ASSUMED_PAD_MU,
+        // Soft silicone pads (the standard fingertip). The data sheet gives no contact
+        // patch; we assume a 5 mm radius disc: the 22 x 30 mm pad touches a curved object
+        // over a much smaller region than its face, and a smaller patch is the
+        // conservative choice (less torsion counted on). gamma = (2/3)·0.5·5 mm = 1.67 mm.
+        contact: PadContact {
+            model: ContactKind::Soft,
+            patch_radius: Some(ASSUMED_PAD_PATCH_RADIUS),
+        },
         fingertips: None,
         urdf: None,
     }
@@ -90,6 +103,11 @@ fn franka_hand() -> HandDescription {
         // continuous figure as the planning limit.
         max_force: 70.0,
         mu: ASSUMED_PAD_MU,
+        // Rubber fingertip pads; the same assumed 5 mm patch as the Robotiq's.
+        contact: PadContact {
+            model: ContactKind::Soft,
+            patch_radius: Some(ASSUMED_PAD_PATCH_RADIUS),
+        },
         fingertips: None,
         urdf: None,
     }
@@ -155,6 +173,7 @@ fn barrett_bh8() -> HandDescription {
                 },
             ],
         }),
+        contact: PadContact::default(),
         urdf: None,
     }
 }
@@ -218,6 +237,7 @@ fn allegro() -> HandDescription {
                 },
             ],
         }),
+        contact: PadContact::default(),
         urdf: None,
     }
 }

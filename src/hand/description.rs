@@ -23,6 +23,13 @@
 //! wire formats.
 
 use super::pose::Pose;
+use crate::force::ContactModel;
+
+/// The torsional friction length of a pad pressed over a disc of radius `a` with
+/// uniform pressure at friction `mu`: `(2/3)·mu·a` (docs/contact-models.md).
+pub fn torsion_gamma(mu: f64, a: f64) -> f64 {
+    2.0 / 3.0 * mu * a
+}
 use serde::{Deserialize, Serialize};
 
 /// The kind of hand.
@@ -66,6 +73,10 @@ pub struct HandDescription {
     pub max_force: f64,
     /// Real Coulomb friction coefficient of the pads on typical objects.
     pub mu: f64,
+    /// How a pad touches the object: a hard point (the default) or a soft pad with its
+    /// contact patch, from which the torsional friction length follows.
+    #[serde(default, skip_serializing_if = "PadContact::is_point_default")]
+    pub contact: PadContact,
     /// The fingertips of a `multi_finger` hand (required there, absent for a parallel jaw).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fingertips: Option<Fingertips>,
@@ -147,6 +158,50 @@ impl Default for FrameConvention {
             approach: "+z".into(),
             closing: "+x".into(),
         }
+    }
+}
+
+/// The name of a contact model, on the wire and in hand descriptions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ContactKind {
+    /// A hard finger: Coulomb friction, no moment.
+    #[default]
+    Point,
+    /// A soft pad: also a torsional moment about the normal, up to `gamma` times the
+    /// normal force (docs/contact-models.md).
+    Soft,
+}
+
+impl ContactKind {
+    /// The kind of `model`.
+    pub fn of(model: &ContactModel) -> Self {
+        match model {
+            ContactModel::Point => ContactKind::Point,
+            ContactModel::Soft { .. } => ContactKind::Soft,
+        }
+    }
+}
+
+/// A pad's contact: `{"model": "soft", "patch_radius": 0.005}`.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PadContact {
+    /// `point` or `soft`.
+    #[serde(default)]
+    pub model: ContactKind,
+    /// Radius `a` (m) of the patch a pad presses on an object, modelled as a disc under
+    /// uniform pressure: a soft pad's torsional friction length is `(2/3)·mu·a`.
+    /// Required for `soft`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub patch_radius: Option<f64>,
+}
+
+impl PadContact {
+    /// The default (a point contact with no patch), left out when serialising so that
+    /// descriptions written before contact models keep their content address.
+    pub fn is_point_default(&self) -> bool {
+        *self == PadContact::default()
     }
 }
 
@@ -260,6 +315,17 @@ impl HandDescription {
             (HandKind::ParallelJaw, _) => 2,
             (HandKind::MultiFinger, Some(f)) => f.count,
             (HandKind::MultiFinger, None) => 0,
+        }
+    }
+
+    /// The force core's contact model of this hand's pads: soft with
+    /// `gamma = (2/3)·mu·a` for a soft pad of patch radius `a`, else a point.
+    pub fn contact_model(&self) -> ContactModel {
+        match (self.contact.model, self.contact.patch_radius) {
+            (ContactKind::Soft, Some(a)) => ContactModel::Soft {
+                gamma: torsion_gamma(self.mu, a),
+            },
+            _ => ContactModel::Point,
         }
     }
 

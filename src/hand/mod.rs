@@ -44,7 +44,7 @@ pub mod suppress;
 pub mod urdf;
 
 pub use collision::{HandBox, Part, Rejection};
-pub use description::{HandDescription, HandKind};
+pub use description::{ContactKind, HandDescription, HandKind, PadContact};
 pub use jaw::{JawGrasp, JawOptions, plan_jaw};
 pub use palm::{FingertipTarget, PalmGrasp, PalmOptions, plan_palm};
 pub use pose::{GripperTranslation, Motions, Pose};

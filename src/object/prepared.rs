@@ -29,14 +29,15 @@ pub struct SurfacePoint {
 }
 
 impl SurfacePoint {
-    /// The force core's contact here: this point, its true normal and friction `mu`.
+    /// The force core's contact here: this point, its true normal, friction `mu` and
+    /// the finger's contact `model`.
     #[inline]
-    pub fn contact(&self, mu: Real) -> Contact {
+    pub fn contact(&self, mu: Real, model: ContactModel) -> Contact {
         Contact {
             position: self.position,
             normal: Some(self.normal),
             mu,
-            model: ContactModel::Point,
+            model,
         }
     }
 }

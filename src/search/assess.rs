@@ -1,7 +1,8 @@
 //! Judging one candidate: constraints, the force solution on the true normals, scores.
 
 use super::candidates::ContactSet;
-use super::constraints::Rejections;
+use super::constraints::{Rejection, Rejections, balances_only};
+use super::load::Stability;
 use super::params::{Hand, MAX_FINGERS, Weights};
 use super::score::{Scores, combined, scores};
 use crate::force::{self, Contact, Evaluation, Load, Options, Real, WrenchAxis};
@@ -11,6 +12,8 @@ use arrayvec::ArrayVec;
 #[derive(Clone, Copy, Debug)]
 pub struct Judge<'a> {
     pub load: &'a Load,
+    /// Gravity's direction and the centre of mass, for two-contact stability.
+    pub stability: Option<&'a Stability>,
     pub axis: &'a WrenchAxis,
     pub hand: &'a Hand,
     pub weights: &'a Weights,
@@ -28,7 +31,9 @@ pub struct Assessed {
 impl Judge<'_> {
     /// The force-core contacts of `set`: its true normals and the hand's real mu.
     pub fn contacts(&self, set: &ContactSet) -> ArrayVec<Contact, MAX_FINGERS> {
-        set.iter().map(|p| p.contact(self.hand.mu)).collect()
+        set.iter()
+            .map(|p| p.contact(self.hand.mu, self.hand.contact))
+            .collect()
     }
 
     /// Checks `set` against every constraint, counting a rejection in `rejections`, and
@@ -50,7 +55,19 @@ impl Judge<'_> {
         if !rejections.check_forces(scratch, self.hand) {
             return None;
         }
-        Some(scores(set, scratch, self.axis, self.hand.mu))
+        let s = scores(
+            set,
+            scratch,
+            self.axis,
+            self.hand.mu,
+            &self.hand.contact,
+            self.stability,
+        );
+        if balances_only(&self.hand.contact, s.com_above_contact_line) {
+            rejections.add(Rejection::Unstable);
+            return None;
+        }
+        Some(s)
     }
 
     /// Like [`Self::assess`], returning only the combined score: for streaming

@@ -7,7 +7,7 @@
 
 use super::candidates::ContactSet;
 use super::params::Hand;
-use crate::force::{Evaluation, Real, Status};
+use crate::force::{ContactModel, Evaluation, Real, Status};
 
 /// Why a candidate was rejected.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,6 +31,9 @@ pub enum Rejection {
     Slips,
     /// Some finger must push harder than `hand.max_finger_force`.
     ForceLimit,
+    /// Two point contacts under gravity with the centre of mass above their line: the
+    /// grasp only balances, an inverted pendulum about that line.
+    Unstable,
     /// The combined score is below `filters.min_score`.
     MinScore,
     /// No hand pose approaches from inside `filters.approach_cone`.
@@ -45,7 +48,7 @@ pub enum Rejection {
 
 impl Rejection {
     /// Every reason, in the order a candidate is checked.
-    pub const ALL: [Rejection; 14] = [
+    pub const ALL: [Rejection; 15] = [
         Rejection::KeepOut,
         Rejection::TooClose,
         Rejection::TooWide,
@@ -55,6 +58,7 @@ impl Rejection {
         Rejection::InteractionFailed,
         Rejection::Slips,
         Rejection::ForceLimit,
+        Rejection::Unstable,
         Rejection::MinScore,
         Rejection::Approach,
         Rejection::Workspace,
@@ -74,6 +78,7 @@ impl Rejection {
             Rejection::InteractionFailed => "interaction_failed",
             Rejection::Slips => "slips",
             Rejection::ForceLimit => "force_limit",
+            Rejection::Unstable => "unstable",
             Rejection::MinScore => "min_score",
             Rejection::Approach => "approach",
             Rejection::Workspace => "workspace",
@@ -215,7 +220,7 @@ impl Rejections {
             self.add(reason);
             return false;
         }
-        if let Some(needed) = worst_actual_tan_phi(evaluation, hand.mu) {
+        if let Some(needed) = worst_slipping_tan_phi(evaluation) {
             self.add(Rejection::Slips);
             if needed.is_finite() {
                 keep_min(&mut self.least_mu_needed, needed);
@@ -233,20 +238,29 @@ impl Rejections {
     }
 }
 
-/// The relative slack allowed on `tan φ <= mu`: the tightest finger sits exactly at the
-/// design mu by construction, so with `safety = 1` round-off must not reject it.
-pub const FRICTION_TOLERANCE: Real = 1e-9;
+/// A two-point-contact grasp whose centre of mass sits more than this above the
+/// contacts' line (m, along −gravity) is `unstable`: it balances on the line and falls
+/// at the slightest disturbance (nothing resists a rotation about the line).
+pub const UNSTABLE_HEIGHT: Real = 1e-4;
 
-/// `Some(worst tan φ)` when a finger slips at `mu` (infinite when a finger has no
-/// compressive normal force), `None` when every finger holds.
-fn worst_actual_tan_phi(evaluation: &Evaluation, mu: Real) -> Option<Real> {
+/// Whether a grasp only balances: point contacts (no torsion to resist rotation about
+/// the line) with the centre of mass above the line by more than [`UNSTABLE_HEIGHT`].
+pub fn balances_only(contact: &ContactModel, com_above_contact_line: Option<Real>) -> bool {
+    contact.gamma() == 0.0 && com_above_contact_line.is_some_and(|h| h > UNSTABLE_HEIGHT)
+}
+
+/// `Some(worst tan φ)` when a finger slips (the force core's verdict on the true
+/// normal, `force::friction::grip`; infinite when a finger has no compressive normal
+/// force), `None` when every finger holds. For point contacts the worst tan φ is the
+/// mu the candidate needed.
+fn worst_slipping_tan_phi(evaluation: &Evaluation) -> Option<Real> {
     let mut worst: Real = 0.0;
     let mut slips = false;
     for f in evaluation.fingers() {
         match f.tan_phi_actual {
             Some(t) => {
                 worst = worst.max(t);
-                slips |= t > mu * (1.0 + FRICTION_TOLERANCE);
+                slips |= f.slips != Some(false);
             }
             None => return Some(Real::INFINITY),
         }

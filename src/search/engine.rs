@@ -10,6 +10,7 @@ use super::candidates::{ContactSet, Geometry, generate};
 use super::constraints::{Rejection, Rejections};
 use super::gripper::{Gripper, HandPlan};
 use super::hint::explain;
+use super::load::Stability;
 use super::params::{Hand, Settings, Strategy};
 use super::rank::{Ranked, TopList};
 use super::refine::refine;
@@ -31,6 +32,9 @@ pub struct Problem<'a> {
     pub object: &'a PreparedObject,
     /// The wrench the fingers must supply (see `load::TaskLoad::supplied`).
     pub load: Load,
+    /// Gravity's direction and the centre of mass (`TaskLoad::stability`), for the
+    /// stability of two-contact grasps; `None` without gravity.
+    pub stability: Option<Stability>,
     pub hand: &'a Hand,
     pub settings: &'a Settings,
     /// The hand model: with one, every result also gets a hand pose.
@@ -188,6 +192,7 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
     let geometry = Geometry::new(problem.object, &axis, hand.mu);
     let judge = Judge {
         load: &problem.load,
+        stability: problem.stability.as_ref(),
         axis: &axis,
         hand,
         weights: &settings.weights,

@@ -42,6 +42,13 @@ pub fn explain(
 
 fn advice(reason: Rejection, r: &Rejections, hand: &Hand, settings: &Settings) -> String {
     let (lo, hi) = hand.aperture.unwrap_or((0.0, 0.0));
+    // A hand model fixes the finger count: only a bare search can add fingers.
+    let more_fingers = if hand.aperture.is_none() {
+        " or add fingers"
+    } else {
+        ""
+    };
+    let soft = hand.contact.gamma() > 0.0;
     match reason {
         Rejection::Aperture => match (r.narrowest_over_aperture, r.widest_under_aperture) {
             (Some(s), _) => format!(
@@ -88,7 +95,7 @@ fn advice(reason: Rejection, r: &Rejections, hand: &Hand, settings: &Settings) -
         Rejection::TooWide => match r.narrowest_span {
             Some(s) => format!(
                 "the narrowest span found was {s:.6} m against hand.max_span {:.6} m; \
-                 raise hand.max_span or use more fingers",
+                 raise hand.max_span{more_fingers}",
                 hand.max_span.unwrap_or(0.0)
             ),
             None => "raise hand.max_span".into(),
@@ -96,8 +103,25 @@ fn advice(reason: Rejection, r: &Rejections, hand: &Hand, settings: &Settings) -
         Rejection::IllPosed => {
             "coincident contacts or a contact at the centroid; raise hand.min_spacing".into()
         }
-        Rejection::Infeasible => {
-            "the contacts cannot resist the load's moment; add fingers or try search.strategy \"axis\""
+        Rejection::Infeasible if hand.fingers_max == 2 && !soft => {
+            "two point contacts resist no moment about the line between them, so under gravity \
+             only chords through the vertical of the centre of mass hold; use soft pads \
+             (hand.contact_model \"soft\" with hand.torsion_gamma), which resist a twist about \
+             the normal, or raise search.candidates"
+                .into()
+        }
+        Rejection::Infeasible if hand.fingers_max == 2 => format!(
+            "the pads' torsion (gamma {:.6} m) could not carry the load's moment about the line \
+             between them; grasp nearer the centre of mass or raise search.candidates",
+            hand.contact.gamma()
+        ),
+        Rejection::Infeasible => format!(
+            "the contacts cannot resist the load's moment; try search.strategy \"axis\"{more_fingers}"
+        ),
+        Rejection::Unstable => {
+            "two point contacts held the load only by balancing, with the centre of mass above \
+             the line between them (an inverted pendulum); use soft pads \
+             (hand.contact_model \"soft\") or raise search.candidates to find chords below it"
                 .into()
         }
         Rejection::InteractionFailed => "no interaction forces met the friction bounds".into(),
@@ -105,11 +129,11 @@ fn advice(reason: Rejection, r: &Rejections, hand: &Hand, settings: &Settings) -
             Some(m) => format!(
                 "on the true normals the best needed mu {m:.4} against hand.mu {:.4}; \
                  raise hand.safety (now {}: forces built for a lower design mu squeeze harder \
-                 and tolerate normals that differ from the postulated ones), raise hand.mu \
-                 or add fingers",
+                 and tolerate normals that differ from the postulated ones) or raise \
+                 hand.mu{more_fingers}",
                 hand.mu, hand.safety
             ),
-            None => "raise hand.safety, raise hand.mu or add fingers".into(),
+            None => format!("raise hand.safety or hand.mu{more_fingers}"),
         },
         Rejection::ForceLimit => match r.least_force_needed {
             Some(f) => format!(

@@ -19,7 +19,26 @@ pub struct TaskLoad {
     pub couple: Vec3,
 }
 
+/// What a two-contact grasp's stability depends on: which way is down and where the
+/// centre of mass is (object frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stability {
+    /// Unit direction of gravity.
+    pub down: Vec3,
+    /// The centre of mass gravity acts at.
+    pub com: Vec3,
+}
+
 impl TaskLoad {
+    /// The grasp-stability inputs, when gravity acts on a mass.
+    pub fn stability(&self) -> Option<Stability> {
+        let g = self.gravity.norm();
+        (g > 0.0 && self.mass > 0.0).then(|| Stability {
+            down: self.gravity / g,
+            com: self.com,
+        })
+    }
+
     /// The load the fingers together supply (spec: "the fingers supply it"): `−m g` at
     /// the centre of mass, holding the object up, plus the task wrench. Returned as a
     /// force through the origin and the total moment about the origin as its couple.

@@ -3,7 +3,7 @@
 //! These are the engine's own types; `wire::search` turns JSON into them and names the
 //! offending field when it cannot.
 
-use crate::force::Real;
+use crate::force::{ContactModel, Real};
 pub use crate::object::HalfSpace;
 
 /// The most fingers a search considers: the most a hand description may have.
@@ -19,6 +19,8 @@ pub struct Hand {
     pub fingers_max: usize,
     /// Real friction coefficient of the finger pads on the object.
     pub mu: Real,
+    /// How every finger touches: point, or soft with a torsional friction length.
+    pub contact: ContactModel,
     /// The forces are built for the design mu `mu / safety` (>= 1 leaves a margin).
     pub safety: Real,
     /// Largest force one finger may push, newtons.
@@ -67,6 +69,11 @@ pub struct Weights {
     pub symmetry: Real,
     pub force: Real,
     pub alignment: Real,
+    /// Ferrari-Canny ε (objective `both`; the whole score under `closure`).
+    pub quality: Real,
+    /// Two-contact grasps under gravity: hanging below the pads' line beats balancing
+    /// above it.
+    pub stability: Real,
 }
 
 impl Default for Weights {
@@ -76,6 +83,32 @@ impl Default for Weights {
             symmetry: 1.0,
             force: 1.0,
             alignment: 1.0,
+            quality: 1.0,
+            stability: 1.0,
+        }
+    }
+}
+
+/// What a grasp must do and what ranks it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Objective {
+    /// Hold this load; ranked by the paper's scores (friction, symmetry, force,
+    /// alignment, stability).
+    Load,
+    /// Force closure, with no particular load; ranked by ε.
+    Closure,
+    /// Hold the load; ε joins the ranking with `weights.quality`. The default.
+    #[default]
+    Both,
+}
+
+impl Objective {
+    /// The wire name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Objective::Load => "load",
+            Objective::Closure => "closure",
+            Objective::Both => "both",
         }
     }
 }
@@ -89,6 +122,7 @@ pub struct Settings {
     /// How many ranked grasps to return.
     pub top_k: usize,
     pub strategy: Strategy,
+    pub objective: Objective,
     pub weights: Weights,
     /// Two results are near-duplicates when every contact of one lies within this
     /// distance (metres) of a contact of the other; `None`: 10% of the object's
@@ -120,6 +154,7 @@ impl Default for Settings {
             seed: 1,
             top_k: 10,
             strategy: Strategy::Mixed,
+            objective: Objective::Both,
             weights: Weights::default(),
             diversity: None,
             refine: true,

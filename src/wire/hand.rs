@@ -11,7 +11,7 @@ use super::error::WireError;
 use super::hand_urdf::{apply, deserialize_at, store_tcp};
 use super::hand_value::{json_value, yaml_value};
 use crate::hand::description::{
-    Fingertips, HandDescription, HandKind, HandUrdf, PadNormal, Workspace,
+    ContactKind, Fingertips, HandDescription, HandKind, HandUrdf, PadNormal, Workspace,
 };
 use serde_json::Value;
 
@@ -87,6 +87,15 @@ impl HandDescription {
         positive("/palm/z", self.palm.z)?;
         positive("/max_force", self.max_force)?;
         positive("/mu", self.mu)?;
+        if let Some(a) = self.contact.patch_radius {
+            positive("/contact/patch_radius", a)?;
+        }
+        if self.contact.model == ContactKind::Soft && self.contact.patch_radius.is_none() {
+            return Err(WireError::invalid(
+                "/contact/patch_radius",
+                "a soft pad needs its contact patch radius in metres (gamma = (2/3)·mu·patch_radius)",
+            ));
+        }
         match (self.kind, &self.fingertips) {
             (HandKind::ParallelJaw, None) => Ok(()),
             (HandKind::ParallelJaw, Some(_)) => Err(WireError::invalid(

@@ -2,6 +2,7 @@
 //! validation that names the offending field by JSON pointer.
 
 pub mod check;
+pub mod contact;
 pub mod error;
 pub mod evaluate;
 pub mod hand;

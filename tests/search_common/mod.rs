@@ -41,8 +41,10 @@ fn v3(v: &[f64; 3]) -> nalgebra::Vector3<f64> {
     nalgebra::Vector3::new(v[0], v[1], v[2])
 }
 
-/// Asserts every grasp of `r` is in equilibrium with the wrench (1e-9 relative) and that
-/// every contact force lies in its true friction cone at `mu`, recomputed from the JSON.
+/// Asserts every grasp of `r` is in equilibrium with the wrench (1e-9 relative), its
+/// finger forces and torsions summed here, and that every contact lies within its true
+/// friction limit at `mu` (the soft limit with the answer's `torsion_gamma`),
+/// recomputed from the JSON.
 pub fn assert_physically_valid(r: &SearchResponse, mu: f64) {
     assert_physically_valid_within(r, mu, 1e-9);
 }
@@ -61,9 +63,9 @@ pub fn assert_physically_valid_within(r: &SearchResponse, mu: f64, tol: f64) {
             let p = v3(&c.position);
             let force = v3(&c.force);
             f += force;
-            m += p.cross(&force);
-            scale = scale.max(force.norm());
             let n = v3(&c.normal);
+            m += p.cross(&force) + n * c.torsion;
+            scale = scale.max(force.norm());
             assert!((n.norm() - 1.0).abs() < 1e-9, "normal not unit: {n:?}");
             let fn_ = -force.dot(&n);
             let ft = (force + n * fn_).norm();
@@ -73,10 +75,18 @@ pub fn assert_physically_valid_within(r: &SearchResponse, mu: f64, tol: f64) {
                 g.rank,
                 -fn_
             );
+            let twist = match r.hand.torsion_gamma {
+                Some(gamma) if c.torsion != 0.0 => c.torsion / gamma,
+                _ => {
+                    assert_eq!(c.torsion, 0.0, "a point contact with torsion");
+                    0.0
+                }
+            };
             assert!(
-                ft <= mu * fn_ * (1.0 + 1e-9) + 1e-12,
-                "grasp {}: |Ft| {ft} > mu {mu} * Fn {fn_}",
-                g.rank
+                (ft / mu).hypot(twist) <= fn_ * (1.0 + 1e-9) + 1e-12,
+                "grasp {}: |Ft| {ft}, torsion {} over the limit of mu {mu} at Fn {fn_}",
+                g.rank,
+                c.torsion
             );
         }
         assert!(

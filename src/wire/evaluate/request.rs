@@ -9,6 +9,7 @@ use crate::force::{
 };
 use crate::wire::WireError;
 use crate::wire::check::finite_vec3;
+use crate::wire::contact::{ContactKind, resolve_model};
 use serde::{Deserialize, Serialize};
 
 /// One contact of a request.
@@ -19,6 +20,27 @@ pub struct ContactRequest {
     #[serde(default)]
     pub normal: Option<[Real; 3]>,
     pub mu: Real,
+    /// `"point"` (default) or `"soft"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<ContactKind>,
+    /// A soft contact's torsional friction length, metres (implies `"soft"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<Real>,
+}
+
+impl ContactRequest {
+    /// The contact model this contact asks for (validated by
+    /// [`EvaluateRequest::validate`]; point if not).
+    pub fn contact_model(&self, index: usize) -> Result<ContactModel, WireError> {
+        resolve_model(
+            &format!("/contacts/{index}"),
+            self.model,
+            self.gamma,
+            ContactModel::Point,
+            None,
+            "gamma",
+        )
+    }
 }
 
 /// The load of a request: `force` applied at `point` (default origin) plus a free
@@ -99,6 +121,7 @@ impl EvaluateRequest {
                     format!("mu must be a positive finite number, got {}", c.mu),
                 ));
             }
+            c.contact_model(i)?;
         }
         finite_vec3("/load/force", &self.load.force)?;
         finite_vec3("/load/point", &self.load.point)?;
@@ -166,11 +189,12 @@ impl EvaluateRequest {
         let contacts = self
             .contacts
             .iter()
-            .map(|c| Contact {
+            .enumerate()
+            .map(|(i, c)| Contact {
                 position: Vec3::from(c.position),
                 normal: c.normal.map(|n| Vec3::from(n).normalize()),
                 mu: c.mu,
-                model: ContactModel::Point,
+                model: c.contact_model(i).unwrap_or_default(),
             })
             .collect();
         let load = Load {

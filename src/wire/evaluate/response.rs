@@ -1,8 +1,12 @@
 //! The `evaluate` response: models and their construction from an evaluation. Never
 //! holds NaN or infinity (the force core guarantees it; options are re-checked here).
 
-use crate::force::{Contact, Evaluation, Interaction, Method, Optimal, Options, Real, WrenchAxis};
+use crate::force::{
+    Contact, ContactModel, Evaluation, Interaction, Method, Optimal, Options, Real, WrenchAxis,
+    friction,
+};
 use crate::wire::check::array;
+use crate::wire::contact::ContactKind;
 use serde::{Deserialize, Serialize};
 
 /// The wrench axis in a response.
@@ -48,6 +52,20 @@ pub struct FingerResponse {
     pub design_mu: Real,
     /// Why a tan φ is `null`, when one is.
     pub friction_note: Option<String>,
+    /// `"point"` or `"soft"`.
+    pub model: ContactKind,
+    /// A soft contact's torsional friction length (m); `null` for a point contact.
+    pub gamma: Option<Real>,
+    /// The torsional moment about the true normal (the postulated one without it),
+    /// N·m; 0 for a point contact.
+    pub torsion: Real,
+    /// The left-hand side over the right of the finger's friction limit on the true
+    /// normal at the real mu (and gamma): 1 at the limit; `tan_phi_actual / mu` for a
+    /// point contact. `null` without a true normal, or when infinite.
+    pub friction_use: Option<Real>,
+    /// Friction to spare, `mu (1 − friction_use)`: `mu − tan_phi_actual` for a point
+    /// contact. `null` where `friction_use` is.
+    pub margin: Option<Real>,
 }
 
 /// Residual of the full equilibrium, newtons and newton-metres.
@@ -73,6 +91,8 @@ pub struct OptimalResponse {
     pub normals_source: String,
     /// The min-max SOCP's finger forces.
     pub socp_forces: Option<Vec<[Real; 3]>>,
+    /// The min-max SOCP's torsions about the normals (N·m; 0 for point contacts).
+    pub socp_torsions: Option<Vec<Real>>,
 }
 
 /// The response: `{"status", "reason", "wrench_axis", "fingers", "max_finger_force",
@@ -128,6 +148,10 @@ pub fn respond(
             } else {
                 None
             };
+            let grip = match c.normal {
+                Some(_) => friction::grip(f.tan_phi_actual, f.normal_force, f.torsion, c.mu, c.model.gamma()),
+                None => friction::Grip { usage: None, margin: None },
+            };
             FingerResponse {
                 force: array(&f.force),
                 equilibrating_force: array(&f.equilibrating_force),
@@ -141,6 +165,14 @@ pub fn respond(
                 mu: c.mu,
                 design_mu: c.mu / options.safety,
                 friction_note: note,
+                model: ContactKind::of(&c.model),
+                gamma: match c.model {
+                    ContactModel::Point => None,
+                    ContactModel::Soft { gamma } => Some(gamma),
+                },
+                torsion: f.torsion,
+                friction_use: grip.usage,
+                margin: grip.margin,
             }
         })
         .collect();
@@ -174,6 +206,10 @@ pub fn respond(
                 let ok = fs.iter().all(|v| v.iter().all(|x| x.is_finite()));
                 ok.then(|| fs.iter().map(array).collect())
             }),
+            socp_torsions: o
+                .socp_torsions
+                .clone()
+                .filter(|t| t.iter().all(|x| x.is_finite())),
         }),
         method: match options.method {
             Method::I => "I",

@@ -4,14 +4,19 @@ use super::MAX_POSES;
 use super::request::{PoseCandidate, PoseEvaluateRequest};
 use super::response::{PoseContactOut, PoseEvaluateResponse, PoseResult, WrenchOut};
 use crate::force::{self, Contact, Interaction, Load, Method, Options, Real, Status};
+use crate::force::{ContactModel, friction};
 use crate::hand::close::{CloseFailure, close_jaw};
 use crate::hand::collision::{Part, Rejection};
+use crate::hand::description::torsion_gamma;
 use crate::hand::effort::contact_efforts;
 use crate::hand::palm::palm_at;
 use crate::hand::{HandDescription, HandKind, Pose};
 use crate::object::{HalfSpace, PreparedObject, SurfacePoint};
-use crate::search::constraints::FRICTION_TOLERANCE;
+use crate::search::constraints::balances_only;
+use crate::search::load::Stability;
+use crate::search::score::com_above_line;
 use crate::wire::check::{array, finite, finite_vec3, positive};
+use crate::wire::contact::resolve_model;
 use crate::wire::error::{WireError, parse_json};
 use crate::wire::search::gripper::{Frame, frame, isometry_at, resolve};
 use crate::wire::search::{DEFAULT_SAFETY, HandResolver, Resolver, keep_out, task_load};
@@ -29,6 +34,8 @@ struct Checker<'a> {
     frame: &'a Frame,
     load: Load,
     mu: Real,
+    contact: ContactModel,
+    stability: Option<Stability>,
     options: Options,
     keep_out: &'a [HalfSpace],
     clearance: Real,
@@ -58,6 +65,14 @@ pub fn run(
     let load = task.supplied();
     let mu = positive("/mu", req.mu.unwrap_or(hand.mu))?;
     let safety = positive("/safety", req.safety.unwrap_or(DEFAULT_SAFETY))?;
+    let contact = resolve_model(
+        "",
+        req.contact_model,
+        req.torsion_gamma,
+        hand.contact_model(),
+        hand.contact.patch_radius.map(|a| torsion_gamma(mu, a)),
+        "torsion_gamma",
+    )?;
     let clearance = finite("/clearance", req.clearance.unwrap_or(DEFAULT_CLEARANCE))?;
     if clearance < 0.0 {
         return Err(WireError::invalid(
@@ -72,6 +87,8 @@ pub fn run(
         frame: &frame,
         load,
         mu,
+        contact,
+        stability: task.stability(),
         options: Options {
             method: Method::I,
             interaction: Interaction::Combinatorial,
@@ -241,7 +258,14 @@ impl Checker<'_> {
         width: Real,
         fingers: &[usize],
     ) -> PoseResult {
-        let input: Vec<Contact> = contacts.iter().map(|c| c.contact(self.mu)).collect();
+        let input: Vec<Contact> = contacts
+            .iter()
+            .map(|c| c.contact(self.mu, self.contact))
+            .collect();
+        let com_above = match (contacts, &self.stability) {
+            ([a, b], Some(s)) => com_above_line(&a.position, &b.position, s),
+            _ => None,
+        };
         let e = force::evaluate(&input, &self.load, &self.options);
         let per_contact = contact_efforts(&e);
         let efforts = match self.hand.kind {
@@ -270,6 +294,17 @@ impl Checker<'_> {
                     normal: array(&(rotation * c.normal)),
                     force: finger.map(|f| array(&(rotation * f.force))),
                     tan_phi_actual: finger.and_then(|f| f.tan_phi_actual),
+                    torsion: finger.map(|f| f.torsion),
+                    friction_use: finger.and_then(|f| {
+                        friction::grip(
+                            f.tan_phi_actual,
+                            f.normal_force,
+                            f.torsion,
+                            self.mu,
+                            self.contact.gamma(),
+                        )
+                        .usage
+                    }),
                 }
             })
             .collect();
@@ -280,18 +315,26 @@ impl Checker<'_> {
                     .unwrap_or("the force problem has no solution")
                     .to_owned(),
             )
-        } else if let Some((k, t)) = e.fingers().iter().enumerate().find_map(|(k, f)| {
+        } else if let Some((k, f)) = e
+            .fingers()
+            .iter()
+            .enumerate()
+            .find(|(_, f)| f.slips != Some(false))
+        {
             let t = f.tan_phi_actual.unwrap_or(Real::INFINITY);
-            (t > self.mu * (1.0 + FRICTION_TOLERANCE)).then_some((k, t))
-        }) {
             (
                 "slips",
-                match t.is_finite() {
-                    true => format!(
+                match (t.is_finite(), f.torsion == 0.0) {
+                    (true, true) => format!(
                         "finger {} needs mu {t:.4} on the true normal, has {:.4}",
                         fingers[k], self.mu
                     ),
-                    false => format!("finger {} would pull on the surface", fingers[k]),
+                    (true, false) => format!(
+                        "finger {} needs more than its friction limit on the true normal \
+                         (tan phi {t:.4} at mu {:.4} with a torsion of {:.6} N·m)",
+                        fingers[k], self.mu, f.torsion
+                    ),
+                    (false, _) => format!("finger {} would pull on the surface", fingers[k]),
                 },
             )
         } else if e.max_finger_force > self.hand.max_force {
@@ -302,10 +345,20 @@ impl Checker<'_> {
                     e.max_finger_force, self.hand.max_force
                 ),
             )
+        } else if balances_only(&self.contact, com_above) {
+            (
+                "unstable",
+                format!(
+                    "the centre of mass sits {:.6} m above the line between the two point \
+                     contacts: the grasp only balances (use soft pads: contact_model \"soft\")",
+                    com_above.unwrap_or(0.0)
+                ),
+            )
         } else {
             ("ok", String::new())
         };
         let mut r = verdict(i, status, reason, Some(width), &out);
+        r.com_above_contact_line = com_above;
         r.efforts = efforts;
         r.max_finger_force = Some(e.max_finger_force).filter(|v| v.is_finite());
         r
@@ -330,5 +383,6 @@ fn verdict(
         contacts: contacts.to_vec(),
         efforts: Vec::new(),
         max_finger_force: None,
+        com_above_contact_line: None,
     }
 }

@@ -1,6 +1,7 @@
 //! The pose-check request.
 
 use crate::force::Real;
+use crate::hand::ContactKind;
 use crate::wire::search::{HalfSpaceSpec, LoadSpec, ObjectPoseSpec};
 use serde::Deserialize;
 
@@ -23,6 +24,11 @@ pub struct PoseEvaluateRequest {
     pub mu: Option<Real>,
     /// Forces are built for `mu / safety`; default 1.5, as in `/v1/search`.
     pub safety: Option<Real>,
+    /// `"point"` or `"soft"`; default the hand's pads (as `/v1/search`'s
+    /// `hand.contact_model`).
+    pub contact_model: Option<ContactKind>,
+    /// A soft pad's torsional friction length (m), as `/v1/search`'s `hand.torsion_gamma`.
+    pub torsion_gamma: Option<Real>,
     /// Keep-out half-spaces (object frame, as in `/v1/search`'s `hand.keep_out`).
     #[serde(default)]
     pub keep_out: Vec<HalfSpaceSpec>,

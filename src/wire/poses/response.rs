@@ -32,7 +32,8 @@ pub struct WrenchOut {
 pub struct PoseResult {
     /// Index in the request's `poses`.
     pub index: usize,
-    /// `ok`, `collision`, `aperture`, `force_limit`, `slips`, `infeasible` or `reach`.
+    /// `ok`, `collision`, `aperture`, `force_limit`, `slips`, `unstable`, `infeasible`
+    /// or `reach`.
     pub status: &'static str,
     /// What failed, where; `null` for `ok`.
     pub reason: Option<String>,
@@ -44,6 +45,9 @@ pub struct PoseResult {
     pub efforts: Vec<Real>,
     /// Largest finger force (N), when the force core ran.
     pub max_finger_force: Option<Real>,
+    /// Two contacts under gravity: the centre of mass's height above the line through
+    /// them, along −gravity (m), when the contacts are known.
+    pub com_above_contact_line: Option<Real>,
 }
 
 /// One contact of a checked pose.
@@ -58,4 +62,8 @@ pub struct PoseContactOut {
     pub force: Option<[Real; 3]>,
     /// `tan φ` on the true normal, when the force core ran.
     pub tan_phi_actual: Option<Real>,
+    /// The torsion about the normal (N·m; 0 for a point contact), when the force core ran.
+    pub torsion: Option<Real>,
+    /// The share of the friction limit used (1 at the limit), when the force core ran.
+    pub friction_use: Option<Real>,
 }

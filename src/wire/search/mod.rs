@@ -89,6 +89,7 @@ pub fn run_with_hands(
     let problem = search::Problem {
         object: &object,
         load,
+        stability: prepared.task.stability(),
         hand: &prepared.hand,
         settings: &prepared.settings,
         gripper: prepared.gripper.as_ref(),

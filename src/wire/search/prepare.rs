@@ -1,12 +1,17 @@
 //! Validating a search request into the engine's inputs; every error names its field.
 
-use super::request::{DEFAULT_SAFETY, Fingers, HalfSpaceSpec, LoadSpec, SearchRequest};
+use super::request::{
+    DEFAULT_SAFETY, Fingers, HalfSpaceSpec, LoadSpec, ObjectiveName, SearchRequest,
+};
 use super::{HandResolver, SearchLimits};
+use crate::force::ContactModel;
 use crate::force::Vec3;
 use crate::hand::HandDescription;
 use crate::object::PreparedObject;
+use crate::search::params::Objective;
 use crate::search::{self, HalfSpace, Hand, Settings, Strategy, TaskLoad, Weights};
 use crate::wire::check::{finite, finite_vec3, positive};
+use crate::wire::contact::resolve_model;
 use crate::wire::error::{WireError, parse_json};
 
 /// Parses a search request; a JSON or type error names the field.
@@ -127,9 +132,26 @@ impl SearchRequest {
             .transpose()?;
         let max_finger_force = match (asked, model.map(|m| m.max_force)) {
             (Some(a), Some(m)) => Some(a.min(m)),
-            (a, m) => a.or(m),
+            (a, m) => Some(a.or(m).unwrap_or(super::request::DEFAULT_MAX_FINGER_FORCE)),
         };
-        let min_spacing = finite("/hand/min_spacing", h.min_spacing)?;
+        let min_spacing = match (h.min_spacing, model) {
+            (Some(s), _) => finite("/hand/min_spacing", s)?,
+            (None, Some(m)) if m.kind == crate::hand::HandKind::ParallelJaw => 0.0,
+            (None, Some(m)) => m.finger_width,
+            (None, None) => super::request::DEFAULT_MIN_SPACING,
+        };
+        let contact = resolve_model(
+            "/hand",
+            h.contact_model,
+            h.torsion_gamma,
+            model.map_or(ContactModel::Point, |m| m.contact_model()),
+            model.and_then(|m| {
+                m.contact
+                    .patch_radius
+                    .map(|a| crate::hand::description::torsion_gamma(mu, a))
+            }),
+            "torsion_gamma",
+        )?;
         if min_spacing < 0.0 {
             return Err(WireError::invalid(
                 "/hand/min_spacing",
@@ -145,6 +167,7 @@ impl SearchRequest {
             fingers_min,
             fingers_max,
             mu,
+            contact,
             safety,
             max_finger_force,
             min_spacing,
@@ -197,12 +220,16 @@ impl SearchRequest {
             symmetry: w.symmetry,
             force: w.force,
             alignment: w.alignment,
+            quality: w.quality,
+            stability: w.stability,
         };
         for (name, v) in [
             ("friction", w.friction),
             ("symmetry", w.symmetry),
             ("force", w.force),
             ("alignment", w.alignment),
+            ("quality", w.quality),
+            ("stability", w.stability),
         ] {
             if finite(&format!("/search/weights/{name}"), v)? < 0.0 {
                 return Err(WireError::invalid(
@@ -211,7 +238,7 @@ impl SearchRequest {
                 ));
             }
         }
-        if w.friction + w.symmetry + w.force + w.alignment <= 0.0 {
+        if w.friction + w.symmetry + w.force + w.alignment + w.quality + w.stability <= 0.0 {
             return Err(WireError::invalid(
                 "/search/weights",
                 "at least one weight must be greater than 0",
@@ -226,6 +253,11 @@ impl SearchRequest {
             seed: s.seed,
             top_k: s.top_k as usize,
             strategy,
+            objective: match s.objective {
+                ObjectiveName::Load => Objective::Load,
+                ObjectiveName::Closure => Objective::Closure,
+                ObjectiveName::Both => Objective::Both,
+            },
             weights,
             diversity,
             refine: s.refine,

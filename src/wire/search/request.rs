@@ -2,6 +2,20 @@
 //! the engine's inputs is in [`super::prepare`].
 
 use crate::force::Real;
+use crate::hand::ContactKind;
+
+/// What a grasp must do (`search.objective`).
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ObjectiveName {
+    /// Hold the load, ranked by the paper's scores.
+    Load,
+    /// Force closure, ranked by Ferrari-Canny ε, with no particular load.
+    Closure,
+    /// Hold the load; ε joins the ranking.
+    #[default]
+    Both,
+}
 use serde::{Deserialize, Serialize};
 
 /// A search request.
@@ -149,10 +163,19 @@ pub struct HandSpec {
     /// The friction coefficient the forces are built for, instead of `safety`
     /// (`safety = mu / design_mu`).
     pub design_mu: Option<Real>,
+    /// Default: the hand model's `max_force`, or [`DEFAULT_MAX_FINGER_FORCE`].
     pub max_finger_force: Option<Real>,
-    #[serde(default)]
-    pub min_spacing: Real,
+    /// Default: what fingertips of the hand's size allow (its finger width, twice the
+    /// fingertip radius; 0 for a parallel jaw, whose aperture limits it), or
+    /// [`DEFAULT_MIN_SPACING`] without a hand model.
+    pub min_spacing: Option<Real>,
     pub max_span: Option<Real>,
+    /// `"point"` or `"soft"`; default the hand model's pads (built-in parallel jaws
+    /// are soft), else point.
+    pub contact_model: Option<ContactKind>,
+    /// A soft pad's torsional friction length, metres (implies `"soft"`); default the
+    /// hand model's `(2/3)·mu·patch_radius`.
+    pub torsion_gamma: Option<Real>,
     #[serde(default)]
     pub keep_out: Vec<HalfSpaceSpec>,
 }
@@ -161,6 +184,13 @@ pub struct HandSpec {
 pub const DEFAULT_FINGERS: Fingers = Fingers::Count(3);
 /// The pads' friction coefficient without a hand model.
 pub const DEFAULT_MU: Real = 0.5;
+/// The closest two fingertips may be without a hand model (m): twice a 5 mm fingertip
+/// radius.
+pub const DEFAULT_MIN_SPACING: Real = 0.01;
+/// The force one finger may push without a hand model (N): within what real fingers
+/// push (a Barrett BH8 fingertip 20 N, a Franka pad 70 N continuous, a Robotiq 2F-85
+/// pad up to 235 N), and above the 56.7 N of Kumar & Waldron's Example (a).
+pub const DEFAULT_MAX_FINGER_FORCE: Real = 100.0;
 
 /// The search's default safety factor. Kumar & Waldron build the forces so that the
 /// tightest finger sits exactly at the design mu on its *postulated* normal; on a real
@@ -181,8 +211,10 @@ impl Default for HandSpec {
             safety: None,
             design_mu: None,
             max_finger_force: None,
-            min_spacing: 0.0,
+            min_spacing: None,
             max_span: None,
+            contact_model: None,
+            torsion_gamma: None,
             keep_out: Vec::new(),
         }
     }
@@ -200,6 +232,10 @@ pub struct WeightsSpec {
     pub force: Real,
     #[serde(default = "one")]
     pub alignment: Real,
+    #[serde(default = "one")]
+    pub quality: Real,
+    #[serde(default = "one")]
+    pub stability: Real,
 }
 
 impl Default for WeightsSpec {
@@ -209,6 +245,8 @@ impl Default for WeightsSpec {
             symmetry: 1.0,
             force: 1.0,
             alignment: 1.0,
+            quality: 1.0,
+            stability: 1.0,
         }
     }
 }
@@ -225,6 +263,9 @@ pub struct SearchSpec {
     pub top_k: i64,
     #[serde(default = "default_strategy")]
     pub strategy: String,
+    /// `load`, `closure` or `both` (default).
+    #[serde(default)]
+    pub objective: ObjectiveName,
     #[serde(default)]
     pub weights: WeightsSpec,
     /// Near-duplicate distance, metres; default 10% of the object's bounding radius.
@@ -259,6 +300,7 @@ impl Default for SearchSpec {
             seed: default_seed(),
             top_k: default_top_k(),
             strategy: default_strategy(),
+            objective: ObjectiveName::default(),
             weights: WeightsSpec::default(),
             diversity: None,
             refine: true,

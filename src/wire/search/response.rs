@@ -3,8 +3,10 @@
 
 use super::Prepared;
 use super::pose_out::{HandPoseOut, PoseInput, PoseOut, pose_out};
-use crate::force::{Real, Vec3};
+use crate::force::{ContactModel, Real, Vec3, friction};
+use crate::hand::ContactKind;
 use crate::object::PreparedObject;
+use crate::search::Hand;
 use crate::search::{Grasp, Outcome, Rejection};
 use crate::wire::check::array;
 use crate::wire::evaluate::WrenchAxisResponse;
@@ -111,9 +113,17 @@ pub struct HandOut {
     pub safety: Real,
     /// The friction coefficient the forces are built for, `mu / safety`.
     pub design_mu: Real,
+    /// The force limit used: the request's, the hand model's `max_force`, or the
+    /// default for a bare finger count.
     pub max_finger_force: Option<Real>,
+    /// The closest two contacts may be (m): the request's, or the default for the
+    /// hand's fingertip size.
     pub min_spacing: Real,
     pub max_span: Option<Real>,
+    /// The contact model of every finger: `point` or `soft`.
+    pub contact_model: ContactKind,
+    /// A soft pad's torsional friction length (m); `null` for point contacts.
+    pub torsion_gamma: Option<Real>,
     /// The hand model, when the request named one.
     pub gripper: Option<GripperOut>,
 }
@@ -149,6 +159,9 @@ pub struct ScoresOut {
     pub axis_distance: Real,
     pub force_ratio: Real,
     pub normal_misalignment_deg: Real,
+    /// Two-contact grasps under gravity: the centre of mass's height above the line
+    /// between the contacts, along −gravity (m; negative: it hangs below).
+    pub com_above_contact_line: Option<Real>,
     /// SOCP optimum of the largest finger force on the true cones (null when not solved).
     pub socp_max_finger_force: Option<Real>,
     pub socp_sum_normal: Option<Real>,
@@ -174,6 +187,11 @@ pub struct ContactOut {
     pub margin: Real,
     /// Compressive force along the true normal, N.
     pub normal_force: Real,
+    /// The torsion about the true normal, N·m (0 for a point contact).
+    pub torsion: Real,
+    /// The share of the friction limit the finger uses (1 at the limit): `tan_phi_actual / mu`
+    /// for a point contact.
+    pub friction_use: Real,
 }
 
 /// Equilibrium residual of a grasp's forces.
@@ -213,6 +231,7 @@ pub struct RejectedOut {
     pub interaction_failed: u64,
     pub slips: u64,
     pub force_limit: u64,
+    pub unstable: u64,
     pub min_score: u64,
     pub approach: u64,
     pub workspace: u64,
@@ -258,6 +277,11 @@ pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) 
             max_finger_force: hand.max_finger_force,
             min_spacing: hand.min_spacing,
             max_span: hand.max_span,
+            contact_model: ContactKind::of(&hand.contact),
+            torsion_gamma: match hand.contact {
+                ContactModel::Point => None,
+                ContactModel::Soft { gamma } => Some(gamma),
+            },
             gripper: prepared.gripper.as_ref().map(|g| {
                 let d = &g.description;
                 GripperOut {
@@ -278,7 +302,7 @@ pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) 
         grasps: outcome
             .grasps
             .iter()
-            .map(|g| grasp_out(g, hand.mu, prepared, &object.id))
+            .map(|g| grasp_out(g, hand, prepared, &object.id))
             .collect(),
         stats: StatsOut {
             candidates: outcome.stats.candidates,
@@ -297,6 +321,7 @@ pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) 
                 interaction_failed: r.count(Rejection::InteractionFailed),
                 slips: r.count(Rejection::Slips),
                 force_limit: r.count(Rejection::ForceLimit),
+                unstable: r.count(Rejection::Unstable),
                 min_score: r.count(Rejection::MinScore),
                 approach: r.count(Rejection::Approach),
                 workspace: r.count(Rejection::Workspace),
@@ -315,7 +340,7 @@ pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) 
     }
 }
 
-fn grasp_out(g: &Grasp, mu: Real, prepared: &Prepared, object_id: &str) -> GraspOut {
+fn grasp_out(g: &Grasp, hand: &Hand, prepared: &Prepared, object_id: &str) -> GraspOut {
     let hand_pose = g
         .plan
         .as_ref()
@@ -352,6 +377,13 @@ fn grasp_out(g: &Grasp, mu: Real, prepared: &Prepared, object_id: &str) -> Grasp
         .enumerate()
         .map(|(i, (c, f))| {
             let tan = f.tan_phi_actual.unwrap_or(0.0);
+            let grip = friction::grip(
+                f.tan_phi_actual,
+                f.normal_force,
+                f.torsion,
+                hand.mu,
+                hand.contact.gamma(),
+            );
             ContactOut {
                 position: array(&c.position),
                 normal: array(&c.normal),
@@ -359,8 +391,11 @@ fn grasp_out(g: &Grasp, mu: Real, prepared: &Prepared, object_id: &str) -> Grasp
                 optimal_force: optimal_forces.and_then(|v| v.get(i)).map(array),
                 tan_phi_actual: tan,
                 tan_phi_predicted: f.tan_phi_predicted,
-                margin: mu - tan,
+                // A returned grasp holds at every finger, so both are finite.
+                margin: grip.margin.unwrap_or(0.0),
                 normal_force: f.normal_force,
+                torsion: f.torsion,
+                friction_use: grip.usage.unwrap_or(0.0),
             }
         })
         .collect();
@@ -373,6 +408,7 @@ fn grasp_out(g: &Grasp, mu: Real, prepared: &Prepared, object_id: &str) -> Grasp
             axis_distance: s.axis_distance,
             force_ratio: s.force_ratio,
             normal_misalignment_deg: s.normal_misalignment_deg,
+            com_above_contact_line: s.com_above_contact_line,
             socp_max_finger_force: socp_max,
             socp_sum_normal: optimal.and_then(|o| o.socp_sum_normal),
             suboptimal_to_optimal: ratio,
