@@ -9,5 +9,6 @@ pub mod api;
 pub mod force;
 pub mod hand;
 pub mod object;
+pub mod quality;
 pub mod search;
 pub mod wire;

@@ -1,0 +1,172 @@
+//! Grasp quality measures: force closure, the Ferrari-Canny L1 epsilon, the hull volume,
+//! the GraspNet-1Billion friction score and a Dex-Net-style robust epsilon. Definitions and
+//! how they compare with GraspIt!, Dex-Net and GraspNet: docs/quality.md.
+//!
+//! Depends only on [`crate::force`] (the contact types). Pure maths; the hulls come from
+//! Qhull (reentrant, so callers may run many at once on rayon threads).
+//!
+//! INTERFACE CONTRACT (add to it, do not rename):
+//! - [`QualityParams`], [`Quality`], [`evaluate`], [`force_closure`], [`graspnet_score`],
+//!   [`RobustParams`], [`Robust`], [`robust`](fn@robust), [`TANGENT_CONVENTION`].
+
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
+mod degenerate;
+pub mod graspnet;
+pub mod hull;
+mod pair;
+pub mod robust;
+pub mod wrench;
+
+pub use graspnet::{GRASPNET_MUS, graspnet_score};
+pub use robust::{Robust, RobustParams, robust};
+pub use wrench::{TANGENT_CONVENTION, Wrench, contact_wrenches, tangents};
+
+use crate::force::{Contact, Real, Vec3};
+
+/// The friction pyramid's edge count when none is given (GraspIt! and Dex-Net use 8 too).
+pub const DEFAULT_CONE_EDGES: usize = 8;
+
+/// How the contact wrenches are built.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QualityParams {
+    /// Edges `m >= 3` of each friction pyramid.
+    pub cone_edges: usize,
+    /// `lambda > 0`, metres: torques are divided by it to be commensurable with forces.
+    pub torque_scale: Real,
+    /// Moments are taken about this point: the object's centre of mass.
+    pub reference: Vec3,
+}
+
+impl QualityParams {
+    /// [`DEFAULT_CONE_EDGES`] edges, the given torque scale and reference point.
+    pub fn new(torque_scale: Real, reference: Vec3) -> Self {
+        QualityParams {
+            cone_edges: DEFAULT_CONE_EDGES,
+            torque_scale,
+            reference,
+        }
+    }
+
+    /// Why these parameters cannot be used, if they cannot (the same reasons
+    /// [`evaluate`] reports).
+    pub fn validate(&self) -> Result<(), &'static str> {
+        wrench::check_params(self)
+    }
+}
+
+/// The quality of one grasp.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quality {
+    /// The origin is strictly inside the hull of the contact wrenches.
+    pub force_closure: bool,
+    /// Ferrari-Canny L1: distance from the origin to the nearest facet of the hull; 0 when not
+    /// force closure.
+    pub epsilon: Real,
+    /// 6-D volume of the same hull (GraspIt!'s QualVolume), whether or not the origin is
+    /// inside; 0 when there is no 6-D hull.
+    pub volume: Real,
+    /// Why epsilon is 0: `None` exactly when `force_closure`.
+    pub reason: Option<&'static str>,
+    /// Number of contact wrenches (hull input points).
+    pub wrenches: usize,
+}
+
+impl Quality {
+    fn zero(reason: &'static str, wrenches: usize) -> Self {
+        Quality {
+            force_closure: false,
+            epsilon: 0.0,
+            volume: 0.0,
+            reason: Some(reason),
+            wrenches,
+        }
+    }
+}
+
+/// Checks every contact and answers the wrenches and the unit inward normals.
+fn prepare(
+    contacts: &[Contact],
+    params: &QualityParams,
+) -> Result<(Vec<Wrench>, Vec<Vec3>), &'static str> {
+    wrench::check_params(params)?;
+    if contacts.is_empty() {
+        return Err("no contacts");
+    }
+    let mut normals = Vec::with_capacity(contacts.len());
+    let mut points = Vec::with_capacity(contacts.len() * (params.cone_edges + 2));
+    for c in contacts {
+        let n = wrench::check_contact(c)?;
+        wrench::push_contact_wrenches(c, &n, params, &mut points);
+        normals.push(n);
+    }
+    Ok((points, normals))
+}
+
+fn evaluate_inner(contacts: &[Contact], params: &QualityParams, want_volume: bool) -> Quality {
+    let (points, normals) = match prepare(contacts, params) {
+        Ok(v) => v,
+        Err(reason) => return Quality::zero(reason, 0),
+    };
+    let rank = hull::affine_rank(&points);
+    if rank < 6 {
+        let reason = degenerate::reason(contacts, &normals, rank);
+        return Quality::zero(reason, points.len());
+    }
+    let facts = match hull::hull_facts(&points, want_volume) {
+        Ok(f) => f,
+        Err(reason) => return Quality::zero(reason, points.len()),
+    };
+    let inside = facts.origin_inside();
+    let reason = if inside {
+        None
+    } else if facts.min_distance < -hull::INSIDE_TOL * facts.scale {
+        Some("the origin is outside the hull")
+    } else {
+        Some("the origin is on the hull's boundary")
+    };
+    Quality {
+        force_closure: inside,
+        epsilon: if inside { facts.min_distance } else { 0.0 },
+        volume: facts.volume,
+        reason,
+        wrenches: points.len(),
+    }
+}
+
+/// Force closure, epsilon and volume of a grasp (docs/quality.md). Never panics: a grasp that
+/// cannot be scored answers epsilon 0 with the reason.
+pub fn evaluate(contacts: &[Contact], params: &QualityParams) -> Quality {
+    evaluate_inner(contacts, params, true)
+}
+
+/// Force closure alone; agrees with [`evaluate`]`.force_closure`. Two contacts are decided
+/// exactly without a hull (well under a microsecond); other sets build the hull.
+pub fn force_closure(contacts: &[Contact], params: &QualityParams) -> bool {
+    if contacts.len() == 2
+        && contacts.iter().all(|c| c.mu > 0.0)
+        && let Some(pair) = pair_contacts(contacts, params)
+    {
+        return pair::force_closure(&pair[0], &pair[1], params.cone_edges);
+    }
+    evaluate_inner(contacts, params, false).force_closure
+}
+
+/// The two contacts of a pair in the form the exact test takes, or `None` when the inputs are
+/// invalid (then the hull path answers with the reason).
+fn pair_contacts(contacts: &[Contact], params: &QualityParams) -> Option<[pair::PairContact; 2]> {
+    wrench::check_params(params).ok()?;
+    let one = |c: &Contact| -> Option<pair::PairContact> {
+        let n = wrench::check_contact(c).ok()?;
+        let (t1, t2) = tangents(&n, &c.position, &params.reference);
+        Some(pair::PairContact {
+            position: c.position,
+            normal: n,
+            t1,
+            t2,
+            mu: c.mu,
+            gamma: c.model.gamma(),
+        })
+    };
+    Some([one(&contacts[0])?, one(&contacts[1])?])
+}

@@ -1,0 +1,106 @@
+//! Closed forms on a sphere of radius R about the reference, torque scale lambda = R.
+//!
+//! Two antipodal soft contacts at (0,0,±R), friction mu, m edges, torsional length gamma.
+//! With lambda = R every moment arm is 1. Contact 1 (top, inward normal -z) has edge wrenches
+//! (mu c, -mu s, -1, mu s, mu c, 0) and contact 2 (bottom, +z) (mu c, mu s, 1, mu s, -mu c, 0),
+//! (c, s) = (cos, sin) of the edge angle in each contact's tangent frame (t1 = x, t2 = n × x).
+//! In the orthonormal coordinates A = (fx+ty)/√2, A' = (fx-ty)/√2, B = (tx-fy)/√2,
+//! B' = (fy+tx)/√2, fz, tz, contact 1 is the regular m-gon of circumradius rho = √2 mu in the
+//! (A, B) plane at fz = -1 (A' = B' = 0) plus the torsion points (fz, tz) = (-1, ±g),
+//! g = gamma / R; contact 2 is the same m-gon in (A', B') at fz = +1 plus (1, ±g).
+//!
+//! Epsilon: 1/epsilon is the largest |u| with u·w <= 1 for every wrench w (the polar
+//! polytope). The constraints split by block: |u_AB| <= (1 + z)/q, |u_A'B'| <= (1 - z)/q at the
+//! vertices of the polar m-gons (q = rho cos(pi/m)), |u_tz| <= (1 - |z|)/g, z = u_fz in
+//! [-1, 1]. |u|^2 = (1+z)^2/q^2 + (1-z)^2/q^2 + (1-|z|)^2/g^2 + z^2 is convex on each side of 0,
+//! so its maximum is at z = 0 or z = ±1:
+//!     epsilon = 1 / sqrt(max(2/q^2 + 1/g^2, 4/q^2 + 1)).
+//!
+//! Volume: the hull of two convex sets in the hyperplanes fz = ∓1 is sliced at fz = 2t - 1 into
+//! (1-t) P1 + t P2, P_i the bipyramids over the m-gons with apexes ±g. For slice points x
+//! (gauge a <= 1-t) and y (gauge b <= t) the tz extent is 2 g (1 - a - b). With the m-gon's
+//! area A_P and d(area) = 2 A_P r dr, the slice's 5-volume is
+//! 8 g A_P^2 ∫_0^{1-t} r ∫_0^t s (1 - r - s) ds dr = (2/3) g A_P^2 t^2 (1-t)^2, and
+//!     volume = 2 ∫_0^1 (2/3) g A_P^2 t^2 (1-t)^2 dt = (2/45) g A_P^2,  A_P = (m/2) rho^2 sin(2 pi/m).
+
+use super::common::*;
+use graspd::force::{Real, Vec3};
+use graspd::quality::{evaluate, force_closure};
+
+fn antipodal(r: Real, mu: Real, gamma: Real) -> Vec<graspd::force::Contact> {
+    vec![
+        soft(on_sphere(r, Vec3::z(), mu), gamma),
+        soft(on_sphere(r, -Vec3::z(), mu), gamma),
+    ]
+}
+
+fn expected(mu: Real, gamma: Real, r: Real, m: usize) -> (Real, Real) {
+    let pi = std::f64::consts::PI;
+    let rho = 2f64.sqrt() * mu;
+    let q = rho * (pi / m as Real).cos();
+    let g = gamma / r;
+    let eps = 1.0
+        / (2.0 / (q * q) + 1.0 / (g * g))
+            .max(4.0 / (q * q) + 1.0)
+            .sqrt();
+    let area = 0.5 * m as Real * rho * rho * (2.0 * pi / m as Real).sin();
+    (eps, 2.0 / 45.0 * g * area * area)
+}
+
+#[test]
+fn antipodal_soft_pair_matches_the_closed_forms() {
+    let r = 0.05;
+    for &m in &[3usize, 4, 6, 8, 12] {
+        for &mu in &[0.2, 0.5, 1.0] {
+            for &gamma in &[0.002, 0.01, 0.05, 0.2] {
+                let q = evaluate(&antipodal(r, mu, gamma), &params(m, r));
+                let (eps, vol) = expected(mu, gamma, r, m);
+                assert!(q.force_closure, "m={m} mu={mu} gamma={gamma}: {q:?}");
+                assert!(
+                    rel_close(q.epsilon, eps, 1e-9),
+                    "m={m} mu={mu} gamma={gamma}: epsilon {} vs {eps}",
+                    q.epsilon
+                );
+                assert!(
+                    rel_close(q.volume, vol, 1e-9),
+                    "m={m} mu={mu} gamma={gamma}: volume {} vs {vol}",
+                    q.volume
+                );
+                assert!(force_closure(&antipodal(r, mu, gamma), &params(m, r)));
+            }
+        }
+    }
+}
+
+/// Both regimes of the closed form occur: the torsion-limited one (small gamma) and the
+/// force-limited one (large gamma), so the test above checks each branch.
+#[test]
+fn both_branches_of_the_antipodal_form_are_exercised() {
+    let (small, _) = expected(0.5, 0.002, 0.05, 8);
+    let (large, _) = expected(0.5, 0.2, 0.05, 8);
+    let q = 2f64.sqrt() * 0.5 * (std::f64::consts::PI / 8.0).cos();
+    assert!(small < 1.0 / (4.0 / (q * q) + 1.0).sqrt());
+    assert!(rel_close(large, 1.0 / (4.0 / (q * q) + 1.0).sqrt(), 1e-12));
+}
+
+/// The antipodal hull is the same whatever the pyramids' orientation about the axis
+/// (the polar m-gons' vertex norms do not depend on it): turn the grasp about z, keeping the
+/// reference on the axis.
+#[test]
+fn antipodal_epsilon_does_not_depend_on_the_turn_about_the_axis() {
+    let r = 0.05;
+    let base = evaluate(&antipodal(r, 0.4, 0.01), &params(8, r));
+    for k in 0..12 {
+        let rot = nalgebra::Rotation3::from_axis_angle(&Vec3::z_axis(), 0.37 * k as Real);
+        let cs: Vec<_> = antipodal(r, 0.4, 0.01)
+            .into_iter()
+            .map(|mut c| {
+                c.position = rot * c.position;
+                c.normal = c.normal.map(|n| rot * n);
+                c
+            })
+            .collect();
+        let q = evaluate(&cs, &params(8, r));
+        assert!(rel_close(q.epsilon, base.epsilon, 1e-9));
+    }
+}
