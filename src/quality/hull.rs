@@ -55,8 +55,10 @@ pub fn affine_rank(points: &[Wrench]) -> usize {
     sv.iter().filter(|&&s| s > RANK_TOL * max).count()
 }
 
-/// Builds the hull with Qhull (`Qt`: triangulated output, so every facet is a simplex) and
-/// reads the facet planes; the volume sums the simplices from the centroid to each facet.
+/// Builds the hull with Qhull and reads the facet planes. For the volume, `Qt` triangulates
+/// the output (every facet a simplex) and the volume sums the simplices from the centroid to
+/// each facet; without it Qhull's merged facets are enough for the planes, and quicker. No
+/// joggling (`QJ`, GraspIt!'s choice): it moves the answer by about 1e-9.
 /// The caller has checked the affine rank; any Qhull error is answered as `Err`.
 pub fn hull_facts(points: &[Wrench], want_volume: bool) -> Result<HullFacts, &'static str> {
     const FAILED: &str = "qhull could not build the hull";
@@ -72,7 +74,7 @@ pub fn hull_facts(points: &[Wrench], want_volume: bool) -> Result<HullFacts, &'s
     }
     let builder = qhull::Qh::builder()
         .capture_stderr(true)
-        .qhull_args(["Qt"])
+        .qhull_args(if want_volume { &["Qt"][..] } else { &[][..] })
         .map_err(|_| FAILED)?;
     let qh = builder.build(6, &mut coords).map_err(|_| FAILED)?;
     let mut min_distance = Real::INFINITY;

@@ -103,7 +103,12 @@ fn prepare(
     Ok((points, normals))
 }
 
-fn evaluate_inner(contacts: &[Contact], params: &QualityParams, want_volume: bool) -> Quality {
+/// [`evaluate`], the volume only when asked for (it needs the triangulated hull).
+pub(crate) fn evaluate_inner(
+    contacts: &[Contact],
+    params: &QualityParams,
+    want_volume: bool,
+) -> Quality {
     let (points, normals) = match prepare(contacts, params) {
         Ok(v) => v,
         Err(reason) => return Quality::zero(reason, 0),

@@ -1,7 +1,7 @@
 //! Dex-Net-style robust epsilon: epsilon over seeded random perturbations of the contacts
 //! (docs/quality.md, "Robust epsilon").
 
-use super::{QualityParams, evaluate, graspnet::with_mu, tangents, wrench::inward_normal};
+use super::{QualityParams, evaluate_inner, graspnet::with_mu, tangents, wrench::inward_normal};
 use crate::force::{Contact, Real, Vec3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -129,7 +129,7 @@ pub fn robust(
                 .collect();
             match perturbed {
                 Some(cs) => {
-                    let q = evaluate(&cs, params);
+                    let q = evaluate_inner(&cs, params, false);
                     (q.force_closure, q.epsilon)
                 }
                 None => (false, 0.0),
