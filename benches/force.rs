@@ -51,7 +51,44 @@ fn contact_set(rng: &mut Lcg, n: usize) -> Vec<Contact> {
 
 fn sets(n: usize) -> Vec<Vec<Contact>> {
     let mut rng = Lcg(n as u64);
-    (0..128).map(|_| contact_set(&mut rng, n)).collect()
+    (0..128)
+        .map(|_| {
+            if n == 2 {
+                antipodal_pair(&mut rng)
+            } else {
+                contact_set(&mut rng, n)
+            }
+        })
+        .collect()
+}
+
+/// Two contacts at opposite ends of a random diameter of the sphere, within 60° of the
+/// horizontal: a parallel jaw's grasp, whose line misses the load's point.
+fn antipodal_pair(rng: &mut Lcg) -> Vec<Contact> {
+    let phi = rng.next() * std::f64::consts::TAU;
+    let z = rng.next() - 0.5;
+    let r = (1.0 - z * z).sqrt();
+    let u = Vec3::new(r * phi.cos(), r * phi.sin(), z);
+    [u, -u]
+        .map(|d| Contact {
+            position: d * 0.05,
+            normal: Some(d),
+            mu: 0.5,
+            model: ContactModel::Point,
+        })
+        .to_vec()
+}
+
+/// `sets(n)` with soft pads: a 5 mm patch at mu 0.5, as the built-in jaws' pads.
+fn soft_sets(n: usize) -> Vec<Vec<Contact>> {
+    let gamma = 2.0 / 3.0 * 0.5 * 0.005;
+    let mut all = sets(n);
+    for set in &mut all {
+        for c in set.iter_mut() {
+            c.model = ContactModel::Soft { gamma };
+        }
+    }
+    all
 }
 
 fn load() -> Load {
@@ -82,7 +119,11 @@ fn bench_sub_optimal(c: &mut Criterion, name: &str, n: usize, options: Options) 
 /// The same through [`evaluate_into`] with one reused [`Evaluation`]: how the search
 /// streams candidates (no 2.3 KB result moved per call).
 fn bench_sub_optimal_into(c: &mut Criterion, name: &str, n: usize, options: Options) {
-    let sets = sets(n);
+    bench_into_sets(c, name, sets(n), options);
+}
+
+/// [`bench_sub_optimal_into`] on given sets.
+fn bench_into_sets(c: &mut Criterion, name: &str, sets: Vec<Vec<Contact>>, options: Options) {
     let load = load();
     let mut out = Evaluation::new();
     let mut i = 0;
@@ -145,6 +186,13 @@ fn force(c: &mut Criterion) {
         },
     );
     bench_sub_optimal(c, "evaluate/n8_combinatorial", 8, method_i);
+    // Soft pads against the same sets as point contacts (docs/contact-models.md). At
+    // n = 2 the pair's line misses the load, so the torsions carry a moment (point
+    // pairs are infeasible there, and still fully evaluated).
+    for n in [2, 3, 4] {
+        bench_sub_optimal_into(c, &format!("evaluate_into/n{n}_point"), n, method_i);
+        bench_into_sets(c, &format!("evaluate_into/n{n}_soft"), soft_sets(n), method_i);
+    }
     bench_socp(c, "socp/n3", 3);
     bench_socp(c, "socp/n4", 4);
     bench_socp(c, "socp/n6", 6);
