@@ -191,7 +191,12 @@ fn force(c: &mut Criterion) {
     // pairs are infeasible there, and still fully evaluated).
     for n in [2, 3, 4] {
         bench_sub_optimal_into(c, &format!("evaluate_into/n{n}_point"), n, method_i);
-        bench_into_sets(c, &format!("evaluate_into/n{n}_soft"), soft_sets(n), method_i);
+        bench_into_sets(
+            c,
+            &format!("evaluate_into/n{n}_soft"),
+            soft_sets(n),
+            method_i,
+        );
     }
     bench_socp(c, "socp/n3", 3);
     bench_socp(c, "socp/n4", 4);

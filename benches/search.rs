@@ -97,6 +97,8 @@ fn print_strategy_figures() {
                 };
                 let problem = Problem {
                     gripper: None,
+                    quality: None,
+                    robust: None,
                     object: &object,
                     load: task.supplied(),
                     stability: task.stability(),
@@ -161,6 +163,8 @@ fn bench_hand_search(c: &mut Criterion) {
     };
     let with_hand = Problem {
         gripper: Some(&gripper),
+        quality: None,
+        robust: None,
         object: &object,
         load,
         stability: task.stability(),
@@ -207,6 +211,8 @@ fn bench_search(c: &mut Criterion) {
     };
     let problem = Problem {
         gripper: None,
+        quality: None,
+        robust: None,
         object: &object,
         load,
         stability: task.stability(),

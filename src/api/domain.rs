@@ -8,11 +8,9 @@
 use super::config::Limits;
 use super::error::ApiError;
 pub use super::hands_domain::Hands;
-use super::models::{finite, finite3};
 pub use super::objects_domain::{
     BUILTIN_PREFIX, BundlePart, Objects, Stored, UploadFormat, UploadUnits,
 };
-use crate::force::Vec3;
 use crate::object::PreparedObject;
 use crate::wire::WireError;
 use crate::wire::evaluate::{EvaluateRequest, ObjectRef};
@@ -77,7 +75,11 @@ impl EvalJob {
     /// microsecond, less than handing it to another thread would.
     pub fn is_heavy(&self) -> bool {
         match &self.request {
-            EvalRequest::Contacts(r) => r.optimal || r.object.is_some(),
+            EvalRequest::Contacts(r) => {
+                r.optimal
+                    || r.object.is_some()
+                    || r.quality.as_ref().and_then(|q| q.spec()).is_some()
+            }
             EvalRequest::Poses(_) => true,
         }
     }
@@ -103,38 +105,19 @@ impl EvalJob {
 /// A contact set: with an object, each contact is first projected onto its surface
 /// and takes the true normal there; the response then says `"normals_source": "mesh"`
 /// and lists the projections.
-fn run_contacts(backend: &Backend, mut request: EvaluateRequest) -> Result<Vec<u8>, ApiError> {
-    {
-        let Some(object) = request.object_ref().map(|r| match r {
-            ObjectRef::Builtin(name) => format!("{BUILTIN_PREFIX}{name}"),
-            ObjectRef::Id(id) => id.to_owned(),
-        }) else {
-            let response = crate::wire::evaluate::run_request(&request);
-            return to_json(&response);
-        };
-        let obj = backend.objects.resolve(&object, "/object")?;
-        let mut projections = Vec::with_capacity(request.contacts.len());
-        for c in &mut request.contacts {
-            let given = Vec3::from(c.position);
-            let sp = obj.project(&given);
-            projections.push(serde_json::json!({
-                "position": finite3([sp.position.x, sp.position.y, sp.position.z]),
-                "normal": finite3([sp.normal.x, sp.normal.y, sp.normal.z]),
-                "distance": finite((sp.position - given).norm()),
-            }));
-            c.position = [sp.position.x, sp.position.y, sp.position.z];
-            c.normal = Some([sp.normal.x, sp.normal.y, sp.normal.z]);
+fn run_contacts(backend: &Backend, request: EvaluateRequest) -> Result<Vec<u8>, ApiError> {
+    let object = match request.object_ref() {
+        None => None,
+        Some(r) => {
+            let id = match r {
+                ObjectRef::Builtin(name) => format!("{BUILTIN_PREFIX}{name}"),
+                ObjectRef::Id(id) => id.to_owned(),
+            };
+            Some(backend.objects.resolve(&id, "/object")?)
         }
-        let mut response = crate::wire::evaluate::run_request(&request);
-        response.normals_source = "mesh".to_owned();
-        let mut value =
-            serde_json::to_value(&response).map_err(|e| ApiError::Internal(e.to_string()))?;
-        if let Some(map) = value.as_object_mut() {
-            map.insert("object".into(), serde_json::Value::String(obj.id.clone()));
-            map.insert("projections".into(), serde_json::Value::Array(projections));
-        }
-        to_json(&value)
-    }
+    };
+    let response = crate::wire::evaluate::run_request(&request, object.as_deref())?;
+    to_json(&response)
 }
 
 /// Looks up object `id` for a wire-layer call. A store failure other than "no such

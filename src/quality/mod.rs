@@ -14,11 +14,13 @@
 mod degenerate;
 pub mod graspnet;
 pub mod hull;
+mod measures;
 mod pair;
 pub mod robust;
 pub mod wrench;
 
 pub use graspnet::{GRASPNET_MUS, graspnet_score};
+pub use measures::{Measures, measure};
 pub use robust::{Robust, RobustParams, robust};
 pub use wrench::{TANGENT_CONVENTION, Wrench, contact_wrenches, tangents};
 

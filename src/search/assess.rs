@@ -3,9 +3,10 @@
 use super::candidates::ContactSet;
 use super::constraints::{Rejection, Rejections, balances_only};
 use super::load::Stability;
-use super::params::{Hand, MAX_FINGERS, Weights};
+use super::params::{Hand, MAX_FINGERS, Objective, Weights};
 use super::score::{Scores, combined, scores};
 use crate::force::{self, Contact, Evaluation, Load, Options, Real, WrenchAxis};
+use crate::quality::{self, QualityParams};
 use arrayvec::ArrayVec;
 
 /// What every assessment of one search shares.
@@ -18,6 +19,9 @@ pub struct Judge<'a> {
     pub hand: &'a Hand,
     pub weights: &'a Weights,
     pub options: Options,
+    pub objective: Objective,
+    /// How ε is computed; required by objective `closure`, used by `both`.
+    pub quality: Option<&'a QualityParams>,
 }
 
 /// A candidate that passed every constraint.
@@ -50,8 +54,30 @@ impl Judge<'_> {
         if !rejections.check_geometry(set, self.hand) {
             return None;
         }
-        force::evaluate_into(&self.contacts(set), self.load, &self.options, None, scratch);
+        let contacts = self.contacts(set);
+        force::evaluate_into(&contacts, self.load, &self.options, None, scratch);
         *evaluated += 1;
+        if self.objective == Objective::Closure {
+            // No particular load: the forces are answered, not required; force
+            // closure decides, and ε ranks.
+            let epsilon = self.quality.map_or(0.0, |q| {
+                quality::evaluate_inner(&contacts, q, false).epsilon
+            });
+            if !(epsilon > 0.0) {
+                rejections.add(Rejection::NotForceClosure);
+                return None;
+            }
+            let mut s = scores(
+                set,
+                scratch,
+                self.axis,
+                self.hand.mu,
+                &self.hand.contact,
+                self.stability,
+            );
+            s.epsilon = Some(epsilon);
+            return Some(s);
+        }
         if !rejections.check_forces(scratch, self.hand) {
             return None;
         }
@@ -80,15 +106,35 @@ impl Judge<'_> {
         evaluated: &mut u64,
     ) -> Option<Real> {
         let scores = self.check(set, scratch, rejections, evaluated)?;
-        Some(combined(&scores, self.weights, self.hand.mu))
+        Some(self.combined(&scores))
+    }
+
+    /// The ranking score of `scores` under the objective: ε alone for `closure`, the
+    /// weighted terms otherwise (ε among them once it is known).
+    pub fn combined(&self, scores: &Scores) -> Real {
+        match self.objective {
+            Objective::Closure => scores.epsilon.unwrap_or(0.0).min(1.0),
+            _ => combined(scores, self.weights, self.hand.mu),
+        }
+    }
+
+    /// The candidate's ε, when this objective ranks by it and the quality parameters
+    /// are known: `both` computes it for the finalists only (a hull each).
+    pub fn epsilon(&self, set: &ContactSet) -> Option<Real> {
+        let q = self.quality?;
+        (self.objective != Objective::Load)
+            .then(|| quality::evaluate_inner(&self.contacts(set), q, false).epsilon)
     }
 
     /// Checks `set` against every constraint (a rejection is counted in `rejections`)
     /// and keeps the whole result: for the few grasps returned.
     pub fn assess(&self, set: &ContactSet, rejections: &mut Rejections) -> Option<Assessed> {
         let mut evaluation = Evaluation::default();
-        let scores = self.check(set, &mut evaluation, rejections, &mut 0)?;
-        let score = combined(&scores, self.weights, self.hand.mu);
+        let mut scores = self.check(set, &mut evaluation, rejections, &mut 0)?;
+        if scores.epsilon.is_none() {
+            scores.epsilon = self.epsilon(set);
+        }
+        let score = self.combined(&scores);
         Some(Assessed {
             evaluation,
             scores,

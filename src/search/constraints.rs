@@ -34,6 +34,8 @@ pub enum Rejection {
     /// Two point contacts under gravity with the centre of mass above their line: the
     /// grasp only balances, an inverted pendulum about that line.
     Unstable,
+    /// Objective `closure`: the contacts cannot resist every wrench (ε = 0).
+    NotForceClosure,
     /// The combined score is below `filters.min_score`.
     MinScore,
     /// No hand pose approaches from inside `filters.approach_cone`.
@@ -48,7 +50,7 @@ pub enum Rejection {
 
 impl Rejection {
     /// Every reason, in the order a candidate is checked.
-    pub const ALL: [Rejection; 15] = [
+    pub const ALL: [Rejection; 16] = [
         Rejection::KeepOut,
         Rejection::TooClose,
         Rejection::TooWide,
@@ -59,6 +61,7 @@ impl Rejection {
         Rejection::Slips,
         Rejection::ForceLimit,
         Rejection::Unstable,
+        Rejection::NotForceClosure,
         Rejection::MinScore,
         Rejection::Approach,
         Rejection::Workspace,
@@ -79,6 +82,7 @@ impl Rejection {
             Rejection::Slips => "slips",
             Rejection::ForceLimit => "force_limit",
             Rejection::Unstable => "unstable",
+            Rejection::NotForceClosure => "not_force_closure",
             Rejection::MinScore => "min_score",
             Rejection::Approach => "approach",
             Rejection::Workspace => "workspace",

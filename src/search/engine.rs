@@ -11,13 +11,15 @@ use super::constraints::{Rejection, Rejections};
 use super::gripper::{Gripper, HandPlan};
 use super::hint::explain;
 use super::load::Stability;
-use super::params::{Hand, Settings, Strategy};
+use super::params::{Hand, Objective, Settings, Strategy};
 use super::rank::{Ranked, TopList};
 use super::refine::refine;
+use crate::force::Vec3;
 use crate::force::optimal::{self, Optimal};
 use crate::force::{Evaluation, Interaction, Load, Method, Options, Real, WrenchAxis};
 use crate::hand::suppress::pose_distance;
 use crate::object::PreparedObject;
+use crate::quality::{self, Measures, QualityParams, RobustParams};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -39,6 +41,11 @@ pub struct Problem<'a> {
     pub settings: &'a Settings,
     /// The hand model: with one, every result also gets a hand pose.
     pub gripper: Option<&'a Gripper>,
+    /// How the quality measures are taken (docs/quality.md): with them every result
+    /// carries its measures, and objectives `closure` and `both` rank by ε.
+    pub quality: Option<&'a QualityParams>,
+    /// Dex-Net's robust ε for every result, when asked for.
+    pub robust: Option<&'a RobustParams>,
 }
 
 /// One ranked grasp.
@@ -54,6 +61,9 @@ pub struct Grasp {
     pub optimal: Option<Optimal>,
     /// The hand pose (object frame), when the problem has a hand model.
     pub plan: Option<HandPlan>,
+    /// Force closure, ε, volume, the GraspNet score (and the robust ε), when the
+    /// problem has quality parameters.
+    pub measures: Option<Measures>,
 }
 
 /// Counts of one search.
@@ -201,6 +211,8 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
             interaction: Interaction::Combinatorial,
             safety: hand.safety,
         },
+        objective: settings.objective,
+        quality: problem.quality,
     };
     let spread = diversity(settings, geometry.radius);
     let centre = problem.object.com.unwrap_or_else(|| {
@@ -247,6 +259,17 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
             );
         });
         stats.refined = finalists.iter().filter(|c| c.refined).count() as u64;
+    }
+    if settings.objective == Objective::Both && problem.quality.is_some() {
+        // ε joins the ranking here: a hull for each finalist, not for every candidate.
+        finalists.par_iter_mut().for_each(|cand| {
+            if let Some(a) = judge.assess(&cand.contacts, &mut Rejections::default()) {
+                cand.score = a.score;
+            }
+        });
+        if let Some(min) = settings.min_score {
+            finalists.retain(|c| c.score >= min);
+        }
     }
     let mut ranked = TopList::new(finalists.len(), spread);
     for f in finalists {
@@ -386,8 +409,8 @@ fn run_chunk(
 /// Re-assesses a ranked candidate for its full result and solves its optimum.
 fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> Option<Grasp> {
     let assessed = judge.assess(&r.contacts, &mut Rejections::default())?;
+    let contacts = judge.contacts(&r.contacts);
     let optimal = problem.settings.optimal.then(|| {
-        let contacts = judge.contacts(&r.contacts);
         optimal::solve(
             &contacts,
             &problem.load,
@@ -395,6 +418,18 @@ fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> O
             &assessed.evaluation,
         )
     });
+    let project = |p: &Vec3| {
+        let s = problem.object.project(p);
+        let ok = s
+            .position
+            .iter()
+            .chain(s.normal.iter())
+            .all(|x| x.is_finite());
+        ok.then_some((s.position, s.normal))
+    };
+    let measures = problem
+        .quality
+        .map(|q| quality::measure(&contacts, q, problem.robust, &project));
     Some(Grasp {
         rank,
         contacts: r.contacts,
@@ -403,5 +438,6 @@ fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> O
         refined: r.refined,
         optimal,
         plan: r.plan,
+        measures,
     })
 }

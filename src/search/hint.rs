@@ -118,6 +118,11 @@ fn advice(reason: Rejection, r: &Rejections, hand: &Hand, settings: &Settings) -
         Rejection::Infeasible => format!(
             "the contacts cannot resist the load's moment; try search.strategy \"axis\"{more_fingers}"
         ),
+        Rejection::NotForceClosure => {
+            "the contacts could not resist every wrench (Ferrari-Canny ε = 0); raise hand.mu, \
+             use soft pads or raise search.candidates"
+                .into()
+        }
         Rejection::Unstable => {
             "two point contacts held the load only by balancing, with the centre of mass above \
              the line between them (an inverted pendulum); use soft pads \

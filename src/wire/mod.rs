@@ -9,6 +9,7 @@ pub mod hand;
 mod hand_urdf;
 mod hand_value;
 pub mod poses;
+pub mod quality;
 pub mod search;
 
 pub use error::{WireError, WireErrorKind};

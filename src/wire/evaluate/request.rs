@@ -10,6 +10,7 @@ use crate::force::{
 use crate::wire::WireError;
 use crate::wire::check::finite_vec3;
 use crate::wire::contact::{ContactKind, resolve_model};
+use crate::wire::quality::QualitySpec;
 use serde::{Deserialize, Serialize};
 
 /// One contact of a request.
@@ -72,10 +73,35 @@ pub struct EvaluateRequest {
     /// Default false; true also solves the LP and the SOCP baselines.
     #[serde(default)]
     pub optimal: bool,
-    /// `"builtin:NAME"` or a stored object's id: the HTTP layer projects the contacts
-    /// onto that mesh (and takes its normals). Parsed and carried only.
+    /// `"builtin:NAME"` or a stored object's id: the contacts are projected onto that
+    /// mesh and take its true normals.
     #[serde(default)]
     pub object: Option<String>,
+    /// `true`, or a [`QualitySpec`]: also answer force closure, ε, the hull volume, the
+    /// GraspNet score and (on request) the robust ε.
+    #[serde(default)]
+    pub quality: Option<QualityRequest>,
+}
+
+/// `"quality": true | false | {...}`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum QualityRequest {
+    /// `true`: the defaults; `false`: no quality.
+    On(bool),
+    /// The measures with these settings.
+    With(QualitySpec),
+}
+
+impl QualityRequest {
+    /// The settings asked for, if quality was asked for at all.
+    pub fn spec(&self) -> Option<QualitySpec> {
+        match self {
+            QualityRequest::On(true) => Some(QualitySpec::default()),
+            QualityRequest::On(false) => None,
+            QualityRequest::With(s) => Some(s.clone()),
+        }
+    }
 }
 
 /// What a request's `object` field names.

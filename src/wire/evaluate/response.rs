@@ -7,6 +7,7 @@ use crate::force::{
 };
 use crate::wire::check::array;
 use crate::wire::contact::ContactKind;
+use crate::wire::quality::{ConventionsOut, QualityOut};
 use serde::{Deserialize, Serialize};
 
 /// The wrench axis in a response.
@@ -120,8 +121,34 @@ pub struct EvaluateResponse {
     /// `k = rank E` of eq (16); `n − k` interaction degrees of freedom.
     pub interaction_rank: u8,
     /// Where the true normals came from: `"request" | "postulated"` (none given) |
-    /// `"mixed"`; the HTTP layer sets `"mesh"` when it projected onto an object.
+    /// `"mixed"`, or `"mesh"` when the contacts were projected onto `object`.
     pub normals_source: String,
+    /// The object the contacts were projected onto (requests with `object`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub object: Option<String>,
+    /// Where each given contact landed on the object's surface (requests with `object`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub projections: Option<Vec<ProjectionOut>>,
+    /// The quality measures and their conventions (requests with `quality`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quality: Option<EvaluateQualityOut>,
+}
+
+/// Where one given contact landed on the object.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ProjectionOut {
+    pub position: Option<[Real; 3]>,
+    pub normal: Option<[Real; 3]>,
+    /// How far the contact moved (m).
+    pub distance: Option<Real>,
+}
+
+/// The quality of the contact set with the conventions behind the numbers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvaluateQualityOut {
+    #[serde(flatten)]
+    pub measures: QualityOut,
+    pub conventions: ConventionsOut,
 }
 
 fn fin(x: Option<Real>) -> Option<Real> {
@@ -225,5 +252,8 @@ pub fn respond(
         safety: fin(Some(options.safety)),
         interaction_rank: evaluation.interaction_rank,
         normals_source: normals_source.to_string(),
+        object: None,
+        projections: None,
+        quality: None,
     }
 }

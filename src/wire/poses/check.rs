@@ -18,6 +18,7 @@ use crate::search::score::com_above_line;
 use crate::wire::check::{array, finite, finite_vec3, positive};
 use crate::wire::contact::resolve_model;
 use crate::wire::error::{WireError, parse_json};
+use crate::wire::quality::{QualityPlan, TorqueScaleSource, object_radius, projector};
 use crate::wire::search::gripper::{Frame, frame, isometry_at, resolve};
 use crate::wire::search::{DEFAULT_SAFETY, HandResolver, Resolver, keep_out, task_load};
 use std::collections::BTreeMap;
@@ -39,6 +40,7 @@ struct Checker<'a> {
     options: Options,
     keep_out: &'a [HalfSpace],
     clearance: Real,
+    quality: QualityPlan,
 }
 
 /// Parses, validates and checks every pose of one request.
@@ -81,6 +83,22 @@ pub fn run(
         ));
     }
     let keep_out = keep_out(&req.keep_out, "/keep_out")?;
+    let reference = if task.mass > 0.0 {
+        task.com
+    } else {
+        object.com.unwrap_or_else(|| {
+            let (lo, hi) = object.aabb();
+            (lo + hi) / 2.0
+        })
+    };
+    let quality = req.quality.plan(
+        "/quality",
+        reference,
+        (
+            object_radius(&object, &reference),
+            TorqueScaleSource::ObjectRadius,
+        ),
+    )?;
     let checker = Checker {
         object: &object,
         hand: &hand,
@@ -96,6 +114,7 @@ pub fn run(
         },
         keep_out: &keep_out,
         clearance,
+        quality,
     };
     let mut results = Vec::with_capacity(req.poses.len());
     for (i, p) in req.poses.iter().enumerate() {
@@ -109,6 +128,7 @@ pub fn run(
         object: object.id.clone(),
         hand: hand.name.clone(),
         pose_frame: crate::wire::search::response::pose_frame_out(&frame),
+        quality: checker.quality.conventions(),
         wrench: WrenchOut {
             force: array(&load.force),
             moment: array(&load.couple),
@@ -359,6 +379,7 @@ impl Checker<'_> {
         };
         let mut r = verdict(i, status, reason, Some(width), &out);
         r.com_above_contact_line = com_above;
+        r.quality = Some(self.quality.measure(&input, &projector(self.object)));
         r.efforts = efforts;
         r.max_finger_force = Some(e.max_finger_force).filter(|v| v.is_finite());
         r
@@ -384,5 +405,6 @@ fn verdict(
         efforts: Vec::new(),
         max_finger_force: None,
         com_above_contact_line: None,
+        quality: None,
     }
 }

@@ -2,6 +2,7 @@
 
 use crate::force::Real;
 use crate::hand::ContactKind;
+use crate::wire::quality::QualitySpec;
 use crate::wire::search::{HalfSpaceSpec, LoadSpec, ObjectPoseSpec};
 use serde::Deserialize;
 
@@ -34,6 +35,9 @@ pub struct PoseEvaluateRequest {
     pub keep_out: Vec<HalfSpaceSpec>,
     /// Pre-grasp clearance a side (m) the jaw opens by before closing; default 0.01.
     pub clearance: Option<Real>,
+    /// How the quality measures of each pose's contacts are taken (as `/v1/search`'s).
+    #[serde(default)]
+    pub quality: QualitySpec,
 }
 
 /// One pose to check.

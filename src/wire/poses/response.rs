@@ -1,6 +1,7 @@
 //! The pose-check answer. Every number is finite.
 
 use crate::force::Real;
+use crate::wire::quality::{ConventionsOut, QualityOut};
 use crate::wire::search::response::PoseFrameOut;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -15,6 +16,8 @@ pub struct PoseEvaluateResponse {
     /// The wrench the fingers must supply (object frame), force and moment about the
     /// object's origin.
     pub wrench: WrenchOut,
+    /// The conventions of every result's `quality`.
+    pub quality: ConventionsOut,
     pub results: Vec<PoseResult>,
     /// How many poses got each status.
     pub counts: BTreeMap<&'static str, u64>,
@@ -48,6 +51,8 @@ pub struct PoseResult {
     /// Two contacts under gravity: the centre of mass's height above the line through
     /// them, along −gravity (m), when the contacts are known.
     pub com_above_contact_line: Option<Real>,
+    /// The quality measures of the contacts, when they are known.
+    pub quality: Option<QualityOut>,
 }
 
 /// One contact of a checked pose.

@@ -93,6 +93,8 @@ pub fn run_with_hands(
         hand: &prepared.hand,
         settings: &prepared.settings,
         gripper: prepared.gripper.as_ref(),
+        quality: Some(&prepared.quality.params),
+        robust: prepared.quality.robust.as_ref(),
     };
     let outcome = search::run(&problem).map_err(|e| WireError::invalid("/load", e.to_string()))?;
     Ok(response::respond(&object, &prepared, &outcome))

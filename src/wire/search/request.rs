@@ -3,6 +3,7 @@
 
 use crate::force::Real;
 use crate::hand::ContactKind;
+use crate::wire::quality::QualitySpec;
 
 /// What a grasp must do (`search.objective`).
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
@@ -35,6 +36,9 @@ pub struct SearchRequest {
     pub search: SearchSpec,
     #[serde(default)]
     pub filters: FiltersSpec,
+    /// How the quality measures of every returned grasp are taken.
+    #[serde(default)]
+    pub quality: QualitySpec,
 }
 
 /// A pose in the planning frame, as a `geometry_msgs/PoseStamped` says it.

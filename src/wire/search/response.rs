@@ -10,6 +10,7 @@ use crate::search::Hand;
 use crate::search::{Grasp, Outcome, Rejection};
 use crate::wire::check::array;
 use crate::wire::evaluate::WrenchAxisResponse;
+use crate::wire::quality::{ConventionsOut, QualityOut, measures_out};
 use serde::Serialize;
 
 /// The answer of `POST /v1/search` and `graspd search`.
@@ -24,6 +25,10 @@ pub struct SearchResponse {
     /// With a hand model: the frame of every hand pose, its axis convention and units.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pose_frame: Option<PoseFrameOut>,
+    /// What ranked the grasps: `load`, `closure` or `both`.
+    pub objective: &'static str,
+    /// The conventions of every grasp's `quality`, so another program can recompute it.
+    pub quality: ConventionsOut,
     pub grasps: Vec<GraspOut>,
     pub stats: StatsOut,
     /// What to relax when no grasp survived; `null` otherwise.
@@ -146,6 +151,9 @@ pub struct GraspOut {
     pub contacts: Vec<ContactOut>,
     pub max_finger_force: Real,
     pub residual: ResidualOut,
+    /// Force closure, Ferrari-Canny ε, the hull volume, the GraspNet score (and the
+    /// robust ε when asked for), with the conventions in the answer's `quality`.
+    pub quality: QualityOut,
     /// With a hand model: the hand pose and its motions, in `pose_frame`.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub hand_pose: Option<HandPoseOut>,
@@ -232,6 +240,7 @@ pub struct RejectedOut {
     pub slips: u64,
     pub force_limit: u64,
     pub unstable: u64,
+    pub not_force_closure: u64,
     pub min_score: u64,
     pub approach: u64,
     pub workspace: u64,
@@ -299,6 +308,8 @@ pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) 
             .gripper
             .as_ref()
             .map(|_| pose_frame_out(&prepared.frame)),
+        objective: prepared.settings.objective.as_str(),
+        quality: prepared.quality.conventions(),
         grasps: outcome
             .grasps
             .iter()
@@ -322,6 +333,7 @@ pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) 
                 slips: r.count(Rejection::Slips),
                 force_limit: r.count(Rejection::ForceLimit),
                 unstable: r.count(Rejection::Unstable),
+                not_force_closure: r.count(Rejection::NotForceClosure),
                 min_score: r.count(Rejection::MinScore),
                 approach: r.count(Rejection::Approach),
                 workspace: r.count(Rejection::Workspace),
@@ -424,6 +436,17 @@ fn grasp_out(g: &Grasp, hand: &Hand, prepared: &Prepared, object_id: &str) -> Gr
         residual: ResidualOut {
             force: e.residual_force,
             moment: e.residual_moment,
+        },
+        quality: match &g.measures {
+            Some(m) => measures_out(m, prepared.quality.robust.as_ref()),
+            None => QualityOut {
+                force_closure: false,
+                epsilon: 0.0,
+                volume: 0.0,
+                graspnet_score: None,
+                reason: Some("not computed".to_owned()),
+                robust: None,
+            },
         },
         hand_pose,
     }
