@@ -503,6 +503,62 @@ components:
         object:
           type: string
           description: Project the contacts onto this object (`builtin:NAME` or a stored id) and use its true normals.
+        quality:
+          description: '`true` (the defaults) or the settings: also answer force closure, Ferrari-Canny epsilon, the hull volume, the GraspNet score and, with `robust`, the robust epsilon.'
+          oneOf:
+            - { type: boolean }
+            - { $ref: '#/components/schemas/QualitySpec' }
+    QualitySpec:
+      type: object
+      additionalProperties: false
+      description: How the quality measures are taken (docs/quality.md).
+      properties:
+        cone_edges: { type: integer, minimum: 3, maximum: 64, default: 8, description: Edges of each friction pyramid. }
+        torque_scale: { type: number, exclusiveMinimum: 0, description: 'lambda (m), torques are divided by it; default the object''s largest centre-of-mass-to-vertex distance (GraspIt!), without an object the largest contact distance from the load point.' }
+        robust:
+          type: object
+          additionalProperties: false
+          description: Dex-Net's robust epsilon under Gaussian noise; seeded and deterministic.
+          properties:
+            samples: { type: integer, minimum: 1, maximum: 10000, default: 100 }
+            position_sigma: { type: number, minimum: 0, default: 0.002, description: 'm; the noisy point is projected back onto the mesh (needs an object).' }
+            normal_sigma_deg: { type: number, minimum: 0, default: 5 }
+            mu_sigma: { type: number, minimum: 0, default: 0.05 }
+            seed: { type: integer, minimum: 0, default: 1 }
+    QualityMeasures:
+      type: object
+      required: [force_closure, epsilon, volume, graspnet_score, reason, robust]
+      properties:
+        force_closure: { type: boolean, description: 'The contacts resist every wrench (epsilon > 0), each with its own model and mu.' }
+        epsilon: { type: number, minimum: 0, description: 'Ferrari-Canny L1: radius of the largest origin-centred ball in the hull of the unit-normal-force edge wrenches; 0 when not force closure.' }
+        volume: { type: number, minimum: 0, description: The 6-D volume of that hull (GraspIt!'s second measure). }
+        graspnet_score: { type: [number, 'null'], description: 'GraspNet-1Billion: the smallest mu of {0.2, 0.4, 0.6, 0.8, 1.0, 1.2} at which the grasp is force closure; null at none (GraspNet writes -1).' }
+        reason: { type: [string, 'null'], description: 'Why epsilon is 0: coplanar contacts, two point contacts, a single edge, the origin outside the hull...' }
+        robust:
+          oneOf:
+            - type: object
+              required: [samples, force_closure_probability, epsilon_mean, epsilon_p05]
+              properties:
+                samples: { type: integer, minimum: 0 }
+                force_closure_probability: { type: number, minimum: 0, maximum: 1 }
+                epsilon_mean: { type: number, minimum: 0 }
+                epsilon_p05: { type: number, minimum: 0, description: 5th percentile of epsilon over the samples. }
+                position_sigma: { type: number }
+                normal_sigma_deg: { type: number }
+                mu_sigma: { type: number }
+                seed: { type: integer }
+            - { type: 'null' }
+    QualityConventions:
+      type: object
+      description: What another program needs to recompute epsilon and the volume.
+      required: [cone_edges, torque_scale, torque_scale_source, reference, tangent_convention, soft_contacts]
+      properties:
+        cone_edges: { type: integer, minimum: 3 }
+        torque_scale: { type: number, exclusiveMinimum: 0 }
+        torque_scale_source: { type: string, enum: [request, object_radius, contact_radius] }
+        reference: { $ref: '#/components/schemas/Vec3' }
+        tangent_convention: { type: string }
+        soft_contacts: { type: string }
     WrenchAxis:
       type: object
       required: [direction, point, force, moment, pitch]
@@ -596,12 +652,21 @@ components:
               position: { $ref: '#/components/schemas/NullableVec3' }
               normal: { $ref: '#/components/schemas/NullableVec3' }
               distance: { $ref: '#/components/schemas/NullableNumber' }
+        quality:
+          description: With `quality` in the request.
+          allOf:
+            - { $ref: '#/components/schemas/QualityMeasures' }
+            - type: object
+              required: [conventions]
+              properties:
+                conventions: { $ref: '#/components/schemas/QualityConventions' }
     SearchRequest:
       type: object
       required: [object]
       properties:
         object: { type: string, description: '`builtin:NAME` or a stored id.' }
         object_pose: { $ref: '#/components/schemas/ObjectPose' }
+        quality: { $ref: '#/components/schemas/QualitySpec' }
         filters:
           type: object
           description: Filters on the returned grasps; directions and boxes in the planning frame. All but min_score need hand.gripper.
@@ -719,7 +784,7 @@ components:
         socp_status: { type: string }
     Grasp:
       type: object
-      required: [rank, score, scores, status, contacts]
+      required: [rank, score, scores, status, contacts, quality]
       properties:
         rank: { type: integer, minimum: 1 }
         score: { type: number }
@@ -739,6 +804,7 @@ components:
           properties:
             force: { type: number }
             moment: { type: number }
+        quality: { $ref: '#/components/schemas/QualityMeasures' }
         pose: { $ref: '#/components/schemas/Pose' }
         base_pose:
           description: With a hand URDF, the pose of its base_link (pose times the inverse TCP offset).
@@ -941,6 +1007,7 @@ components:
         contact_model: { $ref: '#/components/schemas/ContactModel' }
         torsion_gamma: { type: number, minimum: 0 }
         clearance: { type: number, minimum: 0 }
+        quality: { $ref: '#/components/schemas/QualitySpec' }
         keep_out: { type: array, items: { type: object } }
     PoseEvaluateResponse:
       type: object
@@ -949,6 +1016,7 @@ components:
         object: { type: string }
         hand: { type: string }
         pose_frame: { $ref: '#/components/schemas/PoseFrame' }
+        quality: { $ref: '#/components/schemas/QualityConventions' }
         wrench:
           type: object
           required: [force, moment]
@@ -981,12 +1049,16 @@ components:
               efforts: { type: array, items: { type: number, minimum: 0 } }
               max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
               com_above_contact_line: { $ref: '#/components/schemas/NullableNumber' }
+              quality:
+                oneOf:
+                  - { $ref: '#/components/schemas/QualityMeasures' }
+                  - { type: 'null' }
         counts:
           type: object
           additionalProperties: { type: integer, minimum: 1 }
     SearchResponse:
       type: object
-      required: [object, wrench, grasps, stats, hint]
+      required: [object, wrench, objective, quality, grasps, stats, hint]
       properties:
         object:
           type: object
@@ -1017,6 +1089,8 @@ components:
           type: object
           description: The hand as the search used it (with its `gripper` model, or null).
         pose_frame: { $ref: '#/components/schemas/PoseFrame' }
+        objective: { type: string, enum: [load, closure, both] }
+        quality: { $ref: '#/components/schemas/QualityConventions' }
         grasps:
           type: array
           items: { $ref: '#/components/schemas/Grasp' }

@@ -3,6 +3,8 @@
 //! determinism; multi-finger hands' fingertip targets and efforts.
 
 mod hand_common;
+#[path = "hand_search/quality.rs"]
+mod quality;
 mod search_common;
 
 use graspd::force::Vec3;
