@@ -1,6 +1,6 @@
 //! The GraspNet-1Billion friction score (docs/quality.md, "GraspNet score").
 
-use super::{QualityParams, force_closure};
+use super::{QualityParams, force_closure, wrench};
 use crate::force::{Contact, ContactModel, Real};
 
 /// The friction coefficients GraspNet-1Billion tries, ascending.
@@ -22,8 +22,15 @@ pub fn with_mu(c: &Contact, mu: Real) -> Contact {
 /// The smallest of [`GRASPNET_MUS`] at which the grasp, every contact's `mu` replaced by it,
 /// is force closure; `None` when none is (GraspNet's -1). Force closure only grows with `mu`
 /// (every pyramid and torsion bound grows), so this is the threshold GraspNet's descending
-/// scan finds.
+/// scan finds. `None` too for contacts or parameters that [`evaluate`](super::evaluate)
+/// would reject.
 pub fn graspnet_score(contacts: &[Contact], params: &QualityParams) -> Option<Real> {
+    // The contacts as given must be valid: replacing a bad mu must not hide it.
+    if wrench::check_params(params).is_err()
+        || contacts.iter().any(|c| wrench::check_contact(c).is_err())
+    {
+        return None;
+    }
     let mut scaled = contacts.to_vec();
     GRASPNET_MUS.into_iter().find(|&mu| {
         for (s, c) in scaled.iter_mut().zip(contacts) {
