@@ -1,12 +1,15 @@
 //! Prints graspd's epsilon and hull volume for the fixed grasp that
 //! `benches/quality_scipy.py` scores with scipy, so `benches/quality_scipy.sh` can set the two
 //! side by side: three point contacts on a 5 cm sphere, mu 0.5, 8 edges, torque scale 5 cm,
-//! moments about an off-centre centre of mass.
+//! moments about an off-centre centre of mass. Also times graspd on it the way the scipy
+//! script times scipy.
 //!
 //!     cargo run --release --example quality_fixed
 
 use graspd::force::{Contact, Vec3};
-use graspd::quality::{QualityParams, TANGENT_CONVENTION, evaluate};
+use graspd::quality::{QualityParams, TANGENT_CONVENTION, evaluate, force_closure};
+use std::hint::black_box;
+use std::time::Instant;
 
 fn main() {
     let radius = 0.05;
@@ -30,4 +33,26 @@ fn main() {
     let q = evaluate(&contacts, &params);
     println!("tangents: {TANGENT_CONVENTION}");
     println!("graspd epsilon {:.15e} volume {:.15e}", q.epsilon, q.volume);
+    // Timed as benches/quality_scipy.py times scipy: the best of 5 runs of 200 grasps.
+    for (label, volume) in [
+        ("evaluate (epsilon + volume)", true),
+        ("force_closure", false),
+    ] {
+        let mut best = f64::INFINITY;
+        for _ in 0..5 {
+            let t = Instant::now();
+            for _ in 0..200 {
+                if volume {
+                    black_box(evaluate(black_box(&contacts), &params));
+                } else {
+                    black_box(force_closure(black_box(&contacts), &params));
+                }
+            }
+            best = best.min(t.elapsed().as_secs_f64() / 200.0);
+        }
+        println!(
+            "graspd {label}: {:.3} ms per grasp (best of 5 runs of 200)",
+            best * 1e3
+        );
+    }
 }

@@ -72,9 +72,16 @@ pub fn hull_facts(points: &[Wrench], want_volume: bool) -> Result<HullFacts, &'s
         }
         scale = scale.max(p.iter().map(|v| v * v).sum::<Real>().sqrt());
     }
+    // Not capturing stderr: qhull-rs would open a temporary file per hull and panic if it
+    // cannot; `Pp` keeps precision warnings off stderr (errors still print there, rarely, as
+    // the rank is checked first).
     let builder = qhull::Qh::builder()
-        .capture_stderr(true)
-        .qhull_args(if want_volume { &["Qt"][..] } else { &[][..] })
+        .capture_stderr(false)
+        .qhull_args(if want_volume {
+            &["Pp", "Qt"][..]
+        } else {
+            &["Pp"][..]
+        })
         .map_err(|_| FAILED)?;
     let qh = builder.build(6, &mut coords).map_err(|_| FAILED)?;
     let mut min_distance = Real::INFINITY;

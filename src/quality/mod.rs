@@ -7,7 +7,8 @@
 //!
 //! INTERFACE CONTRACT (add to it, do not rename):
 //! - [`QualityParams`], [`Quality`], [`evaluate`], [`force_closure`], [`graspnet_score`],
-//!   [`RobustParams`], [`Robust`], [`robust`](fn@robust), [`TANGENT_CONVENTION`].
+//!   [`RobustParams`], [`Robust`], [`robust`](fn@robust), [`TANGENT_CONVENTION`],
+//!   [`SOFT_CONVENTION`], [`DEFAULT_CONE_EDGES`], [`GRASPNET_MUS`].
 
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
@@ -20,7 +21,7 @@ pub mod wrench;
 
 pub use graspnet::{GRASPNET_MUS, graspnet_score};
 pub use robust::{Robust, RobustParams, robust};
-pub use wrench::{TANGENT_CONVENTION, Wrench, contact_wrenches, tangents};
+pub use wrench::{SOFT_CONVENTION, TANGENT_CONVENTION, Wrench, contact_wrenches, tangents};
 
 use crate::force::{Contact, Real, Vec3};
 

@@ -16,6 +16,11 @@ orthogonal to n when longer than 1e-6, otherwise that of (0,1,0); t2 = n x t1; e
 (k = 0..m-1) is n + mu (cos(2 pi k/m) t1 + sin(2 pi k/m) t2), the force of unit normal component, \
 and its wrench is (f, (position - reference) x f / torque_scale).";
 
+/// How a soft contact's torsion enters the hull, in a sentence another program can follow.
+pub const SOFT_CONVENTION: &str = "a soft contact with torsional friction length gamma > 0 adds \
+the two wrenches of unit normal force and full torsion, (n, ((position - reference) x n +/- \
+gamma n) / torque_scale); gamma = 0 adds nothing (a point contact); mu = 0 gives the single edge n.";
+
 /// Relative length below which a projected direction is taken as zero (see
 /// [`TANGENT_CONVENTION`]).
 const TANGENT_EPS: Real = 1e-6;
