@@ -225,11 +225,6 @@ pub struct ConventionsOut {
     pub soft_contacts: String,
 }
 
-/// How a soft contact's torsion enters the hull (docs/quality.md).
-pub const SOFT_CONVENTION: &str = "a soft contact with torsional friction length gamma adds the \
-two wrenches (n, ±gamma n / torque_scale): unit normal force with its largest twist about the \
-inward normal n";
-
 impl QualityPlan {
     /// The conventions of this plan.
     pub fn conventions(&self) -> ConventionsOut {
@@ -240,7 +235,7 @@ impl QualityPlan {
             torque_scale_source: self.torque_scale_source,
             reference: [r.x, r.y, r.z],
             tangent_convention: quality::TANGENT_CONVENTION.to_owned(),
-            soft_contacts: SOFT_CONVENTION.to_owned(),
+            soft_contacts: quality::SOFT_CONVENTION.to_owned(),
         }
     }
 
