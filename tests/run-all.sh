@@ -12,13 +12,8 @@ target=${CARGO_TARGET_DIR:-$PWD/target}
 flags=()
 [ "$profile" = release ] && flags+=(--release)
 
-# qhull-sys (the quality measures' 6-D hulls) generates its bindings with bindgen at build
-# time, which needs libclang: Debian's libclang-dev.
-if ! dpkg -s libclang-dev >/dev/null 2>&1 && ! ls /usr/lib/llvm-*/lib/libclang.so >/dev/null 2>&1; then
-    echo "installing libclang-dev with apt-get" >&2
-    if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
-    $sudo apt-get update -qq >&2 && $sudo apt-get install -y -qq libclang-dev >&2
-fi
+# The build's system library (libclang for qhull-sys's bindings), installed when missing.
+source scripts/build-deps.sh
 
 echo "== cargo test ${flags[*]:-}"
 cargo test --locked "${flags[@]}"
