@@ -6,6 +6,7 @@ use super::evaluate::{json_bytes, stored_response};
 use super::extract::{declared_length, drain_refused, media_type, query_map, read_body};
 use super::models::{Deleted, ObjectList, UploadResponse};
 use super::state::AppState;
+use crate::object::Surface;
 use crate::wire::WireError;
 use axum::Json;
 use axum::extract::{FromRequest, Multipart, Path, Request, State};
@@ -67,17 +68,17 @@ pub fn check_part_path(path: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// `POST /v1/objects?format=stl|obj|ply|urdf&units=m|cm|mm|in&name=...`.
+/// `POST /v1/objects?format=stl|obj|ply|dae|gltf|glb|urdf&units=m|cm|mm|in&surface=auto|visual|collision&name=...`.
 pub async fn objects_create(
     State(state): State<AppState>,
     req: Request,
 ) -> Result<Response, ApiError> {
     let query = query_map(req.uri())?;
     for key in query.keys() {
-        if !matches!(key.as_str(), "format" | "units" | "name") {
+        if !matches!(key.as_str(), "format" | "units" | "name" | "surface") {
             return Err(bad_query(
                 key,
-                format!("unknown parameter {key:?}; accepted: format, units, name"),
+                format!("unknown parameter {key:?}; accepted: format, units, surface, name"),
             ));
         }
     }
@@ -104,6 +105,17 @@ pub async fn objects_create(
             )
         })?,
     };
+    let surface = match query.get("surface") {
+        None => Surface::Auto,
+        Some(v) => v.parse::<Surface>().map_err(|m| bad_query("surface", m))?,
+    };
+    if format != UploadFormat::Urdf && surface != Surface::Auto {
+        return Err(bad_query(
+            "surface",
+            "chooses between a URDF link's visual and collision geometry; a mesh file has \
+             one surface, so leave it out (or use format=urdf)",
+        ));
+    }
     let name = query.get("name").cloned();
     if let Some(n) = &name
         && (n.is_empty() || n.len() > MAX_NAME || n.chars().any(char::is_control))
@@ -115,14 +127,26 @@ pub async fn objects_create(
     }
     let limit = state.config.limits.upload_body_bytes;
     let backend = state.backend.clone();
+    let multipart = media_type(req.headers()).as_deref() == Some("multipart/form-data");
     let stored: Stored = if format == UploadFormat::Urdf {
-        let parts = read_bundle(&state, req).await?;
+        let parts = read_bundle(&state, req, ".urdf").await?;
         state
             .cpu
             .run(move || {
                 backend
                     .objects
-                    .put_urdf(parts, units, name.as_deref(), &backend.limits)
+                    .put_urdf(parts, units, surface, name.as_deref(), &backend.limits)
+            })
+            .await??
+    } else if format == UploadFormat::Gltf && multipart {
+        // A .gltf with its .bin buffers: a bundle, like a URDF's.
+        let parts = read_bundle(&state, req, ".gltf").await?;
+        state
+            .cpu
+            .run(move || {
+                backend
+                    .objects
+                    .put_mesh_bundle(parts, format, units, name.as_deref())
             })
             .await??
     } else {
@@ -130,6 +154,7 @@ pub async fn objects_create(
         if let Some(m) = &got
             && !MESH_MEDIA.contains(&m.as_str())
             && !m.starts_with("model/")
+            && !(format == UploadFormat::Gltf && m == "application/json")
         {
             return Err(ApiError::UnsupportedMediaType {
                 expected: "application/octet-stream (or model/*, text/plain) with the raw mesh file",
@@ -152,8 +177,13 @@ pub async fn objects_create(
     stored_response(stored.created, &body, &location)
 }
 
-/// Reads a `multipart/form-data` URDF bundle: each part named by its path.
-async fn read_bundle(state: &AppState, req: Request) -> Result<Vec<BundlePart>, ApiError> {
+/// Reads a `multipart/form-data` bundle (a URDF and its meshes, or a `.gltf` and its
+/// buffers): each part named by its path, exactly one ending in `main_ext`.
+async fn read_bundle(
+    state: &AppState,
+    req: Request,
+    main_ext: &str,
+) -> Result<Vec<BundlePart>, ApiError> {
     let got = media_type(req.headers());
     if got.as_deref() != Some("multipart/form-data") {
         return Err(ApiError::UnsupportedMediaType {
@@ -200,14 +230,14 @@ async fn read_bundle(state: &AppState, req: Request) -> Result<Vec<BundlePart>, 
             bytes: bytes.to_vec(),
         });
     }
-    let urdfs = parts
+    let mains = parts
         .iter()
-        .filter(|p| p.path.to_ascii_lowercase().ends_with(".urdf"))
+        .filter(|p| p.path.to_ascii_lowercase().ends_with(main_ext))
         .count();
-    if urdfs != 1 {
+    if mains != 1 {
         return Err(WireError::invalid(
             "/parts",
-            format!("a bundle needs exactly one part whose name ends in .urdf; found {urdfs}"),
+            format!("a bundle needs exactly one part whose name ends in {main_ext}; found {mains}"),
         )
         .into());
     }

@@ -5,7 +5,7 @@ use super::config::Limits;
 use super::error::ApiError;
 use super::models::{ObjectDetail, ObjectSummary, finite, finite3};
 use crate::object::store::{ObjectMeta, ObjectStore, Source, StoreError, Upload};
-use crate::object::{MeshFormat, PreparedObject, Units, builtin};
+use crate::object::{MeshFormat, PreparedObject, Surface, Units, builtin};
 use crate::wire::WireError;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -17,12 +17,15 @@ pub enum UploadFormat {
     Stl,
     Obj,
     Ply,
+    Dae,
+    Gltf,
+    Glb,
     Urdf,
 }
 
 impl UploadFormat {
     /// Every accepted `format` value.
-    pub const ACCEPTED: &'static str = "stl, obj, ply, urdf";
+    pub const ACCEPTED: &'static str = "stl, obj, ply, dae, gltf, glb, urdf";
 
     /// Parses a `format` query value.
     pub fn parse(s: &str) -> Option<Self> {
@@ -30,6 +33,9 @@ impl UploadFormat {
             "stl" => Some(Self::Stl),
             "obj" => Some(Self::Obj),
             "ply" => Some(Self::Ply),
+            "dae" => Some(Self::Dae),
+            "gltf" => Some(Self::Gltf),
+            "glb" => Some(Self::Glb),
             "urdf" => Some(Self::Urdf),
             _ => None,
         }
@@ -239,14 +245,7 @@ impl Objects {
         name: Option<&str>,
         _limits: &Limits,
     ) -> Result<Stored, ApiError> {
-        let format = match format {
-            UploadFormat::Stl => MeshFormat::Stl,
-            UploadFormat::Obj => MeshFormat::Obj,
-            UploadFormat::Ply => MeshFormat::Ply,
-            UploadFormat::Urdf => {
-                return Err(ApiError::Internal("a URDF is not a single mesh".to_owned()));
-            }
-        };
+        let format = mesh_format(format)?;
         self.put(Upload {
             name: name.unwrap_or("upload").to_owned(),
             source: Source::Mesh {
@@ -256,6 +255,34 @@ impl Objects {
             units: units.units(),
             mass: None,
             com: None,
+            surface: Surface::Auto,
+        })
+    }
+
+    /// Loads, validates and stores a mesh file with the files it refers to (a `.gltf`
+    /// and its buffers) uploaded as a bundle (CPU-heavy).
+    pub fn put_mesh_bundle(
+        &self,
+        parts: Vec<BundlePart>,
+        format: UploadFormat,
+        units: UploadUnits,
+        name: Option<&str>,
+    ) -> Result<Stored, ApiError> {
+        let ext = format!(".{}", mesh_format(format)?.as_str());
+        let main = parts
+            .iter()
+            .find(|p| p.path.to_ascii_lowercase().ends_with(&ext))
+            .map(|p| p.path.clone());
+        let default_name = main.clone().unwrap_or_else(|| "upload".to_owned());
+        let files: BTreeMap<String, Vec<u8>> =
+            parts.into_iter().map(|p| (p.path, p.bytes)).collect();
+        self.put(Upload {
+            name: name.map(str::to_owned).unwrap_or(default_name),
+            source: Source::MeshBundle { files, main },
+            units: units.units(),
+            mass: None,
+            com: None,
+            surface: Surface::Auto,
         })
     }
 
@@ -265,6 +292,7 @@ impl Objects {
         &self,
         parts: Vec<BundlePart>,
         units: UploadUnits,
+        surface: Surface,
         name: Option<&str>,
         _limits: &Limits,
     ) -> Result<Stored, ApiError> {
@@ -281,6 +309,7 @@ impl Objects {
             units: units.units(),
             mass: None,
             com: None,
+            surface,
         })
     }
 
@@ -299,6 +328,21 @@ impl Objects {
             }
         }
     }
+}
+
+/// The object module's format of a mesh upload format.
+fn mesh_format(format: UploadFormat) -> Result<MeshFormat, ApiError> {
+    Ok(match format {
+        UploadFormat::Stl => MeshFormat::Stl,
+        UploadFormat::Obj => MeshFormat::Obj,
+        UploadFormat::Ply => MeshFormat::Ply,
+        UploadFormat::Dae => MeshFormat::Dae,
+        UploadFormat::Gltf => MeshFormat::Gltf,
+        UploadFormat::Glb => MeshFormat::Glb,
+        UploadFormat::Urdf => {
+            return Err(ApiError::Internal("a URDF is not a single mesh".to_owned()));
+        }
+    })
 }
 
 /// The object module's limits from the service's.

@@ -7,7 +7,8 @@ use super::faces::Face;
 use super::mesh::RawMesh;
 use super::normals::Normals;
 use super::prepared::PreparedObject;
-use super::report::ValidationReport;
+use super::report::{Provenance, ValidationReport};
+use super::union;
 use super::sampler::AliasTable;
 use super::units::{self, Units};
 use crate::force::{Real, Vec3};
@@ -31,6 +32,21 @@ impl PreparedObject {
         mass: Option<Real>,
         com: Option<Vec3>,
     ) -> Result<Self, LoadError> {
+        Self::build_from(name, raw, units, warnings, mass, com, Provenance::default())
+    }
+
+    /// [`build`](Self::build), with where the surface came from for the report.
+    /// When closed pieces overlap, the surface is their union's boundary (see
+    /// `union.rs`) and the BVH is rebuilt on it.
+    pub fn build_from(
+        name: &str,
+        raw: RawMesh,
+        units: Units,
+        warnings: Vec<String>,
+        mass: Option<Real>,
+        com: Option<Vec3>,
+        provenance: Provenance,
+    ) -> Result<Self, LoadError> {
         let dverts: Vec<DVec3> = raw
             .vertices
             .iter()
@@ -39,9 +55,21 @@ impl PreparedObject {
         let bvh_triangles = raw.triangles.clone();
         let (tri, parts) = rayon::join(
             || TriMesh::new(dverts, bvh_triangles),
-            || Parts::new(raw, units, warnings),
+            || Parts::new(raw, units, warnings, provenance),
         );
         let parts = parts?;
+        // Faces went: the BVH on the input triangles no longer matches; build it on the union.
+        let tri = if parts.rebuilt {
+            let v = parts
+                .mesh
+                .vertices
+                .iter()
+                .map(|v| DVec3::new(v[0], v[1], v[2]))
+                .collect();
+            TriMesh::new(v, parts.mesh.triangles.clone())
+        } else {
+            tri
+        };
         let tri = tri.map_err(|e| {
             LoadError::new(
                 LoadErrorKind::AllDegenerate,
@@ -58,6 +86,7 @@ impl PreparedObject {
             sampler,
             radius,
             mesh_digest,
+            rebuilt: _,
         } = parts;
         let area = normals.area.iter().sum();
         let aabb = (Vec3::from(report.bbox_min), Vec3::from(report.bbox_max));
@@ -146,16 +175,53 @@ struct Parts {
     sampler: AliasTable,
     radius: Real,
     mesh_digest: [u8; 32],
+    /// The union dropped faces: `face_of_leaf` is `None` and the BVH must be rebuilt.
+    rebuilt: bool,
 }
 
 impl Parts {
-    fn new(raw: RawMesh, units: Units, mut warnings: Vec<String>) -> Result<Self, LoadError> {
-        let (mut mesh, mut stats, face_of_leaf) = raw.clean_geometry_mapped()?;
+    fn new(
+        raw: RawMesh,
+        units: Units,
+        mut warnings: Vec<String>,
+        provenance: Provenance,
+    ) -> Result<Self, LoadError> {
+        let (mut mesh, mut stats, mut face_of_leaf) = raw.clean_geometry_mapped()?;
         let extent = mesh.extent();
         units::check_extent(extent, units)?;
         warnings.extend(units::units_warning(extent, units));
-        mesh.orient(&mut stats);
-        let report = ValidationReport::build(&mesh, &stats, units, warnings);
+        let pieces = mesh.orient_labelled(&mut stats);
+        let (united, ustats) = union::boundary(mesh, &pieces);
+        let rebuilt = ustats.interior_faces_dropped > 0;
+        if rebuilt {
+            // Split faces brought duplicate vertices, dropped ones unused vertices: clean
+            // again for the topology, but report what the upload itself needed.
+            let (mut m2, mut s2) = united.clean_geometry()?;
+            m2.orient(&mut s2);
+            s2.duplicates_merged = stats.duplicates_merged;
+            s2.degenerate_removed = stats.degenerate_removed;
+            s2.unused_vertices_removed = stats.unused_vertices_removed;
+            s2.flipped = stats.flipped;
+            warnings.push(format!(
+                "{} closed pieces overlap: the surface is their union, and {} faces lying \
+                 inside another piece were dropped (or cut back to the part outside it)",
+                ustats.closed_components, ustats.interior_faces_dropped
+            ));
+            mesh = m2;
+            stats = s2;
+            face_of_leaf = None;
+        } else {
+            mesh = united;
+        }
+        let mut report = ValidationReport::build(&mesh, &stats, units, warnings);
+        report.closed_components = ustats.closed_components;
+        report.interior_faces_dropped = ustats.interior_faces_dropped;
+        if !provenance.surface.is_empty() {
+            report.surface = provenance.surface;
+        }
+        report.scene_meshes = provenance.scene_meshes;
+        report.links = provenance.links;
+        report.merged_links = provenance.merged_links;
         let vertices: Vec<Vec3> = mesh
             .vertices
             .iter()
@@ -186,6 +252,7 @@ impl Parts {
             sampler,
             radius,
             mesh_digest,
+            rebuilt,
         })
     }
 }

@@ -97,13 +97,33 @@ impl<'a> Bundle<'a> {
             .collect()
     }
 
-    /// Resolves a URDF mesh `filename` (relative to the URDF's directory
-    /// `base`, or `package://NAME/...`) to a path inside the bundle.
+    /// Resolves a URDF mesh `filename` to a path inside the bundle: relative to the
+    /// URDF's directory `base`; `package://NAME/...` (ROS) and `model://NAME/...`
+    /// (Gazebo) in the package's directory or at the bundle root; `file://` paths by
+    /// their longest trailing part that names a bundle file (an absolute path on the
+    /// author's machine cannot be read, but its package-relative tail can).
     pub fn resolve(&self, filename: &str, base: &str) -> Result<String, LoadError> {
-        let candidates = if let Some(rest) = filename.strip_prefix("package://") {
+        let scheme = ["package://", "model://"]
+            .iter()
+            .find_map(|s| filename.strip_prefix(s));
+        let candidates = if let Some(rest) = scheme {
             let (package, inner) = rest.split_once('/').unwrap_or((rest, ""));
             // The bundle may hold the package directory itself or just its contents.
             vec![normalize(&format!("{package}/{inner}"))?, normalize(inner)?]
+        } else if let Some(rest) = filename.strip_prefix("file://") {
+            let parts: Vec<&str> = rest
+                .split('/')
+                .filter(|p| !p.is_empty() && *p != ".")
+                .collect();
+            if parts.contains(&"..") {
+                return Err(normalize(filename).unwrap_err());
+            }
+            let mut c: Vec<String> = Vec::new();
+            if !rest.starts_with('/') && !base.is_empty() {
+                c.push(normalize(&format!("{base}/{rest}"))?);
+            }
+            c.extend((0..parts.len()).map(|i| parts[i..].join("/")));
+            c
         } else {
             let joined = if base.is_empty() {
                 filename.to_string()
@@ -120,15 +140,68 @@ impl<'a> Bundle<'a> {
             .find(|c| self.files.contains_key(*c))
             .cloned()
             .ok_or_else(|| {
+                let shown: Vec<&str> = candidates.iter().take(4).map(String::as_str).collect();
                 LoadError::new(
                     LoadErrorKind::MissingFile,
                     format!(
-                        "{filename:?} is not in the bundle (looked for {})",
-                        candidates.join(", ")
+                        "{filename:?} is not in the bundle (looked for {}{})",
+                        shown.join(", "),
+                        if candidates.len() > 4 { ", ..." } else { "" }
                     ),
                 )
                 .at(format!("mesh {filename:?}"))
             })
+    }
+
+    /// The bytes of `uri`, relative to the directory `dir` inside the bundle (a glTF
+    /// buffer beside its `.gltf`); never outside the bundle.
+    pub fn read_beside(&self, uri: &str, dir: &str) -> Result<Vec<u8>, LoadError> {
+        if uri.starts_with('/') || uri.contains("://") {
+            return Err(normalize(uri).unwrap_err());
+        }
+        let path = normalize(&if dir.is_empty() {
+            uri.to_string()
+        } else {
+            format!("{dir}/{uri}")
+        })?;
+        self.get(&path).map(<[u8]>::to_vec).ok_or_else(|| {
+            LoadError::new(
+                LoadErrorKind::MissingFile,
+                format!("{uri:?} is not in the bundle (looked for {path})"),
+            )
+            .at(format!("buffer {uri:?}"))
+        })
+    }
+
+    /// The file to load: `main` if given, else the only file ending in one of `exts`.
+    pub fn main_file(&self, main: Option<&str>, exts: &[&str]) -> Result<String, LoadError> {
+        if let Some(m) = main {
+            let p = normalize(m)?;
+            return match self.get(&p) {
+                Some(_) => Ok(p),
+                None => Err(LoadError::new(
+                    LoadErrorKind::MissingFile,
+                    format!("{p:?} is not in the bundle"),
+                )
+                .in_file(p)),
+            };
+        }
+        let found: Vec<&str> = exts.iter().flat_map(|e| self.with_extension(e)).collect();
+        match found.as_slice() {
+            [one] => Ok(one.to_string()),
+            [] => Err(LoadError::new(
+                LoadErrorKind::MissingFile,
+                format!("the bundle has no file ending in {}", exts.join(", ")),
+            )),
+            many => Err(LoadError::new(
+                LoadErrorKind::MissingFile,
+                format!(
+                    "the bundle has {} files to load ({}); say which one",
+                    many.len(),
+                    many.join(", ")
+                ),
+            )),
+        }
     }
 }
 

@@ -6,6 +6,7 @@ use super::error::LoadError;
 use super::formats::MeshFormat;
 use super::mesh::RawMesh;
 use super::prepared::PreparedObject;
+use super::report::Provenance;
 use super::units::Units;
 use crate::force::{Real, Vec3};
 
@@ -17,8 +18,61 @@ pub fn load_mesh(
     limits: &Limits,
     name: &str,
 ) -> Result<PreparedObject, LoadError> {
-    let (raw, warnings) = format.parse(bytes, limits)?;
-    prepare(scale(raw, units), units, warnings, name, None, None)
+    let scene = format.parse_with(bytes, limits, &|uri| {
+        Err(LoadError::new(
+            super::error::LoadErrorKind::MissingFile,
+            format!(
+                "the .gltf refers to the buffer file {uri:?}; upload a .glb, a .gltf with \
+                 embedded (data:) buffers, or the .gltf with its buffer files as a bundle"
+            ),
+        ))
+    })?;
+    load_scene(scene, format, units, name)
+}
+
+/// Loads a mesh file inside a bundle of files (a `.gltf` and its buffers): `main`
+/// (else the bundle's only file of a mesh format) is loaded, buffers are read beside it.
+pub fn load_mesh_bundle(
+    files: &std::collections::BTreeMap<String, Vec<u8>>,
+    main: Option<&str>,
+    units: Units,
+    limits: &Limits,
+    name: &str,
+) -> Result<PreparedObject, LoadError> {
+    let bundle = super::bundle::Bundle::new(files, limits)?;
+    let path = bundle.main_file(main, &[".gltf", ".glb", ".dae", ".stl", ".obj", ".ply"])?;
+    let format = MeshFormat::from_path(&path)?;
+    let dir = super::bundle::parent(&path).to_string();
+    let bytes = bundle.get(&path).unwrap_or_default();
+    let scene = format
+        .parse_with(bytes, limits, &|uri| bundle.read_beside(uri, &dir))
+        .map_err(|e| e.in_file(path.clone()))?;
+    load_scene(scene, format, units, name).map_err(|e| e.in_file(path.clone()))
+}
+
+fn load_scene(
+    scene: super::formats::Scene,
+    format: MeshFormat,
+    units: Units,
+    name: &str,
+) -> Result<PreparedObject, LoadError> {
+    let mut warnings = scene.warnings;
+    let raw = if format.has_units() {
+        if units != Units::M {
+            warnings.push(format!(
+                "{format} files carry their own length unit (converted to metres); units={units} was not applied"
+            ));
+        }
+        scene.mesh
+    } else {
+        scale(scene.mesh, units)
+    };
+    let provenance = Provenance {
+        surface: "mesh".into(),
+        scene_meshes: scene.components,
+        ..Provenance::default()
+    };
+    prepare_from(raw, units, warnings, name, None, None, provenance)
 }
 
 /// Loads a mesh given as arrays (coordinates in `units`), e.g. from a generator:
@@ -59,6 +113,19 @@ pub fn prepare(
     mass: Option<Real>,
     com: Option<Vec3>,
 ) -> Result<PreparedObject, LoadError> {
+    prepare_from(raw, units, warnings, name, mass, com, Provenance::default())
+}
+
+/// [`prepare`], recording where the surface came from in the report.
+pub fn prepare_from(
+    raw: RawMesh,
+    units: Units,
+    warnings: Vec<String>,
+    name: &str,
+    mass: Option<Real>,
+    com: Option<Vec3>,
+    provenance: Provenance,
+) -> Result<PreparedObject, LoadError> {
     raw.check()?;
-    PreparedObject::build(name, raw, units, warnings, mass, com)
+    PreparedObject::build_from(name, raw, units, warnings, mass, com, provenance)
 }

@@ -9,6 +9,7 @@
 //! - `builtin::get(name_without_prefix) -> Option<Arc<PreparedObject>>`, `builtin::NAMES`,
 //!   `builtin::icosphere`, `builtin::uv_sphere`.
 //! - [`load_mesh`], [`load_urdf_bundle`], [`load_triangles`], [`MeshFormat`], [`Units`], [`Limits`], [`LoadError`].
+//! - [`load_mesh_bundle`], [`load_urdf_bundle_with`] ([`UrdfOptions`], [`Surface`]).
 //! - `store::ObjectStore` (open, put, get, list, delete).
 
 #![warn(missing_docs)]
@@ -32,17 +33,22 @@ pub mod report;
 mod sampler;
 mod shapes;
 pub mod store;
+pub mod surface;
+pub mod union;
 pub mod units;
 pub mod urdf;
+mod urdf_mass;
+mod urdf_xml;
 
 pub use error::{LoadError, LoadErrorKind};
 pub use formats::MeshFormat;
 pub use halfspace::HalfSpace;
-pub use load::{load_mesh, load_triangles};
+pub use load::{load_mesh, load_mesh_bundle, load_triangles};
 pub use prepared::{PreparedObject, SurfacePoint};
-pub use report::ValidationReport;
+pub use report::{LinkReport, ValidationReport};
+pub use surface::Surface;
 pub use units::Units;
-pub use urdf::load_urdf_bundle;
+pub use urdf::{UrdfOptions, load_urdf_bundle, load_urdf_bundle_with};
 
 /// Size limits on uploads, enforced before and while parsing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -3,6 +3,7 @@
 //! closed piece turned outward, or inward when it is a cavity inside another.
 
 use super::mesh::{CleanStats, RawMesh, cross, dot, sub};
+use super::union::Pieces;
 
 const NONE: u32 = u32::MAX;
 
@@ -11,6 +12,13 @@ impl RawMesh {
     /// classifies edges, orients each edge-connected piece consistently, then
     /// turns every closed piece outward (inward for cavities inside another piece).
     pub fn orient(&mut self, stats: &mut CleanStats) {
+        self.orient_labelled(stats);
+    }
+
+    /// [`orient`](Self::orient), also giving the edge-connected pieces: the piece of
+    /// each face and, per piece, whether it is a closed solid (closed, and outward after
+    /// orienting, so not a cavity).
+    pub fn orient_labelled(&mut self, stats: &mut CleanStats) -> Pieces {
         let n = self.triangles.len();
         let tris = &self.triangles;
         // Half-edges bucketed by their smaller vertex (a counting sort: vertex ids are
@@ -136,6 +144,14 @@ impl RawMesh {
         stats.watertight = stats.boundary_edges == 0
             && stats.non_manifold_edges == 0
             && stats.orientation_conflicts == 0;
+        let solid = (0..comp_open.len())
+            .map(|c| !comp_open[c] && (vol6[c] > 0.0) != turn[c])
+            .collect();
+        Pieces {
+            of_face: comp,
+            solid,
+            closed: comp_open.iter().map(|o| !o).collect(),
+        }
     }
 
     /// For each closed piece, how many other closed pieces contain it (ray parity).

@@ -3,7 +3,12 @@
 //! the header's file order). Written to a temp file, synced, then renamed.
 
 use super::store::StoreError;
+use super::surface::Surface;
 use super::units::Units;
+
+fn legacy_surface() -> Surface {
+    Surface::Collision
+}
 use sha2::{Digest, Sha256};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -30,7 +35,7 @@ pub struct ObjectMeta {
     pub id: String,
     /// Upload name.
     pub name: String,
-    /// "stl", "obj", "ply" or "urdf".
+    /// "stl", "obj", "ply", "dae", "gltf", "glb" or "urdf".
     pub format: String,
     /// Declared units of the upload.
     pub units: Units,
@@ -38,8 +43,12 @@ pub struct ObjectMeta {
     pub mass: Option<f64>,
     /// Centre of mass given with the upload (m).
     pub com: Option<[f64; 3]>,
-    /// The URDF to load in a bundle, when named.
+    /// The file to load in a bundle (the URDF, or a `.gltf` beside its buffers), when named.
     pub urdf_path: Option<String>,
+    /// The `surface` asked for (URDF bundles). Records written before it existed
+    /// loaded each link's collision geometry, so that is the default.
+    #[serde(default = "legacy_surface")]
+    pub surface: Surface,
     /// Triangles after cleaning.
     pub triangle_count: usize,
     /// The stored files, in payload order.

@@ -44,6 +44,48 @@ pub struct ValidationReport {
     pub units: Units,
     /// Things the user should know; the object is still usable.
     pub warnings: Vec<String>,
+    /// Pieces that are closed solids; overlapping ones make up the surface as a union.
+    pub closed_components: usize,
+    /// Faces dropped (wholly or in part) because they lie inside another closed piece.
+    pub interior_faces_dropped: usize,
+    /// The `surface` asked for (`auto`, `visual`, `collision`), or `mesh` for a mesh file.
+    pub surface: String,
+    /// Names of the scene meshes read (COLLADA geometries, glTF primitives), by file.
+    pub scene_meshes: Vec<String>,
+    /// What each URDF link contributed (empty for a mesh file).
+    pub links: Vec<LinkReport>,
+    /// The links merged into one rigid body through fixed joints (empty for one link).
+    pub merged_links: Vec<String>,
+}
+
+/// What one URDF link contributed to the object's surface.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct LinkReport {
+    /// The link's name.
+    pub name: String,
+    /// `collision`, `visual`, or `none` (no usable geometry).
+    pub geometry: String,
+    /// Why that geometry was taken.
+    pub reason: String,
+    /// Edge-connected pieces of the geometry taken.
+    pub components: usize,
+    /// Of them, closed solids.
+    pub closed_components: usize,
+    /// Mesh files the geometry taken refers to.
+    pub files: Vec<String>,
+}
+
+/// Where the surface came from, set by the loader (a URDF or a scene file).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Provenance {
+    /// See [`ValidationReport::surface`].
+    pub surface: String,
+    /// See [`ValidationReport::scene_meshes`].
+    pub scene_meshes: Vec<String>,
+    /// See [`ValidationReport::links`].
+    pub links: Vec<LinkReport>,
+    /// See [`ValidationReport::merged_links`].
+    pub merged_links: Vec<String>,
 }
 
 impl ValidationReport {
@@ -139,6 +181,12 @@ impl ValidationReport {
             flipped: stats.flipped,
             units,
             warnings,
+            closed_components: 0,
+            interior_faces_dropped: 0,
+            surface: "mesh".into(),
+            scene_meshes: Vec::new(),
+            links: Vec::new(),
+            merged_links: Vec::new(),
         }
     }
 }

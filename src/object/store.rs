@@ -16,7 +16,9 @@ use super::prepared::PreparedObject;
 use super::record::{self, EXT, is_id, remove_if_present, sha256, split};
 pub use super::record::{ObjectMeta, StoredFile};
 use super::units::Units;
-use super::{Limits, builtin, load_mesh, load_urdf_bundle};
+use super::surface::Surface;
+use super::urdf::{UrdfOptions, load_urdf_bundle_with};
+use super::{Limits, builtin, load_mesh, load_mesh_bundle};
 use crate::force::Vec3;
 use lru::LruCache;
 use std::collections::BTreeMap;
@@ -33,6 +35,13 @@ pub enum Source {
         format: MeshFormat,
         /// Its bytes.
         bytes: Vec<u8>,
+    },
+    /// A mesh file with the files it refers to (a `.gltf` and its buffers).
+    MeshBundle {
+        /// Path -> bytes.
+        files: BTreeMap<String, Vec<u8>>,
+        /// The file to load (else the only mesh file).
+        main: Option<String>,
     },
     /// A URDF with its mesh files (path -> bytes).
     Urdf {
@@ -56,6 +65,8 @@ pub struct Upload {
     pub mass: Option<f64>,
     /// m; overrides a URDF's and the mesh centroid.
     pub com: Option<Vec3>,
+    /// Which geometry of each URDF link is the contact surface (ignored for meshes).
+    pub surface: Surface,
 }
 
 /// A store failure, naming the object or file.
@@ -188,7 +199,7 @@ impl ObjectStore {
                 mesh_name = format!("upload.{format}");
                 vec![(mesh_name.as_str(), bytes.as_slice())]
             }
-            Source::Urdf { files, .. } => files
+            Source::Urdf { files, .. } | Source::MeshBundle { files, .. } => files
                 .iter()
                 .map(|(k, v)| (k.as_str(), v.as_slice()))
                 .collect(),
@@ -202,6 +213,12 @@ impl ObjectStore {
             name: upload.name.clone(),
             format: match &upload.source {
                 Source::Mesh { format, .. } => format.as_str().to_string(),
+                Source::MeshBundle { files, main } => main
+                    .as_deref()
+                    .or_else(|| files.keys().find(|k| MeshFormat::from_path(k).is_ok()).map(String::as_str))
+                    .and_then(|m| MeshFormat::from_path(m).ok())
+                    .map_or("gltf", MeshFormat::as_str)
+                    .to_string(),
                 Source::Urdf { .. } => "urdf".to_string(),
             },
             units: upload.units,
@@ -209,8 +226,10 @@ impl ObjectStore {
             com: upload.com.map(|c| [c.x, c.y, c.z]),
             urdf_path: match &upload.source {
                 Source::Urdf { urdf_path, .. } => urdf_path.clone(),
+                Source::MeshBundle { main, .. } => main.clone(),
                 Source::Mesh { .. } => None,
             },
+            surface: upload.surface,
             triangle_count: obj.triangle_count(),
             files: files
                 .iter()
@@ -369,6 +388,11 @@ impl ObjectStore {
                 files: files.into_iter().collect(),
                 urdf_path: meta.urdf_path.clone(),
             }
+        } else if files.len() > 1 || meta.urdf_path.is_some() {
+            Source::MeshBundle {
+                files: files.into_iter().collect(),
+                main: meta.urdf_path.clone(),
+            }
         } else {
             let format = meta.format.parse::<MeshFormat>()?;
             Source::Mesh {
@@ -382,6 +406,7 @@ impl ObjectStore {
             units: meta.units,
             mass: meta.mass,
             com: meta.com.map(Vec3::from),
+            surface: meta.surface,
         };
         let corrupt = |reason: String| StoreError::Corrupted {
             id: meta.id.clone(),
@@ -407,12 +432,18 @@ fn prepare(upload: &Upload, limits: &Limits) -> Result<PreparedObject, LoadError
         Source::Mesh { format, bytes } => {
             load_mesh(bytes, *format, upload.units, limits, &upload.name)
         }
-        Source::Urdf { files, urdf_path } => load_urdf_bundle(
+        Source::MeshBundle { files, main } => {
+            load_mesh_bundle(files, main.as_deref(), upload.units, limits, &upload.name)
+        }
+        Source::Urdf { files, urdf_path } => load_urdf_bundle_with(
             files,
             urdf_path.as_deref(),
-            upload.units,
-            limits,
-            &upload.name,
+            &UrdfOptions {
+                units: upload.units,
+                limits,
+                name: &upload.name,
+                surface: upload.surface,
+            },
         ),
     }
 }

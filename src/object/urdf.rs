@@ -1,11 +1,13 @@
-//! URDF bundles through `urdf-rs`: links joined by fixed joints become one
-//! rigid body in the root link's frame. Each link contributes its collision
-//! geometry (else its visual geometry) with origin and scale; mesh files are
-//! found only inside the bundle; box, cylinder, sphere and capsule primitives
-//! are meshed. `<inertial>` gives mass and centre of mass.
+//! URDF bundles through `urdf-rs` (after a lenient pre-read, `urdf_xml.rs`):
+//! links joined by fixed joints become one rigid body in the root link's
+//! frame. Each link contributes the geometry `surface` picks (`surface.rs`)
+//! with origin and scale; mesh files (STL, OBJ, PLY, COLLADA, glTF) are found
+//! only inside the bundle; box, cylinder, sphere and capsule primitives are
+//! meshed. `<inertial>` gives mass and centre of mass (`urdf_mass.rs`).
 //!
 //! Units: a URDF is in metres by definition; `units` applies to the
-//! coordinates inside the referenced mesh files (before the URDF `scale`).
+//! coordinates inside referenced STL, OBJ and PLY files (before the URDF
+//! `scale`); COLLADA and glTF files carry their own units.
 
 use super::Limits;
 use super::bundle::{self, Bundle};
@@ -14,16 +16,33 @@ use super::formats::{MeshFormat, check_triangle_limit};
 use super::load;
 use super::mesh::RawMesh;
 use super::prepared::PreparedObject;
+use super::report::{LinkReport, Provenance};
 use super::shapes;
+use super::surface::{self, Surface};
+use super::union;
 use super::units::Units;
-use crate::force::Vec3;
-use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion};
+use super::{urdf_mass, urdf_xml};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
 use std::collections::{BTreeMap, VecDeque};
 
 /// Segments around primitives meshed on load.
 const SEGMENTS: usize = 48;
 
-/// Loads the URDF at `urdf_path` in `files` (or the bundle's only `.urdf`).
+/// How to load a URDF bundle.
+#[derive(Clone, Copy, Debug)]
+pub struct UrdfOptions<'a> {
+    /// Units of the coordinates in STL, OBJ and PLY mesh files (COLLADA and glTF carry theirs).
+    pub units: Units,
+    /// Size limits.
+    pub limits: &'a Limits,
+    /// The object's name.
+    pub name: &'a str,
+    /// Which geometry of each link is the contact surface.
+    pub surface: Surface,
+}
+
+/// Loads the URDF at `urdf_path` in `files` (or the bundle's only `.urdf`), taking
+/// each link's collision geometry (else its visual geometry).
 pub fn load_urdf_bundle(
     files: &BTreeMap<String, Vec<u8>>,
     urdf_path: Option<&str>,
@@ -31,6 +50,22 @@ pub fn load_urdf_bundle(
     limits: &Limits,
     name: &str,
 ) -> Result<PreparedObject, LoadError> {
+    let opts = UrdfOptions {
+        units,
+        limits,
+        name,
+        surface: Surface::Collision,
+    };
+    load_urdf_bundle_with(files, urdf_path, &opts)
+}
+
+/// Loads the URDF at `urdf_path` in `files` (or the bundle's only `.urdf`) with `opts`.
+pub fn load_urdf_bundle_with(
+    files: &BTreeMap<String, Vec<u8>>,
+    urdf_path: Option<&str>,
+    opts: &UrdfOptions<'_>,
+) -> Result<PreparedObject, LoadError> {
+    let limits = opts.limits;
     let bundle = Bundle::new(files, limits)?;
     let path = match urdf_path {
         Some(p) => bundle::normalize(p)?,
@@ -61,16 +96,14 @@ pub fn load_urdf_bundle(
         )
         .in_file(path.clone())
     })?;
-    load_robot(&bundle, &path, bytes, units, limits, name).map_err(|e| e.in_file(path.clone()))
+    load_robot(&bundle, &path, bytes, opts).map_err(|e| e.in_file(path.clone()))
 }
 
 fn load_robot(
     bundle: &Bundle,
     path: &str,
     bytes: &[u8],
-    units: Units,
-    limits: &Limits,
-    name: &str,
+    opts: &UrdfOptions<'_>,
 ) -> Result<PreparedObject, LoadError> {
     if bytes.is_empty() {
         return Err(LoadError::new(
@@ -84,7 +117,8 @@ fn load_robot(
             format!("not UTF-8 text (byte {})", e.valid_up_to()),
         )
     })?;
-    let robot = urdf_rs::read_from_string(text)
+    let (clean, mut warnings) = urdf_xml::sanitize(text)?;
+    let robot = urdf_rs::read_from_string(&clean)
         .map_err(|e| LoadError::new(LoadErrorKind::Xml, format!("URDF parser: {e}")))?;
     if robot.links.is_empty() {
         return Err(LoadError::new(
@@ -93,58 +127,196 @@ fn load_robot(
         ));
     }
     let poses = link_poses(&robot)?;
-    let mut warnings = Vec::new();
-    let (mass, com) = mass_properties(&robot, &poses, text.contains("<mass"))?;
+    let (mass, com, mass_warnings) =
+        urdf_mass::mass_properties(&robot, &poses, clean.contains("<mass"))?;
+    warnings.extend(mass_warnings);
 
-    let base = bundle::parent(path);
+    let ctx = Ctx {
+        bundle,
+        base: bundle::parent(path),
+        units: opts.units,
+        limits: opts.limits,
+    };
     let mut all = RawMesh::default();
+    let mut provenance = Provenance {
+        surface: opts.surface.as_str().to_string(),
+        ..Provenance::default()
+    };
     for (link, pose) in robot.links.iter().zip(&poses) {
-        let geoms: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry, &str, usize)> =
-            if !link.collision.is_empty() {
-                link.collision
-                    .iter()
-                    .enumerate()
-                    .map(|(i, c)| (&c.origin, &c.geometry, "collision", i))
-                    .collect()
-            } else {
-                if !link.visual.is_empty() {
-                    warnings.push(format!(
-                        "link {:?} has no collision geometry; its visual geometry was used",
-                        link.name
-                    ));
-                }
-                link.visual
-                    .iter()
-                    .enumerate()
-                    .map(|(i, v)| (&v.origin, &v.geometry, "visual", i))
-                    .collect()
-            };
-        for (origin, geometry, what, i) in geoms {
-            let at = format!("link {:?} {what} {}", link.name, i + 1);
-            let mut part = geometry_mesh(bundle, base, geometry, units, limits, &mut warnings)
-                .map_err(|e| {
-                    let inner = e.location.clone();
-                    e.at(match inner {
-                        Some(l) => format!("{at}, {l}"),
-                        None => at.clone(),
-                    })
-                })?;
-            let iso = pose * isometry(origin).map_err(|e| e.at(at.clone()))?;
-            for v in &mut part.vertices {
-                let p = iso * Point3::new(v[0], v[1], v[2]);
-                *v = [p.x, p.y, p.z];
-            }
-            all.append(&part);
-            check_triangle_limit(all.triangles.len(), limits)?;
+        let (mut part, report) = link_surface(&ctx, link, opts.surface, &mut warnings, &mut provenance)?;
+        for v in &mut part.vertices {
+            let p = pose * Point3::new(v[0], v[1], v[2]);
+            *v = [p.x, p.y, p.z];
         }
+        all.append(&part);
+        check_triangle_limit(all.triangles.len(), opts.limits)?;
+        provenance.links.push(report);
     }
     if all.triangles.is_empty() {
         return Err(LoadError::new(
             LoadErrorKind::NoGeometry,
-            "no link has collision or visual geometry",
+            "no link has a usable collision or visual geometry",
         ));
     }
-    load::prepare(all, units, warnings, name, mass, com)
+    if robot.links.len() > 1 {
+        provenance.merged_links = robot.links.iter().map(|l| l.name.clone()).collect();
+        warnings.push(format!(
+            "{} links were merged into one rigid body through fixed joints: {}",
+            robot.links.len(),
+            provenance.merged_links.join(", ")
+        ));
+    }
+    load::prepare_from(all, opts.units, warnings, opts.name, mass, com, provenance)
+}
+
+/// What every geometry of a URDF needs to be meshed.
+struct Ctx<'a, 'b> {
+    bundle: &'a Bundle<'b>,
+    base: &'a str,
+    units: Units,
+    limits: &'a Limits,
+}
+
+/// One link's geometries of one kind (`collision` or `visual`) as a mesh in the link
+/// frame, with the files they use.
+fn link_geometry(
+    ctx: &Ctx<'_, '_>,
+    link: &urdf_rs::Link,
+    what: &str,
+    warnings: &mut Vec<String>,
+    provenance: &mut Provenance,
+) -> Result<(RawMesh, Vec<String>), LoadError> {
+    let geoms: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if what == "collision" {
+        link.collision.iter().map(|c| (&c.origin, &c.geometry)).collect()
+    } else {
+        link.visual.iter().map(|v| (&v.origin, &v.geometry)).collect()
+    };
+    let mut out = RawMesh::default();
+    let mut files = Vec::new();
+    for (i, (origin, geometry)) in geoms.into_iter().enumerate() {
+        let at = format!("link {:?} {what} {}", link.name, i + 1);
+        let (mut part, file) = geometry_mesh(ctx, geometry, warnings, provenance).map_err(|e| {
+            let inner = e.location.clone();
+            e.at(match inner {
+                Some(l) => format!("{at}, {l}"),
+                None => at.clone(),
+            })
+        })?;
+        files.extend(file);
+        let iso = isometry(origin).map_err(|e| e.at(at.clone()))?;
+        for v in &mut part.vertices {
+            let p = iso * Point3::new(v[0], v[1], v[2]);
+            *v = [p.x, p.y, p.z];
+        }
+        out.append(&part);
+        check_triangle_limit(out.triangles.len(), ctx.limits)?;
+    }
+    Ok((out, files))
+}
+
+/// The geometry a link contributes under `surface`, in the link frame, and its report.
+fn link_surface(
+    ctx: &Ctx<'_, '_>,
+    link: &urdf_rs::Link,
+    surface: Surface,
+    warnings: &mut Vec<String>,
+    provenance: &mut Provenance,
+) -> Result<(RawMesh, LinkReport), LoadError> {
+    let has = |what: &str| {
+        if what == "collision" {
+            !link.collision.is_empty()
+        } else {
+            !link.visual.is_empty()
+        }
+    };
+    let mut report = LinkReport {
+        name: link.name.clone(),
+        geometry: "none".into(),
+        ..LinkReport::default()
+    };
+    let (first, other) = match surface {
+        Surface::Visual => ("visual", "collision"),
+        _ => ("collision", "visual"),
+    };
+    let (mesh, files, geometry, reason) = if !has(first) && !has(other) {
+        report.reason = "the link has no usable geometry".into();
+        return Ok((RawMesh::default(), report));
+    } else if !has(first) {
+        let (m, f) = link_geometry(ctx, link, other, warnings, provenance)?;
+        warnings.push(format!(
+            "link {:?} has no {first} geometry; its {other} geometry was used",
+            link.name
+        ));
+        (m, f, other, format!("the link has no {first} geometry"))
+    } else if surface != Surface::Auto || !has(other) {
+        let (m, f) = link_geometry(ctx, link, first, warnings, provenance)?;
+        let why = if surface == Surface::Auto {
+            "the link has no visual geometry to compare with".to_string()
+        } else {
+            format!("surface={surface} was asked for")
+        };
+        (m, f, first, why)
+    } else {
+        // auto with both: the collision geometry unless it is a stand-in for the visual.
+        let mut scratch = Provenance::default();
+        let collision = link_geometry(ctx, link, "collision", warnings, &mut scratch);
+        let visual = link_geometry(ctx, link, "visual", warnings, &mut scratch);
+        match (collision, visual) {
+            (Ok((c, cf)), Ok((v, vf))) => match surface::visual_reason(&c, &v) {
+                Some(why) => {
+                    provenance.scene_meshes.extend(scene_of(&scratch, &vf));
+                    (v, vf, "visual", why)
+                }
+                None => {
+                    provenance.scene_meshes.extend(scene_of(&scratch, &cf));
+                    (
+                        c,
+                        cf,
+                        "collision",
+                        "the collision geometry is not a decomposition or a coarse hull of the visual mesh"
+                            .to_string(),
+                    )
+                }
+            },
+            (Ok((c, cf)), Err(e)) => {
+                warnings.push(format!(
+                    "link {:?}: the visual geometry could not be used ({e}); the collision geometry was",
+                    link.name
+                ));
+                provenance.scene_meshes.extend(scene_of(&scratch, &cf));
+                (c, cf, "collision", "the visual geometry could not be used".into())
+            }
+            (Err(e), Ok((v, vf))) => {
+                warnings.push(format!(
+                    "link {:?}: the collision geometry could not be used ({e}); the visual geometry was",
+                    link.name
+                ));
+                provenance.scene_meshes.extend(scene_of(&scratch, &vf));
+                (v, vf, "visual", "the collision geometry could not be used".into())
+            }
+            (Err(e), Err(_)) => return Err(e),
+        }
+    };
+    if !mesh.triangles.is_empty()
+        && let Ok(stats) = union::analyse(mesh.clone())
+    {
+        report.components = stats.components;
+        report.closed_components = stats.closed_components;
+    }
+    report.geometry = geometry.into();
+    report.reason = reason;
+    report.files = files;
+    Ok((mesh, report))
+}
+
+/// The scene mesh names recorded for `files` (kept for the geometry finally taken).
+fn scene_of(scratch: &Provenance, files: &[String]) -> Vec<String> {
+    scratch
+        .scene_meshes
+        .iter()
+        .filter(|m| files.iter().any(|f| m.starts_with(&format!("{f}: "))))
+        .cloned()
+        .collect()
 }
 
 /// The pose of every link in the root link's frame; refuses moving joints and loose links.
@@ -244,94 +416,13 @@ fn isometry(p: &urdf_rs::Pose) -> Result<Isometry3<f64>, LoadError> {
     ))
 }
 
-/// Total mass and centre of mass (root frame) over links with inertial data.
-fn mass_properties(
-    robot: &urdf_rs::Robot,
-    poses: &[Isometry3<f64>],
-    mass_given: bool,
-) -> Result<(Option<f64>, Option<Vec3>), LoadError> {
-    let (mut total, mut moment) = (0.0, Vec3::zeros());
-    let mut first_zero = None;
-    for (link, pose) in robot.links.iter().zip(poses) {
-        let at = format!("link {:?} <inertial>", link.name);
-        let m = link.inertial.mass.value;
-        let i = &link.inertial.inertia;
-        let inertia = Matrix3::new(
-            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
-        );
-        if !m.is_finite() || m < 0.0 {
-            return Err(LoadError::new(
-                LoadErrorKind::BadMass,
-                format!("mass {m} kg is not a positive finite number"),
-            )
-            .at(at));
-        }
-        if m == 0.0 {
-            // urdf-rs gives 0 for a link without <inertial>: a massless (dummy) link.
-            if inertia.iter().any(|x| *x != 0.0) {
-                return Err(LoadError::new(
-                    LoadErrorKind::BadMass,
-                    "mass is 0 kg but the inertia is not",
-                )
-                .at(at));
-            }
-            first_zero.get_or_insert(at);
-            continue;
-        }
-        if !inertia.iter().all(|x| x.is_finite()) || inertia.cholesky().is_none() {
-            let eig = if inertia.iter().all(|x| x.is_finite()) {
-                let mut e: Vec<f64> = inertia.symmetric_eigenvalues().iter().copied().collect();
-                e.sort_by(f64::total_cmp);
-                format!(
-                    "; principal moments {:.3e}, {:.3e}, {:.3e}",
-                    e[0], e[1], e[2]
-                )
-            } else {
-                String::new()
-            };
-            return Err(LoadError::new(
-                LoadErrorKind::BadInertia,
-                format!(
-                    "inertia (ixx {}, iyy {}, izz {}, ixy {}, ixz {}, iyz {}) is not positive definite{eig}",
-                    i.ixx, i.iyy, i.izz, i.ixy, i.ixz, i.iyz
-                ),
-            )
-            .at(at));
-        }
-        let o = link.inertial.origin.xyz.0;
-        if !o.iter().all(|x| x.is_finite()) {
-            return Err(LoadError::new(
-                LoadErrorKind::BadCom,
-                format!("inertial origin {o:?} is not finite"),
-            )
-            .at(at));
-        }
-        let c = pose * Point3::new(o[0], o[1], o[2]);
-        total += m;
-        moment += c.coords * m;
-    }
-    if total > 0.0 {
-        Ok((Some(total), Some(moment / total)))
-    } else if mass_given {
-        Err(LoadError::new(
-            LoadErrorKind::BadMass,
-            "the URDF gives a mass, but it is 0 kg",
-        )
-        .at(first_zero.unwrap_or_else(|| "<inertial>".into())))
-    } else {
-        Ok((None, None))
-    }
-}
-
-/// One `<geometry>` as a mesh in the link frame (metres).
+/// One `<geometry>` as a mesh in its own frame (metres), and the file it reads.
 fn geometry_mesh(
-    bundle: &Bundle,
-    base: &str,
+    ctx: &Ctx<'_, '_>,
     g: &urdf_rs::Geometry,
-    units: Units,
-    limits: &Limits,
     warnings: &mut Vec<String>,
-) -> Result<RawMesh, LoadError> {
+    provenance: &mut Provenance,
+) -> Result<(RawMesh, Option<String>), LoadError> {
     let positive = |what: &str, xs: &[f64]| {
         if xs.iter().all(|x| x.is_finite() && *x > 0.0) {
             Ok(())
@@ -345,23 +436,23 @@ fn geometry_mesh(
     match g {
         urdf_rs::Geometry::Box { size } => {
             positive("box size", &size.0)?;
-            Ok(shapes::cuboid(size.0))
+            Ok((shapes::cuboid(size.0), None))
         }
         urdf_rs::Geometry::Cylinder { radius, length } => {
             positive("cylinder radius and length", &[*radius, *length])?;
-            Ok(shapes::cylinder(*radius, *length, SEGMENTS))
+            Ok((shapes::cylinder(*radius, *length, SEGMENTS), None))
         }
         urdf_rs::Geometry::Capsule { radius, length } => {
             positive("capsule radius and length", &[*radius, *length])?;
-            Ok(shapes::capsule(*radius, *length, SEGMENTS))
+            Ok((shapes::capsule(*radius, *length, SEGMENTS), None))
         }
         urdf_rs::Geometry::Sphere { radius } => {
             positive("sphere radius", &[*radius])?;
-            Ok(shapes::octasphere(*radius, 12))
+            Ok((shapes::octasphere(*radius, 12), None))
         }
         urdf_rs::Geometry::Mesh { filename, scale } => {
-            let path = bundle.resolve(filename, base)?;
-            let bytes = bundle.get(&path).unwrap_or_default();
+            let path = ctx.bundle.resolve(filename, ctx.base)?;
+            let bytes = ctx.bundle.get(&path).unwrap_or_default();
             let scale = scale.as_ref().map(|s| s.0).unwrap_or([1.0; 3]);
             if !scale.iter().all(|s| s.is_finite() && *s != 0.0) {
                 return Err(LoadError::new(
@@ -370,18 +461,28 @@ fn geometry_mesh(
                 ));
             }
             let format = MeshFormat::from_path(&path)?;
-            let (raw, file_warnings) = format
-                .parse(bytes, limits)
+            let dir = bundle::parent(&path).to_string();
+            let resolve = |uri: &str| ctx.bundle.read_beside(uri, &dir);
+            let scene = format
+                .parse_with(bytes, ctx.limits, &resolve)
                 .map_err(|e| e.in_file(path.clone()))?;
-            warnings.extend(file_warnings.into_iter().map(|w| format!("{path}: {w}")));
-            raw.check().map_err(|e| e.in_file(path.clone()))?;
-            let mut raw = load::scale(raw, units);
+            warnings.extend(scene.warnings.into_iter().map(|w| format!("{path}: {w}")));
+            provenance
+                .scene_meshes
+                .extend(scene.components.iter().map(|c| format!("{path}: {c}")));
+            // COLLADA and glTF carry their own units (already metres); `units` is for the rest.
+            let raw = if format.has_units() {
+                scene.mesh
+            } else {
+                load::scale(scene.mesh, ctx.units)
+            };
+            let mut raw = raw;
             for v in &mut raw.vertices {
                 for k in 0..3 {
                     v[k] *= scale[k];
                 }
             }
-            Ok(raw)
+            Ok((raw, Some(path)))
         }
     }
 }

@@ -1,6 +1,8 @@
 //! Mesh file formats: each parser turns bytes into a [`RawMesh`] in the file's
 //! own units, naming the line, facet or face of any problem.
 
+pub mod dae;
+pub mod gltf;
 pub mod obj;
 pub mod ply;
 pub mod stl;
@@ -21,10 +23,29 @@ pub enum MeshFormat {
     Obj,
     /// PLY, ASCII or binary (either endianness).
     Ply,
+    /// COLLADA 1.4/1.5 (`.dae`), node transforms and `<unit meter>` applied.
+    Dae,
+    /// glTF 2.0 JSON (`.gltf`), buffers embedded as `data:` URIs or in files beside it.
+    Gltf,
+    /// Binary glTF 2.0 (`.glb`).
+    Glb,
+}
+
+/// What a parser read: the mesh (file units), warnings, and the names of the
+/// scene's meshes for formats that have a scene (COLLADA geometries, glTF
+/// primitives); empty for STL, OBJ and PLY.
+#[derive(Clone, Debug, Default)]
+pub struct Scene {
+    /// All triangles of the file.
+    pub mesh: RawMesh,
+    /// Things the user should know.
+    pub warnings: Vec<String>,
+    /// One name per scene mesh, in file order.
+    pub components: Vec<String>,
 }
 
 /// The names [`MeshFormat::from_str`] accepts, for error messages.
-pub const SUPPORTED: &str = "stl, obj, ply (and urdf bundles)";
+pub const SUPPORTED: &str = "stl, obj, ply, dae, gltf, glb (and urdf bundles)";
 
 impl MeshFormat {
     /// The lowercase name, also the usual file extension.
@@ -33,7 +54,16 @@ impl MeshFormat {
             MeshFormat::Stl => "stl",
             MeshFormat::Obj => "obj",
             MeshFormat::Ply => "ply",
+            MeshFormat::Dae => "dae",
+            MeshFormat::Gltf => "gltf",
+            MeshFormat::Glb => "glb",
         }
+    }
+
+    /// Whether the file states its own length unit (COLLADA `<unit>`; glTF is metres),
+    /// so the upload's `units` does not apply.
+    pub fn has_units(self) -> bool {
+        matches!(self, MeshFormat::Dae | MeshFormat::Gltf | MeshFormat::Glb)
     }
 
     /// The format of a file path, from its extension.
@@ -43,7 +73,20 @@ impl MeshFormat {
     }
 
     /// Parses `bytes` in this format (file units), enforcing `limits`; returns warnings too.
+    /// A `.gltf` may only use embedded (`data:`) buffers here; see [`parse_with`](Self::parse_with).
     pub fn parse(self, bytes: &[u8], limits: &Limits) -> Result<(RawMesh, Vec<String>), LoadError> {
+        self.parse_with(bytes, limits, &no_files)
+            .map(|s| (s.mesh, s.warnings))
+    }
+
+    /// Parses `bytes` in this format (file units), enforcing `limits`; a `.gltf`'s
+    /// external buffers are fetched with `resolve` (relative URI -> bytes).
+    pub fn parse_with(
+        self,
+        bytes: &[u8],
+        limits: &Limits,
+        resolve: gltf::Resolver<'_>,
+    ) -> Result<Scene, LoadError> {
         if bytes.is_empty() {
             return Err(LoadError::new(LoadErrorKind::Empty, "the file has 0 bytes"));
         }
@@ -57,15 +100,33 @@ impl MeshFormat {
                 ),
             ));
         }
-        let (mesh, warnings) = match self {
-            MeshFormat::Stl => stl::parse(bytes, limits)?,
-            MeshFormat::Obj => (obj::parse(bytes)?, Vec::new()),
-            MeshFormat::Ply => (ply::parse(bytes)?, Vec::new()),
+        let plain = |(mesh, warnings)| Scene {
+            mesh,
+            warnings,
+            components: Vec::new(),
         };
-        check_triangle_limit(mesh.triangles.len(), limits)?;
-        mesh.check()?;
-        Ok((mesh, warnings))
+        let scene = match self {
+            MeshFormat::Stl => plain(stl::parse(bytes, limits)?),
+            MeshFormat::Obj => plain((obj::parse(bytes)?, Vec::new())),
+            MeshFormat::Ply => plain((ply::parse(bytes)?, Vec::new())),
+            MeshFormat::Dae => dae::parse(bytes)?,
+            MeshFormat::Gltf | MeshFormat::Glb => gltf::parse(bytes, resolve)?,
+        };
+        check_triangle_limit(scene.mesh.triangles.len(), limits)?;
+        scene.mesh.check()?;
+        Ok(scene)
     }
+}
+
+/// The resolver of a lone file: it has no files beside it.
+fn no_files(uri: &str) -> Result<Vec<u8>, LoadError> {
+    Err(LoadError::new(
+        LoadErrorKind::MissingFile,
+        format!(
+            "the .gltf refers to the buffer file {uri:?}; upload a .glb, a .gltf with embedded \
+             (data:) buffers, or the .gltf with its buffer files as a multipart bundle"
+        ),
+    ))
 }
 
 /// Refuses more triangles than `limits.max_triangles`.
@@ -97,6 +158,9 @@ impl FromStr for MeshFormat {
             "stl" => Ok(MeshFormat::Stl),
             "obj" => Ok(MeshFormat::Obj),
             "ply" => Ok(MeshFormat::Ply),
+            "dae" | "collada" => Ok(MeshFormat::Dae),
+            "gltf" => Ok(MeshFormat::Gltf),
+            "glb" => Ok(MeshFormat::Glb),
             _ => Err(LoadError::new(
                 LoadErrorKind::UnsupportedFormat,
                 format!("format {s:?} is not supported; supported: {SUPPORTED}"),

@@ -1,0 +1,66 @@
+//! COLLADA (.dae) through `mesh-loader` (openrr's, the loader urdf-viz uses):
+//! every `<geometry>` becomes one component, with the transform of the visual
+//! scene node that instances it and the `<unit meter>` scale applied, so the
+//! result is in metres. `<up_axis>` is not applied, as in urdf-viz and RViz:
+//! URDF origins are written against the file's own axes.
+
+use super::super::error::{LoadError, LoadErrorKind};
+use super::Scene;
+
+/// Parses COLLADA bytes into a mesh with one component per geometry.
+pub fn parse(bytes: &[u8]) -> Result<Scene, LoadError> {
+    // mesh-loader indexes its sources without bounds checks in places; a file built
+    // to break it must be a clean error, not a panic that takes the request down.
+    let parsed = std::panic::catch_unwind(|| mesh_loader::collada::from_slice(bytes))
+        .map_err(|_| {
+            LoadError::new(
+                LoadErrorKind::Syntax,
+                "the COLLADA parser failed on inconsistent data (an accessor or index \
+                 outside its source)",
+            )
+        })?;
+    let loaded = parsed.map_err(|e| {
+        let msg = e.to_string();
+        let err = LoadError::new(LoadErrorKind::Syntax, format!("COLLADA: {msg}"));
+        match position(&msg) {
+            Some(p) => err.at(p),
+            None => err,
+        }
+    })?;
+    let mut scene = Scene::default();
+    for m in &loaded.meshes {
+        if m.faces.is_empty() {
+            continue;
+        }
+        let base = scene.mesh.vertices.len() as u32;
+        scene.mesh.vertices.extend(
+            m.vertices
+                .iter()
+                .map(|v| [v[0] as f64, v[1] as f64, v[2] as f64]),
+        );
+        scene
+            .mesh
+            .triangles
+            .extend(m.faces.iter().map(|f| f.map(|i| i + base)));
+        scene.components.push(if m.name.is_empty() {
+            format!("geometry {}", scene.components.len())
+        } else {
+            m.name.clone()
+        });
+    }
+    if scene.mesh.triangles.is_empty() {
+        return Err(LoadError::new(
+            LoadErrorKind::Empty,
+            "the COLLADA file has no triangles (no <geometry> with <triangles>, <polylist> or <polygons>)",
+        ));
+    }
+    Ok(scene)
+}
+
+/// The `line:column` roxmltree and mesh-loader put at the end of their messages.
+fn position(msg: &str) -> Option<String> {
+    let tail = msg.rsplit(' ').next()?.trim_end_matches(')');
+    let (l, c) = tail.split_once(':')?;
+    (l.parse::<u32>().is_ok() && c.parse::<u32>().is_ok())
+        .then(|| format!("line {l}, column {c}"))
+}
