@@ -194,9 +194,9 @@ fn upload_larger_than_the_byte_limit() {
 
 #[test]
 fn unsupported_format() {
-    let e = "dae".parse::<F>().unwrap_err();
+    let e = "3mf".parse::<F>().unwrap_err();
     assert_eq!(e.kind, K::UnsupportedFormat);
-    assert!(e.to_string().contains("supported: stl, obj, ply"), "{e}");
+    assert!(e.to_string().contains("supported: stl, obj, ply, dae, gltf, glb"), "{e}");
     let e = F::from_path("meshes/part.step").unwrap_err();
     assert_eq!(
         (e.kind, e.path.as_deref()),

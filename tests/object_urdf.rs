@@ -185,7 +185,7 @@ fn mesh_path_escaping_the_bundle() {
     for path in [
         "../../etc/passwd.stl",
         "/etc/passwd.stl",
-        "file:///etc/x.stl",
+        "file://../x.stl",
         "package://p/../../x.stl",
     ] {
         let l = link(
@@ -196,6 +196,14 @@ fn mesh_path_escaping_the_bundle() {
         let e = err(&bundle_of(&[("a.urdf", robot(&l).into_bytes())]));
         assert_eq!(e.kind, K::PathEscape, "{path}: {e}");
     }
+    // A file:// URI is looked up inside the bundle by its tail, never on the server's disk.
+    let l = link(
+        "a",
+        None,
+        r#"<collision><geometry><mesh filename="file:///etc/x.stl"/></geometry></collision>"#,
+    );
+    let e = err(&bundle_of(&[("a.urdf", robot(&l).into_bytes())]));
+    assert_eq!(e.kind, K::MissingFile, "{e}");
     // A bundle entry whose own name escapes.
     let e = err(&bundle_of(&[
         ("a.urdf", robot(&box_link("a")).into_bytes()),
@@ -238,9 +246,17 @@ fn negative_mass() {
 
 #[test]
 fn zero_mass() {
+    // pybullet's static body: no usable mass, stored without one (with or without inertia).
     let zero = r#"<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>"#;
-    assert_eq!(err(&with_mass("0", zero)).kind, K::BadMass);
-    assert_eq!(err(&with_mass("0", INERTIA)).kind, K::BadMass);
+    for inertia in [zero, INERTIA] {
+        let o = load(&with_mass("0", inertia)).unwrap();
+        assert_eq!(o.mass, None);
+        assert!(
+            o.report.warnings.iter().any(|w| w.contains("load.mass")),
+            "{:?}",
+            o.report.warnings
+        );
+    }
 }
 
 #[test]
@@ -251,13 +267,22 @@ fn non_finite_mass() {
 
 #[test]
 fn inertia_not_positive_definite() {
+    // graspd never uses the tensor: a bad one is a warning, mass and COM are kept.
     // Off-diagonal too large: eigenvalues 0.001 ± 0.002.
     let bad = r#"<inertia ixx="0.001" ixy="0.002" ixz="0" iyy="0.001" iyz="0" izz="0.001"/>"#;
-    let e = err(&with_mass("1", bad));
-    assert_eq!(e.kind, K::BadInertia);
-    assert!(e.detail.contains("principal moments -1.000e-3"), "{e}");
     let negative = r#"<inertia ixx="-1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>"#;
-    assert_eq!(err(&with_mass("1", negative)).kind, K::BadInertia);
+    for inertia in [bad, negative] {
+        let o = load(&with_mass("1", inertia)).unwrap();
+        assert_eq!(o.mass, Some(1.0));
+        assert!(
+            o.report
+                .warnings
+                .iter()
+                .any(|w| w.contains("link \"a\" <inertial>") && w.contains("not positive definite")),
+            "{:?}",
+            o.report.warnings
+        );
+    }
 }
 
 #[test]

@@ -238,9 +238,10 @@ mod tests {
 
     #[test]
     fn overlapping_cubes_lose_the_buried_area() {
-        // Two 10 mm cubes overlapping by half along x: the union is 15 x 10 x 10 mm.
+        // 10 mm cubes A = [-5, 5]^3 mm and B = A + (5, 3, 2) mm. Each buries 7x8 + 5x8 + 5x7
+        // = 131 mm² of the other's surface, so the union has 2 x 600 - 2 x 131 = 938 mm².
         let mut m = cube([0.0; 3], 0.01);
-        m.append(&cube([0.005, 0.0, 0.0], 0.01));
+        m.append(&cube([0.005, 0.003, 0.002], 0.01));
         let (out, s) = run(m);
         assert_eq!(s.closed_components, 2);
         assert!(s.interior_faces_dropped > 0);
@@ -249,10 +250,12 @@ mod tests {
             .iter()
             .map(|t| {
                 let [a, b, c] = t.map(|i| out.vertices[i as usize]);
-                0.5 * dot(cross(sub(b, a), sub(c, a)), cross(sub(b, a), sub(c, a))).sqrt()
+                let n = cross(sub(b, a), sub(c, a));
+                0.5 * dot(n, n).sqrt()
             })
             .sum();
-        let want = 2.0 * (0.015 * 0.01) * 2.0 + 2.0 * 0.01 * 0.01;
-        assert!((area - want).abs() < 1e-9, "{area} vs {want}");
+        let want = 938e-6;
+        // Crossing faces are cut back on a 0.5 mm grid: within a few percent.
+        assert!((area - want).abs() < 0.03 * want, "{area} vs {want}");
     }
 }
