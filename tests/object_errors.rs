@@ -196,7 +196,11 @@ fn upload_larger_than_the_byte_limit() {
 fn unsupported_format() {
     let e = "3mf".parse::<F>().unwrap_err();
     assert_eq!(e.kind, K::UnsupportedFormat);
-    assert!(e.to_string().contains("supported: stl, obj, ply, dae, gltf, glb"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("supported: stl, obj, ply, dae, gltf, glb"),
+        "{e}"
+    );
     let e = F::from_path("meshes/part.step").unwrap_err();
     assert_eq!(
         (e.kind, e.path.as_deref()),

@@ -123,7 +123,7 @@ impl LoadErrorKind {
             TooLarge => "decimate the mesh or raise the server's upload limit",
             UnsupportedFormat => {
                 "export as STL, OBJ, PLY, COLLADA (.dae) or glTF (.gltf, .glb), or upload a URDF bundle"
-            },
+            }
             Truncated => "the file was cut short: export or copy it again",
             Syntax => "re-export the file; check the line named above",
             NonFinite => "fix or remove the vertex named above in your CAD tool",

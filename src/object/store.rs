@@ -15,8 +15,8 @@ use super::formats::MeshFormat;
 use super::prepared::PreparedObject;
 use super::record::{self, EXT, is_id, remove_if_present, sha256, split};
 pub use super::record::{ObjectMeta, StoredFile};
-use super::units::Units;
 use super::surface::Surface;
+use super::units::Units;
 use super::urdf::{UrdfOptions, load_urdf_bundle_with};
 use super::{Limits, builtin, load_mesh, load_mesh_bundle};
 use crate::force::Vec3;
@@ -215,7 +215,12 @@ impl ObjectStore {
                 Source::Mesh { format, .. } => format.as_str().to_string(),
                 Source::MeshBundle { files, main } => main
                     .as_deref()
-                    .or_else(|| files.keys().find(|k| MeshFormat::from_path(k).is_ok()).map(String::as_str))
+                    .or_else(|| {
+                        files
+                            .keys()
+                            .find(|k| MeshFormat::from_path(k).is_ok())
+                            .map(String::as_str)
+                    })
                     .and_then(|m| MeshFormat::from_path(m).ok())
                     .map_or("gltf", MeshFormat::as_str)
                     .to_string(),

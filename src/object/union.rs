@@ -16,9 +16,12 @@ use std::collections::HashMap;
 const SPLIT_EDGE: f64 = 0.5e-3;
 /// At most this many halvings of one crossing face (4^5 = 1024 pieces).
 const MAX_SPLIT_DEPTH: u32 = 5;
-/// A point this far (m) or less from a piece's surface is on it, not inside:
-/// pieces that only touch keep their faces.
+/// A point this far (m) or less from a piece's surface is on it, not inside.
 const ON_SURFACE: f64 = 1e-7;
+/// Points are tested this far (m) out along their face's normal, so a face pressed
+/// against another piece (the shared wall of two decomposition pieces that touch)
+/// counts as inside it, while a face lying flush with another's outer side does not.
+const LOOK_OUT: f64 = 2e-5;
 
 /// What [`boundary`] found.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -91,7 +94,8 @@ pub fn boundary(mesh: RawMesh, pieces: &Pieces) -> (RawMesh, UnionStats) {
         return (mesh, stats);
     }
     let solids = solids(&mesh, pieces);
-    let inside_other = |p: [f64; 3], own: u32| solids.iter().any(|s| s.piece != own && s.contains(p));
+    let inside_other =
+        |p: [f64; 3], own: u32| solids.iter().any(|s| s.piece != own && s.contains(p));
     let mut out = RawMesh {
         vertices: mesh.vertices.clone(),
         triangles: Vec::with_capacity(mesh.triangles.len()),
@@ -101,6 +105,8 @@ pub fn boundary(mesh: RawMesh, pieces: &Pieces) -> (RawMesh, UnionStats) {
         // A cavity's faces face into the hollow: never reachable, never dropped.
         let cavity = pieces.closed[own as usize] && !pieces.solid[own as usize];
         let corners = t.map(|i| mesh.vertices[i as usize]);
+        let out_by = look_out(corners);
+        let inside_other = |p: [f64; 3], own: u32| inside_other(add(p, out_by), own);
         let centre = centroid(corners);
         let flags = corners.map(|c| inside_other(c, own));
         let centre_in = inside_other(centre, own);
@@ -156,6 +162,21 @@ fn split_keep_outside(
         }
         split_keep_outside(t, depth + 1, inside_other, own, out);
     }
+}
+
+/// The face's unit normal times [`LOOK_OUT`].
+fn look_out([a, b, c]: [[f64; 3]; 3]) -> [f64; 3] {
+    let n = super::mesh::cross(sub(b, a), sub(c, a));
+    let len = dot(n, n).sqrt();
+    if len > 0.0 {
+        n.map(|x| x * LOOK_OUT / len)
+    } else {
+        [0.0; 3]
+    }
+}
+
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
 fn centroid([a, b, c]: [[f64; 3]; 3]) -> [f64; 3] {
@@ -232,7 +253,10 @@ mod tests {
         let mut m = cube([0.0; 3], 0.01);
         m.append(&cube([0.05, 0.0, 0.0], 0.01));
         let (out, s) = run(m.clone());
-        assert_eq!((s.components, s.closed_components, s.interior_faces_dropped), (2, 2, 0));
+        assert_eq!(
+            (s.components, s.closed_components, s.interior_faces_dropped),
+            (2, 2, 0)
+        );
         assert_eq!(out.triangles.len(), m.triangles.len());
     }
 

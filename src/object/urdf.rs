@@ -143,7 +143,8 @@ fn load_robot(
         ..Provenance::default()
     };
     for (link, pose) in robot.links.iter().zip(&poses) {
-        let (mut part, report) = link_surface(&ctx, link, opts.surface, &mut warnings, &mut provenance)?;
+        let (mut part, report) =
+            link_surface(&ctx, link, opts.surface, &mut warnings, &mut provenance)?;
         for v in &mut part.vertices {
             let p = pose * Point3::new(v[0], v[1], v[2]);
             *v = [p.x, p.y, p.z];
@@ -187,9 +188,15 @@ fn link_geometry(
     provenance: &mut Provenance,
 ) -> Result<(RawMesh, Vec<String>), LoadError> {
     let geoms: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if what == "collision" {
-        link.collision.iter().map(|c| (&c.origin, &c.geometry)).collect()
+        link.collision
+            .iter()
+            .map(|c| (&c.origin, &c.geometry))
+            .collect()
     } else {
-        link.visual.iter().map(|v| (&v.origin, &v.geometry)).collect()
+        link.visual
+            .iter()
+            .map(|v| (&v.origin, &v.geometry))
+            .collect()
     };
     let mut out = RawMesh::default();
     let mut files = Vec::new();
@@ -262,6 +269,15 @@ fn link_surface(
         let collision = link_geometry(ctx, link, "collision", warnings, &mut scratch);
         let visual = link_geometry(ctx, link, "visual", warnings, &mut scratch);
         match (collision, visual) {
+            (Ok((c, cf)), Ok((v, _))) if c == v => {
+                provenance.scene_meshes.extend(scene_of(&scratch, &cf));
+                (
+                    c,
+                    cf,
+                    "collision",
+                    "the visual and collision geometry are the same".into(),
+                )
+            }
             (Ok((c, cf)), Ok((v, vf))) => match surface::visual_reason(&c, &v) {
                 Some(why) => {
                     provenance.scene_meshes.extend(scene_of(&scratch, &vf));
@@ -284,7 +300,12 @@ fn link_surface(
                     link.name
                 ));
                 provenance.scene_meshes.extend(scene_of(&scratch, &cf));
-                (c, cf, "collision", "the visual geometry could not be used".into())
+                (
+                    c,
+                    cf,
+                    "collision",
+                    "the visual geometry could not be used".into(),
+                )
             }
             (Err(e), Ok((v, vf))) => {
                 warnings.push(format!(
@@ -292,7 +313,12 @@ fn link_surface(
                     link.name
                 ));
                 provenance.scene_meshes.extend(scene_of(&scratch, &vf));
-                (v, vf, "visual", "the collision geometry could not be used".into())
+                (
+                    v,
+                    vf,
+                    "visual",
+                    "the collision geometry could not be used".into(),
+                )
             }
             (Err(e), Err(_)) => return Err(e),
         }

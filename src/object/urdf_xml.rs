@@ -22,9 +22,8 @@ pub fn sanitize(text: &str) -> Result<(String, Vec<String>), LoadError> {
     if let Some(decl_end) = declaration_end(text) {
         blank(&mut out, 0..decl_end);
     }
-    let cleaned = String::from_utf8(out.clone()).map_err(|_| {
-        LoadError::new(LoadErrorKind::Xml, "the URDF is not UTF-8 text")
-    })?;
+    let cleaned = String::from_utf8(out.clone())
+        .map_err(|_| LoadError::new(LoadErrorKind::Xml, "the URDF is not UTF-8 text"))?;
     let opts = roxmltree::ParsingOptions {
         allow_dtd: true,
         ..Default::default()

@@ -11,8 +11,8 @@ use super::Scene;
 pub fn parse(bytes: &[u8]) -> Result<Scene, LoadError> {
     // mesh-loader indexes its sources without bounds checks in places; a file built
     // to break it must be a clean error, not a panic that takes the request down.
-    let parsed = std::panic::catch_unwind(|| mesh_loader::collada::from_slice(bytes))
-        .map_err(|_| {
+    let parsed =
+        std::panic::catch_unwind(|| mesh_loader::collada::from_slice(bytes)).map_err(|_| {
             LoadError::new(
                 LoadErrorKind::Syntax,
                 "the COLLADA parser failed on inconsistent data (an accessor or index \
@@ -22,7 +22,7 @@ pub fn parse(bytes: &[u8]) -> Result<Scene, LoadError> {
     let loaded = parsed.map_err(|e| {
         let msg = e.to_string();
         let err = LoadError::new(LoadErrorKind::Syntax, format!("COLLADA: {msg}"));
-        match position(&msg) {
+        match position(&msg).or_else(|| xml_position(bytes)) {
             Some(p) => err.at(p),
             None => err,
         }
@@ -57,10 +57,17 @@ pub fn parse(bytes: &[u8]) -> Result<Scene, LoadError> {
     Ok(scene)
 }
 
+/// Where roxmltree itself stops on malformed XML (mesh-loader drops some positions).
+fn xml_position(bytes: &[u8]) -> Option<String> {
+    let text = std::str::from_utf8(bytes).ok()?;
+    let e = roxmltree::Document::parse(text).err()?;
+    let p = e.pos();
+    Some(format!("line {}, column {}", p.row, p.col))
+}
+
 /// The `line:column` roxmltree and mesh-loader put at the end of their messages.
 fn position(msg: &str) -> Option<String> {
     let tail = msg.rsplit(' ').next()?.trim_end_matches(')');
     let (l, c) = tail.split_once(':')?;
-    (l.parse::<u32>().is_ok() && c.parse::<u32>().is_ok())
-        .then(|| format!("line {l}, column {c}"))
+    (l.parse::<u32>().is_ok() && c.parse::<u32>().is_ok()).then(|| format!("line {l}, column {c}"))
 }

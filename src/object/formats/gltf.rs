@@ -75,7 +75,10 @@ fn add_mesh(
     for prim in mesh.primitives() {
         let at = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
         let mode = prim.mode();
-        if !matches!(mode, Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
+        if !matches!(
+            mode,
+            Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+        ) {
             scene.warnings.push(format!(
                 "{at} ({name}) is drawn as {mode:?}, not triangles, and was skipped"
             ));
@@ -85,9 +88,9 @@ fn add_mesh(
         let positions: Vec<[f32; 3]> = match reader.read_positions() {
             Some(p) => p.collect(),
             None => {
-                scene
-                    .warnings
-                    .push(format!("{at} ({name}) has no POSITION data and was skipped"));
+                scene.warnings.push(format!(
+                    "{at} ({name}) has no POSITION data and was skipped"
+                ));
                 continue;
             }
         };
@@ -111,11 +114,10 @@ fn add_mesh(
         let tri = |a: u32, b: u32, c: u32| [base + a, base + b, base + c];
         let k = indices.len();
         match mode {
-            Mode::Triangles => scene.mesh.triangles.extend(
-                indices
-                    .chunks_exact(3)
-                    .map(|t| tri(t[0], t[1], t[2])),
-            ),
+            Mode::Triangles => scene
+                .mesh
+                .triangles
+                .extend(indices.chunks_exact(3).map(|t| tri(t[0], t[1], t[2]))),
             // Strips alternate winding; fans share the first index.
             Mode::TriangleStrip => scene.mesh.triangles.extend((2..k).map(|i| {
                 if i % 2 == 0 {
@@ -230,10 +232,9 @@ fn gltf_error(e: gltf::Error) -> LoadError {
             )
             .at(path.to_string())
         }
-        gltf::Error::Binary(b) => LoadError::new(
-            LoadErrorKind::Truncated,
-            format!("GLB container: {b:?}"),
-        ),
+        gltf::Error::Binary(b) => {
+            LoadError::new(LoadErrorKind::Truncated, format!("GLB container: {b:?}"))
+        }
         other => LoadError::new(LoadErrorKind::Syntax, format!("glTF: {other}")),
     }
 }
