@@ -101,11 +101,24 @@ paths:
       operationId: objects_create
       summary: Upload a mesh (raw body) or a URDF bundle (multipart).
       description: |
-        `format=stl|obj|ply`: the request body is the raw mesh file
-        (`Content-Type: application/octet-stream`, `model/*` or `text/plain`).
+        `format=stl|obj|ply|dae|glb|gltf`: the request body is the raw mesh file
+        (`Content-Type: application/octet-stream`, `model/*` or `text/plain`; also
+        `application/json` for a `.gltf`). COLLADA (`.dae`) applies its `<unit meter>` and
+        node transforms; glTF is in metres and applies node transforms; for both, `units`
+        is not applied (a warning says so). A `.gltf` sent alone must embed its buffers
+        (`data:` URIs); a `.gltf` with its `.bin` files is sent like a URDF bundle
+        (`multipart/form-data`, exactly one part ending in `.gltf`).
         `format=urdf`: `multipart/form-data`, one part per file of the bundle, each part's
         *name* its path inside the bundle (`robot.urdf`, `meshes/nut.stl`); exactly one part
-        ends in `.urdf`. Part names that are absolute or contain `..`, `.`, empty
+        ends in `.urdf`. Meshes are referenced by relative paths or `package://`,
+        `model://` or `file://` URIs, always resolved inside the bundle; they may be STL,
+        OBJ, PLY, COLLADA or glTF. Each link contributes the geometry `surface` picks (see
+        the report's `links`); geometry urdf-rs cannot read (pybullet's `<cdf>`), a zero
+        mass (stored without a mass: a search then needs `load.mass`) and an inertia that is
+        not positive definite are warnings, not errors.
+        Whatever the surface, faces lying inside another closed piece of the object (the
+        buried faces of a convex decomposition) are dropped: the surface is the union's
+        boundary (`interior_faces_dropped`). Part names that are absolute or contain `..`, `.`, empty
         components, backslashes, colons or control characters are refused (422).
         Objects are content-addressed: uploading the same object again answers 200 with the
         same id.
@@ -113,7 +126,17 @@ paths:
         - name: format
           in: query
           required: true
-          schema: { type: string, enum: [stl, obj, ply, urdf] }
+          schema: { type: string, enum: [stl, obj, ply, dae, gltf, glb, urdf] }
+        - name: surface
+          in: query
+          required: false
+          description: |
+            URDF only: which geometry of each link is the contact surface. `auto` takes a
+            link's visual mesh when its collision geometry is a decomposition (several closed
+            pieces that overlap or touch) or a convex hull coarser than the visual mesh, else
+            the collision geometry; `visual` and `collision` take that geometry (the other
+            when a link has none). Any other value with a mesh format is a 400.
+          schema: { type: string, enum: [auto, visual, collision], default: auto }
         - name: units
           in: query
           required: false
@@ -127,6 +150,8 @@ paths:
         content:
           application/octet-stream:
             schema: { type: string, contentMediaType: application/octet-stream }
+          application/json:
+            schema: { type: object, description: 'A .gltf (format=gltf) with embedded buffers.' }
           multipart/form-data:
             schema:
               type: object
@@ -1009,7 +1034,8 @@ components:
       description: The validation report of a loaded object, all lengths in metres.
       required: [triangle_count, vertex_count, bbox_min, bbox_max, surface_area, volume, volume_centroid,
                  watertight, boundary_edges, non_manifold_edges, orientation_conflicts, components,
-                 degenerate_removed, duplicates_merged, unused_vertices_removed, flipped, units, warnings]
+                 degenerate_removed, duplicates_merged, unused_vertices_removed, flipped, units, warnings,
+                 closed_components, interior_faces_dropped, surface, scene_meshes, links, merged_links]
       properties:
         triangle_count: { type: integer, minimum: 0, description: Triangles after cleaning. }
         vertex_count: { type: integer, minimum: 0 }
@@ -1031,6 +1057,39 @@ components:
         warnings:
           type: array
           items: { type: string }
+        closed_components: { type: integer, minimum: 0, description: Pieces that are closed solids. }
+        interior_faces_dropped:
+          type: integer
+          minimum: 0
+          description: Faces dropped (or cut back) because they lie inside another closed piece.
+        surface:
+          type: string
+          enum: [mesh, auto, visual, collision]
+          description: The `surface` asked for; `mesh` for a mesh file.
+        scene_meshes:
+          type: array
+          description: The scene's meshes (COLLADA geometries, glTF primitives), prefixed by their file inside a URDF bundle.
+          items: { type: string }
+        links:
+          type: array
+          description: What each URDF link contributed (empty for a mesh file).
+          items: { $ref: '#/components/schemas/LinkReport' }
+        merged_links:
+          type: array
+          description: The links merged into one rigid body through fixed joints (empty for one link).
+          items: { type: string }
+    LinkReport:
+      type: object
+      required: [name, geometry, reason, components, closed_components, files]
+      properties:
+        name: { type: string }
+        geometry: { type: string, enum: [collision, visual, none] }
+        reason: { type: string, description: Why that geometry was taken. }
+        components: { type: integer, minimum: 0 }
+        closed_components: { type: integer, minimum: 0 }
+        files:
+          type: array
+          items: { type: string }
     ObjectSummary:
       type: object
       required: [id, name, builtin, format, triangles, mass, com]
@@ -1038,7 +1097,7 @@ components:
         id: { type: string }
         name: { type: string }
         builtin: { type: boolean }
-        format: { type: string, enum: [builtin, stl, obj, ply, urdf] }
+        format: { type: string, enum: [builtin, stl, obj, ply, dae, gltf, glb, urdf] }
         triangles: { type: [integer, 'null'], minimum: 0 }
         mass: { $ref: '#/components/schemas/NullableNumber' }
         com: { $ref: '#/components/schemas/NullableVec3' }

@@ -4,6 +4,9 @@
 //! VHACD-decomposed URDF checked against the visual mesh with parry's own
 //! point projection.
 
+mod util;
+
+use graspd::api::Config;
 use graspd::object::{
     Limits, LoadErrorKind as K, MeshFormat, PreparedObject, Surface, Units, UrdfOptions, load_mesh,
     load_mesh_bundle, load_urdf_bundle_with,
@@ -14,6 +17,8 @@ use parry3d_f64::shape::TriMesh;
 use rand::SeedableRng;
 use std::collections::BTreeMap;
 use std::path::Path;
+use util::TestServer;
+use util::contract::Contract;
 
 const MODELS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/models");
 
@@ -588,4 +593,94 @@ fn open_real_meshes_load_with_warnings() {
     assert!(!o.report.watertight);
     assert!(has_warning(&o, "not watertight"), "{:?}", o.report.warnings);
     assert!(o.report.volume.is_none());
+}
+
+// --- over HTTP, against openapi.yaml ----------------------------------------------
+
+fn multipart(parts: &[(&str, Vec<u8>)]) -> Vec<u8> {
+    let mut out = Vec::new();
+    for (name, bytes) in parts {
+        out.extend_from_slice(
+            format!("--B0UNDARY\r\nContent-Disposition: form-data; name=\"{name}\"; filename=\"f\"\r\n\r\n")
+                .as_bytes(),
+        );
+        out.extend_from_slice(bytes);
+        out.extend_from_slice(b"\r\n");
+    }
+    out.extend_from_slice(b"--B0UNDARY--\r\n");
+    out
+}
+
+const MULTIPART: &[(&str, &str)] = &[("content-type", "multipart/form-data; boundary=B0UNDARY")];
+const OCTET: &[(&str, &str)] = &[("content-type", "application/octet-stream")];
+
+#[test]
+fn uploads_of_the_new_formats_match_the_contract() {
+    let s = TestServer::start(Config::default());
+    let c = Contract::load();
+    let post =
+        |path: &str, headers: &'static [(&'static str, &'static str)], body: &[u8], status: u16| {
+            let r = s.call("POST", path, headers, body);
+            assert_eq!(r.status, status, "{path}: {}", r.text());
+            c.check("POST", "/v1/objects", &r);
+            r
+        };
+    let r = post(
+        "/v1/objects?format=glb",
+        OCTET,
+        &read("gltf_box/Box.glb"),
+        201,
+    );
+    assert_eq!(r.json()["format"], "glb");
+    assert_eq!(r.json()["report"]["scene_meshes"][0], "Mesh");
+    let r = post(
+        "/v1/objects?format=dae&name=knuckle",
+        OCTET,
+        &read("robotiq_2f_85/meshes/left_knuckle.dae"),
+        201,
+    );
+    assert_eq!(r.json()["format"], "dae");
+    // A .gltf and its .bin as a bundle.
+    let body = multipart(&[
+        ("Box.gltf", read("gltf_box/Box.gltf")),
+        ("Box0.bin", read("gltf_box/Box0.bin")),
+    ]);
+    let r = post("/v1/objects?format=gltf", MULTIPART, &body, 201);
+    assert_eq!(r.json()["report"]["triangle_count"], 12);
+    let id = r.json()["id"].as_str().unwrap().to_owned();
+    let shown = s.get(&format!("/v1/objects/{id}"));
+    c.check("GET", "/v1/objects/{id}", &shown);
+    // The decomposed duck: auto takes the visual mesh, collision drops buried faces.
+    let duck = || {
+        multipart(&[
+            ("duck_vhacd.urdf", read("pybullet/duck_vhacd.urdf")),
+            ("duck.obj", read("pybullet/duck.obj")),
+            ("duck_vhacd.obj", read("pybullet/duck_vhacd.obj")),
+        ])
+    };
+    let r = post("/v1/objects?format=urdf", MULTIPART, &duck(), 201);
+    assert_eq!(r.json()["report"]["links"][0]["geometry"], "visual");
+    assert_eq!(r.json()["report"]["surface"], "auto");
+    let r = post(
+        "/v1/objects?format=urdf&surface=collision",
+        MULTIPART,
+        &duck(),
+        201,
+    );
+    assert!(
+        r.json()["report"]["interior_faces_dropped"]
+            .as_u64()
+            .unwrap()
+            > 0
+    );
+    // surface is for URDFs; a broken .glb is a 422 naming the problem, never a 500.
+    post(
+        "/v1/objects?format=glb&surface=visual",
+        OCTET,
+        &read("gltf_box/Box.glb"),
+        400,
+    );
+    let glb = read("gltf_box/Box.glb");
+    let r = post("/v1/objects?format=glb", OCTET, &glb[..glb.len() / 2], 422);
+    assert!(!r.text().contains(MODELS), "{}", r.text());
 }
