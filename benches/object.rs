@@ -1,5 +1,5 @@
 //! Object benchmarks: load a 100k-triangle binary STL (parse, validate, clean,
-//! prepare with BVH), sample 10k surface points, one closest-point projection
+//! prepare with BVH) and the same sphere as a binary glTF (.glb), sample 10k surface points, one closest-point projection
 //! (near the surface, as contact points are, and far from it) and one ray cast
 //! on that mesh. Run with `cargo bench --bench object`.
 
@@ -25,15 +25,72 @@ fn stl_100k() -> Vec<u8> {
     out
 }
 
+/// The same sphere as a .glb: one indexed primitive (f32 positions, u32 indices),
+/// written by hand (GLB is a 12-byte header, a JSON chunk and a binary chunk).
+fn glb_100k() -> Vec<u8> {
+    let (v, f) = octasphere_arrays(0.05, 112);
+    let mut bin = Vec::with_capacity(12 * v.len() + 12 * f.len());
+    let (mut lo, mut hi) = ([f32::MAX; 3], [f32::MIN; 3]);
+    for p in &v {
+        for k in 0..3 {
+            let x = p[k] as f32;
+            lo[k] = lo[k].min(x);
+            hi[k] = hi[k].max(x);
+            bin.extend_from_slice(&x.to_le_bytes());
+        }
+    }
+    let pos_len = bin.len();
+    for t in &f {
+        for i in t {
+            bin.extend_from_slice(&i.to_le_bytes());
+        }
+    }
+    let json = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+        "meshes":[{{"name":"sphere","primitives":[{{"attributes":{{"POSITION":0}},"indices":1}}]}}],
+        "accessors":[{{"bufferView":0,"componentType":5126,"count":{nv},"type":"VEC3","min":{lo:?},"max":{hi:?}}},
+                     {{"bufferView":1,"componentType":5125,"count":{ni},"type":"SCALAR"}}],
+        "bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":{pos_len}}},
+                       {{"buffer":0,"byteOffset":{pos_len},"byteLength":{idx_len}}}],
+        "buffers":[{{"byteLength":{total}}}]}}"#,
+        nv = v.len(),
+        ni = 3 * f.len(),
+        idx_len = bin.len() - pos_len,
+        total = bin.len(),
+    );
+    let mut j = json.into_bytes();
+    while j.len() % 4 != 0 {
+        j.push(b' ');
+    }
+    while bin.len() % 4 != 0 {
+        bin.push(0);
+    }
+    let mut out = Vec::new();
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&((12 + 8 + j.len() + 8 + bin.len()) as u32).to_le_bytes());
+    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&j);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    out
+}
+
 fn octasphere_arrays(r: f64, n: usize) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
     let m = builtin::octasphere(r, n);
     (m.vertices, m.triangles)
 }
 
 fn prepared(bytes: &[u8]) -> PreparedObject {
+    prepared_as(bytes, MeshFormat::Stl)
+}
+
+fn prepared_as(bytes: &[u8], format: MeshFormat) -> PreparedObject {
     load_mesh(
         bytes,
-        MeshFormat::Stl,
+        format,
         Units::M,
         &Limits::default(),
         "bench",
@@ -48,6 +105,15 @@ fn bench(c: &mut Criterion) {
 
     c.bench_function("object/load_stl_100k", |b| {
         b.iter(|| prepared(black_box(&bytes)))
+    });
+
+    // The same sphere as glTF: must stay within 1.5x of the STL load (BENCHMARKS.md).
+    let glb = glb_100k();
+    let from_glb = prepared_as(&glb, MeshFormat::Glb);
+    assert_eq!(from_glb.triangle_count(), 100_352);
+    assert_eq!(from_glb.mesh(), obj.mesh());
+    c.bench_function("object/load_glb_100k", |b| {
+        b.iter(|| prepared_as(black_box(&glb), MeshFormat::Glb))
     });
 
     c.bench_function("object/sample_10k", |b| {

@@ -319,6 +319,26 @@ URDF
     sed 's|meshes/tet.stl|../../outside.stl|' "$tmp/robot.urdf" > "$tmp/escape.urdf"
     req POST "/v1/objects?format=urdf" "${AUTH[@]}" -F "robot.urdf=@$tmp/escape.urdf" -F "meshes/tet.stl=@$tmp/tet.stl"
     [ "$status" = 422 ] && pass "objects: a URDF mesh path escaping the bundle is 422" || fail "objects: a URDF mesh path escaping the bundle is 422" "$status $(body)"
+    # Real models (tests/fixtures/models/LICENSES.md): a .glb, a .dae, a decomposed URDF.
+    models="$root/tests/fixtures/models"
+    req POST "/v1/objects?format=glb&name=box" "${OCT[@]}" --data-binary @"$models/gltf_box/Box.glb"
+    expect "objects: a .glb upload (Khronos Box, 1 m cube)" 201 \
+        '.format == "glb" and .report.triangle_count == 12 and .report.watertight and (.report.volume - 1 | fabs) < 1e-6 and .report.scene_meshes == ["Mesh"]'
+    req POST "/v1/objects?format=dae&name=knuckle" "${OCT[@]}" --data-binary @"$models/robotiq_2f_85/meshes/left_knuckle.dae"
+    expect "objects: a .dae upload (Robotiq 2F-85 knuckle, in metres)" 201 \
+        '.format == "dae" and .report.triangle_count > 100 and ([range(3) as $k | .report.bbox_max[$k] - .report.bbox_min[$k]] | max) < 0.1'
+    duck=(-F "duck_vhacd.urdf=@$models/pybullet/duck_vhacd.urdf" -F "duck.obj=@$models/pybullet/duck.obj" -F "duck_vhacd.obj=@$models/pybullet/duck_vhacd.obj")
+    req POST "/v1/objects?format=urdf&name=duck" "${AUTH[@]}" "${duck[@]}"
+    expect "objects: a URDF with a VHACD collision takes its visual mesh (surface=auto)" 201 \
+        '.report.surface == "auto" and .report.links[0].geometry == "visual" and (.report.links[0].reason | test("decomposition")) and .mass == 0.1'
+    req POST "/v1/objects?format=urdf&name=duck&surface=collision" "${AUTH[@]}" "${duck[@]}"
+    expect "objects: surface=collision drops the decomposition's buried faces" 201 \
+        '.report.links[0].geometry == "collision" and .report.closed_components >= 2 and .report.interior_faces_dropped > 0'
+    req POST "/v1/objects?format=glb&surface=visual" "${OCT[@]}" --data-binary @"$models/gltf_box/Box.glb"
+    problem "objects: surface on a mesh format is 400" 400 bad-query
+    head -c 1000 "$models/gltf_box/Box.glb" > "$tmp/cut.glb"
+    req POST "/v1/objects?format=glb" "${OCT[@]}" --data-binary @"$tmp/cut.glb"
+    problem_in "objects: a truncated .glb is 422" 422 ""
 fi
 for evil in "../../etc/passwd" "/etc/passwd" "meshes/../../x.stl" 'C:\x.stl'; do
     req POST "/v1/objects?format=urdf" "${AUTH[@]}" -F "robot.urdf=@$tmp/tet.stl" -F "$evil=@$tmp/tet.stl"
@@ -327,7 +347,7 @@ done
 [ -z "$(find "$tmp" -path "$tmp/data" -prune -o \( -name passwd -o -name x.stl -o -name outside.stl \) -print)" ] && pass "objects: nothing was written outside the data dir" || fail "objects: nothing was written outside the data dir"
 req POST "/v1/objects?format=urdf" "${AUTH[@]}" -F "meshes/tet.stl=@$tmp/tet.stl"
 problem "objects: a bundle without a .urdf part is 422" 422 invalid /parts
-req POST "/v1/objects?format=gltf" "${OCT[@]}" --data-binary @"$tmp/tet.stl";    problem "objects: format=gltf is 400" 400 bad-query
+req POST "/v1/objects?format=3mf" "${OCT[@]}" --data-binary @"$tmp/tet.stl";     problem "objects: format=3mf is 400" 400 bad-query
 req POST "/v1/objects" "${OCT[@]}" --data-binary @"$tmp/tet.stl";               problem "objects: no format is 400" 400 bad-query
 req POST "/v1/objects?format=stl&units=furlong" "${OCT[@]}" --data-binary @"$tmp/tet.stl"; problem "objects: units=furlong is 400" 400 bad-query
 req POST "/v1/objects?format=stl" "${J[@]}" --data-binary '{}';                 problem "objects: a JSON body for an STL is 415" 415 media-type
