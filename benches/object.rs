@@ -88,14 +88,7 @@ fn prepared(bytes: &[u8]) -> PreparedObject {
 }
 
 fn prepared_as(bytes: &[u8], format: MeshFormat) -> PreparedObject {
-    load_mesh(
-        bytes,
-        format,
-        Units::M,
-        &Limits::default(),
-        "bench",
-    )
-    .expect("bench mesh loads")
+    load_mesh(bytes, format, Units::M, &Limits::default(), "bench").expect("bench mesh loads")
 }
 
 fn bench(c: &mut Criterion) {

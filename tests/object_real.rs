@@ -178,9 +178,9 @@ fn gltf_with_its_bin_loads_as_a_bundle_and_matches_the_glb() {
 fn gltf_and_glb_inside_a_urdf_bundle() {
     let urdf_text = r#"<robot name="boxes">
       <link name="a"><collision><origin xyz="0 0 0"/><geometry>
-        <mesh filename="package://box_pkg/meshes/Box.gltf" scale="0.05 0.05 0.05"/></geometry></collision></link>
+        <mesh filename="model://box_pkg/meshes/Box.gltf" scale="0.05 0.05 0.05"/></geometry></collision></link>
       <link name="b"><collision><origin xyz="0.2 0 0"/><geometry>
-        <mesh filename="model://box_pkg/meshes/Box.glb" scale="0.05 0.05 0.05"/></geometry></collision></link>
+        <mesh filename="file:///home/someone/ws/src/box_pkg/meshes/Box.glb" scale="0.05 0.05 0.05"/></geometry></collision></link>
       <joint name="j" type="fixed"><parent link="a"/><child link="b"/><origin xyz="0 0 0"/></joint>
     </robot>"#;
     let mut files = bundle(&[

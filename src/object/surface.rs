@@ -69,7 +69,7 @@ pub fn visual_reason(collision: &RawMesh, visual: &RawMesh) -> Option<String> {
     let stats = union::analyse(collision.clone()).ok()?;
     if stats.closed_components >= 2 && stats.interior_faces_dropped > 0 {
         return Some(format!(
-            "the collision geometry is a decomposition: {} closed pieces that overlap",
+            "the collision geometry is a decomposition: {} closed pieces that overlap or touch",
             stats.closed_components
         ));
     }
