@@ -3,6 +3,7 @@
 
 use graspd::object::builtin;
 use graspd::object::mesh::RawMesh;
+use graspd::object::{Limits, MeshFormat};
 use proptest::prelude::*;
 
 fn volume(m: &RawMesh) -> f64 {
@@ -17,13 +18,14 @@ fn volume(m: &RawMesh) -> f64 {
         .sum()
 }
 
+/// The built-in's generated mesh, cleaned (the prepared object's surface is the union
+/// of its closed pieces, which is not what cleaning alone gives for the mug).
 fn reference(name: &str) -> RawMesh {
-    let o = builtin::get(name).unwrap();
-    let (v, t) = o.mesh();
-    RawMesh {
-        vertices: v.iter().map(|p| [p.x, p.y, p.z]).collect(),
-        triangles: t.to_vec(),
-    }
+    let text = builtin::generate(name).unwrap();
+    let (raw, _) = MeshFormat::Obj
+        .parse(text.as_bytes(), &Limits::default())
+        .unwrap();
+    raw.clean().unwrap().0
 }
 
 proptest! {

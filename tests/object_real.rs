@@ -547,6 +547,38 @@ fn convex_pieces(text: &str, scale: f64) -> Vec<Vec<([f64; 3], f64)>> {
 }
 
 #[test]
+fn a_convex_hull_collision_gives_way_to_the_visual_mesh() {
+    // The duck's collision replaced by one convex hull of its visual mesh (derived here
+    // with parry's hull), as many exporters write it.
+    let visual = obj_trimesh("pybullet/duck.obj", 1.0);
+    let (hv, hi) = parry3d_f64::transformation::convex_hull(visual.vertices());
+    let mut hull = String::new();
+    for p in &hv {
+        hull += &format!("v {} {} {}\n", p.x, p.y, p.z);
+    }
+    for t in &hi {
+        hull += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    let text = String::from_utf8(read("pybullet/duck_vhacd.urdf")).unwrap();
+    let mut files = bundle(&[("duck.obj", "pybullet/duck.obj")]);
+    files.insert(
+        "duck.urdf".into(),
+        text.replace("duck_vhacd.obj", "hull.obj").into_bytes(),
+    );
+    files.insert("hull.obj".into(), hull.into_bytes());
+    let o = urdf(&files, Surface::Auto);
+    assert_eq!(o.report.links[0].geometry, "visual");
+    assert!(
+        o.report.links[0].reason.contains("convex hull"),
+        "{}",
+        o.report.links[0].reason
+    );
+    let c = urdf(&files, Surface::Collision);
+    assert_eq!(c.report.links[0].geometry, "collision");
+    assert_eq!(c.report.closed_components, 1);
+}
+
+#[test]
 fn tray_of_overlapping_boxes_with_mass_zero() {
     let files = bundle(&[
         ("tray/traybox.urdf", "pybullet/tray/traybox.urdf"),

@@ -4,7 +4,7 @@
 
 use super::error::{LoadError, LoadErrorKind};
 use super::faces::Face;
-use super::mesh::RawMesh;
+use super::mesh::{CleanStats, RawMesh};
 use super::normals::Normals;
 use super::prepared::PreparedObject;
 use super::report::{Provenance, ValidationReport};
@@ -193,6 +193,7 @@ impl Parts {
         let pieces = mesh.orient_labelled(&mut stats);
         let (united, ustats) = union::boundary(mesh, &pieces);
         let rebuilt = ustats.interior_faces_dropped > 0;
+        let mut closed_union = false;
         if rebuilt {
             // Split faces brought duplicate vertices, dropped ones unused vertices: clean
             // again for the topology, but report what the upload itself needed.
@@ -202,9 +203,11 @@ impl Parts {
             s2.degenerate_removed = stats.degenerate_removed;
             s2.unused_vertices_removed = stats.unused_vertices_removed;
             s2.flipped = stats.flipped;
+            s2.components = stats.components;
+            closed_union = stats.watertight;
             warnings.push(format!(
-                "{} closed pieces overlap: the surface is their union, and {} faces lying \
-                 inside another piece were dropped (or cut back to the part outside it)",
+                "{} closed pieces overlap or touch: the surface is their union, and {} faces \
+                 lying inside another piece were dropped (or cut back to the part outside it)",
                 ustats.closed_components, ustats.interior_faces_dropped
             ));
             mesh = m2;
@@ -213,7 +216,25 @@ impl Parts {
         } else {
             mesh = united;
         }
-        let mut report = ValidationReport::build(&mesh, &stats, units, warnings);
+        let mut report = if closed_union {
+            // Closed pieces make a closed union; the faces cut back along the crossings
+            // leave hairline seams (open edges no wider than the 0.5 mm split), so the
+            // volume integral over the union's boundary is still the union's volume.
+            let closed = CleanStats {
+                watertight: true,
+                ..stats.clone()
+            };
+            let mut r = ValidationReport::build(&mesh, &closed, units, warnings);
+            r.watertight = false;
+            r.warnings.push(format!(
+                "the union's seams are {} hairline open edges; volume and centre of mass \
+                 are those of the union of the closed pieces",
+                stats.boundary_edges
+            ));
+            r
+        } else {
+            ValidationReport::build(&mesh, &stats, units, warnings)
+        };
         report.closed_components = ustats.closed_components;
         report.interior_faces_dropped = ustats.interior_faces_dropped;
         if !provenance.surface.is_empty() {
