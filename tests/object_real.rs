@@ -241,6 +241,48 @@ fn truncated_glb_names_the_problem() {
     assert!(e.location.as_deref().unwrap().starts_with("line "), "{e}");
 }
 
+#[test]
+fn damaged_glb_and_dae_are_errors_never_panics() {
+    let limits = Limits::default();
+    let glb = read("gltf_box/Box.glb");
+    for i in (0..glb.len()).step_by(5) {
+        for b in [0x00u8, 0xff, b'9'] {
+            let mut bad = glb.clone();
+            bad[i] = b;
+            let _ = load_mesh(&bad, MeshFormat::Glb, Units::M, &limits, "x");
+        }
+        let _ = load_mesh(&glb[..i], MeshFormat::Glb, Units::M, &limits, "x");
+    }
+    // Accessors that lie: no elements, or more than the buffer holds, or indices past
+    // the positions.
+    let text = String::from_utf8(read("gltf_box/Box-Embedded.gltf")).unwrap();
+    // (The first `"count": 24` is the NORMAL accessor, which graspd does not read: the
+    // POSITION one is the last.)
+    let last = |from: &str, to: &str| {
+        let i = text.rfind(from).unwrap();
+        format!("{}{to}{}", &text[..i], &text[i + from.len()..])
+    };
+    for (from, to) in [
+        ("\"count\": 36", "\"count\": 0"),
+        ("\"count\": 24", "\"count\": 2400"),
+        ("\"byteLength\": 72", "\"byteLength\": 7"),
+        ("\"byteOffset\": 288", "\"byteOffset\": 999"),
+    ] {
+        let bad = last(from, to);
+        assert_ne!(bad, text, "{from}");
+        let r = load_mesh(bad.as_bytes(), MeshFormat::Gltf, Units::M, &limits, "x");
+        assert!(r.is_err(), "{to}: loaded");
+    }
+    let dae = read("robotiq_2f_85/meshes/left_knuckle.dae");
+    for k in 1..40 {
+        let cut = &dae[..dae.len() * k / 40];
+        assert!(load_mesh(cut, MeshFormat::Dae, Units::M, &limits, "x").is_err());
+    }
+    let text = String::from_utf8(dae).unwrap();
+    let bad = text.replacen("<p>", "<p>99999999 ", 1);
+    assert!(load_mesh(bad.as_bytes(), MeshFormat::Dae, Units::M, &limits, "x").is_err());
+}
+
 // --- COLLADA ----------------------------------------------------------------
 
 /// The triangle count a COLLADA file declares (`<triangles count>`), read with roxmltree.
@@ -612,9 +654,23 @@ fn tray_of_overlapping_boxes_with_mass_zero() {
 }
 
 #[test]
-fn open_real_meshes_load_with_warnings() {
-    // The tray's visual mesh is an open shell: it loads, and the report says so.
+fn open_and_non_manifold_real_meshes_load_with_warnings() {
+    // The Robotiq 2F-85 finger tip as published: 16 open and 3 non-manifold edges.
     let o = load_mesh(
+        &read("robotiq_2f_85/meshes/left_finger_tip.dae"),
+        MeshFormat::Dae,
+        Units::M,
+        &Limits::default(),
+        "tip",
+    )
+    .unwrap();
+    let r = &o.report;
+    assert!(!r.watertight);
+    assert!(r.boundary_edges > 0 && r.non_manifold_edges > 0, "{r:?}");
+    assert!(has_warning(&o, "not watertight"), "{:?}", r.warnings);
+    assert!(r.volume.is_none());
+    // The tray's visual mesh is five overlapping closed boxes: their union, with a volume.
+    let t = load_mesh(
         &read("pybullet/tray/tray_textured.obj"),
         MeshFormat::Obj,
         Units::M,
@@ -622,9 +678,10 @@ fn open_real_meshes_load_with_warnings() {
         "tray",
     )
     .unwrap();
-    assert!(!o.report.watertight);
-    assert!(has_warning(&o, "not watertight"), "{:?}", o.report.warnings);
-    assert!(o.report.volume.is_none());
+    assert_eq!(t.report.closed_components, 5);
+    assert!(t.report.interior_faces_dropped > 0);
+    assert!(t.report.volume.unwrap() > 0.0);
+    assert!(has_warning(&t, "hairline open edges"));
 }
 
 // --- over HTTP, against openapi.yaml ----------------------------------------------

@@ -18,6 +18,18 @@ const MAX_DEPTH: usize = 256;
 
 /// Parses glTF JSON or GLB bytes into a mesh with one component per mesh primitive.
 pub fn parse(bytes: &[u8], resolve: Resolver<'_>) -> Result<Scene, LoadError> {
+    // The gltf crate trusts accessor counts in places (`count - 1`); a file built to
+    // break it must be a clean error, not a panic that takes the request down.
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| parse_inner(bytes, resolve)))
+        .unwrap_or_else(|_| {
+            Err(LoadError::new(
+                LoadErrorKind::Syntax,
+                "the glTF parser failed on inconsistent data (an accessor outside its buffer view)",
+            ))
+        })
+}
+
+fn parse_inner(bytes: &[u8], resolve: Resolver<'_>) -> Result<Scene, LoadError> {
     let gltf = gltf::Gltf::from_slice(bytes).map_err(gltf_error)?;
     let buffers = load_buffers(&gltf, resolve)?;
     let doc = &gltf.document;
@@ -85,8 +97,18 @@ fn add_mesh(
             continue;
         }
         let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+        let outside = |what: &str| {
+            LoadError::new(
+                LoadErrorKind::Truncated,
+                format!("the {what} accessor reaches past the end of its buffer view or buffer"),
+            )
+            .at(at.clone())
+        };
         let positions: Vec<[f32; 3]> = match reader.read_positions() {
             Some(p) => p.collect(),
+            None if prim.get(&gltf::Semantic::Positions).is_some() => {
+                return Err(outside("POSITION"));
+            }
             None => {
                 scene.warnings.push(format!(
                     "{at} ({name}) has no POSITION data and was skipped"
@@ -97,6 +119,7 @@ fn add_mesh(
         let n = positions.len();
         let indices: Vec<u32> = match reader.read_indices() {
             Some(i) => i.into_u32().collect(),
+            None if prim.indices().is_some() => return Err(outside("indices")),
             None => (0..n as u32).collect(),
         };
         if let Some(&bad) = indices.iter().find(|&&i| i as usize >= n) {
