@@ -59,8 +59,8 @@ fn has_warning(o: &PreparedObject, needle: &str) -> bool {
     o.report.warnings.iter().any(|w| w.contains(needle))
 }
 
-/// An OBJ's triangles, read with tobj (the test's own reader), scaled and turned by
-/// `rpy` = (0, 0, yaw) as a URDF origin would.
+/// An OBJ's triangles, read with tobj (the test's own reader), scaled as a URDF
+/// `scale` would (the fixtures' origins are the identity).
 fn obj_trimesh(rel: &str, scale: f64) -> TriMesh {
     let (models, _) = tobj::load_obj_buf(
         &mut std::io::Cursor::new(read(rel)),
@@ -79,7 +79,7 @@ fn obj_trimesh(rel: &str, scale: f64) -> TriMesh {
             m.mesh
                 .positions
                 .chunks_exact(3)
-                .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64) * scale),
+                .map(|p| DVec3::new(p[0], p[1], p[2]) * scale),
         );
         t.extend(
             m.mesh

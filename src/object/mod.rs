@@ -37,6 +37,7 @@ pub mod surface;
 pub mod union;
 pub mod units;
 pub mod urdf;
+mod urdf_links;
 mod urdf_mass;
 mod urdf_xml;
 

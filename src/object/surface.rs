@@ -87,8 +87,11 @@ pub fn visual_reason(collision: &RawMesh, visual: &RawMesh) -> Option<String> {
     None
 }
 
-/// Hull faces `(normal, offset)` of the points of `m` (parry's 3-D hull).
-fn hull_planes(m: &RawMesh) -> Option<(Vec<([f64; 3], f64)>, f64)> {
+/// A plane `n . x = d` with a unit outward normal.
+type Plane = ([f64; 3], f64);
+
+/// Hull faces of the points of `m` (parry's 3-D hull) and the hull's volume.
+fn hull_planes(m: &RawMesh) -> Option<(Vec<Plane>, f64)> {
     let pts: Vec<DVec3> = m
         .vertices
         .iter()
@@ -100,7 +103,7 @@ fn hull_planes(m: &RawMesh) -> Option<(Vec<([f64; 3], f64)>, f64)> {
     let (hv, hi) = parry3d_f64::transformation::convex_hull(&pts);
     let hv: Vec<[f64; 3]> = hv.iter().map(|p| [p.x, p.y, p.z]).collect();
     let mut vol6 = 0.0;
-    let mut planes: Vec<([f64; 3], f64)> = hi
+    let mut planes: Vec<Plane> = hi
         .iter()
         .filter_map(|t| {
             let [a, b, c] = t.map(|i| hv[i as usize]);

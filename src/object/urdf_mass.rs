@@ -7,13 +7,16 @@ use super::error::{LoadError, LoadErrorKind};
 use crate::force::Vec3;
 use nalgebra::{Isometry3, Matrix3, Point3};
 
+/// Mass (kg), centre of mass (m, root frame) and the warnings reading them gave.
+pub type MassProperties = (Option<f64>, Option<Vec3>, Vec<String>);
+
 /// Total mass, centre of mass (root frame) and warnings, over links with a positive mass.
 /// Refuses only a negative or non-finite mass and a non-finite inertial origin.
 pub fn mass_properties(
     robot: &urdf_rs::Robot,
     poses: &[Isometry3<f64>],
     mass_given: bool,
-) -> Result<(Option<f64>, Option<Vec3>, Vec<String>), LoadError> {
+) -> Result<MassProperties, LoadError> {
     let (mut total, mut moment) = (0.0, Vec3::zeros());
     let mut warnings = Vec::new();
     let mut zero = Vec::new();
