@@ -496,6 +496,14 @@ components:
           $ref: '#/components/schemas/Vec3'
           description: True outward unit surface normal, when the geometry is known.
         mu: { type: number, exclusiveMinimum: 0, description: Real friction coefficient. }
+        model:
+          $ref: '#/components/schemas/ContactModel'
+          description: 'Default point; a `gamma` alone means soft.'
+        gamma: { type: number, minimum: 0, description: 'A soft contact''s torsional friction length, m (2/3 mu a for a pad pressed over a disc of radius a). Only with model soft (or no model).' }
+    ContactModel:
+      type: string
+      enum: [point, soft]
+      description: 'point - a hard finger, |F_t| <= mu F_n; soft - a pad that also resists a twist tau about its normal, (|F_t|/mu)^2 + (|tau|/gamma)^2 <= F_n^2 (docs/contact-models.md).'
     Load:
       type: object
       description: The wrench the fingers together must supply, a force at a point plus a free couple.
@@ -520,6 +528,62 @@ components:
         object:
           type: string
           description: Project the contacts onto this object (`builtin:NAME` or a stored id) and use its true normals.
+        quality:
+          description: '`true` (the defaults) or the settings: also answer force closure, Ferrari-Canny epsilon, the hull volume, the GraspNet score and, with `robust`, the robust epsilon.'
+          oneOf:
+            - { type: boolean }
+            - { $ref: '#/components/schemas/QualitySpec' }
+    QualitySpec:
+      type: object
+      additionalProperties: false
+      description: How the quality measures are taken (docs/quality.md).
+      properties:
+        cone_edges: { type: integer, minimum: 3, maximum: 64, default: 8, description: Edges of each friction pyramid. }
+        torque_scale: { type: number, exclusiveMinimum: 0, description: 'lambda (m), torques are divided by it; default the object''s largest centre-of-mass-to-vertex distance (GraspIt!), without an object the largest contact distance from the load point.' }
+        robust:
+          type: object
+          additionalProperties: false
+          description: Dex-Net's robust epsilon under Gaussian noise; seeded and deterministic.
+          properties:
+            samples: { type: integer, minimum: 1, maximum: 10000, default: 100 }
+            position_sigma: { type: number, minimum: 0, default: 0.002, description: 'm; the noisy point is projected back onto the mesh (needs an object).' }
+            normal_sigma_deg: { type: number, minimum: 0, default: 5 }
+            mu_sigma: { type: number, minimum: 0, default: 0.05 }
+            seed: { type: integer, minimum: 0, default: 1 }
+    QualityMeasures:
+      type: object
+      required: [force_closure, epsilon, volume, graspnet_score, reason, robust]
+      properties:
+        force_closure: { type: boolean, description: 'The contacts resist every wrench (epsilon > 0), each with its own model and mu.' }
+        epsilon: { type: number, minimum: 0, description: 'Ferrari-Canny L1: radius of the largest origin-centred ball in the hull of the unit-normal-force edge wrenches; 0 when not force closure.' }
+        volume: { type: number, minimum: 0, description: The 6-D volume of that hull (GraspIt!'s second measure). }
+        graspnet_score: { type: [number, 'null'], description: 'GraspNet-1Billion: the smallest mu of {0.2, 0.4, 0.6, 0.8, 1.0, 1.2} at which the grasp is force closure; null at none (GraspNet writes -1).' }
+        reason: { type: [string, 'null'], description: 'Why epsilon is 0: coplanar contacts, two point contacts, a single edge, the origin outside the hull...' }
+        robust:
+          oneOf:
+            - type: object
+              required: [samples, force_closure_probability, epsilon_mean, epsilon_p05]
+              properties:
+                samples: { type: integer, minimum: 0 }
+                force_closure_probability: { type: number, minimum: 0, maximum: 1 }
+                epsilon_mean: { type: number, minimum: 0 }
+                epsilon_p05: { type: number, minimum: 0, description: 5th percentile of epsilon over the samples. }
+                position_sigma: { type: number }
+                normal_sigma_deg: { type: number }
+                mu_sigma: { type: number }
+                seed: { type: integer }
+            - { type: 'null' }
+    QualityConventions:
+      type: object
+      description: What another program needs to recompute epsilon and the volume.
+      required: [cone_edges, torque_scale, torque_scale_source, reference, tangent_convention, soft_contacts]
+      properties:
+        cone_edges: { type: integer, minimum: 3 }
+        torque_scale: { type: number, exclusiveMinimum: 0 }
+        torque_scale_source: { type: string, enum: [request, object_radius, contact_radius] }
+        reference: { $ref: '#/components/schemas/Vec3' }
+        tangent_convention: { type: string }
+        soft_contacts: { type: string }
     WrenchAxis:
       type: object
       required: [direction, point, force, moment, pitch]
@@ -546,6 +610,11 @@ components:
         mu: { type: number, description: The contact's real friction coefficient. }
         design_mu: { type: number, description: 'mu / safety: the friction the forces were built for.' }
         friction_note: { type: [string, 'null'], description: Why a tan phi is null, when one is. }
+        model: { $ref: '#/components/schemas/ContactModel' }
+        gamma: { type: [number, 'null'], minimum: 0, description: A soft contact's torsional friction length (m); null for a point contact. }
+        torsion: { type: number, description: 'Torsional moment about the true normal (the postulated one without it), N m; 0 for a point contact.' }
+        friction_use: { type: [number, 'null'], minimum: 0, description: 'Left-hand side over right of the friction limit on the true normal at the real mu (and gamma): 1 at the limit, tan_phi_actual / mu for a point contact; null without a true normal or when infinite.' }
+        margin: { type: [number, 'null'], description: 'Friction to spare, mu (1 - friction_use): mu - tan_phi_actual for a point contact.' }
     Optimal:
       type: object
       required: [lp_max_interaction, socp_max_finger_force, socp_sum_normal, socp_status]
@@ -561,6 +630,11 @@ components:
         socp_forces:
           oneOf:
             - { type: array, items: { $ref: '#/components/schemas/Vec3' } }
+            - { type: 'null' }
+        socp_torsions:
+          description: The min-max SOCP's torsions about the normals (N m; 0 for point contacts).
+          oneOf:
+            - { type: array, items: { type: number } }
             - { type: 'null' }
     EvaluateResponse:
       type: object
@@ -603,12 +677,21 @@ components:
               position: { $ref: '#/components/schemas/NullableVec3' }
               normal: { $ref: '#/components/schemas/NullableVec3' }
               distance: { $ref: '#/components/schemas/NullableNumber' }
+        quality:
+          description: With `quality` in the request.
+          allOf:
+            - { $ref: '#/components/schemas/QualityMeasures' }
+            - type: object
+              required: [conventions]
+              properties:
+                conventions: { $ref: '#/components/schemas/QualityConventions' }
     SearchRequest:
       type: object
       required: [object]
       properties:
         object: { type: string, description: '`builtin:NAME` or a stored id.' }
         object_pose: { $ref: '#/components/schemas/ObjectPose' }
+        quality: { $ref: '#/components/schemas/QualitySpec' }
         filters:
           type: object
           description: Filters on the returned grasps; directions and boxes in the planning frame. All but min_score need hand.gripper.
@@ -658,9 +741,11 @@ components:
             mu: { type: number, exclusiveMinimum: 0 }
             safety: { type: number, exclusiveMinimum: 0, description: The forces are built for mu / safety (default 1.5). }
             design_mu: { type: number, exclusiveMinimum: 0, description: 'Alternative to safety: the friction the forces are built for (at most mu).' }
-            max_finger_force: { type: number, exclusiveMinimum: 0 }
-            min_spacing: { type: number, minimum: 0 }
+            max_finger_force: { type: number, exclusiveMinimum: 0, description: 'N; default the hand model''s max_force, or 100 N for a bare finger count.' }
+            min_spacing: { type: number, minimum: 0, description: 'm; default the hand model''s finger_width (0 for a parallel jaw), or 0.01 for a bare finger count.' }
             max_span: { type: number, exclusiveMinimum: 0 }
+            contact_model: { $ref: '#/components/schemas/ContactModel' }
+            torsion_gamma: { type: number, minimum: 0, description: 'A soft pad''s torsional friction length, m; default the hand model''s (2/3) mu patch_radius.' }
             keep_out:
               type: array
               items:
@@ -676,6 +761,11 @@ components:
             seed: { type: integer, minimum: 0 }
             top_k: { type: integer, minimum: 1 }
             strategy: { type: string, enum: [mixed, uniform, antipodal, axis] }
+            objective:
+              type: string
+              enum: [load, closure, both]
+              default: both
+              description: 'load - hold the load, ranked by the paper''s scores; closure - force closure ranked by epsilon, no particular load; both - hold the load, epsilon joins the ranking.'
             weights:
               type: object
               description: Weights of the combined score (each >= 0, default 1).
@@ -684,6 +774,8 @@ components:
                 symmetry: { type: number, minimum: 0 }
                 force: { type: number, minimum: 0 }
                 alignment: { type: number, minimum: 0 }
+                quality: { type: number, minimum: 0, description: Ferrari-Canny epsilon (objective both). }
+                stability: { type: number, minimum: 0, description: 'Two-contact grasps under gravity: hanging below the pads'' line beats balancing above it.' }
             diversity: { type: number, minimum: 0, description: 'Near-duplicate distance, m (default 10% of the bounding radius).' }
             refine: { type: boolean, default: true }
             optimal: { type: boolean, default: true, description: Solve the SOCP optimum for the returned grasps. }
@@ -697,8 +789,10 @@ components:
         optimal_force: { $ref: '#/components/schemas/NullableVec3' }
         tan_phi_actual: { type: number }
         tan_phi_predicted: { $ref: '#/components/schemas/NullableNumber' }
-        margin: { type: number, description: Real mu minus the actual tan phi. }
+        margin: { type: number, description: 'Friction to spare, mu (1 - friction_use): real mu minus the actual tan phi for a point contact.' }
         normal_force: { type: number }
+        torsion: { type: number, description: Torsion about the true normal (N m); 0 for a point contact. }
+        friction_use: { type: number, minimum: 0, description: 'Share of the friction limit used, 1 at the limit; tan_phi_actual / mu for a point contact.' }
     Scores:
       type: object
       required: [friction_margin, axis_offset, force_ratio, normal_misalignment_deg]
@@ -708,13 +802,14 @@ components:
         axis_distance: { type: number, description: That distance in metres. }
         force_ratio: { type: number, description: Largest finger force / load force. }
         normal_misalignment_deg: { type: number, description: Largest angle between postulated and true normals. }
+        com_above_contact_line: { type: [number, 'null'], description: 'Two contacts under gravity: height of the centre of mass above the line between them, along -gravity (m; negative - it hangs below).' }
         socp_max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
         socp_sum_normal: { $ref: '#/components/schemas/NullableNumber' }
         suboptimal_to_optimal: { $ref: '#/components/schemas/NullableNumber' }
         socp_status: { type: string }
     Grasp:
       type: object
-      required: [rank, score, scores, status, contacts]
+      required: [rank, score, scores, status, contacts, quality]
       properties:
         rank: { type: integer, minimum: 1 }
         score: { type: number }
@@ -734,6 +829,7 @@ components:
           properties:
             force: { type: number }
             moment: { type: number }
+        quality: { $ref: '#/components/schemas/QualityMeasures' }
         pose: { $ref: '#/components/schemas/Pose' }
         base_pose:
           description: With a hand URDF, the pose of its base_link (pose times the inverse TCP offset).
@@ -933,7 +1029,10 @@ components:
         load: { type: object, description: As in SearchRequest (object frame). }
         mu: { type: number, exclusiveMinimum: 0 }
         safety: { type: number, exclusiveMinimum: 0 }
+        contact_model: { $ref: '#/components/schemas/ContactModel' }
+        torsion_gamma: { type: number, minimum: 0 }
         clearance: { type: number, minimum: 0 }
+        quality: { $ref: '#/components/schemas/QualitySpec' }
         keep_out: { type: array, items: { type: object } }
     PoseEvaluateResponse:
       type: object
@@ -942,6 +1041,7 @@ components:
         object: { type: string }
         hand: { type: string }
         pose_frame: { $ref: '#/components/schemas/PoseFrame' }
+        quality: { $ref: '#/components/schemas/QualityConventions' }
         wrench:
           type: object
           required: [force, moment]
@@ -955,7 +1055,7 @@ components:
             required: [index, status, reason, width, contacts, efforts, max_finger_force]
             properties:
               index: { type: integer, minimum: 0 }
-              status: { type: string, enum: [ok, collision, aperture, force_limit, slips, infeasible, reach] }
+              status: { type: string, enum: [ok, collision, aperture, force_limit, slips, unstable, infeasible, reach] }
               reason: { type: [string, 'null'] }
               width: { $ref: '#/components/schemas/NullableNumber' }
               contacts:
@@ -969,14 +1069,21 @@ components:
                     normal: { $ref: '#/components/schemas/Vec3' }
                     force: { $ref: '#/components/schemas/NullableVec3' }
                     tan_phi_actual: { $ref: '#/components/schemas/NullableNumber' }
+                    torsion: { $ref: '#/components/schemas/NullableNumber' }
+                    friction_use: { $ref: '#/components/schemas/NullableNumber' }
               efforts: { type: array, items: { type: number, minimum: 0 } }
               max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
+              com_above_contact_line: { $ref: '#/components/schemas/NullableNumber' }
+              quality:
+                oneOf:
+                  - { $ref: '#/components/schemas/QualityMeasures' }
+                  - { type: 'null' }
         counts:
           type: object
           additionalProperties: { type: integer, minimum: 1 }
     SearchResponse:
       type: object
-      required: [object, wrench, grasps, stats, hint]
+      required: [object, wrench, objective, quality, grasps, stats, hint]
       properties:
         object:
           type: object
@@ -1007,6 +1114,8 @@ components:
           type: object
           description: The hand as the search used it (with its `gripper` model, or null).
         pose_frame: { $ref: '#/components/schemas/PoseFrame' }
+        objective: { type: string, enum: [load, closure, both] }
+        quality: { $ref: '#/components/schemas/QualityConventions' }
         grasps:
           type: array
           items: { $ref: '#/components/schemas/Grasp' }
@@ -1233,6 +1342,13 @@ components:
             z: { type: number, exclusiveMinimum: 0 }
         max_force: { type: number, exclusiveMinimum: 0 }
         mu: { type: number, exclusiveMinimum: 0 }
+        contact:
+          type: object
+          additionalProperties: false
+          description: 'How a pad touches: point (default) or soft with its contact patch; a soft pad''s torsional friction length is gamma = (2/3) mu patch_radius.'
+          properties:
+            model: { $ref: '#/components/schemas/ContactModel' }
+            patch_radius: { type: number, exclusiveMinimum: 0, description: 'Radius of the disc a pad presses on an object (m); required for soft.' }
         fingertips:
           type: object
           additionalProperties: false

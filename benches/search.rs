@@ -32,6 +32,7 @@ fn hand(fingers: usize) -> Hand {
         fingers_min: fingers,
         fingers_max: fingers,
         mu: 0.5,
+        contact: ContactModel::Point,
         safety: graspd::wire::search::DEFAULT_SAFETY,
         max_finger_force: None,
         min_spacing: 0.0,
@@ -96,8 +97,11 @@ fn print_strategy_figures() {
                 };
                 let problem = Problem {
                     gripper: None,
+                    quality: None,
+                    robust: None,
                     object: &object,
                     load: task.supplied(),
+                    stability: task.stability(),
                     hand: &hand,
                     settings: &settings,
                 };
@@ -139,6 +143,7 @@ fn bench_hand_search(c: &mut Criterion) {
         mu: description.mu,
         max_finger_force: Some(description.max_force),
         aperture: Some((description.min_aperture, description.max_aperture)),
+        contact: description.contact_model(),
         ..hand(2)
     };
     let gripper = graspd::search::Gripper {
@@ -158,8 +163,11 @@ fn bench_hand_search(c: &mut Criterion) {
     };
     let with_hand = Problem {
         gripper: Some(&gripper),
+        quality: None,
+        robust: None,
         object: &object,
         load,
+        stability: task.stability(),
         hand: &jaw,
         settings: &settings,
     };
@@ -203,8 +211,11 @@ fn bench_search(c: &mut Criterion) {
     };
     let problem = Problem {
         gripper: None,
+        quality: None,
+        robust: None,
         object: &object,
         load,
+        stability: task.stability(),
         hand: &h3,
         settings: &full,
     };

@@ -1,20 +1,27 @@
 //! Judging one candidate: constraints, the force solution on the true normals, scores.
 
 use super::candidates::ContactSet;
-use super::constraints::Rejections;
-use super::params::{Hand, MAX_FINGERS, Weights};
+use super::constraints::{Rejection, Rejections, balances_only};
+use super::load::Stability;
+use super::params::{Hand, MAX_FINGERS, Objective, Weights};
 use super::score::{Scores, combined, scores};
 use crate::force::{self, Contact, Evaluation, Load, Options, Real, WrenchAxis};
+use crate::quality::{self, QualityParams};
 use arrayvec::ArrayVec;
 
 /// What every assessment of one search shares.
 #[derive(Clone, Copy, Debug)]
 pub struct Judge<'a> {
     pub load: &'a Load,
+    /// Gravity's direction and the centre of mass, for two-contact stability.
+    pub stability: Option<&'a Stability>,
     pub axis: &'a WrenchAxis,
     pub hand: &'a Hand,
     pub weights: &'a Weights,
     pub options: Options,
+    pub objective: Objective,
+    /// How ε is computed; required by objective `closure`, used by `both`.
+    pub quality: Option<&'a QualityParams>,
 }
 
 /// A candidate that passed every constraint.
@@ -28,7 +35,9 @@ pub struct Assessed {
 impl Judge<'_> {
     /// The force-core contacts of `set`: its true normals and the hand's real mu.
     pub fn contacts(&self, set: &ContactSet) -> ArrayVec<Contact, MAX_FINGERS> {
-        set.iter().map(|p| p.contact(self.hand.mu)).collect()
+        set.iter()
+            .map(|p| p.contact(self.hand.mu, self.hand.contact))
+            .collect()
     }
 
     /// Checks `set` against every constraint, counting a rejection in `rejections`, and
@@ -45,12 +54,46 @@ impl Judge<'_> {
         if !rejections.check_geometry(set, self.hand) {
             return None;
         }
-        force::evaluate_into(&self.contacts(set), self.load, &self.options, None, scratch);
+        let contacts = self.contacts(set);
+        force::evaluate_into(&contacts, self.load, &self.options, None, scratch);
         *evaluated += 1;
+        if self.objective == Objective::Closure {
+            // No particular load: the forces are answered, not required; force
+            // closure decides, and ε ranks.
+            let epsilon = self.quality.map_or(0.0, |q| {
+                quality::evaluate_inner(&contacts, q, false).epsilon
+            });
+            if !(epsilon > 0.0) {
+                rejections.add(Rejection::NotForceClosure);
+                return None;
+            }
+            let mut s = scores(
+                set,
+                scratch,
+                self.axis,
+                self.hand.mu,
+                &self.hand.contact,
+                self.stability,
+            );
+            s.epsilon = Some(epsilon);
+            return Some(s);
+        }
         if !rejections.check_forces(scratch, self.hand) {
             return None;
         }
-        Some(scores(set, scratch, self.axis, self.hand.mu))
+        let s = scores(
+            set,
+            scratch,
+            self.axis,
+            self.hand.mu,
+            &self.hand.contact,
+            self.stability,
+        );
+        if balances_only(&self.hand.contact, s.com_above_contact_line) {
+            rejections.add(Rejection::Unstable);
+            return None;
+        }
+        Some(s)
     }
 
     /// Like [`Self::assess`], returning only the combined score: for streaming
@@ -63,15 +106,35 @@ impl Judge<'_> {
         evaluated: &mut u64,
     ) -> Option<Real> {
         let scores = self.check(set, scratch, rejections, evaluated)?;
-        Some(combined(&scores, self.weights, self.hand.mu))
+        Some(self.combined(&scores))
+    }
+
+    /// The ranking score of `scores` under the objective: ε alone for `closure`, the
+    /// weighted terms otherwise (ε among them once it is known).
+    pub fn combined(&self, scores: &Scores) -> Real {
+        match self.objective {
+            Objective::Closure => scores.epsilon.unwrap_or(0.0).min(1.0),
+            _ => combined(scores, self.weights, self.hand.mu),
+        }
+    }
+
+    /// The candidate's ε, when this objective ranks by it and the quality parameters
+    /// are known: `both` computes it for the finalists only (a hull each).
+    pub fn epsilon(&self, set: &ContactSet) -> Option<Real> {
+        let q = self.quality?;
+        (self.objective != Objective::Load)
+            .then(|| quality::evaluate_inner(&self.contacts(set), q, false).epsilon)
     }
 
     /// Checks `set` against every constraint (a rejection is counted in `rejections`)
     /// and keeps the whole result: for the few grasps returned.
     pub fn assess(&self, set: &ContactSet, rejections: &mut Rejections) -> Option<Assessed> {
         let mut evaluation = Evaluation::default();
-        let scores = self.check(set, &mut evaluation, rejections, &mut 0)?;
-        let score = combined(&scores, self.weights, self.hand.mu);
+        let mut scores = self.check(set, &mut evaluation, rejections, &mut 0)?;
+        if scores.epsilon.is_none() {
+            scores.epsilon = self.epsilon(set);
+        }
+        let score = self.combined(&scores);
         Some(Assessed {
             evaluation,
             scores,

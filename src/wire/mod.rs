@@ -2,12 +2,14 @@
 //! validation that names the offending field by JSON pointer.
 
 pub mod check;
+pub mod contact;
 pub mod error;
 pub mod evaluate;
 pub mod hand;
 mod hand_urdf;
 mod hand_value;
 pub mod poses;
+pub mod quality;
 pub mod search;
 
 pub use error::{WireError, WireErrorKind};

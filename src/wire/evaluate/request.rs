@@ -9,6 +9,8 @@ use crate::force::{
 };
 use crate::wire::WireError;
 use crate::wire::check::finite_vec3;
+use crate::wire::contact::{ContactKind, resolve_model};
+use crate::wire::quality::QualitySpec;
 use serde::{Deserialize, Serialize};
 
 /// One contact of a request.
@@ -19,6 +21,27 @@ pub struct ContactRequest {
     #[serde(default)]
     pub normal: Option<[Real; 3]>,
     pub mu: Real,
+    /// `"point"` (default) or `"soft"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<ContactKind>,
+    /// A soft contact's torsional friction length, metres (implies `"soft"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<Real>,
+}
+
+impl ContactRequest {
+    /// The contact model this contact asks for (validated by
+    /// [`EvaluateRequest::validate`]; point if not).
+    pub fn contact_model(&self, index: usize) -> Result<ContactModel, WireError> {
+        resolve_model(
+            &format!("/contacts/{index}"),
+            self.model,
+            self.gamma,
+            ContactModel::Point,
+            None,
+            "gamma",
+        )
+    }
 }
 
 /// The load of a request: `force` applied at `point` (default origin) plus a free
@@ -50,10 +73,35 @@ pub struct EvaluateRequest {
     /// Default false; true also solves the LP and the SOCP baselines.
     #[serde(default)]
     pub optimal: bool,
-    /// `"builtin:NAME"` or a stored object's id: the HTTP layer projects the contacts
-    /// onto that mesh (and takes its normals). Parsed and carried only.
+    /// `"builtin:NAME"` or a stored object's id: the contacts are projected onto that
+    /// mesh and take its true normals.
     #[serde(default)]
     pub object: Option<String>,
+    /// `true`, or a [`QualitySpec`]: also answer force closure, ε, the hull volume, the
+    /// GraspNet score and (on request) the robust ε.
+    #[serde(default)]
+    pub quality: Option<QualityRequest>,
+}
+
+/// `"quality": true | false | {...}`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum QualityRequest {
+    /// `true`: the defaults; `false`: no quality.
+    On(bool),
+    /// The measures with these settings.
+    With(QualitySpec),
+}
+
+impl QualityRequest {
+    /// The settings asked for, if quality was asked for at all.
+    pub fn spec(&self) -> Option<QualitySpec> {
+        match self {
+            QualityRequest::On(true) => Some(QualitySpec::default()),
+            QualityRequest::On(false) => None,
+            QualityRequest::With(s) => Some(s.clone()),
+        }
+    }
 }
 
 /// What a request's `object` field names.
@@ -99,6 +147,7 @@ impl EvaluateRequest {
                     format!("mu must be a positive finite number, got {}", c.mu),
                 ));
             }
+            c.contact_model(i)?;
         }
         finite_vec3("/load/force", &self.load.force)?;
         finite_vec3("/load/point", &self.load.point)?;
@@ -166,11 +215,12 @@ impl EvaluateRequest {
         let contacts = self
             .contacts
             .iter()
-            .map(|c| Contact {
+            .enumerate()
+            .map(|(i, c)| Contact {
                 position: Vec3::from(c.position),
                 normal: c.normal.map(|n| Vec3::from(n).normalize()),
                 mu: c.mu,
-                model: ContactModel::Point,
+                model: c.contact_model(i).unwrap_or_default(),
             })
             .collect();
         let load = Load {

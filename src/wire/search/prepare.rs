@@ -1,13 +1,19 @@
 //! Validating a search request into the engine's inputs; every error names its field.
 
-use super::request::{DEFAULT_SAFETY, Fingers, HalfSpaceSpec, LoadSpec, SearchRequest};
+use super::request::{
+    DEFAULT_SAFETY, Fingers, HalfSpaceSpec, LoadSpec, ObjectiveName, SearchRequest,
+};
 use super::{HandResolver, SearchLimits};
+use crate::force::ContactModel;
 use crate::force::Vec3;
 use crate::hand::HandDescription;
 use crate::object::PreparedObject;
+use crate::search::params::Objective;
 use crate::search::{self, HalfSpace, Hand, Settings, Strategy, TaskLoad, Weights};
 use crate::wire::check::{finite, finite_vec3, positive};
+use crate::wire::contact::resolve_model;
 use crate::wire::error::{WireError, parse_json};
+use crate::wire::quality::{QualityPlan, TorqueScaleSource, object_radius};
 
 /// Parses a search request; a JSON or type error names the field.
 pub fn parse_request(bytes: &[u8]) -> Result<SearchRequest, WireError> {
@@ -24,6 +30,8 @@ pub struct Prepared {
     pub gripper: Option<search::Gripper>,
     /// The frame every hand pose is answered in.
     pub frame: super::gripper::Frame,
+    /// How the quality measures are taken.
+    pub quality: QualityPlan,
 }
 
 impl SearchRequest {
@@ -43,12 +51,30 @@ impl SearchRequest {
         let gripper = super::gripper::gripper(self, model, &frame, &task)?;
         settings.min_score = super::gripper::min_score(&self.filters)?;
         settings.pose_nms = super::gripper::pose_nms(&self.filters, gripper.is_some())?;
+        // Moments about the centre of mass the load uses, else the object's own.
+        let reference = if task.mass > 0.0 {
+            task.com
+        } else {
+            object.com.unwrap_or_else(|| {
+                let (lo, hi) = object.aabb();
+                (lo + hi) / 2.0
+            })
+        };
+        let quality = self.quality.plan(
+            "/quality",
+            reference,
+            (
+                object_radius(object, &reference),
+                TorqueScaleSource::ObjectRadius,
+            ),
+        )?;
         Ok(Prepared {
             task,
             hand,
             settings,
             gripper,
             frame,
+            quality,
         })
     }
 
@@ -127,9 +153,26 @@ impl SearchRequest {
             .transpose()?;
         let max_finger_force = match (asked, model.map(|m| m.max_force)) {
             (Some(a), Some(m)) => Some(a.min(m)),
-            (a, m) => a.or(m),
+            (a, m) => Some(a.or(m).unwrap_or(super::request::DEFAULT_MAX_FINGER_FORCE)),
         };
-        let min_spacing = finite("/hand/min_spacing", h.min_spacing)?;
+        let min_spacing = match (h.min_spacing, model) {
+            (Some(s), _) => finite("/hand/min_spacing", s)?,
+            (None, Some(m)) if m.kind == crate::hand::HandKind::ParallelJaw => 0.0,
+            (None, Some(m)) => m.finger_width,
+            (None, None) => super::request::DEFAULT_MIN_SPACING,
+        };
+        let contact = resolve_model(
+            "/hand",
+            h.contact_model,
+            h.torsion_gamma,
+            model.map_or(ContactModel::Point, |m| m.contact_model()),
+            model.and_then(|m| {
+                m.contact
+                    .patch_radius
+                    .map(|a| crate::hand::description::torsion_gamma(mu, a))
+            }),
+            "torsion_gamma",
+        )?;
         if min_spacing < 0.0 {
             return Err(WireError::invalid(
                 "/hand/min_spacing",
@@ -145,6 +188,7 @@ impl SearchRequest {
             fingers_min,
             fingers_max,
             mu,
+            contact,
             safety,
             max_finger_force,
             min_spacing,
@@ -197,12 +241,16 @@ impl SearchRequest {
             symmetry: w.symmetry,
             force: w.force,
             alignment: w.alignment,
+            quality: w.quality,
+            stability: w.stability,
         };
         for (name, v) in [
             ("friction", w.friction),
             ("symmetry", w.symmetry),
             ("force", w.force),
             ("alignment", w.alignment),
+            ("quality", w.quality),
+            ("stability", w.stability),
         ] {
             if finite(&format!("/search/weights/{name}"), v)? < 0.0 {
                 return Err(WireError::invalid(
@@ -211,7 +259,7 @@ impl SearchRequest {
                 ));
             }
         }
-        if w.friction + w.symmetry + w.force + w.alignment <= 0.0 {
+        if w.friction + w.symmetry + w.force + w.alignment + w.quality + w.stability <= 0.0 {
             return Err(WireError::invalid(
                 "/search/weights",
                 "at least one weight must be greater than 0",
@@ -226,6 +274,11 @@ impl SearchRequest {
             seed: s.seed,
             top_k: s.top_k as usize,
             strategy,
+            objective: match s.objective {
+                ObjectiveName::Load => Objective::Load,
+                ObjectiveName::Closure => Objective::Closure,
+                ObjectiveName::Both => Objective::Both,
+            },
             weights,
             diversity,
             refine: s.refine,
