@@ -773,3 +773,57 @@ fn uploads_of_the_new_formats_match_the_contract() {
     let r = post("/v1/objects?format=glb", OCTET, &glb[..glb.len() / 2], 422);
     assert!(!r.text().contains(MODELS), "{}", r.text());
 }
+
+#[test]
+fn stored_gltf_bundles_and_auto_urdfs_rebuild_to_the_same_id() {
+    use graspd::object::store::{ObjectStore, Source, Upload};
+    let dir = tempfile::tempdir().unwrap();
+    let uploads = [
+        Upload {
+            name: "box".into(),
+            source: Source::MeshBundle {
+                files: bundle(&[
+                    ("Box.gltf", "gltf_box/Box.gltf"),
+                    ("Box0.bin", "gltf_box/Box0.bin"),
+                ]),
+                main: None,
+            },
+            units: Units::M,
+            mass: None,
+            com: None,
+            surface: Surface::Auto,
+        },
+        Upload {
+            name: "duck".into(),
+            source: Source::Urdf {
+                files: bundle(&[
+                    ("duck_vhacd.urdf", "pybullet/duck_vhacd.urdf"),
+                    ("duck.obj", "pybullet/duck.obj"),
+                    ("duck_vhacd.obj", "pybullet/duck_vhacd.obj"),
+                ]),
+                urdf_path: None,
+            },
+            units: Units::M,
+            mass: None,
+            com: None,
+            surface: Surface::Collision,
+        },
+    ];
+    let mut ids = Vec::new();
+    {
+        let store = ObjectStore::open(dir.path(), Limits::default(), 1 << 20).unwrap();
+        for u in &uploads {
+            let put = store.put(u).unwrap();
+            ids.push((put.object.id.clone(), put.object.triangle_count()));
+        }
+        assert_eq!(store.meta(&ids[0].0).unwrap().format, "gltf");
+        assert_eq!(store.meta(&ids[1].0).unwrap().surface, Surface::Collision);
+    }
+    // A fresh store re-derives each object from its record (and checks the content id).
+    let store = ObjectStore::open(dir.path(), Limits::default(), 1 << 20).unwrap();
+    for (id, triangles) in &ids {
+        let o = store.get(id).unwrap_or_else(|e| panic!("{id}: {e}"));
+        assert_eq!(o.triangle_count(), *triangles);
+    }
+    assert_eq!(store.get(&ids[1].0).unwrap().report.surface, "collision");
+}
