@@ -503,7 +503,7 @@ fn auto_takes_the_visual_mesh_of_a_vhacd_urdf_and_contacts_lie_on_it() {
         .iter()
         .map(|p| {
             let q = DVec3::new(p.position.x, p.position.y, p.position.z);
-            visual.distance_to_local_point(q, true)
+            visual.distance_to_local_point(q, false)
         })
         .fold(0.0, f64::max);
     assert!(
@@ -826,4 +826,36 @@ fn stored_gltf_bundles_and_auto_urdfs_rebuild_to_the_same_id() {
         assert_eq!(o.triangle_count(), *triangles);
     }
     assert_eq!(store.get(&ids[1].0).unwrap().report.surface, "collision");
+}
+
+#[test]
+fn search_contacts_on_a_vhacd_urdf_lie_on_the_visual_surface() {
+    // The measure: the contacts of the top grasps of a 3-finger search, against the
+    // visual mesh (parry's projection on the duck read with tobj).
+    let obj = std::sync::Arc::new(duck(Surface::Auto));
+    let resolve = move |_: &str| Ok(obj.clone());
+    let req = serde_json::json!({
+        "object": "duck",
+        "hand": {"fingers": 3, "mu": 0.8},
+        "search": {"candidates": 1500, "seed": 4, "top_k": 10}
+    });
+    let r = graspd::wire::search::run(
+        req.to_string().as_bytes(),
+        &resolve,
+        &graspd::wire::search::SearchLimits::default(),
+    )
+    .unwrap();
+    assert!(!r.grasps.is_empty(), "{:?}", r.hint);
+    let visual = obj_trimesh("pybullet/duck.obj", 0.05);
+    for g in &r.grasps {
+        for c in &g.contacts {
+            let q = DVec3::new(c.position[0], c.position[1], c.position[2]);
+            let d = visual.distance_to_local_point(q, false);
+            assert!(
+                d < 1e-3,
+                "contact {:?} is {d} m off the visual surface",
+                c.position
+            );
+        }
+    }
 }
