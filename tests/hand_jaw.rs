@@ -320,8 +320,8 @@ fn two_boxes(boxes: [([f64; 3], [f64; 3]); 2]) -> std::sync::Arc<PreparedObject>
 #[test]
 fn the_closing_stroke_is_checked_too() {
     // A 30 mm block with a wall 11.5 mm beside it. At the grasp the finger (10 mm
-    // thick, 0.1 mm off the contact) ends at x = 25.1 mm, short of the wall at 26.5 mm;
-    // opened 10 mm wider a side before closing, it would reach 35.1 mm, into the wall.
+    // thick, here 0.1 mm off the contact) ends at x = 25.1 mm, short of the wall at
+    // 26.5 mm; opened 10 mm wider a side before closing, it would reach 35.1 mm, into the wall.
     let hand = builtin::get("robotiq-2f-85").unwrap();
     let obj = two_boxes([
         ([-0.015, -0.05, -0.01], [0.015, 0.05, 0.01]),
@@ -331,6 +331,7 @@ fn the_closing_stroke_is_checked_too() {
     let one = |open_clearance| JawOptions {
         open_clearance,
         approach_samples: 1,
+        pad_gap: 1e-4,
         ..JawOptions::default()
     };
     let g = plan_jaw(&hand, &obj, &a, &b, &-Vec3::z(), &[], &one(None)).unwrap();

@@ -105,7 +105,9 @@ fn check_robotiq(obj: &PreparedObject, answer: &Value, cone: Option<(Vec3, f64)>
             );
         }
         // Collision-free, independently of graspd::hand::collision.
-        for (lo, hi) in jaw_boxes_local(&hand, width, open, 1e-4) {
+        // The finger boxes start the pads' compliance outside the contacts, as the hand defines.
+        let gap = graspd::hand::JawOptions::default().pad_gap;
+        for (lo, hi) in jaw_boxes_local(&hand, width, open, gap) {
             for p in grid(&pose, &lo, &hi, 5) {
                 assert!(!inside(obj, &p), "box point {p} inside {}", obj.name);
             }

@@ -2,14 +2,22 @@
 //! checking grasp poses a planner proposes (`POST /v1/evaluate` with `poses`).
 //!
 //! Model: the pads start at the largest opening, `x = ±max_aperture / 2` on the TCP's
-//! X axis, and close towards the TCP along that axis; each stops at the first surface
-//! it meets on the pad's centre line. Material at the start (the object is wider than
-//! the stroke there) is `aperture`; a side that meets nothing leaves no contact.
+//! X axis, and close towards the TCP along that axis. Each pad (its whole
+//! `finger_width` x `pad_length` face, not only its centre line) stops at the first
+//! surface it meets. The contact is where the pad's centre line meets the surface when
+//! that lies within the pad's compliance of the first touch (the pad conforms to it),
+//! else the first touch itself: on a rough scan the pad rests on its highest bump.
+//! Material at the start (the object is wider than the stroke there) is `aperture`; a
+//! side that meets nothing leaves no contact.
 
 use super::collision::{Rejection, check_boxes, jaw_boxes_swept, point_inside};
 use super::description::{HandDescription, HandKind};
 use super::pose::Pose;
+use crate::force::Vec3;
 use crate::object::{HalfSpace, PreparedObject, SurfacePoint};
+use parry3d_f64::math::{Pose as PPose, Rotation as PRot, Vector as PVec};
+use parry3d_f64::query::{ShapeCastOptions, ShapeCastStatus, cast_shapes};
+use parry3d_f64::shape::Cuboid;
 
 /// Where a closed jaw touches the object.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,7 +41,7 @@ pub enum CloseFailure {
 
 /// Closes the jaw of `desc` at `tcp` (`T_obj_tcp`) on `object`, then checks its boxes,
 /// swept from `width + 2 * clearance` down to the contacts, against the object and the
-/// keep-outs.
+/// keep-outs. `pad_gap` is the pads' compliance (see [`PAD_COMPLIANCE`](super::collision::PAD_COMPLIANCE)).
 pub fn close_jaw(
     desc: &HandDescription,
     object: &PreparedObject,
@@ -59,9 +67,23 @@ pub fn close_jaw(
                 width: desc.max_aperture,
             }));
         }
-        let hit = object
-            .cast_ray(&start, &(x * -sign), half)
-            .ok_or(CloseFailure::NoContact(finger))?;
+        let inward = x * -sign;
+        let line = object.cast_ray(&start, &inward, half);
+        let hit = match (line, pad_touch(desc, object, tcp, &start, &inward, half)) {
+            (_, Touch::AtStart) => {
+                return Err(CloseFailure::Pose(Rejection::Aperture {
+                    width: desc.max_aperture,
+                }));
+            }
+            (Some(l), Touch::At(stop, _))
+                if (l.position - start).dot(&inward) - stop <= pad_gap =>
+            {
+                l
+            }
+            (_, Touch::At(_, first)) => object.project(&first),
+            (Some(l), Touch::Nothing) => l,
+            (None, Touch::Nothing) => return Err(CloseFailure::NoContact(finger)),
+        };
         hits[finger] = Some(hit);
     }
     let [Some(a), Some(b)] = hits else {
@@ -79,4 +101,56 @@ pub fn close_jaw(
         width,
         open_width,
     })
+}
+
+/// Where a closing pad first meets the object.
+enum Touch {
+    /// The pad overlaps the object where it starts.
+    AtStart,
+    /// After this stroke (m), at this object-frame point.
+    At(f64, Vec3),
+    /// Nowhere along the stroke.
+    Nothing,
+}
+
+/// Sweeps the pad face of `desc` (centred on `start`, facing `inward`, oriented as `tcp`)
+/// along `inward` for `stroke` metres against the object's mesh (parry's shape cast).
+fn pad_touch(
+    desc: &HandDescription,
+    object: &PreparedObject,
+    tcp: &Pose,
+    start: &Vec3,
+    inward: &Vec3,
+    stroke: f64,
+) -> Touch {
+    // A slab behind the pad face: its inner face starts at `start`.
+    let t = desc.finger_thickness.max(1e-4) / 2.0;
+    let centre = start - inward * t;
+    let q = tcp.iso.rotation.quaternion();
+    let pose = PPose::from_parts(
+        PVec::new(centre.x, centre.y, centre.z),
+        PRot::from_xyzw(q.i, q.j, q.k, q.w),
+    );
+    let pad = Cuboid::new(PVec::new(t, desc.finger_width / 2.0, desc.pad_length / 2.0));
+    let options = ShapeCastOptions {
+        compute_impact_geometry_on_penetration: true,
+        ..ShapeCastOptions::with_max_time_of_impact(stroke)
+    };
+    let hit = cast_shapes(
+        &pose,
+        PVec::new(inward.x, inward.y, inward.z),
+        &pad,
+        &PPose::IDENTITY,
+        PVec::ZERO,
+        object.trimesh(),
+        options,
+    );
+    match hit {
+        Ok(Some(h)) if h.status == ShapeCastStatus::PenetratingOrWithinTargetDist => Touch::AtStart,
+        Ok(Some(h)) if h.time_of_impact.is_finite() => {
+            let w = h.witness2;
+            Touch::At(h.time_of_impact, Vec3::new(w.x, w.y, w.z))
+        }
+        _ => Touch::Nothing,
+    }
 }

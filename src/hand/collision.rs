@@ -3,9 +3,10 @@
 //!
 //! The model is deliberately coarse: one box per jaw finger and one for the palm (for a
 //! multi-finger hand only the palm; its articulated links are not modelled). A pad may
-//! touch the object at its contact: the finger box starts a small `pad_gap` outside the
-//! contact along the closing axis and extends away from the object, so only real
-//! interpenetration counts.
+//! touch the object at and around its contact: the finger box starts `pad_gap`
+//! ([`PAD_COMPLIANCE`] by default) outside the contact along the closing axis and extends
+//! away from the object, so material the compliant pad conforms to is contact, and only
+//! deeper interpenetration is a collision.
 
 use super::description::HandDescription;
 use super::pose::Pose;
@@ -15,6 +16,15 @@ use crate::object::PreparedObject;
 use parry3d_f64::math::{Pose as PPose, Vector as PVec};
 use parry3d_f64::query::details::intersection_test_cuboid_triangle;
 use parry3d_f64::shape::{Cuboid, TriMesh, Triangle};
+
+/// How far the object may stand proud of a contact's pad plane, within the finger's
+/// footprint, and still be pad contact rather than collision (m). A fingertip pad
+/// (rubber or silicone, a few mm thick) conforms by about this much; a scanned mesh's
+/// surface is rough at this scale (YCB scans: about 1 mm), and a pad tilted a few
+/// degrees to the surface lifts its rim by as much over a 22 x 30 mm pad. With a
+/// 0.1 mm allowance almost every grasp on a scan was refused as a collision of the pad
+/// with the surface around its own contact (see `docs/search.md`).
+pub const PAD_COMPLIANCE: f64 = 0.002;
 
 /// A part of the hand model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

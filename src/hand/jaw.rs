@@ -12,7 +12,7 @@
 //! from the inputs alone, so moving the object, the contacts and the hint by a rigid
 //! motion `T` moves every candidate pose by exactly `T`.
 
-use super::collision::{Rejection, check_boxes, jaw_boxes_swept};
+use super::collision::{PAD_COMPLIANCE, Rejection, check_boxes, jaw_boxes_swept};
 use super::description::{HandDescription, HandKind};
 use super::pose::{GripperTranslation, Motions, Pose, perpendicular};
 use crate::force::Vec3;
@@ -25,8 +25,9 @@ use nalgebra::{Unit, UnitQuaternion};
 pub struct JawOptions {
     /// How many approach directions around the closing axis to try (`>= 1`).
     pub approach_samples: usize,
-    /// How far outside the contacts the finger boxes start (m): pads may touch the
-    /// object, so only interpenetration deeper than this counts.
+    /// How far outside the contacts the finger boxes start (m): pads touch and conform
+    /// to the object, so only interpenetration deeper than this counts (default
+    /// [`PAD_COMPLIANCE`]).
     pub pad_gap: f64,
     /// Approach and retreat distances.
     pub motions: Motions,
@@ -61,7 +62,7 @@ impl Default for JawOptions {
             // 30 degree steps: coarse enough to be cheap, fine enough to find a gap
             // between a mug's handle and its body.
             approach_samples: 12,
-            pad_gap: 1e-4,
+            pad_gap: PAD_COMPLIANCE,
             motions: Motions::default(),
             // 10 mm a side: room for pad compliance and pose error, as grippers open a
             // little wider than the object before closing.

@@ -19,8 +19,8 @@ use std::collections::BTreeMap;
 
 /// Default pre-grasp clearance a side (m), as the search's jaw planning uses.
 const DEFAULT_CLEARANCE: Real = 0.01;
-/// Pads may touch the object: only interpenetration deeper than this counts (m).
-const PAD_GAP: Real = 1e-4;
+/// Pads touch and conform to the object: only interpenetration deeper than this counts (m).
+const PAD_GAP: Real = crate::hand::collision::PAD_COMPLIANCE;
 
 /// What every pose of one request shares.
 struct Checker<'a> {
