@@ -122,6 +122,16 @@ paths:
           in: query
           required: false
           schema: { type: string, minLength: 1, maxLength: 200 }
+        - name: crease_angle_deg
+          in: query
+          required: false
+          description: >-
+            Normals are smoothed only across edges whose two faces are less than this many
+            degrees apart; sharper edges, holes' rims and non-manifold edges are creases.
+            Beside a crease a contact takes its own side's normal (on a flat face, exactly
+            the face normal); a contact on a crease edge itself is refused, as its normal is
+            undefined. Part of the content id when not 30.
+          schema: { type: number, minimum: 0, maximum: 180, default: 30 }
       requestBody:
         required: true
         content:
@@ -1009,7 +1019,8 @@ components:
       description: The validation report of a loaded object, all lengths in metres.
       required: [triangle_count, vertex_count, bbox_min, bbox_max, surface_area, volume, volume_centroid,
                  watertight, boundary_edges, non_manifold_edges, orientation_conflicts, components,
-                 degenerate_removed, duplicates_merged, unused_vertices_removed, flipped, units, warnings]
+                 degenerate_removed, duplicates_merged, unused_vertices_removed, flipped, units,
+                 crease_angle_deg, warnings]
       properties:
         triangle_count: { type: integer, minimum: 0, description: Triangles after cleaning. }
         vertex_count: { type: integer, minimum: 0 }
@@ -1028,6 +1039,7 @@ components:
         unused_vertices_removed: { type: integer, minimum: 0 }
         flipped: { type: integer, minimum: 0, description: Triangles flipped to face outward (an inside-out mesh is flipped whole). }
         units: { type: string, enum: [m, cm, mm, in], description: The units the upload was declared in. }
+        crease_angle_deg: { type: number, minimum: 0, maximum: 180, description: 'The crease angle the normals were built with (degrees; the upload''s crease_angle_deg, default 30).' }
         warnings:
           type: array
           items: { type: string }

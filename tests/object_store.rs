@@ -19,6 +19,7 @@ fn upload(name: &str) -> Upload {
         units: Units::Mm,
         mass: Some(0.42),
         com: None,
+        crease_angle_deg: None,
     }
 }
 
@@ -263,6 +264,7 @@ fn urdf_bundle_round_trips() {
         units: Units::M,
         mass: Some(0.1),
         com: None,
+        crease_angle_deg: None,
     };
     let id = open(dir.path()).put(&u).unwrap().object.id.clone();
     let s = open(dir.path());

@@ -122,7 +122,7 @@ fn load_status(kind: LoadErrorKind) -> (StatusCode, &'static str, &'static str) 
         TooLarge | TooManyTriangles => (S::PAYLOAD_TOO_LARGE, "too-large", "Object over a limit"),
         Empty | UnsupportedFormat | Truncated | Syntax | NonFinite | BadIndex | AllDegenerate
         | TooSmall | TooBig | BadUnits | Xml | NoLinks | NoGeometry | MissingFile | PathEscape
-        | BadMass | BadInertia | BadCom | MovingJoint | Disconnected => (
+        | BadMass | BadInertia | BadCom | BadCreaseAngle | MovingJoint | Disconnected => (
             S::UNPROCESSABLE_ENTITY,
             "unusable-object",
             "Object cannot be used",

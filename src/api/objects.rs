@@ -67,17 +67,22 @@ pub fn check_part_path(path: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// `POST /v1/objects?format=stl|obj|ply|urdf&units=m|cm|mm|in&name=...`.
+/// `POST /v1/objects?format=stl|obj|ply|urdf&units=m|cm|mm|in&name=...&crease_angle_deg=...`.
 pub async fn objects_create(
     State(state): State<AppState>,
     req: Request,
 ) -> Result<Response, ApiError> {
     let query = query_map(req.uri())?;
     for key in query.keys() {
-        if !matches!(key.as_str(), "format" | "units" | "name") {
+        if !matches!(
+            key.as_str(),
+            "format" | "units" | "name" | "crease_angle_deg"
+        ) {
             return Err(bad_query(
                 key,
-                format!("unknown parameter {key:?}; accepted: format, units, name"),
+                format!(
+                    "unknown parameter {key:?}; accepted: format, units, name, crease_angle_deg"
+                ),
             ));
         }
     }
@@ -113,6 +118,20 @@ pub async fn objects_create(
             format!("must be 1 to {MAX_NAME} printable characters"),
         ));
     }
+    let crease = match query.get("crease_angle_deg") {
+        None => None,
+        Some(c) => Some(
+            c.parse::<f64>()
+                .ok()
+                .filter(|d| d.is_finite() && (0.0..=180.0).contains(d))
+                .ok_or_else(|| {
+                    bad_query(
+                        "crease_angle_deg",
+                        format!("{c:?} is not an angle in degrees from 0 to 180 (default 30)"),
+                    )
+                })?,
+        ),
+    };
     let limit = state.config.limits.upload_body_bytes;
     let backend = state.backend.clone();
     let stored: Stored = if format == UploadFormat::Urdf {
@@ -122,7 +141,7 @@ pub async fn objects_create(
             .run(move || {
                 backend
                     .objects
-                    .put_urdf(parts, units, name.as_deref(), &backend.limits)
+                    .put_urdf(parts, units, name.as_deref(), crease, &backend.limits)
             })
             .await??
     } else {
@@ -141,9 +160,14 @@ pub async fn objects_create(
         state
             .cpu
             .run(move || {
-                backend
-                    .objects
-                    .put_mesh(&bytes, format, units, name.as_deref(), &backend.limits)
+                backend.objects.put_mesh(
+                    &bytes,
+                    format,
+                    units,
+                    name.as_deref(),
+                    crease,
+                    &backend.limits,
+                )
             })
             .await??
     };

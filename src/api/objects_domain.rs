@@ -237,6 +237,7 @@ impl Objects {
         format: UploadFormat,
         units: UploadUnits,
         name: Option<&str>,
+        crease_angle_deg: Option<f64>,
         _limits: &Limits,
     ) -> Result<Stored, ApiError> {
         let format = match format {
@@ -256,6 +257,7 @@ impl Objects {
             units: units.units(),
             mass: None,
             com: None,
+            crease_angle_deg,
         })
     }
 
@@ -266,6 +268,7 @@ impl Objects {
         parts: Vec<BundlePart>,
         units: UploadUnits,
         name: Option<&str>,
+        crease_angle_deg: Option<f64>,
         _limits: &Limits,
     ) -> Result<Stored, ApiError> {
         let urdf_path = parts
@@ -281,6 +284,7 @@ impl Objects {
             units: units.units(),
             mass: None,
             com: None,
+            crease_angle_deg,
         })
     }
 

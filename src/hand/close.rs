@@ -37,6 +37,8 @@ pub enum CloseFailure {
     Pose(Rejection),
     /// Finger `0` or `1` closes on nothing.
     NoContact(usize),
+    /// Finger `0` or `1` meets the object on a crease edge, where no normal is defined.
+    OnCrease(usize),
 }
 
 /// Closes the jaw of `desc` at `tcp` (`T_obj_tcp`) on `object`, then checks its boxes,
@@ -84,6 +86,9 @@ pub fn close_jaw(
             (Some(l), Touch::Nothing) => l,
             (None, Touch::Nothing) => return Err(CloseFailure::NoContact(finger)),
         };
+        if object.on_crease(&hit) {
+            return Err(CloseFailure::OnCrease(finger));
+        }
         hits[finger] = Some(hit);
     }
     let [Some(a), Some(b)] = hits else {

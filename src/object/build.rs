@@ -5,7 +5,7 @@
 use super::error::{LoadError, LoadErrorKind};
 use super::faces::Face;
 use super::mesh::RawMesh;
-use super::normals::Normals;
+use super::normals::{DEFAULT_CREASE_ANGLE_DEG, Normals};
 use super::prepared::PreparedObject;
 use super::report::ValidationReport;
 use super::sampler::AliasTable;
@@ -114,8 +114,33 @@ impl PreparedObject {
         Ok(())
     }
 
+    /// Rebuilds the normals for a crease angle of `degrees` (in `[0, 180]`; the default
+    /// is [`DEFAULT_CREASE_ANGLE_DEG`]) and recomputes the id.
+    pub fn set_crease_angle(&mut self, degrees: Real) -> Result<(), LoadError> {
+        if !(degrees.is_finite() && (0.0..=180.0).contains(&degrees)) {
+            return Err(LoadError::new(
+                LoadErrorKind::BadCreaseAngle,
+                format!("crease angle {degrees} is not between 0 and 180 degrees"),
+            )
+            .at("crease_angle_deg"));
+        }
+        if degrees == self.report.crease_angle_deg {
+            return Ok(());
+        }
+        let mut normals = Normals::new(&self.vertices, &self.triangles, degrees);
+        let corners = std::mem::take(&mut normals.corner);
+        for (face, n) in self.faces.iter_mut().zip(corners) {
+            face.normals = n;
+        }
+        self.normals = normals;
+        self.report.crease_angle_deg = degrees;
+        self.id = self.content_id();
+        Ok(())
+    }
+
     /// The content address: SHA-256 over the name, the canonical mesh's digest
-    /// (vertex bits and oriented indices after cleaning, in metres), the mass and the COM.
+    /// (vertex bits and oriented indices after cleaning, in metres), the mass, the COM
+    /// and a non-default crease angle.
     pub fn content_id(&self) -> String {
         let mut h = Sha256::new();
         h.update(b"graspd-object-v2\0");
@@ -130,6 +155,12 @@ impl PreparedObject {
             h.update(x.to_le_bytes());
         }
         h.update([self.mass.is_some() as u8, self.com.is_some() as u8]);
+        // Only a non-default crease angle is hashed: ids made before it existed stay valid.
+        let crease = self.report.crease_angle_deg;
+        if crease != DEFAULT_CREASE_ANGLE_DEG {
+            h.update(b"crease");
+            h.update(crease.to_le_bytes());
+        }
         let d = h.finalize();
         d[..16].iter().map(|b| format!("{b:02x}")).collect()
     }
@@ -161,7 +192,7 @@ impl Parts {
             .iter()
             .map(|v| Vec3::new(v[0], v[1], v[2]))
             .collect();
-        let mut normals = Normals::new(&vertices, &mesh.triangles);
+        let mut normals = Normals::new(&vertices, &mesh.triangles, DEFAULT_CREASE_ANGLE_DEG);
         let corners = std::mem::take(&mut normals.corner);
         let faces: Vec<Face> = mesh
             .triangles

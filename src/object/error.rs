@@ -50,6 +50,8 @@ pub enum LoadErrorKind {
     BadInertia,
     /// A centre of mass with a NaN or infinite coordinate.
     BadCom,
+    /// A crease angle outside 0..=180 degrees.
+    BadCreaseAngle,
     /// The URDF has a joint that moves: graspd handles one rigid body.
     MovingJoint,
     /// The URDF's links do not form one tree joined by fixed joints.
@@ -81,6 +83,7 @@ impl LoadErrorKind {
             BadMass => "bad_mass",
             BadInertia => "bad_inertia",
             BadCom => "bad_com",
+            BadCreaseAngle => "bad_crease_angle",
             MovingJoint => "moving_joint",
             Disconnected => "disconnected",
         }
@@ -110,6 +113,7 @@ impl LoadErrorKind {
             BadMass => "bad mass",
             BadInertia => "inertia not positive definite",
             BadCom => "bad centre of mass",
+            BadCreaseAngle => "bad crease angle",
             MovingJoint => "URDF has a moving joint",
             Disconnected => "URDF links not joined",
         }
@@ -141,6 +145,7 @@ impl LoadErrorKind {
             BadMass => "give a positive, finite mass in kg",
             BadInertia => "give an inertia with positive principal moments (ixx, iyy, izz > 0)",
             BadCom => "give a finite centre of mass in metres",
+            BadCreaseAngle => "give crease_angle_deg between 0 and 180 (default 30)",
             MovingJoint => "upload the object alone, or make its joints fixed",
             Disconnected => "join every link to the root link with a fixed joint",
         }

@@ -1,14 +1,20 @@
-//! Per-face, per-vertex and per-corner normals. Corner normals average the
-//! faces around a vertex that lie within a crease angle of the corner's own
-//! face, so a tessellated sphere gets nearly radial normals while a box keeps
-//! its exact face normals at edges and corners.
+//! Per-face, per-vertex and per-corner normals, and the mesh's creases.
+//!
+//! An edge is smooth when exactly two faces share it and their normals differ by less
+//! than the crease angle; every other edge (sharper, a hole's rim, non-manifold) is a
+//! crease. A corner's normal averages the faces around its vertex that its own face
+//! reaches by crossing smooth edges only (its smoothing fan), so nothing is blended
+//! across a crease: a tessellated sphere gets nearly radial normals, while a box or a
+//! thin sharp-edged plate keeps its exact face normals up to its edges.
 
 use crate::force::Vec3;
 
-/// Faces more than this apart (cosine of 30°) are on two sides of a crease.
-const CREASE_COS: f64 = 0.866_025_403_784_438_6;
-/// Vertices with more faces than this keep plain face normals (bounded work).
+/// The default crease angle (degrees): faces further apart are on two sides of a crease.
+pub const DEFAULT_CREASE_ANGLE_DEG: f64 = 30.0;
+/// Fans with more faces than this keep plain face normals (bounded work).
 const MAX_SMOOTH_DEGREE: usize = 64;
+/// No neighbour across an edge (a crease).
+const NONE: u32 = u32::MAX;
 
 /// Normals of a mesh.
 pub struct Normals {
@@ -20,15 +26,21 @@ pub struct Normals {
     pub corner: Vec<[Vec3; 3]>,
     /// Area of each face.
     pub area: Vec<f64>,
+    /// Bit `k` of face `f`: its edge `k` (corners `k`, `k + 1`) is a crease.
+    pub crease_edges: Vec<u8>,
+    /// Whether each vertex lies on a crease edge.
+    pub crease_vertex: Vec<bool>,
 }
 
 impl Normals {
-    /// Computes all normals of `vertices`/`triangles`.
-    pub fn new(vertices: &[Vec3], triangles: &[[u32; 3]]) -> Self {
+    /// Computes all normals of `vertices`/`triangles` (oriented outward) for a crease
+    /// angle of `crease_deg` degrees (`0`: every edge is a crease, `180`: only holes'
+    /// rims and non-manifold edges are).
+    pub fn new(vertices: &[Vec3], triangles: &[[u32; 3]], crease_deg: f64) -> Self {
+        let crease_cos = crease_deg.to_radians().cos();
         let mut face = Vec::with_capacity(triangles.len());
         let mut area = Vec::with_capacity(triangles.len());
         let mut vertex = vec![Vec3::zeros(); vertices.len()];
-        let mut degree = vec![0u32; vertices.len() + 1];
         for t in triangles {
             let [a, b, c] = t.map(|i| vertices[i as usize]);
             let n2 = (b - a).cross(&(c - a));
@@ -37,41 +49,27 @@ impl Normals {
             area.push(0.5 * len);
             for &i in t {
                 vertex[i as usize] += n2;
-                degree[i as usize + 1] += 1;
             }
         }
         for v in &mut vertex {
             *v = v.try_normalize(0.0).unwrap_or_else(Vec3::zeros);
         }
-        // Incidence lists (CSR): faces around each vertex.
-        for i in 1..degree.len() {
-            degree[i] += degree[i - 1];
-        }
-        let start = degree;
-        let mut fill = start.clone();
-        let mut around = vec![0u32; 3 * triangles.len()];
+        let across = smooth_neighbours(triangles, &face, crease_cos);
+        let mut crease_edges = vec![0u8; triangles.len()];
+        let mut crease_vertex = vec![false; vertices.len()];
         for (f, t) in triangles.iter().enumerate() {
-            for &i in t {
-                around[fill[i as usize] as usize] = f as u32;
-                fill[i as usize] += 1;
+            for k in 0..3 {
+                if across[f][k] == NONE {
+                    crease_edges[f] |= 1 << k;
+                    crease_vertex[t[k] as usize] = true;
+                    crease_vertex[t[(k + 1) % 3] as usize] = true;
+                }
             }
         }
-        let corner = triangles
-            .iter()
-            .enumerate()
-            .map(|(f, t)| {
-                t.map(|v| {
-                    let ring = &around[start[v as usize] as usize..start[v as usize + 1] as usize];
-                    if ring.len() > MAX_SMOOTH_DEGREE {
-                        return face[f];
-                    }
-                    let mut sum = Vec3::zeros();
-                    for &g in ring {
-                        if face[g as usize].dot(&face[f]) >= CREASE_COS {
-                            sum += face[g as usize] * area[g as usize];
-                        }
-                    }
-                    sum.try_normalize(0.0).unwrap_or(face[f])
+        let corner = (0..triangles.len())
+            .map(|f| {
+                std::array::from_fn(|k| {
+                    fan_normal(triangles, &across, &face, &area, f, k).unwrap_or(face[f])
                 })
             })
             .collect();
@@ -80,6 +78,8 @@ impl Normals {
             vertex,
             corner,
             area,
+            crease_edges,
+            crease_vertex,
         }
     }
 
@@ -89,5 +89,86 @@ impl Normals {
             + self.vertex.capacity() * 24
             + self.corner.capacity() * 72
             + self.area.capacity() * 8
+            + self.crease_edges.capacity()
+            + self.crease_vertex.capacity()
     }
+}
+
+/// For each face and edge `k` (corners `k`, `k + 1`), the face across it when the edge
+/// is smooth (manifold, and the normals less than the crease angle apart), else `NONE`.
+fn smooth_neighbours(triangles: &[[u32; 3]], face: &[Vec3], crease_cos: f64) -> Vec<[u32; 3]> {
+    // Every edge keyed by its sorted ends; equal keys are adjacent after sorting.
+    let mut edges: Vec<(u32, u32, u32, u8)> = Vec::with_capacity(3 * triangles.len());
+    for (f, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            edges.push((a.min(b), a.max(b), f as u32, k as u8));
+        }
+    }
+    edges.sort_unstable();
+    let mut across = vec![[NONE; 3]; triangles.len()];
+    for group in edges.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+        let [(_, _, f, i), (_, _, g, j)] = group else {
+            continue; // a hole's rim or a non-manifold edge: a crease
+        };
+        let (f, g) = (*f as usize, *g as usize);
+        // Strictly below the crease angle; consistently oriented faces only.
+        let opposite = triangles[f][*i as usize] != triangles[g][*j as usize];
+        if opposite && face[f].dot(&face[g]) > crease_cos {
+            across[f][*i as usize] = g as u32;
+            across[g][*j as usize] = f as u32;
+        }
+    }
+    across
+}
+
+/// The area-weighted normal of the faces that face `f` reaches around its corner `k`
+/// across smooth edges only; `None` if it vanishes or the fan is too large.
+fn fan_normal(
+    triangles: &[[u32; 3]],
+    across: &[[u32; 3]],
+    face: &[Vec3],
+    area: &[f64],
+    f: usize,
+    k: usize,
+) -> Option<Vec3> {
+    let v = triangles[f][k];
+    let mut sum = face[f] * area[f];
+    let mut count = 1;
+    // Both ways round the vertex: across edge k (v, next) and edge k + 2 (prev, v).
+    for first in [k, (k + 2) % 3] {
+        let (mut at, mut edge) = (f, first);
+        loop {
+            let g = across[at][edge];
+            if g == NONE || g as usize == f {
+                break;
+            }
+            let g = g as usize;
+            // The shared edge's far end, seen from `at`; g's other edge at `v` avoids it.
+            let t = triangles[at];
+            let far = if t[edge] == v {
+                t[(edge + 1) % 3]
+            } else {
+                t[edge]
+            };
+            let tg = triangles[g];
+            let Some(next) = (0..3).find(|&e| {
+                let (a, b) = (tg[e], tg[(e + 1) % 3]);
+                (a == v || b == v) && a != far && b != far
+            }) else {
+                break;
+            };
+            sum += face[g] * area[g];
+            count += 1;
+            if count > MAX_SMOOTH_DEGREE {
+                return None;
+            }
+            (at, edge) = (g, next);
+        }
+        // A closed fan was walked whole the first way round.
+        if across[at][edge] as usize == f {
+            break;
+        }
+    }
+    sum.try_normalize(0.0)
 }

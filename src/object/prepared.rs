@@ -15,9 +15,11 @@ use rand::{Rng, RngExt};
 
 /// A point on the object's surface with its true outward unit normal.
 ///
-/// The normal is the crease-aware smooth normal (see `normals.rs`): on flat
-/// faces and at sharp edges it is the face normal, on a tessellated curved
-/// surface it is interpolated across the triangle.
+/// The normal is the crease-aware smooth normal (see `normals.rs`): smoothed only
+/// across edges whose faces are less than the crease angle apart, so on flat faces
+/// and beside a crease it is the face's own side's normal, and on a tessellated
+/// curved surface it is interpolated across the triangle. A point on a crease edge
+/// itself has no defined normal: [`PreparedObject::on_crease`] tells.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfacePoint {
     /// The point (m, object frame).
@@ -212,6 +214,30 @@ impl PreparedObject {
         self.normals.vertex.get(vertex as usize).copied()
     }
 
+    /// The crease angle the normals were built with (degrees, default 30).
+    pub fn crease_angle_deg(&self) -> Real {
+        self.report.crease_angle_deg
+    }
+
+    /// Whether `p` lies on a crease edge (a sharp edge, a hole's rim or a non-manifold
+    /// edge) or a vertex of one, within a hair (1e-9 of the bounding radius): its normal
+    /// is undefined there, so it is no contact. `p.face` says which triangle it is on.
+    pub fn on_crease(&self, p: &SurfacePoint) -> bool {
+        let f = p.face as usize;
+        let (Some(&mask), Some(t)) = (self.normals.crease_edges.get(f), self.triangles.get(f))
+        else {
+            return false;
+        };
+        let tol = 1e-9 * self.radius.max(f64::MIN_POSITIVE);
+        let corners = self.corners(f);
+        (0..3).any(|k| {
+            let (a, b) = (corners[k], corners[(k + 1) % 3]);
+            let on_vertex =
+                self.normals.crease_vertex[t[k] as usize] && (p.position - a).norm() <= tol;
+            on_vertex || (mask & (1 << k) != 0 && segment_distance(&p.position, &a, &b) <= tol)
+        })
+    }
+
     /// The true normal at barycentric coordinates `bary` of triangle `face`.
     pub fn normal_at_face(&self, face: u32, bary: [Real; 3]) -> Option<Vec3> {
         ((face as usize) < self.triangle_count()).then(|| self.normal_at(face as usize, bary))
@@ -275,6 +301,18 @@ impl PreparedObject {
         let w = ((d11 * d2 - d12 * d1) / den).clamp(0.0, 1.0 - v);
         [1.0 - v - w, v, w]
     }
+}
+
+/// Distance from `p` to the segment `ab`.
+fn segment_distance(p: &Vec3, a: &Vec3, b: &Vec3) -> Real {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    let s = if len2 > 0.0 {
+        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + ab * s)).norm()
 }
 
 /// Uniform barycentric `(u, v)` on the unit triangle (the square folded along its diagonal).

@@ -38,6 +38,9 @@ pub struct ObjectMeta {
     pub mass: Option<f64>,
     /// Centre of mass given with the upload (m).
     pub com: Option<[f64; 3]>,
+    /// Crease angle given with the upload (degrees); absent: the default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crease_angle_deg: Option<f64>,
     /// The URDF to load in a bundle, when named.
     pub urdf_path: Option<String>,
     /// Triangles after cleaning.

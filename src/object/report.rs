@@ -42,6 +42,9 @@ pub struct ValidationReport {
     pub flipped: usize,
     /// The units the upload was declared in.
     pub units: Units,
+    /// The crease angle the normals were built with (degrees): normals are smoothed
+    /// only across edges whose faces are less than this apart.
+    pub crease_angle_deg: f64,
     /// Things the user should know; the object is still usable.
     pub warnings: Vec<String>,
 }
@@ -138,6 +141,7 @@ impl ValidationReport {
             unused_vertices_removed: stats.unused_vertices_removed,
             flipped: stats.flipped,
             units,
+            crease_angle_deg: super::normals::DEFAULT_CREASE_ANGLE_DEG,
             warnings,
         }
     }

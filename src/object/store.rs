@@ -56,6 +56,9 @@ pub struct Upload {
     pub mass: Option<f64>,
     /// m; overrides a URDF's and the mesh centroid.
     pub com: Option<Vec3>,
+    /// Degrees; `None`: the default (30). Normals are smoothed only across edges
+    /// whose faces are less than this apart.
+    pub crease_angle_deg: Option<f64>,
 }
 
 /// A store failure, naming the object or file.
@@ -207,6 +210,7 @@ impl ObjectStore {
             units: upload.units,
             mass: upload.mass,
             com: upload.com.map(|c| [c.x, c.y, c.z]),
+            crease_angle_deg: upload.crease_angle_deg,
             urdf_path: match &upload.source {
                 Source::Urdf { urdf_path, .. } => urdf_path.clone(),
                 Source::Mesh { .. } => None,
@@ -382,6 +386,7 @@ impl ObjectStore {
             units: meta.units,
             mass: meta.mass,
             com: meta.com.map(Vec3::from),
+            crease_angle_deg: meta.crease_angle_deg,
         };
         let corrupt = |reason: String| StoreError::Corrupted {
             id: meta.id.clone(),
@@ -415,6 +420,12 @@ fn prepare(upload: &Upload, limits: &Limits) -> Result<PreparedObject, LoadError
             &upload.name,
         ),
     }
+    .and_then(|mut obj| {
+        if let Some(deg) = upload.crease_angle_deg {
+            obj.set_crease_angle(deg)?;
+        }
+        Ok(obj)
+    })
 }
 
 fn clone_err(e: &StoreError) -> StoreError {

@@ -102,7 +102,8 @@ fn least_aligned_axis(u: &Vec3) -> Vec3 {
 
 /// Fills `out` with an `n`-contact candidate by `strategy` (not `Mixed`, which the
 /// engine resolves per candidate). Returns `false` when the geometry gave no set (a ray
-/// missed the object, no opposing face was found); `out` is then to be ignored.
+/// missed the object, no opposing face was found, a contact lies on a crease edge);
+/// `out` is then to be ignored.
 pub fn generate(
     strategy: Strategy,
     object: &PreparedObject,
@@ -112,14 +113,16 @@ pub fn generate(
     out: &mut ContactSet,
 ) -> bool {
     out.clear();
-    match strategy {
+    let made = match strategy {
         Strategy::Uniform | Strategy::Mixed => {
             fill_uniform(object, n, rng, out);
             true
         }
         Strategy::Antipodal => antipodal(object, geometry, n, rng, out),
         Strategy::Axis => around_axis(object, geometry, n, rng, out),
-    }
+    };
+    // A contact on a crease edge has no defined normal: no candidate.
+    made && !out.iter().any(|c| object.on_crease(c))
 }
 
 fn fill_uniform(object: &PreparedObject, n: usize, rng: &mut impl Rng, out: &mut ContactSet) {

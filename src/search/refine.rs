@@ -40,6 +40,11 @@ pub fn refine(
         let here = candidate.contacts[finger];
         let offset = tangent_step(&here.normal, step, rng);
         let moved = object.project(&(here.position + offset));
+        if object.on_crease(&moved) {
+            // No normal on a crease edge: not a contact.
+            step *= SHRINK;
+            continue;
+        }
         let mut trial: ContactSet = candidate.contacts.clone();
         trial[finger] = moved;
         let better = judge

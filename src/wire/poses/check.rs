@@ -143,6 +143,10 @@ impl Checker<'_> {
                 "infeasible",
                 format!("finger {f} closes on nothing: the object is not between the pads"),
             )),
+            Err(CloseFailure::OnCrease(f)) => Err((
+                "infeasible",
+                format!("finger {f} meets the object on a crease edge, where no normal is defined"),
+            )),
             Err(CloseFailure::Pose(r)) => Err(self.refusal(&r)),
         }
     }
@@ -174,6 +178,14 @@ impl Checker<'_> {
                 self.object
                     .project(&(to_object * nalgebra::Point3::from(q)).coords),
             );
+        }
+        if let Some(k) = contacts.iter().position(|c| self.object.on_crease(c)) {
+            return Ok(Err((
+                "infeasible",
+                format!(
+                    "contact {k} lies on a crease edge of the object, where no normal is defined"
+                ),
+            )));
         }
         Ok(
             match palm_at(self.hand, self.object, &contacts, pose, self.keep_out) {
