@@ -99,8 +99,14 @@ pub fn close_jaw(
         return Err(CloseFailure::Pose(Rejection::Aperture { width }));
     }
     let open_width = (width + 2.0 * clearance.max(0.0)).min(desc.max_aperture);
-    let boxes = jaw_boxes_swept(desc, tcp, width, open_width, pad_gap);
-    check_boxes(object, &boxes, keep_out).map_err(CloseFailure::Pose)?;
+    // The pads stop where they touch, which need not be symmetric about the caller's
+    // TCP: the finger boxes stand on the contacts, the palm where the TCP puts it.
+    let shift = ((a.position + b.position) / 2.0 - centre).dot(&x);
+    let mut on_contacts = *tcp;
+    on_contacts.iso.translation.vector += x * shift;
+    let [f0, f1, _] = jaw_boxes_swept(desc, &on_contacts, width, open_width, pad_gap);
+    let [_, _, palm] = jaw_boxes_swept(desc, tcp, width, open_width, pad_gap);
+    check_boxes(object, &[f0, f1, palm], keep_out).map_err(CloseFailure::Pose)?;
     Ok(ClosedJaw {
         contacts: [a, b],
         width,
