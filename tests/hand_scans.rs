@@ -529,3 +529,53 @@ fn built_in_normals_respect_their_creases() {
         }
     }
 }
+
+#[test]
+fn the_inside_test_holds_on_a_scan_with_a_hole() {
+    let closed = scan("banana_011");
+    // The same scan with the top of its middle cut away: an open mesh, as raw scans
+    // often are (a hole about 40 x 15 mm).
+    let (v, t) = closed.mesh();
+    let cut = |f: &[u32; 3]| {
+        let c: Vec3 = f.iter().map(|&i| v[i as usize]).sum::<Vec3>() / 3.0;
+        c.z > 0.025 && c.x.abs() < 0.02
+    };
+    let open = graspd::object::load_triangles(
+        v.iter().map(|p| [p.x, p.y, p.z]).collect(),
+        t.iter().filter(|f| !cut(f)).copied().collect(),
+        Units::M,
+        &Limits::default(),
+        "open-banana",
+    )
+    .unwrap();
+    assert!(open.report.boundary_edges > 10, "{:?}", open.report);
+    // Points 1.5 mm either side of the surface, and random points of the bounding box,
+    // below the cut: the open scan's answer is the closed one's (three-ray parity on
+    // the closed scan is the reference).
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let (lo, hi) = closed.aabb();
+    let mut points = Vec::new();
+    for s in closed.sample_surface(600, &mut rng) {
+        points.push(s.position - s.normal * 0.0015);
+        points.push(s.position + s.normal * 0.0015);
+    }
+    for _ in 0..600 {
+        use rand::RngExt;
+        points.push(Vec3::from_fn(|k, _| rng.random_range(lo[k]..hi[k])));
+    }
+    let (mut checked, mut parity_wrong, mut insides) = (0, 0, 0);
+    for p in points.iter().filter(|p| p.z < 0.015) {
+        let want = inside(&closed, p);
+        assert_eq!(closed.contains(p), want, "closed scan at {p}");
+        assert_eq!(open.contains(p), want, "open scan at {p}");
+        parity_wrong += (inside(&open, p) != want) as usize;
+        insides += want as usize;
+        checked += 1;
+    }
+    assert!(
+        checked > 500 && insides > 100,
+        "{checked} points, {insides} inside"
+    );
+    // Ray parity is fooled by the hole; the pseudo-normal test is not.
+    assert!(parity_wrong > 0, "ray parity never fooled");
+}

@@ -191,8 +191,8 @@ pub fn palm_box(desc: &HandDescription, palm: &Pose) -> HandBox {
 /// Checks boxes against keep-out half-spaces (any corner inside: the box, convex,
 /// enters the half-space) and against the object: a box collides when it overlaps a
 /// triangle (parry3d's cuboid-triangle separating-axis test on the triangles the BVH
-/// finds near the box) or lies wholly inside the closed mesh (no triangle overlap, one
-/// corner inside by ray parity).
+/// finds near the box) or lies wholly inside the mesh (no triangle overlap, one corner
+/// inside by [`point_inside`]).
 pub fn check_boxes(
     object: &PreparedObject,
     boxes: &[HandBox],
@@ -213,8 +213,8 @@ pub fn check_boxes(
         if !b.pose.is_finite() || !b.half.iter().all(|v| v.is_finite() && *v >= 0.0) {
             return Err(Rejection::Degenerate);
         }
-        // A box clear of the object's bounding box cannot touch it: skip the BVH walk
-        // and the ray-parity test, the costly part of a check.
+        // A box clear of the object's bounding box cannot touch it: skip the BVH walks,
+        // the costly part of a check.
         let (c, r) = (b.pose.position(), b.pose.iso.rotation.to_rotation_matrix());
         let reach = r.matrix().abs() * b.half;
         if (0..3).any(|k| c[k] - reach[k] > hi[k] || c[k] + reach[k] < lo[k]) {
@@ -274,33 +274,9 @@ fn box_hits_mesh(mesh: &TriMesh, b: &HandBox) -> bool {
         })
 }
 
-/// Whether `p` lies inside the closed mesh: the parity of surface crossings along a
-/// fixed ray. The direction is deliberately not axis-aligned, so the ray does not run
-/// along the edges and faces of axis-aligned meshes.
+/// Whether `p` lies inside the object ([`PreparedObject::contains`]: the pseudo-normal
+/// at the closest surface point, which holes and flipped patches elsewhere on a scan
+/// do not fool, as they do the parity of ray crossings).
 pub fn point_inside(object: &PreparedObject, p: &Vec3) -> bool {
-    let dir = Vec3::new(0.5273, 0.6131, 0.5883).normalize();
-    let reach = 4.0 * object.bounding_radius() + (p - centre(object)).norm();
-    let mut origin = *p;
-    let mut crossings = 0usize;
-    let mut travelled = 0.0;
-    // A tiny step past each hit so the next cast does not find the same triangle.
-    let step = 1e-9 * (1.0 + object.bounding_radius());
-    for _ in 0..1024 {
-        let Some(hit) = object.cast_ray(&origin, &dir, reach - travelled) else {
-            break;
-        };
-        crossings += 1;
-        let t = (hit.position - origin).norm() + step;
-        travelled += t;
-        origin += dir * t;
-        if travelled >= reach {
-            break;
-        }
-    }
-    crossings % 2 == 1
-}
-
-fn centre(object: &PreparedObject) -> Vec3 {
-    let (lo, hi) = object.aabb();
-    (lo + hi) / 2.0
+    object.contains(p)
 }

@@ -30,6 +30,12 @@ pub struct Normals {
     pub crease_edges: Vec<u8>,
     /// Whether each vertex lies on a crease edge.
     pub crease_vertex: Vec<bool>,
+    /// For each face and edge `k`, the consistently oriented face across it (`u32::MAX`:
+    /// none, a hole's rim or a non-manifold edge), whatever the angle.
+    pub neighbour: Vec<[u32; 3]>,
+    /// Angle-weighted unit normal of each vertex: the pseudo-normal that signs the
+    /// distance to a closed mesh correctly at a vertex (Bærentzen & Aanæs, 2005).
+    pub vertex_pseudo: Vec<Vec3>,
 }
 
 impl Normals {
@@ -54,7 +60,31 @@ impl Normals {
         for v in &mut vertex {
             *v = v.try_normalize(0.0).unwrap_or_else(Vec3::zeros);
         }
-        let across = smooth_neighbours(triangles, &face, crease_cos);
+        let mut vertex_pseudo = vec![Vec3::zeros(); vertices.len()];
+        for (f, t) in triangles.iter().enumerate() {
+            let p = t.map(|i| vertices[i as usize]);
+            for k in 0..3 {
+                let (u, w) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+                let angle = u.angle(&w);
+                if angle.is_finite() {
+                    vertex_pseudo[t[k] as usize] += face[f] * angle;
+                }
+            }
+        }
+        for v in &mut vertex_pseudo {
+            *v = v.try_normalize(0.0).unwrap_or_else(Vec3::zeros);
+        }
+        let neighbour = neighbours(triangles);
+        let across: Vec<[u32; 3]> = (0..triangles.len())
+            .map(|f| {
+                // Smooth: strictly below the crease angle.
+                neighbour[f].map(|g| match g {
+                    NONE => NONE,
+                    g if face[f].dot(&face[g as usize]) > crease_cos => g,
+                    _ => NONE,
+                })
+            })
+            .collect();
         let mut crease_edges = vec![0u8; triangles.len()];
         let mut crease_vertex = vec![false; vertices.len()];
         for (f, t) in triangles.iter().enumerate() {
@@ -80,6 +110,8 @@ impl Normals {
             area,
             crease_edges,
             crease_vertex,
+            neighbour,
+            vertex_pseudo,
         }
     }
 
@@ -91,12 +123,14 @@ impl Normals {
             + self.area.capacity() * 8
             + self.crease_edges.capacity()
             + self.crease_vertex.capacity()
+            + self.neighbour.capacity() * 12
+            + self.vertex_pseudo.capacity() * 24
     }
 }
 
-/// For each face and edge `k` (corners `k`, `k + 1`), the face across it when the edge
-/// is smooth (manifold, and the normals less than the crease angle apart), else `NONE`.
-fn smooth_neighbours(triangles: &[[u32; 3]], face: &[Vec3], crease_cos: f64) -> Vec<[u32; 3]> {
+/// For each face and edge `k` (corners `k`, `k + 1`), the face across it when exactly
+/// two consistently oriented faces share the edge, else `NONE`.
+fn neighbours(triangles: &[[u32; 3]]) -> Vec<[u32; 3]> {
     // Every edge keyed by its sorted ends; equal keys are adjacent after sorting.
     let mut edges: Vec<(u32, u32, u32, u8)> = Vec::with_capacity(3 * triangles.len());
     for (f, t) in triangles.iter().enumerate() {
@@ -109,14 +143,13 @@ fn smooth_neighbours(triangles: &[[u32; 3]], face: &[Vec3], crease_cos: f64) -> 
     let mut across = vec![[NONE; 3]; triangles.len()];
     for group in edges.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
         let [(_, _, f, i), (_, _, g, j)] = group else {
-            continue; // a hole's rim or a non-manifold edge: a crease
+            continue; // a hole's rim or a non-manifold edge
         };
-        let (f, g) = (*f as usize, *g as usize);
-        // Strictly below the crease angle; consistently oriented faces only.
-        let opposite = triangles[f][*i as usize] != triangles[g][*j as usize];
-        if opposite && face[f].dot(&face[g]) > crease_cos {
-            across[f][*i as usize] = g as u32;
-            across[g][*j as usize] = f as u32;
+        let (f, g, i, j) = (*f as usize, *g as usize, *i as usize, *j as usize);
+        // Consistently oriented neighbours run the shared edge in opposite directions.
+        if triangles[f][i] != triangles[g][j] {
+            across[f][i] = g as u32;
+            across[g][j] = f as u32;
         }
     }
     across

@@ -238,6 +238,51 @@ impl PreparedObject {
         })
     }
 
+    /// Whether `point` lies inside the object: the sign of its offset from the closest
+    /// surface point along the surface's pseudo-normal there (the face's normal, the
+    /// sum of an edge's two faces' normals, or a vertex's angle-weighted normal).
+    /// Unlike the parity of ray crossings this looks only at the surface nearest the
+    /// point, so a hole, a flipped patch or an overlap elsewhere on a scan does not
+    /// change the answer. A point on the surface is not inside.
+    pub fn contains(&self, point: &Vec3) -> bool {
+        if !point.iter().all(|x| x.is_finite()) {
+            return false;
+        }
+        let q = to_d(point);
+        let best = self.mesh.bvh().find_best(
+            f64::MAX,
+            |node, _| box_distance_squared(q, node.mins(), node.maxs()),
+            |leaf, _| {
+                let f = self.face_of(leaf)?;
+                let (d2, at, bary) = self.faces[f].closest(q);
+                Some((d2, (f, at, bary)))
+            },
+        );
+        let Some((_, (_, (f, at, bary)))) = best else {
+            return false;
+        };
+        let n = &self.normals;
+        // The closest-point regions give exact 0s, up to the round-off of `1 - u - v`.
+        let at_zero = |k: &usize| bary[*k].abs() <= 1e-12;
+        let pseudo = match (0..3).filter(at_zero).count() {
+            // On edge `k` (corners k, k + 1): the corner opposite it has weight 0.
+            1 => {
+                let k = ((0..3).find(at_zero).unwrap_or(0) + 1) % 3;
+                match n.neighbour[f][k] {
+                    u32::MAX => n.face[f],
+                    g => n.face[f] + n.face[g as usize],
+                }
+            }
+            // At the corner that has all the weight.
+            2 => {
+                let v = (0..3).find(|k| !at_zero(k)).unwrap_or(0);
+                n.vertex_pseudo[self.triangles[f][v] as usize]
+            }
+            _ => n.face[f],
+        };
+        (to_n(q - at)).dot(&pseudo) < 0.0
+    }
+
     /// The true normal at barycentric coordinates `bary` of triangle `face`.
     pub fn normal_at_face(&self, face: u32, bary: [Real; 3]) -> Option<Vec3> {
         ((face as usize) < self.triangle_count()).then(|| self.normal_at(face as usize, bary))
