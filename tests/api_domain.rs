@@ -301,6 +301,29 @@ fn uploads_are_content_addressed_listed_shown_deleted_and_survive_a_restart() {
     );
     assert_eq!(again.status, 200, "the same object again");
     assert_eq!(again.json()["id"], id.as_str());
+    assert_eq!(again.json()["report"]["crease_angle_deg"], 30.0);
+    // Another crease angle is another object, and its report says so.
+    let creased = s.call(
+        "POST",
+        "/v1/objects?format=stl&units=mm&name=cube&crease_angle_deg=15",
+        OCTET,
+        &stl,
+    );
+    c.check("POST", "/v1/objects", &creased);
+    assert_eq!(creased.status, 201, "{}", creased.text());
+    assert_eq!(creased.json()["report"]["crease_angle_deg"], 15.0);
+    let creased_id = creased.json()["id"].as_str().unwrap().to_owned();
+    assert_ne!(creased_id, id);
+    for bad in ["-5", "181", "nan", "steep"] {
+        let r = s.call(
+            "POST",
+            &format!("/v1/objects?format=stl&crease_angle_deg={bad}"),
+            OCTET,
+            &stl,
+        );
+        assert_eq!(r.status, 400, "{bad}: {}", r.text());
+        assert!(r.text().contains("crease_angle_deg"), "{}", r.text());
+    }
     let shown = s.get(&format!("/v1/objects/{id}"));
     c.check("GET", "/v1/objects/{id}", &shown);
     assert_eq!(shown.status, 200);
@@ -313,7 +336,8 @@ fn uploads_are_content_addressed_listed_shown_deleted_and_survive_a_restart() {
     let found = post(&s, &c, "/v1/search", &req);
     assert_eq!(found.status, 200, "{}", found.text());
     let m = s.get("/metrics").text();
-    assert!(m.contains("graspd_objects_stored 1"), "{m}");
+    // The cube, and the cube with another crease angle.
+    assert!(m.contains("graspd_objects_stored 2"), "{m}");
     s.stop();
 
     let s = TestServer::start(config());
@@ -329,6 +353,10 @@ fn uploads_are_content_addressed_listed_shown_deleted_and_survive_a_restart() {
         ids.contains(&id),
         "the upload survived the restart: {ids:?}"
     );
+    // Re-derived from its record with its crease angle (else its id would not match).
+    let creased = s.get(&format!("/v1/objects/{creased_id}"));
+    assert_eq!(creased.status, 200, "{}", creased.text());
+    assert_eq!(creased.json()["report"]["crease_angle_deg"], 15.0);
     assert!(ids.contains(&"builtin:hex-nut".to_owned()));
     let gone = s.call("DELETE", &format!("/v1/objects/{id}"), &[], b"");
     c.check("DELETE", "/v1/objects/{id}", &gone);

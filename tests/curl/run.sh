@@ -290,6 +290,10 @@ else
     [ "$(header location)" = "/v1/objects/$id" ] && pass "objects: 201 has Location" || fail "objects: 201 has Location" "$(header location)"
     req POST "/v1/objects?format=stl&units=mm&name=tet" "${OCT[@]}" --data-binary @"$tmp/tet.stl"
     expect "objects: the same upload again is 200 with the same id" 200 ".id == \"$id\""
+    req POST "/v1/objects?format=stl&units=mm&name=tet&crease_angle_deg=10" "${OCT[@]}" --data-binary @"$tmp/tet.stl"
+    expect "objects: another crease angle is another object, reported" 201 ".id != \"$id\" and .report.crease_angle_deg == 10"
+    cid=$(jq -r .id "$tmp/body")
+    req DELETE "/v1/objects/$cid" "${AUTH[@]}"; expect "objects: DELETE the creased upload" 200 ".id == \"$cid\" and .deleted == true"
     req GET /v1/objects "${AUTH[@]}";          expect "objects: the upload is listed" 200 "[.objects[].id] | index(\"$id\") != null"
     req GET "/v1/objects/$id" "${AUTH[@]}";    expect "objects: GET the upload" 200 ".id == \"$id\" and .builtin == false"
     req GET /metrics "${AUTH[@]}"
@@ -330,6 +334,7 @@ problem "objects: a bundle without a .urdf part is 422" 422 invalid /parts
 req POST "/v1/objects?format=gltf" "${OCT[@]}" --data-binary @"$tmp/tet.stl";    problem "objects: format=gltf is 400" 400 bad-query
 req POST "/v1/objects" "${OCT[@]}" --data-binary @"$tmp/tet.stl";               problem "objects: no format is 400" 400 bad-query
 req POST "/v1/objects?format=stl&units=furlong" "${OCT[@]}" --data-binary @"$tmp/tet.stl"; problem "objects: units=furlong is 400" 400 bad-query
+req POST "/v1/objects?format=stl&units=mm&crease_angle_deg=200" "${OCT[@]}" --data-binary @"$tmp/tet.stl"; problem "objects: crease_angle_deg=200 is 400" 400 bad-query
 req POST "/v1/objects?format=stl" "${J[@]}" --data-binary '{}';                 problem "objects: a JSON body for an STL is 415" 415 media-type
 req POST "/v1/objects?format=urdf" "${OCT[@]}" --data-binary @"$tmp/robot.urdf" 2>/dev/null; problem "objects: a URDF not as multipart is 415" 415 media-type
 head -c 2000000 /dev/zero > "$tmp/huge.stl"
