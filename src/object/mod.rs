@@ -4,7 +4,8 @@
 //! INTERFACE CONTRACT (used by `search`, `wire` and `api`; add to it, do not rename):
 //! - [`PreparedObject`] with `id`, `name`, `mass`, `com`, `report`, and the queries
 //!   `sample_surface`, `sample_point`, `project`, `cast_ray`, `aabb`, `triangle_count`,
-//!   `bounding_radius`, `surface_area`, `face_normal`.
+//!   `bounding_radius`, `surface_area`, `face_normal`, `contains` (inside test),
+//!   `on_crease`, `crease_angle_deg`, `set_crease_angle`.
 //! - [`SurfacePoint`].
 //! - `builtin::get(name_without_prefix) -> Option<Arc<PreparedObject>>`, `builtin::NAMES`,
 //!   `builtin::icosphere`, `builtin::uv_sphere`.
