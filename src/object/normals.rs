@@ -74,7 +74,7 @@ impl Normals {
         for v in &mut vertex_pseudo {
             *v = v.try_normalize(0.0).unwrap_or_else(Vec3::zeros);
         }
-        let neighbour = neighbours(triangles);
+        let neighbour = neighbours(vertices.len(), triangles);
         let across: Vec<[u32; 3]> = (0..triangles.len())
             .map(|f| {
                 // Smooth: strictly below the crease angle.
@@ -96,13 +96,23 @@ impl Normals {
                 }
             }
         }
-        let corner = (0..triangles.len())
-            .map(|f| {
-                std::array::from_fn(|k| {
-                    fan_normal(triangles, &across, &face, &area, f, k).unwrap_or(face[f])
-                })
-            })
-            .collect();
+        // Every corner of a fan gets the fan's normal: walk each fan once.
+        let mut corner = vec![[Vec3::zeros(); 3]; triangles.len()];
+        let mut done = vec![[false; 3]; triangles.len()];
+        let mut members = Vec::new();
+        for f in 0..triangles.len() {
+            for k in 0..3 {
+                if done[f][k] {
+                    continue;
+                }
+                let n = fan_normal(triangles, &across, &face, &area, f, k, &mut members);
+                for &(g, j) in &members {
+                    let (g, j) = (g as usize, j as usize);
+                    corner[g][j] = n.unwrap_or(face[g]);
+                    done[g][j] = true;
+                }
+            }
+        }
         Normals {
             face,
             vertex,
@@ -129,34 +139,49 @@ impl Normals {
 }
 
 /// For each face and edge `k` (corners `k`, `k + 1`), the face across it when exactly
-/// two consistently oriented faces share the edge, else `NONE`.
-fn neighbours(triangles: &[[u32; 3]]) -> Vec<[u32; 3]> {
-    // Every edge keyed by its sorted ends; equal keys are adjacent after sorting.
-    let mut edges: Vec<(u32, u32, u32, u8)> = Vec::with_capacity(3 * triangles.len());
+/// two consistently oriented faces share the edge, else `NONE`. Linear time: the faces
+/// around each vertex (CSR), searched for the edge's other end.
+fn neighbours(vertex_count: usize, triangles: &[[u32; 3]]) -> Vec<[u32; 3]> {
+    let mut start = vec![0u32; vertex_count + 1];
+    for t in triangles {
+        for &i in t {
+            start[i as usize + 1] += 1;
+        }
+    }
+    for i in 1..start.len() {
+        start[i] += start[i - 1];
+    }
+    let mut fill = start.clone();
+    let mut around = vec![0u32; 3 * triangles.len()];
+    for (f, t) in triangles.iter().enumerate() {
+        for &i in t {
+            around[fill[i as usize] as usize] = f as u32;
+            fill[i as usize] += 1;
+        }
+    }
+    let mut across = vec![[NONE; 3]; triangles.len()];
     for (f, t) in triangles.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
-            edges.push((a.min(b), a.max(b), f as u32, k as u8));
-        }
-    }
-    edges.sort_unstable();
-    let mut across = vec![[NONE; 3]; triangles.len()];
-    for group in edges.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
-        let [(_, _, f, i), (_, _, g, j)] = group else {
-            continue; // a hole's rim or a non-manifold edge
-        };
-        let (f, g, i, j) = (*f as usize, *g as usize, *i as usize, *j as usize);
-        // Consistently oriented neighbours run the shared edge in opposite directions.
-        if triangles[f][i] != triangles[g][j] {
-            across[f][i] = g as u32;
-            across[g][j] = f as u32;
+            let ring = &around[start[a as usize] as usize..start[a as usize + 1] as usize];
+            let mut sharing = ring
+                .iter()
+                .filter(|&&g| g as usize != f && triangles[g as usize].contains(&b));
+            // Exactly one other face, running the edge the other way (b -> a).
+            if let (Some(&g), None) = (sharing.next(), sharing.next()) {
+                let tg = triangles[g as usize];
+                if (0..3).any(|j| tg[j] == b && tg[(j + 1) % 3] == a) {
+                    across[f][k] = g;
+                }
+            }
         }
     }
     across
 }
 
 /// The area-weighted normal of the faces that face `f` reaches around its corner `k`
-/// across smooth edges only; `None` if it vanishes or the fan is too large.
+/// across smooth edges only, with those faces' corners at that vertex in `members`;
+/// `None` if it vanishes or the fan is too large (then `members` is `f`'s corner alone).
 fn fan_normal(
     triangles: &[[u32; 3]],
     across: &[[u32; 3]],
@@ -164,10 +189,12 @@ fn fan_normal(
     area: &[f64],
     f: usize,
     k: usize,
+    members: &mut Vec<(u32, u8)>,
 ) -> Option<Vec3> {
+    members.clear();
+    members.push((f as u32, k as u8));
     let v = triangles[f][k];
     let mut sum = face[f] * area[f];
-    let mut count = 1;
     // Both ways round the vertex: across edge k (v, next) and edge k + 2 (prev, v).
     for first in [k, (k + 2) % 3] {
         let (mut at, mut edge) = (f, first);
@@ -191,9 +218,13 @@ fn fan_normal(
             }) else {
                 break;
             };
+            let Some(j) = tg.iter().position(|&c| c == v) else {
+                break;
+            };
             sum += face[g] * area[g];
-            count += 1;
-            if count > MAX_SMOOTH_DEGREE {
+            members.push((g as u32, j as u8));
+            if members.len() > MAX_SMOOTH_DEGREE {
+                members.truncate(1);
                 return None;
             }
             (at, edge) = (g, next);
