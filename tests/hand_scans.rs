@@ -299,3 +299,65 @@ fn the_inside_test_holds_on_a_scan_with_a_hole() {
     // Ray parity is fooled by the hole; the pseudo-normal test is not.
     assert!(parity_wrong > 0, "ray parity never fooled");
 }
+
+/// Closed boxes `(min, max)` in one OBJ mesh.
+fn boxes(list: &[([f64; 3], [f64; 3])]) -> PreparedObject {
+    let mut obj = String::new();
+    for (k, (lo, hi)) in list.iter().enumerate() {
+        for c in 0..8 {
+            let pick = |bit: usize, i: usize| if c & (1 << bit) == 0 { lo[i] } else { hi[i] };
+            obj.push_str(&format!("v {} {} {}\n", pick(0, 0), pick(1, 1), pick(2, 2)));
+        }
+        let o = 8 * k + 1;
+        // Corner c has x = bit 0, y = bit 1, z = bit 2; faces counter-clockwise from outside.
+        for f in [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ] {
+            obj.push_str(&format!(
+                "f {} {} {} {}\n",
+                f[0] + o,
+                f[1] + o,
+                f[2] + o,
+                f[3] + o
+            ));
+        }
+    }
+    load_mesh(
+        obj.as_bytes(),
+        MeshFormat::Obj,
+        Units::M,
+        &Limits::default(),
+        "boxes",
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_closing_pad_stops_on_the_first_bump_it_meets() {
+    let hand = hands::get("robotiq-2f-85").unwrap();
+    let pose = Pose::from_xz(Vec3::zeros(), Vec3::x(), -Vec3::z());
+    let block = ([-0.015, -0.05, -0.01], [0.015, 0.05, 0.01]);
+    for (proud, stops_on_bump) in [(0.003, true), (0.0015, false)] {
+        // A bump on the +x face, inside finger 1's pad but off its centre line.
+        let bump = ([0.015, 0.005, -0.004], [0.015 + proud, 0.009, 0.004]);
+        let obj = boxes(&[block, bump]);
+        let closed = close_jaw(&hand, &obj, &pose, 0.01, PAD_COMPLIANCE, &[]).unwrap();
+        let [a, b] = closed.contacts;
+        assert!((a.position.x + 0.015).abs() < 1e-9 && a.position.y.abs() < 1e-9);
+        if stops_on_bump {
+            // 3 mm proud: more than the pad conforms, so the pad rests on the bump.
+            assert!((b.position.x - 0.018).abs() < 1e-6, "{}", b.position);
+            assert!((0.005 - 1e-6..=0.009 + 1e-6).contains(&b.position.y));
+            assert!((closed.width - 0.033).abs() < 1e-6, "{}", closed.width);
+        } else {
+            // 1.5 mm proud: the pad conforms over it and reaches its centre line.
+            assert!((b.position.x - 0.015).abs() < 1e-9 && b.position.y.abs() < 1e-9);
+            assert!((closed.width - 0.03).abs() < 1e-9);
+        }
+    }
+}

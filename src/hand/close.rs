@@ -4,9 +4,10 @@
 //! Model: the pads start at the largest opening, `x = ±max_aperture / 2` on the TCP's
 //! X axis, and close towards the TCP along that axis. Each pad (its whole
 //! `finger_width` x `pad_length` face, not only its centre line) stops at the first
-//! surface it meets. The contact is where the pad's centre line meets the surface when
-//! that lies within the pad's compliance of the first touch (the pad conforms to it),
-//! else the first touch itself: on a rough scan the pad rests on its highest bump.
+//! surface it meets. The pad conforms to the surface within its compliance of that
+//! first touch; the contact is the point of it nearest the pad's centre (of a 5 x 5
+//! grid of rays across the pad), else the first touch itself: on a rough scan the pad
+//! rests on its highest bump.
 //! Material at the start (the object is wider than the stroke there) is `aperture`; a
 //! side that meets nothing leaves no contact.
 
@@ -70,21 +71,20 @@ pub fn close_jaw(
             }));
         }
         let inward = x * -sign;
-        let line = object.cast_ray(&start, &inward, half);
-        let hit = match (line, pad_touch(desc, object, tcp, &start, &inward, half)) {
-            (_, Touch::AtStart) => {
+        let hit = match pad_touch(desc, object, tcp, &start, &inward, half) {
+            Touch::AtStart => {
                 return Err(CloseFailure::Pose(Rejection::Aperture {
                     width: desc.max_aperture,
                 }));
             }
-            (Some(l), Touch::At(stop, _))
-                if (l.position - start).dot(&inward) - stop <= pad_gap =>
-            {
-                l
+            Touch::At(stop, first) => {
+                resting(desc, object, tcp, &start, &inward, stop, pad_gap, half)
+                    .unwrap_or_else(|| object.project(&first))
             }
-            (_, Touch::At(_, first)) => object.project(&first),
-            (Some(l), Touch::Nothing) => l,
-            (None, Touch::Nothing) => return Err(CloseFailure::NoContact(finger)),
+            // The sweep found nothing: trust the centre line's ray alone.
+            Touch::Nothing => object
+                .cast_ray(&start, &inward, half)
+                .ok_or(CloseFailure::NoContact(finger))?,
         };
         if object.on_crease(&hit) {
             return Err(CloseFailure::OnCrease(finger));
@@ -112,6 +112,45 @@ pub fn close_jaw(
         width,
         open_width,
     })
+}
+
+/// Rays across a pad face, per side, to find where it rests.
+const PAD_GRID: usize = 5;
+
+/// Of a `PAD_GRID` x `PAD_GRID` grid of rays across the pad face (centred on `start`,
+/// closing along `inward`), the hit nearest the pad's centre among those within
+/// `compliance` of the first touch at `stop` and off every crease; `None` if none is.
+#[allow(clippy::too_many_arguments)]
+fn resting(
+    desc: &HandDescription,
+    object: &PreparedObject,
+    tcp: &Pose,
+    start: &Vec3,
+    inward: &Vec3,
+    stop: f64,
+    compliance: f64,
+    stroke: f64,
+) -> Option<SurfacePoint> {
+    let (y, z) = (tcp.lateral(), tcp.approach());
+    let step = |i: usize, size: f64| (i as f64 / (PAD_GRID - 1) as f64 - 0.5) * size;
+    let mut best: Option<(f64, SurfacePoint)> = None;
+    for i in 0..PAD_GRID {
+        for j in 0..PAD_GRID {
+            let (u, v) = (step(i, desc.finger_width), step(j, desc.pad_length));
+            let Some(hit) = object.cast_ray(&(start + y * u + z * v), inward, stroke) else {
+                continue;
+            };
+            let depth = (hit.position - start).dot(inward);
+            let offset = u * u + v * v;
+            if depth - stop <= compliance
+                && !object.on_crease(&hit)
+                && best.as_ref().is_none_or(|(o, _)| offset < *o)
+            {
+                best = Some((offset, hit));
+            }
+        }
+    }
+    best.map(|(_, hit)| hit)
 }
 
 /// Where a closing pad first meets the object.
