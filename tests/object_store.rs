@@ -20,6 +20,7 @@ fn upload(name: &str) -> Upload {
         mass: Some(0.42),
         com: None,
         surface: Default::default(),
+        crease_angle_deg: None,
     }
 }
 
@@ -265,6 +266,7 @@ fn urdf_bundle_round_trips() {
         mass: Some(0.1),
         com: None,
         surface: Default::default(),
+        crease_angle_deg: None,
     };
     let id = open(dir.path()).put(&u).unwrap().object.id.clone();
     let s = open(dir.path());

@@ -68,17 +68,22 @@ pub fn check_part_path(path: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// `POST /v1/objects?format=stl|obj|ply|dae|gltf|glb|urdf&units=m|cm|mm|in&surface=auto|visual|collision&name=...`.
+/// `POST /v1/objects?format=stl|obj|ply|dae|gltf|glb|urdf&units=m|cm|mm|in&surface=auto|visual|collision&name=...&crease_angle_deg=...`.
 pub async fn objects_create(
     State(state): State<AppState>,
     req: Request,
 ) -> Result<Response, ApiError> {
     let query = query_map(req.uri())?;
     for key in query.keys() {
-        if !matches!(key.as_str(), "format" | "units" | "name" | "surface") {
+        if !matches!(
+            key.as_str(),
+            "format" | "units" | "name" | "surface" | "crease_angle_deg"
+        ) {
             return Err(bad_query(
                 key,
-                format!("unknown parameter {key:?}; accepted: format, units, surface, name"),
+                format!(
+                    "unknown parameter {key:?}; accepted: format, units, surface, name, crease_angle_deg"
+                ),
             ));
         }
     }
@@ -125,6 +130,20 @@ pub async fn objects_create(
             format!("must be 1 to {MAX_NAME} printable characters"),
         ));
     }
+    let crease = match query.get("crease_angle_deg") {
+        None => None,
+        Some(c) => Some(
+            c.parse::<f64>()
+                .ok()
+                .filter(|d| d.is_finite() && (0.0..=180.0).contains(d))
+                .ok_or_else(|| {
+                    bad_query(
+                        "crease_angle_deg",
+                        format!("{c:?} is not an angle in degrees from 0 to 180 (default 30)"),
+                    )
+                })?,
+        ),
+    };
     let limit = state.config.limits.upload_body_bytes;
     let backend = state.backend.clone();
     let multipart = media_type(req.headers()).as_deref() == Some("multipart/form-data");
@@ -135,7 +154,7 @@ pub async fn objects_create(
             .run(move || {
                 backend
                     .objects
-                    .put_urdf(parts, units, surface, name.as_deref(), &backend.limits)
+                    .put_urdf(parts, units, surface, name.as_deref(), crease, &backend.limits)
             })
             .await??
     } else if format == UploadFormat::Gltf && multipart {
@@ -146,7 +165,7 @@ pub async fn objects_create(
             .run(move || {
                 backend
                     .objects
-                    .put_mesh_bundle(parts, format, units, name.as_deref())
+                    .put_mesh_bundle(parts, format, units, name.as_deref(), crease)
             })
             .await??
     } else {
@@ -166,9 +185,14 @@ pub async fn objects_create(
         state
             .cpu
             .run(move || {
-                backend
-                    .objects
-                    .put_mesh(&bytes, format, units, name.as_deref(), &backend.limits)
+                backend.objects.put_mesh(
+                    &bytes,
+                    format,
+                    units,
+                    name.as_deref(),
+                    crease,
+                    &backend.limits,
+                )
             })
             .await??
     };

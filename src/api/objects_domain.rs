@@ -243,6 +243,7 @@ impl Objects {
         format: UploadFormat,
         units: UploadUnits,
         name: Option<&str>,
+        crease_angle_deg: Option<f64>,
         _limits: &Limits,
     ) -> Result<Stored, ApiError> {
         let format = mesh_format(format)?;
@@ -256,6 +257,7 @@ impl Objects {
             mass: None,
             com: None,
             surface: Surface::Auto,
+            crease_angle_deg,
         })
     }
 
@@ -267,6 +269,7 @@ impl Objects {
         format: UploadFormat,
         units: UploadUnits,
         name: Option<&str>,
+        crease_angle_deg: Option<f64>,
     ) -> Result<Stored, ApiError> {
         let ext = format!(".{}", mesh_format(format)?.as_str());
         let main = parts
@@ -283,6 +286,7 @@ impl Objects {
             mass: None,
             com: None,
             surface: Surface::Auto,
+            crease_angle_deg,
         })
     }
 
@@ -294,6 +298,7 @@ impl Objects {
         units: UploadUnits,
         surface: Surface,
         name: Option<&str>,
+        crease_angle_deg: Option<f64>,
         _limits: &Limits,
     ) -> Result<Stored, ApiError> {
         let urdf_path = parts
@@ -310,6 +315,7 @@ impl Objects {
             mass: None,
             com: None,
             surface,
+            crease_angle_deg,
         })
     }
 

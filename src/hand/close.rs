@@ -2,14 +2,23 @@
 //! checking grasp poses a planner proposes (`POST /v1/evaluate` with `poses`).
 //!
 //! Model: the pads start at the largest opening, `x = ±max_aperture / 2` on the TCP's
-//! X axis, and close towards the TCP along that axis; each stops at the first surface
-//! it meets on the pad's centre line. Material at the start (the object is wider than
-//! the stroke there) is `aperture`; a side that meets nothing leaves no contact.
+//! X axis, and close towards the TCP along that axis. Each pad (its whole
+//! `finger_width` x `pad_length` face, not only its centre line) stops at the first
+//! surface it meets. The pad conforms to the surface within its compliance of that
+//! first touch; the contact is the point of it nearest the pad's centre (of a 5 x 5
+//! grid of rays across the pad), else the first touch itself: on a rough scan the pad
+//! rests on its highest bump.
+//! Material at the start (the object is wider than the stroke there) is `aperture`; a
+//! side that meets nothing leaves no contact.
 
 use super::collision::{Rejection, check_boxes, jaw_boxes_swept, point_inside};
 use super::description::{HandDescription, HandKind};
 use super::pose::Pose;
+use crate::force::Vec3;
 use crate::object::{HalfSpace, PreparedObject, SurfacePoint};
+use parry3d_f64::math::{Pose as PPose, Rotation as PRot, Vector as PVec};
+use parry3d_f64::query::{ShapeCastOptions, ShapeCastStatus, cast_shapes};
+use parry3d_f64::shape::Cuboid;
 
 /// Where a closed jaw touches the object.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,11 +38,13 @@ pub enum CloseFailure {
     Pose(Rejection),
     /// Finger `0` or `1` closes on nothing.
     NoContact(usize),
+    /// Finger `0` or `1` meets the object on a crease edge, where no normal is defined.
+    OnCrease(usize),
 }
 
 /// Closes the jaw of `desc` at `tcp` (`T_obj_tcp`) on `object`, then checks its boxes,
 /// swept from `width + 2 * clearance` down to the contacts, against the object and the
-/// keep-outs.
+/// keep-outs. `pad_gap` is the pads' compliance (see [`PAD_COMPLIANCE`](super::collision::PAD_COMPLIANCE)).
 pub fn close_jaw(
     desc: &HandDescription,
     object: &PreparedObject,
@@ -59,9 +70,25 @@ pub fn close_jaw(
                 width: desc.max_aperture,
             }));
         }
-        let hit = object
-            .cast_ray(&start, &(x * -sign), half)
-            .ok_or(CloseFailure::NoContact(finger))?;
+        let inward = x * -sign;
+        let hit = match pad_touch(desc, object, tcp, &start, &inward, half) {
+            Touch::AtStart => {
+                return Err(CloseFailure::Pose(Rejection::Aperture {
+                    width: desc.max_aperture,
+                }));
+            }
+            Touch::At(stop, first) => {
+                resting(desc, object, tcp, &start, &inward, stop, pad_gap, half)
+                    .unwrap_or_else(|| object.project(&first))
+            }
+            // The sweep found nothing: trust the centre line's ray alone.
+            Touch::Nothing => object
+                .cast_ray(&start, &inward, half)
+                .ok_or(CloseFailure::NoContact(finger))?,
+        };
+        if object.on_crease(&hit) {
+            return Err(CloseFailure::OnCrease(finger));
+        }
         hits[finger] = Some(hit);
     }
     let [Some(a), Some(b)] = hits else {
@@ -72,11 +99,108 @@ pub fn close_jaw(
         return Err(CloseFailure::Pose(Rejection::Aperture { width }));
     }
     let open_width = (width + 2.0 * clearance.max(0.0)).min(desc.max_aperture);
-    let boxes = jaw_boxes_swept(desc, tcp, width, open_width, pad_gap);
-    check_boxes(object, &boxes, keep_out).map_err(CloseFailure::Pose)?;
+    // The pads stop where they touch, which need not be symmetric about the caller's
+    // TCP: the finger boxes stand on the contacts, the palm where the TCP puts it.
+    let shift = ((a.position + b.position) / 2.0 - centre).dot(&x);
+    let mut on_contacts = *tcp;
+    on_contacts.iso.translation.vector += x * shift;
+    let [f0, f1, _] = jaw_boxes_swept(desc, &on_contacts, width, open_width, pad_gap);
+    let [_, _, palm] = jaw_boxes_swept(desc, tcp, width, open_width, pad_gap);
+    check_boxes(object, &[f0, f1, palm], keep_out).map_err(CloseFailure::Pose)?;
     Ok(ClosedJaw {
         contacts: [a, b],
         width,
         open_width,
     })
+}
+
+/// Rays across a pad face, per side, to find where it rests.
+const PAD_GRID: usize = 5;
+
+/// Of a `PAD_GRID` x `PAD_GRID` grid of rays across the pad face (centred on `start`,
+/// closing along `inward`), the hit nearest the pad's centre among those within
+/// `compliance` of the first touch at `stop` and off every crease; `None` if none is.
+#[allow(clippy::too_many_arguments)]
+fn resting(
+    desc: &HandDescription,
+    object: &PreparedObject,
+    tcp: &Pose,
+    start: &Vec3,
+    inward: &Vec3,
+    stop: f64,
+    compliance: f64,
+    stroke: f64,
+) -> Option<SurfacePoint> {
+    let (y, z) = (tcp.lateral(), tcp.approach());
+    let step = |i: usize, size: f64| (i as f64 / (PAD_GRID - 1) as f64 - 0.5) * size;
+    let mut best: Option<(f64, SurfacePoint)> = None;
+    for i in 0..PAD_GRID {
+        for j in 0..PAD_GRID {
+            let (u, v) = (step(i, desc.finger_width), step(j, desc.pad_length));
+            let Some(hit) = object.cast_ray(&(start + y * u + z * v), inward, stroke) else {
+                continue;
+            };
+            let depth = (hit.position - start).dot(inward);
+            let offset = u * u + v * v;
+            if depth - stop <= compliance
+                && !object.on_crease(&hit)
+                && best.as_ref().is_none_or(|(o, _)| offset < *o)
+            {
+                best = Some((offset, hit));
+            }
+        }
+    }
+    best.map(|(_, hit)| hit)
+}
+
+/// Where a closing pad first meets the object.
+enum Touch {
+    /// The pad overlaps the object where it starts.
+    AtStart,
+    /// After this stroke (m), at this object-frame point.
+    At(f64, Vec3),
+    /// Nowhere along the stroke.
+    Nothing,
+}
+
+/// Sweeps the pad face of `desc` (centred on `start`, facing `inward`, oriented as `tcp`)
+/// along `inward` for `stroke` metres against the object's mesh (parry's shape cast).
+fn pad_touch(
+    desc: &HandDescription,
+    object: &PreparedObject,
+    tcp: &Pose,
+    start: &Vec3,
+    inward: &Vec3,
+    stroke: f64,
+) -> Touch {
+    // A slab behind the pad face: its inner face starts at `start`.
+    let t = desc.finger_thickness.max(1e-4) / 2.0;
+    let centre = start - inward * t;
+    let q = tcp.iso.rotation.quaternion();
+    let pose = PPose::from_parts(
+        PVec::new(centre.x, centre.y, centre.z),
+        PRot::from_xyzw(q.i, q.j, q.k, q.w),
+    );
+    let pad = Cuboid::new(PVec::new(t, desc.finger_width / 2.0, desc.pad_length / 2.0));
+    let options = ShapeCastOptions {
+        compute_impact_geometry_on_penetration: true,
+        ..ShapeCastOptions::with_max_time_of_impact(stroke)
+    };
+    let hit = cast_shapes(
+        &pose,
+        PVec::new(inward.x, inward.y, inward.z),
+        &pad,
+        &PPose::IDENTITY,
+        PVec::ZERO,
+        object.trimesh(),
+        options,
+    );
+    match hit {
+        Ok(Some(h)) if h.status == ShapeCastStatus::PenetratingOrWithinTargetDist => Touch::AtStart,
+        Ok(Some(h)) if h.time_of_impact.is_finite() => {
+            let w = h.witness2;
+            Touch::At(h.time_of_impact, Vec3::new(w.x, w.y, w.z))
+        }
+        _ => Touch::Nothing,
+    }
 }

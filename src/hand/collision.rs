@@ -3,9 +3,10 @@
 //!
 //! The model is deliberately coarse: one box per jaw finger and one for the palm (for a
 //! multi-finger hand only the palm; its articulated links are not modelled). A pad may
-//! touch the object at its contact: the finger box starts a small `pad_gap` outside the
-//! contact along the closing axis and extends away from the object, so only real
-//! interpenetration counts.
+//! touch the object at and around its contact: the finger box starts `pad_gap`
+//! ([`PAD_COMPLIANCE`] by default) outside the contact along the closing axis and extends
+//! away from the object, so material the compliant pad conforms to is contact, and only
+//! deeper interpenetration is a collision.
 
 use super::description::HandDescription;
 use super::pose::Pose;
@@ -15,6 +16,15 @@ use crate::object::PreparedObject;
 use parry3d_f64::math::{Pose as PPose, Vector as PVec};
 use parry3d_f64::query::details::intersection_test_cuboid_triangle;
 use parry3d_f64::shape::{Cuboid, TriMesh, Triangle};
+
+/// How far the object may stand proud of a contact's pad plane, within the finger's
+/// footprint, and still be pad contact rather than collision (m). A fingertip pad
+/// (rubber or silicone, a few mm thick) conforms by about this much; a scanned mesh's
+/// surface is rough at this scale (YCB scans: about 1 mm), and a pad tilted a few
+/// degrees to the surface lifts its rim by as much over a 22 x 30 mm pad. With a
+/// 0.1 mm allowance almost every grasp on a scan was refused as a collision of the pad
+/// with the surface around its own contact (see `docs/search.md`).
+pub const PAD_COMPLIANCE: f64 = 0.002;
 
 /// A part of the hand model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -181,8 +191,8 @@ pub fn palm_box(desc: &HandDescription, palm: &Pose) -> HandBox {
 /// Checks boxes against keep-out half-spaces (any corner inside: the box, convex,
 /// enters the half-space) and against the object: a box collides when it overlaps a
 /// triangle (parry3d's cuboid-triangle separating-axis test on the triangles the BVH
-/// finds near the box) or lies wholly inside the closed mesh (no triangle overlap, one
-/// corner inside by ray parity).
+/// finds near the box) or lies wholly inside the mesh (no triangle overlap, one corner
+/// inside by [`point_inside`]).
 pub fn check_boxes(
     object: &PreparedObject,
     boxes: &[HandBox],
@@ -203,8 +213,8 @@ pub fn check_boxes(
         if !b.pose.is_finite() || !b.half.iter().all(|v| v.is_finite() && *v >= 0.0) {
             return Err(Rejection::Degenerate);
         }
-        // A box clear of the object's bounding box cannot touch it: skip the BVH walk
-        // and the ray-parity test, the costly part of a check.
+        // A box clear of the object's bounding box cannot touch it: skip the BVH walks,
+        // the costly part of a check.
         let (c, r) = (b.pose.position(), b.pose.iso.rotation.to_rotation_matrix());
         let reach = r.matrix().abs() * b.half;
         if (0..3).any(|k| c[k] - reach[k] > hi[k] || c[k] + reach[k] < lo[k]) {
@@ -264,33 +274,9 @@ fn box_hits_mesh(mesh: &TriMesh, b: &HandBox) -> bool {
         })
 }
 
-/// Whether `p` lies inside the closed mesh: the parity of surface crossings along a
-/// fixed ray. The direction is deliberately not axis-aligned, so the ray does not run
-/// along the edges and faces of axis-aligned meshes.
+/// Whether `p` lies inside the object ([`PreparedObject::contains`]: the pseudo-normal
+/// at the closest surface point, which holes and flipped patches elsewhere on a scan
+/// do not fool, as they do the parity of ray crossings).
 pub fn point_inside(object: &PreparedObject, p: &Vec3) -> bool {
-    let dir = Vec3::new(0.5273, 0.6131, 0.5883).normalize();
-    let reach = 4.0 * object.bounding_radius() + (p - centre(object)).norm();
-    let mut origin = *p;
-    let mut crossings = 0usize;
-    let mut travelled = 0.0;
-    // A tiny step past each hit so the next cast does not find the same triangle.
-    let step = 1e-9 * (1.0 + object.bounding_radius());
-    for _ in 0..1024 {
-        let Some(hit) = object.cast_ray(&origin, &dir, reach - travelled) else {
-            break;
-        };
-        crossings += 1;
-        let t = (hit.position - origin).norm() + step;
-        travelled += t;
-        origin += dir * t;
-        if travelled >= reach {
-            break;
-        }
-    }
-    crossings % 2 == 1
-}
-
-fn centre(object: &PreparedObject) -> Vec3 {
-    let (lo, hi) = object.aabb();
-    (lo + hi) / 2.0
+    object.contains(p)
 }

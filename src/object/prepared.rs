@@ -15,9 +15,11 @@ use rand::{Rng, RngExt};
 
 /// A point on the object's surface with its true outward unit normal.
 ///
-/// The normal is the crease-aware smooth normal (see `normals.rs`): on flat
-/// faces and at sharp edges it is the face normal, on a tessellated curved
-/// surface it is interpolated across the triangle.
+/// The normal is the crease-aware smooth normal (see `normals.rs`): smoothed only
+/// across edges whose faces are less than the crease angle apart, so on flat faces
+/// and beside a crease it is the face's own side's normal, and on a tessellated
+/// curved surface it is interpolated across the triangle. A point on a crease edge
+/// itself has no defined normal: [`PreparedObject::on_crease`] tells.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfacePoint {
     /// The point (m, object frame).
@@ -213,6 +215,75 @@ impl PreparedObject {
         self.normals.vertex.get(vertex as usize).copied()
     }
 
+    /// The crease angle the normals were built with (degrees, default 30).
+    pub fn crease_angle_deg(&self) -> Real {
+        self.report.crease_angle_deg
+    }
+
+    /// Whether `p` lies on a crease edge (a sharp edge, a hole's rim or a non-manifold
+    /// edge) or a vertex of one, within a hair (1e-9 of the bounding radius): its normal
+    /// is undefined there, so it is no contact. `p.face` says which triangle it is on.
+    pub fn on_crease(&self, p: &SurfacePoint) -> bool {
+        let f = p.face as usize;
+        let (Some(&mask), Some(t)) = (self.normals.crease_edges.get(f), self.triangles.get(f))
+        else {
+            return false;
+        };
+        let tol = 1e-9 * self.radius.max(f64::MIN_POSITIVE);
+        let corners = self.corners(f);
+        (0..3).any(|k| {
+            let (a, b) = (corners[k], corners[(k + 1) % 3]);
+            let on_vertex =
+                self.normals.crease_vertex[t[k] as usize] && (p.position - a).norm() <= tol;
+            on_vertex || (mask & (1 << k) != 0 && segment_distance(&p.position, &a, &b) <= tol)
+        })
+    }
+
+    /// Whether `point` lies inside the object: the sign of its offset from the closest
+    /// surface point along the surface's pseudo-normal there (the face's normal, the
+    /// sum of an edge's two faces' normals, or a vertex's angle-weighted normal).
+    /// Unlike the parity of ray crossings this looks only at the surface nearest the
+    /// point, so a hole, a flipped patch or an overlap elsewhere on a scan does not
+    /// change the answer. A point on the surface is not inside.
+    pub fn contains(&self, point: &Vec3) -> bool {
+        if !point.iter().all(|x| x.is_finite()) {
+            return false;
+        }
+        let q = to_d(point);
+        let best = self.mesh.bvh().find_best(
+            f64::MAX,
+            |node, _| box_distance_squared(q, node.mins(), node.maxs()),
+            |leaf, _| {
+                let f = self.face_of(leaf)?;
+                let (d2, at, bary) = self.faces[f].closest(q);
+                Some((d2, (f, at, bary)))
+            },
+        );
+        let Some((_, (_, (f, at, bary)))) = best else {
+            return false;
+        };
+        let n = &self.normals;
+        // The closest-point regions give exact 0s, up to the round-off of `1 - u - v`.
+        let at_zero = |k: &usize| bary[*k].abs() <= 1e-12;
+        let pseudo = match (0..3).filter(at_zero).count() {
+            // On edge `k` (corners k, k + 1): the corner opposite it has weight 0.
+            1 => {
+                let k = ((0..3).find(at_zero).unwrap_or(0) + 1) % 3;
+                match n.neighbour[f][k] {
+                    u32::MAX => n.face[f],
+                    g => n.face[f] + n.face[g as usize],
+                }
+            }
+            // At the corner that has all the weight.
+            2 => {
+                let v = (0..3).find(|k| !at_zero(k)).unwrap_or(0);
+                n.vertex_pseudo[self.triangles[f][v] as usize]
+            }
+            _ => n.face[f],
+        };
+        (to_n(q - at)).dot(&pseudo) < 0.0
+    }
+
     /// The true normal at barycentric coordinates `bary` of triangle `face`.
     pub fn normal_at_face(&self, face: u32, bary: [Real; 3]) -> Option<Vec3> {
         ((face as usize) < self.triangle_count()).then(|| self.normal_at(face as usize, bary))
@@ -276,6 +347,18 @@ impl PreparedObject {
         let w = ((d11 * d2 - d12 * d1) / den).clamp(0.0, 1.0 - v);
         [1.0 - v - w, v, w]
     }
+}
+
+/// Distance from `p` to the segment `ab`.
+fn segment_distance(p: &Vec3, a: &Vec3, b: &Vec3) -> Real {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    let s = if len2 > 0.0 {
+        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + ab * s)).norm()
 }
 
 /// Uniform barycentric `(u, v)` on the unit triangle (the square folded along its diagonal).

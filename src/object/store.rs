@@ -67,6 +67,9 @@ pub struct Upload {
     pub com: Option<Vec3>,
     /// Which geometry of each URDF link is the contact surface (ignored for meshes).
     pub surface: Surface,
+    /// Degrees; `None`: the default (30). Normals are smoothed only across edges
+    /// whose faces are less than this apart.
+    pub crease_angle_deg: Option<f64>,
 }
 
 /// A store failure, naming the object or file.
@@ -229,6 +232,7 @@ impl ObjectStore {
             units: upload.units,
             mass: upload.mass,
             com: upload.com.map(|c| [c.x, c.y, c.z]),
+            crease_angle_deg: upload.crease_angle_deg,
             urdf_path: match &upload.source {
                 Source::Urdf { urdf_path, .. } => urdf_path.clone(),
                 Source::MeshBundle { main, .. } => main.clone(),
@@ -412,6 +416,7 @@ impl ObjectStore {
             mass: meta.mass,
             com: meta.com.map(Vec3::from),
             surface: meta.surface,
+            crease_angle_deg: meta.crease_angle_deg,
         };
         let corrupt = |reason: String| StoreError::Corrupted {
             id: meta.id.clone(),
@@ -451,6 +456,12 @@ fn prepare(upload: &Upload, limits: &Limits) -> Result<PreparedObject, LoadError
             },
         ),
     }
+    .and_then(|mut obj| {
+        if let Some(deg) = upload.crease_angle_deg {
+            obj.set_crease_angle(deg)?;
+        }
+        Ok(obj)
+    })
 }
 
 fn clone_err(e: &StoreError) -> StoreError {

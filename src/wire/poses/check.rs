@@ -25,8 +25,8 @@ use std::collections::BTreeMap;
 
 /// Default pre-grasp clearance a side (m), as the search's jaw planning uses.
 const DEFAULT_CLEARANCE: Real = 0.01;
-/// Pads may touch the object: only interpenetration deeper than this counts (m).
-const PAD_GAP: Real = 1e-4;
+/// Pads touch and conform to the object: only interpenetration deeper than this counts (m).
+const PAD_GAP: Real = crate::hand::collision::PAD_COMPLIANCE;
 
 /// What every pose of one request shares.
 struct Checker<'a> {
@@ -180,6 +180,10 @@ impl Checker<'_> {
                 "infeasible",
                 format!("finger {f} closes on nothing: the object is not between the pads"),
             )),
+            Err(CloseFailure::OnCrease(f)) => Err((
+                "infeasible",
+                format!("finger {f} meets the object on a crease edge, where no normal is defined"),
+            )),
             Err(CloseFailure::Pose(r)) => Err(self.refusal(&r)),
         }
     }
@@ -211,6 +215,14 @@ impl Checker<'_> {
                 self.object
                     .project(&(to_object * nalgebra::Point3::from(q)).coords),
             );
+        }
+        if let Some(k) = contacts.iter().position(|c| self.object.on_crease(c)) {
+            return Ok(Err((
+                "infeasible",
+                format!(
+                    "contact {k} lies on a crease edge of the object, where no normal is defined"
+                ),
+            )));
         }
         Ok(
             match palm_at(self.hand, self.object, &contacts, pose, self.keep_out) {
