@@ -10,22 +10,30 @@ const GEOM_TOL: Real = 1e-9;
 fn position_rank(contacts: &[Contact]) -> (usize, Option<Vec3>) {
     let n = contacts.len() as Real;
     let mean = contacts.iter().map(|c| c.position).sum::<Vec3>() / n;
-    let mut cov = Matrix3::<Real>::zeros();
-    let mut extent: Real = 0.0;
-    for c in contacts {
-        let d = c.position - mean;
-        cov += d * d.transpose();
-        extent = extent.max(d.norm());
-    }
+    let extent = contacts
+        .iter()
+        .map(|c| (c.position - mean).norm())
+        .fold(0.0, Real::max);
     if !(extent > 0.0) {
         return (0, None);
     }
-    let eig = cov.symmetric_eigen();
-    // Eigenvalues are squared spreads: compare their square roots with the extent.
+    if !extent.is_finite() {
+        return (3, None);
+    }
+    // Spreads relative to the extent; bounded iterations, so a badly scaled input cannot
+    // hang the eigen-solver.
+    let mut cov = Matrix3::<Real>::zeros();
+    for c in contacts {
+        let d = (c.position - mean) / extent;
+        cov += d * d.transpose();
+    }
+    let Some(eig) = cov.try_symmetric_eigen(Real::EPSILON, 1000) else {
+        return (3, None);
+    };
     let mut order = [0usize, 1, 2];
     order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
     let spread = |i: usize| eig.eigenvalues[order[i]].max(0.0).sqrt();
-    let rank = (0..3).filter(|&i| spread(i) > GEOM_TOL * extent).count();
+    let rank = (0..3).filter(|&i| spread(i) > GEOM_TOL).count();
     let normal = (rank == 2).then(|| eig.eigenvectors.column(order[2]).into_owned());
     (rank, normal)
 }

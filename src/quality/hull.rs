@@ -2,7 +2,7 @@
 
 use super::wrench::Wrench;
 use crate::force::Real;
-use nalgebra::{DMatrix, Matrix6};
+use nalgebra::{DMatrix, Matrix6, SVD};
 
 /// Singular values of the centred wrenches below this fraction of the largest count as zero:
 /// the set is then affinely degenerate (rank < 6) and has no 6-D hull.
@@ -34,10 +34,11 @@ impl HullFacts {
 }
 
 /// The affine rank of a point set: the number of singular values of the centred points above
-/// [`RANK_TOL`] times the largest.
-pub fn affine_rank(points: &[Wrench]) -> usize {
+/// [`RANK_TOL`] times the largest. `None` when the SVD does not converge (it is bounded, so a
+/// badly scaled input cannot hang it).
+pub fn affine_rank(points: &[Wrench]) -> Option<usize> {
     if points.len() < 2 {
-        return 0;
+        return Some(0);
     }
     let n = points.len() as Real;
     let mut mean = [0.0; 6];
@@ -46,13 +47,21 @@ pub fn affine_rank(points: &[Wrench]) -> usize {
             mean[i] += p[i] / n;
         }
     }
-    let m = DMatrix::from_fn(points.len(), 6, |r, c| points[r][c] - mean[c]);
-    let sv = m.singular_values();
+    // Scaled to at most 1 in magnitude: the rank is unchanged, and nothing overflows.
+    let big = points
+        .iter()
+        .flat_map(|p| p.iter().zip(&mean).map(|(v, m)| (v - m).abs()))
+        .fold(0.0, Real::max);
+    if !(big > 0.0 && big.is_finite()) {
+        return if big == 0.0 { Some(0) } else { None };
+    }
+    let m = DMatrix::from_fn(points.len(), 6, |r, c| (points[r][c] - mean[c]) / big);
+    let sv = SVD::try_new(m, false, false, Real::EPSILON, 1000)?.singular_values;
     let max = sv.iter().cloned().fold(0.0, Real::max);
     if !(max > 0.0) {
-        return 0;
+        return Some(0);
     }
-    sv.iter().filter(|&&s| s > RANK_TOL * max).count()
+    Some(sv.iter().filter(|&&s| s > RANK_TOL * max).count())
 }
 
 /// Builds the hull with Qhull and reads the facet planes. For the volume, `Qt` triangulates

@@ -114,7 +114,9 @@ pub(crate) fn evaluate_inner(
         Ok(v) => v,
         Err(reason) => return Quality::zero(reason, 0),
     };
-    let rank = hull::affine_rank(&points);
+    let Some(rank) = hull::affine_rank(&points) else {
+        return Quality::zero("the wrenches could not be analysed", points.len());
+    };
     if rank < 6 {
         let reason = degenerate::reason(contacts, &normals, rank);
         return Quality::zero(reason, points.len());

@@ -164,3 +164,25 @@ fn frictionless_contacts_are_never_force_closure() {
         assert!(evaluate(&with, &p).force_closure);
     }
 }
+
+/// Extreme but finite inputs answer without a panic and without NaN.
+#[test]
+fn extreme_values_do_not_panic() {
+    let p = params(8, 0.05);
+    for scale in [1e-200, 1e-12, 1e12, 1e200] {
+        let cs = [
+            on_sphere(scale, Vec3::x(), 0.5),
+            on_sphere(scale, Vec3::new(-0.5, 0.8, 0.1), 0.5),
+            on_sphere(scale, Vec3::new(-0.5, -0.8, 0.1), 0.5),
+        ];
+        let q = evaluate(&cs, &p);
+        assert!(
+            q.epsilon.is_finite() && q.volume.is_finite(),
+            "{scale}: {q:?}"
+        );
+        assert_eq!(force_closure(&cs, &p), q.force_closure);
+        let huge_mu = [Contact { mu: 1e150, ..cs[0] }, cs[1], cs[2]];
+        let q = evaluate(&huge_mu, &p);
+        assert!(q.epsilon.is_finite() && q.volume.is_finite(), "{q:?}");
+    }
+}
