@@ -104,3 +104,53 @@ fn antipodal_epsilon_does_not_depend_on_the_turn_about_the_axis() {
         assert!(rel_close(q.epsilon, base.epsilon, 1e-9));
     }
 }
+
+/// The same pair with the reference moved along the axis to (0, 0, h) and the torque scale
+/// lambda = sqrt(R² - h²). The moment arms become k1 = (R - h)/lambda and k2 = (R + h)/lambda
+/// with k1 k2 = 1, so the (fx, ty) and (fy, tx) directions of the two contacts,
+/// (1, k1), (-1, k1) and (1, -k2), (1, k2), stay orthogonal: contact i is the m-gon of
+/// circumradius rho_i = mu sqrt(1 + k_i²) in its own plane, torsion g = gamma/lambda (the
+/// normals pass through the reference, so the tangents still start from x). The same polar
+/// argument gives
+///     1/epsilon² = max(1/q1² + 1/q2² + 1/g², 4/q1² + 1, 4/q2² + 1),  q_i = rho_i cos(pi/m),
+/// and the slices give volume = (2/45) g A1 A2 with A_i the m-gons' areas.
+#[test]
+fn antipodal_soft_pair_with_the_reference_off_centre() {
+    let pi = std::f64::consts::PI;
+    let r: Real = 0.05;
+    for &h in &[0.01, 0.03, -0.02] {
+        for &m in &[4usize, 8] {
+            for &(mu, gamma) in &[(0.3, 0.004), (0.8, 0.05)] {
+                let lambda = (r * r - h * h).sqrt();
+                let p = graspd::quality::QualityParams {
+                    cone_edges: m,
+                    torque_scale: lambda,
+                    reference: Vec3::new(0.0, 0.0, h),
+                };
+                let (k1, k2) = ((r - h) / lambda, (r + h) / lambda);
+                let rho = |k: Real| mu * (1.0 + k * k).sqrt();
+                let cm = (pi / m as Real).cos();
+                let (q1, q2, g) = (rho(k1) * cm, rho(k2) * cm, gamma / lambda);
+                let inv2 = (1.0 / (q1 * q1) + 1.0 / (q2 * q2) + 1.0 / (g * g))
+                    .max(4.0 / (q1 * q1) + 1.0)
+                    .max(4.0 / (q2 * q2) + 1.0);
+                let area =
+                    |k: Real| 0.5 * m as Real * rho(k).powi(2) * (2.0 * pi / m as Real).sin();
+                let q = evaluate(&antipodal(r, mu, gamma), &p);
+                assert!(q.force_closure);
+                assert!(
+                    rel_close(q.epsilon, 1.0 / inv2.sqrt(), 1e-9),
+                    "h={h} m={m}: {} vs {}",
+                    q.epsilon,
+                    1.0 / inv2.sqrt()
+                );
+                let vol = 2.0 / 45.0 * g * area(k1) * area(k2);
+                assert!(
+                    rel_close(q.volume, vol, 1e-9),
+                    "h={h} m={m}: {} vs {vol}",
+                    q.volume
+                );
+            }
+        }
+    }
+}
