@@ -792,6 +792,7 @@ fn stored_gltf_bundles_and_auto_urdfs_rebuild_to_the_same_id() {
             mass: None,
             com: None,
             surface: Surface::Auto,
+            crease_angle_deg: None,
         },
         Upload {
             name: "duck".into(),
@@ -807,6 +808,7 @@ fn stored_gltf_bundles_and_auto_urdfs_rebuild_to_the_same_id() {
             mass: None,
             com: None,
             surface: Surface::Collision,
+            crease_angle_deg: None,
         },
     ];
     let mut ids = Vec::new();
