@@ -351,6 +351,33 @@ mod frames {
     use super::*;
     use proptest::prelude::*;
 
+    /// The same JSON but for numbers, which may differ by `tol` times their size (at
+    /// least 1).
+    fn close_json(a: &Value, b: &Value, tol: f64) -> bool {
+        match (a, b) {
+            (Value::Number(x), Value::Number(y)) => {
+                let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+                (x - y).abs() <= tol * x.abs().max(y.abs()).max(1.0)
+            }
+            (Value::Array(x), Value::Array(y)) => {
+                x.len() == y.len() && x.iter().zip(y).all(|(p, q)| close_json(p, q, tol))
+            }
+            (Value::Object(x), Value::Object(y)) => {
+                x.len() == y.len()
+                    && x.iter().all(|(k, v)| {
+                        // The SOCP's forces are as exact as its interior-point tolerance.
+                        let tol = if k == "optimal_force" {
+                            tol.max(1e-6)
+                        } else {
+                            tol
+                        };
+                        y.get(k).is_some_and(|w| close_json(v, w, tol))
+                    })
+            }
+            _ => a == b,
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
 
@@ -380,8 +407,10 @@ mod frames {
             prop_assert!(!a.is_empty());
             prop_assert_eq!(a.len(), b.len());
             for (ga, gb) in a.iter().zip(b) {
-                // Same contacts (the physics stays in the object frame) ...
-                prop_assert_eq!(&ga["contacts"], &gb["contacts"]);
+                // Same contacts (the physics stays in the object frame), to round-off: a
+                // jaw's contacts are where its pads close at the pose as read back in the
+                // planning frame, which moves them by an ulp or two ...
+                prop_assert!(close_json(&ga["contacts"], &gb["contacts"], 1e-12), "{} vs {}", ga["contacts"], gb["contacts"]);
                 // ... and the pose moved by exactly the object pose.
                 let expected = object_pose * pose_of(ga).iso;
                 let got = pose_of(gb).iso;

@@ -84,6 +84,29 @@ impl Pose {
         Pose { iso: t * self.iso }
     }
 
+    /// The pose a position and a quaternion `[x, y, z, w]` of the wire describe (the
+    /// quaternion normalised; the caller checks it is near unit).
+    pub fn from_wire(position: [f64; 3], quaternion_xyzw: [f64; 4]) -> Pose {
+        let [x, y, z, w] = quaternion_xyzw;
+        Pose {
+            iso: Isometry3::from_parts(
+                Translation3::from(Vec3::from(position)),
+                UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z)),
+            ),
+        }
+    }
+
+    /// This object-frame pose as a caller reads it back from an answer given in the
+    /// planning frame `object_pose`: through its position and quaternion there, and
+    /// back. It differs from `self` by round-off only, and it is exactly the pose the
+    /// pose check (`POST /v1/evaluate` with `poses`) rebuilds from that answer.
+    pub fn as_read_back(&self, object_pose: &Isometry3<f64>) -> Pose {
+        let answered = self.transformed(object_pose);
+        let p = answered.position();
+        let rebuilt = Pose::from_wire([p.x, p.y, p.z], answered.quaternion_xyzw());
+        rebuilt.transformed(&object_pose.inverse())
+    }
+
     /// Whether every entry is finite.
     pub fn is_finite(&self) -> bool {
         self.matrix().iter().flatten().all(|v| v.is_finite())

@@ -219,11 +219,30 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         let (lo, hi) = problem.object.aabb();
         (lo + hi) / 2.0
     });
-    let pose_of = |set: &ContactSet| -> Result<Option<HandPlan>, Rejection> {
-        problem
-            .gripper
-            .map(|g| g.plan(problem.object, set, &centre, &hand.keep_out))
-            .transpose()
+    let pose_of = |set: &ContactSet| -> Result<Option<Settled>, Rejection> {
+        let Some(g) = problem.gripper else {
+            return Ok(None);
+        };
+        let posed = g.plan(problem.object, set, &centre, &hand.keep_out)?;
+        let Some(closed) = posed.closed else {
+            return Ok(Some(Settled {
+                plan: posed.plan,
+                replaced: None,
+            }));
+        };
+        // The grasp is where the pads close: judged again there, under every check.
+        let closed: ContactSet = closed.into_iter().collect();
+        let mut rejected = Rejections::default();
+        let score = judge
+            .score(&closed, &mut Evaluation::default(), &mut rejected, &mut 0)
+            .ok_or_else(|| first_reason(&rejected))?;
+        if settings.min_score.is_some_and(|m| score < m) {
+            return Err(Rejection::MinScore);
+        }
+        Ok(Some(Settled {
+            plan: posed.plan,
+            replaced: Some((closed, score)),
+        }))
     };
     let keep = 4 * settings.top_k + 8;
     let jobs = plan(hand, settings);
@@ -330,8 +349,23 @@ fn add_stats(total: &mut Stats, s: &Stats) {
     }
 }
 
+/// A candidate with its hand pose: the pose, and for a parallel jaw the contacts its
+/// pads make there with their score, which replace the candidate's.
+pub struct Settled {
+    pub plan: HandPlan,
+    pub replaced: Option<(ContactSet, Real)>,
+}
+
 /// Plans the hand pose of a contact set (`Ok(None)` without a hand model).
-type PoseOf<'a> = dyn Fn(&ContactSet) -> Result<Option<HandPlan>, Rejection> + Sync + 'a;
+pub type PoseOf<'a> = dyn Fn(&ContactSet) -> Result<Option<Settled>, Rejection> + Sync + 'a;
+
+/// The first reason `rejections` counted (in the order candidates are checked).
+fn first_reason(rejections: &Rejections) -> Rejection {
+    Rejection::ALL
+        .into_iter()
+        .find(|r| rejections.count(*r) > 0)
+        .unwrap_or(Rejection::Infeasible)
+}
 
 fn run_chunk(
     job: &Job,
@@ -375,13 +409,13 @@ fn run_chunk(
                 continue;
             }
             stats.feasible += 1;
-            let plan = if problem.gripper.is_some() {
+            let settled = if problem.gripper.is_some() {
                 if !best.admits(score) {
                     continue;
                 }
                 stats.posed += 1;
                 match pose_of(&set) {
-                    Ok(plan) => plan,
+                    Ok(settled) => settled,
                     Err(reason) => {
                         stats.rejected.add(reason);
                         continue;
@@ -390,10 +424,18 @@ fn run_chunk(
             } else {
                 None
             };
+            let (contacts, score, plan) = match settled {
+                Some(Settled {
+                    plan,
+                    replaced: Some((closed, score)),
+                }) => (closed, score, Some(plan)),
+                Some(Settled { plan, .. }) => (set.clone(), score, Some(plan)),
+                None => (set.clone(), score, None),
+            };
             best.offer(Ranked {
                 score,
                 key: key_of(job.fingers, index),
-                contacts: set.clone(),
+                contacts,
                 strategy,
                 refined: false,
                 plan,

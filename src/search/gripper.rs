@@ -11,6 +11,7 @@
 use super::candidates::ContactSet;
 use super::constraints::Rejection;
 use crate::force::{Real, Vec3};
+use crate::hand::close::{CloseFailure, close_jaw};
 use crate::hand::collision::Rejection as PoseRejection;
 use crate::hand::jaw::ApproachCone;
 use crate::hand::jaw::plan_jaw_closing;
@@ -39,6 +40,19 @@ pub struct Gripper {
     pub approach_cone: Option<ApproachCone>,
     /// The pose origin must lie in this axis-aligned box of the planning frame `[min, max]`.
     pub workspace: Option<(Vec3, Vec3)>,
+}
+
+/// The pre-grasp clearance a side (m) a jaw opens by before closing, in the search's
+/// planning and in the pose check alike.
+pub const JAW_CLEARANCE: Real = 0.01;
+
+/// A planned pose, and for a parallel jaw the contacts its pads make there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Posed {
+    pub plan: HandPlan,
+    /// A parallel jaw's contacts where its pads close at the pose, as the pose check
+    /// finds them (the candidate's contacts are where the pose was aimed).
+    pub closed: Option<[SurfacePoint; 2]>,
 }
 
 /// A planned hand pose, in the object frame.
@@ -71,13 +85,18 @@ impl Gripper {
 
     /// Plans the hand pose for `set` or says why none fits. `centre` is the object's
     /// reference point for the palm's axis (its centre of mass or box centre).
+    ///
+    /// A parallel jaw is then closed at the pose as the caller will read it back from
+    /// the answer, by the pose check's own code (`hand::close::close_jaw`): the
+    /// contacts it makes there are the grasp's, so a returned pose sent back to the
+    /// pose check finds the same contacts (docs/search.md, "Round trips").
     pub fn plan(
         &self,
         object: &PreparedObject,
         set: &ContactSet,
         centre: &Vec3,
         keep_out: &[HalfSpace],
-    ) -> Result<HandPlan, Rejection> {
+    ) -> Result<Posed, Rejection> {
         let cone = self.cone_in_object();
         let plan = match self.description.kind {
             HandKind::ParallelJaw => {
@@ -127,7 +146,41 @@ impl Gripper {
         if !self.in_workspace(&plan.pose().position()) {
             return Err(Rejection::Workspace);
         }
-        Ok(plan)
+        let HandPlan::Jaw(mut jaw) = plan else {
+            return Ok(Posed { plan, closed: None });
+        };
+        let close = |pose: &Pose| {
+            close_jaw(
+                &self.description,
+                object,
+                &pose.as_read_back(&self.object_pose),
+                self.jaw.open_clearance.unwrap_or(JAW_CLEARANCE),
+                self.jaw.pad_gap,
+                keep_out,
+            )
+            .map_err(|f| match f {
+                CloseFailure::Pose(r) => search_reason(r),
+                // The pads close past the aimed contacts or onto a crease: no grasp there.
+                CloseFailure::NoContact(_) | CloseFailure::OnCrease(_) => Rejection::Collision,
+            })
+        };
+        let mut closed = close(&jaw.pose)?;
+        // Pads that touch off-centre: the TCP moves to the middle of the contacts along
+        // the closing axis, where a parallel jaw's fingers stand, and closes again.
+        let x = jaw.pose.closing();
+        let shift = ((closed.contacts[0].position + closed.contacts[1].position) / 2.0
+            - jaw.pose.position())
+        .dot(&x);
+        if shift.abs() > 1e-9 {
+            jaw.pose.iso.translation.vector += x * shift;
+            closed = close(&jaw.pose)?;
+        }
+        jaw.width = closed.width;
+        jaw.open_width = closed.open_width;
+        Ok(Posed {
+            plan: HandPlan::Jaw(jaw),
+            closed: Some(closed.contacts),
+        })
     }
 
     /// Whether object-frame point `p` lies in the workspace box (planning frame).

@@ -254,3 +254,43 @@ fn both_ranks_by_the_documented_mean_and_closure_by_epsilon() {
     }
     assert_quality_recomputes(&closure);
 }
+
+/// Search → pose check: every returned jaw grasp, its pose sent back in the same
+/// planning frame, checks `ok`, on every built-in object the jaw can open around.
+#[test]
+fn returned_jaw_grasps_check_ok_as_poses() {
+    let frame = json!({"frame_id": "world", "position": [0.4, -0.1, 0.75], "quaternion": [0.0, 0.0, 0.38268343236508984, 0.9238795325112867]});
+    for hand in ["builtin:robotiq-2f-85", "builtin:franka-hand"] {
+        for object in [
+            "builtin:box",
+            "builtin:can",
+            "builtin:mug",
+            "builtin:ball-40mm",
+            "builtin:screwdriver",
+            "builtin:hex-nut",
+        ] {
+            let r = search(
+                &json!({"object": object, "object_pose": frame, "hand": {"gripper": hand},
+                "search": {"candidates": 2000, "top_k": 5, "seed": 1}}),
+            );
+            let grasps = r["grasps"].as_array().unwrap();
+            if grasps.is_empty() {
+                continue;
+            }
+            let poses: Vec<Value> = grasps
+                .iter()
+                .map(|g| json!({"position": g["pose"]["position"], "quaternion": g["pose"]["quaternion"]}))
+                .collect();
+            let check = evaluate(
+                &json!({"object": object, "object_pose": frame, "hand": hand, "poses": poses}),
+            );
+            for (g, res) in grasps.iter().zip(check["results"].as_array().unwrap()) {
+                assert_eq!(
+                    res["status"], "ok",
+                    "{hand} on {object}, grasp {}: {}",
+                    g["rank"], res["reason"]
+                );
+            }
+        }
+    }
+}

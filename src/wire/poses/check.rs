@@ -24,7 +24,7 @@ use crate::wire::search::{DEFAULT_SAFETY, HandResolver, Resolver, keep_out, task
 use std::collections::BTreeMap;
 
 /// Default pre-grasp clearance a side (m), as the search's jaw planning uses.
-const DEFAULT_CLEARANCE: Real = 0.01;
+const DEFAULT_CLEARANCE: Real = crate::search::gripper::JAW_CLEARANCE;
 /// Pads touch and conform to the object: only interpenetration deeper than this counts (m).
 const PAD_GAP: Real = crate::hand::collision::PAD_COMPLIANCE;
 

@@ -9,7 +9,7 @@ use crate::hand::{HandDescription, JawOptions, PalmOptions};
 use crate::search::{self, PoseNms, TaskLoad};
 use crate::wire::check::{finite, finite_vec3, positive};
 use crate::wire::error::WireError;
-use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Quaternion};
 
 /// The frame hand poses are answered in.
 #[derive(Clone, Debug, PartialEq)]
@@ -57,18 +57,15 @@ pub fn isometry_at(
         finite(&format!("{at}/quaternion/{i}"), *v)?;
     }
     let [x, y, z, w] = *quaternion;
-    let q = Quaternion::new(w, x, y, z);
-    let norm = q.norm();
+    let norm = Quaternion::new(w, x, y, z).norm();
     if (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
         return Err(WireError::invalid(
             format!("{at}/quaternion"),
             format!("must be a unit quaternion [x, y, z, w]; its norm is {norm}"),
         ));
     }
-    Ok(Isometry3::from_parts(
-        Translation3::from(t),
-        UnitQuaternion::from_quaternion(q),
-    ))
+    // The same construction as the search's read-back of its own poses (`Pose::as_read_back`).
+    Ok(crate::hand::Pose::from_wire([t.x, t.y, t.z], *quaternion).iso)
 }
 
 /// The hand model `gripper` (at JSON pointer `at`) names or holds, validated.
