@@ -186,10 +186,38 @@ fn bench_hand_search(c: &mut Criterion) {
         gripper: None,
         ..with_hand
     };
+    // What the service runs by default: soft pads, and every returned grasp's quality
+    // (objective `both` ranks the finalists by ε too), with GraspIt!'s torque scale.
+    let reference = object.com.unwrap_or_else(Vec3::zeros);
+    let radius = object
+        .mesh()
+        .0
+        .iter()
+        .fold(0.0f64, |m, v| m.max((v - reference).norm()));
+    let quality = graspd::quality::QualityParams::new(radius, reference);
+    let with_quality = Problem {
+        quality: Some(&quality),
+        ..with_hand
+    };
+    // The hand search as it was before contact models and quality: point pads.
+    let point_jaw = Hand {
+        contact: ContactModel::Point,
+        ..jaw.clone()
+    };
+    let point_pads = Problem {
+        hand: &point_jaw,
+        ..with_hand
+    };
     let mut group = c.benchmark_group("hand_search");
     group.sample_size(20);
     group.bench_function("robotiq_10k_candidates_40k_tris_top10_collision", |b| {
         b.iter(|| black_box(search::run(black_box(&with_hand)).unwrap()))
+    });
+    group.bench_function("same_with_quality_on_the_returned_grasps", |b| {
+        b.iter(|| black_box(search::run(black_box(&with_quality)).unwrap()))
+    });
+    group.bench_function("same_with_point_pads_no_quality", |b| {
+        b.iter(|| black_box(search::run(black_box(&point_pads)).unwrap()))
     });
     group.bench_function("same_without_hand_model", |b| {
         b.iter(|| black_box(search::run(black_box(&without)).unwrap()))

@@ -219,30 +219,11 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         let (lo, hi) = problem.object.aabb();
         (lo + hi) / 2.0
     });
-    let pose_of = |set: &ContactSet| -> Result<Option<Settled>, Rejection> {
-        let Some(g) = problem.gripper else {
-            return Ok(None);
-        };
-        let posed = g.plan(problem.object, set, &centre, &hand.keep_out)?;
-        let Some(closed) = posed.closed else {
-            return Ok(Some(Settled {
-                plan: posed.plan,
-                replaced: None,
-            }));
-        };
-        // The grasp is where the pads close: judged again there, under every check.
-        let closed: ContactSet = closed.into_iter().collect();
-        let mut rejected = Rejections::default();
-        let score = judge
-            .score(&closed, &mut Evaluation::default(), &mut rejected, &mut 0)
-            .ok_or_else(|| first_reason(&rejected))?;
-        if settings.min_score.is_some_and(|m| score < m) {
-            return Err(Rejection::MinScore);
-        }
-        Ok(Some(Settled {
-            plan: posed.plan,
-            replaced: Some((closed, score)),
-        }))
+    let pose_of = |set: &ContactSet| -> Result<Option<HandPlan>, Rejection> {
+        problem
+            .gripper
+            .map(|g| g.plan(problem.object, set, &centre, &hand.keep_out))
+            .transpose()
     };
     let keep = 4 * settings.top_k + 8;
     let jobs = plan(hand, settings);
@@ -288,6 +269,21 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         });
         if let Some(min) = settings.min_score {
             finalists.retain(|c| c.score >= min);
+        }
+    }
+    // A jaw's finalists are settled where its pads close (docs/search.md, "Round
+    // trips"): their contacts replaced, judged again, dropped (and counted) if they fail.
+    if let Some(g) = problem.gripper {
+        let settled: Vec<Result<Ranked, Rejection>> = finalists
+            .into_par_iter()
+            .map(|cand| settle(g, cand, problem, &judge))
+            .collect();
+        finalists = Vec::with_capacity(settled.len());
+        for s in settled {
+            match s {
+                Ok(c) => finalists.push(c),
+                Err(reason) => stats.rejected.add(reason),
+            }
         }
     }
     let mut ranked = TopList::new(finalists.len(), spread);
@@ -349,23 +345,8 @@ fn add_stats(total: &mut Stats, s: &Stats) {
     }
 }
 
-/// A candidate with its hand pose: the pose, and for a parallel jaw the contacts its
-/// pads make there with their score, which replace the candidate's.
-pub struct Settled {
-    pub plan: HandPlan,
-    pub replaced: Option<(ContactSet, Real)>,
-}
-
 /// Plans the hand pose of a contact set (`Ok(None)` without a hand model).
-pub type PoseOf<'a> = dyn Fn(&ContactSet) -> Result<Option<Settled>, Rejection> + Sync + 'a;
-
-/// The first reason `rejections` counted (in the order candidates are checked).
-fn first_reason(rejections: &Rejections) -> Rejection {
-    Rejection::ALL
-        .into_iter()
-        .find(|r| rejections.count(*r) > 0)
-        .unwrap_or(Rejection::Infeasible)
-}
+type PoseOf<'a> = dyn Fn(&ContactSet) -> Result<Option<HandPlan>, Rejection> + Sync + 'a;
 
 fn run_chunk(
     job: &Job,
@@ -409,13 +390,13 @@ fn run_chunk(
                 continue;
             }
             stats.feasible += 1;
-            let settled = if problem.gripper.is_some() {
+            let plan = if problem.gripper.is_some() {
                 if !best.admits(score) {
                     continue;
                 }
                 stats.posed += 1;
                 match pose_of(&set) {
-                    Ok(settled) => settled,
+                    Ok(plan) => plan,
                     Err(reason) => {
                         stats.rejected.add(reason);
                         continue;
@@ -424,18 +405,10 @@ fn run_chunk(
             } else {
                 None
             };
-            let (contacts, score, plan) = match settled {
-                Some(Settled {
-                    plan,
-                    replaced: Some((closed, score)),
-                }) => (closed, score, Some(plan)),
-                Some(Settled { plan, .. }) => (set.clone(), score, Some(plan)),
-                None => (set.clone(), score, None),
-            };
             best.offer(Ranked {
                 score,
                 key: key_of(job.fingers, index),
-                contacts,
+                contacts: set.clone(),
                 strategy,
                 refined: false,
                 plan,
@@ -446,6 +419,41 @@ fn run_chunk(
         stats,
         best: Some(best),
     }
+}
+
+/// A finalist with a jaw plan, its contacts replaced by where the pads close at the
+/// pose and scored again there; other plans unchanged.
+fn settle(
+    gripper: &Gripper,
+    mut cand: Ranked,
+    problem: &Problem<'_>,
+    judge: &Judge<'_>,
+) -> Result<Ranked, Rejection> {
+    let Some(plan) = &cand.plan else {
+        return Ok(cand);
+    };
+    let Some((plan, contacts)) = gripper.settle(problem.object, plan, &problem.hand.keep_out)?
+    else {
+        return Ok(cand);
+    };
+    let mut rejected = Rejections::default();
+    let assessed = judge.assess(&contacts, &mut rejected).ok_or_else(|| {
+        Rejection::ALL
+            .into_iter()
+            .find(|r| rejected.count(*r) > 0)
+            .unwrap_or(Rejection::Infeasible)
+    })?;
+    if problem
+        .settings
+        .min_score
+        .is_some_and(|m| assessed.score < m)
+    {
+        return Err(Rejection::MinScore);
+    }
+    cand.contacts = contacts;
+    cand.score = assessed.score;
+    cand.plan = Some(plan);
+    Ok(cand)
 }
 
 /// Re-assesses a ranked candidate for its full result and solves its optimum.

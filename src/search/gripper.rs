@@ -46,15 +46,6 @@ pub struct Gripper {
 /// planning and in the pose check alike.
 pub const JAW_CLEARANCE: Real = 0.01;
 
-/// A planned pose, and for a parallel jaw the contacts its pads make there.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Posed {
-    pub plan: HandPlan,
-    /// A parallel jaw's contacts where its pads close at the pose, as the pose check
-    /// finds them (the candidate's contacts are where the pose was aimed).
-    pub closed: Option<[SurfacePoint; 2]>,
-}
-
 /// A planned hand pose, in the object frame.
 #[derive(Clone, Debug, PartialEq)]
 pub enum HandPlan {
@@ -85,18 +76,13 @@ impl Gripper {
 
     /// Plans the hand pose for `set` or says why none fits. `centre` is the object's
     /// reference point for the palm's axis (its centre of mass or box centre).
-    ///
-    /// A parallel jaw is then closed at the pose as the caller will read it back from
-    /// the answer, by the pose check's own code (`hand::close::close_jaw`): the
-    /// contacts it makes there are the grasp's, so a returned pose sent back to the
-    /// pose check finds the same contacts (docs/search.md, "Round trips").
     pub fn plan(
         &self,
         object: &PreparedObject,
         set: &ContactSet,
         centre: &Vec3,
         keep_out: &[HalfSpace],
-    ) -> Result<Posed, Rejection> {
+    ) -> Result<HandPlan, Rejection> {
         let cone = self.cone_in_object();
         let plan = match self.description.kind {
             HandKind::ParallelJaw => {
@@ -146,9 +132,25 @@ impl Gripper {
         if !self.in_workspace(&plan.pose().position()) {
             return Err(Rejection::Workspace);
         }
-        let HandPlan::Jaw(mut jaw) = plan else {
-            return Ok(Posed { plan, closed: None });
+        Ok(plan)
+    }
+
+    /// A parallel jaw's planned pose closed as the caller will read it back from the
+    /// answer, by the pose check's own code (`hand::close::close_jaw`), with the TCP
+    /// moved to the middle of the contacts the pads find: the pose and those contacts,
+    /// which are the grasp's, so a returned pose sent back to the pose check finds the
+    /// same contacts (docs/search.md, "Round trips"). `None` for other hands. Costs a
+    /// pad sweep per side, so the search settles only its finalists.
+    pub fn settle(
+        &self,
+        object: &PreparedObject,
+        plan: &HandPlan,
+        keep_out: &[HalfSpace],
+    ) -> Result<Option<(HandPlan, ContactSet)>, Rejection> {
+        let HandPlan::Jaw(jaw) = plan else {
+            return Ok(None);
         };
+        let mut jaw = jaw.clone();
         let close = |pose: &Pose| {
             close_jaw(
                 &self.description,
@@ -175,12 +177,15 @@ impl Gripper {
             jaw.pose.iso.translation.vector += x * shift;
             closed = close(&jaw.pose)?;
         }
+        if !self.in_workspace(&jaw.pose.position()) {
+            return Err(Rejection::Workspace);
+        }
         jaw.width = closed.width;
         jaw.open_width = closed.open_width;
-        Ok(Posed {
-            plan: HandPlan::Jaw(jaw),
-            closed: Some(closed.contacts),
-        })
+        Ok(Some((
+            HandPlan::Jaw(jaw),
+            closed.contacts.into_iter().collect(),
+        )))
     }
 
     /// Whether object-frame point `p` lies in the workspace box (planning frame).

@@ -4,8 +4,8 @@
 
 use super::assess::Judge;
 use super::candidates::ContactSet;
-use super::constraints::Rejections;
-use super::engine::{PoseOf, Settled};
+use super::constraints::{Rejection, Rejections};
+use super::gripper::HandPlan;
 use super::rank::Ranked;
 use crate::force::{Evaluation, Real, Vec3};
 use crate::object::PreparedObject;
@@ -25,7 +25,7 @@ pub fn refine(
     candidate: &mut Ranked,
     object: &PreparedObject,
     judge: &Judge<'_>,
-    pose_of: &PoseOf<'_>,
+    pose_of: &(dyn Fn(&ContactSet) -> Result<Option<HandPlan>, Rejection> + Sync),
     radius: Real,
     rng: &mut impl Rng,
 ) -> usize {
@@ -50,19 +50,9 @@ pub fn refine(
         let better = judge
             .score(&trial, &mut scratch, &mut rejections, &mut evaluated)
             .filter(|&score| score > candidate.score);
-        // With a jaw, the grasp is where its pads close at the moved pose.
-        let settled = better.and_then(|score| match pose_of(&trial) {
-            Ok(None) => Some((trial.clone(), score, None)),
-            Ok(Some(Settled {
-                plan,
-                replaced: Some((closed, score)),
-            })) => Some((closed, score, Some(plan))),
-            Ok(Some(Settled { plan, .. })) => Some((trial.clone(), score, Some(plan))),
-            Err(_) => None,
-        });
-        match settled {
-            Some((contacts, score, plan)) if score > candidate.score => {
-                candidate.contacts = contacts;
+        match better.map(|score| (score, pose_of(&trial))) {
+            Some((score, Ok(plan))) => {
+                candidate.contacts = trial;
                 candidate.score = score;
                 candidate.refined = true;
                 candidate.plan = plan;
