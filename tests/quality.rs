@@ -15,6 +15,8 @@ mod degenerate;
 mod graspnet;
 #[path = "quality/invariance.rs"]
 mod invariance;
+#[path = "quality/nearest.rs"]
+mod nearest;
 #[path = "quality/pair.rs"]
 mod pair;
 #[path = "quality/robust.rs"]

@@ -152,9 +152,14 @@ pub async fn objects_create(
         state
             .cpu
             .run(move || {
-                backend
-                    .objects
-                    .put_urdf(parts, units, surface, name.as_deref(), crease, &backend.limits)
+                backend.objects.put_urdf(
+                    parts,
+                    units,
+                    surface,
+                    name.as_deref(),
+                    crease,
+                    &backend.limits,
+                )
             })
             .await??
     } else if format == UploadFormat::Gltf && multipart {

@@ -16,6 +16,7 @@ mod degenerate;
 pub mod graspnet;
 pub mod hull;
 mod measures;
+pub mod nearest;
 mod pair;
 pub mod robust;
 pub mod wrench;
@@ -123,23 +124,41 @@ pub(crate) fn evaluate_inner(
         let reason = degenerate::reason(contacts, &normals, rank);
         return Quality::zero(reason, points.len());
     }
-    let facts = match hull::hull_facts(&points, want_volume) {
-        Ok(f) => f,
-        Err(reason) => return Quality::zero(reason, points.len()),
-    };
-    let inside = facts.origin_inside();
-    let reason = if inside {
-        None
-    } else if facts.min_distance < -hull::INSIDE_TOL * facts.scale {
-        Some("the origin is outside the hull")
-    } else {
-        Some("the origin is on the hull's boundary")
+    // The volume needs the whole (triangulated) hull; epsilon and force closure come from
+    // the nearest facets alone (nearest.rs), with Qhull as the fallback when that method
+    // cannot vouch for its answer.
+    let mut facts = None;
+    if want_volume {
+        match hull::hull_facts(&points, true) {
+            Ok(f) => facts = Some(f),
+            Err(reason) => return Quality::zero(reason, points.len()),
+        }
+    }
+    let verdict = match nearest::origin_to_boundary(&points) {
+        Ok(nearest::Nearest::Inside { epsilon }) => Ok(epsilon),
+        Ok(nearest::Nearest::Outside) => Err("the origin is outside the hull"),
+        Err(_) => {
+            let f = match facts {
+                Some(f) => f,
+                None => match hull::hull_facts(&points, false) {
+                    Ok(f) => f,
+                    Err(reason) => return Quality::zero(reason, points.len()),
+                },
+            };
+            if f.origin_inside() {
+                Ok(f.min_distance)
+            } else if f.min_distance < -hull::INSIDE_TOL * f.scale {
+                Err("the origin is outside the hull")
+            } else {
+                Err("the origin is on the hull's boundary")
+            }
+        }
     };
     Quality {
-        force_closure: inside,
-        epsilon: if inside { facts.min_distance } else { 0.0 },
-        volume: facts.volume,
-        reason,
+        force_closure: verdict.is_ok(),
+        epsilon: verdict.unwrap_or(0.0),
+        volume: facts.map_or(0.0, |f| f.volume),
+        reason: verdict.err(),
         wrenches: points.len(),
     }
 }
@@ -150,8 +169,15 @@ pub fn evaluate(contacts: &[Contact], params: &QualityParams) -> Quality {
     evaluate_inner(contacts, params, true)
 }
 
+/// Force closure, epsilon and reason of a grasp without the volume (`volume` is 0): what
+/// [`evaluate`] answers otherwise, without building the whole hull (docs/quality.md).
+pub fn epsilon(contacts: &[Contact], params: &QualityParams) -> Quality {
+    evaluate_inner(contacts, params, false)
+}
+
 /// Force closure alone; agrees with [`evaluate`]`.force_closure`. Two contacts are decided
-/// exactly without a hull (well under a microsecond); other sets build the hull.
+/// exactly without a hull (well under a microsecond); other sets refine only the hull's
+/// facets nearest the origin (Qhull when that cannot decide).
 pub fn force_closure(contacts: &[Contact], params: &QualityParams) -> bool {
     if contacts.len() == 2
         && contacts.iter().all(|c| c.mu > 0.0)

@@ -1,0 +1,169 @@
+//! The nearest-facet method (src/quality/nearest.rs) against Qhull: the same epsilon to 1e-9
+//! relative and the same force closure on many random grasps, and rare fallbacks.
+
+use super::common::*;
+use graspd::force::{Contact, Real, Vec3};
+use graspd::quality::hull::{INSIDE_TOL, affine_rank, hull_facts};
+use graspd::quality::nearest::{Nearest, origin_to_boundary};
+use graspd::quality::{QualityParams, contact_wrenches, epsilon, evaluate, force_closure};
+use rand::RngExt;
+
+#[derive(Default, Debug)]
+struct Tally {
+    cases: usize,
+    inside: usize,
+    outside: usize,
+    fallbacks: usize,
+}
+
+/// Compares one grasp; degenerate (rank < 6) sets are skipped, as Qhull never sees them.
+fn check(cs: &[Contact], p: &QualityParams, t: &mut Tally) {
+    let w = contact_wrenches(cs, p).unwrap();
+    if affine_rank(&w) != Some(6) {
+        return;
+    }
+    let q = hull_facts(&w, false).unwrap();
+    t.cases += 1;
+    let band = |d: Real| d.abs() <= 3.0 * INSIDE_TOL * q.scale;
+    match origin_to_boundary(&w) {
+        Ok(Nearest::Inside { epsilon }) => {
+            assert!(q.origin_inside() || band(q.min_distance), "{cs:?} {q:?}");
+            assert!(
+                rel_close(epsilon, q.min_distance, 1e-9),
+                "fast {epsilon} qhull {} ({} facets)",
+                q.min_distance,
+                q.facets
+            );
+            t.inside += 1;
+        }
+        Ok(Nearest::Outside) => {
+            assert!(!q.origin_inside() || band(q.min_distance), "{cs:?} {q:?}");
+            t.outside += 1;
+        }
+        Err(_) => t.fallbacks += 1,
+    }
+    // The public paths answer what Qhull answers (the fallback included).
+    let e = epsilon(cs, p);
+    let full = evaluate(cs, p);
+    assert_eq!(e.force_closure, full.force_closure);
+    assert_eq!(e.epsilon, full.epsilon);
+    assert_eq!(e.reason, full.reason);
+    if !band(q.min_distance) {
+        assert_eq!(e.force_closure, q.origin_inside(), "{cs:?}");
+        assert_eq!(force_closure(cs, p), q.origin_inside(), "{cs:?}");
+    }
+    if e.force_closure {
+        assert!(rel_close(e.epsilon, q.min_distance, 1e-9));
+    }
+}
+
+/// Contacts around the centre with pushing normals, so that many grasps are force closure.
+fn random_inward(rng: &mut rand_chacha::ChaCha8Rng, n: usize, soft_share: Real) -> Vec<Contact> {
+    let mut cs = random_grasp(rng, n, soft_share);
+    for c in &mut cs {
+        let tilt = unit_vector(rng) * rng.random_range(0.0..0.6);
+        c.normal = Some((c.position.normalize() + tilt).normalize());
+        c.mu = rng.random_range(0.05..1.5);
+    }
+    cs
+}
+
+fn random_params(rng: &mut rand_chacha::ChaCha8Rng) -> QualityParams {
+    QualityParams {
+        cone_edges: [3, 4, 5, 6, 8, 8, 12][rng.random_range(0..7)],
+        torque_scale: rng.random_range(0.01..0.2),
+        reference: unit_vector(rng) * rng.random_range(0.0..0.02),
+    }
+}
+
+fn run(seed: u64, cases: usize, inward: bool) -> Tally {
+    let mut rng = rng(seed);
+    let mut t = Tally::default();
+    for i in 0..cases {
+        let n = 2 + i % 4;
+        let soft_share = [0.0, 0.5, 1.0][i % 3];
+        let cs = if inward {
+            random_inward(&mut rng, n, soft_share)
+        } else {
+            random_grasp(&mut rng, n, soft_share)
+        };
+        let p = random_params(&mut rng);
+        check(&cs, &p, &mut t);
+    }
+    t
+}
+
+fn assert_rare_fallbacks(t: &Tally) {
+    assert!(
+        t.fallbacks * 20 < t.cases,
+        "fallback in {} of {} cases: {t:?}",
+        t.fallbacks,
+        t.cases
+    );
+}
+
+#[test]
+fn nearest_facet_matches_qhull_on_random_grasps() {
+    let t = run(101, 600, false);
+    eprintln!("random grasps: {t:?}");
+    assert!(t.cases > 400, "{t:?}");
+    assert!(t.inside > 30 && t.outside > 30, "{t:?}");
+    assert_rare_fallbacks(&t);
+}
+
+#[test]
+fn nearest_facet_matches_qhull_on_force_closure_grasps() {
+    let t = run(202, 600, true);
+    eprintln!("inward grasps: {t:?}");
+    assert!(t.inside > 200, "{t:?}");
+    assert_rare_fallbacks(&t);
+}
+
+#[test]
+fn nearest_facet_matches_qhull_on_the_benchmark_grasp_and_its_perturbations() {
+    let mut rng = rng(303);
+    let mut t = Tally::default();
+    let dirs = [
+        Vec3::new(1.0, 0.1, 0.2),
+        Vec3::new(-0.5, 0.85, -0.1),
+        Vec3::new(-0.45, -0.8, 0.15),
+    ];
+    for i in 0..300 {
+        let jitter = if i == 0 { 0.0 } else { 0.3 };
+        let cs: Vec<Contact> = dirs
+            .iter()
+            .map(|d| {
+                let u = (d.normalize() + unit_vector(&mut rng) * jitter * 0.2).normalize();
+                let c = on_sphere(0.05, u, 0.5 + jitter * rng.random_range(-1.0..1.0));
+                if i % 2 == 1 { soft(c, 0.003) } else { c }
+            })
+            .collect();
+        let p = QualityParams {
+            reference: Vec3::new(0.002, -0.001, 0.003),
+            ..params(8, 0.05)
+        };
+        check(&cs, &p, &mut t);
+    }
+    eprintln!("benchmark grasp: {t:?}");
+    assert!(t.inside > 100, "{t:?}");
+    assert_rare_fallbacks(&t);
+}
+
+#[test]
+fn symmetric_grasps_with_exact_ties_still_agree() {
+    // Axis-aligned contacts on a sphere about the reference: many coplanar and tied facets.
+    let mut t = Tally::default();
+    for m in [3, 4, 6, 8] {
+        for mu in [0.3, 0.5, 1.0] {
+            let dirs = [Vec3::x(), -Vec3::x(), Vec3::y(), -Vec3::y(), Vec3::z()];
+            for k in 3..=5 {
+                let cs: Vec<Contact> = dirs[..k].iter().map(|d| on_sphere(0.05, *d, mu)).collect();
+                check(&cs, &params(m, 0.05), &mut t);
+                let soft_cs: Vec<Contact> = cs.iter().map(|c| soft(*c, 0.004)).collect();
+                check(&soft_cs, &params(m, 0.05), &mut t);
+            }
+        }
+    }
+    eprintln!("symmetric grasps: {t:?}");
+    assert!(t.cases > 50, "{t:?}");
+}
