@@ -1,4 +1,5 @@
-//! Quality-measure benchmarks (src/quality): epsilon of 3 contacts x 8 edges (the grasp that
+//! Quality-measure benchmarks (src/quality): evaluate (epsilon + Qhull volume) and epsilon
+//! alone (the nearest-facet method) of 3 contacts x 8 edges (the grasp that
 //! `benches/quality_scipy.py` also scores, for the scipy baseline), force closure of two soft
 //! contacts (the exact pair test), and robust epsilon with 100 samples on a 2-thread pool.
 //!
@@ -6,7 +7,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use graspd::force::{Contact, ContactModel, Vec3};
-use graspd::quality::{QualityParams, RobustParams, evaluate, force_closure, robust};
+use graspd::quality::{QualityParams, RobustParams, epsilon, evaluate, force_closure, robust};
 use std::hint::black_box;
 
 const RADIUS: f64 = 0.05;
@@ -64,9 +65,14 @@ fn bench(c: &mut Criterion) {
     c.bench_function("quality/evaluate 3 contacts x 8 edges", |b| {
         b.iter(|| evaluate(black_box(&three), black_box(&params)))
     });
-    c.bench_function("quality/force_closure 3 contacts x 8 edges (hull)", |b| {
-        b.iter(|| force_closure(black_box(&three), black_box(&params)))
-    });
+    c.bench_function(
+        "quality/epsilon 3 contacts x 8 edges (nearest facets, no volume)",
+        |b| b.iter(|| epsilon(black_box(&three), black_box(&params))),
+    );
+    c.bench_function(
+        "quality/force_closure 3 contacts x 8 edges (nearest facets)",
+        |b| b.iter(|| force_closure(black_box(&three), black_box(&params))),
+    );
     let pair = soft_pair();
     assert!(force_closure(&pair, &params));
     c.bench_function("quality/force_closure 2 soft contacts", |b| {

@@ -7,7 +7,9 @@
 //!     cargo run --release --example quality_fixed
 
 use graspd::force::{Contact, Vec3};
-use graspd::quality::{QualityParams, TANGENT_CONVENTION, evaluate, force_closure};
+use graspd::quality::{
+    QualityParams, TANGENT_CONVENTION, contact_wrenches, epsilon, evaluate, force_closure, hull,
+};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -34,24 +36,36 @@ fn main() {
     println!("tangents: {TANGENT_CONVENTION}");
     println!("graspd epsilon {:.15e} volume {:.15e}", q.epsilon, q.volume);
     // Timed as benches/quality_scipy.py times scipy: the best of 5 runs of 200 grasps.
-    for (label, volume) in [
-        ("evaluate (epsilon + volume)", true),
-        ("force_closure", false),
+    for (label, what) in [
+        ("evaluate (epsilon + volume)", 0),
+        ("epsilon (no volume)", 1),
+        ("force_closure", 2),
+        ("Qhull epsilon (the old path and the fallback)", 3),
     ] {
         let mut best = f64::INFINITY;
         for _ in 0..5 {
             let t = Instant::now();
             for _ in 0..200 {
-                if volume {
-                    black_box(evaluate(black_box(&contacts), &params));
-                } else {
-                    black_box(force_closure(black_box(&contacts), &params));
+                match what {
+                    0 => {
+                        black_box(evaluate(black_box(&contacts), &params));
+                    }
+                    1 => {
+                        black_box(epsilon(black_box(&contacts), &params));
+                    }
+                    2 => {
+                        black_box(force_closure(black_box(&contacts), &params));
+                    }
+                    _ => {
+                        let w = contact_wrenches(black_box(&contacts), &params);
+                        black_box(w.map(|w| hull::hull_facts(&w, false)).ok());
+                    }
                 }
             }
             best = best.min(t.elapsed().as_secs_f64() / 200.0);
         }
         println!(
-            "graspd {label}: {:.3} ms per grasp (best of 5 runs of 200)",
+            "graspd {label}: {:.4} ms per grasp (best of 5 runs of 200)",
             best * 1e3
         );
     }
