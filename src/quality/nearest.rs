@@ -26,6 +26,9 @@ const PLANE_TOL: Real = 1e-12;
 const DEGENERATE_TOL: Real = 1e-8;
 /// A polytope vertex beyond a new facet by more than this means the horizon was wrong.
 const CONVEX_TOL: Real = 1e-9;
+/// A plane made from its neighbours' planes must pass this close to its own 6 vertices, or it
+/// is made again from the points.
+const RESIDUAL_TOL: Real = 1e-13;
 
 /// Where the origin is, decided without the whole hull.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,7 +71,13 @@ struct Facet {
     verts: [u32; 6],
     normal: V6,
     offset: Real,
+    /// `neighbours[k]`: the facet across the ridge without `verts[k]`.
+    neighbours: [u32; 6],
+    alive: bool,
 }
+
+/// No facet (a neighbour not yet known).
+const NONE: u32 = u32::MAX;
 
 /// The facet through `verts`, oriented away from the interior point `inner`; `None` when the
 /// points are affinely dependent to [`DEGENERATE_TOL`].
@@ -119,6 +128,8 @@ fn make_facet(pts: &[V6], verts: [u32; 6], inner: &V6) -> Option<Facet> {
         verts,
         normal: n,
         offset,
+        neighbours: [NONE; 6],
+        alive: true,
     })
 }
 
@@ -165,17 +176,41 @@ fn initial_simplex(pts: &[V6]) -> Option<[u32; 7]> {
     Some(out)
 }
 
-/// The ridge of a facet without vertex `skip`.
-fn ridge(verts: &[u32; 6], skip: usize) -> [u32; 5] {
-    let mut r = [0; 5];
-    let mut j = 0;
-    for (k, &v) in verts.iter().enumerate() {
-        if k != skip {
-            r[j] = v;
-            j += 1;
-        }
+/// The plane through a horizon ridge and `s`, from the planes of the two facets at that ridge
+/// (every hyperplane through the ridge is a combination of them): `beyond > 0` is how far `s`
+/// is beyond the visible facet `a`, `beneath >= 0` how far beneath the kept facet `b`. About
+/// 40 flops against several hundred for the plane from the points; `None` when the result
+/// does not pass within [`RESIDUAL_TOL`] of its own vertices (then the points decide).
+fn pencil_facet(
+    pts: &[V6],
+    verts: [u32; 6],
+    a: &Facet,
+    b: &Facet,
+    beyond: Real,
+    beneath: Real,
+) -> Option<Facet> {
+    let mut n: V6 = std::array::from_fn(|i| beneath * a.normal[i] + beyond * b.normal[i]);
+    let mut offset = beneath * a.offset + beyond * b.offset;
+    let len = dot(&n, &n).sqrt();
+    // Both weights small: s is nearly on the ridge, and the combination is unreliable.
+    if !(len > 1e-6) {
+        return None;
     }
-    r
+    n = n.map(|v| v / len);
+    offset /= len;
+    if verts
+        .iter()
+        .any(|&v| !((dot(&n, &pts[v as usize]) - offset).abs() <= RESIDUAL_TOL))
+    {
+        return None;
+    }
+    Some(Facet {
+        verts,
+        normal: n,
+        offset,
+        neighbours: [NONE; 6],
+        alive: true,
+    })
 }
 
 /// Where the origin is relative to the convex hull of `points` in 6-D, and its distance to
@@ -189,8 +224,9 @@ fn ridge(verts: &[u32; 6], skip: usize) -> [u32; 5] {
 /// origin within twice [`INSIDE_TOL`] of the boundary, so that force closure is decided by
 /// the same test as Qhull's in that band. Never panics.
 pub fn origin_to_boundary(points: &[Wrench]) -> Result<Nearest, &'static str> {
-    if points.len() < 7 || points.len() > u32::MAX as usize {
-        return Err("fewer than 7 points");
+    // Ridge keys pack 4 vertex indices into 16 bits each.
+    if points.len() < 7 || points.len() > u16::MAX as usize {
+        return Err("fewer than 7 points, or too many");
     }
     let scale = points
         .iter()
@@ -213,38 +249,47 @@ pub fn origin_to_boundary(points: &[Wrench]) -> Result<Nearest, &'static str> {
     }
     let mut used = vec![false; pts.len()];
     let mut vertices: Vec<u32> = Vec::with_capacity(pts.len());
-    let mut facets: Vec<Facet> = Vec::with_capacity(128);
+    let mut facets: Vec<Facet> = Vec::with_capacity(512);
     for &v in &simplex {
         used[v as usize] = true;
         vertices.push(v);
     }
+    // Facet `skip` leaves out simplex vertex `skip`; across its vertex `v` lies the facet
+    // that leaves out `v`.
     for skip in 0..7 {
-        let mut verts = [0u32; 6];
-        let mut j = 0;
-        for (k, &v) in simplex.iter().enumerate() {
-            if k != skip {
-                verts[j] = v;
-                j += 1;
-            }
-        }
+        let mut verts: Vec<u32> = (0..7).filter(|&k| k != skip).map(|k| simplex[k]).collect();
         verts.sort_unstable();
-        facets.push(make_facet(&pts, verts, &inner).ok_or("a flat initial facet")?);
+        let verts: [u32; 6] = std::array::from_fn(|k| verts[k]);
+        let mut f = make_facet(&pts, verts, &inner).ok_or("a flat initial facet")?;
+        for k in 0..6 {
+            let across = simplex
+                .iter()
+                .position(|&v| v == verts[k])
+                .ok_or("no vertex")?;
+            f.neighbours[k] = across as u32;
+        }
+        facets.push(f);
     }
-    let mut ridges: Vec<[u32; 5]> = Vec::with_capacity(256);
+    let mut visible: Vec<u32> = Vec::with_capacity(128);
+    let mut horizon: Vec<(u32, usize)> = Vec::with_capacity(128);
+    let mut ridges: Vec<(u64, u32, usize)> = Vec::with_capacity(512);
     // Every step adds an unused point, so this many steps cannot be exceeded.
     for _ in 0..=pts.len() {
-        let near = facets
-            .iter()
-            .min_by(|a, b| a.offset.total_cmp(&b.offset))
-            .ok_or("no facets")?;
-        let (si, reach) = pts
+        let (fi, near) = facets
             .iter()
             .enumerate()
-            .map(|(i, p)| (i, dot(p, &near.normal)))
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-            .ok_or("no points")?;
+            .filter(|(_, f)| f.alive)
+            .min_by(|a, b| a.1.offset.total_cmp(&b.1.offset))
+            .ok_or("no facets")?;
+        let (si, reach) = support(&pts, &near.normal)?;
         if reach <= near.offset + PLANE_TOL {
-            let d = near.offset;
+            // The answer's plane from its points, not from the chain of combinations.
+            let exact = make_facet(&pts, near.verts, &inner).ok_or("a flat nearest facet")?;
+            let (_, reach) = support(&pts, &exact.normal)?;
+            if !(reach <= exact.offset + PLANE_TOL) {
+                return Err("the nearest facet does not support the set");
+            }
+            let d = exact.offset;
             let band = 2.0 * INSIDE_TOL;
             return if d > band {
                 Ok(Nearest::Inside { epsilon: d * scale })
@@ -258,59 +303,121 @@ pub fn origin_to_boundary(points: &[Wrench]) -> Result<Nearest, &'static str> {
             return Err("no progress");
         }
         let s = pts[si];
-        // Remove every facet that sees s; the ridges seen once form the horizon.
-        ridges.clear();
-        facets.retain(|f| {
-            if dot(&s, &f.normal) - f.offset > PLANE_TOL {
-                for k in 0..6 {
-                    ridges.push(ridge(&f.verts, k));
-                }
-                false
-            } else {
-                true
+        let beyond = |f: &Facet| dot(&s, &f.normal) - f.offset;
+        // Every facet that sees s goes; the kept facets across their ridges form the horizon.
+        visible.clear();
+        for (i, f) in facets.iter_mut().enumerate() {
+            if f.alive && dot(&s, &f.normal) - f.offset > PLANE_TOL {
+                f.alive = false;
+                visible.push(i as u32);
             }
-        });
-        ridges.sort_unstable();
-        let mut i = 0;
-        let mut horizon = 0;
-        while i < ridges.len() {
-            let mut j = i + 1;
-            while j < ridges.len() && ridges[j] == ridges[i] {
-                j += 1;
-            }
-            match j - i {
-                1 => {
-                    ridges[horizon] = ridges[i];
-                    horizon += 1;
-                }
-                2 => {}
-                _ => return Err("a ridge in more than two facets"),
-            }
-            i = j;
         }
-        if horizon < 6 {
+        if !visible.contains(&(fi as u32)) {
+            return Err("the nearest facet does not see its support point");
+        }
+        horizon.clear();
+        for &v in &visible {
+            for k in 0..6 {
+                let h = facets[v as usize].neighbours[k];
+                if facets.get(h as usize).ok_or("a missing neighbour")?.alive {
+                    horizon.push((v, k));
+                }
+            }
+        }
+        if horizon.len() < 6 {
             return Err("a horizon too small to close the polytope");
         }
         used[si] = true;
         vertices.push(si as u32);
-        for r in &ridges[..horizon] {
-            let mut verts = [0u32; 6];
-            verts[..5].copy_from_slice(r);
-            verts[5] = si as u32;
-            verts.sort_unstable();
-            let f = make_facet(&pts, verts, &inner).ok_or("a degenerate facet")?;
-            // Every vertex must stay on the inner side, or the horizon was not a cycle of
-            // the visible region's boundary (rounding on near-coplanar points).
-            if vertices
-                .iter()
-                .any(|&v| dot(&pts[v as usize], &f.normal) - f.offset > CONVEX_TOL)
+        ridges.clear();
+        for &(v, k) in &horizon {
+            let gone = facets[v as usize];
+            let h = gone.neighbours[k];
+            let kept = facets[h as usize];
+            let verts = replaced(&gone.verts, k, si as u32);
+            let a = beyond(&gone);
+            let b = -beyond(&kept);
+            let mut f = match pencil_facet(&pts, verts, &gone, &kept, a, b.max(0.0)) {
+                Some(f) => f,
+                None => make_facet(&pts, verts, &inner).ok_or("a degenerate facet")?,
+            };
+            // Every vertex must stay on the inner side, or the visible region was not a disk
+            // (rounding on near-coplanar points).
+            if !(f.offset - dot(&f.normal, &inner) > PLANE_TOL)
+                || vertices
+                    .iter()
+                    .any(|&u| dot(&pts[u as usize], &f.normal) - f.offset > CONVEX_TOL)
             {
                 return Err("a new facet is not supporting");
             }
+            let id = facets.len() as u32;
+            let at_s = verts.iter().position(|&u| u == si as u32).unwrap_or(0);
+            f.neighbours[at_s] = h;
+            let back = facets[h as usize]
+                .neighbours
+                .iter()
+                .position(|&u| u == v)
+                .ok_or("a one-sided neighbour")?;
+            facets[h as usize].neighbours[back] = id;
+            for k in 0..6 {
+                if k != at_s {
+                    ridges.push((ridge_key(&verts, k, at_s), id, k));
+                }
+            }
             facets.push(f);
+        }
+        // The new facets' ridges through s pair up among themselves.
+        ridges.sort_unstable_by_key(|r| r.0);
+        if ridges.len() % 2 != 0 {
+            return Err("unpaired new ridges");
+        }
+        for pair in ridges.chunks_exact(2) {
+            let ((r1, f1, k1), (r2, f2, k2)) = (pair[0], pair[1]);
+            if r1 != r2 {
+                return Err("unpaired new ridges");
+            }
+            facets[f1 as usize].neighbours[k1] = f2;
+            facets[f2 as usize].neighbours[k2] = f1;
         }
     }
     Err("the iteration cap")
+}
+
+/// The point farthest along `normal` and how far.
+fn support(pts: &[V6], normal: &V6) -> Result<(usize, Real), &'static str> {
+    pts.iter()
+        .enumerate()
+        .map(|(i, p)| (i, dot(p, normal)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .ok_or("no points")
+}
+
+/// The ridge through s of a new facet, without `verts[skip]`, as a key: the other 4
+/// vertices (s left out, as every such ridge has it), 16 bits each.
+fn ridge_key(verts: &[u32; 6], skip: usize, at_s: usize) -> u64 {
+    let mut key = 0u64;
+    for (k, &v) in verts.iter().enumerate() {
+        if k != skip && k != at_s {
+            key = (key << 16) | v as u64;
+        }
+    }
+    key
+}
+
+/// `verts` (sorted) with `verts[k]` replaced by `v`, still sorted.
+fn replaced(verts: &[u32; 6], k: usize, v: u32) -> [u32; 6] {
+    let mut out = *verts;
+    out[k] = v;
+    let mut i = k;
+    while i > 0 && out[i - 1] > out[i] {
+        out.swap(i - 1, i);
+        i -= 1;
+    }
+    while i < 5 && out[i + 1] < out[i] {
+        out.swap(i, i + 1);
+        i += 1;
+    }
+    out
 }
 
 #[cfg(test)]
