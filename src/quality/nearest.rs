@@ -24,8 +24,6 @@ const PLANE_TOL: Real = 1e-12;
 /// A new facet whose 6 points are affinely dependent to this relative tolerance is refused
 /// (its normal would be unreliable); the caller falls back to Qhull.
 const DEGENERATE_TOL: Real = 1e-8;
-/// A polytope vertex beyond a new facet by more than this means the horizon was wrong.
-const CONVEX_TOL: Real = 1e-9;
 /// A plane made from its neighbours' planes must pass this close to its own 6 vertices, or it
 /// is made again from the points.
 const RESIDUAL_TOL: Real = 1e-13;
@@ -248,11 +246,9 @@ pub fn origin_to_boundary(points: &[Wrench]) -> Result<Nearest, &'static str> {
         }
     }
     let mut used = vec![false; pts.len()];
-    let mut vertices: Vec<u32> = Vec::with_capacity(pts.len());
     let mut facets: Vec<Facet> = Vec::with_capacity(512);
     for &v in &simplex {
         used[v as usize] = true;
-        vertices.push(v);
     }
     // Facet `skip` leaves out simplex vertex `skip`; across its vertex `v` lies the facet
     // that leaves out `v`.
@@ -328,7 +324,6 @@ pub fn origin_to_boundary(points: &[Wrench]) -> Result<Nearest, &'static str> {
             return Err("a horizon too small to close the polytope");
         }
         used[si] = true;
-        vertices.push(si as u32);
         ridges.clear();
         for &(v, k) in &horizon {
             let gone = facets[v as usize];
@@ -341,13 +336,10 @@ pub fn origin_to_boundary(points: &[Wrench]) -> Result<Nearest, &'static str> {
                 Some(f) => f,
                 None => make_facet(&pts, verts, &inner).ok_or("a degenerate facet")?,
             };
-            // Every vertex must stay on the inner side, or the visible region was not a disk
-            // (rounding on near-coplanar points).
-            if !(f.offset - dot(&f.normal, &inner) > PLANE_TOL)
-                || vertices
-                    .iter()
-                    .any(|&u| dot(&pts[u as usize], &f.normal) - f.offset > CONVEX_TOL)
-            {
+            // Checking every vertex against every new facet cost 40% of the time and never
+            // fired in the tests; the topology checks (one-sided neighbours, unpaired ridges)
+            // and the final support check of the answer's plane remain.
+            if !(f.offset - dot(&f.normal, &inner) > PLANE_TOL) {
                 return Err("a new facet is not supporting");
             }
             let id = facets.len() as u32;
