@@ -2,13 +2,14 @@
 //! the GraspNet-1Billion friction score and a Dex-Net-style robust epsilon. Definitions and
 //! how they compare with GraspIt!, Dex-Net and GraspNet: docs/quality.md.
 //!
-//! Depends only on [`crate::force`] (the contact types). Pure maths; the hulls come from
-//! Qhull (reentrant, so callers may run many at once on rayon threads).
+//! Depends only on [`crate::force`] (the contact types). Pure maths; epsilon and force
+//! closure come from the hull's facets nearest the origin ([`nearest`]), the volume (and the
+//! rare fallback) from Qhull (reentrant, so callers may run many at once on rayon threads).
 //!
 //! INTERFACE CONTRACT (add to it, do not rename):
 //! - [`QualityParams`], [`Quality`], [`evaluate`], [`force_closure`], [`graspnet_score`],
 //!   [`RobustParams`], [`Robust`], [`robust`](fn@robust), [`TANGENT_CONVENTION`],
-//!   [`SOFT_CONVENTION`], [`DEFAULT_CONE_EDGES`], [`GRASPNET_MUS`].
+//!   [`SOFT_CONVENTION`], [`DEFAULT_CONE_EDGES`], [`GRASPNET_MUS`]; added: [`epsilon`].
 
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
