@@ -269,6 +269,9 @@ pub fn origin_to_boundary(points: &[Wrench]) -> Result<Nearest, &'static str> {
     let mut visible: Vec<u32> = Vec::with_capacity(128);
     let mut horizon: Vec<(u32, usize)> = Vec::with_capacity(128);
     let mut ridges: Vec<(u64, u32, usize)> = Vec::with_capacity(512);
+    // (key, facet, slot, paired); `u64::MAX` is no key (4 distinct 16-bit indices never are).
+    const EMPTY: (u64, u32, u8, bool) = (u64::MAX, 0, 0, false);
+    let mut table: Vec<(u64, u32, u8, bool)> = Vec::with_capacity(1024);
     // Every step adds an unused point, so this many steps cannot be exceeded.
     for _ in 0..=pts.len() {
         let (fi, near) = facets
@@ -358,18 +361,39 @@ pub fn origin_to_boundary(points: &[Wrench]) -> Result<Nearest, &'static str> {
             }
             facets.push(f);
         }
-        // The new facets' ridges through s pair up among themselves.
-        ridges.sort_unstable_by_key(|r| r.0);
-        if ridges.len() % 2 != 0 {
-            return Err("unpaired new ridges");
-        }
-        for pair in ridges.chunks_exact(2) {
-            let ((r1, f1, k1), (r2, f2, k2)) = (pair[0], pair[1]);
-            if r1 != r2 {
-                return Err("unpaired new ridges");
+        // The new facets' ridges through s pair up among themselves: found by an
+        // open-addressing table (sorting them took a quarter of the time).
+        let bits = (2 * ridges.len())
+            .next_power_of_two()
+            .max(16)
+            .trailing_zeros();
+        table.clear();
+        table.resize(1 << bits, EMPTY);
+        let mut paired = 0;
+        for &(key, id, k) in &ridges {
+            let mut at = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize;
+            loop {
+                let slot = &mut table[at];
+                if slot.0 == u64::MAX {
+                    *slot = (key, id, k as u8, false);
+                    break;
+                }
+                if slot.0 == key {
+                    if slot.3 {
+                        return Err("a ridge in more than two new facets");
+                    }
+                    slot.3 = true;
+                    let (other, ko) = (slot.1, slot.2 as usize);
+                    facets[id as usize].neighbours[k] = other;
+                    facets[other as usize].neighbours[ko] = id;
+                    paired += 2;
+                    break;
+                }
+                at = (at + 1) & (table.len() - 1);
             }
-            facets[f1 as usize].neighbours[k1] = f2;
-            facets[f2 as usize].neighbours[k2] = f1;
+        }
+        if paired != ridges.len() {
+            return Err("unpaired new ridges");
         }
     }
     Err("the iteration cap")
