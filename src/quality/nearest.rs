@@ -226,16 +226,22 @@ pub fn origin_to_boundary(points: &[Wrench]) -> Result<Nearest, &'static str> {
     if points.len() < 7 || points.len() > u16::MAX as usize {
         return Err("fewer than 7 points, or too many");
     }
-    let scale = points
+    // Scaled to a largest norm of 1, so the tolerances are relative and nothing overflows:
+    // by the largest coordinate first, so that the norms cannot overflow either.
+    let big = points
         .iter()
-        .map(|p| p.iter().map(|v| v * v).sum::<Real>().sqrt())
-        .fold(0.0, Real::max);
-    if !(scale > 0.0 && scale.is_finite()) {
+        .flatten()
+        .fold(0.0, |m: Real, v| m.max(v.abs()));
+    if !(big > 0.0 && big.is_finite()) {
         return Err("a zero or non-finite scale");
     }
-    // Scaled to a largest norm of 1, so the tolerances are relative and nothing overflows.
-    let pts: Vec<V6> = points.iter().map(|p| p.map(|v| v / scale)).collect();
-    if !pts.iter().flatten().all(|v| v.is_finite()) {
+    let norm = points
+        .iter()
+        .map(|p| p.iter().map(|v| (v / big) * (v / big)).sum::<Real>().sqrt())
+        .fold(0.0, Real::max);
+    let scale = big * norm;
+    let pts: Vec<V6> = points.iter().map(|p| p.map(|v| v / big / norm)).collect();
+    if !(scale > 0.0 && scale.is_finite() && pts.iter().flatten().all(|v| v.is_finite())) {
         return Err("a non-finite point");
     }
     let simplex = initial_simplex(&pts).ok_or("no 6-D simplex")?;
