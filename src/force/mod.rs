@@ -1,6 +1,6 @@
 //! Force distribution after Kumar & Waldron, *Sub-optimal algorithms for force
-//! distribution in multifingered grippers*, with the conventions of
-//! `shared/spec/force-distribution.md`: pure maths, no I/O, no allocation in
+//! distribution in multifingered grippers*, with the conventions the paper leaves open
+//! fixed in each module's documentation: pure maths, no I/O, no allocation in
 //! [`evaluate`](fn@evaluate).
 //!
 //! INTERFACE CONTRACT (used by `search` and `wire`; add to it, do not rename):
