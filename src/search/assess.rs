@@ -57,7 +57,8 @@ impl Judge<'_> {
         let contacts = self.contacts(set);
         force::evaluate_into(&contacts, self.load, &self.options, None, scratch);
         *evaluated += 1;
-        if self.objective == Objective::Closure {
+        let closure = self.objective == Objective::Closure;
+        let epsilon = if closure {
             // No particular load: the forces are answered, not required; force
             // closure decides, and ε ranks.
             let epsilon = self.quality.map_or(0.0, |q| {
@@ -67,21 +68,14 @@ impl Judge<'_> {
                 rejections.add(Rejection::NotForceClosure);
                 return None;
             }
-            let mut s = scores(
-                set,
-                scratch,
-                self.axis,
-                self.hand.mu,
-                &self.hand.contact,
-                self.stability,
-            );
-            s.epsilon = Some(epsilon);
-            return Some(s);
-        }
-        if !rejections.check_forces(scratch, self.hand) {
-            return None;
-        }
-        let s = scores(
+            Some(epsilon)
+        } else {
+            if !rejections.check_forces(scratch, self.hand) {
+                return None;
+            }
+            None
+        };
+        let mut s = scores(
             set,
             scratch,
             self.axis,
@@ -89,10 +83,11 @@ impl Judge<'_> {
             &self.hand.contact,
             self.stability,
         );
-        if balances_only(&self.hand.contact, s.com_above_contact_line) {
+        if !closure && balances_only(&self.hand.contact, s.com_above_contact_line) {
             rejections.add(Rejection::Unstable);
             return None;
         }
+        s.epsilon = epsilon;
         Some(s)
     }
 

@@ -22,7 +22,7 @@ pub use response::{
 };
 
 use super::WireError;
-use super::quality::{TorqueScaleSource, contact_radius, object_radius, projector};
+use super::quality::{TorqueScaleSource, contact_radius, object_centre, object_radius, projector};
 use crate::force::{self, Vec3};
 use crate::object::PreparedObject;
 
@@ -48,12 +48,7 @@ pub fn run_request(
         None => None,
         Some(spec) => {
             // Moments about the centre of mass: the object's, else the load's point.
-            let reference = object.map_or(load.point, |o| {
-                o.com.unwrap_or_else(|| {
-                    let (lo, hi) = o.aabb();
-                    (lo + hi) / 2.0
-                })
-            });
+            let reference = object.map_or(load.point, object_centre);
             let default_scale = match object {
                 Some(o) => (
                     object_radius(o, &reference),

@@ -5,6 +5,7 @@
 use crate::force::{Contact, Real, Vec3};
 use crate::object::PreparedObject;
 use crate::quality::{self, QualityParams, RobustParams};
+use crate::search::TaskLoad;
 use crate::wire::WireError;
 use crate::wire::check::{finite, positive};
 use serde::{Deserialize, Serialize};
@@ -126,6 +127,37 @@ impl QualitySpec {
             robust,
         })
     }
+}
+
+impl QualitySpec {
+    /// The plan of `/quality` for a request on `object` under `task`: moments about the
+    /// centre of mass the load uses (else the object's own, see [`object_centre`]), and
+    /// GraspIt!'s torque scale by default.
+    pub fn plan_on(
+        &self,
+        object: &PreparedObject,
+        task: &TaskLoad,
+    ) -> Result<QualityPlan, WireError> {
+        let reference = if task.mass > 0.0 {
+            task.com
+        } else {
+            object_centre(object)
+        };
+        let scale = object_radius(object, &reference);
+        self.plan(
+            "/quality",
+            reference,
+            (scale, TorqueScaleSource::ObjectRadius),
+        )
+    }
+}
+
+/// The object's centre of mass, or its bounding box's centre when it has none.
+pub fn object_centre(object: &PreparedObject) -> Vec3 {
+    object.com.unwrap_or_else(|| {
+        let (lo, hi) = object.aabb();
+        (lo + hi) / 2.0
+    })
 }
 
 impl RobustSpec {

@@ -18,7 +18,7 @@ use crate::search::score::com_above_line;
 use crate::wire::check::{array, finite, finite_vec3, positive};
 use crate::wire::contact::resolve_model;
 use crate::wire::error::{WireError, parse_json};
-use crate::wire::quality::{QualityPlan, TorqueScaleSource, object_radius, projector};
+use crate::wire::quality::{QualityPlan, projector};
 use crate::wire::search::gripper::{Frame, frame, isometry_at, resolve};
 use crate::wire::search::{DEFAULT_SAFETY, HandResolver, Resolver, keep_out, task_load};
 use std::collections::BTreeMap;
@@ -83,22 +83,7 @@ pub fn run(
         ));
     }
     let keep_out = keep_out(&req.keep_out, "/keep_out")?;
-    let reference = if task.mass > 0.0 {
-        task.com
-    } else {
-        object.com.unwrap_or_else(|| {
-            let (lo, hi) = object.aabb();
-            (lo + hi) / 2.0
-        })
-    };
-    let quality = req.quality.plan(
-        "/quality",
-        reference,
-        (
-            object_radius(&object, &reference),
-            TorqueScaleSource::ObjectRadius,
-        ),
-    )?;
+    let quality = req.quality.plan_on(&object, &task)?;
     let checker = Checker {
         object: &object,
         hand: &hand,

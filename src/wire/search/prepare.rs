@@ -13,7 +13,7 @@ use crate::search::{self, HalfSpace, Hand, Settings, Strategy, TaskLoad, Weights
 use crate::wire::check::{finite, finite_vec3, positive};
 use crate::wire::contact::resolve_model;
 use crate::wire::error::{WireError, parse_json};
-use crate::wire::quality::{QualityPlan, TorqueScaleSource, object_radius};
+use crate::wire::quality::QualityPlan;
 
 /// Parses a search request; a JSON or type error names the field.
 pub fn parse_request(bytes: &[u8]) -> Result<SearchRequest, WireError> {
@@ -51,23 +51,7 @@ impl SearchRequest {
         let gripper = super::gripper::gripper(self, model, &frame, &task)?;
         settings.min_score = super::gripper::min_score(&self.filters)?;
         settings.pose_nms = super::gripper::pose_nms(&self.filters, gripper.is_some())?;
-        // Moments about the centre of mass the load uses, else the object's own.
-        let reference = if task.mass > 0.0 {
-            task.com
-        } else {
-            object.com.unwrap_or_else(|| {
-                let (lo, hi) = object.aabb();
-                (lo + hi) / 2.0
-            })
-        };
-        let quality = self.quality.plan(
-            "/quality",
-            reference,
-            (
-                object_radius(object, &reference),
-                TorqueScaleSource::ObjectRadius,
-            ),
-        )?;
+        let quality = self.quality.plan_on(object, &task)?;
         Ok(Prepared {
             task,
             hand,
