@@ -1138,7 +1138,7 @@ components:
             generation_failed: { type: integer, minimum: 0 }
             evaluated: { type: integer, minimum: 0 }
             feasible: { type: integer, minimum: 0 }
-            posed: { type: integer, minimum: 0, description: Feasible candidates a hand pose was planned for. }
+            posed: { type: integer, minimum: 0, description: 'Feasible candidates a hand pose was planned for: best first, until the best list was full.' }
             rejected:
               type: object
               additionalProperties: { type: integer, minimum: 0 }

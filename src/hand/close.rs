@@ -14,11 +14,9 @@
 use super::collision::{Rejection, check_boxes, jaw_boxes_swept, point_inside};
 use super::description::{HandDescription, HandKind};
 use super::pose::Pose;
+use super::sweep::{FirstTouch, PadFace};
 use crate::force::Vec3;
 use crate::object::{HalfSpace, PreparedObject, SurfacePoint};
-use parry3d_f64::math::{Pose as PPose, Rotation as PRot, Vector as PVec};
-use parry3d_f64::query::{ShapeCastOptions, ShapeCastStatus, cast_shapes};
-use parry3d_f64::shape::Cuboid;
 
 /// Where a closed jaw touches the object.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -72,17 +70,17 @@ pub fn close_jaw(
         }
         let inward = x * -sign;
         let hit = match pad_touch(desc, object, tcp, &start, &inward, half) {
-            Touch::AtStart => {
+            FirstTouch::AtStart => {
                 return Err(CloseFailure::Pose(Rejection::Aperture {
                     width: desc.max_aperture,
                 }));
             }
-            Touch::At(stop, first) => {
+            FirstTouch::At(stop, first) => {
                 resting(desc, object, tcp, &start, &inward, stop, pad_gap, half)
                     .unwrap_or_else(|| object.project(&first))
             }
             // The sweep found nothing: trust the centre line's ray alone.
-            Touch::Nothing => object
+            FirstTouch::Nothing => object
                 .cast_ray(&start, &inward, half)
                 .ok_or(CloseFailure::NoContact(finger))?,
         };
@@ -153,18 +151,8 @@ fn resting(
     best.map(|(_, hit)| hit)
 }
 
-/// Where a closing pad first meets the object.
-enum Touch {
-    /// The pad overlaps the object where it starts.
-    AtStart,
-    /// After this stroke (m), at this object-frame point.
-    At(f64, Vec3),
-    /// Nowhere along the stroke.
-    Nothing,
-}
-
 /// Sweeps the pad face of `desc` (centred on `start`, facing `inward`, oriented as `tcp`)
-/// along `inward` for `stroke` metres against the object's mesh (parry's shape cast).
+/// along `inward` for `stroke` metres against the object's mesh ([`PadFace::first_touch`]).
 fn pad_touch(
     desc: &HandDescription,
     object: &PreparedObject,
@@ -172,35 +160,13 @@ fn pad_touch(
     start: &Vec3,
     inward: &Vec3,
     stroke: f64,
-) -> Touch {
-    // A slab behind the pad face: its inner face starts at `start`.
-    let t = desc.finger_thickness.max(1e-4) / 2.0;
-    let centre = start - inward * t;
-    let q = tcp.iso.rotation.quaternion();
-    let pose = PPose::from_parts(
-        PVec::new(centre.x, centre.y, centre.z),
-        PRot::from_xyzw(q.i, q.j, q.k, q.w),
-    );
-    let pad = Cuboid::new(PVec::new(t, desc.finger_width / 2.0, desc.pad_length / 2.0));
-    let options = ShapeCastOptions {
-        compute_impact_geometry_on_penetration: true,
-        ..ShapeCastOptions::with_max_time_of_impact(stroke)
+) -> FirstTouch {
+    let face = PadFace {
+        centre: *start,
+        inward: *inward,
+        across: [tcp.lateral(), tcp.approach()],
+        half: [desc.finger_width / 2.0, desc.pad_length / 2.0],
+        thickness: desc.finger_thickness.max(1e-4),
     };
-    let hit = cast_shapes(
-        &pose,
-        PVec::new(inward.x, inward.y, inward.z),
-        &pad,
-        &PPose::IDENTITY,
-        PVec::ZERO,
-        object.trimesh(),
-        options,
-    );
-    match hit {
-        Ok(Some(h)) if h.status == ShapeCastStatus::PenetratingOrWithinTargetDist => Touch::AtStart,
-        Ok(Some(h)) if h.time_of_impact.is_finite() => {
-            let w = h.witness2;
-            Touch::At(h.time_of_impact, Vec3::new(w.x, w.y, w.z))
-        }
-        _ => Touch::Nothing,
-    }
+    face.first_touch(object.trimesh(), stroke)
 }

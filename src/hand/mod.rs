@@ -13,6 +13,7 @@
 //!   [`Rejection`] says why a pose was refused.
 //! - [`effort`]: finger efforts from the force core, checked against `max_force`.
 //! - [`suppress`]: pose-level non-maximum suppression.
+//! - [`sweep`]: where a closing pad first meets the mesh.
 //! - [`moveit`]: a `moveit_msgs/Grasp`-shaped message.
 //! - [`urdf`]: a hand's TCP offset and fingertip workspaces from its URDF.
 //!
@@ -41,6 +42,7 @@ pub mod moveit;
 pub mod palm;
 pub mod pose;
 pub mod suppress;
+pub mod sweep;
 pub mod urdf;
 
 pub use collision::{HandBox, Part, Rejection};

@@ -1,17 +1,19 @@
-//! The search: candidates in seeded chunks over rayon, the best kept per chunk, merged in
-//! chunk order, refined, re-ranked, and the optimum solved for the results.
+//! The search: candidates in seeded chunks over rayon ([`super::chunks`]), the best kept
+//! per chunk, merged in chunk order (with a hand model: posed in rank order,
+//! [`super::posing`]), refined, re-ranked, and the optimum solved for the results.
 //!
-//! Determinism: chunk `j` of finger count `n` draws from its own generator seeded from
-//! `(seed, n, j)` and chunks are merged in index order, so the answer is the same
-//! whatever the number of threads.
+//! Determinism: every chunk draws from its own seeded generator and chunks are merged in
+//! index order, so the answer is the same whatever the number of threads.
 
 use super::assess::{Assessed, Judge};
-use super::candidates::{ContactSet, Geometry, generate};
+use super::candidates::{ContactSet, Geometry};
+use super::chunks::{self, ChunkResult, Keep, Kept, run_chunk, stream_seed};
 use super::constraints::{Rejection, Rejections};
 use super::gripper::{Gripper, HandPlan};
 use super::hint::explain;
 use super::load::Stability;
 use super::params::{Hand, Objective, Settings, Strategy};
+use super::posing::{self, ChunkPool};
 use super::rank::{Ranked, TopList};
 use super::refine::refine;
 use crate::force::Vec3;
@@ -24,9 +26,6 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
-
-/// Candidates generated per chunk: the unit of parallel work and of seeding.
-pub const CHUNK: usize = 256;
 
 /// What to search.
 #[derive(Clone, Copy)]
@@ -79,8 +78,8 @@ pub struct Stats {
     pub evaluated: u64,
     /// Candidates that passed every contact and force constraint and `min_score`.
     pub feasible: u64,
-    /// Feasible candidates the pose stage planned a hand pose for: those that could
-    /// still enter the best list (planning the others would not change the answer).
+    /// Feasible candidates the pose stage planned a hand pose for: best first, until
+    /// the best list was full (planning the others would not change the answer).
     /// Its refusals are counted in `rejected` (`approach`, `workspace`, `reach`,
     /// `collision`, `keep_out`).
     pub posed: u64,
@@ -110,82 +109,6 @@ pub enum SearchError {
         "the load has no force, so its wrench axis is undefined; give gravity with a mass or a task force"
     )]
     NoLoadForce,
-}
-
-/// One chunk of work.
-#[derive(Clone, Copy, Debug)]
-struct Job {
-    fingers: usize,
-    chunk: u64,
-    /// Index of the chunk's first candidate among this finger count's candidates.
-    first: u64,
-    count: usize,
-}
-
-#[derive(Default)]
-struct ChunkResult {
-    stats: Stats,
-    best: Option<TopList>,
-}
-
-/// Splits `settings.candidates` evenly over the finger counts, then into chunks.
-fn plan(hand: &Hand, settings: &Settings) -> Vec<Job> {
-    let counts: Vec<usize> = (hand.fingers_min..=hand.fingers_max).collect();
-    let per = settings.candidates / counts.len();
-    let extra = settings.candidates % counts.len();
-    let mut jobs = Vec::new();
-    for (i, &fingers) in counts.iter().enumerate() {
-        let total = per + usize::from(i < extra);
-        let mut first = 0;
-        let mut chunk = 0;
-        while first < total {
-            let count = CHUNK.min(total - first);
-            jobs.push(Job {
-                fingers,
-                chunk,
-                first: first as u64,
-                count,
-            });
-            first += count;
-            chunk += 1;
-        }
-    }
-    jobs
-}
-
-/// The strategy of candidate `index` under `strategy` (mixed cycles through the three).
-fn strategy_of(strategy: Strategy, index: u64) -> Strategy {
-    match strategy {
-        Strategy::Mixed => {
-            [Strategy::Uniform, Strategy::Antipodal, Strategy::Axis][(index % 3) as usize]
-        }
-        s => s,
-    }
-}
-
-fn strategy_slot(s: Strategy) -> usize {
-    match s {
-        Strategy::Uniform | Strategy::Mixed => 0,
-        Strategy::Antipodal => 1,
-        Strategy::Axis => 2,
-    }
-}
-
-/// Mixes the request seed with a stream label (SplitMix64) so neighbouring chunks get
-/// unrelated generators.
-fn stream_seed(seed: u64, fingers: usize, chunk: u64, salt: u64) -> u64 {
-    let mut z = seed
-        ^ (fingers as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        ^ chunk.wrapping_mul(0xD1B5_4A32_D192_ED03)
-        ^ salt.wrapping_mul(0x94D0_49BB_1331_11EB);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// Global, unique candidate key: finger count in the top bits, index below.
-fn key_of(fingers: usize, index: u64) -> u64 {
-    ((fingers as u64) << 48) | index
 }
 
 /// The near-duplicate distance of a search.
@@ -225,28 +148,73 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
             .map(|g| g.plan(problem.object, set, &centre, &hand.keep_out))
             .transpose()
     };
-    let keep = 4 * settings.top_k + 8;
-    let jobs = plan(hand, settings);
-    let chunks: Vec<ChunkResult> = jobs
+    let jobs = chunks::jobs(hand, settings);
+    let keep = if problem.gripper.is_some() {
+        Keep::ByRank {
+            limit: posing::PER_CHUNK,
+        }
+    } else {
+        Keep::Diverse {
+            capacity: 4 * settings.top_k + 8,
+            spread,
+        }
+    };
+    let results: Vec<ChunkResult> = jobs
         .par_iter()
-        .map(|job| run_chunk(job, problem, &geometry, &judge, &pose_of, keep, spread))
+        .map(|job| run_chunk(job, problem, &geometry, &judge, keep))
         .collect();
 
     let mut stats = Stats {
         candidates: settings.candidates as u64,
         ..Stats::default()
     };
-    let mut best = TopList::new(keep, spread);
-    for c in chunks {
+    let mut diverse = TopList::new(4 * settings.top_k + 8, spread);
+    let mut pools = Vec::new();
+    for (job, c) in results.into_iter().enumerate() {
         add_stats(&mut stats, &c.stats);
-        if let Some(list) = c.best {
-            best.merge(list);
+        match c.kept {
+            Kept::Diverse(list) => diverse.merge(list),
+            Kept::ByRank { best, cut } => pools.push(ChunkPool {
+                best,
+                cut: cut.then_some(job),
+            }),
         }
     }
+    let best = if problem.gripper.is_some() {
+        // Only the finalists are kept past here, so only they need poses.
+        let rerun = |job: usize| match run_chunk(
+            &jobs[job],
+            problem,
+            &geometry,
+            &judge,
+            Keep::ByRank { limit: usize::MAX },
+        )
+        .kept
+        {
+            Kept::ByRank { best, .. } => best,
+            Kept::Diverse(_) => Vec::new(),
+        };
+        let pose = |cand: &Ranked| -> Result<Ranked, Rejection> {
+            let plan = pose_of(&cand.contacts)?;
+            settle(
+                problem,
+                &judge,
+                Ranked {
+                    plan,
+                    ..cand.clone()
+                },
+            )
+        };
+        posing::pose_in_rank_order(pools, 2 * settings.top_k, spread, &pose, &rerun, &mut stats)
+    } else {
+        diverse
+    };
 
     let mut finalists = best.into_vec();
     finalists.truncate(2 * settings.top_k);
     if settings.refine {
+        // A refined jaw grasp is settled again; if it no longer closes, it stays as it was.
+        let before = problem.gripper.map(|_| finalists.clone());
         finalists.par_iter_mut().for_each(|cand| {
             let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(settings.seed, 0, cand.key, 1));
             refine(
@@ -258,6 +226,19 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
                 &mut rng,
             );
         });
+        if let Some(before) = before {
+            finalists = finalists
+                .into_par_iter()
+                .zip(before)
+                .map(|(cand, before)| {
+                    if cand.refined {
+                        settle(problem, &judge, cand).unwrap_or(before)
+                    } else {
+                        cand
+                    }
+                })
+                .collect();
+        }
         stats.refined = finalists.iter().filter(|c| c.refined).count() as u64;
     }
     if settings.objective == Objective::Both && problem.quality.is_some() {
@@ -269,21 +250,6 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         });
         if let Some(min) = settings.min_score {
             finalists.retain(|c| c.score >= min);
-        }
-    }
-    // A jaw's finalists are settled where its pads close (docs/search.md, "Round
-    // trips"): their contacts replaced, judged again, dropped (and counted) if they fail.
-    if let Some(g) = problem.gripper {
-        let settled: Vec<Result<Ranked, Rejection>> = finalists
-            .into_par_iter()
-            .map(|cand| settle(g, cand, problem, &judge))
-            .collect();
-        finalists = Vec::with_capacity(settled.len());
-        for s in settled {
-            match s {
-                Ok(c) => finalists.push(c),
-                Err(reason) => stats.rejected.add(reason),
-            }
         }
     }
     let mut ranked = TopList::new(finalists.len(), spread);
@@ -345,91 +311,11 @@ fn add_stats(total: &mut Stats, s: &Stats) {
     }
 }
 
-/// Plans the hand pose of a contact set (`Ok(None)` without a hand model).
-type PoseOf<'a> = dyn Fn(&ContactSet) -> Result<Option<HandPlan>, Rejection> + Sync + 'a;
-
-fn run_chunk(
-    job: &Job,
-    problem: &Problem<'_>,
-    geometry: &Geometry,
-    judge: &Judge<'_>,
-    pose_of: &PoseOf<'_>,
-    keep: usize,
-    spread: Real,
-) -> ChunkResult {
-    let settings = problem.settings;
-    let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(settings.seed, job.fingers, job.chunk, 0));
-    let mut stats = Stats::default();
-    let mut best = TopList::new(keep, spread);
-    let mut set = ContactSet::new();
-    let mut scratch = Evaluation::default();
-    for i in 0..job.count as u64 {
-        let index = job.first + i;
-        let strategy = strategy_of(settings.strategy, index);
-        if !generate(
-            strategy,
-            problem.object,
-            geometry,
-            job.fingers,
-            &mut rng,
-            &mut set,
-        ) {
-            stats.generation_failed += 1;
-            continue;
-        }
-        stats.generated += 1;
-        stats.by_strategy[strategy_slot(strategy)] += 1;
-        if let Some(score) = judge.score(
-            &set,
-            &mut scratch,
-            &mut stats.rejected,
-            &mut stats.evaluated,
-        ) {
-            if settings.min_score.is_some_and(|m| score < m) {
-                stats.rejected.below_min_score(score);
-                continue;
-            }
-            stats.feasible += 1;
-            let plan = if problem.gripper.is_some() {
-                if !best.admits(score) {
-                    continue;
-                }
-                stats.posed += 1;
-                match pose_of(&set) {
-                    Ok(plan) => plan,
-                    Err(reason) => {
-                        stats.rejected.add(reason);
-                        continue;
-                    }
-                }
-            } else {
-                None
-            };
-            best.offer(Ranked {
-                score,
-                key: key_of(job.fingers, index),
-                contacts: set.clone(),
-                strategy,
-                refined: false,
-                plan,
-            });
-        }
-    }
-    ChunkResult {
-        stats,
-        best: Some(best),
-    }
-}
-
-/// A finalist with a jaw plan, its contacts replaced by where the pads close at the
-/// pose and scored again there; other plans unchanged.
-fn settle(
-    gripper: &Gripper,
-    mut cand: Ranked,
-    problem: &Problem<'_>,
-    judge: &Judge<'_>,
-) -> Result<Ranked, Rejection> {
-    let Some(plan) = &cand.plan else {
+/// A candidate with a jaw plan, its contacts replaced by where the pads close at the
+/// pose and scored again there (the score without ε, as in the first pass); other
+/// candidates unchanged.
+fn settle(problem: &Problem<'_>, judge: &Judge<'_>, mut cand: Ranked) -> Result<Ranked, Rejection> {
+    let (Some(gripper), Some(plan)) = (problem.gripper, &cand.plan) else {
         return Ok(cand);
     };
     let Some((plan, contacts)) = gripper.settle(problem.object, plan, &problem.hand.keep_out)?
@@ -437,21 +323,19 @@ fn settle(
         return Ok(cand);
     };
     let mut rejected = Rejections::default();
-    let assessed = judge.assess(&contacts, &mut rejected).ok_or_else(|| {
-        Rejection::ALL
-            .into_iter()
-            .find(|r| rejected.count(*r) > 0)
-            .unwrap_or(Rejection::Infeasible)
-    })?;
-    if problem
-        .settings
-        .min_score
-        .is_some_and(|m| assessed.score < m)
-    {
+    let score = judge
+        .score(&contacts, &mut Evaluation::default(), &mut rejected, &mut 0)
+        .ok_or_else(|| {
+            Rejection::ALL
+                .into_iter()
+                .find(|r| rejected.count(*r) > 0)
+                .unwrap_or(Rejection::Infeasible)
+        })?;
+    if problem.settings.min_score.is_some_and(|m| score < m) {
         return Err(Rejection::MinScore);
     }
     cand.contacts = contacts;
-    cand.score = assessed.score;
+    cand.score = score;
     cand.plan = Some(plan);
     Ok(cand)
 }

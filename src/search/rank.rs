@@ -101,10 +101,17 @@ impl TopList {
         self.items.truncate(self.capacity);
     }
 
-    /// Whether a candidate scoring `score`, generated after every kept one, could
-    /// enter the list: it is worth planning a hand pose for.
-    pub fn admits(&self, score: Real) -> bool {
-        self.items.len() < self.capacity || self.items.last().is_some_and(|w| w.score < score)
+    /// Whether the list holds `capacity` candidates.
+    pub fn is_full(&self) -> bool {
+        self.items.len() >= self.capacity
+    }
+
+    /// Whether a kept candidate is a near-duplicate of `contacts`: offered after every
+    /// kept one (ranking below them), such a candidate would be dropped.
+    pub fn covers(&self, contacts: &ContactSet) -> bool {
+        self.items
+            .iter()
+            .any(|k| near_duplicate(&k.contacts, contacts, self.diversity))
     }
 
     /// Offers every candidate of `other`, best first.

@@ -93,7 +93,7 @@ fn built_in_jaws_have_soft_pads_and_their_grasps_are_force_closure() {
         let gamma = f(&r["hand"]["torsion_gamma"]);
         assert!((gamma - 2.0 / 3.0 * 0.5 * 0.005).abs() < 1e-15, "{gamma}");
         let grasps = r["grasps"].as_array().unwrap();
-        assert!(!grasps.is_empty(), "{hand}: {}", r["hint"]);
+        assert!(!grasps.is_empty(), "{hand}: {} {}", r["hint"], r["stats"]);
         // Two soft antipodal pads with friction and a patch resist every wrench.
         for g in grasps {
             assert_eq!(g["quality"]["force_closure"], true, "{}", g["quality"]);

@@ -1,0 +1,191 @@
+//! The candidates' first pass: seeded chunks of generated contact sets, each scored by
+//! the force core, the best of each chunk kept for merging.
+//!
+//! Determinism: chunk `j` of finger count `n` draws from its own generator seeded from
+//! `(seed, n, j)`, so a chunk's candidates are the same whichever thread runs it, and
+//! running it again gives them again (the pose stage relies on that, see
+//! [`super::posing`]).
+
+use super::assess::Judge;
+use super::candidates::{ContactSet, Geometry, generate};
+use super::engine::{Problem, Stats};
+use super::params::{Hand, Settings, Strategy};
+use super::rank::{Ranked, TopList};
+use crate::force::{Evaluation, Real};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// Candidates generated per chunk: the unit of parallel work and of seeding.
+pub const CHUNK: usize = 256;
+
+/// One chunk of work.
+#[derive(Clone, Copy, Debug)]
+pub struct Job {
+    fingers: usize,
+    chunk: u64,
+    /// Index of the chunk's first candidate among this finger count's candidates.
+    first: u64,
+    count: usize,
+}
+
+/// How a chunk keeps its feasible candidates.
+#[derive(Clone, Copy, Debug)]
+pub enum Keep {
+    /// The best `capacity` mutually distinct ones ([`TopList`]): enough when every
+    /// feasible candidate is a result (no hand model).
+    Diverse { capacity: usize, spread: Real },
+    /// The best `limit` by rank alone, near-duplicates included: a candidate may still
+    /// fail its hand pose, and then the next one, however close, must be there.
+    ByRank { limit: usize },
+}
+
+/// What a chunk kept.
+pub enum Kept {
+    Diverse(TopList),
+    /// Best first; `cut` when feasible candidates were left out past `limit` (they
+    /// all rank after the last one kept).
+    ByRank {
+        best: Vec<Ranked>,
+        cut: bool,
+    },
+}
+
+/// A chunk's counts and kept candidates.
+pub struct ChunkResult {
+    pub stats: Stats,
+    pub kept: Kept,
+}
+
+/// Splits `settings.candidates` evenly over the finger counts, then into chunks.
+pub fn jobs(hand: &Hand, settings: &Settings) -> Vec<Job> {
+    let counts: Vec<usize> = (hand.fingers_min..=hand.fingers_max).collect();
+    let per = settings.candidates / counts.len();
+    let extra = settings.candidates % counts.len();
+    let mut jobs = Vec::new();
+    for (i, &fingers) in counts.iter().enumerate() {
+        let total = per + usize::from(i < extra);
+        let mut first = 0;
+        let mut chunk = 0;
+        while first < total {
+            let count = CHUNK.min(total - first);
+            jobs.push(Job {
+                fingers,
+                chunk,
+                first: first as u64,
+                count,
+            });
+            first += count;
+            chunk += 1;
+        }
+    }
+    jobs
+}
+
+/// The strategy of candidate `index` under `strategy` (mixed cycles through the three).
+fn strategy_of(strategy: Strategy, index: u64) -> Strategy {
+    match strategy {
+        Strategy::Mixed => {
+            [Strategy::Uniform, Strategy::Antipodal, Strategy::Axis][(index % 3) as usize]
+        }
+        s => s,
+    }
+}
+
+fn strategy_slot(s: Strategy) -> usize {
+    match s {
+        Strategy::Uniform | Strategy::Mixed => 0,
+        Strategy::Antipodal => 1,
+        Strategy::Axis => 2,
+    }
+}
+
+/// Mixes the request seed with a stream label (SplitMix64) so neighbouring chunks get
+/// unrelated generators.
+pub fn stream_seed(seed: u64, fingers: usize, chunk: u64, salt: u64) -> u64 {
+    let mut z = seed
+        ^ (fingers as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ chunk.wrapping_mul(0xD1B5_4A32_D192_ED03)
+        ^ salt.wrapping_mul(0x94D0_49BB_1331_11EB);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Global, unique candidate key: finger count in the top bits, index below.
+fn key_of(fingers: usize, index: u64) -> u64 {
+    ((fingers as u64) << 48) | index
+}
+
+/// Generates and scores the candidates of `job`, keeping the feasible ones as `keep` says.
+pub fn run_chunk(
+    job: &Job,
+    problem: &Problem<'_>,
+    geometry: &Geometry,
+    judge: &Judge<'_>,
+    keep: Keep,
+) -> ChunkResult {
+    let settings = problem.settings;
+    let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(settings.seed, job.fingers, job.chunk, 0));
+    let mut stats = Stats::default();
+    let mut kept = match keep {
+        Keep::Diverse { capacity, spread } => Kept::Diverse(TopList::new(capacity, spread)),
+        Keep::ByRank { .. } => Kept::ByRank {
+            best: Vec::new(),
+            cut: false,
+        },
+    };
+    let mut set = ContactSet::new();
+    let mut scratch = Evaluation::default();
+    for i in 0..job.count as u64 {
+        let index = job.first + i;
+        let strategy = strategy_of(settings.strategy, index);
+        if !generate(
+            strategy,
+            problem.object,
+            geometry,
+            job.fingers,
+            &mut rng,
+            &mut set,
+        ) {
+            stats.generation_failed += 1;
+            continue;
+        }
+        stats.generated += 1;
+        stats.by_strategy[strategy_slot(strategy)] += 1;
+        let Some(score) = judge.score(
+            &set,
+            &mut scratch,
+            &mut stats.rejected,
+            &mut stats.evaluated,
+        ) else {
+            continue;
+        };
+        if settings.min_score.is_some_and(|m| score < m) {
+            stats.rejected.below_min_score(score);
+            continue;
+        }
+        stats.feasible += 1;
+        let candidate = Ranked {
+            score,
+            key: key_of(job.fingers, index),
+            contacts: set.clone(),
+            strategy,
+            refined: false,
+            plan: None,
+        };
+        match &mut kept {
+            Kept::Diverse(list) => list.offer(candidate),
+            Kept::ByRank { best, .. } => best.push(candidate),
+        }
+    }
+    if let (Kept::ByRank { best, cut }, Keep::ByRank { limit }) = (&mut kept, keep) {
+        // The order is total (keys are unique), so an unstable sort is deterministic.
+        *cut = best.len() > limit;
+        if *cut {
+            best.select_nth_unstable_by(limit, Ranked::rank_cmp);
+            best.truncate(limit);
+        }
+        best.sort_unstable_by(Ranked::rank_cmp);
+    }
+    ChunkResult { stats, kept }
+}
