@@ -274,3 +274,76 @@ fn urdf_bundle_round_trips() {
     assert_eq!(o.report.triangle_count, 20);
     assert_eq!(s.original(&id).unwrap().len(), 2);
 }
+
+/// Two closed boxes (40 mm cubes) overlapping by 10 mm: a convex decomposition.
+fn overlapping_boxes() -> Upload {
+    let mut v = Vec::new();
+    let mut f: Vec<Vec<u32>> = Vec::new();
+    for x0 in [0.0, 30.0] {
+        let base = v.len() as u32;
+        for k in 0..8 {
+            v.push([
+                x0 + 40.0 * (k & 1) as f64,
+                40.0 * ((k >> 1) & 1) as f64,
+                40.0 * ((k >> 2) & 1) as f64,
+            ]);
+        }
+        for q in [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ] {
+            f.push(vec![base + q[0], base + q[1], base + q[2]]);
+            f.push(vec![base + q[0], base + q[2], base + q[3]]);
+        }
+    }
+    Upload {
+        name: "two boxes".into(),
+        source: Source::Mesh {
+            format: MeshFormat::Stl,
+            bytes: stl_binary(&v, &f),
+        },
+        units: Units::Mm,
+        mass: Some(0.3),
+        com: None,
+        surface: Default::default(),
+        crease_angle_deg: None,
+    }
+}
+
+/// A record stored before overlapping closed pieces were united (simulated by a store
+/// that keeps every piece's faces, as the loader then did) still loads, under its id,
+/// with the surface it was stored with, and says how to get the union.
+#[test]
+fn a_record_from_before_the_union_is_served_as_stored() {
+    let dir = tempfile::tempdir().unwrap();
+    let before = Limits {
+        overlaps: graspd::object::Overlaps::Keep,
+        ..Limits::default()
+    };
+    let (old_id, old_triangles) = {
+        let s = ObjectStore::open(dir.path(), before, 64 << 20).unwrap();
+        let put = s.put(&overlapping_boxes()).unwrap();
+        (put.object.id.clone(), put.object.triangle_count())
+    };
+    assert_eq!(old_triangles, 24, "every face of both boxes");
+    let s = open(dir.path());
+    let o = s.get(&old_id).unwrap();
+    assert_eq!((o.id.as_str(), o.triangle_count()), (old_id.as_str(), 24));
+    assert!(s.corrupted().is_empty(), "{:?}", s.corrupted());
+    let union = s.put(&overlapping_boxes()).unwrap();
+    assert_ne!(union.object.id, old_id, "the union is another surface");
+    let warning = o
+        .report
+        .warnings
+        .iter()
+        .find(|w| w.contains("stored before overlapping closed pieces were united"))
+        .unwrap_or_else(|| panic!("{:?}", o.report.warnings));
+    assert!(warning.contains(&union.object.id), "{warning}");
+    // Both stay: nothing stored is lost.
+    assert!(s.get(&old_id).is_ok() && s.get(&union.object.id).is_ok());
+    assert_eq!(s.list().len(), 2);
+}

@@ -9,7 +9,8 @@ use super::normals::{DEFAULT_CREASE_ANGLE_DEG, Normals};
 use super::prepared::PreparedObject;
 use super::report::{Provenance, ValidationReport};
 use super::sampler::AliasTable;
-use super::union;
+use super::Overlaps;
+use super::union::{self, UnionStats};
 use super::units::{self, Units};
 use crate::force::{Real, Vec3};
 use parry3d_f64::math::Vector as DVec3;
@@ -222,7 +223,10 @@ impl Parts {
         units::check_extent(extent, units)?;
         warnings.extend(units::units_warning(extent, units));
         let pieces = mesh.orient_labelled(&mut stats);
-        let (united, ustats) = union::boundary(mesh, &pieces);
+        let (united, ustats) = match provenance.overlaps {
+            Overlaps::Union => union::boundary(mesh, &pieces),
+            Overlaps::Keep => (mesh, UnionStats::default()),
+        };
         let rebuilt = ustats.interior_faces_dropped > 0;
         let mut closed_union = false;
         if rebuilt {

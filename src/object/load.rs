@@ -27,7 +27,7 @@ pub fn load_mesh(
             ),
         ))
     })?;
-    load_scene(scene, format, units, name)
+    load_scene(scene, format, units, limits, name)
 }
 
 /// Loads a mesh file inside a bundle of files (a `.gltf` and its buffers): `main`
@@ -47,13 +47,14 @@ pub fn load_mesh_bundle(
     let scene = format
         .parse_with(bytes, limits, &|uri| bundle.read_beside(uri, &dir))
         .map_err(|e| e.in_file(path.clone()))?;
-    load_scene(scene, format, units, name).map_err(|e| e.in_file(path.clone()))
+    load_scene(scene, format, units, limits, name).map_err(|e| e.in_file(path.clone()))
 }
 
 fn load_scene(
     scene: super::formats::Scene,
     format: MeshFormat,
     units: Units,
+    limits: &Limits,
     name: &str,
 ) -> Result<PreparedObject, LoadError> {
     let mut warnings = scene.warnings;
@@ -70,6 +71,7 @@ fn load_scene(
     let provenance = Provenance {
         surface: "mesh".into(),
         scene_meshes: scene.components,
+        overlaps: limits.overlaps,
         ..Provenance::default()
     };
     prepare_from(raw, units, warnings, name, None, None, provenance)
@@ -90,7 +92,11 @@ pub fn load_triangles(
         triangles,
     };
     raw.check()?;
-    prepare(scale(raw, units), units, Vec::new(), name, None, None)
+    let provenance = Provenance {
+        overlaps: limits.overlaps,
+        ..Provenance::default()
+    };
+    prepare_from(scale(raw, units), units, Vec::new(), name, None, None, provenance)
 }
 
 /// Converts `raw` from `units` to metres.
@@ -103,20 +109,8 @@ pub fn scale(mut raw: RawMesh, units: Units) -> RawMesh {
     raw
 }
 
-/// Cleans and prepares a mesh already in metres; `units` is what the user declared
-/// (for the report and the units check).
-pub fn prepare(
-    raw: RawMesh,
-    units: Units,
-    warnings: Vec<String>,
-    name: &str,
-    mass: Option<Real>,
-    com: Option<Vec3>,
-) -> Result<PreparedObject, LoadError> {
-    prepare_from(raw, units, warnings, name, mass, com, Provenance::default())
-}
-
-/// [`prepare`], recording where the surface came from in the report.
+/// Cleans and prepares a mesh already in metres, recording where the surface came from
+/// in the report; `units` is what the user declared (for the report and the units check).
 pub fn prepare_from(
     raw: RawMesh,
     units: Units,

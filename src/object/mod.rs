@@ -61,6 +61,20 @@ pub struct Limits {
     pub max_bytes: usize,
     /// Files in a URDF bundle.
     pub max_files: usize,
+    /// What becomes of closed pieces that overlap (not a limit, but it goes where the
+    /// limits go: to every loader).
+    pub overlaps: Overlaps,
+}
+
+/// How closed pieces that overlap or touch (a convex decomposition) are loaded.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Overlaps {
+    /// The surface is their union's boundary: faces buried in another piece are dropped.
+    #[default]
+    Union,
+    /// Every piece's faces are kept, buried ones too: how objects were loaded before the
+    /// union, so that the store can rebuild a record it kept from then to the same id.
+    Keep,
 }
 
 impl Default for Limits {
@@ -69,6 +83,7 @@ impl Default for Limits {
             max_triangles: 2_000_000,
             max_bytes: 256 << 20,
             max_files: 1024,
+            overlaps: Overlaps::Union,
         }
     }
 }

@@ -89,6 +89,8 @@ pub struct Provenance {
     pub links: Vec<LinkReport>,
     /// See [`ValidationReport::merged_links`].
     pub merged_links: Vec<String>,
+    /// Whether overlapping closed pieces become their union.
+    pub overlaps: super::Overlaps,
 }
 
 impl ValidationReport {

@@ -18,7 +18,7 @@ pub use super::record::{ObjectMeta, StoredFile};
 use super::surface::Surface;
 use super::units::Units;
 use super::urdf::{UrdfOptions, load_urdf_bundle_with};
-use super::{Limits, builtin, load_mesh, load_mesh_bundle};
+use super::{Limits, Overlaps, builtin, load_mesh, load_mesh_bundle};
 use crate::force::Vec3;
 use lru::LruCache;
 use std::collections::BTreeMap;
@@ -423,17 +423,38 @@ impl ObjectStore {
             path: self.path(&meta.id).display().to_string(),
             reason,
         };
-        let mut obj = prepare(&upload, &self.limits)
-            .map_err(|e| corrupt(format!("stored upload no longer loads: {e}")))?;
-        obj.set_mass_properties(upload.mass, upload.com)
-            .map_err(|e| corrupt(e.to_string()))?;
-        if obj.id != meta.id {
-            return Err(corrupt(format!(
-                "content hash mismatch: the stored files hash to {}",
-                obj.id
-            )));
+        let build = |limits: &Limits| -> Result<PreparedObject, StoreError> {
+            let mut obj = prepare(&upload, limits)
+                .map_err(|e| corrupt(format!("stored upload no longer loads: {e}")))?;
+            obj.set_mass_properties(upload.mass, upload.com)
+                .map_err(|e| corrupt(e.to_string()))?;
+            Ok(obj)
+        };
+        let obj = build(&self.limits)?;
+        if obj.id == meta.id {
+            return Ok(obj);
         }
-        Ok(obj)
+        // Stored before overlapping closed pieces were united: its id is the hash of
+        // every piece's faces, so it is rebuilt that way, as it was stored.
+        let keep = Limits {
+            overlaps: Overlaps::Keep,
+            ..self.limits
+        };
+        if let Ok(mut old) = build(&keep)
+            && old.id == meta.id
+        {
+            old.report.warnings.push(format!(
+                "stored before overlapping closed pieces were united, so it is served as \
+                 stored, with the faces buried inside other pieces; upload the same files \
+                 again for the union's surface (id {})",
+                obj.id
+            ));
+            return Ok(old);
+        }
+        Err(corrupt(format!(
+            "content hash mismatch: the stored files hash to {}",
+            obj.id
+        )))
     }
 }
 

@@ -135,6 +135,7 @@ fn load_robot(
     let mut all = RawMesh::default();
     let mut provenance = Provenance {
         surface: opts.surface.as_str().to_string(),
+        overlaps: opts.limits.overlaps,
         ..Provenance::default()
     };
     for (link, pose) in robot.links.iter().zip(&poses) {
