@@ -3,8 +3,9 @@
 //!
 //! The collision model is checked against parry's own box-mesh intersection test plus
 //! an independent inside test; a known-free and a known-colliding pose are built from
-//! the scan's own geometry and checked against its vertices; the Robotiq must find
-//! collision-free grasps on each scan, every one verified from the JSON alone; the
+//! the scan's own geometry and checked against its vertices; the Robotiq and the Franka
+//! hand must find collision-free grasps on each scan (and on the YCB scissors, a thin
+//! flat part), every one verified from the JSON alone; the
 //! inside test holds on a scan with a hole. Crease normals: `hand_scans/crease.rs`.
 
 #[path = "hand_scans/crease.rs"]
@@ -197,11 +198,26 @@ fn pose_of(g: &Value) -> Pose {
     }
 }
 
+/// The scans a jaw must grasp, with their masses (kg): a curved part, a bottle, a drill
+/// and a thin flat part (the scissors, 19.5 mm thick).
+const TO_GRASP: [(&str, f64); 4] = [
+    ("banana_011", 0.066),
+    ("mustard_bottle_006", 0.6),
+    ("power_drill_035", 0.9),
+    ("scissors_037", 0.082),
+];
+
 #[test]
-fn the_robotiq_finds_collision_free_grasps_on_every_scan() {
-    let hand = hands::get("robotiq-2f-85").unwrap();
+fn both_jaws_find_collision_free_grasps_on_every_scan() {
+    for gripper in ["robotiq-2f-85", "franka-hand"] {
+        jaw_finds_collision_free_grasps(gripper);
+    }
+}
+
+fn jaw_finds_collision_free_grasps(gripper: &str) {
+    let hand = hands::get(gripper).unwrap();
     let gap = JawOptions::default().pad_gap;
-    for (name, mass) in SCANS.iter().zip([0.066, 0.6, 0.9]) {
+    for (name, mass) in TO_GRASP {
         let obj = scan(name);
         // Decimated scans are not watertight: give the centre of mass.
         let (lo, hi) = obj.aabb();
@@ -209,20 +225,20 @@ fn the_robotiq_finds_collision_free_grasps_on_every_scan() {
         let request = json!({
             "object": name,
             "load": {"mass": mass, "com": [c.x, c.y, c.z]},
-            "hand": {"gripper": "builtin:robotiq-2f-85"},
+            "hand": {"gripper": format!("builtin:{gripper}")},
             "search": {"candidates": 5000, "top_k": 5, "seed": 1},
         });
         let response = search_common::search_on(obj.clone(), &request).unwrap();
         let answer = serde_json::to_value(&response).unwrap();
         let stats = &answer["stats"];
         let grasps = answer["grasps"].as_array().unwrap();
-        assert!(!grasps.is_empty(), "{name}: no grasp; {stats}");
+        assert!(!grasps.is_empty(), "{gripper} on {name}: no grasp; {stats}");
         // Not every posed candidate is refused as a collision any more.
         let (posed, collided) = (
             stats["posed"].as_u64().unwrap(),
             stats["rejected"]["collision"].as_u64().unwrap(),
         );
-        assert!(collided < posed, "{name}: {collided} of {posed}");
+        assert!(collided < posed, "{gripper} on {name}: {collided} of {posed}");
         let surface = obj.sample_surface(4000, &mut ChaCha8Rng::seed_from_u64(2));
         let (verts, _) = obj.mesh();
         for g in grasps {
