@@ -316,15 +316,14 @@ paths:
       operationId: hands_delete
       summary: Delete a stored hand (built-ins cannot be deleted).
       responses:
-        '204':
+        '200':
           description: Deleted.
-        '401': { $ref: '#/components/responses/Unauthorized' }
-        '404': { $ref: '#/components/responses/NotFound' }
-        '409':
-          description: The hand is a built-in; built-ins are part of the service and cannot be deleted.
           content:
-            application/problem+json:
-              schema: { $ref: '#/components/schemas/Problem' }
+            application/json:
+              schema: { $ref: '#/components/schemas/Deleted' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '403': { $ref: '#/components/responses/Forbidden' }
+        '404': { $ref: '#/components/responses/NotFound' }
         '500': { $ref: '#/components/responses/Internal' }
         '503': { $ref: '#/components/responses/Unavailable' }
   /healthz:
@@ -399,7 +398,7 @@ components:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
     Forbidden:
-      description: The object is a built-in and cannot be deleted.
+      description: The object or hand is a built-in and cannot be deleted (`read-only`).
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
@@ -500,6 +499,7 @@ components:
     Contact:
       type: object
       required: [position, mu]
+      additionalProperties: false
       properties:
         position: { $ref: '#/components/schemas/Vec3' }
         normal:
@@ -516,6 +516,8 @@ components:
       description: 'point - a hard finger, |F_t| <= mu F_n; soft - a pad that also resists a twist tau about its normal, (|F_t|/mu)^2 + (|tau|/gamma)^2 <= F_n^2 (docs/contact-models.md).'
     Load:
       type: object
+      required: [force]
+      additionalProperties: false
       description: The wrench the fingers together must supply, a force at a point plus a free couple.
       properties:
         force: { $ref: '#/components/schemas/Vec3' }
@@ -524,6 +526,8 @@ components:
     EvaluateRequest:
       type: object
       required: [contacts, load]
+      additionalProperties: false
+      description: Unknown fields are refused (400, with the pointer of the field).
       properties:
         contacts:
           type: array

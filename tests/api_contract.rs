@@ -178,7 +178,7 @@ fn infrastructure_cases() -> Vec<Case> {
         case("GET", "/v1/hands/{id}", "/v1/hands/builtin:allegro", ACCEPT_YAML, b"", 200),
         case("GET", "/v1/hands/{id}", "/v1/hands/no-such-hand", NONE, b"", 404),
         case("GET", "/v1/hands/{id}", "/v1/hands/builtin:no-such", NONE, b"", 404),
-        case("DELETE", "/v1/hands/{id}", "/v1/hands/builtin:allegro", NONE, b"", 409),
+        case("DELETE", "/v1/hands/{id}", "/v1/hands/builtin:allegro", NONE, b"", 403),
         case("DELETE", "/v1/hands/{id}", "/v1/hands/no-such-hand", NONE, b"", 404),
         case("POST", "/v1/hands", "/v1/hands", NONE, &hand_json("franka-hand", |_| ()), 415),
         case("POST", "/v1/hands", "/v1/hands", OCTET, &hand_json("franka-hand", |_| ()), 415),
@@ -227,7 +227,7 @@ async fn hand_responses_match_the_contract() {
     assert_eq!(with_urdf.status, 201, "{}", with_urdf.text());
     contract.check("POST", "/v1/hands", &with_urdf);
     let deleted = oneshot(&state, "DELETE", &format!("/v1/hands/{id}"), NONE, vec![]).await;
-    assert_eq!(deleted.status, 204, "{}", deleted.text());
+    assert_eq!(deleted.status, 200, "{}", deleted.text());
     contract.check("DELETE", "/v1/hands/{id}", &deleted);
 }
 

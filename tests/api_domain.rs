@@ -563,3 +563,55 @@ fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
     }
     out
 }
+
+/// Every JSON route refuses an unknown field, at any depth, with a 400 whose pointer
+/// names where it is (a typo such as `"safty"` must not pass unnoticed).
+#[test]
+fn every_json_route_refuses_unknown_fields_with_their_pointer() {
+    let s = TestServer::start(Config::default());
+    let c = Contract::load();
+    let pose_check = json!({
+        "object": "builtin:box",
+        "hand": {"gripper": "builtin:robotiq-2f-85"},
+        "load": {"mass": 0.1},
+        "poses": [{"position": [0, 0, 0], "quaternion": [0, 0, 0, 1]}]
+    });
+    let mut cases: Vec<(&str, Value, &str, &str)> = Vec::new();
+    let mut top = example_a();
+    top["safty"] = json!(2);
+    cases.push(("/v1/evaluate", top, "safty", ""));
+    let mut contact = example_a();
+    contact["contacts"][1]["normall"] = json!([0, 0, 1]);
+    cases.push(("/v1/evaluate", contact, "normall", "/contacts/1"));
+    let mut load = example_a();
+    load["load"]["torque"] = json!([0, 0, 1]);
+    cases.push(("/v1/evaluate", load, "torque", "/load"));
+    let mut quality = example_a();
+    quality["quality"] = json!({"cone_edge": 8});
+    cases.push(("/v1/evaluate", quality, "cone_edge", "/quality"));
+    let mut pose = pose_check.clone();
+    pose["clearence"] = json!(0.01);
+    cases.push(("/v1/evaluate", pose, "clearence", ""));
+    let mut search = search_request();
+    search["search"]["candidate"] = json!(10);
+    cases.push(("/v1/search", search, "candidate", "/search"));
+    let mut hand = search_request();
+    hand["hand"]["safty"] = json!(2);
+    cases.push(("/v1/search", hand, "safty", "/hand"));
+    for (path, body, field, under) in cases {
+        let r = post(&s, &c, path, &body);
+        assert_eq!(r.status, 400, "{path} with {field}: {}", r.text());
+        let p = r.json();
+        assert_eq!(p["type"], "urn:graspd:problem:malformed", "{}", r.text());
+        assert!(
+            p["detail"].as_str().unwrap().contains(field),
+            "{path}: the detail names {field}: {}",
+            r.text()
+        );
+        let pointer = p["pointer"].as_str().unwrap();
+        assert!(
+            pointer == under || pointer == format!("{under}/{field}"),
+            "{path}: pointer {pointer:?} for {field} under {under:?}"
+        );
+    }
+}

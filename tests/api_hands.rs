@@ -129,7 +129,12 @@ async fn list_show_and_delete() {
     assert_eq!(b.json()["name"], "allegro");
 
     let del = oneshot(&state, "DELETE", &format!("/v1/hands/{id}"), NONE, vec![]).await;
-    assert_eq!((del.status, del.body.len()), (204, 0));
+    // The same answer as deleting an object.
+    assert_eq!(
+        (del.status, del.json()["id"].as_str()),
+        (200, Some(id.as_str()))
+    );
+    assert_eq!(del.json()["deleted"], true);
     let gone = oneshot(&state, "GET", &format!("/v1/hands/{id}"), NONE, vec![]).await;
     assert_eq!(gone.status, 404);
     assert_eq!(gone.json()["type"], "urn:graspd:problem:not-found");
@@ -192,9 +197,13 @@ async fn client_mistakes_are_problems_naming_the_field() {
         vec![],
     )
     .await;
-    assert_eq!(r.status, 409);
+    // The same refusal as deleting a built-in object.
+    assert_eq!(
+        (r.status, r.json()["type"].as_str()),
+        (403, Some("urn:graspd:problem:read-only"))
+    );
     assert!(
-        r.json()["detail"].as_str().unwrap().contains("built-in"),
+        r.json()["detail"].as_str().unwrap().contains("built in"),
         "{}",
         r.text()
     );
@@ -226,7 +235,7 @@ async fn stored_hands_survive_a_restart_and_a_crash_leftover_is_swept() {
         (200, Some(id.as_str()))
     );
     let del = oneshot(&state, "DELETE", &format!("/v1/hands/{id}"), NONE, vec![]).await;
-    assert_eq!(del.status, 204);
+    assert_eq!(del.status, 200);
     drop(state);
     let state = state_on(dir.path());
     let r = oneshot(&state, "GET", &format!("/v1/hands/{id}"), NONE, vec![]).await;
@@ -255,7 +264,7 @@ async fn an_edited_file_is_reported_corrupted_never_served() {
     let list = oneshot(&state, "GET", "/v1/hands", NONE, vec![]).await;
     assert!(!list.text().contains(&id), "a corrupted hand is not listed");
     let del = oneshot(&state, "DELETE", &format!("/v1/hands/{id}"), NONE, vec![]).await;
-    assert_eq!(del.status, 204, "a corrupted hand can be deleted");
+    assert_eq!(del.status, 200, "a corrupted hand can be deleted");
     assert!(!file.exists());
 }
 

@@ -238,7 +238,10 @@ fn jaw_finds_collision_free_grasps(gripper: &str) {
             stats["posed"].as_u64().unwrap(),
             stats["rejected"]["collision"].as_u64().unwrap(),
         );
-        assert!(collided < posed, "{gripper} on {name}: {collided} of {posed}");
+        assert!(
+            collided < posed,
+            "{gripper} on {name}: {collided} of {posed}"
+        );
         let surface = obj.sample_surface(4000, &mut ChaCha8Rng::seed_from_u64(2));
         let (verts, _) = obj.mesh();
         for g in grasps {

@@ -52,17 +52,13 @@ pub enum ApiError {
     /// No object with this id.
     #[error("no object with id {id:?}")]
     ObjectNotFound { id: String },
-    /// A built-in object cannot be deleted or replaced.
-    #[error("{id} is a built-in object and cannot be deleted")]
+    /// A built-in (object or hand) cannot be deleted: it is part of the service, not of
+    /// the store.
+    #[error("{id} is built in and cannot be deleted; only what was stored with POST can be")]
     ReadOnly { id: String },
     /// No hand with this id (`GET`/`DELETE /v1/hands/{id}`).
     #[error("no hand with id {id:?}; GET /v1/hands lists them")]
     HandNotFound { id: String },
-    /// A built-in hand cannot be deleted: it is part of the service, not of the store.
-    #[error(
-        "{id} is a built-in hand and cannot be deleted; only hands stored with POST /v1/hands can"
-    )]
-    BuiltinHand { id: String },
     /// No route at this path.
     #[error("no route {path}")]
     RouteNotFound { path: String },
@@ -180,9 +176,8 @@ impl ApiError {
             ApiError::BodyUnreadable(_) => (S::BAD_REQUEST, "body-unreadable", "Unreadable body"),
             ApiError::Unauthorized => (S::UNAUTHORIZED, "unauthorized", "Unauthorized"),
             ApiError::ObjectNotFound { .. } => (S::NOT_FOUND, "not-found", "Unknown object"),
-            ApiError::ReadOnly { .. } => (S::FORBIDDEN, "read-only", "Object is read-only"),
+            ApiError::ReadOnly { .. } => (S::FORBIDDEN, "read-only", "Built in, read-only"),
             ApiError::HandNotFound { .. } => (S::NOT_FOUND, "not-found", "Unknown hand"),
-            ApiError::BuiltinHand { .. } => (S::CONFLICT, "built-in", "Hand is built in"),
             ApiError::RouteNotFound { .. } => (S::NOT_FOUND, "no-route", "No such route"),
             ApiError::MethodNotAllowed { .. } => {
                 (S::METHOD_NOT_ALLOWED, "method", "Method not allowed")

@@ -4,7 +4,7 @@
 use super::error::ApiError;
 use super::evaluate::{json_bytes, stored_response};
 use super::extract::{media_type, read_body};
-use super::models::{HandCreated, HandList};
+use super::models::{Deleted, HandCreated, HandList};
 use super::state::AppState;
 use crate::hand::HandDescription;
 use crate::wire::WireError;
@@ -120,16 +120,18 @@ pub async fn hands_show(
     Ok(resp)
 }
 
-/// `DELETE /v1/hands/{id}`: 204; built-ins are refused (409).
+/// `DELETE /v1/hands/{id}`: 200 with `{id, deleted}`, as for objects; built-ins are
+/// refused (403 `read-only`).
 pub async fn hands_delete(
     State(state): State<AppState>,
     Path(id): Path<String>,
-) -> Result<StatusCode, ApiError> {
+) -> Result<Json<Deleted>, ApiError> {
     let backend = state.backend.clone();
-    tokio::task::spawn_blocking(move || backend.hands.delete(&id))
+    let id2 = id.clone();
+    tokio::task::spawn_blocking(move || backend.hands.delete(&id2))
         .await
         .map_err(|e| ApiError::Internal(format!("hand store task: {e}")))??;
-    Ok(StatusCode::NO_CONTENT)
+    Ok(Json(Deleted { id, deleted: true }))
 }
 
 /// Whether `Accept` ranks a YAML media type above JSON (JSON wins ties and is the

@@ -204,12 +204,12 @@ impl Hands {
     }
 
     /// Deletes stored hand `id` (healthy or corrupted). Built-ins are refused with
-    /// [`ApiError::BuiltinHand`]; an unknown id is [`ApiError::HandNotFound`].
+    /// [`ApiError::ReadOnly`]; an unknown id is [`ApiError::HandNotFound`].
     pub fn delete(&self, id: &str) -> Result<(), ApiError> {
         let not_found = || ApiError::HandNotFound { id: id.to_owned() };
         if let Some(name) = id.strip_prefix(BUILTIN_HAND_PREFIX) {
             if builtin::NAMES.contains(&name) {
-                return Err(ApiError::BuiltinHand { id: id.to_owned() });
+                return Err(ApiError::ReadOnly { id: id.to_owned() });
             }
             return Err(not_found());
         }

@@ -2,6 +2,7 @@
 //! sampler and content digest on one thread while parry builds the BVH on the
 //! other; then the mass properties and the content id.
 
+use super::Overlaps;
 use super::error::{LoadError, LoadErrorKind};
 use super::faces::Face;
 use super::mesh::{CleanStats, RawMesh};
@@ -9,7 +10,6 @@ use super::normals::{DEFAULT_CREASE_ANGLE_DEG, Normals};
 use super::prepared::PreparedObject;
 use super::report::{Provenance, ValidationReport};
 use super::sampler::AliasTable;
-use super::Overlaps;
 use super::union::{self, UnionStats};
 use super::units::{self, Units};
 use crate::force::{Real, Vec3};

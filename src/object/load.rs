@@ -96,7 +96,15 @@ pub fn load_triangles(
         overlaps: limits.overlaps,
         ..Provenance::default()
     };
-    prepare_from(scale(raw, units), units, Vec::new(), name, None, None, provenance)
+    prepare_from(
+        scale(raw, units),
+        units,
+        Vec::new(),
+        name,
+        None,
+        None,
+        provenance,
+    )
 }
 
 /// Converts `raw` from `units` to metres.

@@ -6,8 +6,8 @@
 #
 #   bash tests/curl/run.sh            # uses $GRASPD_BIN or <target>/release/graspd
 #
-# Last line: "N passed, N failed[, N skipped]"; exits non-zero on any failure.
-# Checks that need a domain module answering 501 in this build are skipped, and said so.
+# Last line: "N passed, N failed"; exits non-zero on any failure. A 501 (a route not
+# built) or any 5xx is a failure like any other wrong status.
 set -u
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -33,7 +33,7 @@ if [ ! -x "$bin" ]; then
 fi
 
 # --- bookkeeping ---------------------------------------------------------------
-passed=0 failed=0 skipped=0
+passed=0 failed=0
 tmp=$(mktemp -d)
 pid=""
 cleanup() {
@@ -44,7 +44,6 @@ trap cleanup EXIT
 
 pass() { passed=$((passed + 1)); echo "ok    $1"; }
 fail() { failed=$((failed + 1)); echo "FAIL  $1"; [ -n "${2:-}" ] && echo "      $2" | head -c 600 && echo; }
-skip() { skipped=$((skipped + 1)); echo "skip  $1 ($2)"; }
 
 TOKEN="curl-suite-token"
 AUTH=(-H "authorization: Bearer $TOKEN")
@@ -64,7 +63,6 @@ header() { grep -i "^$1:" "$tmp/headers" | head -1 | cut -d' ' -f2- | tr -d '\r'
 # expect NAME STATUS [JQ-FILTER]: the last response had STATUS and the filter holds.
 expect() {
     local name=$1 want=$2 filter=${3:-}
-    if [ "$status" = 501 ]; then skip "$name" "not in this build"; return; fi
     if [ "$status" != "$want" ]; then fail "$name" "status $status, want $want: $(body)"; return; fi
     if [ -n "$filter" ] && ! jq -e "$filter" "$tmp/body" >/dev/null 2>&1; then
         fail "$name" "jq '$filter' does not hold on: $(body)"; return
@@ -75,7 +73,6 @@ expect() {
 # problem NAME STATUS TYPE [POINTER]: an RFC 9457 problem of that type (and pointer).
 problem() {
     local name=$1 want=$2 type=$3 pointer=${4-__any__}
-    if [ "$status" = 501 ]; then skip "$name" "not in this build"; return; fi
     if [ "$status" != "$want" ]; then fail "$name" "status $status, want $want: $(body)"; return; fi
     if [ "$ctype" != "application/problem+json" ]; then fail "$name" "content type $ctype"; return; fi
     local f=".type == \"urn:graspd:problem:$type\" and .status == $want and (.title|length) > 0 and (.detail|length) > 0 and (.pointer|type) == \"string\""
@@ -87,7 +84,6 @@ problem() {
 # problem_in NAME "S1 S2" POINTER: a problem with one of the statuses, at POINTER.
 problem_in() {
     local name=$1 wants=$2 pointer=$3
-    if [ "$status" = 501 ]; then skip "$name" "not in this build"; return; fi
     case " $wants " in *" $status "*) ;; *) fail "$name" "status $status, want one of $wants: $(body)"; return ;; esac
     if [ "$ctype" != "application/problem+json" ]; then fail "$name" "content type $ctype"; return; fi
     if ! jq -e ".pointer == \"$pointer\" and .status == $status" "$tmp/body" >/dev/null 2>&1; then
@@ -153,7 +149,7 @@ EXAMPLE_A='{
 req POST /v1/evaluate "${J[@]}" --data-binary "$EXAMPLE_A"
 if [ "$status" = 501 ]; then
     evaluate_built=0
-    skip "paper Example (a) through /v1/evaluate" "force core not in this build"
+    fail "paper Example (a) through /v1/evaluate" "501: the force core is not in this build"
 else
     evaluate_built=1
     near='def near($x; $y): (($x - $y) | fabs) < 0.01;'
@@ -179,6 +175,9 @@ else
     problem "evaluate: a string mu is 400 at /contacts/1/mu" 400 malformed /contacts/1/mu
     req POST /v1/evaluate "${J[@]}" --data-binary "$(echo "$EXAMPLE_A" | jq -c '.method = "III"')"
     problem "evaluate: unknown method is 422 at /method" 422 invalid /method
+    req POST /v1/evaluate "${J[@]}" --data-binary "$(echo "$EXAMPLE_A" | jq -c '.safty = 2')"
+    problem "evaluate: an unknown field (a typo) is 400, as on every JSON route" 400 malformed
+    grep -q safty "$tmp/body" && pass "evaluate: the refusal names the unknown field" || fail "evaluate: the refusal names the unknown field" "$(body)"
     req POST /v1/evaluate "${J[@]}" --data-binary "$(echo "$EXAMPLE_A" | jq -c '. + {object: "builtin:no-such-thing"}')"
     problem "evaluate: unknown object is 404" 404 not-found
 fi
@@ -205,7 +204,7 @@ SEARCH='{"object": "builtin:unit-sphere", "load": {"force": [0, 0, 1]},
 req POST /v1/search "${J[@]}" --data-binary "$SEARCH"
 if [ "$status" = 501 ]; then
     search_built=0
-    skip "search on builtin:unit-sphere" "search not in this build"
+    fail "search on builtin:unit-sphere" "501: search is not in this build"
 else
     search_built=1
     expect "search: ranked grasps on builtin:unit-sphere" 200 \
@@ -281,7 +280,7 @@ STL
 OCT=(-H 'content-type: application/octet-stream' "${AUTH[@]}")
 req POST "/v1/objects?format=stl&units=mm&name=tet" "${OCT[@]}" --data-binary @"$tmp/tet.stl"
 if [ "$status" = 501 ]; then
-    skip "object uploads" "object store not in this build"
+    fail "object uploads" "501: the object store is not in this build"
 else
     expect "objects: upload an STL in mm is 201" 201 '.report.triangle_count == 4 and .triangles == 4 and .builtin == false and (.id | length) > 0 and .report.units == "mm"'
     id=$(jq -r .id "$tmp/body")
@@ -436,9 +435,9 @@ req POST /v1/hands "${J[@]}" --data-binary "$(echo "$URDF_HAND" | jq -c '.urdf.f
 problem "hands: a fingertip not joined to the palm is 422 at /urdf/fingertip_links/2" 422 invalid /urdf/fingertip_links/2
 req POST /v1/hands "${J[@]}" --data-binary "$(echo "$URDF_HAND" | jq -c '.urdf.xml = "<robot"')"
 problem "hands: unparsable URDF XML is 422 at /urdf/xml" 422 invalid /urdf/xml
-req DELETE /v1/hands/builtin:allegro "${AUTH[@]}";     problem "hands: a built-in cannot be deleted (409)" 409 built-in
+req DELETE /v1/hands/builtin:allegro "${AUTH[@]}";     problem "hands: a built-in cannot be deleted (403, as for objects)" 403 read-only
 req DELETE "/v1/hands/$hid" "${AUTH[@]}"
-[ "$status" = 204 ] && [ ! -s "$tmp/body" ] && pass "hands: DELETE a stored hand is 204" || fail "hands: DELETE a stored hand is 204" "status $status: $(body)"
+expect "hands: DELETE a stored hand answers as for objects" 200 ".id == \"$hid\" and .deleted == true"
 req GET "/v1/hands/$hid" "${AUTH[@]}";                 problem "hands: a deleted hand is 404" 404 not-found
 req DELETE "/v1/hands/$hid" "${AUTH[@]}";              problem "hands: deleting it again is 404" 404 not-found
 req GET /v1/hands "${AUTH[@]}"
@@ -468,9 +467,5 @@ pid=""
 grep -q '"graspd stopped"' "$tmp/log" && pass "shutdown is logged" || fail "shutdown is logged"
 
 echo
-if [ "$skipped" -gt 0 ]; then
-    echo "$passed passed, $failed failed, $skipped skipped"
-else
-    echo "$passed passed, $failed failed"
-fi
+echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 /// One contact of a request.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
 pub struct ContactRequest {
     pub position: [Real; 3],
     /// True outward surface normal (normalised here; zero length is invalid).
@@ -47,6 +48,7 @@ impl ContactRequest {
 /// The load of a request: `force` applied at `point` (default origin) plus a free
 /// `couple` (default zero).
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
 pub struct LoadRequest {
     pub force: [Real; 3],
     #[serde(default)]
@@ -56,8 +58,10 @@ pub struct LoadRequest {
 }
 
 /// `{"contacts": [...], "load": {...}, "method", "interaction", "safety", "optimal",
-/// "object"}`. Unknown fields are ignored.
+/// "object", "quality"}`. Unknown fields are refused (a typo such as `"safty"` would
+/// otherwise go unnoticed), as on every JSON route.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
 pub struct EvaluateRequest {
     pub contacts: Vec<ContactRequest>,
     pub load: LoadRequest,
@@ -83,14 +87,39 @@ pub struct EvaluateRequest {
     pub quality: Option<QualityRequest>,
 }
 
-/// `"quality": true | false | {...}`.
-#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+/// `"quality": true | false | {...}`. Read by hand rather than as an untagged enum, so
+/// that a mistake inside the object (an unknown field, a wrong type) is reported where it
+/// is, not as "no variant matched".
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum QualityRequest {
     /// `true`: the defaults; `false`: no quality.
     On(bool),
     /// The measures with these settings.
     With(QualitySpec),
+}
+
+impl<'de> Deserialize<'de> for QualityRequest {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = QualityRequest;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("true, false or an object of quality settings")
+            }
+            fn visit_bool<E: serde::de::Error>(self, on: bool) -> Result<QualityRequest, E> {
+                Ok(QualityRequest::On(on))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<QualityRequest, A::Error> {
+                QualitySpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(QualityRequest::With)
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
 }
 
 impl QualityRequest {
