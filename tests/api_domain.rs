@@ -530,6 +530,7 @@ fn a_corrupted_stored_object_is_reported_never_served() {
             .unwrap()
             .contains("upload it again")
     );
+    assert_no_server_path(&r, dir.path());
     let mut req = search_request();
     req["object"] = json!(id);
     let r = s.post_json("/v1/search", &req.to_string());
@@ -540,6 +541,7 @@ fn a_corrupted_stored_object_is_reported_never_served() {
         r.text()
     );
     assert_eq!(r.json()["type"], "urn:graspd:problem:corrupted");
+    assert_no_server_path(&r, dir.path());
     let listed = s.get("/v1/objects").text();
     assert!(!listed.contains(&id), "not listed either");
     // Deleting it is how the user recovers.
@@ -613,5 +615,85 @@ fn every_json_route_refuses_unknown_fields_with_their_pointer() {
             pointer == under || pointer == format!("{under}/{field}"),
             "{path}: pointer {pointer:?} for {field} under {under:?}"
         );
+    }
+}
+
+/// `r` names no file or directory of the server: not the data directory, not a record file.
+fn assert_no_server_path(r: &Resp, data_dir: &std::path::Path) {
+    let text = r.text();
+    let dir = data_dir.display().to_string();
+    assert!(!text.contains(&dir), "the data dir {dir} leaks: {text}");
+    for leak in [".gobj", "/objects/", "/tmp/", "src/", ".rs:"] {
+        assert!(!text.contains(leak), "{leak:?} leaks: {text}");
+    }
+}
+
+/// A record whose header and payload hash agree but whose files are another object's is
+/// found out only when first loaded, after the server started: that answer carries no
+/// path either, and neither do the answers after a restart.
+#[test]
+fn a_record_found_corrupted_on_first_load_answers_without_server_paths() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = || Config {
+        data_dir: Some(dir.path().to_path_buf()),
+        ..Config::default()
+    };
+    let s = TestServer::start(config());
+    let up = |size: f32| {
+        let r = s.call(
+            "POST",
+            "/v1/objects?format=stl&units=mm",
+            OCTET,
+            &cube_stl(size),
+        );
+        assert_eq!(r.status, 201, "{}", r.text());
+        r.json()["id"].as_str().unwrap().to_owned()
+    };
+    let (a, b) = (up(20.0), up(30.0));
+    s.stop();
+    // Record b's bytes under a's id: a consistent record, of the wrong object.
+    let records = walk(dir.path());
+    let path_of = |id: &str| {
+        records
+            .iter()
+            .find(|p| p.to_string_lossy().contains(id))
+            .unwrap()
+            .clone()
+    };
+    let mut record = std::fs::read(path_of(&b)).unwrap();
+    let at = record
+        .windows(b.len())
+        .position(|w| w == b.as_bytes())
+        .unwrap();
+    record[at..at + a.len()].copy_from_slice(a.as_bytes());
+    std::fs::write(path_of(&a), &record).unwrap();
+    for restart in [false, true] {
+        let s = TestServer::start(config());
+        let c = Contract::load();
+        let r = s.get(&format!("/v1/objects/{a}"));
+        c.check("GET", "/v1/objects/{id}", &r);
+        assert_eq!(
+            (r.status, r.json()["type"].as_str()),
+            (500, Some("urn:graspd:problem:corrupted")),
+            "restart {restart}: {}",
+            r.text()
+        );
+        assert!(
+            r.json()["detail"]
+                .as_str()
+                .unwrap()
+                .contains("content hash mismatch"),
+            "{}",
+            r.text()
+        );
+        assert_no_server_path(&r, dir.path());
+        let mut req = search_request();
+        req["object"] = json!(a);
+        let r = s.post_json("/v1/search", &req.to_string());
+        assert_eq!(r.status, 500, "{}", r.text());
+        assert_no_server_path(&r, dir.path());
+        // The other object is untouched.
+        assert_eq!(s.get(&format!("/v1/objects/{b}")).status, 200);
+        s.stop();
     }
 }

@@ -28,9 +28,10 @@ pub enum ApiError {
     /// An uploaded object could not be loaded (bad mesh, bad URDF, over a limit).
     #[error("{0}")]
     Load(#[from] LoadError),
-    /// A stored object failed its integrity check; it is never served.
-    #[error("{0}")]
-    Corrupted(String),
+    /// A stored object or hand failed its integrity check; it is never served.
+    /// `detail` is what the client is told; `cause` (with the record's path) is logged.
+    #[error("{detail}")]
+    Corrupted { detail: String, cause: String },
     /// A query parameter is missing or has a value outside the accepted set.
     #[error("query parameter {parameter}: {message}")]
     BadQuery { parameter: String, message: String },
@@ -131,7 +132,10 @@ impl From<StoreError> for ApiError {
         match e {
             StoreError::Load(l) => ApiError::Load(l),
             StoreError::NotFound(id) => ApiError::ObjectNotFound { id },
-            c @ StoreError::Corrupted { .. } => ApiError::Corrupted(c.to_string()),
+            c @ StoreError::Corrupted { .. } => ApiError::Corrupted {
+                detail: c.public_message().unwrap_or_default(),
+                cause: c.to_string(),
+            },
             io @ StoreError::Io { .. } => ApiError::Internal(io.to_string()),
         }
     }
@@ -157,7 +161,7 @@ impl ApiError {
                 WireErrorKind::TooLarge => (S::PAYLOAD_TOO_LARGE, "too-large", "Over a limit"),
             },
             ApiError::Load(e) => load_status(e.kind),
-            ApiError::Corrupted(_) => (
+            ApiError::Corrupted { .. } => (
                 S::INTERNAL_SERVER_ERROR,
                 "corrupted",
                 "Stored object is corrupted",
@@ -261,7 +265,7 @@ impl IntoResponse for ApiError {
             headers.insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));
         }
         match self {
-            ApiError::Internal(cause) | ApiError::Corrupted(cause) => {
+            ApiError::Internal(cause) | ApiError::Corrupted { cause, .. } => {
                 resp.extensions_mut().insert(InternalCause(cause));
             }
             _ => {}

@@ -136,7 +136,12 @@ impl Hands {
         }
         let store = self.store.as_ref().ok_or_else(not_found)?;
         if let Some(why) = lock(&store.corrupted).get(id) {
-            return Err(ApiError::Corrupted(format!("stored hand {id:?}: {why}")));
+            return Err(ApiError::Corrupted {
+                detail: format!(
+                    "stored hand {id:?} failed its integrity check; delete it and store it again"
+                ),
+                cause: format!("stored hand {id:?}: {why}"),
+            });
         }
         store
             .index

@@ -82,6 +82,8 @@ pub enum StoreError {
     #[error("object {0:?} not found; list objects to see the ids")]
     NotFound(String),
     /// The stored record failed its integrity check; it is kept on disk but never served.
+    /// The message names the record's file, for the operator's log; a client is told
+    /// [`StoreError::public_message`] instead.
     #[error("object {id:?} is corrupted in {path}: {reason}; delete it and upload it again")]
     Corrupted {
         /// The object.
@@ -99,6 +101,19 @@ pub enum StoreError {
         /// The OS error.
         message: String,
     },
+}
+
+impl StoreError {
+    /// What a client may be told of a corrupted record: what failed and what to do,
+    /// without the server's file path (that stays in the log).
+    pub fn public_message(&self) -> Option<String> {
+        match self {
+            StoreError::Corrupted { id, reason, .. } => Some(format!(
+                "object {id:?} is corrupted: {reason}; delete it and upload it again"
+            )),
+            _ => None,
+        }
+    }
 }
 
 fn io_err(path: &Path, e: std::io::Error) -> StoreError {
