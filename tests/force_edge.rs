@@ -1,5 +1,5 @@
-//! The degenerate-input table of the spec: every status with its reason, one case a
-//! line.
+//! The degenerate-input table (docs/method.md, "The degenerate-input table"): every
+//! status with its reason, one case a line.
 
 use graspd::force::{
     Contact, ContactModel, Interaction, Load, Method, Options, Status, Vec3, evaluate,
@@ -251,7 +251,8 @@ case!(
     None::<&str>
 );
 
-/// Method I handles the two non-planar contacts that Method II cannot (spec).
+/// Method I handles the two non-planar contacts that Method II cannot (docs/method.md,
+/// "Method II and the eq (12) correction").
 #[test]
 fn method_i_handles_two_non_planar_contacts_without_twist_about_their_line() {
     let contacts = pts(&[[1.0, 0.0, 0.5], [-1.0, 0.0, -0.5]]);
@@ -266,9 +267,10 @@ fn method_i_handles_two_non_planar_contacts_without_twist_about_their_line() {
     assert!(ev.residual_force < 1e-12 && ev.residual_moment < 1e-12);
 }
 
-/// The paper's pseudo-inverse direction on a planar square is (1, 1, 0, 0) (spec):
-/// fingers 3 and 4 get no squeeze, so no positive scale meets their bounds. Its
-/// failure status keeps the equilibrating forces.
+/// The paper's pseudo-inverse direction on this planar square (contacts in order
+/// around it) is (1, 0, 1, 0): fingers 2 and 4 get no squeeze, so no positive scale
+/// meets their bounds (docs/method.md, "The pseudo-inverse variant and its known
+/// failure"). Its failure status keeps the equilibrating forces.
 #[test]
 fn paper_failure_keeps_the_equilibrating_forces() {
     let opts = Options {
@@ -286,8 +288,9 @@ fn paper_failure_keeps_the_equilibrating_forces() {
     );
 }
 
-/// Spec: the paper's pseudo-inverse variant fails in most random grasps with
-/// n − k > 1 (about 85% in an independent check); the combinatorial one never does.
+/// The paper's pseudo-inverse variant fails in most random grasps with n − k > 1
+/// (about 85% of random directions; docs/method.md, "The pseudo-inverse variant and
+/// its known failure"); the combinatorial one never does.
 #[test]
 fn paper_variant_fails_in_most_random_grasps_with_several_degrees_of_freedom() {
     let mut s: u64 = 7;

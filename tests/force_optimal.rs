@@ -185,7 +185,8 @@ fn the_baseline_properties_are_exercised() {
     eprintln!(
         "socp optimal {solved}, true normals in cones {true_in_cones}, lp strictly better {lp_strict}, median finger-force ratio {median:.2}"
     );
-    // With true normals the sub-optimal forces rarely fit the cones (the spec's
-    // warning; about 3 in 100 here); without them (half the cases) they always do.
+    // With true normals the sub-optimal forces rarely fit the cones (the paper's own
+    // warning with Example (b): docs/method.md, "Friction: predicted and actual"; about
+    // 3 in 100 here); without them (half the cases) they always do.
     assert!(solved > 100 && true_in_cones >= 2 && lp_strict > 10 && median > 1.0);
 }

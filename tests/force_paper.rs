@@ -1,5 +1,5 @@
-//! The paper's Examples (a) and (b) reproduce to ±0.01 (spec: "The paper's examples,
-//! as they reproduce").
+//! The paper's Examples (a) and (b) reproduce to ±0.01 (docs/method.md, "Reproducing
+//! the printed examples").
 
 use graspd::force::{
     Contact, ContactModel, Evaluation, Interaction, Load, Method, Options, Status, Vec3, evaluate,
@@ -149,7 +149,8 @@ fn example_a_optimal_baselines() {
 
 /// The printed table: predicted 0.25, 0.16, 0.08, 0.00; actual 0.43, 0.32, 0.23, 0.00.
 /// Finger 3's predicted value computes to 0.089, not the printed 0.08 (most likely a
-/// slip in the paper, spec); every other entry reproduces to ±0.01.
+/// slip in the paper: docs/method.md, "Reproducing the printed examples"); every other
+/// entry reproduces to ±0.01.
 #[test]
 fn example_b_reproduces_the_printed_table() {
     let (contacts, load) = example_b();

@@ -5,7 +5,8 @@ use graspd::wire::error::WireErrorKind;
 use graspd::wire::evaluate::{ObjectRef, parse_request, run};
 use serde_json::{Value, json};
 
-/// Example (a) of the paper as a request (the exact hexagon, spec).
+/// Example (a) of the paper as a request (the exact hexagon: docs/method.md,
+/// "Reproducing the printed examples").
 fn example_a() -> Value {
     let s = 0.025 * 30f64.to_radians().cos();
     json!({

@@ -1,6 +1,7 @@
 //! Step A: equilibrating forces in the body frame, by the closed forms of the paper
-//! (eq (4) for Method I, eqs (10)-(12) for Method II, as corrected in the spec) and
-//! the closed form of eq (8)'s pseudo-inverse. No general pseudo-inverse here: the
+//! (eq (4) for Method I, eqs (10)-(12) for Method II, read and corrected as in
+//! docs/method.md, "Method I" and "Method II and the eq (12) correction") and the
+//! closed form of eq (8)'s pseudo-inverse. No general pseudo-inverse here: the
 //! tests check these against an SVD pseudo-inverse of eqs (2), (8) and (9).
 //!
 //! All functions take body-frame contacts `p` (origin at their centroid, `Z_B` along
@@ -148,9 +149,10 @@ pub fn axial_pinv(p: &[Vec3], m: &Moments, xs: Real, ys: Real, f: Real, out: &mu
     }
 }
 
-/// Computes the axial forces of Method II by eq (12) as corrected in the spec
-/// (the paper's form, kept for fidelity and tested equal to [`axial_pinv`], which
-/// [`equilibrating`] uses because eq (12) cancels digits when the axis is far away):
+/// Computes the axial forces of Method II by eq (12), corrected as in docs/method.md,
+/// "Method II and the eq (12) correction" (the paper's form, kept for fidelity and
+/// tested equal to [`axial_pinv`], which [`equilibrating`] uses because eq (12)
+/// cancels digits when the axis is far away):
 /// `F_iz = (f/D)(1 − A x'_i − B y'_i)`, `x' = x − x_$`, `y' = y − y_$`, valid when
 /// `Σ z_i F_ix = Σ z_i F_iy = 0` (true of Method II's in-plane forces). Returns
 /// `false`, writing nothing, when the contacts project onto a line (a denominator

@@ -1,5 +1,6 @@
 //! The whole sub-optimal method for one contact set: the result types, the entry points
-//! and the ill-posed answers; the hot path itself is in `kernel.rs`.
+//! and the ill-posed answers (docs/method.md, "The two steps" and "The degenerate-input
+//! table"); the hot path itself is in `kernel.rs`.
 //! No heap allocation.
 
 use super::frame;
@@ -183,8 +184,9 @@ pub fn evaluate(contacts: &[Contact], load: &Load, options: &Options) -> Evaluat
 }
 
 /// Like [`evaluate`](fn@evaluate), with `X_B` the part of `x_axis` perpendicular to the wrench
-/// axis instead of the spec's default (world results do not depend on it; a hint
-/// parallel to the axis falls back to the default).
+/// axis instead of the default least-aligned world axis (docs/method.md, "Conventions
+/// the paper leaves open"; world results do not depend on it; a hint parallel to the
+/// axis falls back to the default).
 pub fn evaluate_with_x_axis(
     contacts: &[Contact],
     load: &Load,
@@ -199,7 +201,7 @@ pub fn evaluate_with_x_axis(
 /// Like [`evaluate`](fn@evaluate), writing into `out` (overwritten entirely). An [`Evaluation`]
 /// holds room for [`MAX_CONTACTS`] fingers (about 2.3 KB), so a caller streaming many
 /// contact sets saves copying it by reusing one. `x_axis` as in
-/// [`evaluate_with_x_axis`] (`None`: the spec's default `X_B`).
+/// [`evaluate_with_x_axis`] (`None`: the default `X_B`).
 pub fn evaluate_into(
     contacts: &[Contact],
     load: &Load,

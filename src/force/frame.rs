@@ -1,5 +1,5 @@
 //! The body frame B of the paper: origin at the contact centroid, `Z_B` along the
-//! wrench axis.
+//! wrench axis (docs/method.md, "Conventions the paper leaves open").
 
 use super::{Real, Vec3};
 
@@ -14,8 +14,9 @@ pub struct BodyFrame {
 }
 
 impl BodyFrame {
-    /// Builds the frame with `Z_B = z` (unit) and the spec's deterministic `X_B`: the
-    /// world axis least aligned with `z`, projected perpendicular to `z` and normalised.
+    /// Builds the frame with `Z_B = z` (unit) and the deterministic `X_B` of
+    /// (docs/method.md, "Conventions the paper leaves open"): the world axis least
+    /// aligned with `z` (ties: x, then y), projected perpendicular to `z` and normalised.
     #[inline]
     pub fn new(origin: Vec3, z: Vec3) -> BodyFrame {
         let a = z.abs();

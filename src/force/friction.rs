@@ -1,4 +1,5 @@
-//! Friction at a contact: `tan φ = |F_t| / F_n` on a given outward normal.
+//! Friction at a contact: `tan φ = |F_t| / F_n` on a given outward normal
+//! (docs/method.md, "Friction: predicted and actual").
 
 use super::{Real, Vec3};
 

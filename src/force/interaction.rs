@@ -1,4 +1,6 @@
-//! Step B: interaction forces along the postulated normals `e_i` (eqs (15)-(20)).
+//! Step B: interaction forces along the postulated normals `e_i` (eqs (15)-(20);
+//! docs/method.md, "Interaction forces" and "The pseudo-inverse variant and its known
+//! failure").
 //!
 //! Finger i's interaction force is `−F_iI e_i` with `F_iI ≥ L_i ≥ 0` (a squeeze),
 //! subject to eq (16) `E F_I = 0`, `E = [e_1 … e_n]`, of rank `k`. Because the

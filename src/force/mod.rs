@@ -1,9 +1,11 @@
 //! Force distribution after Kumar & Waldron, *Sub-optimal algorithms for force
-//! distribution in multifingered grippers*, with the conventions the paper leaves open
-//! fixed in each module's documentation: pure maths, no I/O, no allocation in
-//! [`evaluate`](fn@evaluate).
+//! distribution in multifingered grippers*: pure maths, no I/O, no allocation in
+//! [`evaluate`](fn@evaluate). The method, the conventions the paper leaves open and the
+//! corrections to its printed equations are in docs/method.md; each module's
+//! documentation cites the section it implements.
 //!
-//! INTERFACE CONTRACT (used by `search` and `wire`; add to it, do not rename):
+//! The API the rest of the crate builds on (`object`, `hand`, `quality`, `search`,
+//! `wire`); new items are added beside these, so callers keep compiling:
 //! - [`Real`], [`Vec3`], [`MAX_CONTACTS`]
 //! - [`Contact`], [`Load`], [`Method`], [`Interaction`], [`Options`]
 //! - [`evaluate`](fn@evaluate)`(&[Contact], &Load, &Options) -> Evaluation`

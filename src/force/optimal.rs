@@ -1,4 +1,5 @@
-//! Optimal baselines (beyond the paper), solved with clarabel:
+//! Optimal baselines (beyond the paper; docs/method.md, "The optimal baseline (SOCP)"),
+//! solved with clarabel:
 //!
 //! - the paper's LP: equilibrating forces fixed, minimise `max_i F_iI` subject to
 //!   eq (16) `E F_I = 0` and eq (20) `F_iI ≥ L_i`;

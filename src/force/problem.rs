@@ -55,7 +55,8 @@ impl ContactModel {
     }
 }
 
-/// The load the fingers together must supply (spec: "the fingers supply it"):
+/// The load the fingers together must supply (docs/method.md, "Conventions the paper
+/// leaves open": the fingers supply the load, they do not resist it):
 /// `force` applied at `point`, plus a free `couple`, so that
 /// `Σ F_i = force` and `Σ p_i × F_i = point × force + couple`.
 #[derive(Clone, Copy, Debug, PartialEq)]

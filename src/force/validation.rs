@@ -1,5 +1,5 @@
 //! Input checks of [`evaluate`](fn@super::evaluate): everything that makes a problem
-//! ill-posed before any maths runs.
+//! ill-posed before any maths runs (docs/method.md, "The degenerate-input table").
 
 use super::{Contact, Load, MAX_CONTACTS, Options, Real, Vec3};
 

@@ -1,4 +1,5 @@
-//! The load's wrench axis (screw axis) `$`: direction, nearest point, `f`, `c`, pitch.
+//! The load's wrench axis (screw axis) `$`: direction, nearest point, `f`, `c`, pitch
+//! (docs/method.md, "Conventions the paper leaves open").
 
 use super::{Load, Real, Vec3};
 

@@ -40,10 +40,10 @@ fn robotiq_2f_85() -> HandDescription {
         name: "robotiq-2f-85".into(),
         kind: HandKind::ParallelJaw,
         frame: FrameConvention::default(),
-        // 2F-85 data sheet / instruction manual, spec table: stroke 85 mm (0..85 mm opening).
+        // 2F-85 data sheet / instruction manual: stroke 85 mm (0..85 mm opening).
         min_aperture: 0.0,
         max_aperture: 0.085,
-        // Not in the spec table. From the manual's dimension drawing of the standard
+        // Not in the data sheet. From the manual's dimension drawing of the standard
         // fingertip pad: about 22 mm wide; we assume 22 mm.
         finger_width: 0.022,
         // Not tabulated. Assumed from the drawing: the finger reaches about 50 mm beyond
@@ -58,7 +58,7 @@ fn robotiq_2f_85() -> HandDescription {
             y: 0.075,
             z: 0.10,
         },
-        // Spec table: grip force 20..235 N; each pad pushes the whole grip force.
+        // Data sheet: grip force 20..235 N; each pad pushes the whole grip force.
         max_force: 235.0,
         mu: ASSUMED_PAD_MU,
         // Soft silicone pads (the standard fingertip). The data sheet gives no contact

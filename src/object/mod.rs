@@ -1,7 +1,8 @@
 //! Objects: mesh and URDF loading, validation, the prepared object (BVH, normals,
 //! sampler, projection), built-in meshes and the content-addressed store.
 //!
-//! INTERFACE CONTRACT (used by `search`, `wire` and `api`; add to it, do not rename):
+//! The API `hand`, `search`, `wire` and `api` build on (new items are added beside
+//! these, so callers keep compiling):
 //! - [`PreparedObject`] with `id`, `name`, `mass`, `com`, `report`, and the queries
 //!   `sample_surface`, `sample_point`, `project`, `cast_ray`, `aabb`, `triangle_count`,
 //!   `bounding_radius`, `surface_area`, `face_normal`, `contains` (inside test),

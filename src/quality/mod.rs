@@ -6,7 +6,8 @@
 //! closure come from the hull's facets nearest the origin ([`nearest`]), the volume (and the
 //! rare fallback) from Qhull (reentrant, so callers may run many at once on rayon threads).
 //!
-//! INTERFACE CONTRACT (add to it, do not rename):
+//! The API `search` and `wire` build on (new items are added beside these, so callers
+//! keep compiling):
 //! - [`QualityParams`], [`Quality`], [`evaluate`], [`force_closure`], [`graspnet_score`],
 //!   [`RobustParams`], [`Robust`], [`robust`](fn@robust), [`TANGENT_CONVENTION`],
 //!   [`SOFT_CONVENTION`], [`DEFAULT_CONE_EDGES`], [`GRASPNET_MUS`]; added: [`epsilon`].

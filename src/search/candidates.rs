@@ -88,7 +88,8 @@ fn axis_span(
     (min <= max).then_some((min, max))
 }
 
-/// The world axis least aligned with `u` (the spec's deterministic choice of X_B).
+/// The world axis least aligned with `u` (the deterministic choice of X_B,
+/// docs/method.md, "Conventions the paper leaves open").
 fn least_aligned_axis(u: &Vec3) -> Vec3 {
     let a = u.abs();
     if a.x <= a.y && a.x <= a.z {

@@ -39,7 +39,8 @@ impl TaskLoad {
         })
     }
 
-    /// The load the fingers together supply (spec: "the fingers supply it"): `−m g` at
+    /// The load the fingers together supply (docs/method.md, "Conventions the paper
+    /// leaves open": the fingers supply the load): `−m g` at
     /// the centre of mass, holding the object up, plus the task wrench. Returned as a
     /// force through the origin and the total moment about the origin as its couple.
     pub fn supplied(&self) -> Load {

@@ -259,9 +259,10 @@ pub fn ready_state(config: Config) -> AppState {
     state
 }
 
-/// The Example (a) request of the spec: the exact regular hexagon of radius
-/// 25 mm, contacts at alternate corners (90°, 210°, 330°) with radial outward
-/// normals, +10 N along z at the origin, +1 N·m about z, mu = 0.25.
+/// The Example (a) request (docs/method.md, "Reproducing the printed examples"): the
+/// exact regular hexagon of radius 25 mm, contacts at alternate corners (330°, 210°,
+/// 90°, in that order) with radial outward normals, +10 N along z at the origin,
+/// +1 N·m about z, mu = 0.25.
 pub const EXAMPLE_A: &str = r#"{
   "contacts": [
     {"position": [0.021650635094610966, -0.0125, 0.0], "normal": [0.8660254037844386, -0.5, 0.0], "mu": 0.25},
