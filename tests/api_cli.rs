@@ -1,7 +1,7 @@
 //! The `graspd` binary: `evaluate` / `search` exit codes and messages, and `serve`
 //! started as a process, ready, then stopped by SIGTERM.
 
-mod util;
+use crate::util;
 
 use std::io::Write;
 use std::process::{Command, Stdio};

@@ -2,7 +2,7 @@
 //! documented route is served), and real responses of every route, success and
 //! error, validate against the documented schemas.
 
-mod util;
+use crate::util;
 
 use graspd::api::{Config, ROUTES};
 use std::collections::BTreeSet;

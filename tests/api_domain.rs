@@ -3,7 +3,7 @@
 //! the paper's Example (a), projection onto a mesh, searches, uploads, the store
 //! across a restart, and the CLI's success path.
 
-mod util;
+use crate::util;
 
 use graspd::api::Config;
 use serde_json::{Value, json};

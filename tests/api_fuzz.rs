@@ -3,7 +3,7 @@
 //! through the Router (`oneshot`). Every answer is a success or a 4xx problem
 //! whose document validates against openapi.yaml.
 
-mod util;
+use crate::util;
 
 use graspd::api::{AppState, Config};
 use proptest::prelude::*;

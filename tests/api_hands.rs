@@ -2,7 +2,7 @@
 //! JSON or YAML, deleting, the errors of each route, restarts, and
 //! `Backend::hands.resolve` as the search and evaluate code call it.
 
-mod util;
+use crate::util;
 
 use graspd::api::{ApiError, AppState, Config};
 use graspd::hand::{HandDescription, builtin};

@@ -2,7 +2,7 @@
 //! probes, request ids, auth, body limits, media types, timeouts, the CPU gate,
 //! metrics and graceful shutdown.
 
-mod util;
+use crate::util;
 
 use graspd::api::Config;
 use std::io::Write;

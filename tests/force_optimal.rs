@@ -3,7 +3,7 @@
 //! never needs a larger finger force than the sub-optimal forces when those lie in
 //! the same friction cones.
 
-mod force_common;
+use crate::util::force as force_common;
 #[path = "force_optimal/soft.rs"]
 mod soft;
 

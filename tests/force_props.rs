@@ -1,7 +1,7 @@
 //! Property tests of the sub-optimal method over random contact sets (n = 2..8,
 //! Methods I and II): equilibrium, friction by construction, invariances, scaling.
 
-mod force_common;
+use crate::util::force as force_common;
 
 use force_common::{Problem, moment_about_centroid, problem, scale, spread};
 use graspd::force::{

@@ -2,7 +2,7 @@
 //! containment) on random boxes around the mug and the can: the faster culling never
 //! misses an overlap and never invents one.
 
-mod hand_common;
+use crate::util::hand as hand_common;
 
 use graspd::force::Vec3;
 use graspd::hand::Pose;

@@ -3,7 +3,7 @@
 //! their contacts; oversize objects are refused with `aperture`; collisions and keep-outs
 //! are caught.
 
-mod hand_common;
+use crate::util::hand as hand_common;
 
 use graspd::force::Vec3;
 use graspd::hand::jaw::{ApproachCone, JawOptions, jaw_poses, plan_jaw};

@@ -2,7 +2,7 @@
 //! palm poses whose fingertip targets lie in each finger's workspace (checked here with
 //! independent code), with the palm clear of the object; impossible sets are refused.
 
-mod hand_common;
+use crate::util::hand as hand_common;
 
 use graspd::force::Vec3;
 use graspd::hand::description::{HandDescription, PadNormal, Workspace};

@@ -2,7 +2,7 @@
 //! motion of the object (contacts, hint and mesh moved by T give T * pose), for the
 //! approach samples, a planned parallel-jaw grasp and a planned Barrett grasp.
 
-mod hand_common;
+use crate::util::hand as hand_common;
 
 use graspd::force::Vec3;
 use graspd::hand::jaw::{JawOptions, jaw_poses, plan_jaw};

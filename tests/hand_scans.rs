@@ -10,8 +10,8 @@
 
 #[path = "hand_scans/crease.rs"]
 mod crease;
-mod hand_common;
-mod search_common;
+use crate::util::hand as hand_common;
+use crate::util::search as search_common;
 
 use graspd::force::Vec3;
 use graspd::hand::close::{CloseFailure, close_jaw};

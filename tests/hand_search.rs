@@ -2,10 +2,10 @@
 //! hand boxes rebuilt here and an inside test of our own; the aperture refusal; frames;
 //! determinism; multi-finger hands' fingertip targets and efforts.
 
-mod hand_common;
+use crate::util::hand as hand_common;
 #[path = "hand_search/quality.rs"]
 mod quality;
-mod search_common;
+use crate::util::search as search_common;
 
 use graspd::force::Vec3;
 use graspd::hand::palm::in_workspace;

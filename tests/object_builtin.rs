@@ -25,7 +25,7 @@ fn checked_in_meshes_equal_the_generator() {
         let on_disk = std::fs::read_to_string(&path).unwrap_or_default();
         assert!(
             on_disk == text,
-            "{} differs from the generator: run GRASPD_WRITE_MESHES=1 cargo test --test object_builtin",
+            "{} differs from the generator: run GRASPD_WRITE_MESHES=1 cargo test --test object builtin",
             path.display()
         );
         assert_eq!(

@@ -2,7 +2,7 @@
 //! where (never a panic, never a partial object). Open and non-manifold meshes
 //! load with warnings.
 
-mod object_common;
+use crate::util::object as object_common;
 use graspd::object::{Limits, LoadError, LoadErrorKind as K, MeshFormat as F, Units, load_mesh};
 use object_common::*;
 use proptest::prelude::*;

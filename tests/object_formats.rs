@@ -1,7 +1,7 @@
 //! One mesh written by the test in every format (and in mm) loads as the same
 //! prepared object: same bounding box in metres to 1e-9, same area and volume.
 
-mod object_common;
+use crate::util::object as object_common;
 use graspd::object::{Limits, MeshFormat, PreparedObject, Units, load_mesh};
 use object_common::*;
 

@@ -4,7 +4,7 @@
 //! VHACD-decomposed URDF checked against the visual mesh with parry's own
 //! point projection.
 
-mod util;
+use crate::util;
 
 use graspd::api::Config;
 use graspd::object::{

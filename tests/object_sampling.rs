@@ -1,7 +1,7 @@
 //! Sampling, projection and ray casting: outward normals (sphere, flipped box),
 //! area-uniform samples (chi-square on a box's faces), determinism per seed.
 
-mod object_common;
+use crate::util::object as object_common;
 use graspd::force::Vec3;
 use graspd::object::{Limits, MeshFormat, PreparedObject, Units, builtin, load_mesh};
 use object_common::*;

@@ -1,7 +1,7 @@
 //! The object store: same object same id, survives a restart, a crash in the
 //! middle of an upload, concurrent uploads of one object, corrupted records.
 
-mod object_common;
+use crate::util::object as object_common;
 use graspd::force::Vec3;
 use graspd::object::store::{ObjectStore, Source, StoreError, Upload};
 use graspd::object::{Limits, MeshFormat, Units};

@@ -1,7 +1,7 @@
 //! URDF bundles: geometry, origins, scale, package:// and relative paths, fixed
 //! joints merged, inertial data; and each bad URDF class with its own fixture.
 
-mod object_common;
+use crate::util::object as object_common;
 use graspd::force::Vec3;
 use graspd::object::{Limits, LoadError, LoadErrorKind as K, Units, bundle, load_urdf_bundle};
 use object_common::*;

@@ -1,7 +1,7 @@
 //! Grasp search: physical validity of every result, the paper's heuristic on the
 //! built-ins, constraints that explain themselves, determinism.
 
-mod search_common;
+use crate::util::search as search_common;
 
 use graspd::object::builtin;
 use graspd::wire::WireErrorKind;

@@ -1,7 +1,7 @@
 //! Built-in objects, addressable as `builtin:NAME`. Their meshes are generated
 //! by [`generate`] and checked in under `meshes/NAME.obj` (a test checks the
 //! files equal what the generator writes; `GRASPD_WRITE_MESHES=1 cargo test
-//! --test object_builtin` rewrites them). The binary embeds the files, so the
+//! --test object builtin` rewrites them). The binary embeds the files, so the
 //! built-ins work from any directory.
 
 use super::Limits;

@@ -1,7 +1,6 @@
 //! The openapi.yaml contract: parsed with serde_norway, responses validated with the
 //! `jsonschema` crate against the schema the document gives for their route,
 //! status and media type.
-#![allow(dead_code)]
 
 use super::Resp;
 use serde_json::{Value, json};

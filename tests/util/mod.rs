@@ -4,6 +4,10 @@
 #![allow(dead_code)]
 
 pub mod contract;
+pub mod force;
+pub mod hand;
+pub mod object;
+pub mod search;
 
 use graspd::api::{AppState, Config};
 use serde_json::Value;

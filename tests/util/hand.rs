@@ -1,6 +1,5 @@
 //! Shared helpers of the hand tests: antipodal pairs found independently of the search,
 //! an independent inside/outside test and an independent rebuild of the hand boxes.
-#![allow(dead_code)]
 
 use graspd::force::Vec3;
 use graspd::hand::{HandDescription, Pose};

@@ -1,6 +1,5 @@
 //! Shared generators for the force property tests: random contact sets, loads and
 //! options (proptest strategies), and comparisons.
-#![allow(dead_code)]
 
 use graspd::force::{Contact, ContactModel, Evaluation, Interaction, Load, Method, Options, Vec3};
 use proptest::prelude::*;

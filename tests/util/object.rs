@@ -1,5 +1,4 @@
 //! Fixtures shared by the object tests: a test mesh and writers for every format.
-#![allow(dead_code)]
 
 /// An L-shaped block in mm (integer coordinates, exact in f32): the L
 /// (0,0) (60,0) (60,20) (20,20) (20,50) (0,50) extruded 30 mm along z.

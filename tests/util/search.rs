@@ -1,6 +1,5 @@
 //! Shared helpers of the search tests: run a JSON request on the built-ins and check a
 //! returned grasp's physics independently of the code that produced it.
-#![allow(dead_code)]
 
 use graspd::object::{PreparedObject, builtin};
 use graspd::wire::WireError;
