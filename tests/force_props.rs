@@ -45,18 +45,31 @@ fn same_forces(
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
-    /// The fingers supply the load: residual <= 1e-9 relative whenever the grasp is
-    /// feasible (force: of max(f, max |F_i|); moment: of |M| + that · spread).
+    /// The fingers supply the load: their forces, summed here (not the kernel's own
+    /// residual), equal the load force, and their moments about the origin the load's
+    /// (`r x f + C`), to 1e-9 relative whenever the grasp is feasible (force: of
+    /// max(f, max |F_i|); moment: of |M| + that · spread).
     #[test]
-    fn equilibrium_residual_is_tiny(p in problem(2..=8)) {
+    fn the_finger_forces_sum_to_the_load(p in problem(2..=8)) {
         let ev = run(&p);
         prop_assume!(ev.status == Status::Ok);
-        // Relative to the magnitudes summed: the load or the largest finger force.
+        let mut force = Vec3::zeros();
+        let mut moment = Vec3::zeros();
+        for (finger, contact) in ev.fingers().iter().zip(&p.contacts) {
+            force += finger.force;
+            moment += contact.position.cross(&finger.force);
+            prop_assert_eq!(finger.torsion, 0.0, "point contacts exert no torsion");
+        }
+        let load_moment = p.load.point.cross(&p.load.force) + p.load.couple;
         let f = p.load.force.norm().max(ev.max_finger_force);
         let m = moment_about_centroid(&p.contacts, &p.load).norm();
+        let scale_m = m + f * (spread(&p.contacts) + p.contacts[0].position.norm());
+        prop_assert!((force - p.load.force).norm() <= 1e-9 * f,
+            "the forces sum to {:?}, the load is {:?}", force, p.load.force);
+        prop_assert!((moment - load_moment).norm() <= 1e-9 * scale_m,
+            "the moments sum to {:?}, the load's is {:?}", moment, load_moment);
+        // The kernel's own residuals agree with the sums.
         prop_assert!(ev.residual_force <= 1e-9 * f, "force residual {}", ev.residual_force);
-        prop_assert!(ev.residual_moment <= 1e-9 * (m + f * spread(&p.contacts)),
-            "moment residual {}", ev.residual_moment);
     }
 
     /// Every finger meets its design mu on its postulated normal, and the tightest
