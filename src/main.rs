@@ -8,7 +8,7 @@ mod cli;
 
 use clap::Parser;
 use cli::{Cli, Command, FileArgs};
-use graspd::api::{ApiError, Limits, domain};
+use graspd::api::{Limits, domain};
 use std::io::{Read, Write};
 use std::process::ExitCode;
 
@@ -87,21 +87,13 @@ fn one_shot(args: &FileArgs, kind: Kind) -> ExitCode {
         }
         Err(e) => {
             let (status, ..) = e.classify();
-            eprintln!("graspd: {}", cli_message(&e));
+            // An input error reads `<pointer>: <message>`, as its HTTP problem names it.
+            eprintln!("graspd: {e}");
             if status.is_client_error() {
                 ExitCode::from(2)
             } else {
                 ExitCode::from(1)
             }
         }
-    }
-}
-
-/// `<pointer>: <message>` for input errors (just the message when the whole
-/// document is at fault), the error's text otherwise.
-fn cli_message(e: &ApiError) -> String {
-    match e {
-        ApiError::Wire(w) => w.to_string(),
-        other => other.to_string(),
     }
 }

@@ -40,12 +40,6 @@ impl Backend {
     }
 }
 
-/// Parses `body` as JSON into `T`, naming the offending field by JSON pointer
-/// (the wire layer's parser, so the CLI and HTTP report the same place).
-pub fn parse_json<T: serde::de::DeserializeOwned>(body: &[u8]) -> Result<T, WireError> {
-    crate::wire::error::parse_json(body)
-}
-
 // ---------------------------------------------------------------- evaluate
 
 /// A parsed and validated evaluate request, ready to run on or off the runtime.

@@ -88,12 +88,6 @@ impl Metrics {
         self.timeouts.fetch_add(1, Ordering::Relaxed);
     }
 
-    /// Total requests recorded so far (all routes).
-    pub fn requests_total(&self) -> u64 {
-        let routes = self.routes.lock().unwrap_or_else(|p| p.into_inner());
-        routes.values().map(|s| s.count).sum()
-    }
-
     /// Renders every metric in the Prometheus text format.
     pub fn render(&self, gauges: &Gauges) -> String {
         let mut out = String::with_capacity(4096);

@@ -29,7 +29,7 @@ pub fn resolve(force: &Vec3, normal: &Vec3, zero_tol: Real) -> Friction {
 }
 
 /// Builds the friction of a force with compressive normal part `fn_` and tangential
-/// magnitude `ft` (see [`resolve`]).
+/// magnitude `ft` (see [`resolve`], which resolves a force first).
 #[inline]
 pub fn from_parts(fn_: Real, ft: Real, zero_tol: Real) -> Friction {
     let tan_phi = if ft <= zero_tol && fn_.abs() <= zero_tol {

@@ -101,12 +101,8 @@ pub struct Resolved {
     pub lower: Real,
 }
 
-/// Resolves `f_eq` on the unit `e` for the design friction `mu_design`.
-pub fn resolve(f_eq: &Vec3, e: &Vec3, mu_design: Real) -> Resolved {
-    resolve_inv(f_eq, e, 1.0 / mu_design)
-}
-
-/// [`resolve`] given `1 / mu_design` (contacts often share one mu: one division).
+/// Resolves `f_eq` on the unit `e` for the design friction `mu_design`, given as
+/// `1 / mu_design` (contacts often share one mu: one division).
 #[inline]
 pub fn resolve_inv(f_eq: &Vec3, e: &Vec3, inv_mu_design: Real) -> Resolved {
     let along = f_eq.dot(e);
@@ -137,24 +133,9 @@ pub fn resolve_method_i(f_eq: &Vec3, p: &Vec3, inv_d: Real, inv_mu_design: Real)
     }
 }
 
-/// Returns the lower bound `L_i` of eq (20) (see [`resolve`]).
-pub fn lower_bound(f_eq: &Vec3, e: &Vec3, mu_design: Real) -> Real {
-    resolve(f_eq, e, mu_design).lower
-}
-
 /// Scales the direction `d` (positive entries) by the smallest factor meeting every
 /// bound, `s = max_i L_i / d_i`: the `n − k = 1` elimination and the radial variant.
-pub fn scale_direction(d: &[Real], lower: &[Real], out: &mut [Real]) {
-    let s = d
-        .iter()
-        .zip(lower)
-        .fold(0.0, |s: Real, (di, li)| s.max(li / di));
-    for (o, di) in out.iter_mut().zip(d) {
-        *o = s * di;
-    }
-}
-
-/// [`scale_direction`] given the reciprocals `inv_d_i = 1 / d_i` too (no division).
+/// Given the reciprocals `inv_d_i = 1 / d_i` too, so that it needs no division.
 #[inline]
 pub fn scale_direction_inv(d: &[Real], inv_d: &[Real], lower: &[Real], out: &mut [Real]) {
     let s = inv_d

@@ -19,7 +19,7 @@ pub use response::SearchResponse;
 use super::error::WireError;
 use crate::hand::HandDescription;
 use crate::object::PreparedObject;
-use crate::search::{self, Outcome};
+use crate::search;
 use std::sync::Arc;
 
 /// Service-side bounds on a search request.
@@ -98,9 +98,4 @@ pub fn run_with_hands(
     };
     let outcome = search::run(&problem).map_err(|e| WireError::invalid("/load", e.to_string()))?;
     Ok(response::respond(&object, &prepared, &outcome))
-}
-
-/// Re-exported for callers that hold an [`Outcome`] already.
-pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) -> SearchResponse {
-    response::respond(object, prepared, outcome)
 }
