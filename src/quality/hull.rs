@@ -55,6 +55,9 @@ pub fn affine_rank(points: &[Wrench]) -> Option<usize> {
     if !(big > 0.0 && big.is_finite()) {
         return if big == 0.0 { Some(0) } else { None };
     }
+    if surely_full_rank(points, &mean, big) {
+        return Some(6);
+    }
     let m = DMatrix::from_fn(points.len(), 6, |r, c| (points[r][c] - mean[c]) / big);
     let sv = SVD::try_new(m, false, false, Real::EPSILON, 1000)?.singular_values;
     let max = sv.iter().cloned().fold(0.0, Real::max);
@@ -62,6 +65,37 @@ pub fn affine_rank(points: &[Wrench]) -> Option<usize> {
         return Some(0);
     }
     Some(sv.iter().filter(|&&s| s > RANK_TOL * max).count())
+}
+
+/// Whether the centred points `(p - mean) / big` certainly have affine rank 6, as the SVD
+/// in [`affine_rank`] would count it: their 6x6 Gram matrix less `1e-12` times its trace
+/// has a Cholesky factor. Then its smallest eigenvalue exceeds that less the rounding of
+/// forming and factoring it (under 5e-14 of the trace), so the smallest singular value is
+/// above 0.9e-6 of the largest, far above [`RANK_TOL`]. About 0.3 us where the SVD costs
+/// 3.5 us; sets near the threshold still go to the SVD.
+fn surely_full_rank(points: &[Wrench], mean: &[Real; 6], big: Real) -> bool {
+    let mut g = [[0.0; 6]; 6];
+    for p in points {
+        let d: [Real; 6] = std::array::from_fn(|i| (p[i] - mean[i]) / big);
+        for i in 0..6 {
+            for j in 0..=i {
+                g[i][j] += d[i] * d[j];
+            }
+        }
+    }
+    let tau = 1e-12 * (0..6).map(|i| g[i][i]).sum::<Real>();
+    let mut l = [[0.0; 6]; 6];
+    for j in 0..6 {
+        let pivot = g[j][j] - tau - (0..j).map(|k| l[j][k] * l[j][k]).sum::<Real>();
+        if !(pivot > 0.0) {
+            return false;
+        }
+        l[j][j] = pivot.sqrt();
+        for i in j + 1..6 {
+            l[i][j] = (g[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<Real>()) / l[j][j];
+        }
+    }
+    true
 }
 
 /// Builds the hull with Qhull and reads the facet planes. For the volume, `Qt` triangulates

@@ -186,3 +186,37 @@ fn extreme_values_do_not_panic() {
         assert!(q.epsilon.is_finite() && q.volume.is_finite(), "{q:?}");
     }
 }
+
+/// The SVD count of `affine_rank`, for comparison with its quick full-rank certificate.
+fn svd_rank(w: &[[Real; 6]]) -> usize {
+    let n = w.len() as Real;
+    let mean: Vec<Real> = (0..6).map(|c| w.iter().map(|p| p[c]).sum::<Real>() / n).collect();
+    let m = nalgebra::DMatrix::from_fn(w.len(), 6, |r, c| w[r][c] - mean[c]);
+    let sv = m.svd(false, false).singular_values;
+    let max = sv.iter().cloned().fold(0.0, Real::max);
+    sv.iter().filter(|&&s| s > graspd::quality::hull::RANK_TOL * max).count()
+}
+
+#[test]
+fn quick_full_rank_certificate_agrees_with_the_svd() {
+    // Random sets squashed along one axis by 1 down to 1e-12 (not near the SVD's own
+    // threshold of 1e-9, where its rounding decides): the certificate must never answer 6
+    // where the SVD counts fewer.
+    let mut rng = rng(77);
+    for i in 0..400 {
+        let k = 7 + i % 20;
+        let squash = 10f64.powi(-[0, 1, 2, 3, 4, 5, 6, 7, 11, 12][i % 10]);
+        let w: Vec<[Real; 6]> = (0..k)
+            .map(|_| {
+                let mut p: [Real; 6] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+                p[i % 6] *= squash;
+                p
+            })
+            .collect();
+        assert_eq!(
+            graspd::quality::hull::affine_rank(&w),
+            Some(svd_rank(&w)),
+            "squash {squash}"
+        );
+    }
+}
