@@ -18,9 +18,10 @@ const RESIDUAL_TOL: Real = 1e-13;
 /// The unit roundoff.
 const U: Real = Real::EPSILON / 2.0;
 
+/// Summed as a tree: three additions deep instead of five (the hot loops wait on it).
 #[inline]
 pub(super) fn dot(a: &V6, b: &V6) -> Real {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+    ((a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3])) + (a[4] * b[4] + a[5] * b[5])
 }
 
 #[inline]
@@ -42,12 +43,14 @@ pub(super) fn orthogonalise(v: &mut V6, basis: &[V6]) {
 
 /// A facet's plane `normal.x = offset`, the normal outward and of unit length, so `offset`
 /// is the origin's signed distance (positive inside). `resid` bounds `|normal.v - offset|`
-/// over the facet's 6 vertices `v`, rounding included.
+/// over the facet's 6 vertices `v`, rounding included. `depth` is how far the interior
+/// point that orients the facets lies beneath it.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Plane {
     pub normal: V6,
     pub offset: Real,
     pub resid: Real,
+    pub depth: Real,
 }
 
 impl Plane {
@@ -109,6 +112,7 @@ pub(super) fn make_facet(pts: &[V6], verts: &[u16; 6], inner: &V6) -> Option<Pla
         normal: n,
         offset,
         resid,
+        depth: side.abs(),
     })
 }
 
@@ -151,5 +155,80 @@ pub(super) fn pencil_facet(a: &Plane, b: &Plane, beyond: Real, beneath: Real) ->
         normal: n,
         offset: offset * inv,
         resid,
+        // The same combination of the two depths, to rounding: no dot product.
+        depth: (beneath * a.depth + beyond * b.depth) * inv,
     })
+}
+
+/// The 7 facet planes of the simplex `q` at once, `planes[j]` leaving out `q[j]`, from the
+/// inverse of its edge matrix (the gradients of the barycentric coordinates are the facet
+/// normals): a sixth of the work of 7 planes from their points. Each residual is measured
+/// on the facet's points. `None` when a pivot is small (then the points decide).
+pub(super) fn simplex_facets(q: &[V6; 7], inner: &V6) -> Option<[Plane; 7]> {
+    // Gauss-Jordan with partial pivoting on [E | I], E's rows the edges q[i + 1] - q[0].
+    let mut e: [V6; 6] = std::array::from_fn(|i| sub(&q[i + 1], &q[0]));
+    let mut inv: [V6; 6] = std::array::from_fn(|i| std::array::from_fn(|j| (i == j) as u8 as Real));
+    let scale = e.iter().fold(0.0, |m: Real, r| m.max(dot(r, r).sqrt()));
+    for c in 0..6 {
+        let p = (c..6).max_by(|&a, &b| e[a][c].abs().total_cmp(&e[b][c].abs()))?;
+        if !(e[p][c].abs() > DEGENERATE_TOL * scale) {
+            return None;
+        }
+        e.swap(c, p);
+        inv.swap(c, p);
+        let d = 1.0 / e[c][c];
+        for j in 0..6 {
+            e[c][j] *= d;
+            inv[c][j] *= d;
+        }
+        for r in 0..6 {
+            if r != c {
+                let f = e[r][c];
+                for j in 0..6 {
+                    e[r][j] -= f * e[c][j];
+                    inv[r][j] -= f * inv[c][j];
+                }
+            }
+        }
+    }
+    // Barycentric coordinate i + 1 has gradient column i of E^-1; coordinate 0 minus their sum.
+    let mut grads = [[0.0; 6]; 7];
+    for i in 0..6 {
+        for j in 0..6 {
+            grads[i + 1][j] = inv[j][i];
+            grads[0][j] -= inv[j][i];
+        }
+    }
+    let mut out = [Plane {
+        normal: [0.0; 6],
+        offset: 0.0,
+        resid: 0.0,
+        depth: 0.0,
+    }; 7];
+    for (skip, g) in grads.iter().enumerate() {
+        let len = dot(g, g).sqrt();
+        if !(len > 0.0 && len.is_finite()) {
+            return None;
+        }
+        // The coordinate falls outward.
+        let n = g.map(|v| -v / len);
+        let heights: [Real; 6] =
+            std::array::from_fn(|k| dot(&n, &q[if k < skip { k } else { k + 1 }]));
+        let offset = heights.iter().sum::<Real>() / 6.0;
+        let resid = heights
+            .iter()
+            .fold(0.0, |m: Real, h| m.max((h - offset).abs()))
+            + 16.0 * U;
+        let depth = offset - dot(&n, inner);
+        if !(depth > PLANE_TOL && resid <= RESIDUAL_TOL) {
+            return None;
+        }
+        out[skip] = Plane {
+            normal: n,
+            offset,
+            resid,
+            depth,
+        };
+    }
+    Some(out)
 }

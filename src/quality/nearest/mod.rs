@@ -134,13 +134,18 @@ fn expand(sc: &mut Scratch, points: &[Wrench]) -> Result<Nearest, &'static str> 
     }
     // Facet `skip` leaves out simplex vertex `skip`; across its vertex `v` lies the facet
     // that leaves out `v`.
+    let corners: [V6; 7] = std::array::from_fn(|k| pts[simplex[k] as usize]);
+    let quick = facet::simplex_facets(&corners, &inner);
     for skip in 0..7 {
         let mut verts = [0u16; 6];
         for (j, k) in (0..7).filter(|&k| k != skip).enumerate() {
             verts[j] = simplex[k];
         }
         verts.sort_unstable();
-        let plane = make_facet(pts, &verts, &inner).ok_or("a flat initial facet")?;
+        let plane = match quick {
+            Some(planes) => planes[skip],
+            None => make_facet(pts, &verts, &inner).ok_or("a flat initial facet")?,
+        };
         let mut neighbours = [NONE; 6];
         for k in 0..6 {
             let across = simplex

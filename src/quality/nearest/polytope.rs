@@ -1,7 +1,7 @@
 //! The inner polytope of the nearest-facet method: its facets' planes and adjacency, which
 //! facets a new point sees, and the cone from it over their horizon.
 
-use super::facet::{PLANE_TOL, Plane, V6, dot, make_facet, pencil_facet};
+use super::facet::{PLANE_TOL, Plane, V6, make_facet, pencil_facet};
 use super::ridges::{RidgeTable, inserted, ridge_keys, without};
 use crate::force::Real;
 
@@ -170,7 +170,7 @@ impl Polytope {
                 Some(p) => p,
                 None => make_facet(pts, &verts, inner).ok_or("a degenerate facet")?,
             };
-            if !(plane.offset - dot(&plane.normal, inner) > PLANE_TOL) {
+            if !(plane.depth > PLANE_TOL) {
                 return Err("a new facet is not supporting");
             }
             let id = self.facets.len() as u32;
@@ -182,18 +182,19 @@ impl Polytope {
             self.facets[h].neighbours[back] = id;
             let mut neighbours = [NONE; 6];
             neighbours[at_s] = h as u32;
-            // The new facet's other ridges pass through s: each pairs with another new
-            // facet's.
-            for (j, key) in ridge_keys(&ridge).into_iter().enumerate() {
-                let k = if j < at_s { j } else { j + 1 };
-                if let Some((other, ko)) = self.table.pair(key, id, k)? {
-                    neighbours[k] = other;
-                    self.facets[other as usize].neighbours[ko] = id;
-                    paired += 2;
-                }
-            }
             self.push(plane, verts, neighbours);
             added(id, &plane);
+            // The new facet's other ridges pass through s: each pairs with another new
+            // facet's. Unpaired, the writes below only store NONE in the new facet.
+            for (j, key) in ridge_keys(&ridge).into_iter().enumerate() {
+                let k = if j < at_s { j } else { j + 1 };
+                let (found, other, ko) = self.table.pair(key, id, k)?;
+                let new = &mut self.facets[id as usize];
+                new.neighbours[k] = if found { other } else { NONE };
+                let f = self.facets.get_mut(other as usize).ok_or("no facet")?;
+                f.neighbours[ko] = if found { id } else { NONE };
+                paired += 2 * found as usize;
+            }
         }
         if paired != 5 * horizon.len() {
             return Err("unpaired new ridges");

@@ -45,36 +45,37 @@ impl RidgeTable {
         self.bits = bits;
     }
 
-    /// The facet and slot that already had `key` this step (now paired), or `None` after
-    /// recording `(facet, k)` under it. `Err` when a third facet has the ridge.
+    /// Records that facet `facet` has ridge `key` (leaving out its vertex `k`) and answers
+    /// whether a facet had it before this step and which, `(facet, k)` (the slot is then
+    /// paired), or `(facet, k)` itself when not. `Err` when a third facet has the ridge.
+    /// The first-or-second outcome is a coin toss, so it is computed without a branch.
     #[inline]
     pub fn pair(
         &mut self,
         key: u64,
         facet: u32,
         k: usize,
-    ) -> Result<Option<(u32, usize)>, &'static str> {
+    ) -> Result<(bool, u32, usize), &'static str> {
         let mask = (1usize << self.bits) - 1;
         let mut at = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - self.bits)) as usize;
         loop {
             let slot = self.slots.get_mut(at).ok_or("a ridge table too small")?;
-            if slot.step != self.step {
-                *slot = Slot {
-                    key,
-                    value: facet << 3 | k as u32,
-                    step: self.step,
-                };
-                return Ok(None);
+            let live = slot.step == self.step;
+            if live && slot.key != key {
+                at = (at + 1) & mask;
+                continue;
             }
-            if slot.key == key {
-                if slot.value == PAIRED {
-                    return Err("a ridge in more than two new facets");
-                }
-                let other = (slot.value >> 3, (slot.value & 7) as usize);
-                slot.value = PAIRED;
-                return Ok(Some(other));
+            if live && slot.value == PAIRED {
+                return Err("a ridge in more than two new facets");
             }
-            at = (at + 1) & mask;
+            let mine = facet << 3 | k as u32;
+            let found = if live { slot.value } else { mine };
+            *slot = Slot {
+                key,
+                value: if live { PAIRED } else { mine },
+                step: self.step,
+            };
+            return Ok((live, found >> 3, (found & 7) as usize));
         }
     }
 }
@@ -141,11 +142,11 @@ mod tests {
     fn pairs_once_and_refuses_a_third() {
         let mut t = RidgeTable::default();
         t.begin(3);
-        assert_eq!(t.pair(7, 1, 2), Ok(None));
-        assert_eq!(t.pair(7, 4, 5), Ok(Some((1, 2))));
+        assert_eq!(t.pair(7, 1, 2), Ok((false, 1, 2)));
+        assert_eq!(t.pair(7, 4, 5), Ok((true, 1, 2)));
         assert!(t.pair(7, 9, 0).is_err());
         // A new step forgets the old keys.
         t.begin(3);
-        assert_eq!(t.pair(7, 3, 1), Ok(None));
+        assert_eq!(t.pair(7, 3, 1), Ok((false, 3, 1)));
     }
 }
