@@ -190,11 +190,15 @@ fn extreme_values_do_not_panic() {
 /// The SVD count of `affine_rank`, for comparison with its quick full-rank certificate.
 fn svd_rank(w: &[[Real; 6]]) -> usize {
     let n = w.len() as Real;
-    let mean: Vec<Real> = (0..6).map(|c| w.iter().map(|p| p[c]).sum::<Real>() / n).collect();
+    let mean: Vec<Real> = (0..6)
+        .map(|c| w.iter().map(|p| p[c]).sum::<Real>() / n)
+        .collect();
     let m = nalgebra::DMatrix::from_fn(w.len(), 6, |r, c| w[r][c] - mean[c]);
     let sv = m.svd(false, false).singular_values;
     let max = sv.iter().cloned().fold(0.0, Real::max);
-    sv.iter().filter(|&&s| s > graspd::quality::hull::RANK_TOL * max).count()
+    sv.iter()
+        .filter(|&&s| s > graspd::quality::hull::RANK_TOL * max)
+        .count()
 }
 
 #[test]

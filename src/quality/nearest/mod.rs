@@ -12,6 +12,14 @@
 //!
 //! Anything doubtful (a nearly flat facet, a broken horizon, no progress) answers `Err`, and
 //! the caller falls back to Qhull, so the answer stays right.
+//!
+//! The parts: the first simplex (support points around the origin, `simplex.rs`); the
+//! planes, from points or from the pencil at a ridge with a residual bound (`facet.rs`);
+//! the facets, the walk to the ones a new point sees and the cone over their horizon
+//! (`polytope.rs`); the pairing of the cone's new ridges (`ridges.rs`). The nearest live
+//! facet comes from a binary heap of offsets (dead facets are dropped as they surface), and
+//! the buffers live in a per-thread scratch, so only the live part of the polytope is
+//! touched and a warm call allocates nothing.
 
 mod facet;
 mod polytope;
