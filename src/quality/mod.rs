@@ -126,7 +126,7 @@ pub(crate) fn evaluate_inner(
         return Quality::zero(reason, points.len());
     }
     // The volume needs the whole (triangulated) hull; epsilon and force closure come from
-    // the nearest facets alone (nearest.rs), with Qhull as the fallback when that method
+    // the nearest facets alone (nearest/), with Qhull as the fallback when that method
     // cannot vouch for its answer.
     let mut facts = None;
     if want_volume {

@@ -1,4 +1,4 @@
-//! The nearest-facet method (src/quality/nearest.rs) against Qhull: the same epsilon to 1e-9
+//! The nearest-facet method (src/quality/nearest/) against Qhull: the same epsilon to 1e-9
 //! relative and the same force closure on many random grasps, and rare fallbacks.
 
 use super::common::*;
