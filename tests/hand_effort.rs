@@ -45,7 +45,10 @@ fn barrett_efforts_are_the_force_cores_finger_forces() {
         per_contact.iter().sum::<f64>() >= 0.37 * 9.81 - 1e-9,
         "{per_contact:?}"
     );
-    assert!(per_contact.iter().all(|e| e.is_finite() && *e > 0.0), "{per_contact:?}");
+    assert!(
+        per_contact.iter().all(|e| e.is_finite() && *e > 0.0),
+        "{per_contact:?}"
+    );
     // Each contact's effort goes to exactly one finger of the three: the same efforts,
     // in some order, none lost, none twice.
     let per_finger = finger_efforts(&g, &per_contact, 3);

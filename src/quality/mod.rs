@@ -126,14 +126,21 @@ pub(crate) fn evaluate_inner(
         let reason = degenerate::reason(contacts, &normals, rank);
         return Quality::zero(reason, points.len());
     }
-    // The volume needs the whole (triangulated) hull; epsilon and force closure come from
-    // the nearest facets alone (nearest/), with Qhull as the fallback when that method
-    // cannot vouch for its answer.
+    // The volume needs the whole hull (nearest::hull_volume); epsilon and force closure
+    // come from the nearest facets alone (nearest/). Qhull is the fallback of both, when
+    // the faster method cannot vouch for its answer.
     let mut facts = None;
+    let mut volume = 0.0;
     if want_volume {
-        match hull::hull_facts(&points, true) {
-            Ok(f) => facts = Some(f),
-            Err(reason) => return Quality::zero(reason, points.len()),
+        match nearest::hull_volume(&points) {
+            Ok(v) => volume = v,
+            Err(_) => match hull::hull_facts(&points, true) {
+                Ok(f) => {
+                    volume = f.volume;
+                    facts = Some(f);
+                }
+                Err(reason) => return Quality::zero(reason, points.len()),
+            },
         }
     }
     let verdict = match nearest::origin_to_boundary(&points) {
@@ -159,7 +166,7 @@ pub(crate) fn evaluate_inner(
     Quality {
         force_closure: verdict.is_ok(),
         epsilon: verdict.unwrap_or(0.0),
-        volume: facts.map_or(0.0, |f| f.volume),
+        volume,
         reason: verdict.err(),
         wrenches: points.len(),
     }

@@ -1,10 +1,11 @@
 //! The nearest-facet method (src/quality/nearest/) against Qhull: the same epsilon to 1e-9
-//! relative and the same force closure on many random grasps, and rare fallbacks.
+//! relative and the same force closure on many random grasps, the same hull volume from
+//! the whole beneath-beyond hull, and rare fallbacks.
 
 use super::common::*;
 use graspd::force::{Contact, Real, Vec3};
 use graspd::quality::hull::{INSIDE_TOL, affine_rank, hull_facts};
-use graspd::quality::nearest::{Nearest, origin_to_boundary};
+use graspd::quality::nearest::{Nearest, hull_volume, origin_to_boundary};
 use graspd::quality::{QualityParams, contact_wrenches, epsilon, evaluate, force_closure};
 use rand::RngExt;
 
@@ -14,6 +15,8 @@ struct Tally {
     inside: usize,
     outside: usize,
     fallbacks: usize,
+    /// Volumes the beneath-beyond hull could not vouch for (Qhull answers them).
+    volume_fallbacks: usize,
 }
 
 /// Compares one grasp; degenerate (rank < 6) sets are skipped, as Qhull never sees them.
@@ -24,6 +27,14 @@ fn check(cs: &[Contact], p: &QualityParams, t: &mut Tally) {
     }
     let q = hull_facts(&w, false).unwrap();
     t.cases += 1;
+    let qhull_volume = hull_facts(&w, true).unwrap().volume;
+    match hull_volume(&w) {
+        Ok(v) => assert!(
+            rel_close(v, qhull_volume, 1e-9),
+            "volume {v} qhull {qhull_volume}: {cs:?}"
+        ),
+        Err(_) => t.volume_fallbacks += 1,
+    }
     let band = |d: Real| d.abs() <= 3.0 * INSIDE_TOL * q.scale;
     match origin_to_boundary(&w) {
         Ok(Nearest::Inside { epsilon }) => {
@@ -98,6 +109,12 @@ fn assert_rare_fallbacks(t: &Tally) {
         t.fallbacks * 20 < t.cases,
         "fallback in {} of {} cases: {t:?}",
         t.fallbacks,
+        t.cases
+    );
+    assert!(
+        t.volume_fallbacks * 20 < t.cases,
+        "volume fallback in {} of {} cases: {t:?}",
+        t.volume_fallbacks,
         t.cases
     );
 }

@@ -22,9 +22,12 @@
 //! touched and a warm call allocates nothing.
 
 mod facet;
+mod full;
 mod polytope;
 mod ridges;
 mod simplex;
+
+pub use full::hull_volume;
 
 use super::hull::INSIDE_TOL;
 use super::wrench::Wrench;
@@ -114,7 +117,10 @@ fn scaled(points: &[Wrench], out: &mut Vec<V6>) -> Result<Real, &'static str> {
     Ok(scale)
 }
 
-fn expand(sc: &mut Scratch, points: &[Wrench]) -> Result<Nearest, &'static str> {
+/// Scales `points` into the scratch and builds the first simplex's 7 facets (each also
+/// pushed on the heap); gives the scale and the simplex's centroid, the interior point
+/// every facet is oriented away from.
+fn start(sc: &mut Scratch, points: &[Wrench]) -> Result<(Real, V6), &'static str> {
     // Ridge keys pack 4 vertex indices into 16 bits each.
     if points.len() < 7 || points.len() > u16::MAX as usize {
         return Err("fewer than 7 points, or too many");
@@ -165,6 +171,17 @@ fn expand(sc: &mut Scratch, points: &[Wrench]) -> Result<Nearest, &'static str> 
         heap.push(Reverse((order_key(plane.offset), skip as u32)));
         poly.push(plane, verts, neighbours);
     }
+    Ok((scale, inner))
+}
+
+fn expand(sc: &mut Scratch, points: &[Wrench]) -> Result<Nearest, &'static str> {
+    let (scale, inner) = start(sc, points)?;
+    let Scratch {
+        pts,
+        used,
+        poly,
+        heap,
+    } = sc;
     // Every step adds an unused point, so this many steps cannot be exceeded.
     for step in 1..=pts.len() as u32 + 1 {
         // The nearest live facet; ties go to the oldest.
