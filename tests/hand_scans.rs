@@ -321,39 +321,9 @@ fn the_inside_test_holds_on_a_scan_with_a_hole() {
 
 /// Closed boxes `(min, max)` in one OBJ mesh.
 fn boxes(list: &[([f64; 3], [f64; 3])]) -> PreparedObject {
-    let mut obj = String::new();
-    for (k, (lo, hi)) in list.iter().enumerate() {
-        for c in 0..8 {
-            let pick = |bit: usize, i: usize| if c & (1 << bit) == 0 { lo[i] } else { hi[i] };
-            obj.push_str(&format!("v {} {} {}\n", pick(0, 0), pick(1, 1), pick(2, 2)));
-        }
-        let o = 8 * k + 1;
-        // Corner c has x = bit 0, y = bit 1, z = bit 2; faces counter-clockwise from outside.
-        for f in [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ] {
-            obj.push_str(&format!(
-                "f {} {} {} {}\n",
-                f[0] + o,
-                f[1] + o,
-                f[2] + o,
-                f[3] + o
-            ));
-        }
-    }
-    load_mesh(
-        obj.as_bytes(),
-        MeshFormat::Obj,
-        Units::M,
-        &Limits::default(),
-        "boxes",
-    )
-    .unwrap()
+    let (v, f) = crate::util::object::boxes(list);
+    let obj = crate::util::object::obj(&v, &f);
+    load_mesh(&obj, MeshFormat::Obj, Units::M, &Limits::default(), "boxes").unwrap()
 }
 
 #[test]

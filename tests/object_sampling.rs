@@ -11,24 +11,7 @@ use rand_chacha::ChaCha8Rng;
 
 /// A 30 x 20 x 10 mm box, written inside out (every face reversed).
 fn flipped_box() -> PreparedObject {
-    let (lx, ly, lz) = (30.0, 20.0, 10.0);
-    let v: Vec<[f64; 3]> = (0..8)
-        .map(|i| {
-            [
-                lx * (i & 1) as f64,
-                ly * ((i >> 1) & 1) as f64,
-                lz * ((i >> 2) & 1) as f64,
-            ]
-        })
-        .collect();
-    let outward = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
+    let (v, outward) = boxes(&[([0.0; 3], [30.0, 20.0, 10.0])]);
     let f: Vec<Vec<u32>> = outward
         .iter()
         .map(|q| q.iter().rev().copied().collect())

@@ -277,29 +277,10 @@ fn urdf_bundle_round_trips() {
 
 /// Two closed boxes (40 mm cubes) overlapping by 10 mm: a convex decomposition.
 fn overlapping_boxes() -> Upload {
-    let mut v = Vec::new();
-    let mut f: Vec<Vec<u32>> = Vec::new();
-    for x0 in [0.0, 30.0] {
-        let base = v.len() as u32;
-        for k in 0..8 {
-            v.push([
-                x0 + 40.0 * (k & 1) as f64,
-                40.0 * ((k >> 1) & 1) as f64,
-                40.0 * ((k >> 2) & 1) as f64,
-            ]);
-        }
-        for q in [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ] {
-            f.push(vec![base + q[0], base + q[1], base + q[2]]);
-            f.push(vec![base + q[0], base + q[2], base + q[3]]);
-        }
-    }
+    let (v, f) = boxes(&[
+        ([0.0; 3], [40.0; 3]),
+        ([30.0, 0.0, 0.0], [70.0, 40.0, 40.0]),
+    ]);
     Upload {
         name: "two boxes".into(),
         source: Source::Mesh {

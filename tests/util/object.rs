@@ -30,6 +30,32 @@ pub fn l_block() -> (Vec<[f64; 3]>, Vec<Vec<u32>>) {
 }
 
 /// Polygons as fan triangles.
+/// Closed boxes `(min, max)` in one mesh: 8 corners each (corner c has x from bit 0, y
+/// from bit 1, z from bit 2) and 6 outward quads, counter-clockwise from outside.
+pub fn boxes(list: &[([f64; 3], [f64; 3])]) -> (Vec<[f64; 3]>, Vec<Vec<u32>>) {
+    let mut v = Vec::new();
+    let mut f = Vec::new();
+    for (lo, hi) in list {
+        let base = v.len() as u32;
+        for c in 0..8 {
+            v.push(std::array::from_fn(|i| {
+                if c & (1 << i) == 0 { lo[i] } else { hi[i] }
+            }));
+        }
+        for q in [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ] {
+            f.push(q.iter().map(|k| base + k).collect());
+        }
+    }
+    (v, f)
+}
+
 pub fn triangles(f: &[Vec<u32>]) -> Vec<[u32; 3]> {
     f.iter()
         .flat_map(|p| (1..p.len() - 1).map(move |k| [p[0], p[k], p[k + 1]]))

@@ -8,7 +8,7 @@
 //! union of the simplices from the interior point to each facet.
 
 use super::facet::PLANE_TOL;
-use super::{SCRATCH, Scratch, start, support};
+use super::{Scratch, start, support, with_scratch};
 use crate::force::Real;
 use crate::quality::wrench::Wrench;
 use nalgebra::Matrix6;
@@ -16,13 +16,7 @@ use nalgebra::Matrix6;
 /// The 6-D volume of the convex hull of `points`; `Err` (with why) whenever the method
 /// cannot vouch for it (the caller then uses Qhull). Never panics.
 pub fn hull_volume(points: &[Wrench]) -> Result<Real, &'static str> {
-    let fresh = || volume(&mut Scratch::default(), points);
-    SCRATCH
-        .try_with(|s| match s.try_borrow_mut() {
-            Ok(mut s) => volume(&mut s, points),
-            Err(_) => fresh(),
-        })
-        .unwrap_or_else(|_| fresh())
+    with_scratch(|s| volume(s, points))
 }
 
 fn volume(sc: &mut Scratch, points: &[Wrench]) -> Result<Real, &'static str> {

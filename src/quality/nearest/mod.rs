@@ -78,13 +78,17 @@ thread_local! {
 /// origin within twice [`INSIDE_TOL`] of the boundary, so that force closure is decided by
 /// the same test as Qhull's in that band. Never panics.
 pub fn origin_to_boundary(points: &[Wrench]) -> Result<Nearest, &'static str> {
-    let fresh = || expand(&mut Scratch::default(), points);
+    with_scratch(|s| expand(s, points))
+}
+
+/// Runs `f` on this thread's scratch (a fresh one if it is taken or gone).
+fn with_scratch<T>(f: impl Fn(&mut Scratch) -> T) -> T {
     SCRATCH
         .try_with(|s| match s.try_borrow_mut() {
-            Ok(mut s) => expand(&mut s, points),
-            Err(_) => fresh(),
+            Ok(mut s) => f(&mut s),
+            Err(_) => f(&mut Scratch::default()),
         })
-        .unwrap_or_else(|_| fresh())
+        .unwrap_or_else(|_| f(&mut Scratch::default()))
 }
 
 /// A key whose unsigned order is `total_cmp`'s order of the offsets.
