@@ -267,47 +267,11 @@ fn approaches_outside_the_cone_are_never_taken() {
 
 /// Two boxes in one mesh, `(min, max)` corners each.
 fn two_boxes(boxes: [([f64; 3], [f64; 3]); 2]) -> std::sync::Arc<PreparedObject> {
-    let mut obj = String::new();
-    for (k, (lo, hi)) in boxes.iter().enumerate() {
-        for (sx, sy, sz) in [
-            (0, 0, 0),
-            (1, 0, 0),
-            (1, 1, 0),
-            (0, 1, 0),
-            (0, 0, 1),
-            (1, 0, 1),
-            (1, 1, 1),
-            (0, 1, 1),
-        ] {
-            let pick = |s: i32, i: usize| if s == 0 { lo[i] } else { hi[i] };
-            obj.push_str(&format!(
-                "v {} {} {}\n",
-                pick(sx, 0),
-                pick(sy, 1),
-                pick(sz, 2)
-            ));
-        }
-        let o = 8 * k;
-        for f in [
-            [1, 4, 3, 2],
-            [5, 6, 7, 8],
-            [1, 2, 6, 5],
-            [2, 3, 7, 6],
-            [3, 4, 8, 7],
-            [4, 1, 5, 8],
-        ] {
-            obj.push_str(&format!(
-                "f {} {} {} {}\n",
-                f[0] + o,
-                f[1] + o,
-                f[2] + o,
-                f[3] + o
-            ));
-        }
-    }
+    let (v, f) = crate::util::object::boxes(&boxes);
+    let obj = crate::util::object::obj(&v, &f);
     std::sync::Arc::new(
         graspd::object::load_mesh(
-            obj.as_bytes(),
+            &obj,
             graspd::object::MeshFormat::Obj,
             graspd::object::Units::M,
             &graspd::object::Limits::default(),
