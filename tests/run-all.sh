@@ -18,9 +18,14 @@ source scripts/build-deps.sh
 echo "== cargo test ${flags[*]:-}"
 cargo test --locked "${flags[@]}"
 
-# The binary the integration tests ran is the one the curl suite drives.
-echo "== cargo build ${flags[*]:-} --bin graspd"
-cargo build --locked "${flags[@]}" --bin graspd
+# The binary the integration tests ran (cargo test builds it for them) is the one the
+# curl suite drives. A separate `cargo build --bin graspd` would compile the dependencies
+# again without the dev-dependencies' features: three minutes on a 2-core machine.
+bin="$target/$profile/graspd"
+if [ ! -x "$bin" ]; then
+    echo "== cargo build ${flags[*]:-} --bin graspd"
+    cargo build --locked "${flags[@]}" --bin graspd
+fi
 
 echo "== curl suite"
-GRASPD_BIN="$target/$profile/graspd" bash tests/curl/run.sh
+GRASPD_BIN="$bin" bash tests/curl/run.sh
