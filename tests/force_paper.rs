@@ -192,6 +192,37 @@ fn example_b_reproduces_the_printed_table() {
     assert!(ev.residual_force < 1e-12 && ev.residual_moment < 1e-12);
 }
 
+/// Method II on Example (b), where the axis misses the centroid by 0.24 m: its in-plane
+/// forces are Method I's there (`S_xz = S_yz = 0`) and its axial forces solve eq (8) (eq
+/// (12) as corrected), so it gives the same forces and the printed actual friction again,
+/// and the forces, summed here, supply the load. Eq (12) as printed would miss the load by
+/// 0.077 N (docs/method.md, "Method II and the eq (12) correction").
+#[test]
+fn example_b_method_ii_gives_the_printed_table_too() {
+    let (contacts, load) = example_b();
+    let one = run(&contacts, &load, Method::I);
+    let two = run(&contacts, &load, Method::II);
+    let actual = [0.43, 0.32, 0.23, 0.00];
+    let mut force = Vec3::zeros();
+    let mut moment = Vec3::zeros();
+    for (i, (a, b)) in one.fingers().iter().zip(two.fingers()).enumerate() {
+        assert!(
+            (a.force - b.force).norm() < 1e-9,
+            "finger {}: {:?} vs {:?}",
+            i + 1,
+            a.force,
+            b.force
+        );
+        let t = b.tan_phi_actual.unwrap();
+        assert!((t - actual[i]).abs() < TOL, "finger {} actual {t}", i + 1);
+        force += b.force;
+        moment += contacts[i].position.cross(&b.force);
+    }
+    assert!((force - load.force).norm() < 1e-9, "{force:?}");
+    let want = load.point.cross(&load.force) + load.couple;
+    assert!((moment - want).norm() < 1e-9, "{moment:?} vs {want:?}");
+}
+
 #[test]
 fn example_b_all_variants_agree_when_n_minus_k_is_one() {
     let (contacts, load) = example_b();
