@@ -1,5 +1,6 @@
 //! The candidates' first pass: seeded chunks of generated contact sets, each scored by
-//! the force core, the best of each chunk kept for merging.
+//! the force core; the caller keeps the feasible ones as it needs (a diverse best list,
+//! or the best by rank for the pose stage).
 //!
 //! Determinism: chunk `j` of finger count `n` draws from its own generator seeded from
 //! `(seed, n, j)`, so a chunk's candidates are the same whichever thread runs it, and
@@ -10,8 +11,8 @@ use super::assess::Judge;
 use super::candidates::{ContactSet, Geometry, generate};
 use super::engine::{Problem, Stats};
 use super::params::{Hand, Settings, Strategy};
-use super::rank::{Ranked, TopList};
-use crate::force::{Evaluation, Real};
+use super::rank::Ranked;
+use crate::force::Evaluation;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -26,34 +27,6 @@ pub struct Job {
     /// Index of the chunk's first candidate among this finger count's candidates.
     first: u64,
     count: usize,
-}
-
-/// How a chunk keeps its feasible candidates.
-#[derive(Clone, Copy, Debug)]
-pub enum Keep {
-    /// The best `capacity` mutually distinct ones ([`TopList`]): enough when every
-    /// feasible candidate is a result (no hand model).
-    Diverse { capacity: usize, spread: Real },
-    /// The best `limit` by rank alone, near-duplicates included: a candidate may still
-    /// fail its hand pose, and then the next one, however close, must be there.
-    ByRank { limit: usize },
-}
-
-/// What a chunk kept.
-pub enum Kept {
-    Diverse(TopList),
-    /// Best first; `cut` when feasible candidates were left out past `limit` (they
-    /// all rank after the last one kept).
-    ByRank {
-        best: Vec<Ranked>,
-        cut: bool,
-    },
-}
-
-/// A chunk's counts and kept candidates.
-pub struct ChunkResult {
-    pub stats: Stats,
-    pub kept: Kept,
 }
 
 /// Splits `settings.candidates` evenly over the finger counts, then into chunks.
@@ -116,24 +89,18 @@ fn key_of(fingers: usize, index: u64) -> u64 {
     ((fingers as u64) << 48) | index
 }
 
-/// Generates and scores the candidates of `job`, keeping the feasible ones as `keep` says.
+/// Generates and scores the candidates of `job`, handing each feasible one to `keep`;
+/// gives the chunk's counts.
 pub fn run_chunk(
     job: &Job,
     problem: &Problem<'_>,
     geometry: &Geometry,
     judge: &Judge<'_>,
-    keep: Keep,
-) -> ChunkResult {
+    mut keep: impl FnMut(Ranked),
+) -> Stats {
     let settings = problem.settings;
     let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(settings.seed, job.fingers, job.chunk, 0));
     let mut stats = Stats::default();
-    let mut kept = match keep {
-        Keep::Diverse { capacity, spread } => Kept::Diverse(TopList::new(capacity, spread)),
-        Keep::ByRank { .. } => Kept::ByRank {
-            best: Vec::new(),
-            cut: false,
-        },
-    };
     let mut set = ContactSet::new();
     let mut scratch = Evaluation::default();
     for i in 0..job.count as u64 {
@@ -165,27 +132,14 @@ pub fn run_chunk(
             continue;
         }
         stats.feasible += 1;
-        let candidate = Ranked {
+        keep(Ranked {
             score,
             key: key_of(job.fingers, index),
             contacts: set.clone(),
             strategy,
             refined: false,
             plan: None,
-        };
-        match &mut kept {
-            Kept::Diverse(list) => list.offer(candidate),
-            Kept::ByRank { best, .. } => best.push(candidate),
-        }
+        });
     }
-    if let (Kept::ByRank { best, cut }, Keep::ByRank { limit }) = (&mut kept, keep) {
-        // The order is total (keys are unique), so an unstable sort is deterministic.
-        *cut = best.len() > limit;
-        if *cut {
-            best.select_nth_unstable_by(limit, Ranked::rank_cmp);
-            best.truncate(limit);
-        }
-        best.sort_unstable_by(Ranked::rank_cmp);
-    }
-    ChunkResult { stats, kept }
+    stats
 }

@@ -7,7 +7,7 @@
 
 use super::assess::{Assessed, Judge};
 use super::candidates::{ContactSet, Geometry};
-use super::chunks::{self, ChunkResult, Keep, Kept, run_chunk, stream_seed};
+use super::chunks::{self, run_chunk, stream_seed};
 use super::constraints::{Rejection, Rejections};
 use super::gripper::{Gripper, HandPlan};
 use super::hint::explain;
@@ -149,51 +149,31 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
             .transpose()
     };
     let jobs = chunks::jobs(hand, settings);
-    let keep = if problem.gripper.is_some() {
-        Keep::ByRank {
-            limit: posing::PER_CHUNK,
-        }
-    } else {
-        Keep::Diverse {
-            capacity: 4 * settings.top_k + 8,
-            spread,
-        }
-    };
-    let results: Vec<ChunkResult> = jobs
-        .par_iter()
-        .map(|job| run_chunk(job, problem, &geometry, &judge, keep))
-        .collect();
-
     let mut stats = Stats {
         candidates: settings.candidates as u64,
         ..Stats::default()
     };
-    let mut diverse = TopList::new(4 * settings.top_k + 8, spread);
-    let mut pools = Vec::new();
-    for (job, c) in results.into_iter().enumerate() {
-        add_stats(&mut stats, &c.stats);
-        match c.kept {
-            Kept::Diverse(list) => diverse.merge(list),
-            Kept::ByRank { best, cut } => pools.push(ChunkPool {
-                best,
-                cut: cut.then_some(job),
-            }),
-        }
-    }
+    // Every feasible candidate of chunk `job`, in generation order.
+    let feasible = |job: usize| {
+        let mut all = Vec::new();
+        let stats = run_chunk(&jobs[job], problem, &geometry, &judge, |c| all.push(c));
+        (stats, all)
+    };
     let best = if problem.gripper.is_some() {
+        let results: Vec<(Stats, ChunkPool)> = (0..jobs.len())
+            .into_par_iter()
+            .map(|job| {
+                let (stats, all) = feasible(job);
+                (stats, ChunkPool::new(job, all))
+            })
+            .collect();
+        let mut pools = Vec::with_capacity(results.len());
+        for (s, pool) in results {
+            add_stats(&mut stats, &s);
+            pools.push(pool);
+        }
         // Only the finalists are kept past here, so only they need poses.
-        let rerun = |job: usize| match run_chunk(
-            &jobs[job],
-            problem,
-            &geometry,
-            &judge,
-            Keep::ByRank { limit: usize::MAX },
-        )
-        .kept
-        {
-            Kept::ByRank { best, .. } => best,
-            Kept::Diverse(_) => Vec::new(),
-        };
+        let rerun = |job: usize| feasible(job).1;
         let pose = |cand: &Ranked| -> Result<Ranked, Rejection> {
             let plan = pose_of(&cand.contacts)?;
             settle(
@@ -207,7 +187,21 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         };
         posing::pose_in_rank_order(pools, 2 * settings.top_k, spread, &pose, &rerun, &mut stats)
     } else {
-        diverse
+        let capacity = 4 * settings.top_k + 8;
+        let results: Vec<(Stats, TopList)> = jobs
+            .par_iter()
+            .map(|job| {
+                let mut list = TopList::new(capacity, spread);
+                let stats = run_chunk(job, problem, &geometry, &judge, |c| list.offer(c));
+                (stats, list)
+            })
+            .collect();
+        let mut best = TopList::new(capacity, spread);
+        for (s, list) in results {
+            add_stats(&mut stats, &s);
+            best.merge(list);
+        }
+        best
     };
 
     let mut finalists = best.into_vec();

@@ -140,7 +140,7 @@ impl Gripper {
     /// moved to the middle of the contacts the pads find: the pose and those contacts,
     /// which are the grasp's, so a returned pose sent back to the pose check finds the
     /// same contacts (docs/search.md, "Round trips"). `None` for other hands. Costs a
-    /// pad sweep per side, so the search settles only its finalists.
+    /// pad sweep per side, so the search settles only the candidates it poses.
     pub fn settle(
         &self,
         object: &PreparedObject,

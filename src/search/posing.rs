@@ -38,9 +38,26 @@ pub struct ChunkPool {
     pub cut: Option<usize>,
 }
 
+impl ChunkPool {
+    /// The best [`PER_CHUNK`] of the feasible candidates `all` of chunk `job`.
+    pub fn new(job: usize, mut all: Vec<Ranked>) -> ChunkPool {
+        // The order is total (keys are unique), so an unstable sort is deterministic.
+        let cut = all.len() > PER_CHUNK;
+        if cut {
+            all.select_nth_unstable_by(PER_CHUNK, Ranked::rank_cmp);
+            all.truncate(PER_CHUNK);
+        }
+        all.sort_unstable_by(Ranked::rank_cmp);
+        ChunkPool {
+            best: all,
+            cut: cut.then_some(job),
+        }
+    }
+}
+
 /// The best `capacity` distinct candidates of `pools` that have a hand pose (as `pose`
-/// gives it). `rerun(job)`
-/// gives every feasible candidate of a chunk, best first (the chunk run again in full).
+/// gives it). `rerun(job)` gives every feasible candidate of a chunk, in any order (the
+/// chunk run again in full).
 pub fn pose_in_rank_order(
     pools: Vec<ChunkPool>,
     capacity: usize,
