@@ -112,8 +112,7 @@ fn print_strategy_figures() {
             }
             write!(
                 line,
-                "  {}={:.4}",
-                strategy.as_str(),
+                "  {strategy:?}={:.4}",
                 total / SEEDS.len() as f64
             )
             .unwrap();

@@ -8,7 +8,7 @@ mod cli;
 
 use clap::Parser;
 use cli::{Cli, Command, FileArgs};
-use graspd::api::{Limits, domain};
+use graspd::service::{self, Limits, Service};
 use std::io::{Read, Write};
 use std::process::ExitCode;
 
@@ -71,13 +71,12 @@ fn one_shot(args: &FileArgs, kind: Kind) -> ExitCode {
         eprintln!("graspd: cannot read {}: {e}", args.file.display());
         return ExitCode::from(2);
     }
-    let result =
-        domain::Backend::open(args.data_dir.as_deref(), Limits::default()).and_then(|backend| {
-            match kind {
-                Kind::Evaluate => domain::evaluate_plan(&backend, &bytes)?.run(),
-                Kind::Search => domain::search_run(&backend, &bytes).map(|o| o.body),
-            }
-        });
+    let result = Service::open(args.data_dir.as_deref(), Limits::default()).and_then(|svc| {
+        match kind {
+            Kind::Evaluate => service::evaluate_plan(&svc, &bytes)?.run(),
+            Kind::Search => service::search_run(&svc, &bytes).map(|o| o.body),
+        }
+    });
     match result {
         Ok(body) => {
             let mut out = std::io::stdout().lock();
@@ -86,14 +85,19 @@ fn one_shot(args: &FileArgs, kind: Kind) -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            let (status, ..) = e.classify();
             // An input error reads `<pointer>: <message>`, as its HTTP problem names it.
             eprintln!("graspd: {e}");
-            if status.is_client_error() {
-                ExitCode::from(2)
-            } else {
-                ExitCode::from(1)
-            }
+            ExitCode::from(exit_code(&e))
         }
+    }
+}
+
+/// The exit status of a failed call: 2 for the input's fault, 1 for ours.
+fn exit_code(e: &service::Error) -> u8 {
+    use service::Error as E;
+    match e {
+        E::Request(_) | E::Load(_) | E::ObjectNotFound { .. } | E::HandNotFound { .. } => 2,
+        E::ReadOnly { .. } => 2,
+        E::Corrupted { .. } | E::Internal(_) => 1,
     }
 }

@@ -4,9 +4,9 @@
 
 use crate::util;
 
-use graspd::api::{ApiError, AppState, Config};
+use graspd::api::{AppState, Config};
 use graspd::hand::{HandDescription, builtin};
-use graspd::wire::WireErrorKind;
+use graspd::wire::{Failure, WireErrorKind};
 use serde_json::Value;
 use util::oneshot;
 
@@ -208,7 +208,7 @@ async fn client_mistakes_are_problems_naming_the_field() {
         r.text()
     );
     // Nothing was stored by any of them.
-    assert_eq!(state.backend.hands.stored(), 0);
+    assert_eq!(state.service.hands.stored(), 0);
 }
 
 #[tokio::test]
@@ -272,19 +272,20 @@ async fn an_edited_file_is_reported_corrupted_never_served() {
 async fn resolve_accepts_builtins_and_stored_ids_and_names_the_pointer() {
     let dir = tempfile::tempdir().unwrap();
     let state = state_on(dir.path());
-    let hands = &state.backend.hands;
-    let allegro = hands.resolve("builtin:allegro", "/hand").unwrap();
+    let service = &*state.service;
+    let resolve = |reference: &str, at: &str| graspd::wire::lookup::hand(service, reference, at);
+    let allegro = resolve("builtin:allegro", "/hand").unwrap();
     assert_eq!(allegro, builtin::get("allegro").unwrap());
     let r = post_json(&state, &hand("robotiq-2f-85", "resolved")).await;
     let id = r.json()["id"].as_str().unwrap().to_owned();
-    assert_eq!(hands.resolve(&id, "/hand").unwrap().name, "resolved");
+    assert_eq!(resolve(&id, "/hand").unwrap().name, "resolved");
     for missing in [
         "builtin:nope",
         "0123456789abcdef0123456789abcdef",
         "robotiq-2f-85",
     ] {
-        match hands.resolve(missing, "/search/hand") {
-            Err(ApiError::Wire(e)) => {
+        match resolve(missing, "/search/hand") {
+            Err(Failure::Request(e)) => {
                 assert_eq!(
                     (e.kind, e.pointer.as_str()),
                     (WireErrorKind::NotFound, "/search/hand")
@@ -337,7 +338,7 @@ async fn a_urdf_hand_is_stored_complete_and_its_answer_posts_back_to_the_same_id
         (again.status, again.json()["id"].as_str()),
         (200, Some(id.as_str()))
     );
-    let resolved = state.backend.hands.resolve(&id, "/hand").unwrap();
+    let resolved = state.service.hands.get(&id).unwrap();
     assert!(resolved.tcp_in_base().is_some());
 
     let mut bad = urdf_hand();
@@ -374,7 +375,7 @@ fn concurrent_posts_of_one_description_store_it_once() {
             .map(|_| {
                 s.spawn(|| {
                     let d = HandDescription::from_json(&bytes).unwrap();
-                    let put = state.backend.hands.put(d).unwrap();
+                    let put = state.service.hands.put(d).unwrap();
                     (put.id, put.created)
                 })
             })

@@ -8,6 +8,7 @@ use crate::util::force as force_common;
 mod soft;
 
 use force_common::{moment_about_centroid, problem};
+use graspd::force::optimal::OptimalStatus;
 use graspd::force::{Contact, ContactModel, Load, Options, Status, Vec3, evaluate, optimal};
 use proptest::prelude::*;
 
@@ -43,8 +44,8 @@ proptest! {
             None => true,
         });
         if in_cones {
-            prop_assert!(opt.socp_status == "optimal" || opt.socp_status == "almost_optimal",
-                "{}", opt.socp_status);
+            prop_assert!(matches!(opt.socp_status, OptimalStatus::Optimal | OptimalStatus::AlmostOptimal),
+                "{:?}", opt.socp_status);
             let socp = opt.socp_max_finger_force.unwrap();
             prop_assert!(socp <= ev.max_finger_force * (1.0 + 1e-6),
                 "socp {} > sub-optimal {}", socp, ev.max_finger_force);
@@ -117,7 +118,7 @@ fn two_contacts_under_a_twist_about_their_line() {
     assert_eq!(ev.status, Status::Infeasible);
     assert!(ev.reason.unwrap().contains("collinear"), "{:?}", ev.reason);
     let opt = optimal::solve(&contacts, &load, &Options::default(), &ev);
-    assert_eq!(opt.socp_status, "infeasible");
+    assert_eq!(opt.socp_status, OptimalStatus::Infeasible);
     assert_eq!(opt.socp_max_finger_force, None);
 }
 
@@ -169,7 +170,7 @@ fn the_baseline_properties_are_exercised() {
             continue;
         }
         let opt = optimal::solve(&p.contacts, &p.load, &p.options, &ev);
-        solved += usize::from(opt.socp_status == "optimal");
+        solved += usize::from(opt.socp_status == OptimalStatus::Optimal);
         if p.contacts[0].normal.is_some() && ev.fingers().iter().all(|f| f.slips == Some(false)) {
             true_in_cones += 1;
         }

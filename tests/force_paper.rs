@@ -1,6 +1,7 @@
 //! The paper's Examples (a) and (b) reproduce to ±0.01 (docs/method.md, "Reproducing
 //! the printed examples").
 
+use graspd::force::optimal::OptimalStatus;
 use graspd::force::{
     Contact, ContactModel, Evaluation, Interaction, Load, Method, Options, Status, Vec3, evaluate,
     optimal,
@@ -138,13 +139,13 @@ fn example_a_optimal_baselines() {
     );
     // The sub-optimal forces sit on the true cones, so the SOCP can only do better.
     let socp = opt.socp_max_finger_force.unwrap();
-    assert_eq!(opt.socp_status, "optimal");
+    assert_eq!(opt.socp_status, OptimalStatus::Optimal);
     assert!(
         socp <= ev.max_finger_force * (1.0 + 1e-6),
         "{socp} > {}",
         ev.max_finger_force
     );
-    assert_eq!(opt.normals_source, "true");
+    assert_eq!(opt.normals_source, graspd::force::optimal::ConeNormals::True);
 }
 
 /// The printed table: predicted 0.25, 0.16, 0.08, 0.00; actual 0.43, 0.32, 0.23, 0.00.

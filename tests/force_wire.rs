@@ -103,13 +103,13 @@ rejects!(
     method_unknown,
     |v| v["method"] = json!("III"),
     "/method",
-    Invalid
+    Malformed
 );
 rejects!(
     interaction_unknown,
     |v| v["interaction"] = json!("lp"),
     "/interaction",
-    Invalid
+    Malformed
 );
 rejects!(
     object_empty,
@@ -228,7 +228,7 @@ fn zero_load_force_is_a_status_not_an_error() {
     let mut v = example_a();
     v["load"]["force"] = json!([0, 0, 0]);
     let resp = run(v.to_string().as_bytes()).unwrap();
-    assert_eq!(resp.status, "ill_posed");
+    assert_eq!(resp.status, graspd::force::Status::IllPosed);
     assert!(resp.reason.unwrap().contains("zero"));
     assert!(resp.wrench_axis.is_none());
 }

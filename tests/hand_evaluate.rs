@@ -1,20 +1,18 @@
 //! `POST /v1/evaluate` with a hand and poses: each status from a pose built to earn
-//! it, checked through the same domain call the HTTP handler and the CLI make; poses
+//! it, checked through the same service call the HTTP handler and the CLI make; poses
 //! the search returned check out the same way.
 
-use graspd::api::config::Limits;
-use graspd::api::domain::{Backend, evaluate_plan};
-use graspd::api::error::ApiError;
+use graspd::service::{self, Limits, Service, evaluate_plan};
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use serde_json::{Value, json};
 
 /// The answer, or the offending field's pointer and the message.
 fn evaluate(request: &Value) -> Result<Value, (String, String)> {
-    let named = |e: ApiError| match e {
-        ApiError::Wire(w) => (w.pointer, w.message),
+    let named = |e: service::Error| match e {
+        service::Error::Request(w) => (w.pointer, w.message),
         other => (String::new(), other.to_string()),
     };
-    let backend = Backend::open(None, Limits::default()).map_err(named)?;
+    let backend = Service::open(None, Limits::default()).map_err(named)?;
     let job = evaluate_plan(&backend, request.to_string().as_bytes()).map_err(named)?;
     let bytes = job.run().map_err(named)?;
     Ok(serde_json::from_slice(&bytes).unwrap())
@@ -154,8 +152,8 @@ fn a_pose_in_the_planning_frame_is_checked_where_the_object_stands() {
 fn poses_the_search_returned_pass_the_pose_check() {
     let search = json!({"object": "builtin:box", "hand": {"gripper": "builtin:robotiq-2f-85"},
                         "search": {"candidates": 2000, "top_k": 5}});
-    let backend = Backend::open(None, Limits::default()).unwrap();
-    let out = graspd::api::domain::search_run(&backend, search.to_string().as_bytes()).unwrap();
+    let backend = Service::open(None, Limits::default()).unwrap();
+    let out = service::search_run(&backend, search.to_string().as_bytes()).unwrap();
     let answer: Value = serde_json::from_slice(&out.body).unwrap();
     let grasps = answer["grasps"].as_array().unwrap();
     assert!(!grasps.is_empty());
@@ -178,8 +176,8 @@ fn poses_the_search_returned_pass_the_pose_check() {
 fn multi_finger_poses_are_checked_for_reach() {
     let search = json!({"object": "builtin:ball-40mm", "hand": {"gripper": "builtin:barrett-bh8"},
                         "search": {"candidates": 1500, "top_k": 2, "seed": 2}});
-    let backend = Backend::open(None, Limits::default()).unwrap();
-    let out = graspd::api::domain::search_run(&backend, search.to_string().as_bytes()).unwrap();
+    let backend = Service::open(None, Limits::default()).unwrap();
+    let out = service::search_run(&backend, search.to_string().as_bytes()).unwrap();
     let answer: Value = serde_json::from_slice(&out.body).unwrap();
     let g = &answer["grasps"][0];
     let contacts: Vec<Value> = g["contacts"]

@@ -429,7 +429,7 @@ fn pybullet_cdf_collision_is_skipped_and_mass_zero_needs_load_mass() {
     assert!(has_warning(&o, "load.mass"));
     // A search under gravity then asks for load.mass.
     let obj = std::sync::Arc::new(o);
-    let resolve = move |_: &str| Ok(obj.clone());
+    let resolve = move |_: &str| Some(obj.clone());
     let req = serde_json::json!({
         "object": "x",
         "hand": {"fingers": 3, "mu": 0.8},
@@ -440,7 +440,8 @@ fn pybullet_cdf_collision_is_skipped_and_mass_zero_needs_load_mass() {
         &resolve,
         &graspd::wire::search::SearchLimits::default(),
     )
-    .unwrap_err();
+    .unwrap_err()
+    .into_request();
     assert_eq!(e.pointer, "/load/mass");
     assert!(e.message.contains("give load.mass"), "{}", e.message);
 }
@@ -818,7 +819,10 @@ fn stored_gltf_bundles_and_auto_urdfs_rebuild_to_the_same_id() {
             let put = store.put(u).unwrap();
             ids.push((put.object.id.clone(), put.object.triangle_count()));
         }
-        assert_eq!(store.meta(&ids[0].0).unwrap().format, "gltf");
+        assert_eq!(
+            store.meta(&ids[0].0).unwrap().format,
+            graspd::object::ObjectFormat::Mesh(graspd::object::MeshFormat::Gltf)
+        );
         assert_eq!(store.meta(&ids[1].0).unwrap().surface, Surface::Collision);
     }
     // A fresh store re-derives each object from its record (and checks the content id).
@@ -835,7 +839,7 @@ fn search_contacts_on_a_vhacd_urdf_lie_on_the_visual_surface() {
     // The measure: the contacts of the top grasps of a 3-finger search, against the
     // visual mesh (parry's projection on the duck read with tobj).
     let obj = std::sync::Arc::new(duck(Surface::Auto));
-    let resolve = move |_: &str| Ok(obj.clone());
+    let resolve = move |_: &str| Some(obj.clone());
     let req = serde_json::json!({
         "object": "duck",
         "hand": {"fingers": 3, "mu": 0.8},

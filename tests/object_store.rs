@@ -215,12 +215,16 @@ fn delete_and_not_found() {
     let id = s.put(&upload("block")).unwrap().object.id.clone();
     assert!(s.delete(&id).unwrap());
     assert!(!s.delete(&id).unwrap());
-    assert!(matches!(s.get(&id), Err(StoreError::NotFound(_))));
+    assert!(matches!(s.get(&id), Err(StoreError::NotFound { .. })));
     assert!(matches!(
         s.get("../../etc/passwd"),
-        Err(StoreError::NotFound(_))
+        Err(StoreError::NotFound { .. })
     ));
-    assert!(s.get("builtin:hex-nut").is_ok());
+    // The built-ins are the service's, not the store's.
+    assert!(matches!(
+        s.get("builtin:hex-nut"),
+        Err(StoreError::NotFound { .. })
+    ));
     assert!(open(dir.path()).list().is_empty());
 }
 

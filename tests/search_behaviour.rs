@@ -312,7 +312,7 @@ fn bad_requests_name_the_field() {
         (
             json!({"object": "builtin:can", "search": {"strategy": "best"}}),
             "/search/strategy",
-            WireErrorKind::Invalid,
+            WireErrorKind::Malformed,
         ),
         (
             json!({"object": "builtin:can", "load": {"gravity": [0, 0]}}),
@@ -339,7 +339,20 @@ fn bad_requests_name_the_field() {
             "/hand",
             WireErrorKind::Malformed,
         ),
+        (
+            json!({"object": "builtin:can", "hand": {"fingers": "three"}}),
+            "/hand/fingers",
+            WireErrorKind::Malformed,
+        ),
+        (
+            json!({"object": "builtin:can", "hand": {"fingers": {"min": 2}}}),
+            "/hand/fingers",
+            WireErrorKind::Malformed,
+        ),
     ];
+    // A finger count that is neither form says what the two forms are.
+    let e = search(&json!({"object": "builtin:can", "hand": {"fingers": [2, 4]}})).unwrap_err();
+    assert!(e.message.contains("a range such as"), "{e}");
     for (request, pointer, kind) in cases {
         let e = search(&request).expect_err(&request.to_string());
         assert!(
@@ -375,9 +388,10 @@ fn design_mu_is_safety_by_another_name() {
 fn non_finite_numbers_are_refused() {
     let e = graspd::wire::search::run(
         br#"{"object": "builtin:can", "hand": {"mu": 1e999}}"#,
-        &builtins,
+        &graspd::wire::Builtins,
         &Default::default(),
     )
-    .unwrap_err();
+    .unwrap_err()
+    .into_request();
     assert!(e.pointer.starts_with("/hand/mu"), "{e}");
 }

@@ -7,8 +7,8 @@
 //! real cause in the response extensions, where the `observe` middleware logs it
 //! with the request id (the conversion itself has no side effects).
 
-use crate::object::store::StoreError;
-use crate::object::{LoadError, LoadErrorKind};
+use crate::object::LoadErrorKind;
+use crate::service;
 use crate::wire::error::{WireError, WireErrorKind};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
@@ -21,17 +21,10 @@ pub const PROBLEM_JSON: &str = "application/problem+json";
 /// A request that could not be answered with a success.
 #[derive(Debug, thiserror::Error)]
 pub enum ApiError {
-    /// A JSON body (or a CLI file) was malformed, invalid, named an unknown object
-    /// or asked for too much; the wire layer says which and where.
+    /// A service call failed (the request, an upload, a store); see
+    /// [`service::Error`].
     #[error("{0}")]
-    Wire(#[from] WireError),
-    /// An uploaded object could not be loaded (bad mesh, bad URDF, over a limit).
-    #[error("{0}")]
-    Load(#[from] LoadError),
-    /// A stored object or hand failed its integrity check; it is never served.
-    /// `detail` is what the client is told; `cause` (with the record's path) is logged.
-    #[error("{detail}")]
-    Corrupted { detail: String, cause: String },
+    Service(#[from] service::Error),
     /// A query parameter is missing or has a value outside the accepted set.
     #[error("query parameter {parameter}: {message}")]
     BadQuery { parameter: String, message: String },
@@ -50,16 +43,6 @@ pub enum ApiError {
     /// No or a wrong bearer token.
     #[error("missing or wrong bearer token")]
     Unauthorized,
-    /// No object with this id.
-    #[error("no object with id {id:?}")]
-    ObjectNotFound { id: String },
-    /// A built-in (object or hand) cannot be deleted: it is part of the service, not of
-    /// the store.
-    #[error("{id} is built in and cannot be deleted; only what was stored with POST can be")]
-    ReadOnly { id: String },
-    /// No hand with this id (`GET`/`DELETE /v1/hands/{id}`).
-    #[error("no hand with id {id:?}; GET /v1/hands lists them")]
-    HandNotFound { id: String },
     /// No route at this path.
     #[error("no route {path}")]
     RouteNotFound { path: String },
@@ -127,17 +110,37 @@ fn load_status(kind: LoadErrorKind) -> (StatusCode, &'static str, &'static str) 
     }
 }
 
-impl From<StoreError> for ApiError {
-    fn from(e: StoreError) -> Self {
-        match e {
-            StoreError::Load(l) => ApiError::Load(l),
-            StoreError::NotFound(id) => ApiError::ObjectNotFound { id },
-            c @ StoreError::Corrupted { .. } => ApiError::Corrupted {
-                detail: c.public_message().unwrap_or_default(),
-                cause: c.to_string(),
-            },
-            io @ StoreError::Io { .. } => ApiError::Internal(io.to_string()),
-        }
+impl From<WireError> for ApiError {
+    fn from(e: WireError) -> Self {
+        ApiError::Service(service::Error::Request(e))
+    }
+}
+
+/// Status, slug and title of a service error.
+fn service_status(e: &service::Error) -> (StatusCode, &'static str, &'static str) {
+    use StatusCode as S;
+    use service::Error as E;
+    match e {
+        E::Request(e) => match e.kind {
+            WireErrorKind::Malformed => (S::BAD_REQUEST, "malformed", "Malformed request"),
+            WireErrorKind::Invalid => (
+                S::UNPROCESSABLE_ENTITY,
+                "invalid",
+                "Request values make no sense",
+            ),
+            WireErrorKind::NotFound => (S::NOT_FOUND, "not-found", "Unknown reference"),
+            WireErrorKind::TooLarge => (S::PAYLOAD_TOO_LARGE, "too-large", "Over a limit"),
+        },
+        E::Load(e) => load_status(e.kind),
+        E::Corrupted { .. } => (
+            S::INTERNAL_SERVER_ERROR,
+            "corrupted",
+            "Stored record is corrupted",
+        ),
+        E::ObjectNotFound { .. } => (S::NOT_FOUND, "not-found", "Unknown object"),
+        E::HandNotFound { .. } => (S::NOT_FOUND, "not-found", "Unknown hand"),
+        E::ReadOnly { .. } => (S::FORBIDDEN, "read-only", "Built in, read-only"),
+        E::Internal(_) => (S::INTERNAL_SERVER_ERROR, "internal", "Internal error"),
     }
 }
 
@@ -150,22 +153,7 @@ impl ApiError {
     pub fn classify(&self) -> (StatusCode, &'static str, &'static str) {
         use StatusCode as S;
         match self {
-            ApiError::Wire(e) => match e.kind {
-                WireErrorKind::Malformed => (S::BAD_REQUEST, "malformed", "Malformed request"),
-                WireErrorKind::Invalid => (
-                    S::UNPROCESSABLE_ENTITY,
-                    "invalid",
-                    "Request values make no sense",
-                ),
-                WireErrorKind::NotFound => (S::NOT_FOUND, "not-found", "Unknown reference"),
-                WireErrorKind::TooLarge => (S::PAYLOAD_TOO_LARGE, "too-large", "Over a limit"),
-            },
-            ApiError::Load(e) => load_status(e.kind),
-            ApiError::Corrupted { .. } => (
-                S::INTERNAL_SERVER_ERROR,
-                "corrupted",
-                "Stored object is corrupted",
-            ),
+            ApiError::Service(e) => service_status(e),
             ApiError::BadQuery { .. } => (S::BAD_REQUEST, "bad-query", "Bad query parameter"),
             ApiError::UnsupportedMediaType { .. } => (
                 S::UNSUPPORTED_MEDIA_TYPE,
@@ -179,9 +167,6 @@ impl ApiError {
             ),
             ApiError::BodyUnreadable(_) => (S::BAD_REQUEST, "body-unreadable", "Unreadable body"),
             ApiError::Unauthorized => (S::UNAUTHORIZED, "unauthorized", "Unauthorized"),
-            ApiError::ObjectNotFound { .. } => (S::NOT_FOUND, "not-found", "Unknown object"),
-            ApiError::ReadOnly { .. } => (S::FORBIDDEN, "read-only", "Built in, read-only"),
-            ApiError::HandNotFound { .. } => (S::NOT_FOUND, "not-found", "Unknown hand"),
             ApiError::RouteNotFound { .. } => (S::NOT_FOUND, "no-route", "No such route"),
             ApiError::MethodNotAllowed { .. } => {
                 (S::METHOD_NOT_ALLOWED, "method", "Method not allowed")
@@ -199,8 +184,10 @@ impl ApiError {
         let (status, slug, title) = self.classify();
         let mut extra = (None, None, None, None);
         let (detail, pointer, parameter) = match self {
-            ApiError::Wire(e) => (e.message.clone(), e.pointer.clone(), None),
-            ApiError::Load(e) => {
+            ApiError::Service(service::Error::Request(e)) => {
+                (e.message.clone(), e.pointer.clone(), None)
+            }
+            ApiError::Service(service::Error::Load(e)) => {
                 extra = (
                     Some(e.kind.code()),
                     e.path.clone(),
@@ -213,7 +200,7 @@ impl ApiError {
                 (message.clone(), String::new(), Some(parameter.clone()))
             }
             // Never leak internals to the client; the cause is logged instead.
-            ApiError::Internal(_) => (
+            ApiError::Internal(_) | ApiError::Service(service::Error::Internal(_)) => (
                 "something went wrong on our side; it is logged under this request's \
                  x-request-id"
                     .to_owned(),
@@ -265,7 +252,10 @@ impl IntoResponse for ApiError {
             headers.insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));
         }
         match self {
-            ApiError::Internal(cause) | ApiError::Corrupted { cause, .. } => {
+            ApiError::Internal(cause)
+            | ApiError::Service(
+                service::Error::Internal(cause) | service::Error::Corrupted { cause, .. },
+            ) => {
                 resp.extensions_mut().insert(InternalCause(cause));
             }
             _ => {}

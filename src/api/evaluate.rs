@@ -1,7 +1,7 @@
 //! `POST /v1/evaluate`: one contact set, one load, every finger's force.
 
 use super::cpu::CpuGate;
-use super::domain;
+use crate::service;
 use super::error::ApiError;
 use super::extract::JsonBody;
 use super::state::AppState;
@@ -45,7 +45,7 @@ pub async fn evaluate_run(
     State(state): State<AppState>,
     JsonBody(body): JsonBody,
 ) -> Result<Response, ApiError> {
-    let job = domain::evaluate_plan(&state.backend, &body)?;
+    let job = service::evaluate_plan(&state.service, &body)?;
     let out = if job.is_heavy() {
         run_heavy(&state.cpu, job).await?
     } else {
@@ -54,6 +54,6 @@ pub async fn evaluate_run(
     Ok(json_bytes(axum::http::StatusCode::OK, out))
 }
 
-async fn run_heavy(cpu: &CpuGate, job: domain::EvalJob) -> Result<Vec<u8>, ApiError> {
-    cpu.run(move || job.run()).await?
+async fn run_heavy(cpu: &CpuGate, job: service::EvalJob) -> Result<Vec<u8>, ApiError> {
+    Ok(cpu.run(move || job.run()).await??)
 }

@@ -1,10 +1,11 @@
 //! The hand routes: store a hand description (JSON or YAML), list, show (JSON or
-//! YAML), delete. The store and the built-ins are in [`super::hands_domain`].
+//! YAML), delete. The store and the built-ins are the service's
+//! ([`crate::service::Hands`]).
 
 use super::error::ApiError;
 use super::evaluate::{json_bytes, stored_response};
 use super::extract::{media_type, read_body};
-use super::models::{Deleted, HandCreated, HandList};
+use crate::wire::listing::{Deleted, HandCreated, HandList};
 use super::state::AppState;
 use crate::hand::HandDescription;
 use crate::wire::WireError;
@@ -68,14 +69,14 @@ pub async fn hands_create(
     let format = body_format(req.headers())?;
     let (parts, body) = req.into_parts();
     let bytes = read_body(&parts.headers, body, state.config.limits.upload_body_bytes).await?;
-    let backend = state.backend.clone();
+    let service = state.service.clone();
     // A URDF block means parsing XML and sampling joint grids: CPU work, so it takes
     // a slot of the CPU gate like any other upload.
     let put = state
         .cpu
         .run(move || {
             let description = parse(&bytes, format)?;
-            backend.hands.put(description)
+            service.hands.put(description)
         })
         .await??;
     let d = &put.description;
@@ -92,7 +93,7 @@ pub async fn hands_create(
 /// `GET /v1/hands`.
 pub async fn hands_index(State(state): State<AppState>) -> Json<HandList> {
     Json(HandList {
-        hands: state.backend.hands.list(),
+        hands: state.service.hands.list(),
     })
 }
 
@@ -102,7 +103,7 @@ pub async fn hands_show(
     Path(id): Path<String>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let d = state.backend.hands.get(&id)?;
+    let d = state.service.hands.get(&id)?;
     let mut resp = if prefers_yaml(&headers) {
         let mut resp = d.to_yaml().into_response();
         resp.headers_mut().insert(
@@ -126,11 +127,9 @@ pub async fn hands_delete(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Json<Deleted>, ApiError> {
-    let backend = state.backend.clone();
+    let service = state.service.clone();
     let id2 = id.clone();
-    tokio::task::spawn_blocking(move || backend.hands.delete(&id2))
-        .await
-        .map_err(|e| ApiError::Internal(format!("hand store task: {e}")))??;
+    super::objects::blocking(move || service.hands.delete(&id2)).await?;
     Ok(Json(Deleted { id, deleted: true }))
 }
 

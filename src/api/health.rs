@@ -1,12 +1,12 @@
 //! Probes and the contract: `/healthz` (alive), `/readyz` (ready), `/openapi.yaml`.
 
 use super::error::ApiError;
-use super::models::Health;
 use super::state::AppState;
 use axum::Json;
 use axum::extract::State;
 use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
+use serde::Serialize;
 
 /// The OpenAPI document, compiled in so the served contract is the tested one.
 pub const OPENAPI_YAML: &str = include_str!("../../openapi.yaml");
@@ -40,4 +40,11 @@ pub async fn openapi_show() -> Response {
         HeaderValue::from_static("application/yaml"),
     );
     resp
+}
+
+/// `GET /healthz` and `GET /readyz` answer.
+#[derive(Clone, Debug, Serialize)]
+pub struct Health {
+    pub status: &'static str,
+    pub version: &'static str,
 }

@@ -210,11 +210,11 @@ pub struct Gauges {
 
 /// `GET /metrics`.
 pub async fn metrics_show(State(state): State<AppState>) -> Response {
-    let (objects_stored, store_bytes) = state.backend.objects.store_size();
+    let (objects_stored, store_bytes) = state.service.objects.store_size();
     let gauges = Gauges {
         objects_stored,
         store_bytes,
-        hands_stored: state.backend.hands.stored(),
+        hands_stored: state.service.hands.stored(),
         cpu_running: state.cpu.running(),
         cpu_waiting: state.cpu.waiting(),
     };

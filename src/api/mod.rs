@@ -3,22 +3,19 @@
 //! [`app`] builds the router from [`ROUTES`], the one table of every route it
 //! serves (the openapi contract test compares the two), wrapped in the middleware
 //! of [`middleware`]. [`serve`] binds, marks the service ready and shuts down
-//! gracefully on SIGTERM or Ctrl-C. Domain calls go through [`domain`] only.
+//! gracefully on SIGTERM or Ctrl-C. Everything else is the service's (`crate::service`):
+//! handlers parse HTTP, call it, and answer.
 
 pub mod config;
 pub mod cpu;
-pub mod domain;
 pub mod error;
 pub mod evaluate;
 pub mod extract;
 pub mod hands;
-pub mod hands_domain;
 pub mod health;
 pub mod metrics;
 pub mod middleware;
-pub mod models;
 pub mod objects;
-pub mod objects_domain;
 pub mod search;
 pub mod state;
 
@@ -210,8 +207,8 @@ pub async fn serve_on(
     state.set_ready(true);
     // Built-ins are prepared on first use; do it now, off the runtime, so the first
     // requests do not pay for it.
-    let backend = state.backend.clone();
-    tokio::task::spawn_blocking(move || backend.objects.warm_up());
+    let service = state.service.clone();
+    tokio::task::spawn_blocking(move || service.objects.warm_up());
     let server = axum::serve(listener, app(state)).with_graceful_shutdown(signal);
     let server = std::pin::pin!(server.into_future());
     // After the signal, in-flight requests get `grace`; then the process stops anyway.

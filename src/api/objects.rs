@@ -1,13 +1,13 @@
 //! The object routes: upload a mesh or a URDF bundle, list, show, delete.
 
-use super::domain::{BundlePart, Stored, UploadFormat, UploadUnits};
 use super::error::ApiError;
 use super::evaluate::{json_bytes, stored_response};
 use super::extract::{declared_length, drain_refused, media_type, query_map, read_body};
-use super::models::{Deleted, ObjectList, UploadResponse};
 use super::state::AppState;
-use crate::object::Surface;
+use crate::object::{MeshFormat, ObjectFormat, Surface, Units};
+use crate::service::{BundlePart, Stored};
 use crate::wire::WireError;
+use crate::wire::listing::{Deleted, ObjectList, UploadResponse};
 use axum::Json;
 use axum::extract::{FromRequest, Multipart, Path, Request, State};
 use axum::http::StatusCode;
@@ -91,30 +91,27 @@ pub async fn objects_create(
         None => {
             return Err(bad_query(
                 "format",
-                format!("missing; one of {}", UploadFormat::ACCEPTED),
+                format!("missing; one of {}", ObjectFormat::ACCEPTED),
             ));
         }
-        Some(f) => UploadFormat::parse(f).ok_or_else(|| {
+        Some(f) => named::<ObjectFormat>(f).ok_or_else(|| {
             bad_query(
                 "format",
-                format!("{f:?} is not supported; one of {}", UploadFormat::ACCEPTED),
+                format!("{f:?} is not supported; one of {}", ObjectFormat::ACCEPTED),
             )
         })?,
     };
     let units = match query.get("units") {
-        None => UploadUnits::M,
-        Some(u) => UploadUnits::parse(u).ok_or_else(|| {
-            bad_query(
-                "units",
-                format!("{u:?} is not a unit; one of {}", UploadUnits::ACCEPTED),
-            )
+        None => Units::M,
+        Some(u) => named::<Units>(u).ok_or_else(|| {
+            bad_query("units", format!("{u:?} is not a unit; one of m, cm, mm, in"))
         })?,
     };
     let surface = match query.get("surface") {
         None => Surface::Auto,
         Some(v) => v.parse::<Surface>().map_err(|m| bad_query("surface", m))?,
     };
-    if format != UploadFormat::Urdf && surface != Surface::Auto {
+    if format != ObjectFormat::Urdf && surface != Surface::Auto {
         return Err(bad_query(
             "surface",
             "chooses between a URDF link's visual and collision geometry; a mesh file has \
@@ -145,30 +142,29 @@ pub async fn objects_create(
         ),
     };
     let limit = state.config.limits.upload_body_bytes;
-    let backend = state.backend.clone();
+    let service = state.service.clone();
     let multipart = media_type(req.headers()).as_deref() == Some("multipart/form-data");
-    let stored: Stored = if format == UploadFormat::Urdf {
+    let stored: Stored = if format == ObjectFormat::Urdf {
         let parts = read_bundle(&state, req, ".urdf").await?;
         state
             .cpu
             .run(move || {
-                backend.objects.put_urdf(
+                service.objects.put_urdf(
                     parts,
                     units,
                     surface,
                     name.as_deref(),
                     crease,
-                    &backend.limits,
                 )
             })
             .await??
-    } else if format == UploadFormat::Gltf && multipart {
+    } else if format == ObjectFormat::Mesh(MeshFormat::Gltf) && multipart {
         // A .gltf with its .bin buffers: a bundle, like a URDF's.
         let parts = read_bundle(&state, req, ".gltf").await?;
         state
             .cpu
             .run(move || {
-                backend
+                service
                     .objects
                     .put_mesh_bundle(parts, format, units, name.as_deref(), crease)
             })
@@ -178,7 +174,7 @@ pub async fn objects_create(
         if let Some(m) = &got
             && !MESH_MEDIA.contains(&m.as_str())
             && !m.starts_with("model/")
-            && !(format == UploadFormat::Gltf && m == "application/json")
+            && !(format == ObjectFormat::Mesh(MeshFormat::Gltf) && m == "application/json")
         {
             return Err(ApiError::UnsupportedMediaType {
                 expected: "application/octet-stream (or model/*, text/plain) with the raw mesh file",
@@ -190,13 +186,12 @@ pub async fn objects_create(
         state
             .cpu
             .run(move || {
-                backend.objects.put_mesh(
+                service.objects.put_mesh(
                     &bytes,
                     format,
                     units,
                     name.as_deref(),
                     crease,
-                    &backend.limits,
                 )
             })
             .await??
@@ -204,6 +199,12 @@ pub async fn objects_create(
     let body: UploadResponse = stored.detail;
     let location = format!("/v1/objects/{}", body.summary.id);
     stored_response(stored.created, &body, &location)
+}
+
+/// The member of a closed set a query value names, by the set's own JSON names (exact,
+/// as openapi.yaml lists them).
+fn named<T: serde::de::DeserializeOwned>(value: &str) -> Option<T> {
+    serde_json::from_value(serde_json::Value::String(value.to_owned())).ok()
 }
 
 /// Reads a `multipart/form-data` bundle (a URDF and its meshes, or a `.gltf` and its
@@ -275,8 +276,8 @@ async fn read_bundle(
 
 /// `GET /v1/objects`.
 pub async fn objects_index(State(state): State<AppState>) -> Result<Json<ObjectList>, ApiError> {
-    let backend = state.backend.clone();
-    let objects = blocking(move || backend.objects.list()).await?;
+    let service = state.service.clone();
+    let objects = blocking(move || Ok::<_, ApiError>(service.objects.list())).await?;
     Ok(Json(ObjectList { objects }))
 }
 
@@ -285,8 +286,8 @@ pub async fn objects_show(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Response, ApiError> {
-    let backend = state.backend.clone();
-    let detail = blocking(move || backend.objects.get(&id)).await?;
+    let service = state.service.clone();
+    let detail = blocking(move || service.objects.get(&id)).await?;
     let body = serde_json::to_vec(&detail).map_err(|e| ApiError::Internal(e.to_string()))?;
     Ok(json_bytes(StatusCode::OK, body))
 }
@@ -296,19 +297,20 @@ pub async fn objects_delete(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Json<Deleted>, ApiError> {
-    let backend = state.backend.clone();
+    let service = state.service.clone();
     let id2 = id.clone();
-    blocking(move || backend.objects.delete(&id2)).await?;
+    blocking(move || service.objects.delete(&id2)).await?;
     Ok(Json(Deleted { id, deleted: true }))
 }
 
 /// Store I/O (small, but blocking file system calls) on tokio's blocking pool.
-async fn blocking<T: Send + 'static>(
-    f: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
+pub(super) async fn blocking<T: Send + 'static, E: Into<ApiError> + Send + 'static>(
+    f: impl FnOnce() -> Result<T, E> + Send + 'static,
 ) -> Result<T, ApiError> {
     tokio::task::spawn_blocking(f)
         .await
         .map_err(|e| ApiError::Internal(format!("store task: {e}")))?
+        .map_err(Into::into)
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! `POST /v1/search`: where should the fingers go on this object under this load.
 
-use super::domain;
+use crate::service;
 use super::error::ApiError;
 use super::evaluate::json_bytes;
 use super::extract::JsonBody;
@@ -14,10 +14,10 @@ pub async fn search_run(
     State(state): State<AppState>,
     JsonBody(body): JsonBody,
 ) -> Result<Response, ApiError> {
-    let backend = state.backend.clone();
+    let service = state.service.clone();
     let out = state
         .cpu
-        .run(move || domain::search_run(&backend, &body))
+        .run(move || service::search_run(&service, &body))
         .await??;
     state.metrics.add_candidates(out.evaluated);
     Ok(json_bytes(axum::http::StatusCode::OK, out.body))

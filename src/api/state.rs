@@ -2,7 +2,7 @@
 
 use super::config::Config;
 use super::cpu::CpuGate;
-use super::domain::Backend;
+use crate::service::Service;
 use super::error::ApiError;
 use super::metrics::Metrics;
 use sha2::{Digest, Sha256};
@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 #[derive(Clone)]
 pub struct AppState {
     pub config: Arc<Config>,
-    pub backend: Arc<Backend>,
+    pub service: Arc<Service>,
     pub metrics: Arc<Metrics>,
     pub cpu: CpuGate,
     ready: Arc<AtomicBool>,
@@ -37,7 +37,7 @@ impl AppState {
             .data_dir
             .as_deref()
             .or(scratch.as_deref().map(|s| s.0.as_path()));
-        let backend = Backend::open(dir, config.limits.clone())?;
+        let service = Service::open(dir, config.limits.clone())?;
         let metrics = Arc::new(Metrics::default());
         let l = &config.limits;
         let cpu = CpuGate::new(l.cpu_jobs, l.cpu_queue, l.queue_wait, metrics.clone());
@@ -48,7 +48,7 @@ impl AppState {
             .map(|t| Arc::new(digest(t.as_bytes())));
         Ok(AppState {
             config: Arc::new(config),
-            backend,
+            service,
             metrics,
             cpu,
             ready: Arc::new(AtomicBool::new(false)),

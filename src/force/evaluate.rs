@@ -23,8 +23,9 @@ pub mod reason {
          (the residual of the full equilibrium is not zero)";
 }
 
-/// Outcome class of one evaluation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Outcome class of one evaluation (its JSON names in snake case: `ill_posed`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Status {
     /// Forces found; every finger meets its design mu on its postulated normal.
     Ok,
@@ -36,18 +37,6 @@ pub enum Status {
     /// The paper's pseudo-inverse variant found no interaction forces; the
     /// equilibrating forces are reported with zero interaction.
     InteractionFailed,
-}
-
-impl Status {
-    /// The wire name: `"ok" | "infeasible" | "ill_posed" | "interaction_failed"`.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            Status::Ok => "ok",
-            Status::Infeasible => "infeasible",
-            Status::IllPosed => "ill_posed",
-            Status::InteractionFailed => "interaction_failed",
-        }
-    }
 }
 
 /// Per-finger result, world frame.

@@ -72,11 +72,15 @@ pub fn tan_phi_inv(fn_: Real, inv_fn: Real, ft: Real) -> Option<Real> {
     }
 }
 
-/// Whether a finger with `tan_phi` slips at friction `mu` (a relative 1e-9 of
-/// round-off allowed, so a finger built exactly at `mu` holds).
+/// The round-off a finger may use past its friction limit and still hold, relative:
+/// a finger built exactly at its limit must not be called slipping.
+pub const SLIP_TOLERANCE: Real = 1e-9;
+
+/// Whether a point contact with `tan_phi` slips at friction `mu` (the rule of
+/// [`Grip::slips`] without the division by `mu`).
 #[inline]
 pub fn slips(tan_phi: Option<Real>, mu: Real) -> bool {
-    tan_phi.is_none_or(|t| t > mu * (1.0 + 1e-9))
+    tan_phi.is_none_or(|t| t > mu * (1.0 + SLIP_TOLERANCE))
 }
 
 /// How much of its friction a finger uses, and how much it has to spare
@@ -95,12 +99,11 @@ pub struct Grip {
 }
 
 impl Grip {
-    /// Whether the finger slips: usage above 1 by more than a relative 1e-9 of
-    /// round-off (as [`slips`], so a finger built exactly at its limit holds), or
+    /// Whether the finger slips: usage above 1 by more than [`SLIP_TOLERANCE`], or
     /// infinite.
     #[inline]
     pub fn slips(&self) -> bool {
-        self.usage.is_none_or(|u| u > 1.0 + 1e-9)
+        self.usage.is_none_or(|u| u > 1.0 + SLIP_TOLERANCE)
     }
 }
 

@@ -22,6 +22,37 @@ use clarabel::solver::{
     SolverStatus, SupportedConeT, ZeroConeT,
 };
 
+/// How a baseline's solve ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OptimalStatus {
+    /// Solved to the solver's tolerances.
+    Optimal,
+    /// Solved to the solver's reduced tolerances.
+    AlmostOptimal,
+    /// No forces within the cones supply the load.
+    Infeasible,
+    /// The solver stopped without an answer.
+    Failed,
+    /// Not solved (an ill-posed evaluation).
+    Skipped,
+    /// Not asked for: a caller's answer for a grasp it did not solve ([`solve`] never
+    /// returns it).
+    NotRequested,
+}
+
+/// Which normals the SOCP's friction cones were built on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConeNormals {
+    /// Every contact's true normal.
+    True,
+    /// No contact had one: the postulated `e_i`.
+    Postulated,
+    /// Some of each.
+    Mixed,
+}
+
 /// Optimal baselines for one contact set.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Optimal {
@@ -31,17 +62,16 @@ pub struct Optimal {
     pub socp_max_finger_force: Option<Real>,
     /// The min-sum SOCP optimum `min Σ_i F_in`, newtons.
     pub socp_sum_normal: Option<Real>,
-    /// `"optimal" | "almost_optimal" | "infeasible" | "failed" | "skipped"` (the
-    /// min-max SOCP; `"infeasible"`: no forces within the cones supply the load).
-    pub socp_status: &'static str,
+    /// How the min-max SOCP ended.
+    pub socp_status: OptimalStatus,
     /// Optimal finger forces of the min-max SOCP, when solved.
     pub socp_forces: Option<Vec<Vec3>>,
     /// The optimal torsions about the normals (N·m, 0 for point contacts), when solved.
     pub socp_torsions: Option<Vec<Real>>,
-    /// The LP's status, same vocabulary as `socp_status`.
-    pub lp_status: &'static str,
-    /// `"true" | "postulated" | "mixed"`: which normals the SOCP cones used.
-    pub normals_source: &'static str,
+    /// How the LP ended.
+    pub lp_status: OptimalStatus,
+    /// Which normals the SOCP cones used.
+    pub normals_source: ConeNormals,
     /// Sub-optimal `max_finger_force` over the SOCP optimum (>= 1 when the sub-optimal
     /// forces lie in the same cones).
     pub finger_force_ratio: Option<Real>,
@@ -62,10 +92,10 @@ pub fn solve(
         lp_max_interaction: None,
         socp_max_finger_force: None,
         socp_sum_normal: None,
-        socp_status: "skipped",
+        socp_status: OptimalStatus::Skipped,
         socp_forces: None,
         socp_torsions: None,
-        lp_status: "skipped",
+        lp_status: OptimalStatus::Skipped,
         normals_source,
         finger_force_ratio: None,
         interaction_ratio: None,
@@ -104,21 +134,23 @@ fn ratio(num: Real, den: Option<Real>) -> Option<Real> {
         .filter(|r| r.is_finite())
 }
 
-fn normals_source(contacts: &[Contact]) -> &'static str {
+fn normals_source(contacts: &[Contact]) -> ConeNormals {
     let known = contacts.iter().filter(|c| c.normal.is_some()).count();
     match known {
-        0 => "postulated",
-        k if k == contacts.len() => "true",
-        _ => "mixed",
+        0 => ConeNormals::Postulated,
+        k if k == contacts.len() => ConeNormals::True,
+        _ => ConeNormals::Mixed,
     }
 }
 
-fn status_name(s: SolverStatus) -> &'static str {
+fn status_name(s: SolverStatus) -> OptimalStatus {
     match s {
-        SolverStatus::Solved => "optimal",
-        SolverStatus::AlmostSolved => "almost_optimal",
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => "infeasible",
-        _ => "failed",
+        SolverStatus::Solved => OptimalStatus::Optimal,
+        SolverStatus::AlmostSolved => OptimalStatus::AlmostOptimal,
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+            OptimalStatus::Infeasible
+        }
+        _ => OptimalStatus::Failed,
     }
 }
 
@@ -158,7 +190,7 @@ fn run(
     q: Vec<Real>,
     rows: Rows,
     cones: &[SupportedConeT<Real>],
-) -> (&'static str, Option<(Real, Vec<Real>)>) {
+) -> (OptimalStatus, Option<(Real, Vec<Real>)>) {
     let p = CscMatrix::<Real>::zeros((nvar, nvar));
     let a = CscMatrix::new_from_triplets(rows.b.len(), nvar, rows.i, rows.j, rows.v);
     let Ok(settings) = DefaultSettingsBuilder::default()
@@ -166,10 +198,10 @@ fn run(
         .max_iter(200)
         .build()
     else {
-        return ("failed", None);
+        return (OptimalStatus::Failed, None);
     };
     let Ok(mut solver) = DefaultSolver::new(&p, &q, &a, &rows.b, cones, settings) else {
-        return ("failed", None);
+        return (OptimalStatus::Failed, None);
     };
     solver.solve();
     let st = solver.solution.status;
@@ -189,12 +221,12 @@ fn run(
 /// The paper's LP over `x = (F_1I … F_nI, t)`: minimise `t` subject to eq (16)
 /// (projected on an orthonormal basis of span E, so no redundant rows),
 /// `F_iI ≥ L_i` and `F_iI ≤ t`. Solved on bounds scaled to at most 1.
-fn solve_lp(e: &[Vec3], lower: &[Real]) -> (&'static str, Option<Real>) {
+fn solve_lp(e: &[Vec3], lower: &[Real]) -> (OptimalStatus, Option<Real>) {
     let n = e.len();
     let scale = lower.iter().fold(0.0, |a: Real, l| a.max(*l));
     if !(scale > 0.0) {
         // Every bound zero: F_I = 0 is optimal.
-        return ("optimal", Some(0.0));
+        return (OptimalStatus::Optimal, Some(0.0));
     }
     let basis: Vec<Vec3> = match interaction::rank(e) {
         Rank::One { dir } => vec![dir],
@@ -242,9 +274,9 @@ pub fn socp(
     load: &Load,
     options: &Options,
     objective: Objective,
-) -> (&'static str, Option<(Real, Vec<Vec3>)>) {
+) -> (OptimalStatus, Option<(Real, Vec<Vec3>)>) {
     if super::validation::check(contacts, load, options).is_err() {
-        return ("skipped", None);
+        return (OptimalStatus::Skipped, None);
     }
     let (status, solution) = Socp::new(contacts, load, options).solve(objective);
     (status, solution.map(|s| (s.value, s.forces)))
@@ -295,7 +327,7 @@ impl Socp {
     /// `1/spread` so clarabel sees numbers near 1. The equilibrium rows are projected
     /// on the row space of the 6 × 3n grasp matrix (SVD), dropping redundant rows;
     /// a load outside its range is infeasible outright.
-    fn solve(&self, objective: Objective) -> (&'static str, Option<Solution>) {
+    fn solve(&self, objective: Objective) -> (OptimalStatus, Option<Solution>) {
         let n = self.r.len();
         // Torsion variables (scaled by 1/(f spread)) follow the forces: one per soft
         // contact with gamma > 0, in contact order.
@@ -304,7 +336,7 @@ impl Socp {
         let f = self.force.norm();
         let spread = self.r.iter().fold(0.0, |a: Real, r| a.max(r.norm()));
         if !(f > 0.0) || !(spread > 0.0) {
-            return ("skipped", None);
+            return (OptimalStatus::Skipped, None);
         }
         let mut g = nalgebra::DMatrix::<Real>::zeros(6, nf);
         for (i, r) in self.r.iter().enumerate() {
@@ -348,7 +380,7 @@ impl Socp {
             w_in += uj * uj.dot(&w);
         }
         if (&w - &w_in).norm() > 1e-9 * w.norm() {
-            return ("infeasible", None);
+            return (OptimalStatus::Infeasible, None);
         }
 
         let with_t = matches!(objective, Objective::MaxForce);

@@ -69,8 +69,8 @@ pub struct Load {
     pub couple: Vec3,
 }
 
-/// Step A variant (paper §2.2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// Step A variant (paper §2.2); JSON `"I"` or `"II"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Method {
     /// Eqs (2)-(4) then eq (8): zero interaction in the plane normal to the axis.
     #[default]
@@ -79,8 +79,9 @@ pub enum Method {
     II,
 }
 
-/// Step B variant (paper §2.3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// Step B variant (paper §2.3); JSON in lower case.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Interaction {
     /// Every vertex with `n - k` fingers at their bounds; the smallest maximum wins.
     /// Never fails. The default.

@@ -41,6 +41,7 @@ mod kinematics;
 pub mod moveit;
 pub mod palm;
 pub mod pose;
+pub mod store;
 pub mod suppress;
 pub mod sweep;
 pub mod urdf;

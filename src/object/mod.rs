@@ -29,8 +29,9 @@ pub mod mesh;
 mod normals;
 mod orient;
 pub mod prepared;
-// The record helpers (atomic write, content ids) are shared with the hand store.
-pub(crate) mod record;
+mod gobj;
+/// Shared with the hand store: atomic record writes, content ids, the store error.
+pub mod record;
 pub mod report;
 mod sampler;
 mod shapes;
@@ -44,7 +45,7 @@ mod urdf_mass;
 mod urdf_xml;
 
 pub use error::{LoadError, LoadErrorKind};
-pub use formats::MeshFormat;
+pub use formats::{MeshFormat, ObjectFormat};
 pub use halfspace::HalfSpace;
 pub use load::{load_mesh, load_mesh_bundle, load_triangles};
 pub use prepared::{PreparedObject, SurfacePoint};

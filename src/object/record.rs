@@ -1,212 +1,128 @@
-//! The on-disk record of a stored object: a magic line, one JSON header line
-//! ([`ObjectMeta`]) and the payload (the original upload bytes, concatenated in
-//! the header's file order). Written to a temp file, synced, then renamed.
+//! What the object store and the hand store share: a directory of content-addressed
+//! records, each `<id>.<ext>` where `<id>` is 32 hex digits of a SHA-256, written so
+//! that a crash leaves a whole record or none, and the one error type both stores
+//! answer with.
 
-use super::store::StoreError;
-use super::surface::Surface;
-use super::units::Units;
-
-fn legacy_surface() -> Surface {
-    Surface::Collision
-}
+use super::error::LoadError;
 use sha2::{Digest, Sha256};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Mutex, MutexGuard, RwLock, RwLockReadGuard, RwLockWriteGuard};
 
-pub(super) const MAGIC: &[u8] = b"GRASPD-OBJECT 1\n";
-pub(super) const EXT: &str = "gobj";
-pub(crate) const TMP_PREFIX: &str = ".tmp-";
+/// Names of writes in progress start with this; they are swept on open.
+const TMP_PREFIX: &str = ".tmp-";
 
-/// One stored file of a record.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct StoredFile {
-    /// Path inside the upload (`upload.stl` for a single mesh).
-    pub path: String,
-    /// Bytes.
-    pub len: usize,
-    /// Hex SHA-256 of the bytes.
-    pub sha256: String,
+/// What a store holds, for its messages.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RecordKind {
+    /// Uploaded objects (`DATA/objects`).
+    Object,
+    /// Stored hand descriptions (`DATA/hands`).
+    Hand,
 }
 
-/// The header of a stored record, as listed.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct ObjectMeta {
-    /// Content id.
-    pub id: String,
-    /// Upload name.
-    pub name: String,
-    /// "stl", "obj", "ply", "dae", "gltf", "glb" or "urdf".
-    pub format: String,
-    /// Declared units of the upload.
-    pub units: Units,
-    /// Mass given with the upload (kg).
-    pub mass: Option<f64>,
-    /// Centre of mass given with the upload (m).
-    pub com: Option<[f64; 3]>,
-    /// Crease angle given with the upload (degrees); absent: the default.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub crease_angle_deg: Option<f64>,
-    /// The file to load in a bundle (the URDF, or a `.gltf` beside its buffers), when named.
-    pub urdf_path: Option<String>,
-    /// The `surface` asked for (URDF bundles). Records written before it existed
-    /// loaded each link's collision geometry, so that is the default.
-    #[serde(default = "legacy_surface")]
-    pub surface: Surface,
-    /// Triangles after cleaning.
-    pub triangle_count: usize,
-    /// The stored files, in payload order.
-    pub files: Vec<StoredFile>,
-    /// Hex SHA-256 of the whole payload.
-    pub payload_sha256: String,
-    /// Seconds since the Unix epoch.
-    pub created: u64,
+impl RecordKind {
+    fn noun(self) -> &'static str {
+        match self {
+            RecordKind::Object => "object",
+            RecordKind::Hand => "hand",
+        }
+    }
+
+    fn remedy(self) -> &'static str {
+        match self {
+            RecordKind::Object => "delete it and upload it again",
+            RecordKind::Hand => "delete it and store it again",
+        }
+    }
 }
 
-/// The record file of `id` in `dir`.
-pub(super) fn record_path(dir: &Path, id: &str) -> PathBuf {
-    dir.join(format!("{id}.{EXT}"))
+/// A store failure, naming the record or file.
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum StoreError {
+    /// The upload could not be loaded.
+    #[error("{0}")]
+    Load(#[from] LoadError),
+    /// No record with this id.
+    #[error("{} {id:?} not found", kind.noun())]
+    NotFound {
+        /// What was looked for.
+        kind: RecordKind,
+        /// The id asked for.
+        id: String,
+    },
+    /// The stored record failed its integrity check; it is kept on disk but never served.
+    /// The message names the record's file, for the operator's log; a client is told
+    /// [`StoreError::public_message`] instead.
+    #[error("{} {id:?} is corrupted in {path}: {reason}; {}", kind.noun(), kind.remedy())]
+    Corrupted {
+        /// What the record holds.
+        kind: RecordKind,
+        /// The record.
+        id: String,
+        /// Its file.
+        path: String,
+        /// What check failed, without the path.
+        reason: String,
+    },
+    /// The data directory could not be read or written.
+    #[error("store I/O on {path}: {message}")]
+    Io {
+        /// The file or directory.
+        path: String,
+        /// The OS error.
+        message: String,
+    },
 }
 
-fn io_err(path: &Path, e: std::io::Error) -> StoreError {
+impl StoreError {
+    /// What a client may be told: what failed and what to do, never a server path
+    /// (an I/O failure is told as such; its file stays in the log).
+    pub fn public_message(&self) -> String {
+        match self {
+            StoreError::Corrupted {
+                kind, id, reason, ..
+            } => format!(
+                "stored {} {id:?} failed its integrity check: {reason}; {}",
+                kind.noun(),
+                kind.remedy()
+            ),
+            StoreError::Io { .. } => "the data directory could not be read or written".into(),
+            other => other.to_string(),
+        }
+    }
+}
+
+/// The I/O failure of `path`.
+pub(crate) fn io_error(path: &Path, e: impl std::fmt::Display) -> StoreError {
     StoreError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
     }
 }
 
-pub(super) fn write_record(
-    dir: &Path,
-    seq: u64,
-    meta: &ObjectMeta,
-    body: &[u8],
-) -> Result<(), StoreError> {
-    let tmp = dir.join(format!(
-        "{TMP_PREFIX}{}-{seq}-{}",
-        std::process::id(),
-        meta.id
-    ));
-    let header = serde_json::to_vec(meta).map_err(|e| StoreError::Io {
-        path: tmp.display().to_string(),
-        message: e.to_string(),
-    })?;
-    write_atomic(
-        &tmp,
-        &record_path(dir, &meta.id),
-        &[MAGIC, &header, b"\n", body],
-    )
-    .map_err(|e| io_err(&tmp, e))
+/// A mutex's guard; a panic elsewhere while it was held leaves data that is still
+/// consistent here (every update is one insert or remove), so poisoning is ignored.
+pub(crate) fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|p| p.into_inner())
 }
 
-/// Writes `parts`, concatenated, to `path` so that a crash leaves either the old file
-/// or the whole new one: into `tmp` (in the same directory, so the rename cannot cross
-/// file systems), synced, renamed over `path`, then the directory synced so the rename
-/// itself is durable. On failure `tmp` is removed.
-/// The ids of the `<id>.<ext>` files in `dir`, in directory order, after removing the
-/// temp files of writes that never finished (they were never listed, so they go).
-pub(crate) fn sweep_ids(dir: &Path, ext: &str) -> std::io::Result<Vec<String>> {
-    let suffix = format!(".{ext}");
-    let mut ids = Vec::new();
-    for entry in std::fs::read_dir(dir)? {
-        let entry = entry?;
-        let name = entry.file_name().to_string_lossy().into_owned();
-        if name.starts_with(TMP_PREFIX) {
-            let _ = std::fs::remove_file(entry.path());
-        } else if let Some(id) = name.strip_suffix(&suffix) {
-            ids.push(id.to_owned());
-        }
-    }
-    Ok(ids)
+/// [`lock`] for reading a `RwLock`.
+pub(crate) fn read<T>(m: &RwLock<T>) -> RwLockReadGuard<'_, T> {
+    m.read().unwrap_or_else(|p| p.into_inner())
 }
 
-/// Removes the file at `path`; `Ok(false)` when there was none (a store's delete then
-/// decides from its index whether the id existed).
-pub(crate) fn remove_if_present(path: &Path) -> std::io::Result<bool> {
-    match std::fs::remove_file(path) {
-        Ok(()) => Ok(true),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(false),
-        Err(e) => Err(e),
-    }
-}
-
-pub(crate) fn write_atomic(tmp: &Path, path: &Path, parts: &[&[u8]]) -> std::io::Result<()> {
-    let write = || -> std::io::Result<()> {
-        let mut f = std::fs::File::create(tmp)?;
-        for part in parts {
-            f.write_all(part)?;
-        }
-        f.sync_all()?;
-        std::fs::rename(tmp, path)?;
-        if let Some(d) = path.parent().and_then(|d| std::fs::File::open(d).ok()) {
-            let _ = d.sync_all();
-        }
-        Ok(())
-    };
-    write().inspect_err(|_| {
-        let _ = std::fs::remove_file(tmp);
-    })
-}
-
-/// Reads and checks record `id`: magic, header, id, payload length and hash.
-pub(super) fn read_record(dir: &Path, id: &str) -> Result<(ObjectMeta, Vec<u8>), StoreError> {
-    let path = record_path(dir, id);
-    let bad = |reason: String| StoreError::Corrupted {
-        id: id.to_string(),
-        path: path.display().to_string(),
-        reason,
-    };
-    if !is_id(id) {
-        return Err(bad("the file name is not a content id".into()));
-    }
-    let data = std::fs::read(&path).map_err(|e| io_err(&path, e))?;
-    let rest = data
-        .strip_prefix(MAGIC)
-        .ok_or_else(|| bad("no record header (magic line missing)".into()))?;
-    let nl = rest
-        .iter()
-        .position(|&b| b == b'\n')
-        .ok_or_else(|| bad("header line is cut short".into()))?;
-    let meta: ObjectMeta = serde_json::from_slice(&rest[..nl])
-        .map_err(|e| bad(format!("header is not valid JSON: {e}")))?;
-    let payload = &rest[nl + 1..];
-    if meta.id != id {
-        return Err(bad(format!("header names id {:?}", meta.id)));
-    }
-    let want: usize = meta.files.iter().map(|f| f.len).sum();
-    if payload.len() != want {
-        return Err(bad(format!(
-            "payload has {} bytes, the header says {want} (a partial write?)",
-            payload.len()
-        )));
-    }
-    let got = sha256(payload);
-    if got != meta.payload_sha256 {
-        return Err(bad(format!(
-            "payload hash mismatch: stored {}, computed {got}",
-            meta.payload_sha256
-        )));
-    }
-    Ok((meta, payload.to_vec()))
-}
-
-fn hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
+/// [`lock`] for writing a `RwLock`.
+pub(crate) fn write<T>(m: &RwLock<T>) -> RwLockWriteGuard<'_, T> {
+    m.write().unwrap_or_else(|p| p.into_inner())
 }
 
 /// The lowercase hex SHA-256 of `bytes`.
 pub(crate) fn sha256(bytes: &[u8]) -> String {
-    hex(&Sha256::digest(bytes))
-}
-
-pub(super) fn split(meta: &ObjectMeta, payload: &[u8]) -> Vec<(String, Vec<u8>)> {
-    let mut at = 0;
-    meta.files
+    Sha256::digest(bytes)
         .iter()
-        .map(|f| {
-            let end = (at + f.len).min(payload.len());
-            let part = (f.path.clone(), payload[at.min(end)..end].to_vec());
-            at = end;
-            part
-        })
+        .map(|b| format!("{b:02x}"))
         .collect()
 }
 
@@ -216,4 +132,121 @@ pub(crate) fn is_id(id: &str) -> bool {
         && id
             .bytes()
             .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+}
+
+/// One store's directory of `<id>.<ext>` records.
+pub(crate) struct RecordDir {
+    dir: PathBuf,
+    ext: &'static str,
+    kind: RecordKind,
+    tmp_seq: AtomicU64,
+}
+
+impl RecordDir {
+    /// Opens (creating) `data_dir/<sub>` and removes the temp files of writes that
+    /// never finished (they were never listed, so they go); answers the directory and
+    /// the ids of its records, in directory order.
+    pub(crate) fn open(
+        data_dir: &Path,
+        sub: &str,
+        ext: &'static str,
+        kind: RecordKind,
+    ) -> Result<(RecordDir, Vec<String>), StoreError> {
+        let dir = data_dir.join(sub);
+        std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
+        let suffix = format!(".{ext}");
+        let mut ids = Vec::new();
+        let entries = std::fs::read_dir(&dir).map_err(|e| io_error(&dir, e))?;
+        for entry in entries {
+            let entry = entry.map_err(|e| io_error(&dir, e))?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if name.starts_with(TMP_PREFIX) {
+                let _ = std::fs::remove_file(entry.path());
+            } else if let Some(id) = name.strip_suffix(&suffix) {
+                ids.push(id.to_owned());
+            }
+        }
+        let records = RecordDir {
+            dir,
+            ext,
+            kind,
+            tmp_seq: AtomicU64::new(0),
+        };
+        Ok((records, ids))
+    }
+
+    /// The file of record `id`.
+    pub(crate) fn path(&self, id: &str) -> PathBuf {
+        self.dir.join(format!("{id}.{}", self.ext))
+    }
+
+    /// The bytes of record `id` as they are on disk (`id` must be a content id).
+    pub(crate) fn read(&self, id: &str) -> Result<Vec<u8>, StoreError> {
+        if !is_id(id) {
+            return Err(self.corrupted(id, "the file name is not a content id".into()));
+        }
+        let path = self.path(id);
+        std::fs::read(&path).map_err(|e| io_error(&path, e))
+    }
+
+    /// Record `id`, failed its check for `reason`.
+    pub(crate) fn corrupted(&self, id: &str, reason: String) -> StoreError {
+        StoreError::Corrupted {
+            kind: self.kind,
+            id: id.to_owned(),
+            path: self.path(id).display().to_string(),
+            reason,
+        }
+    }
+
+    /// No record `id`.
+    pub(crate) fn not_found(&self, id: &str) -> StoreError {
+        StoreError::NotFound {
+            kind: self.kind,
+            id: id.to_owned(),
+        }
+    }
+
+    /// Writes `parts`, concatenated, as record `id`, so that a crash leaves either the
+    /// old file or the whole new one: into a temp file in the same directory (a rename
+    /// cannot cross file systems), synced, renamed over the record, then the directory
+    /// synced so the rename itself is durable. On failure the temp file is removed.
+    pub(crate) fn write(&self, id: &str, parts: &[&[u8]]) -> Result<(), StoreError> {
+        let tmp = self.dir.join(format!(
+            "{TMP_PREFIX}{}-{}-{id}",
+            std::process::id(),
+            self.tmp_seq.fetch_add(1, Ordering::Relaxed)
+        ));
+        let path = self.path(id);
+        let write = || -> std::io::Result<()> {
+            let mut f = std::fs::File::create(&tmp)?;
+            for part in parts {
+                f.write_all(part)?;
+            }
+            f.sync_all()?;
+            std::fs::rename(&tmp, &path)?;
+            if let Ok(d) = std::fs::File::open(&self.dir) {
+                let _ = d.sync_all();
+            }
+            Ok(())
+        };
+        write().map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            io_error(&path, e)
+        })
+    }
+
+    /// Removes record `id`'s file; `Ok(false)` when there was none (a store's delete
+    /// then decides from its index whether the id existed).
+    pub(crate) fn remove(&self, id: &str) -> Result<bool, StoreError> {
+        if !is_id(id) {
+            return Ok(false);
+        }
+        let path = self.path(id);
+        match std::fs::remove_file(&path) {
+            Ok(()) => Ok(true),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(false),
+            Err(e) => Err(io_error(&path, e)),
+        }
+    }
 }

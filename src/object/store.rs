@@ -11,19 +11,20 @@
 
 use super::cache::Cache;
 use super::error::LoadError;
-use super::formats::MeshFormat;
+use super::formats::{MeshFormat, ObjectFormat};
 use super::prepared::PreparedObject;
-use super::record::{self, EXT, is_id, remove_if_present, sha256, split};
-pub use super::record::{ObjectMeta, StoredFile};
+use super::gobj::{self, EXT, split};
+pub use super::gobj::{ObjectMeta, StoredFile};
+use super::record::{RecordDir, RecordKind, is_id, lock, read, sha256, write};
+pub use super::record::StoreError;
 use super::surface::Surface;
 use super::units::Units;
 use super::urdf::{UrdfOptions, load_urdf_bundle_with};
-use super::{Limits, Overlaps, builtin, load_mesh, load_mesh_bundle};
+use super::{Limits, Overlaps, load_mesh, load_mesh_bundle};
 use crate::force::Vec3;
 use lru::LruCache;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
 use std::sync::{Arc, Mutex, RwLock};
 
 /// What the user uploads.
@@ -72,57 +73,6 @@ pub struct Upload {
     pub crease_angle_deg: Option<f64>,
 }
 
-/// A store failure, naming the object or file.
-#[derive(Debug, thiserror::Error)]
-pub enum StoreError {
-    /// The upload could not be loaded.
-    #[error("{0}")]
-    Load(#[from] LoadError),
-    /// No object with this id.
-    #[error("object {0:?} not found; list objects to see the ids")]
-    NotFound(String),
-    /// The stored record failed its integrity check; it is kept on disk but never served.
-    /// The message names the record's file, for the operator's log; a client is told
-    /// [`StoreError::public_message`] instead.
-    #[error("object {id:?} is corrupted in {path}: {reason}; delete it and upload it again")]
-    Corrupted {
-        /// The object.
-        id: String,
-        /// Its record file.
-        path: String,
-        /// What check failed.
-        reason: String,
-    },
-    /// The data directory could not be read or written.
-    #[error("store I/O on {path}: {message}")]
-    Io {
-        /// The file or directory.
-        path: String,
-        /// The OS error.
-        message: String,
-    },
-}
-
-impl StoreError {
-    /// What a client may be told of a corrupted record: what failed and what to do,
-    /// without the server's file path (that stays in the log).
-    pub fn public_message(&self) -> Option<String> {
-        match self {
-            StoreError::Corrupted { id, reason, .. } => Some(format!(
-                "object {id:?} is corrupted: {reason}; delete it and upload it again"
-            )),
-            _ => None,
-        }
-    }
-}
-
-fn io_err(path: &Path, e: std::io::Error) -> StoreError {
-    StoreError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
-}
-
 /// The result of a put.
 pub struct Put {
     /// The prepared object.
@@ -135,19 +85,14 @@ pub struct Put {
 
 /// The object store. Share it behind an `Arc`; every method takes `&self`.
 pub struct ObjectStore {
-    dir: PathBuf,
+    records: RecordDir,
     limits: Limits,
     index: RwLock<BTreeMap<String, ObjectMeta>>,
     corrupted: Mutex<BTreeMap<String, StoreError>>,
     cache: Mutex<Cache>,
-    tmp_seq: AtomicU64,
     /// Serialises check-then-write of records (preparing runs outside it), so two
     /// concurrent uploads of one object write it once.
     write_lock: Mutex<()>,
-}
-
-fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
-    m.lock().unwrap_or_else(|p| p.into_inner())
 }
 
 impl ObjectStore {
@@ -158,10 +103,9 @@ impl ObjectStore {
         limits: Limits,
         cache_budget_bytes: usize,
     ) -> Result<Self, StoreError> {
-        let dir = data_dir.join("objects");
-        std::fs::create_dir_all(&dir).map_err(|e| io_err(&dir, e))?;
+        let (records, ids) = RecordDir::open(data_dir, "objects", EXT, RecordKind::Object)?;
         let store = ObjectStore {
-            dir,
+            records,
             limits,
             index: RwLock::new(BTreeMap::new()),
             corrupted: Mutex::new(BTreeMap::new()),
@@ -170,13 +114,12 @@ impl ObjectStore {
                 bytes: 0,
                 budget: cache_budget_bytes,
             }),
-            tmp_seq: AtomicU64::new(0),
             write_lock: Mutex::new(()),
         };
         let mut index = BTreeMap::new();
-        for id in record::sweep_ids(&store.dir, EXT).map_err(|e| io_err(&store.dir, e))? {
+        for id in ids {
             let id = id.as_str();
-            match record::read_record(&store.dir, id) {
+            match gobj::read_record(&store.records, id) {
                 Ok((meta, _)) => {
                     index.insert(id.to_string(), meta);
                 }
@@ -185,7 +128,7 @@ impl ObjectStore {
                 }
             }
         }
-        *store.index.write().unwrap_or_else(|p| p.into_inner()) = index;
+        *write(&store.index) = index;
         Ok(store)
     }
 
@@ -197,10 +140,7 @@ impl ObjectStore {
         let obj = Arc::new(obj);
         let id = obj.id.clone();
         let _writing = lock(&self.write_lock);
-        if let Some(meta) = self
-            .index
-            .read()
-            .unwrap_or_else(|p| p.into_inner())
+        if let Some(meta) = read(&self.index)
             .get(&id)
             .cloned()
         {
@@ -230,19 +170,19 @@ impl ObjectStore {
             id: id.clone(),
             name: upload.name.clone(),
             format: match &upload.source {
-                Source::Mesh { format, .. } => format.as_str().to_string(),
-                Source::MeshBundle { files, main } => main
-                    .as_deref()
-                    .or_else(|| {
-                        files
-                            .keys()
-                            .find(|k| MeshFormat::from_path(k).is_ok())
-                            .map(String::as_str)
-                    })
-                    .and_then(|m| MeshFormat::from_path(m).ok())
-                    .map_or("gltf", MeshFormat::as_str)
-                    .to_string(),
-                Source::Urdf { .. } => "urdf".to_string(),
+                Source::Mesh { format, .. } => ObjectFormat::Mesh(*format),
+                Source::MeshBundle { files, main } => ObjectFormat::Mesh(
+                    main.as_deref()
+                        .or_else(|| {
+                            files
+                                .keys()
+                                .find(|k| MeshFormat::from_path(k).is_ok())
+                                .map(String::as_str)
+                        })
+                        .and_then(|m| MeshFormat::from_path(m).ok())
+                        .unwrap_or(MeshFormat::Gltf),
+                ),
+                Source::Urdf { .. } => ObjectFormat::Urdf,
             },
             units: upload.units,
             mass: upload.mass,
@@ -269,13 +209,8 @@ impl ObjectStore {
                 .map(|d| d.as_secs())
                 .unwrap_or(0),
         };
-        record::write_record(
-            &self.dir,
-            self.tmp_seq.fetch_add(1, Ordering::Relaxed),
-            &meta,
-            &body,
-        )?;
-        let mut index = self.index.write().unwrap_or_else(|p| p.into_inner());
+        gobj::write_record(&self.records, &meta, &body)?;
+        let mut index = write(&self.index);
         let created = !index.contains_key(&id);
         let meta = index.entry(id.clone()).or_insert(meta).clone();
         drop(index);
@@ -288,30 +223,24 @@ impl ObjectStore {
         })
     }
 
-    /// The prepared object `id` (`builtin:NAME` included), from the cache or re-derived
+    /// The prepared object `id` (an upload; the built-ins are not stored), from the cache or re-derived
     /// from its record, which must hash to `id`.
     pub fn get(&self, id: &str) -> Result<Arc<PreparedObject>, StoreError> {
-        if id.starts_with("builtin:") {
-            return builtin::get(id).ok_or_else(|| StoreError::NotFound(id.to_string()));
-        }
         if !is_id(id) {
-            return Err(StoreError::NotFound(id.to_string()));
+            return Err(self.records.not_found(id));
         }
         if let Some(obj) = lock(&self.cache).lru.get(id).cloned() {
             return Ok(obj);
         }
         if let Some(e) = lock(&self.corrupted).get(id) {
-            return Err(clone_err(e));
+            return Err(e.clone());
         }
-        if !self
-            .index
-            .read()
-            .unwrap_or_else(|p| p.into_inner())
+        if !read(&self.index)
             .contains_key(id)
         {
-            return Err(StoreError::NotFound(id.to_string()));
+            return Err(self.records.not_found(id));
         }
-        match record::read_record(&self.dir, id)
+        match gobj::read_record(&self.records, id)
             .and_then(|(meta, payload)| self.rebuild(&meta, &payload))
         {
             Ok(obj) => {
@@ -321,22 +250,17 @@ impl ObjectStore {
             }
             Err(e @ StoreError::Io { .. }) => Err(e),
             Err(e) => {
-                self.index
-                    .write()
-                    .unwrap_or_else(|p| p.into_inner())
+                write(&self.index)
                     .remove(id);
-                let out = clone_err(&e);
-                lock(&self.corrupted).insert(id.to_string(), e);
-                Err(out)
+                lock(&self.corrupted).insert(id.to_string(), e.clone());
+                Err(e)
             }
         }
     }
 
     /// The header of stored object `id`.
     pub fn meta(&self, id: &str) -> Option<ObjectMeta> {
-        self.index
-            .read()
-            .unwrap_or_else(|p| p.into_inner())
+        read(&self.index)
             .get(id)
             .cloned()
     }
@@ -344,17 +268,15 @@ impl ObjectStore {
     /// The original upload bytes of `id`: (path, bytes) per file.
     pub fn original(&self, id: &str) -> Result<Vec<(String, Vec<u8>)>, StoreError> {
         if let Some(e) = lock(&self.corrupted).get(id) {
-            return Err(clone_err(e));
+            return Err(e.clone());
         }
-        let (meta, payload) = record::read_record(&self.dir, id)?;
+        let (meta, payload) = gobj::read_record(&self.records, id)?;
         Ok(split(&meta, &payload))
     }
 
     /// Every healthy stored object, by id.
     pub fn list(&self) -> Vec<ObjectMeta> {
-        self.index
-            .read()
-            .unwrap_or_else(|p| p.into_inner())
+        read(&self.index)
             .values()
             .cloned()
             .collect()
@@ -373,16 +295,12 @@ impl ObjectStore {
         if !is_id(id) {
             return Ok(false);
         }
-        let known = self
-            .index
-            .write()
-            .unwrap_or_else(|p| p.into_inner())
+        let known = write(&self.index)
             .remove(id)
             .is_some();
         let bad = lock(&self.corrupted).remove(id).is_some();
         lock(&self.cache).remove(id);
-        let path = self.path(id);
-        let removed = remove_if_present(&path).map_err(|e| io_err(&path, e))?;
+        let removed = self.records.remove(id)?;
         Ok(removed || known || bad)
     }
 
@@ -400,29 +318,22 @@ impl ObjectStore {
             .collect()
     }
 
-    fn path(&self, id: &str) -> PathBuf {
-        record::record_path(&self.dir, id)
-    }
-
     /// Re-derives the prepared object from a record and checks it hashes to its id.
     fn rebuild(&self, meta: &ObjectMeta, payload: &[u8]) -> Result<PreparedObject, StoreError> {
         let files = split(meta, payload);
-        let source = if meta.format == "urdf" {
-            Source::Urdf {
+        let source = match meta.format {
+            ObjectFormat::Urdf => Source::Urdf {
                 files: files.into_iter().collect(),
                 urdf_path: meta.urdf_path.clone(),
-            }
-        } else if files.len() > 1 || meta.urdf_path.is_some() {
-            Source::MeshBundle {
+            },
+            _ if files.len() > 1 || meta.urdf_path.is_some() => Source::MeshBundle {
                 files: files.into_iter().collect(),
                 main: meta.urdf_path.clone(),
-            }
-        } else {
-            let format = meta.format.parse::<MeshFormat>()?;
-            Source::Mesh {
+            },
+            ObjectFormat::Mesh(format) => Source::Mesh {
                 format,
                 bytes: files.into_iter().next().map(|f| f.1).unwrap_or_default(),
-            }
+            },
         };
         let upload = Upload {
             name: meta.name.clone(),
@@ -433,11 +344,7 @@ impl ObjectStore {
             surface: meta.surface,
             crease_angle_deg: meta.crease_angle_deg,
         };
-        let corrupt = |reason: String| StoreError::Corrupted {
-            id: meta.id.clone(),
-            path: self.path(&meta.id).display().to_string(),
-            reason,
-        };
+        let corrupt = |reason: String| self.records.corrupted(&meta.id, reason);
         let build = |limits: &Limits| -> Result<PreparedObject, StoreError> {
             let mut obj = prepare(&upload, limits)
                 .map_err(|e| corrupt(format!("stored upload no longer loads: {e}")))?;
@@ -498,20 +405,4 @@ fn prepare(upload: &Upload, limits: &Limits) -> Result<PreparedObject, LoadError
         }
         Ok(obj)
     })
-}
-
-fn clone_err(e: &StoreError) -> StoreError {
-    match e {
-        StoreError::Load(l) => StoreError::Load(l.clone()),
-        StoreError::NotFound(id) => StoreError::NotFound(id.clone()),
-        StoreError::Corrupted { id, path, reason } => StoreError::Corrupted {
-            id: id.clone(),
-            path: path.clone(),
-            reason: reason.clone(),
-        },
-        StoreError::Io { path, message } => StoreError::Io {
-            path: path.clone(),
-            message: message.clone(),
-        },
-    }
 }

@@ -35,8 +35,9 @@ pub struct Hand {
     pub keep_out: Vec<HalfSpace>,
 }
 
-/// How candidate contact sets are generated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How candidate contact sets are generated (`search.strategy`, in lower case).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Strategy {
     /// A third of the candidates from each of the other three.
     Mixed,
@@ -50,20 +51,10 @@ pub enum Strategy {
     Axis,
 }
 
-impl Strategy {
-    /// The wire name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Strategy::Mixed => "mixed",
-            Strategy::Uniform => "uniform",
-            Strategy::Antipodal => "antipodal",
-            Strategy::Axis => "axis",
-        }
-    }
-}
-
-/// Weights of the combined ranking score (see `score::combined`).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Weights of the combined ranking score (see `score::combined`); `search.weights`,
+/// each 1 unless given.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Weights {
     pub friction: Real,
     pub symmetry: Real,
@@ -89,8 +80,9 @@ impl Default for Weights {
     }
 }
 
-/// What a grasp must do and what ranks it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// What a grasp must do and what ranks it (`search.objective`, in lower case).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Objective {
     /// Hold this load; ranked by the paper's scores (friction, symmetry, force,
     /// alignment, stability).
@@ -100,17 +92,6 @@ pub enum Objective {
     /// Hold the load; ε joins the ranking with `weights.quality`. The default.
     #[default]
     Both,
-}
-
-impl Objective {
-    /// The wire name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Objective::Load => "load",
-            Objective::Closure => "closure",
-            Objective::Both => "both",
-        }
-    }
 }
 
 /// How the search runs.

@@ -17,8 +17,8 @@ pub use request::{
     ContactRequest, EvaluateRequest, LoadRequest, ObjectRef, QualityRequest, parse_request,
 };
 pub use response::{
-    EvaluateQualityOut, EvaluateResponse, FingerResponse, OptimalResponse, ProjectionOut,
-    ResidualResponse, WrenchAxisResponse, respond,
+    EvaluateQualityOut, EvaluateResponse, FingerResponse, NormalsSource, OptimalResponse,
+    ProjectionOut, ResidualResponse, WrenchAxisResponse, respond,
 };
 
 use super::WireError;
@@ -84,7 +84,7 @@ pub fn run_request(
         want_optimal.then(|| force::optimal::solve(&contacts, &load, &options, &evaluation));
     let mut response = respond(&contacts, &options, &evaluation, optimal.as_ref());
     if let (Some(obj), Some(p)) = (object, projections) {
-        response.normals_source = "mesh".to_owned();
+        response.normals_source = NormalsSource::Mesh;
         response.object = Some(obj.id.clone());
         response.projections = Some(p);
     }

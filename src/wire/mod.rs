@@ -8,8 +8,11 @@ pub mod evaluate;
 pub mod hand;
 mod hand_urdf;
 mod hand_value;
+pub mod listing;
+pub mod lookup;
 pub mod poses;
 pub mod quality;
 pub mod search;
 
 pub use error::{WireError, WireErrorKind};
+pub use lookup::{Builtins, Catalog, Failure, Lookup};

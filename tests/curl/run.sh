@@ -174,7 +174,7 @@ else
     req POST /v1/evaluate "${J[@]}" --data-binary "$(echo "$EXAMPLE_A" | jq -c '.contacts[1].mu = "high"')"
     problem "evaluate: a string mu is 400 at /contacts/1/mu" 400 malformed /contacts/1/mu
     req POST /v1/evaluate "${J[@]}" --data-binary "$(echo "$EXAMPLE_A" | jq -c '.method = "III"')"
-    problem "evaluate: unknown method is 422 at /method" 422 invalid /method
+    problem "evaluate: a method outside the set is 400 at /method" 400 malformed /method
     req POST /v1/evaluate "${J[@]}" --data-binary "$(echo "$EXAMPLE_A" | jq -c '.safty = 2')"
     problem "evaluate: an unknown field (a typo) is 400, as on every JSON route" 400 malformed
     grep -q safty "$tmp/body" && pass "evaluate: the refusal names the unknown field" || fail "evaluate: the refusal names the unknown field" "$(body)"

@@ -3,6 +3,7 @@
 //! fingers' forces and torsions itself and tests each finger's soft limit by hand.
 
 use super::force_common::{contacts, load, moment_about_centroid};
+use graspd::force::optimal::OptimalStatus;
 use graspd::force::{
     Contact, ContactModel, Evaluation, Load, Options, Status, Vec3, evaluate, friction, optimal,
 };
@@ -102,7 +103,7 @@ fn point_pads_cannot_hold_an_off_line_weight_and_soft_pads_can() {
     }
     // The SOCP over the soft cones finds the same symmetric optimum.
     let opt = optimal::solve(&soft, &load, &Options::default(), &ev);
-    assert_eq!(opt.socp_status, "optimal");
+    assert_eq!(opt.socp_status, OptimalStatus::Optimal);
     let ratio = opt.finger_force_ratio.unwrap();
     assert!((ratio - 1.0).abs() < 1e-4, "ratio {ratio}");
     let torsions = opt.socp_torsions.unwrap();
@@ -207,7 +208,7 @@ proptest! {
         let holds = cs.iter().zip(ev.fingers()).all(|(c, f)| usage_by_hand(c, &f.force, f.torsion) <= 1.0 + 1e-9);
         let opt = optimal::solve(&cs, &load, &Options::default(), &ev);
         if holds {
-            prop_assert!(opt.socp_status == "optimal" || opt.socp_status == "almost_optimal", "{}", opt.socp_status);
+            prop_assert!(matches!(opt.socp_status, OptimalStatus::Optimal | OptimalStatus::AlmostOptimal), "{:?}", opt.socp_status);
             let socp = opt.socp_max_finger_force.unwrap();
             prop_assert!(socp <= ev.max_finger_force * (1.0 + 1e-6), "{} > {}", socp, ev.max_finger_force);
         }

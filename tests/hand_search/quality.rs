@@ -2,15 +2,14 @@
 //! every grasp, the objectives, the defaults, two-contact stability, and grasps that go
 //! back to the pose check as `ok`.
 
-use graspd::api::config::Limits;
-use graspd::api::domain::{Backend, evaluate_plan, search_run};
+use graspd::service::{Limits, Service, evaluate_plan, search_run};
 use graspd::force::{Contact, ContactModel, Vec3};
 use graspd::quality::{self, QualityParams};
 use serde_json::{Value, json};
 use std::sync::Arc;
 
-fn backend() -> Arc<Backend> {
-    Backend::open(None, Limits::default()).unwrap()
+fn backend() -> Arc<Service> {
+    Service::open(None, Limits::default()).unwrap()
 }
 
 fn search(request: &Value) -> Value {

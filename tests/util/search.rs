@@ -2,25 +2,24 @@
 //! returned grasp's physics independently of the code that produced it.
 
 use graspd::object::{PreparedObject, builtin};
-use graspd::wire::WireError;
+use graspd::wire::{Builtins, Failure, WireError};
 use graspd::wire::search::{SearchLimits, SearchResponse, run};
 use serde_json::Value;
 use std::sync::Arc;
 
-/// Resolves `builtin:NAME` only.
-pub fn builtins(id: &str) -> Result<Arc<PreparedObject>, WireError> {
-    id.strip_prefix("builtin:")
-        .and_then(builtin::get)
-        .ok_or_else(|| WireError::not_found("/object", format!("no object {id:?}")))
+/// The built-in object `builtin:NAME`.
+pub fn builtins(id: &str) -> Option<Arc<PreparedObject>> {
+    id.strip_prefix("builtin:").and_then(builtin::get)
 }
 
 /// Runs `request` against the built-ins.
 pub fn search(request: &Value) -> Result<SearchResponse, WireError> {
     run(
         request.to_string().as_bytes(),
-        &builtins,
+        &Builtins,
         &SearchLimits::default(),
     )
+    .map_err(Failure::into_request)
 }
 
 /// Runs `request` against one given object (whatever the request's `object` says).
@@ -28,12 +27,13 @@ pub fn search_on(
     object: Arc<PreparedObject>,
     request: &Value,
 ) -> Result<SearchResponse, WireError> {
-    let resolve = move |_: &str| Ok(object.clone());
+    let resolve = move |_: &str| Some(object.clone());
     run(
         request.to_string().as_bytes(),
         &resolve,
         &SearchLimits::default(),
     )
+    .map_err(Failure::into_request)
 }
 
 fn v3(v: &[f64; 3]) -> nalgebra::Vector3<f64> {

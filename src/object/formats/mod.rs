@@ -146,6 +146,31 @@ impl fmt::Display for MeshFormat {
     }
 }
 
+/// What an object was uploaded as: a mesh file of one of the [`MeshFormat`]s, or a
+/// URDF bundle (`format=` of an upload, `format` of a stored record and a listing).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObjectFormat {
+    /// A URDF and its mesh files.
+    Urdf,
+    /// A mesh file (with the files it refers to, for a `.gltf`).
+    #[serde(untagged)]
+    Mesh(MeshFormat),
+}
+
+impl ObjectFormat {
+    /// Every accepted name.
+    pub const ACCEPTED: &'static str = "stl, obj, ply, dae, gltf, glb, urdf";
+
+    /// The format named `s` (any case; `collada` for `dae`).
+    pub fn parse(s: &str) -> Option<Self> {
+        if s.eq_ignore_ascii_case("urdf") {
+            return Some(ObjectFormat::Urdf);
+        }
+        s.parse().ok().map(ObjectFormat::Mesh)
+    }
+}
+
 impl FromStr for MeshFormat {
     type Err = LoadError;
     fn from_str(s: &str) -> Result<Self, LoadError> {

@@ -67,10 +67,10 @@ pub struct EvaluateRequest {
     pub load: LoadRequest,
     /// `"I" | "II"`, default `"I"`.
     #[serde(default)]
-    pub method: Option<String>,
+    pub method: Option<Method>,
     /// `"combinatorial" | "paper" | "radial"`, default `"combinatorial"`.
     #[serde(default)]
-    pub interaction: Option<String>,
+    pub interaction: Option<Interaction>,
     /// Default 1: the design mu is each contact's mu / safety.
     #[serde(default)]
     pub safety: Option<Real>,
@@ -142,9 +142,6 @@ pub enum ObjectRef<'a> {
     Id(&'a str),
 }
 
-const METHODS: &str = "\"I\" or \"II\"";
-const INTERACTIONS: &str = "\"combinatorial\", \"paper\" or \"radial\"";
-
 impl EvaluateRequest {
     /// Checks the values of a request that parsed (each error names its field).
     pub fn validate(&self) -> Result<(), WireError> {
@@ -189,8 +186,6 @@ impl EvaluateRequest {
                 format!("safety must be a positive finite number, got {s}"),
             ));
         }
-        self.method()?;
-        self.interaction()?;
         if let Some(o) = &self.object {
             let empty = o.is_empty() || o.strip_prefix("builtin:").is_some_and(str::is_empty);
             if empty {
@@ -201,31 +196,6 @@ impl EvaluateRequest {
             }
         }
         Ok(())
-    }
-
-    /// The step-A method named by `method` (default I).
-    pub fn method(&self) -> Result<Method, WireError> {
-        match self.method.as_deref() {
-            None | Some("I") => Ok(Method::I),
-            Some("II") => Ok(Method::II),
-            Some(other) => Err(WireError::invalid(
-                "/method",
-                format!("unknown method {other:?}: expected {METHODS}"),
-            )),
-        }
-    }
-
-    /// The step-B variant named by `interaction` (default combinatorial).
-    pub fn interaction(&self) -> Result<Interaction, WireError> {
-        match self.interaction.as_deref() {
-            None | Some("combinatorial") => Ok(Interaction::Combinatorial),
-            Some("paper") => Ok(Interaction::Paper),
-            Some("radial") => Ok(Interaction::Radial),
-            Some(other) => Err(WireError::invalid(
-                "/interaction",
-                format!("unknown interaction {other:?}: expected {INTERACTIONS}"),
-            )),
-        }
     }
 
     /// What `object` names, if anything.
@@ -239,7 +209,7 @@ impl EvaluateRequest {
     }
 
     /// Turns a validated request into the force core's inputs and whether the
-    /// optimal baselines were asked for. Unvalidated names fall back to the defaults.
+    /// optimal baselines were asked for.
     pub fn to_problem(&self) -> (Vec<Contact>, Load, Options, bool) {
         let contacts = self
             .contacts
@@ -258,8 +228,8 @@ impl EvaluateRequest {
             couple: Vec3::from(self.load.couple),
         };
         let options = Options {
-            method: self.method().unwrap_or_default(),
-            interaction: self.interaction().unwrap_or_default(),
+            method: self.method.unwrap_or_default(),
+            interaction: self.interaction.unwrap_or_default(),
             safety: self.safety.unwrap_or(1.0),
         };
         (contacts, load, options, self.optimal)

@@ -1,9 +1,10 @@
 //! The `evaluate` response: models and their construction from an evaluation. Never
 //! holds NaN or infinity (the force core guarantees it; options are re-checked here).
 
+use crate::force::optimal::{ConeNormals, OptimalStatus};
 use crate::force::{
-    Contact, ContactModel, Evaluation, Interaction, Method, Optimal, Options, Real, WrenchAxis,
-    friction,
+    Contact, ContactModel, Evaluation, Interaction, Method, Optimal, Options, Real, Status,
+    WrenchAxis, friction,
 };
 use crate::wire::check::array;
 use crate::wire::contact::ContactKind;
@@ -76,20 +77,34 @@ pub struct ResidualResponse {
     pub moment: Real,
 }
 
+/// Where an evaluation's true normals came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NormalsSource {
+    /// Every contact of the request gave one.
+    Request,
+    /// None did: the force core's postulated normals.
+    Postulated,
+    /// Some did.
+    Mixed,
+    /// The contacts were projected onto `object` and took its surface normals.
+    Mesh,
+}
+
 /// The optimal baselines in a response.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct OptimalResponse {
     pub lp_max_interaction: Option<Real>,
     pub socp_max_finger_force: Option<Real>,
     pub socp_sum_normal: Option<Real>,
-    pub socp_status: String,
-    pub lp_status: String,
+    pub socp_status: OptimalStatus,
+    pub lp_status: OptimalStatus,
     /// Sub-optimal `max_finger_force` / `socp_max_finger_force`.
     pub finger_force_ratio: Option<Real>,
     /// Sub-optimal `max_interaction` / `lp_max_interaction`.
     pub interaction_ratio: Option<Real>,
     /// Which normals the SOCP cones used: `"true" | "postulated" | "mixed"`.
-    pub normals_source: String,
+    pub normals_source: ConeNormals,
     /// The min-max SOCP's finger forces.
     pub socp_forces: Option<Vec<[Real; 3]>>,
     /// The min-max SOCP's torsions about the normals (N·m; 0 for point contacts).
@@ -102,7 +117,7 @@ pub struct OptimalResponse {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EvaluateResponse {
     /// `"ok" | "infeasible" | "ill_posed" | "interaction_failed"`.
-    pub status: String,
+    pub status: Status,
     pub reason: Option<String>,
     pub wrench_axis: Option<WrenchAxisResponse>,
     pub fingers: Vec<FingerResponse>,
@@ -112,17 +127,16 @@ pub struct EvaluateResponse {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub optimal: Option<OptimalResponse>,
     /// `"I" | "II"`.
-    pub method: String,
+    pub method: Method,
     /// `"combinatorial" | "paper" | "radial"`.
-    pub interaction: String,
+    pub interaction: Interaction,
     /// The safety factor used (`null` only when a library caller passed a
     /// non-finite one; requests are validated).
     pub safety: Option<Real>,
     /// `k = rank E` of eq (16); `n − k` interaction degrees of freedom.
     pub interaction_rank: u8,
-    /// Where the true normals came from: `"request" | "postulated"` (none given) |
-    /// `"mixed"`, or `"mesh"` when the contacts were projected onto `object`.
-    pub normals_source: String,
+    /// Where the true normals came from.
+    pub normals_source: NormalsSource,
     /// The object the contacts were projected onto (requests with `object`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub object: Option<String>,
@@ -205,12 +219,12 @@ pub fn respond(
         .collect();
     let known = contacts.iter().filter(|c| c.normal.is_some()).count();
     let normals_source = match known {
-        0 => "postulated",
-        k if k == contacts.len() => "request",
-        _ => "mixed",
+        0 => NormalsSource::Postulated,
+        k if k == contacts.len() => NormalsSource::Request,
+        _ => NormalsSource::Mixed,
     };
     EvaluateResponse {
-        status: evaluation.status.as_str().to_string(),
+        status: evaluation.status,
         reason: evaluation.reason.map(str::to_string),
         wrench_axis: evaluation.axis.as_ref().map(WrenchAxisResponse::from),
         fingers,
@@ -224,11 +238,11 @@ pub fn respond(
             lp_max_interaction: fin(o.lp_max_interaction),
             socp_max_finger_force: fin(o.socp_max_finger_force),
             socp_sum_normal: fin(o.socp_sum_normal),
-            socp_status: o.socp_status.to_string(),
-            lp_status: o.lp_status.to_string(),
+            socp_status: o.socp_status,
+            lp_status: o.lp_status,
             finger_force_ratio: fin(o.finger_force_ratio),
             interaction_ratio: fin(o.interaction_ratio),
-            normals_source: o.normals_source.to_string(),
+            normals_source: o.normals_source,
             socp_forces: o.socp_forces.as_ref().and_then(|fs| {
                 let ok = fs.iter().all(|v| v.iter().all(|x| x.is_finite()));
                 ok.then(|| fs.iter().map(array).collect())
@@ -238,20 +252,11 @@ pub fn respond(
                 .clone()
                 .filter(|t| t.iter().all(|x| x.is_finite())),
         }),
-        method: match options.method {
-            Method::I => "I",
-            Method::II => "II",
-        }
-        .to_string(),
-        interaction: match options.interaction {
-            Interaction::Combinatorial => "combinatorial",
-            Interaction::Paper => "paper",
-            Interaction::Radial => "radial",
-        }
-        .to_string(),
+        method: options.method,
+        interaction: options.interaction,
         safety: fin(Some(options.safety)),
         interaction_rank: evaluation.interaction_rank,
-        normals_source: normals_source.to_string(),
+        normals_source,
         object: None,
         projections: None,
         quality: None,

@@ -2,7 +2,7 @@
 
 use super::MAX_POSES;
 use super::request::{PoseCandidate, PoseEvaluateRequest};
-use super::response::{PoseContactOut, PoseEvaluateResponse, PoseResult, WrenchOut};
+use super::response::{PoseContactOut, PoseEvaluateResponse, PoseResult, PoseStatus, WrenchOut};
 use crate::force::{self, Contact, Interaction, Load, Method, Options, Real, Status};
 use crate::force::{ContactModel, friction};
 use crate::hand::close::{CloseFailure, close_jaw};
@@ -20,7 +20,8 @@ use crate::wire::contact::resolve_model;
 use crate::wire::error::{WireError, parse_json};
 use crate::wire::quality::{QualityPlan, projector};
 use crate::wire::search::gripper::{Frame, frame, isometry_at, resolve};
-use crate::wire::search::{DEFAULT_SAFETY, HandResolver, Resolver, keep_out, task_load};
+use crate::wire::lookup::{self, Catalog, Failure};
+use crate::wire::search::{DEFAULT_SAFETY, keep_out, task_load};
 use std::collections::BTreeMap;
 
 /// Default pre-grasp clearance a side (m), as the search's jaw planning uses.
@@ -44,25 +45,29 @@ struct Checker<'a> {
 }
 
 /// Parses, validates and checks every pose of one request.
-pub fn run(
+pub fn run<C: Catalog + ?Sized>(
     bytes: &[u8],
-    objects: &Resolver<'_>,
-    hands: &HandResolver<'_>,
-) -> Result<PoseEvaluateResponse, WireError> {
+    catalog: &C,
+) -> Result<PoseEvaluateResponse, Failure<C::Error>> {
     let req: PoseEvaluateRequest = parse_json(bytes)?;
     if req.poses.is_empty() {
-        return Err(WireError::invalid("/poses", "give at least one pose"));
+        return Err(WireError::invalid("/poses", "give at least one pose").into());
     }
     if req.poses.len() > MAX_POSES {
         return Err(WireError::too_large(
             "/poses",
             format!("at most {MAX_POSES} poses, got {}", req.poses.len()),
-        ));
+        )
+        .into());
     }
     let frame = frame(req.object_pose.as_ref())?;
-    let hand = resolve(Some(&req.hand), hands, "/hand")?
+    let named = match &req.hand {
+        serde_json::Value::String(reference) => Some(lookup::hand(catalog, reference, "/hand")?),
+        _ => None,
+    };
+    let hand = resolve(Some(&req.hand), named, "/hand")?
         .ok_or_else(|| WireError::invalid("/hand", "a hand is required"))?;
-    let object = objects(&req.object)?;
+    let object = lookup::object(catalog, &req.object, "/object")?;
     let task = task_load(&req.load, &object)?;
     let load = task.supplied();
     let mu = positive("/mu", req.mu.unwrap_or(hand.mu))?;
@@ -77,10 +82,7 @@ pub fn run(
     )?;
     let clearance = finite("/clearance", req.clearance.unwrap_or(DEFAULT_CLEARANCE))?;
     if clearance < 0.0 {
-        return Err(WireError::invalid(
-            "/clearance",
-            "must be 0 or more, metres",
-        ));
+        return Err(WireError::invalid("/clearance", "must be 0 or more, metres").into());
     }
     let keep_out = keep_out(&req.keep_out, "/keep_out")?;
     let quality = req.quality.plan_on(&object, &task)?;
@@ -162,11 +164,11 @@ impl Checker<'_> {
         ) {
             Ok(c) => Ok((c.contacts.to_vec(), c.width, vec![0, 1])),
             Err(CloseFailure::NoContact(f)) => Err((
-                "infeasible",
+                PoseStatus::Infeasible,
                 format!("finger {f} closes on nothing: the object is not between the pads"),
             )),
             Err(CloseFailure::OnCrease(f)) => Err((
-                "infeasible",
+                PoseStatus::Infeasible,
                 format!("finger {f} meets the object on a crease edge, where no normal is defined"),
             )),
             Err(CloseFailure::Pose(r)) => Err(self.refusal(&r)),
@@ -203,7 +205,7 @@ impl Checker<'_> {
         }
         if let Some(k) = contacts.iter().position(|c| self.object.on_crease(c)) {
             return Ok(Err((
-                "infeasible",
+                PoseStatus::Infeasible,
                 format!(
                     "contact {k} lies on a crease edge of the object, where no normal is defined"
                 ),
@@ -224,7 +226,7 @@ impl Checker<'_> {
     }
 
     /// Status and reason of a pose refusal.
-    fn refusal(&self, r: &Rejection) -> (&'static str, String) {
+    fn refusal(&self, r: &Rejection) -> (PoseStatus, String) {
         let part = |p: &Part| match p {
             Part::Palm => "the palm".to_owned(),
             Part::Finger(f) => format!("finger {f}"),
@@ -232,37 +234,37 @@ impl Checker<'_> {
         let h = self.hand;
         match r {
             Rejection::Aperture { width } if *width >= h.max_aperture => (
-                "aperture",
+                PoseStatus::Aperture,
                 format!(
                     "the object is wider along the closing axis than the {:.6} m {} opens",
                     h.max_aperture, h.name
                 ),
             ),
             Rejection::Aperture { width } => (
-                "aperture",
+                PoseStatus::Aperture,
                 format!(
                     "the grasp needs an opening of {width:.6} m; {} opens {:.6}..{:.6} m",
                     h.name, h.min_aperture, h.max_aperture
                 ),
             ),
             Rejection::Collision { part: p } => {
-                ("collision", format!("{} intersects the object", part(p)))
+                (PoseStatus::Collision, format!("{} intersects the object", part(p)))
             }
             Rejection::KeepOut { part: p, plane } => (
-                "collision",
+                PoseStatus::Collision,
                 format!("{} enters keep_out {plane}", part(p)),
             ),
             Rejection::Workspace | Rejection::Fingers { .. } => (
-                "reach",
+                PoseStatus::Reach,
                 "some contact lies outside every free fingertip's workspace (or its pad would pull)"
                     .to_owned(),
             ),
             Rejection::ForceLimit { finger, force } => (
-                "force_limit",
+                PoseStatus::ForceLimit,
                 format!("finger {finger} needs {force:.3} N against max_force {:.3} N", h.max_force),
             ),
             Rejection::Approach | Rejection::Degenerate => {
-                ("infeasible", "the pose defines no grasp".to_owned())
+                (PoseStatus::Infeasible, "the pose defines no grasp".to_owned())
             }
         }
     }
@@ -327,7 +329,7 @@ impl Checker<'_> {
             .collect();
         let (status, reason) = if e.status != Status::Ok {
             (
-                "infeasible",
+                PoseStatus::Infeasible,
                 e.reason
                     .unwrap_or("the force problem has no solution")
                     .to_owned(),
@@ -340,7 +342,7 @@ impl Checker<'_> {
         {
             let t = f.tan_phi_actual.unwrap_or(Real::INFINITY);
             (
-                "slips",
+                PoseStatus::Slips,
                 match (t.is_finite(), f.torsion == 0.0) {
                     (true, true) => format!(
                         "finger {} needs mu {t:.4} on the true normal, has {:.4}",
@@ -356,7 +358,7 @@ impl Checker<'_> {
             )
         } else if e.max_finger_force > self.hand.max_force {
             (
-                "force_limit",
+                PoseStatus::ForceLimit,
                 format!(
                     "a finger needs {:.3} N against max_force {:.3} N",
                     e.max_finger_force, self.hand.max_force
@@ -364,7 +366,7 @@ impl Checker<'_> {
             )
         } else if balances_only(&self.contact, com_above) {
             (
-                "unstable",
+                PoseStatus::Unstable,
                 format!(
                     "the centre of mass sits {:.6} m above the line between the two point \
                      contacts: the grasp only balances (use soft pads: contact_model \"soft\")",
@@ -372,7 +374,7 @@ impl Checker<'_> {
                 ),
             )
         } else {
-            ("ok", String::new())
+            (PoseStatus::Ok, String::new())
         };
         let mut r = verdict(i, status, reason, Some(width), &out);
         r.com_above_contact_line = com_above;
@@ -384,11 +386,11 @@ impl Checker<'_> {
 }
 
 /// Contacts, width and each contact's finger; or a status and reason.
-type Found = Result<(Vec<SurfacePoint>, Real, Vec<usize>), (&'static str, String)>;
+type Found = Result<(Vec<SurfacePoint>, Real, Vec<usize>), (PoseStatus, String)>;
 
 fn verdict(
     index: usize,
-    status: &'static str,
+    status: PoseStatus,
     reason: String,
     width: Option<Real>,
     contacts: &[PoseContactOut],
@@ -396,7 +398,7 @@ fn verdict(
     PoseResult {
         index,
         status,
-        reason: (status != "ok").then_some(reason),
+        reason: (status != PoseStatus::Ok).then_some(reason),
         width: width.filter(|w| w.is_finite()),
         contacts: contacts.to_vec(),
         efforts: Vec::new(),

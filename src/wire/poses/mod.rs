@@ -19,7 +19,7 @@ pub mod response;
 
 pub use check::run;
 pub use request::{PoseCandidate, PoseEvaluateRequest};
-pub use response::{PoseEvaluateResponse, PoseResult};
+pub use response::{PoseEvaluateResponse, PoseResult, PoseStatus};
 
 /// Most poses one request may carry.
 pub const MAX_POSES: usize = 1000;

@@ -20,7 +20,7 @@ pub struct PoseEvaluateResponse {
     pub quality: ConventionsOut,
     pub results: Vec<PoseResult>,
     /// How many poses got each status.
-    pub counts: BTreeMap<&'static str, u64>,
+    pub counts: BTreeMap<PoseStatus, u64>,
 }
 
 /// The supplied wrench.
@@ -30,14 +30,35 @@ pub struct WrenchOut {
     pub moment: [Real; 3],
 }
 
+/// What became of one pose, as MoveIt's grasp filter would say it. Declared in
+/// alphabetical order, the order of `counts`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PoseStatus {
+    /// The opening the grasp needs is outside the hand's range.
+    Aperture,
+    /// The hand meets the object or enters a keep-out.
+    Collision,
+    /// A finger needs more than the hand's `max_force`.
+    ForceLimit,
+    /// The pose defines no grasp, or its contacts cannot supply the load.
+    Infeasible,
+    /// The grasp holds.
+    Ok,
+    /// No free fingertip reaches some contact.
+    Reach,
+    /// A finger needs more friction on the true normal than it has.
+    Slips,
+    /// Two point contacts with the centre of mass above their line: it only balances.
+    Unstable,
+}
+
 /// The verdict on one pose.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct PoseResult {
     /// Index in the request's `poses`.
     pub index: usize,
-    /// `ok`, `collision`, `aperture`, `force_limit`, `slips`, `unstable`, `infeasible`
-    /// or `reach`.
-    pub status: &'static str,
+    pub status: PoseStatus,
     /// What failed, where; `null` for `ok`.
     pub reason: Option<String>,
     /// Opening at the grasp (m), once the contacts are known.

@@ -1,7 +1,6 @@
 //! The hand model of a search request and its pose filters: `hand.gripper`,
 //! `object_pose` and `filters`, validated into the engine's [`search::Gripper`].
 
-use super::HandResolver;
 use super::request::{FiltersSpec, ObjectPoseSpec, SearchRequest};
 use crate::force::{Real, Vec3};
 use crate::hand::jaw::ApproachCone;
@@ -68,20 +67,16 @@ pub fn isometry_at(
     Ok(crate::hand::Pose::from_wire([t.x, t.y, t.z], *quaternion).iso)
 }
 
-/// The hand model `gripper` (at JSON pointer `at`) names or holds, validated.
+/// The hand model `gripper` (at JSON pointer `at`) holds, validated, or `named`: the
+/// hand its reference was looked up as (see [`crate::wire::lookup`]).
 pub fn resolve(
     gripper: Option<&serde_json::Value>,
-    hands: &HandResolver<'_>,
+    named: Option<HandDescription>,
     at: &str,
 ) -> Result<Option<HandDescription>, WireError> {
     match gripper {
         None => Ok(None),
-        Some(serde_json::Value::String(reference)) => {
-            hands(reference).map(Some).map_err(|e| WireError {
-                pointer: at.to_owned(),
-                ..e
-            })
-        }
+        Some(serde_json::Value::String(_)) => Ok(named),
         Some(value @ serde_json::Value::Object(_)) => HandDescription::from_value(value.clone())
             .map(Some)
             .map_err(|e| e.nested_in(at)),

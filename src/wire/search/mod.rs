@@ -17,10 +17,8 @@ pub use request::*;
 pub use response::SearchResponse;
 
 use super::error::WireError;
-use crate::hand::HandDescription;
-use crate::object::PreparedObject;
+use super::lookup::{self, Catalog, Failure};
 use crate::search;
-use std::sync::Arc;
 
 /// Service-side bounds on a search request.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,51 +38,22 @@ impl Default for SearchLimits {
     }
 }
 
-/// Looks an object up by the request's `object` string; a missing one is
-/// `WireError::not_found` at `/object`.
-pub type Resolver<'a> = dyn Fn(&str) -> Result<Arc<PreparedObject>, WireError> + 'a;
-
-/// Looks a hand model up by reference (`builtin:NAME` or a stored hand's id); a
-/// missing one is `WireError::not_found` at `/hand/gripper`.
-pub type HandResolver<'a> = dyn Fn(&str) -> Result<HandDescription, WireError> + 'a;
-
-/// The built-in hands only (where no hand store is open, as in the CLI).
-pub fn builtin_hands(reference: &str) -> Result<HandDescription, WireError> {
-    crate::hand::builtin::get(reference).ok_or_else(|| {
-        WireError::not_found(
-            "/hand/gripper",
-            format!(
-                "no hand {reference:?}; the built-in hands are {}",
-                crate::hand::builtin::NAMES
-                    .iter()
-                    .map(|n| format!("builtin:{n}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        )
-    })
-}
-
-/// Parses, validates, searches and answers one request, with the built-in hands.
-pub fn run(
+/// Parses, validates, searches and answers one request, looking its object and a
+/// hand named by reference up in `catalog`.
+pub fn run<C: Catalog + ?Sized>(
     bytes: &[u8],
-    resolve: &Resolver<'_>,
+    catalog: &C,
     limits: &SearchLimits,
-) -> Result<SearchResponse, WireError> {
-    run_with_hands(bytes, resolve, &builtin_hands, limits)
-}
-
-/// Parses, validates, searches and answers one request; `hands` resolves a gripper
-/// named by reference.
-pub fn run_with_hands(
-    bytes: &[u8],
-    resolve: &Resolver<'_>,
-    hands: &HandResolver<'_>,
-    limits: &SearchLimits,
-) -> Result<SearchResponse, WireError> {
+) -> Result<SearchResponse, Failure<C::Error>> {
     let request = parse_request(bytes)?;
-    let object = resolve(&request.object)?;
-    let prepared = request.prepare(&object, limits, hands)?;
+    let object = lookup::object(catalog, &request.object, "/object")?;
+    let hand = match request.hand.gripper.as_ref() {
+        Some(serde_json::Value::String(reference)) => {
+            Some(lookup::hand(catalog, reference, "/hand/gripper")?)
+        }
+        _ => None,
+    };
+    let prepared = request.prepare(&object, limits, hand)?;
     let load = prepared.task.supplied();
     let problem = search::Problem {
         object: &object,

@@ -1,15 +1,14 @@
 //! Validating a search request into the engine's inputs; every error names its field.
 
 use super::request::{
-    DEFAULT_SAFETY, Fingers, HalfSpaceSpec, LoadSpec, ObjectiveName, SearchRequest,
+    DEFAULT_SAFETY, Fingers, HalfSpaceSpec, LoadSpec, SearchRequest,
 };
-use super::{HandResolver, SearchLimits};
+use super::SearchLimits;
 use crate::force::ContactModel;
 use crate::force::Vec3;
 use crate::hand::HandDescription;
 use crate::object::PreparedObject;
-use crate::search::params::Objective;
-use crate::search::{self, HalfSpace, Hand, Settings, Strategy, TaskLoad, Weights};
+use crate::search::{self, HalfSpace, Hand, Settings, TaskLoad};
 use crate::wire::check::{finite, finite_vec3, positive};
 use crate::wire::contact::resolve_model;
 use crate::wire::error::{WireError, parse_json};
@@ -36,15 +35,16 @@ pub struct Prepared {
 
 impl SearchRequest {
     /// Validates the request against `object` and `limits` and builds the engine's
-    /// inputs; `hands` looks up a gripper named by reference.
+    /// inputs; `named_hand` is the hand a `hand.gripper` reference names, looked up.
     pub fn prepare(
         &self,
         object: &PreparedObject,
         limits: &SearchLimits,
-        hands: &HandResolver<'_>,
+        named_hand: Option<HandDescription>,
     ) -> Result<Prepared, WireError> {
         let frame = super::gripper::frame(self.object_pose.as_ref())?;
-        let model = super::gripper::resolve(self.hand.gripper.as_ref(), hands, "/hand/gripper")?;
+        let model =
+            super::gripper::resolve(self.hand.gripper.as_ref(), named_hand, "/hand/gripper")?;
         let task = self.task_load(object)?;
         let hand = self.hand(model.as_ref())?;
         let mut settings = self.settings(limits)?;
@@ -205,29 +205,7 @@ impl SearchRequest {
                 format!("must be within 1..={}, got {}", limits.max_top_k, s.top_k),
             ));
         }
-        let strategy = match s.strategy.as_str() {
-            "mixed" => Strategy::Mixed,
-            "uniform" => Strategy::Uniform,
-            "antipodal" => Strategy::Antipodal,
-            "axis" => Strategy::Axis,
-            other => {
-                return Err(WireError::invalid(
-                    "/search/strategy",
-                    format!(
-                        "unknown strategy {other:?}; use \"mixed\", \"uniform\", \"antipodal\" or \"axis\""
-                    ),
-                ));
-            }
-        };
         let w = &s.weights;
-        let weights = Weights {
-            friction: w.friction,
-            symmetry: w.symmetry,
-            force: w.force,
-            alignment: w.alignment,
-            quality: w.quality,
-            stability: w.stability,
-        };
         for (name, v) in [
             ("friction", w.friction),
             ("symmetry", w.symmetry),
@@ -257,13 +235,9 @@ impl SearchRequest {
             candidates: s.candidates as usize,
             seed: s.seed,
             top_k: s.top_k as usize,
-            strategy,
-            objective: match s.objective {
-                ObjectiveName::Load => Objective::Load,
-                ObjectiveName::Closure => Objective::Closure,
-                ObjectiveName::Both => Objective::Both,
-            },
-            weights,
+            strategy: s.strategy,
+            objective: s.objective,
+            weights: s.weights,
             diversity,
             refine: s.refine,
             optimal: s.optimal,

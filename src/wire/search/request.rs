@@ -3,20 +3,10 @@
 
 use crate::force::Real;
 use crate::hand::ContactKind;
+use crate::search::params::Objective;
+use crate::search::{self, Strategy, Weights};
 use crate::wire::quality::QualitySpec;
 
-/// What a grasp must do (`search.objective`).
-#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub enum ObjectiveName {
-    /// Hold the load, ranked by the paper's scores.
-    Load,
-    /// Force closure, ranked by Ferrari-Canny ε, with no particular load.
-    Closure,
-    /// Hold the load; ε joins the ranking.
-    #[default]
-    Both,
-}
 use serde::{Deserialize, Serialize};
 
 /// A search request.
@@ -135,10 +125,40 @@ impl Default for LoadSpec {
 
 /// A finger count, or a range of them.
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(untagged)]
+#[serde(untagged, try_from = "serde_json::Value")]
 pub enum Fingers {
     Count(i64),
     Range { min: i64, max: i64 },
+}
+
+/// The message for a `fingers` that is neither form (serde's own for an untagged enum
+/// names no form).
+const FINGERS_FORMS: &str =
+    "must be a finger count such as 3, or a range such as {\"min\": 2, \"max\": 4}";
+
+impl TryFrom<serde_json::Value> for Fingers {
+    type Error = String;
+
+    fn try_from(value: serde_json::Value) -> Result<Self, String> {
+        use serde_json::Value;
+        let count = |v: &Value| v.as_i64().ok_or_else(|| FINGERS_FORMS.to_owned());
+        match &value {
+            Value::Number(_) => count(&value).map(Fingers::Count),
+            Value::Object(fields) => {
+                if let Some(k) = fields.keys().find(|k| *k != "min" && *k != "max") {
+                    return Err(format!("unknown field {k:?}: {FINGERS_FORMS}"));
+                }
+                match (fields.get("min"), fields.get("max")) {
+                    (Some(min), Some(max)) => Ok(Fingers::Range {
+                        min: count(min)?,
+                        max: count(max)?,
+                    }),
+                    _ => Err(format!("a range needs both min and max: {FINGERS_FORMS}")),
+                }
+            }
+            _ => Err(FINGERS_FORMS.to_owned()),
+        }
+    }
 }
 
 /// A keep-out half-space: `normal` points out of the forbidden region.
@@ -202,10 +222,6 @@ pub const DEFAULT_MAX_FINGER_FORCE: Real = 100.0;
 /// perfectly symmetric ones slips. 1.5 tolerates about 10° of misalignment at mu 0.5.
 pub const DEFAULT_SAFETY: Real = 1.5;
 
-fn one() -> Real {
-    1.0
-}
-
 impl Default for HandSpec {
     fn default() -> Self {
         HandSpec {
@@ -224,91 +240,39 @@ impl Default for HandSpec {
     }
 }
 
-/// Weights of the combined score; each >= 0, not all 0.
-#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct WeightsSpec {
-    #[serde(default = "one")]
-    pub friction: Real,
-    #[serde(default = "one")]
-    pub symmetry: Real,
-    #[serde(default = "one")]
-    pub force: Real,
-    #[serde(default = "one")]
-    pub alignment: Real,
-    #[serde(default = "one")]
-    pub quality: Real,
-    #[serde(default = "one")]
-    pub stability: Real,
-}
-
-impl Default for WeightsSpec {
-    fn default() -> Self {
-        WeightsSpec {
-            friction: 1.0,
-            symmetry: 1.0,
-            force: 1.0,
-            alignment: 1.0,
-            quality: 1.0,
-            stability: 1.0,
-        }
-    }
-}
-
-/// Search settings.
+/// Search settings; every field absent takes the engine's default
+/// ([`search::Settings::default`]).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct SearchSpec {
-    #[serde(default = "default_candidates")]
     pub candidates: i64,
-    #[serde(default = "default_seed")]
     pub seed: u64,
-    #[serde(default = "default_top_k")]
     pub top_k: i64,
-    #[serde(default = "default_strategy")]
-    pub strategy: String,
+    pub strategy: Strategy,
     /// `load`, `closure` or `both` (default).
-    #[serde(default)]
-    pub objective: ObjectiveName,
-    #[serde(default)]
-    pub weights: WeightsSpec,
+    pub objective: Objective,
+    /// Each >= 0, not all 0.
+    pub weights: Weights,
     /// Near-duplicate distance, metres; default 10% of the object's bounding radius.
     pub diversity: Option<Real>,
-    #[serde(default = "yes")]
     pub refine: bool,
     /// Solve the SOCP optimum for the returned grasps (default true).
-    #[serde(default = "yes")]
     pub optimal: bool,
-}
-
-fn default_candidates() -> i64 {
-    10_000
-}
-fn default_seed() -> u64 {
-    1
-}
-fn default_top_k() -> i64 {
-    10
-}
-fn default_strategy() -> String {
-    "mixed".into()
-}
-fn yes() -> bool {
-    true
 }
 
 impl Default for SearchSpec {
     fn default() -> Self {
+        let d = search::Settings::default();
         SearchSpec {
-            candidates: default_candidates(),
-            seed: default_seed(),
-            top_k: default_top_k(),
-            strategy: default_strategy(),
-            objective: ObjectiveName::default(),
-            weights: WeightsSpec::default(),
-            diversity: None,
-            refine: true,
-            optimal: true,
+            candidates: d.candidates as i64,
+            seed: d.seed,
+            top_k: d.top_k as i64,
+            strategy: d.strategy,
+            objective: d.objective,
+            weights: d.weights,
+            diversity: d.diversity,
+            refine: d.refine,
+            optimal: d.optimal,
         }
     }
 }

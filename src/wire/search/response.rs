@@ -3,10 +3,12 @@
 
 use super::Prepared;
 use super::pose_out::{HandPoseOut, PoseInput, PoseOut, pose_out};
-use crate::force::{ContactModel, Real, Vec3, friction};
+use crate::force::optimal::OptimalStatus;
+use crate::force::{ContactModel, Real, Status, Vec3, friction};
 use crate::hand::ContactKind;
 use crate::object::PreparedObject;
-use crate::search::Hand;
+use crate::search::params::Objective;
+use crate::search::{Hand, Strategy};
 use crate::search::{Grasp, Outcome, Rejection};
 use crate::wire::check::array;
 use crate::wire::evaluate::WrenchAxisResponse;
@@ -26,7 +28,7 @@ pub struct SearchResponse {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pose_frame: Option<PoseFrameOut>,
     /// What ranked the grasps: `load`, `closure` or `both`.
-    pub objective: &'static str,
+    pub objective: Objective,
     /// The conventions of every grasp's `quality`, so another program can recompute it.
     pub quality: ConventionsOut,
     pub grasps: Vec<GraspOut>,
@@ -141,10 +143,10 @@ pub struct GraspOut {
     pub score: Real,
     pub scores: ScoresOut,
     /// Status of the force solution (`ok` for every returned grasp).
-    pub status: &'static str,
+    pub status: Status,
     pub fingers: usize,
     /// The generator that proposed it.
-    pub strategy: &'static str,
+    pub strategy: Strategy,
     /// Whether local refinement moved its contacts.
     pub refined: bool,
     pub centroid: [Real; 3],
@@ -176,7 +178,7 @@ pub struct ScoresOut {
     /// Sub-optimal largest finger force / SOCP optimum (>= 1).
     pub suboptimal_to_optimal: Option<Real>,
     /// `"not_requested"`, or the solver's status.
-    pub socp_status: &'static str,
+    pub socp_status: OptimalStatus,
 }
 
 /// One contact of a grasp.
@@ -308,7 +310,7 @@ pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) 
             .gripper
             .as_ref()
             .map(|_| pose_frame_out(&prepared.frame)),
-        objective: prepared.settings.objective.as_str(),
+        objective: prepared.settings.objective,
         quality: prepared.quality.conventions(),
         grasps: outcome
             .grasps
@@ -424,11 +426,11 @@ fn grasp_out(g: &Grasp, hand: &Hand, prepared: &Prepared, object_id: &str) -> Gr
             socp_max_finger_force: socp_max,
             socp_sum_normal: optimal.and_then(|o| o.socp_sum_normal),
             suboptimal_to_optimal: ratio,
-            socp_status: optimal.map_or("not_requested", |o| o.socp_status),
+            socp_status: optimal.map_or(OptimalStatus::NotRequested, |o| o.socp_status),
         },
-        status: "ok",
+        status: Status::Ok,
         fingers: n,
-        strategy: g.strategy.as_str(),
+        strategy: g.strategy,
         refined: g.refined,
         centroid: array(&centroid),
         contacts,

@@ -1,80 +1,15 @@
 //! The objects behind `/v1/objects` and behind every `object` reference of a request:
 //! the built-ins (`builtin:NAME`) and the uploads kept in the content-addressed store.
 
-use super::config::Limits;
-use super::error::ApiError;
-use super::models::{ObjectDetail, ObjectSummary, finite, finite3};
-use crate::object::store::{ObjectMeta, ObjectStore, Source, StoreError, Upload};
-use crate::object::{MeshFormat, PreparedObject, Surface, Units, builtin};
-use crate::wire::WireError;
+use super::error::Error;
+use super::limits::Limits;
+use crate::object::store::{ObjectMeta, ObjectStore, Source, Upload};
+use crate::object::{MeshFormat, ObjectFormat, PreparedObject, Surface, Units, builtin};
+use crate::wire::Lookup;
+use crate::wire::listing::{ListedFormat, ObjectDetail, ObjectSummary, finite, finite3};
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
-
-/// Mesh formats of `POST /v1/objects?format=...`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum UploadFormat {
-    Stl,
-    Obj,
-    Ply,
-    Dae,
-    Gltf,
-    Glb,
-    Urdf,
-}
-
-impl UploadFormat {
-    /// Every accepted `format` value.
-    pub const ACCEPTED: &'static str = "stl, obj, ply, dae, gltf, glb, urdf";
-
-    /// Parses a `format` query value.
-    pub fn parse(s: &str) -> Option<Self> {
-        match s.to_ascii_lowercase().as_str() {
-            "stl" => Some(Self::Stl),
-            "obj" => Some(Self::Obj),
-            "ply" => Some(Self::Ply),
-            "dae" => Some(Self::Dae),
-            "gltf" => Some(Self::Gltf),
-            "glb" => Some(Self::Glb),
-            "urdf" => Some(Self::Urdf),
-            _ => None,
-        }
-    }
-}
-
-/// Length units of `POST /v1/objects?units=...`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum UploadUnits {
-    M,
-    Cm,
-    Mm,
-    In,
-}
-
-impl UploadUnits {
-    /// Every accepted `units` value.
-    pub const ACCEPTED: &'static str = "m, cm, mm, in";
-
-    /// Parses a `units` query value.
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "m" => Some(Self::M),
-            "cm" => Some(Self::Cm),
-            "mm" => Some(Self::Mm),
-            "in" => Some(Self::In),
-            _ => None,
-        }
-    }
-
-    fn units(self) -> Units {
-        match self {
-            Self::M => Units::M,
-            Self::Cm => Units::Cm,
-            Self::Mm => Units::Mm,
-            Self::In => Units::In,
-        }
-    }
-}
 
 /// One part of a URDF bundle: its path inside the bundle and its bytes.
 pub struct BundlePart {
@@ -102,7 +37,7 @@ const CACHE_BUDGET_BYTES: usize = 256 << 20;
 
 impl Objects {
     /// Opens (creating) the store under `data_dir`.
-    pub fn open(data_dir: Option<&Path>, limits: &Limits) -> Result<Self, ApiError> {
+    pub fn open(data_dir: Option<&Path>, limits: &Limits) -> Result<Self, Error> {
         let store = match data_dir {
             None => None,
             Some(dir) => Some(ObjectStore::open(
@@ -122,28 +57,22 @@ impl Objects {
         }
     }
 
-    /// The prepared object `id` (`builtin:NAME` or a stored id); a missing one is a
-    /// not-found error at `pointer`.
-    pub fn resolve(&self, id: &str, pointer: &str) -> Result<Arc<PreparedObject>, ApiError> {
-        let missing = || {
-            WireError::not_found(
-                pointer,
-                format!(
-                    "no object {id:?}; GET /v1/objects lists them (built-ins are builtin:NAME)"
-                ),
-            )
-        };
-        if id.starts_with(BUILTIN_PREFIX) {
-            return builtin::get(id).ok_or_else(|| missing().into());
+    /// The prepared object `id` (`builtin:NAME` or a stored id).
+    pub fn prepared(&self, id: &str) -> Result<Arc<PreparedObject>, Error> {
+        let not_found = || Error::ObjectNotFound { id: id.to_owned() };
+        if let Some(name) = id.strip_prefix(BUILTIN_PREFIX) {
+            return builtin::get(name).ok_or_else(not_found);
         }
-        match &self.store {
-            None => Err(missing().into()),
-            Some(store) => match store.get(id) {
-                Ok(obj) => Ok(obj),
-                Err(StoreError::NotFound(_)) => Err(missing().into()),
-                Err(e) => Err(e.into()),
-            },
-        }
+        let store = self.store.as_ref().ok_or_else(not_found)?;
+        Ok(store.get(id)?)
+    }
+
+    /// The object a request's reference names, for [`crate::wire::Catalog`].
+    pub fn lookup(&self, id: &str) -> Result<Arc<PreparedObject>, Lookup<Error>> {
+        self.prepared(id).map_err(|e| match e {
+            Error::ObjectNotFound { .. } => Lookup::NotFound,
+            e => Lookup::Failed(e),
+        })
     }
 
     fn builtin_summary(obj: &PreparedObject, name: &str) -> ObjectSummary {
@@ -151,7 +80,7 @@ impl Objects {
             id: format!("{BUILTIN_PREFIX}{name}"),
             name: name.to_owned(),
             builtin: true,
-            format: "builtin".to_owned(),
+            format: ListedFormat::Builtin,
             triangles: Some(obj.triangle_count() as u64),
             mass: obj.mass.and_then(finite),
             com: obj.com.and_then(|c| finite3([c.x, c.y, c.z])),
@@ -163,7 +92,7 @@ impl Objects {
             id: meta.id.clone(),
             name: meta.name.clone(),
             builtin: false,
-            format: meta.format.clone(),
+            format: ListedFormat::Stored(meta.format),
             triangles: Some(meta.triangle_count as u64),
             mass: obj.and_then(|o| o.mass).or(meta.mass).and_then(finite),
             com: obj
@@ -174,7 +103,7 @@ impl Objects {
     }
 
     /// Every object: built-ins first, then uploads by id.
-    pub fn list(&self) -> Result<Vec<ObjectSummary>, ApiError> {
+    pub fn list(&self) -> Vec<ObjectSummary> {
         let mut out: Vec<ObjectSummary> = builtin::NAMES
             .iter()
             .filter_map(|n| builtin::get(n).map(|o| Self::builtin_summary(&o, n)))
@@ -182,49 +111,45 @@ impl Objects {
         if let Some(store) = &self.store {
             out.extend(store.list().iter().map(|m| Self::stored_summary(m, None)));
         }
-        Ok(out)
+        out
     }
 
     /// Metadata and report of one object.
-    pub fn get(&self, id: &str) -> Result<ObjectDetail, ApiError> {
-        let not_found = || ApiError::ObjectNotFound { id: id.to_owned() };
-        if let Some(name) = id.strip_prefix(BUILTIN_PREFIX) {
-            let obj = builtin::get(name).ok_or_else(not_found)?;
-            return Ok(ObjectDetail {
-                summary: Self::builtin_summary(&obj, name),
-                report: obj.report.clone(),
-            });
-        }
-        let store = self.store.as_ref().ok_or_else(not_found)?;
-        let obj = match store.get(id) {
-            Ok(o) => o,
-            Err(StoreError::NotFound(_)) => return Err(not_found()),
-            Err(e) => return Err(e.into()),
+    pub fn get(&self, id: &str) -> Result<ObjectDetail, Error> {
+        let obj = self.prepared(id)?;
+        let summary = match (id.strip_prefix(BUILTIN_PREFIX), &self.store) {
+            (Some(name), _) => Self::builtin_summary(&obj, name),
+            (None, Some(store)) => {
+                let meta = store
+                    .meta(id)
+                    .ok_or_else(|| Error::ObjectNotFound { id: id.to_owned() })?;
+                Self::stored_summary(&meta, Some(&obj))
+            }
+            (None, None) => return Err(Error::ObjectNotFound { id: id.to_owned() }),
         };
-        let meta = store.meta(id).ok_or_else(not_found)?;
         Ok(ObjectDetail {
-            summary: Self::stored_summary(&meta, Some(&obj)),
+            summary,
             report: obj.report.clone(),
         })
     }
 
     /// Deletes an upload; built-ins are read-only.
-    pub fn delete(&self, id: &str) -> Result<(), ApiError> {
+    pub fn delete(&self, id: &str) -> Result<(), Error> {
         if let Some(name) = id.strip_prefix(BUILTIN_PREFIX) {
             if builtin::NAMES.contains(&name) {
-                return Err(ApiError::ReadOnly { id: id.to_owned() });
+                return Err(Error::ReadOnly { id: id.to_owned() });
             }
-            return Err(ApiError::ObjectNotFound { id: id.to_owned() });
+            return Err(Error::ObjectNotFound { id: id.to_owned() });
         }
         match &self.store {
             Some(store) if store.delete(id)? => Ok(()),
-            _ => Err(ApiError::ObjectNotFound { id: id.to_owned() }),
+            _ => Err(Error::ObjectNotFound { id: id.to_owned() }),
         }
     }
 
-    fn put(&self, upload: Upload) -> Result<Stored, ApiError> {
+    fn put(&self, upload: Upload) -> Result<Stored, Error> {
         let store = self.store.as_ref().ok_or_else(|| {
-            ApiError::Internal("uploads need a data directory (--data-dir)".to_owned())
+            Error::Internal("uploads need a data directory (--data-dir)".to_owned())
         })?;
         let put = store.put(&upload)?;
         Ok(Stored {
@@ -240,12 +165,11 @@ impl Objects {
     pub fn put_mesh(
         &self,
         bytes: &[u8],
-        format: UploadFormat,
-        units: UploadUnits,
+        format: ObjectFormat,
+        units: Units,
         name: Option<&str>,
         crease_angle_deg: Option<f64>,
-        _limits: &Limits,
-    ) -> Result<Stored, ApiError> {
+    ) -> Result<Stored, Error> {
         let format = mesh_format(format)?;
         self.put(Upload {
             name: name.unwrap_or("upload").to_owned(),
@@ -253,7 +177,7 @@ impl Objects {
                 format,
                 bytes: bytes.to_vec(),
             },
-            units: units.units(),
+            units,
             mass: None,
             com: None,
             surface: Surface::Auto,
@@ -266,11 +190,11 @@ impl Objects {
     pub fn put_mesh_bundle(
         &self,
         parts: Vec<BundlePart>,
-        format: UploadFormat,
-        units: UploadUnits,
+        format: ObjectFormat,
+        units: Units,
         name: Option<&str>,
         crease_angle_deg: Option<f64>,
-    ) -> Result<Stored, ApiError> {
+    ) -> Result<Stored, Error> {
         let ext = format!(".{}", mesh_format(format)?.as_str());
         let main = parts
             .iter()
@@ -282,7 +206,7 @@ impl Objects {
         self.put(Upload {
             name: name.map(str::to_owned).unwrap_or(default_name),
             source: Source::MeshBundle { files, main },
-            units: units.units(),
+            units,
             mass: None,
             com: None,
             surface: Surface::Auto,
@@ -291,16 +215,15 @@ impl Objects {
     }
 
     /// Loads, validates and stores a URDF bundle (CPU-heavy). Part paths have been
-    /// checked by the handler ([`super::objects::check_part_path`]).
+    /// checked by the caller (`crate::api::objects::check_part_path`).
     pub fn put_urdf(
         &self,
         parts: Vec<BundlePart>,
-        units: UploadUnits,
+        units: Units,
         surface: Surface,
         name: Option<&str>,
         crease_angle_deg: Option<f64>,
-        _limits: &Limits,
-    ) -> Result<Stored, ApiError> {
+    ) -> Result<Stored, Error> {
         let urdf_path = parts
             .iter()
             .find(|p| p.path.to_ascii_lowercase().ends_with(".urdf"))
@@ -311,7 +234,7 @@ impl Objects {
         self.put(Upload {
             name: name.map(str::to_owned).unwrap_or(default_name),
             source: Source::Urdf { files, urdf_path },
-            units: units.units(),
+            units,
             mass: None,
             com: None,
             surface,
@@ -336,19 +259,12 @@ impl Objects {
     }
 }
 
-/// The object module's format of a mesh upload format.
-fn mesh_format(format: UploadFormat) -> Result<MeshFormat, ApiError> {
-    Ok(match format {
-        UploadFormat::Stl => MeshFormat::Stl,
-        UploadFormat::Obj => MeshFormat::Obj,
-        UploadFormat::Ply => MeshFormat::Ply,
-        UploadFormat::Dae => MeshFormat::Dae,
-        UploadFormat::Gltf => MeshFormat::Gltf,
-        UploadFormat::Glb => MeshFormat::Glb,
-        UploadFormat::Urdf => {
-            return Err(ApiError::Internal("a URDF is not a single mesh".to_owned()));
-        }
-    })
+/// The mesh format of a mesh upload.
+fn mesh_format(format: ObjectFormat) -> Result<MeshFormat, Error> {
+    match format {
+        ObjectFormat::Mesh(m) => Ok(m),
+        ObjectFormat::Urdf => Err(Error::Internal("a URDF is not a single mesh".to_owned())),
+    }
 }
 
 /// The object module's limits from the service's.

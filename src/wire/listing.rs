@@ -1,7 +1,6 @@
-//! Response models of the object routes (`/v1/objects...`). Evaluate and search
-//! bodies are the wire layer's (`crate::wire`), shared with the CLI; these are the
-//! HTTP layer's own, kept apart from the handlers as in qdrant's `rest/models.rs`.
-//! Every float goes through [`finite`], so no NaN or infinity reaches JSON.
+//! The answers of the object and hand routes (`/v1/objects...`, `/v1/hands...`):
+//! listings, details, uploads and deletes. Every float goes through [`finite`], so no
+//! NaN or infinity reaches JSON.
 
 use crate::object::ValidationReport;
 use serde::Serialize;
@@ -16,6 +15,18 @@ pub fn finite3(v: [f64; 3]) -> Option<[f64; 3]> {
     v.iter().all(|x| x.is_finite()).then_some(v)
 }
 
+/// What an object is: `builtin`, or the format it was uploaded as (`stl`, `obj`, `ply`,
+/// `dae`, `gltf`, `glb`, `urdf`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ListedFormat {
+    /// Part of the service.
+    Builtin,
+    /// Uploaded.
+    #[serde(untagged)]
+    Stored(crate::object::ObjectFormat),
+}
+
 /// One line of `GET /v1/objects`.
 #[derive(Clone, Debug, Serialize)]
 pub struct ObjectSummary {
@@ -24,8 +35,7 @@ pub struct ObjectSummary {
     pub name: String,
     /// Built-ins are always there and cannot be deleted.
     pub builtin: bool,
-    /// `builtin`, `stl`, `obj`, `ply` or `urdf`.
-    pub format: String,
+    pub format: ListedFormat,
     pub triangles: Option<u64>,
     /// kg, when known.
     pub mass: Option<f64>,
@@ -51,18 +61,11 @@ pub struct ObjectDetail {
 /// document as `GET /v1/objects/{id}`.
 pub type UploadResponse = ObjectDetail;
 
-/// `DELETE /v1/objects/{id}` answer.
+/// `DELETE /v1/objects/{id}` and `DELETE /v1/hands/{id}` answer.
 #[derive(Clone, Debug, Serialize)]
 pub struct Deleted {
     pub id: String,
     pub deleted: bool,
-}
-
-/// `GET /healthz` and `GET /readyz` answer.
-#[derive(Clone, Debug, Serialize)]
-pub struct Health {
-    pub status: &'static str,
-    pub version: &'static str,
 }
 
 /// One line of `GET /v1/hands`.

@@ -1,0 +1,163 @@
+//! The stored hand descriptions (`POST /v1/hands`), beside the object store and on the
+//! same record files ([`crate::object::record`]).
+//!
+//! A stored hand is one file `DATA/hands/<id>.json` holding the canonical JSON of the
+//! validated description (URDF-derived fields filled in), where `<id>` is the first 32
+//! hex digits of that file's SHA-256: the same description always gets the same id, and
+//! a file whose bytes no longer hash to its name is reported as corrupted, never served.
+//! Descriptions are small, so all of them are kept in memory. The built-ins are not
+//! stored; the service layer puts the two together.
+
+use super::HandDescription;
+use crate::object::record::{
+    RecordDir, RecordKind, StoreError, io_error, lock, read, sha256, write,
+};
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::{Arc, Mutex, RwLock};
+
+/// Extension of a stored hand's file.
+const EXT: &str = "json";
+
+/// Reads a stored file back into a validated description (the wire layer's parser,
+/// which this layer cannot name); `Err` says why it no longer validates.
+pub type Validate = fn(&[u8]) -> Result<HandDescription, String>;
+
+/// The result of [`HandStore::put`].
+pub struct PutHand {
+    /// The content id.
+    pub id: String,
+    /// The description as stored.
+    pub description: Arc<HandDescription>,
+    /// False when this description was stored before (same id).
+    pub created: bool,
+}
+
+/// The stored hands. Share it behind an `Arc`; every method takes `&self`.
+pub struct HandStore {
+    records: RecordDir,
+    index: RwLock<BTreeMap<String, Arc<HandDescription>>>,
+    /// Files that failed their check at open; kept on disk, never served.
+    corrupted: Mutex<BTreeMap<String, StoreError>>,
+    /// Serialises check-then-write, so two posts of one description write it once.
+    write_lock: Mutex<()>,
+}
+
+/// The content id of a description and the bytes stored under it: the first 32 hex
+/// digits of the SHA-256 of its canonical JSON.
+pub fn hand_id(description: &HandDescription) -> Result<(String, Vec<u8>), StoreError> {
+    let bytes = serde_json::to_vec(description)
+        .map_err(|e| io_error(Path::new("hand description"), format!("encoding: {e}")))?;
+    let mut id = sha256(&bytes);
+    id.truncate(32);
+    Ok((id, bytes))
+}
+
+impl HandStore {
+    /// Opens (creating) the store under `data_dir/hands`, sweeping temp files left by a
+    /// crash and checking every stored file with `validate`.
+    pub fn open(data_dir: &Path, validate: Validate) -> Result<HandStore, StoreError> {
+        let (records, ids) = RecordDir::open(data_dir, "hands", EXT, RecordKind::Hand)?;
+        let mut index = BTreeMap::new();
+        let mut corrupted = BTreeMap::new();
+        for id in ids {
+            match read_hand(&records, &id, validate) {
+                Ok(d) => {
+                    index.insert(id, Arc::new(d));
+                }
+                Err(e) => {
+                    tracing::warn!(id, why = %e, "stored hand cannot be read; it is not served");
+                    corrupted.insert(id, e);
+                }
+            }
+        }
+        Ok(HandStore {
+            records,
+            index: RwLock::new(index),
+            corrupted: Mutex::new(corrupted),
+            write_lock: Mutex::new(()),
+        })
+    }
+
+    /// The description stored as `id`.
+    pub fn get(&self, id: &str) -> Result<Arc<HandDescription>, StoreError> {
+        if let Some(e) = lock(&self.corrupted).get(id) {
+            return Err(e.clone());
+        }
+        read(&self.index)
+            .get(id)
+            .cloned()
+            .ok_or_else(|| self.records.not_found(id))
+    }
+
+    /// Every stored hand, by id.
+    pub fn list(&self) -> Vec<(String, Arc<HandDescription>)> {
+        read(&self.index)
+            .iter()
+            .map(|(id, d)| (id.clone(), d.clone()))
+            .collect()
+    }
+
+    /// Stores a validated description under its content id; storing the same
+    /// description again answers the same id with `created == false`.
+    pub fn put(&self, description: HandDescription) -> Result<PutHand, StoreError> {
+        let (id, bytes) = hand_id(&description)?;
+        let _writing = lock(&self.write_lock);
+        if let Some(d) = read(&self.index).get(&id) {
+            return Ok(PutHand {
+                id,
+                description: d.clone(),
+                created: false,
+            });
+        }
+        self.records.write(&id, &[&bytes])?;
+        let description = Arc::new(description);
+        write(&self.index).insert(id.clone(), description.clone());
+        // A good copy replaces a corrupted file of the same id.
+        lock(&self.corrupted).remove(&id);
+        Ok(PutHand {
+            id,
+            description,
+            created: true,
+        })
+    }
+
+    /// Deletes stored hand `id` (healthy or corrupted); `Ok(false)` when there was none.
+    pub fn delete(&self, id: &str) -> Result<bool, StoreError> {
+        let _writing = lock(&self.write_lock);
+        let known = write(&self.index).remove(id).is_some();
+        let bad = lock(&self.corrupted).remove(id).is_some();
+        let removed = self.records.remove(id)?;
+        Ok(removed || known || bad)
+    }
+
+    /// Number of stored hands.
+    pub fn len(&self) -> usize {
+        read(&self.index).len()
+    }
+
+    /// Whether no hand is stored.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// Reads and checks a stored hand: its bytes hash to its name and it still validates.
+fn read_hand(
+    records: &RecordDir,
+    id: &str,
+    validate: Validate,
+) -> Result<HandDescription, StoreError> {
+    let bytes = records.read(id)?;
+    let got = sha256(&bytes);
+    if !got.starts_with(id) {
+        return Err(records.corrupted(
+            id,
+            format!(
+                "the file hashes to {}, not to its name (a partial or edited file?)",
+                &got[..32]
+            ),
+        ));
+    }
+    validate(&bytes).map_err(|why| records.corrupted(id, format!("no longer validates: {why}")))
+}

@@ -1,0 +1,70 @@
+//! [`Error`]: every way a service call can fail. The HTTP layer answers each with a
+//! status (`crate::api::error`), the CLI with an exit code (`main.rs`).
+
+use crate::object::LoadError;
+use crate::object::record::{RecordKind, StoreError};
+use crate::wire::WireError;
+
+/// A service call that could not be answered.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The request was malformed, invalid, named an unknown object or hand, or asked
+    /// for too much; the wire layer says which and where.
+    #[error("{0}")]
+    Request(#[from] WireError),
+    /// An uploaded object could not be loaded (bad mesh, bad URDF, over a limit).
+    #[error("{0}")]
+    Load(#[from] LoadError),
+    /// A stored object or hand failed its integrity check; it is never served.
+    /// `detail` is what the client is told; `cause` (with the record's path) is logged.
+    #[error("{detail}")]
+    Corrupted {
+        /// For the client: what failed and what to do.
+        detail: String,
+        /// For the log.
+        cause: String,
+    },
+    /// No object with this id (`GET`/`DELETE /v1/objects/{id}`).
+    #[error("no object with id {id:?}")]
+    ObjectNotFound {
+        /// The id asked for.
+        id: String,
+    },
+    /// No hand with this id (`GET`/`DELETE /v1/hands/{id}`).
+    #[error("no hand with id {id:?}; GET /v1/hands lists them")]
+    HandNotFound {
+        /// The id asked for.
+        id: String,
+    },
+    /// A built-in (object or hand) cannot be deleted: it is part of the service, not of
+    /// the store.
+    #[error("{id} is built in and cannot be deleted; only what was stored with POST can be")]
+    ReadOnly {
+        /// The built-in's id.
+        id: String,
+    },
+    /// A bug or an I/O failure on our side. The string is logged, never sent.
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+impl From<StoreError> for Error {
+    fn from(e: StoreError) -> Self {
+        match e {
+            StoreError::Load(l) => Error::Load(l),
+            StoreError::NotFound {
+                kind: RecordKind::Object,
+                id,
+            } => Error::ObjectNotFound { id },
+            StoreError::NotFound {
+                kind: RecordKind::Hand,
+                id,
+            } => Error::HandNotFound { id },
+            StoreError::Corrupted { .. } => Error::Corrupted {
+                detail: e.public_message(),
+                cause: e.to_string(),
+            },
+            StoreError::Io { .. } => Error::Internal(e.to_string()),
+        }
+    }
+}

@@ -1,0 +1,46 @@
+//! The limits of the service: what one request may ask for and how much work runs
+//! at once.
+
+use std::time::Duration;
+
+/// The configurable limits. Every one of them turns an over-the-limit request into a
+/// 4xx/5xx problem response, never into unbounded work.
+#[derive(Clone, Debug)]
+pub struct Limits {
+    /// Largest JSON request body (`/v1/evaluate`, `/v1/search`), bytes.
+    pub json_body_bytes: usize,
+    /// Largest upload body (`POST /v1/objects`), bytes.
+    pub upload_body_bytes: usize,
+    /// Largest number of triangles an uploaded object may have.
+    pub max_triangles: usize,
+    /// Largest `search.candidates` a search may ask for.
+    pub max_candidates: usize,
+    /// Longest time one request may take before it is answered with 503.
+    pub request_timeout: Duration,
+    /// CPU-heavy requests (searches, optimal baselines, projections, uploads)
+    /// running at once.
+    pub cpu_jobs: usize,
+    /// CPU-heavy requests allowed to wait for a slot; one more is answered 429.
+    pub cpu_queue: usize,
+    /// Longest wait for a slot before the request is answered 503.
+    pub queue_wait: Duration,
+    /// Time in-flight requests get to finish after SIGTERM / Ctrl-C.
+    pub shutdown_grace: Duration,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+        Limits {
+            json_body_bytes: 1 << 20,
+            upload_body_bytes: 64 << 20,
+            max_triangles: 1_000_000,
+            max_candidates: 200_000,
+            request_timeout: Duration::from_secs(30),
+            cpu_jobs: cores,
+            cpu_queue: 4 * cores,
+            queue_wait: Duration::from_secs(2),
+            shutdown_grace: Duration::from_secs(10),
+        }
+    }
+}
