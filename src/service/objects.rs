@@ -172,7 +172,7 @@ impl Objects {
     ) -> Result<Stored, Error> {
         let format = mesh_format(format)?;
         self.put(Upload {
-            name: name.unwrap_or("upload").to_owned(),
+            name: upload_name(name, None),
             source: Source::Mesh {
                 format,
                 bytes: bytes.to_vec(),
@@ -196,15 +196,9 @@ impl Objects {
         crease_angle_deg: Option<f64>,
     ) -> Result<Stored, Error> {
         let ext = format!(".{}", mesh_format(format)?.as_str());
-        let main = parts
-            .iter()
-            .find(|p| p.path.to_ascii_lowercase().ends_with(&ext))
-            .map(|p| p.path.clone());
-        let default_name = main.clone().unwrap_or_else(|| "upload".to_owned());
-        let files: BTreeMap<String, Vec<u8>> =
-            parts.into_iter().map(|p| (p.path, p.bytes)).collect();
+        let (main, files) = bundle(parts, &ext);
         self.put(Upload {
-            name: name.map(str::to_owned).unwrap_or(default_name),
+            name: upload_name(name, main.as_deref()),
             source: Source::MeshBundle { files, main },
             units,
             mass: None,
@@ -224,15 +218,9 @@ impl Objects {
         name: Option<&str>,
         crease_angle_deg: Option<f64>,
     ) -> Result<Stored, Error> {
-        let urdf_path = parts
-            .iter()
-            .find(|p| p.path.to_ascii_lowercase().ends_with(".urdf"))
-            .map(|p| p.path.clone());
-        let default_name = urdf_path.clone().unwrap_or_else(|| "upload".to_owned());
-        let files: BTreeMap<String, Vec<u8>> =
-            parts.into_iter().map(|p| (p.path, p.bytes)).collect();
+        let (urdf_path, files) = bundle(parts, ".urdf");
         self.put(Upload {
-            name: name.map(str::to_owned).unwrap_or(default_name),
+            name: upload_name(name, urdf_path.as_deref()),
             source: Source::Urdf { files, urdf_path },
             units,
             mass: None,
@@ -257,6 +245,20 @@ impl Objects {
             }
         }
     }
+}
+
+/// A bundle's files by path, and the path of its main file: the first ending in `ext`.
+fn bundle(parts: Vec<BundlePart>, ext: &str) -> (Option<String>, BTreeMap<String, Vec<u8>>) {
+    let main = parts
+        .iter()
+        .find(|p| p.path.to_ascii_lowercase().ends_with(ext))
+        .map(|p| p.path.clone());
+    (main, parts.into_iter().map(|p| (p.path, p.bytes)).collect())
+}
+
+/// The name an upload is stored under: the one given, else its main file's path.
+fn upload_name(given: Option<&str>, main: Option<&str>) -> String {
+    given.or(main).unwrap_or("upload").to_owned()
 }
 
 /// The mesh format of a mesh upload.
