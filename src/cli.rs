@@ -36,6 +36,9 @@ pub struct FileArgs {
     /// Object store to resolve stored object ids in (built-ins need none).
     #[arg(long, env = "GRASPD_DATA_DIR")]
     pub data_dir: Option<PathBuf>,
+    /// Also write the answer's scene (glTF 2.0 binary) to this file.
+    #[arg(long, value_name = "FILE")]
+    pub glb: Option<PathBuf>,
 }
 
 /// `graspd serve` arguments; every one also as a `GRASPD_*` variable.

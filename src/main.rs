@@ -8,7 +8,7 @@ mod cli;
 
 use clap::Parser;
 use cli::{Cli, Command, FileArgs};
-use graspd::service::{self, Limits, Service};
+use graspd::service::{self, Form, Limits, Service};
 use std::io::{Read, Write};
 use std::process::ExitCode;
 
@@ -71,17 +71,28 @@ fn one_shot(args: &FileArgs, kind: Kind) -> ExitCode {
         eprintln!("graspd: cannot read {}: {e}", args.file.display());
         return ExitCode::from(2);
     }
+    let form = if args.glb.is_some() {
+        Form::Glb
+    } else {
+        Form::Json
+    };
     let result = Service::open(args.data_dir.as_deref(), Limits::default()).and_then(|svc| {
         match kind {
-            Kind::Evaluate => service::evaluate_plan(&svc, &bytes)?.run(),
-            Kind::Search => service::search_run(&svc, &bytes).map(|o| o.body),
+            Kind::Evaluate => service::evaluate_plan(&svc, &bytes)?.run(form),
+            Kind::Search => service::search_run(&svc, &bytes, form).map(|o| o.answer),
         }
     });
     match result {
-        Ok(body) => {
+        Ok(answer) => {
+            if let (Some(path), Some(scene)) = (&args.glb, &answer.scene)
+                && let Err(e) = std::fs::write(path, scene)
+            {
+                eprintln!("graspd: cannot write {}: {e}", path.display());
+                return ExitCode::from(1);
+            }
             let mut out = std::io::stdout().lock();
             // A closed pipe (`| head`) is not an error worth reporting.
-            let _ = out.write_all(&body).and_then(|_| out.write_all(b"\n"));
+            let _ = out.write_all(&answer.json).and_then(|_| out.write_all(b"\n"));
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -13,5 +13,7 @@ mod domain;
 mod fuzz;
 #[path = "api_hands.rs"]
 mod hands;
+#[path = "api_scene.rs"]
+mod scene;
 #[path = "api_server.rs"]
 mod server;

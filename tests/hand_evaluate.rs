@@ -2,7 +2,7 @@
 //! it, checked through the same service call the HTTP handler and the CLI make; poses
 //! the search returned check out the same way.
 
-use graspd::service::{self, Limits, Service, evaluate_plan};
+use graspd::service::{self, Form, Limits, Service, evaluate_plan};
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use serde_json::{Value, json};
 
@@ -14,7 +14,7 @@ fn evaluate(request: &Value) -> Result<Value, (String, String)> {
     };
     let backend = Service::open(None, Limits::default()).map_err(named)?;
     let job = evaluate_plan(&backend, request.to_string().as_bytes()).map_err(named)?;
-    let bytes = job.run().map_err(named)?;
+    let bytes = job.run(Form::Json).map_err(named)?.json;
     Ok(serde_json::from_slice(&bytes).unwrap())
 }
 
@@ -153,8 +153,8 @@ fn poses_the_search_returned_pass_the_pose_check() {
     let search = json!({"object": "builtin:box", "hand": {"gripper": "builtin:robotiq-2f-85"},
                         "search": {"candidates": 2000, "top_k": 5}});
     let backend = Service::open(None, Limits::default()).unwrap();
-    let out = service::search_run(&backend, search.to_string().as_bytes()).unwrap();
-    let answer: Value = serde_json::from_slice(&out.body).unwrap();
+    let out = service::search_run(&backend, search.to_string().as_bytes(), Form::Json).unwrap();
+    let answer: Value = serde_json::from_slice(&out.answer.json).unwrap();
     let grasps = answer["grasps"].as_array().unwrap();
     assert!(!grasps.is_empty());
     let poses: Vec<Value> = grasps
@@ -177,8 +177,8 @@ fn multi_finger_poses_are_checked_for_reach() {
     let search = json!({"object": "builtin:ball-40mm", "hand": {"gripper": "builtin:barrett-bh8"},
                         "search": {"candidates": 1500, "top_k": 2, "seed": 2}});
     let backend = Service::open(None, Limits::default()).unwrap();
-    let out = service::search_run(&backend, search.to_string().as_bytes()).unwrap();
-    let answer: Value = serde_json::from_slice(&out.body).unwrap();
+    let out = service::search_run(&backend, search.to_string().as_bytes(), Form::Json).unwrap();
+    let answer: Value = serde_json::from_slice(&out.answer.json).unwrap();
     let g = &answer["grasps"][0];
     let contacts: Vec<Value> = g["contacts"]
         .as_array()

@@ -1,12 +1,13 @@
 //! `POST /v1/evaluate`: one contact set, one load, every finger's force.
 
 use super::cpu::CpuGate;
-use crate::service;
 use super::error::ApiError;
-use super::extract::JsonBody;
+use super::extract::{JsonBody, prefers};
 use super::state::AppState;
+use crate::service::{self, Form};
+use crate::wire::scene::GLB_MEDIA;
 use axum::extract::State;
-use axum::http::{HeaderValue, header};
+use axum::http::{HeaderMap, HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 
 /// A serialised JSON success body.
@@ -16,6 +17,27 @@ pub(crate) fn json_bytes(status: axum::http::StatusCode, body: Vec<u8>) -> Respo
         header::CONTENT_TYPE,
         HeaderValue::from_static("application/json"),
     );
+    resp
+}
+
+/// What `Accept` asks an evaluate or search to answer with: the scene when it ranks
+/// `model/gltf-binary` above JSON.
+pub(crate) fn answer_form(headers: &HeaderMap) -> Form {
+    if prefers(headers, &[GLB_MEDIA]) {
+        Form::Glb
+    } else {
+        Form::Json
+    }
+}
+
+/// A 200 answer of `form`; it varies with `Accept`, so caches keep the forms apart.
+pub(crate) fn answer(form: Form, body: Vec<u8>) -> Response {
+    let mut resp = json_bytes(axum::http::StatusCode::OK, body);
+    let headers = resp.headers_mut();
+    if form == Form::Glb {
+        headers.insert(header::CONTENT_TYPE, HeaderValue::from_static(GLB_MEDIA));
+    }
+    headers.insert(header::VARY, HeaderValue::from_static("accept"));
     resp
 }
 
@@ -43,17 +65,20 @@ pub(crate) fn stored_response(
 /// the optimal baselines or a mesh projection goes through the CPU gate.
 pub async fn evaluate_run(
     State(state): State<AppState>,
+    headers: HeaderMap,
     JsonBody(body): JsonBody,
 ) -> Result<Response, ApiError> {
+    let form = answer_form(&headers);
     let job = service::evaluate_plan(&state.service, &body)?;
-    let out = if job.is_heavy() {
-        run_heavy(&state.cpu, job).await?
+    // Writing a scene copies the object's mesh: worth a CPU slot too.
+    let out = if job.is_heavy() || form == Form::Glb {
+        run_heavy(&state.cpu, job, form).await?
     } else {
-        job.run()?
+        job.run(form)?.body(form)
     };
-    Ok(json_bytes(axum::http::StatusCode::OK, out))
+    Ok(answer(form, out))
 }
 
-async fn run_heavy(cpu: &CpuGate, job: service::EvalJob) -> Result<Vec<u8>, ApiError> {
-    Ok(cpu.run(move || job.run()).await??)
+async fn run_heavy(cpu: &CpuGate, job: service::EvalJob, form: Form) -> Result<Vec<u8>, ApiError> {
+    Ok(cpu.run(move || job.run(form)).await??.body(form))
 }

@@ -106,3 +106,27 @@ pub fn query_map(uri: &Uri) -> Result<HashMap<String, String>, ApiError> {
             message: e.body_text(),
         })
 }
+
+/// Whether `Accept` ranks one of `media` above JSON (JSON wins ties and is the answer
+/// when `Accept` is missing or names neither).
+pub fn prefers(headers: &HeaderMap, media: &[&str]) -> bool {
+    let Some(accept) = headers.get(header::ACCEPT).and_then(|v| v.to_str().ok()) else {
+        return false;
+    };
+    let (mut wanted, mut json) = (0.0f64, 0.0f64);
+    for range in accept.split(',') {
+        let mut fields = range.split(';');
+        let name = fields.next().unwrap_or("").trim().to_ascii_lowercase();
+        let q = fields
+            .filter_map(|p| p.trim().strip_prefix("q="))
+            .find_map(|q| q.trim().parse::<f64>().ok())
+            .filter(|q| q.is_finite())
+            .unwrap_or(1.0);
+        if media.contains(&name.as_str()) {
+            wanted = wanted.max(q);
+        } else if matches!(name.as_str(), "application/json" | "application/*" | "*/*") {
+            json = json.max(q);
+        }
+    }
+    wanted > 0.0 && wanted > json
+}

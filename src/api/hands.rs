@@ -4,7 +4,7 @@
 
 use super::error::ApiError;
 use super::evaluate::{json_bytes, stored_response};
-use super::extract::{media_type, read_body};
+use super::extract::{media_type, prefers, read_body};
 use crate::wire::listing::{Deleted, HandCreated, HandList};
 use super::state::AppState;
 use crate::hand::HandDescription;
@@ -104,7 +104,7 @@ pub async fn hands_show(
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
     let d = state.service.hands.get(&id)?;
-    let mut resp = if prefers_yaml(&headers) {
+    let mut resp = if prefers(&headers, YAML_MEDIA) {
         let mut resp = d.to_yaml().into_response();
         resp.headers_mut().insert(
             header::CONTENT_TYPE,
@@ -133,34 +133,15 @@ pub async fn hands_delete(
     Ok(Json(Deleted { id, deleted: true }))
 }
 
-/// Whether `Accept` ranks a YAML media type above JSON (JSON wins ties and is the
-/// answer when `Accept` is missing or names neither).
-fn prefers_yaml(headers: &HeaderMap) -> bool {
-    let Some(accept) = headers.get(header::ACCEPT).and_then(|v| v.to_str().ok()) else {
-        return false;
-    };
-    let (mut yaml, mut json) = (0.0f64, 0.0f64);
-    for range in accept.split(',') {
-        let mut fields = range.split(';');
-        let media = fields.next().unwrap_or("").trim().to_ascii_lowercase();
-        let q = fields
-            .filter_map(|p| p.trim().strip_prefix("q="))
-            .find_map(|q| q.trim().parse::<f64>().ok())
-            .filter(|q| q.is_finite())
-            .unwrap_or(1.0);
-        if YAML_MEDIA.contains(&media.as_str()) {
-            yaml = yaml.max(q);
-        } else if matches!(media.as_str(), "application/json" | "application/*" | "*/*") {
-            json = json.max(q);
-        }
-    }
-    yaml > 0.0 && yaml > json
-}
-
 #[cfg(test)]
 mod tests {
-    use super::prefers_yaml;
+    use super::YAML_MEDIA;
+    use crate::api::extract::prefers;
     use axum::http::{HeaderMap, HeaderValue, header};
+
+    fn prefers_yaml(h: &HeaderMap) -> bool {
+        prefers(h, YAML_MEDIA)
+    }
 
     macro_rules! accept {
         ($name:ident, $accept:expr, $yaml:expr) => {

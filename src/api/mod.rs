@@ -12,6 +12,7 @@ pub mod error;
 pub mod evaluate;
 pub mod extract;
 pub mod hands;
+pub mod mesh;
 pub mod health;
 pub mod metrics;
 pub mod middleware;
@@ -64,6 +65,10 @@ pub const ROUTES: &[Route] = &[
         path: "/v1/objects/{id}",
     },
     Route {
+        method: "GET",
+        path: "/v1/objects/{id}/mesh",
+    },
+    Route {
         method: "POST",
         path: "/v1/hands",
     },
@@ -109,6 +114,7 @@ fn handler(route: &Route, state: &AppState) -> MethodRouter<AppState> {
         ("GET", "/v1/objects") => get(objects::objects_index),
         ("GET", "/v1/objects/{id}") => get(objects::objects_show),
         ("DELETE", "/v1/objects/{id}") => delete(objects::objects_delete),
+        ("GET", "/v1/objects/{id}/mesh") => get(mesh::objects_mesh),
         // The handler reads the body itself, within the upload limit.
         ("POST", "/v1/hands") => post(hands::hands_create),
         ("GET", "/v1/hands") => get(hands::hands_index),
@@ -132,8 +138,14 @@ pub fn route_template(path: &str) -> &'static str {
         path.strip_prefix(prefix)
             .is_some_and(|rest| !rest.is_empty() && !rest.contains('/'))
     };
+    let mesh = path
+        .strip_prefix("/v1/objects/")
+        .and_then(|rest| rest.strip_suffix("/mesh"))
+        .is_some_and(|id| !id.is_empty() && !id.contains('/'));
     if one("/v1/objects/") {
         "/v1/objects/{id}"
+    } else if mesh {
+        "/v1/objects/{id}/mesh"
     } else if one("/v1/hands/") {
         "/v1/hands/{id}"
     } else {

@@ -21,6 +21,7 @@ pub mod builtin;
 pub mod bundle;
 mod cache;
 pub mod error;
+pub mod export;
 mod faces;
 pub mod formats;
 pub mod halfspace;

@@ -15,7 +15,7 @@ pub use error::Error;
 pub use hands::{BUILTIN_HAND_PREFIX, Hands};
 pub use limits::Limits;
 pub use objects::{BUILTIN_PREFIX, BundlePart, Objects, Stored};
-pub use requests::{EvalJob, SearchOutput, evaluate_plan, search_run};
+pub use requests::{Answer, EvalJob, Form, SearchOutput, evaluate_plan, search_run};
 
 use std::path::Path;
 use std::sync::Arc;

@@ -7,6 +7,7 @@ use super::error::Error;
 use crate::hand::HandDescription;
 use crate::object::PreparedObject;
 use crate::wire::evaluate::{EvaluateRequest, ObjectRef};
+pub use crate::wire::search::Form;
 use crate::wire::{Catalog, Failure, Lookup};
 use std::sync::Arc;
 
@@ -27,6 +28,7 @@ impl From<Failure<Error>> for Error {
         match f {
             Failure::Request(e) => Error::Request(e),
             Failure::Lookup(e) => e,
+            Failure::Internal(why) => Error::Internal(why),
         }
     }
 }
@@ -67,11 +69,17 @@ impl EvalJob {
         }
     }
 
-    /// Evaluates the request and serialises the response.
-    pub fn run(self) -> Result<Vec<u8>, Error> {
+    /// Evaluates the request: the JSON response, and its scene when `form` asks.
+    pub fn run(self, form: Form) -> Result<Answer, Error> {
         match self.request {
-            EvalRequest::Contacts(request) => run_contacts(&self.service, request),
-            EvalRequest::Poses(body) => to_json(&crate::wire::poses::run(&body, &*self.service)?),
+            EvalRequest::Contacts(request) => run_contacts(&self.service, request, form),
+            EvalRequest::Poses(body) => {
+                let (response, scene) = crate::wire::poses::run_as(&body, &*self.service, form)?;
+                Ok(Answer {
+                    json: to_json(&response)?,
+                    scene,
+                })
+            }
         }
     }
 }
@@ -79,7 +87,7 @@ impl EvalJob {
 /// A contact set: with an object, each contact is first projected onto its surface
 /// and takes the true normal there; the response then says `"normals_source": "mesh"`
 /// and lists the projections.
-fn run_contacts(service: &Service, request: EvaluateRequest) -> Result<Vec<u8>, Error> {
+fn run_contacts(service: &Service, request: EvaluateRequest, form: Form) -> Result<Answer, Error> {
     let object = match request.object_ref() {
         None => None,
         Some(r) => {
@@ -91,7 +99,17 @@ fn run_contacts(service: &Service, request: EvaluateRequest) -> Result<Vec<u8>, 
         }
     };
     let response = crate::wire::evaluate::run_request(&request, object.as_deref())?;
-    to_json(&response)
+    let scene = match form {
+        Form::Json => None,
+        Form::Glb => Some(
+            crate::wire::scene::contacts_scene(&request, &response, object.as_deref())
+                .map_err(|e| Error::Internal(format!("writing the scene: {e}")))?,
+        ),
+    };
+    Ok(Answer {
+        json: to_json(&response)?,
+        scene,
+    })
 }
 
 fn to_json<T: serde::Serialize>(value: &T) -> Result<Vec<u8>, Error> {
@@ -111,23 +129,44 @@ pub fn evaluate_plan(service: &Arc<Service>, body: &[u8]) -> Result<EvalJob, Err
     })
 }
 
-/// A search's serialised response and the number of candidates it scored.
-pub struct SearchOutput {
+/// A call's answer: the JSON response and, when asked for, its scene.
+pub struct Answer {
     /// The response, JSON.
-    pub body: Vec<u8>,
+    pub json: Vec<u8>,
+    /// The `.glb` of its scene ([`Form::Glb`]).
+    pub scene: Option<Vec<u8>>,
+}
+
+impl Answer {
+    /// The body of `form`: the scene when it was asked for, else the JSON.
+    pub fn body(self, form: Form) -> Vec<u8> {
+        match (form, self.scene) {
+            (Form::Glb, Some(scene)) => scene,
+            _ => self.json,
+        }
+    }
+}
+
+/// A search's answer and the number of candidates it scored.
+pub struct SearchOutput {
+    /// The response and its scene.
+    pub answer: Answer,
     /// Candidates scored.
     pub evaluated: u64,
 }
 
-/// Runs a search (CPU-heavy: call it through the CPU gate).
-pub fn search_run(service: &Service, body: &[u8]) -> Result<SearchOutput, Error> {
+/// Runs a search (CPU-heavy: call it through the CPU gate) and answers it in `form`.
+pub fn search_run(service: &Service, body: &[u8], form: Form) -> Result<SearchOutput, Error> {
     let limits = crate::wire::search::SearchLimits {
         max_candidates: service.limits.max_candidates,
         ..Default::default()
     };
-    let response = crate::wire::search::run(body, service, &limits)?;
+    let (response, scene) = crate::wire::search::run_as(body, service, &limits, form)?;
     Ok(SearchOutput {
         evaluated: response.stats.evaluated,
-        body: to_json(&response)?,
+        answer: Answer {
+            json: to_json(&response)?,
+            scene,
+        },
     })
 }

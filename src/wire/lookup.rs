@@ -25,6 +25,8 @@ pub enum Failure<E> {
     Request(WireError),
     /// A catalog's own failure.
     Lookup(E),
+    /// Ours: writing the answer failed (a bug, never the request's fault).
+    Internal(String),
 }
 
 impl<E> From<WireError> for Failure<E> {
@@ -34,11 +36,13 @@ impl<E> From<WireError> for Failure<E> {
 }
 
 impl Failure<Infallible> {
-    /// The request error (a catalog that cannot fail leaves no other).
+    /// The request's error (a catalog that cannot fail leaves no other but ours, told
+    /// here as a request error at the root: for callers that only report).
     pub fn into_request(self) -> WireError {
         match self {
             Failure::Request(e) => e,
             Failure::Lookup(never) => match never {},
+            Failure::Internal(why) => WireError::invalid("", why),
         }
     }
 }

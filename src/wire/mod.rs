@@ -12,6 +12,7 @@ pub mod listing;
 pub mod lookup;
 pub mod poses;
 pub mod quality;
+pub mod scene;
 pub mod search;
 
 pub use error::{WireError, WireErrorKind};

@@ -2,7 +2,7 @@
 //! every grasp, the objectives, the defaults, two-contact stability, and grasps that go
 //! back to the pose check as `ok`.
 
-use graspd::service::{Limits, Service, evaluate_plan, search_run};
+use graspd::service::{Form, Limits, Service, evaluate_plan, search_run};
 use graspd::force::{Contact, ContactModel, Vec3};
 use graspd::quality::{self, QualityParams};
 use serde_json::{Value, json};
@@ -13,13 +13,13 @@ fn backend() -> Arc<Service> {
 }
 
 fn search(request: &Value) -> Value {
-    let out = search_run(&backend(), request.to_string().as_bytes()).unwrap();
-    serde_json::from_slice(&out.body).unwrap()
+    let out = search_run(&backend(), request.to_string().as_bytes(), Form::Json).unwrap();
+    serde_json::from_slice(&out.answer.json).unwrap()
 }
 
 fn evaluate(request: &Value) -> Value {
     let job = evaluate_plan(&backend(), request.to_string().as_bytes()).unwrap();
-    serde_json::from_slice(&job.run().unwrap()).unwrap()
+    serde_json::from_slice(&job.run(Form::Json).unwrap().json).unwrap()
 }
 
 fn f(v: &Value) -> f64 {

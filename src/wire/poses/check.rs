@@ -21,7 +21,7 @@ use crate::wire::error::{WireError, parse_json};
 use crate::wire::quality::{QualityPlan, projector};
 use crate::wire::search::gripper::{Frame, frame, isometry_at, resolve};
 use crate::wire::lookup::{self, Catalog, Failure};
-use crate::wire::search::{DEFAULT_SAFETY, keep_out, task_load};
+use crate::wire::search::{DEFAULT_SAFETY, Form, keep_out, task_load};
 use std::collections::BTreeMap;
 
 /// Default pre-grasp clearance a side (m), as the search's jaw planning uses.
@@ -49,6 +49,15 @@ pub fn run<C: Catalog + ?Sized>(
     bytes: &[u8],
     catalog: &C,
 ) -> Result<PoseEvaluateResponse, Failure<C::Error>> {
+    run_as(bytes, catalog, Form::Json).map(|(response, _)| response)
+}
+
+/// [`run`], with the scene of the answer when `form` asks for it.
+pub fn run_as<C: Catalog + ?Sized>(
+    bytes: &[u8],
+    catalog: &C,
+    form: Form,
+) -> Result<(PoseEvaluateResponse, Option<Vec<u8>>), Failure<C::Error>> {
     let req: PoseEvaluateRequest = parse_json(bytes)?;
     if req.poses.is_empty() {
         return Err(WireError::invalid("/poses", "give at least one pose").into());
@@ -111,7 +120,7 @@ pub fn run<C: Catalog + ?Sized>(
     for r in &results {
         *counts.entry(r.status).or_insert(0) += 1;
     }
-    Ok(PoseEvaluateResponse {
+    let response = PoseEvaluateResponse {
         object: object.id.clone(),
         hand: hand.name.clone(),
         pose_frame: crate::wire::search::response::pose_frame_out(&frame),
@@ -122,7 +131,15 @@ pub fn run<C: Catalog + ?Sized>(
         },
         results,
         counts,
-    })
+    };
+    let scene = match form {
+        Form::Json => None,
+        Form::Glb => Some(
+            crate::wire::scene::poses_scene(&req, &response, &object, &hand, &frame.object_pose)
+                .map_err(|e| Failure::Internal(format!("writing the scene: {e}")))?,
+        ),
+    };
+    Ok((response, scene))
 }
 
 impl Checker<'_> {

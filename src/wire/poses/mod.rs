@@ -17,7 +17,7 @@ mod check;
 pub mod request;
 pub mod response;
 
-pub use check::run;
+pub use check::{run, run_as};
 pub use request::{PoseCandidate, PoseEvaluateRequest};
 pub use response::{PoseEvaluateResponse, PoseResult, PoseStatus};
 

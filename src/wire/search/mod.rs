@@ -45,6 +45,25 @@ pub fn run<C: Catalog + ?Sized>(
     catalog: &C,
     limits: &SearchLimits,
 ) -> Result<SearchResponse, Failure<C::Error>> {
+    run_as(bytes, catalog, limits, Form::Json).map(|(response, _)| response)
+}
+
+/// What a search answers with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Form {
+    /// The [`SearchResponse`] alone.
+    Json,
+    /// The response and its scene (`.glb`, [`crate::wire::scene`]).
+    Glb,
+}
+
+/// [`run`], with the scene of the answer when `form` asks for it.
+pub fn run_as<C: Catalog + ?Sized>(
+    bytes: &[u8],
+    catalog: &C,
+    limits: &SearchLimits,
+    form: Form,
+) -> Result<(SearchResponse, Option<Vec<u8>>), Failure<C::Error>> {
     let request = parse_request(bytes)?;
     let object = lookup::object(catalog, &request.object, "/object")?;
     let hand = match request.hand.gripper.as_ref() {
@@ -66,5 +85,18 @@ pub fn run<C: Catalog + ?Sized>(
         robust: prepared.quality.robust.as_ref(),
     };
     let outcome = search::run(&problem).map_err(|e| WireError::invalid("/load", e.to_string()))?;
-    Ok(response::respond(&object, &prepared, &outcome))
+    let response = response::respond(&object, &prepared, &outcome);
+    let scene = match form {
+        Form::Json => None,
+        Form::Glb => Some(
+            crate::wire::scene::search_scene(
+                &response,
+                &object,
+                prepared.gripper.as_ref().map(|g| &g.description),
+                &prepared.frame.object_pose,
+            )
+            .map_err(|e| Failure::Internal(format!("writing the scene: {e}")))?,
+        ),
+    };
+    Ok((response, scene))
 }
