@@ -3,8 +3,9 @@
 # parallel jaw, with object_pose; a multi-finger hand), of an evaluation, of a pose
 # check and of an object's mesh, writes one more with `graspd search --glb`, then
 # validates every .glb with the Khronos glTF validator (npm gltf-validator, pinned in
-# package-lock.json) and loads it with trimesh (pinned in requirements.txt, in a venv
-# this script makes). Last line: "N passed, N failed".
+# package-lock.json), loads it with trimesh (pinned in requirements.txt, in a venv
+# this script makes) and imports it with Blender's glTF importer (Debian's blender,
+# installed when missing). Last line: "N passed, N failed".
 #
 #   bash tests/scenes/run.sh        # uses $GRASPD_BIN or <target>/release/graspd
 set -u
@@ -26,9 +27,12 @@ need=()
 command -v curl >/dev/null || need+=(curl)
 command -v jq >/dev/null || need+=(jq)
 command -v npm >/dev/null || need+=(nodejs npm)
+command -v blender >/dev/null || need+=(blender)
+/usr/bin/python3 -c 'import numpy' 2>/dev/null || need+=(python3-numpy)
 if [ ${#need[@]} -gt 0 ]; then
     if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
-    $sudo apt-get update -qq >&2 && $sudo apt-get install -y -qq "${need[@]}" >&2 ||
+    $sudo apt-get update -qq >&2 &&
+        $sudo apt-get install -y -qq --no-install-recommends "${need[@]}" >&2 ||
         { fail "install ${need[*]}"; finish; }
 fi
 (cd "$here" && npm ci --no-audit --no-fund --silent >&2) || { fail "npm ci"; finish; }
@@ -103,5 +107,12 @@ if node "$here/validate.mjs" "${files[@]}"; then pass "Khronos glTF validator: 0
 else fail "Khronos glTF validator"; fi
 if "$venv/bin/python" "$here/load.py" "${files[@]}"; then pass "trimesh loads ${#files[@]} scenes"
 else fail "trimesh"; fi
+# Blender runs Debian's Python, not the venv's: keep PYTHONPATH and PYTHONHOME out of it.
+if env -u PYTHONPATH -u PYTHONHOME blender -b --factory-startup --python "$here/blender_load.py" \
+    -- "${files[@]}" 2>&1 | grep -E '\.glb: '; [ "${PIPESTATUS[0]}" -eq 0 ]; then
+    pass "Blender imports ${#files[@]} scenes"
+else
+    fail "Blender's glTF importer"
+fi
 echo "scenes kept in $out"
 finish
