@@ -26,6 +26,32 @@ pub enum Command {
     /// Search grasps on an object: read a JSON request from FILE (or `-`), print the
     /// JSON response.
     Search(FileArgs),
+    /// Run a batch job without a server: the manifest is the body of POST /v1/jobs
+    /// (JSON or YAML); results go to --out as NDJSON, the summary table to stdout.
+    Batch(BatchArgs),
+}
+
+/// `graspd batch` arguments.
+#[derive(Debug, Args)]
+pub struct BatchArgs {
+    /// The manifest (JSON or YAML), or `-` for standard input.
+    pub manifest: PathBuf,
+    /// Where the results go, one NDJSON line per item.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Object and hand store to resolve stored ids in (built-ins need none).
+    #[arg(long, env = "GRASPD_DATA_DIR")]
+    pub data_dir: Option<PathBuf>,
+    /// Run one slice: the items whose index is I modulo N (default: an Indexed Job's
+    /// JOB_COMPLETION_INDEX/JOB_COMPLETIONS when set, else everything).
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Skip the items already in --out (a line cut short is run again).
+    #[arg(long)]
+    pub resume: bool,
+    /// Also write the summary as JSON to this file.
+    #[arg(long, value_name = "FILE")]
+    pub summary: Option<PathBuf>,
 }
 
 /// `graspd evaluate` / `graspd search` arguments.
@@ -84,6 +110,15 @@ pub struct ServeArgs {
     /// Time in-flight requests get after SIGTERM / Ctrl-C, milliseconds.
     #[arg(long, env = "GRASPD_SHUTDOWN_GRACE_MS", default_value_t = 10_000)]
     pub shutdown_grace_ms: u64,
+    /// Most items one batch job may have.
+    #[arg(long, env = "GRASPD_MAX_JOB_ITEMS", default_value_t = Limits::default().job_items)]
+    pub max_job_items: usize,
+    /// Most batch jobs queued or running at once; one more is answered 429.
+    #[arg(long, env = "GRASPD_MAX_JOBS", default_value_t = Limits::default().jobs_active)]
+    pub max_jobs: usize,
+    /// Share of the CPU slots batch jobs may take, 0 to 1 (at least one worker).
+    #[arg(long, env = "GRASPD_JOB_CPU_SHARE", default_value_t = Limits::default().job_cpu_share)]
+    pub job_cpu_share: f64,
 }
 
 impl ServeArgs {
@@ -96,6 +131,12 @@ impl ServeArgs {
         }
         if self.request_timeout_ms == 0 {
             anyhow::bail!("--request-timeout-ms must be at least 1");
+        }
+        if !(self.job_cpu_share > 0.0 && self.job_cpu_share <= 1.0) {
+            anyhow::bail!("--job-cpu-share must be above 0 and at most 1");
+        }
+        if self.max_jobs == 0 || self.max_job_items == 0 {
+            anyhow::bail!("--max-jobs and --max-job-items must be at least 1");
         }
         Ok(Config {
             addr: self.addr,
@@ -112,6 +153,9 @@ impl ServeArgs {
                 cpu_queue: self.cpu_queue.unwrap_or(4 * cpu_jobs),
                 queue_wait: Duration::from_millis(self.queue_wait_ms),
                 shutdown_grace: Duration::from_millis(self.shutdown_grace_ms),
+                job_items: self.max_job_items,
+                jobs_active: self.max_jobs,
+                job_cpu_share: self.job_cpu_share,
             },
         })
     }

@@ -22,7 +22,7 @@ fn layer_of(relative: &Path) -> Option<&'static str> {
     let first = relative.components().next()?.as_os_str().to_str()?;
     let name = first.strip_suffix(".rs").unwrap_or(first);
     match name {
-        "main" | "cli" => Some("cli"),
+        "main" | "cli" | "batch" => Some("cli"),
         "lib" | "layers" => None,
         other => ALLOWED.iter().map(|(m, _)| *m).find(|m| *m == other),
     }

@@ -1,9 +1,10 @@
-//! The `graspd` command line: `serve`, `evaluate`, `search`.
+//! The `graspd` command line: `serve`, `evaluate`, `search`, `batch`.
 //!
 //! `main` only dispatches. `evaluate` and `search` print one JSON response on
 //! stdout, or `graspd: <pointer>: <message>` on stderr with exit status 2 and
 //! nothing on stdout; any other failure exits 1.
 
+mod batch;
 mod cli;
 
 use clap::Parser;
@@ -24,6 +25,13 @@ fn main() -> ExitCode {
         },
         Command::Evaluate(args) => one_shot(&args, Kind::Evaluate),
         Command::Search(args) => one_shot(&args, Kind::Search),
+        Command::Batch(args) => match batch::run(&args) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(f) => {
+                eprintln!("graspd: {}", f.message);
+                ExitCode::from(f.code)
+            }
+        },
     }
 }
 
@@ -108,7 +116,7 @@ fn exit_code(e: &service::Error) -> u8 {
     use service::Error as E;
     match e {
         E::Request(_) | E::Load(_) | E::ObjectNotFound { .. } | E::HandNotFound { .. } => 2,
-        E::ReadOnly { .. } => 2,
+        E::ReadOnly { .. } | E::JobNotFound { .. } | E::JobQueueFull { .. } => 2,
         E::Corrupted { .. } | E::Internal(_) => 1,
     }
 }

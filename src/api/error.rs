@@ -7,12 +7,11 @@
 //! real cause in the response extensions, where the `observe` middleware logs it
 //! with the request id (the conversion itself has no side effects).
 
-use crate::object::LoadErrorKind;
 use crate::service;
-use crate::wire::error::{WireError, WireErrorKind};
+pub use crate::service::problem::Problem;
+use crate::wire::error::WireError;
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use serde::Serialize;
 use std::time::Duration;
 
 /// The media type of every error body.
@@ -66,81 +65,9 @@ pub enum ApiError {
     Internal(String),
 }
 
-/// The RFC 9457 problem document (plus `pointer`, the RFC 6901 JSON pointer of the
-/// offending field, `""` for the whole request).
-#[derive(Debug, Serialize)]
-pub struct Problem {
-    #[serde(rename = "type")]
-    pub type_: String,
-    pub title: &'static str,
-    pub status: u16,
-    pub detail: String,
-    pub pointer: String,
-    /// The query parameter at fault, for query errors.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub parameter: Option<String>,
-    /// For object load errors: the stable failure code (`truncated`, `path_escape`...).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub code: Option<&'static str>,
-    /// For object load errors: the file inside the upload or bundle.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub file: Option<String>,
-    /// For object load errors: where in the file (a line, a triangle, a link).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub location: Option<String>,
-    /// How to fix it, when known.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub hint: Option<&'static str>,
-}
-
-/// Status, slug and title of an object load failure: over a limit is 413, every
-/// other unusable upload is 422 (it arrived intact; its content makes no sense).
-fn load_status(kind: LoadErrorKind) -> (StatusCode, &'static str, &'static str) {
-    use LoadErrorKind::*;
-    use StatusCode as S;
-    match kind {
-        TooLarge | TooManyTriangles => (S::PAYLOAD_TOO_LARGE, "too-large", "Object over a limit"),
-        Empty | UnsupportedFormat | Truncated | Syntax | NonFinite | BadIndex | AllDegenerate
-        | TooSmall | TooBig | BadUnits | Xml | NoLinks | NoGeometry | MissingFile | PathEscape
-        | BadMass | BadInertia | BadCom | BadCreaseAngle | MovingJoint | Disconnected => (
-            S::UNPROCESSABLE_ENTITY,
-            "unusable-object",
-            "Object cannot be used",
-        ),
-    }
-}
-
 impl From<WireError> for ApiError {
     fn from(e: WireError) -> Self {
         ApiError::Service(service::Error::Request(e))
-    }
-}
-
-/// Status, slug and title of a service error.
-fn service_status(e: &service::Error) -> (StatusCode, &'static str, &'static str) {
-    use StatusCode as S;
-    use service::Error as E;
-    match e {
-        E::Request(e) => match e.kind {
-            WireErrorKind::Malformed => (S::BAD_REQUEST, "malformed", "Malformed request"),
-            WireErrorKind::Invalid => (
-                S::UNPROCESSABLE_ENTITY,
-                "invalid",
-                "Request values make no sense",
-            ),
-            WireErrorKind::NotFound => (S::NOT_FOUND, "not-found", "Unknown reference"),
-            WireErrorKind::TooLarge => (S::PAYLOAD_TOO_LARGE, "too-large", "Over a limit"),
-        },
-        E::Load(e) => load_status(e.kind),
-        E::Corrupted { .. } => (
-            S::INTERNAL_SERVER_ERROR,
-            "corrupted",
-            "Stored record is corrupted",
-        ),
-        E::ObjectNotFound { .. } => (S::NOT_FOUND, "not-found", "Unknown object"),
-        E::HandNotFound { .. } => (S::NOT_FOUND, "not-found", "Unknown hand"),
-        E::ReadOnly { .. } => (S::FORBIDDEN, "read-only", "Built in, read-only"),
-        E::Internal(_) => (S::INTERNAL_SERVER_ERROR, "internal", "Internal error"),
     }
 }
 
@@ -153,7 +80,10 @@ impl ApiError {
     pub fn classify(&self) -> (StatusCode, &'static str, &'static str) {
         use StatusCode as S;
         match self {
-            ApiError::Service(e) => service_status(e),
+            ApiError::Service(e) => {
+                let (status, slug, title) = service::problem::classify(e);
+                (StatusCode::from_u16(status).unwrap_or(S::INTERNAL_SERVER_ERROR), slug, title)
+            }
             ApiError::BadQuery { .. } => (S::BAD_REQUEST, "bad-query", "Bad query parameter"),
             ApiError::UnsupportedMediaType { .. } => (
                 S::UNSUPPORTED_MEDIA_TYPE,
@@ -181,45 +111,19 @@ impl ApiError {
 
     /// The problem document this error answers with.
     pub fn problem(&self) -> Problem {
+        if let ApiError::Service(e) = self {
+            return service::problem::of(e);
+        }
         let (status, slug, title) = self.classify();
-        let mut extra = (None, None, None, None);
-        let (detail, pointer, parameter) = match self {
-            ApiError::Service(service::Error::Request(e)) => {
-                (e.message.clone(), e.pointer.clone(), None)
-            }
-            ApiError::Service(service::Error::Load(e)) => {
-                extra = (
-                    Some(e.kind.code()),
-                    e.path.clone(),
-                    e.location.clone(),
-                    Some(e.hint()),
-                );
-                (e.to_string(), String::new(), None)
-            }
-            ApiError::BadQuery { parameter, message } => {
-                (message.clone(), String::new(), Some(parameter.clone()))
-            }
+        let (detail, parameter) = match self {
+            ApiError::BadQuery { parameter, message } => (message.clone(), Some(parameter.clone())),
             // Never leak internals to the client; the cause is logged instead.
-            ApiError::Internal(_) | ApiError::Service(service::Error::Internal(_)) => (
-                "something went wrong on our side; it is logged under this request's \
-                 x-request-id"
-                    .to_owned(),
-                String::new(),
-                None,
-            ),
-            other => (other.to_string(), String::new(), None),
+            ApiError::Internal(_) => (service::problem::INTERNAL_DETAIL.to_owned(), None),
+            other => (other.to_string(), None),
         };
         Problem {
-            type_: format!("urn:graspd:problem:{slug}"),
-            title,
-            status: status.as_u16(),
-            detail,
-            pointer,
             parameter,
-            code: extra.0,
-            file: extra.1,
-            location: extra.2,
-            hint: extra.3,
+            ..Problem::new(status.as_u16(), slug, title, detail)
         }
     }
 

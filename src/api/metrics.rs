@@ -153,7 +153,30 @@ impl Metrics {
                 self.timeouts.load(Ordering::Relaxed),
             ),
         ];
-        for (name, help, v) in counters {
+        let j = &gauges.jobs;
+        let job_counters = [
+            (
+                "graspd_job_items_computed_total",
+                "Batch job items computed (each item is computed once, then read from the store).",
+                j.computed,
+            ),
+            (
+                "graspd_job_items_reused_total",
+                "Batch job items answered from a result stored before.",
+                j.reused,
+            ),
+            (
+                "graspd_jobs_rejected_items_total",
+                "Jobs refused for having more items than --max-job-items.",
+                j.rejected_items,
+            ),
+            (
+                "graspd_jobs_rejected_queue_total",
+                "Jobs refused (429) because --max-jobs were queued or running.",
+                j.rejected_queue,
+            ),
+        ];
+        for (name, help, v) in counters.into_iter().chain(job_counters) {
             let _ = writeln!(
                 out,
                 "# HELP {name} {help}\n# TYPE {name} counter\n{name} {v}"
@@ -186,6 +209,26 @@ impl Metrics {
                 gauges.cpu_waiting as f64,
             ),
             (
+                "graspd_jobs_active",
+                "Batch jobs queued or running now.",
+                j.active as f64,
+            ),
+            (
+                "graspd_jobs_active_limit",
+                "Most batch jobs queued or running at once (--max-jobs).",
+                j.max_active as f64,
+            ),
+            (
+                "graspd_job_items_limit",
+                "Most items a batch job may have (--max-job-items).",
+                j.max_items as f64,
+            ),
+            (
+                "graspd_job_workers",
+                "Batch items computed at once: the job share of the CPU slots (--job-cpu-share).",
+                j.workers as f64,
+            ),
+            (
                 "graspd_uptime_seconds",
                 "Seconds since the service started.",
                 self.started.elapsed().as_secs_f64(),
@@ -206,6 +249,7 @@ pub struct Gauges {
     pub hands_stored: usize,
     pub cpu_running: usize,
     pub cpu_waiting: usize,
+    pub jobs: crate::service::jobs::JobMetrics,
 }
 
 /// `GET /metrics`.
@@ -217,6 +261,7 @@ pub async fn metrics_show(State(state): State<AppState>) -> Response {
         hands_stored: state.service.hands.stored(),
         cpu_running: state.cpu.running(),
         cpu_waiting: state.cpu.waiting(),
+        jobs: state.jobs.metrics(),
     };
     let body = state.metrics.render(&gauges);
     let mut resp = body.into_response();

@@ -12,6 +12,7 @@ pub mod error;
 pub mod evaluate;
 pub mod extract;
 pub mod hands;
+pub mod jobs;
 pub mod mesh;
 pub mod health;
 pub mod metrics;
@@ -85,6 +86,30 @@ pub const ROUTES: &[Route] = &[
         path: "/v1/hands/{id}",
     },
     Route {
+        method: "POST",
+        path: "/v1/jobs",
+    },
+    Route {
+        method: "GET",
+        path: "/v1/jobs",
+    },
+    Route {
+        method: "GET",
+        path: "/v1/jobs/{id}",
+    },
+    Route {
+        method: "DELETE",
+        path: "/v1/jobs/{id}",
+    },
+    Route {
+        method: "GET",
+        path: "/v1/jobs/{id}/results",
+    },
+    Route {
+        method: "GET",
+        path: "/v1/jobs/{id}/events",
+    },
+    Route {
         method: "GET",
         path: "/healthz",
     },
@@ -120,6 +145,12 @@ fn handler(route: &Route, state: &AppState) -> MethodRouter<AppState> {
         ("GET", "/v1/hands") => get(hands::hands_index),
         ("GET", "/v1/hands/{id}") => get(hands::hands_show),
         ("DELETE", "/v1/hands/{id}") => delete(hands::hands_delete),
+        ("POST", "/v1/jobs") => post(jobs::jobs_create),
+        ("GET", "/v1/jobs") => get(jobs::jobs_index),
+        ("GET", "/v1/jobs/{id}") => get(jobs::jobs_show),
+        ("DELETE", "/v1/jobs/{id}") => delete(jobs::jobs_delete),
+        ("GET", "/v1/jobs/{id}/results") => get(jobs::jobs_results),
+        ("GET", "/v1/jobs/{id}/events") => get(jobs::jobs_events),
         ("GET", "/healthz") => get(health::health_show),
         ("GET", "/readyz") => get(health::ready_show),
         ("GET", "/metrics") => get(metrics::metrics_show),
@@ -134,23 +165,27 @@ pub fn route_template(path: &str) -> &'static str {
     if let Some(r) = ROUTES.iter().find(|r| r.path == path) {
         return r.path;
     }
-    let one = |prefix: &str| {
+    // `/v1/<collection>/{id}` and `/v1/<collection>/{id}/<tail>`, an id of one segment.
+    let under = |prefix: &str, tail: &str| {
         path.strip_prefix(prefix)
-            .is_some_and(|rest| !rest.is_empty() && !rest.contains('/'))
+            .and_then(|rest| match tail {
+                "" => Some(rest),
+                t => rest.strip_suffix(t),
+            })
+            .is_some_and(|id| !id.is_empty() && !id.contains('/'))
     };
-    let mesh = path
-        .strip_prefix("/v1/objects/")
-        .and_then(|rest| rest.strip_suffix("/mesh"))
-        .is_some_and(|id| !id.is_empty() && !id.contains('/'));
-    if one("/v1/objects/") {
-        "/v1/objects/{id}"
-    } else if mesh {
-        "/v1/objects/{id}/mesh"
-    } else if one("/v1/hands/") {
-        "/v1/hands/{id}"
-    } else {
-        "unmatched"
-    }
+    const TEMPLATES: [(&str, &str, &str); 6] = [
+        ("/v1/objects/", "", "/v1/objects/{id}"),
+        ("/v1/objects/", "/mesh", "/v1/objects/{id}/mesh"),
+        ("/v1/hands/", "", "/v1/hands/{id}"),
+        ("/v1/jobs/", "", "/v1/jobs/{id}"),
+        ("/v1/jobs/", "/results", "/v1/jobs/{id}/results"),
+        ("/v1/jobs/", "/events", "/v1/jobs/{id}/events"),
+    ];
+    TEMPLATES
+        .iter()
+        .find(|(prefix, tail, _)| under(prefix, tail))
+        .map_or("unmatched", |t| t.2)
 }
 
 /// Builds the service's router (no server: tests drive it with `oneshot`).

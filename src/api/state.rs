@@ -3,6 +3,7 @@
 use super::config::Config;
 use super::cpu::CpuGate;
 use crate::service::Service;
+use crate::service::jobs::Jobs;
 use super::error::ApiError;
 use super::metrics::Metrics;
 use sha2::{Digest, Sha256};
@@ -14,6 +15,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub struct AppState {
     pub config: Arc<Config>,
     pub service: Arc<Service>,
+    /// The batch job queue (`/v1/jobs`).
+    pub jobs: Arc<Jobs>,
     pub metrics: Arc<Metrics>,
     pub cpu: CpuGate,
     ready: Arc<AtomicBool>,
@@ -38,6 +41,11 @@ impl AppState {
             .as_deref()
             .or(scratch.as_deref().map(|s| s.0.as_path()));
         let service = Service::open(dir, config.limits.clone())?;
+        // `dir` is always set: the configured data directory or the scratch one.
+        let jobs = match dir {
+            Some(d) => Arc::new(Jobs::open(service.clone(), d, config.limits.job_limits())?),
+            None => return Err(ApiError::Internal("no data directory for jobs".to_owned())),
+        };
         let metrics = Arc::new(Metrics::default());
         let l = &config.limits;
         let cpu = CpuGate::new(l.cpu_jobs, l.cpu_queue, l.queue_wait, metrics.clone());
@@ -49,6 +57,7 @@ impl AppState {
         Ok(AppState {
             config: Arc::new(config),
             service,
+            jobs,
             metrics,
             cpu,
             ready: Arc::new(AtomicBool::new(false)),

@@ -20,6 +20,10 @@ pub enum RecordKind {
     Object,
     /// Stored hand descriptions (`DATA/hands`).
     Hand,
+    /// Batch jobs (`DATA/jobs`).
+    Job,
+    /// Finished job items, by request hash (`DATA/results`).
+    Result,
 }
 
 impl RecordKind {
@@ -27,6 +31,8 @@ impl RecordKind {
         match self {
             RecordKind::Object => "object",
             RecordKind::Hand => "hand",
+            RecordKind::Job => "job",
+            RecordKind::Result => "job result",
         }
     }
 
@@ -34,6 +40,7 @@ impl RecordKind {
         match self {
             RecordKind::Object => "delete it and upload it again",
             RecordKind::Hand => "delete it and store it again",
+            RecordKind::Job | RecordKind::Result => "submit the job again",
         }
     }
 }

@@ -43,6 +43,18 @@ pub enum Error {
         /// The built-in's id.
         id: String,
     },
+    /// No job with this id.
+    #[error("no job with id {id:?}; GET /v1/jobs lists them")]
+    JobNotFound {
+        /// The id asked for.
+        id: String,
+    },
+    /// As many jobs are queued or running as the queue takes.
+    #[error("{limit} jobs are queued or running, the most this server takes; retry when one is done")]
+    JobQueueFull {
+        /// The limit (`--max-jobs`).
+        limit: usize,
+    },
     /// A bug or an I/O failure on our side. The string is logged, never sent.
     #[error("internal error: {0}")]
     Internal(String),
@@ -60,6 +72,10 @@ impl From<StoreError> for Error {
                 kind: RecordKind::Hand,
                 id,
             } => Error::HandNotFound { id },
+            StoreError::NotFound {
+                kind: RecordKind::Job | RecordKind::Result,
+                id,
+            } => Error::JobNotFound { id },
             StoreError::Corrupted { .. } => Error::Corrupted {
                 detail: e.public_message(),
                 cause: e.to_string(),

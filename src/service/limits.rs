@@ -26,6 +26,24 @@ pub struct Limits {
     pub queue_wait: Duration,
     /// Time in-flight requests get to finish after SIGTERM / Ctrl-C.
     pub shutdown_grace: Duration,
+    /// Most items one batch job may have.
+    pub job_items: usize,
+    /// Most batch jobs queued or running at once.
+    pub jobs_active: usize,
+    /// The share of the CPU slots batch jobs may take (0 to 1; at least one worker):
+    /// interactive requests keep the rest.
+    pub job_cpu_share: f64,
+}
+
+impl Limits {
+    /// The limits of the job queue these limits give.
+    pub fn job_limits(&self) -> super::jobs::JobLimits {
+        super::jobs::JobLimits {
+            max_items: self.job_items,
+            max_active: self.jobs_active,
+            workers: ((self.cpu_jobs as f64 * self.job_cpu_share).floor() as usize).max(1),
+        }
+    }
 }
 
 impl Default for Limits {
@@ -41,6 +59,9 @@ impl Default for Limits {
             cpu_queue: 4 * cores,
             queue_wait: Duration::from_secs(2),
             shutdown_grace: Duration::from_secs(10),
+            job_items: 100_000,
+            jobs_active: 16,
+            job_cpu_share: 0.5,
         }
     }
 }

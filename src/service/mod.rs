@@ -7,8 +7,10 @@
 
 mod error;
 mod hands;
+pub mod jobs;
 mod limits;
 mod objects;
+pub mod problem;
 mod requests;
 
 pub use error::Error;

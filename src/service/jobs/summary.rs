@@ -1,0 +1,153 @@
+//! What a finished job found, per object and hand: the table `graspd batch` prints and
+//! the `summary` of `GET /v1/jobs/{id}`.
+
+use super::outcome::Outcome;
+use super::spec::Item;
+use serde::Serialize;
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+/// One object × hand of a job.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Row {
+    pub object: String,
+    /// The hand reference, `inline` for a description given in the request, or `none`.
+    pub hand: String,
+    pub items: u64,
+    /// Items whose answer holds at least one grasp (an evaluation: status `ok`).
+    pub found: u64,
+    /// The best grasp's score over the items, when any was found.
+    pub best_score: Option<f64>,
+    /// The median of the best grasps' Ferrari-Canny ε.
+    pub median_epsilon: Option<f64>,
+    /// Items without a grasp, by reason: the problem's type (`not-found`, `invalid` ...)
+    /// for a failed call, `no_grasp` for a search that found none, or an evaluation's
+    /// status.
+    pub failures: BTreeMap<String, u64>,
+}
+
+/// The summary of a job: one row per object × hand, in the order they first appear.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Summary {
+    pub rows: Vec<Row>,
+}
+
+/// Accumulates a summary item by item.
+#[derive(Default)]
+pub struct Tally {
+    rows: Vec<Row>,
+    epsilons: Vec<Vec<f64>>,
+}
+
+fn hand_of(request: &Value) -> String {
+    match request.get("hand") {
+        Some(Value::String(r)) => r.clone(),
+        Some(Value::Object(h)) => match h.get("gripper") {
+            Some(Value::String(r)) => r.clone(),
+            Some(_) => "inline".to_owned(),
+            None => "none".to_owned(),
+        },
+        Some(_) => "inline".to_owned(),
+        None => "none".to_owned(),
+    }
+}
+
+impl Tally {
+    /// Counts one finished item.
+    pub fn add(&mut self, item: &Item, outcome: &Outcome) {
+        let object = item
+            .request
+            .get("object")
+            .and_then(Value::as_str)
+            .unwrap_or("-")
+            .to_owned();
+        let hand = hand_of(&item.request);
+        let at = match self
+            .rows
+            .iter()
+            .position(|r| r.object == object && r.hand == hand)
+        {
+            Some(i) => i,
+            None => {
+                self.rows.push(Row {
+                    object,
+                    hand,
+                    ..Default::default()
+                });
+                self.epsilons.push(Vec::new());
+                self.rows.len() - 1
+            }
+        };
+        let row = &mut self.rows[at];
+        row.items += 1;
+        let body: Value = serde_json::from_slice(&outcome.body).unwrap_or(Value::Null);
+        let failure = if !outcome.ok {
+            let kind = body["type"].as_str().unwrap_or("failed");
+            Some(kind.strip_prefix("urn:graspd:problem:").unwrap_or(kind).to_owned())
+        } else if let Some(grasps) = body.get("grasps").and_then(Value::as_array) {
+            match grasps.first() {
+                None => Some("no_grasp".to_owned()),
+                Some(best) => {
+                    if let Some(score) = best["score"].as_f64() {
+                        row.best_score = Some(row.best_score.map_or(score, |b| b.max(score)));
+                    }
+                    if let Some(eps) = best["quality"]["epsilon"].as_f64() {
+                        self.epsilons[at].push(eps);
+                    }
+                    None
+                }
+            }
+        } else {
+            match body["status"].as_str() {
+                Some("ok") | None => None,
+                Some(other) => Some(other.to_owned()),
+            }
+        };
+        match failure {
+            Some(reason) => *row.failures.entry(reason).or_insert(0) += 1,
+            None => row.found += 1,
+        }
+    }
+
+    /// The summary so far.
+    pub fn summary(&self) -> Summary {
+        let mut rows = self.rows.clone();
+        for (row, eps) in rows.iter_mut().zip(&self.epsilons) {
+            let mut e = eps.clone();
+            e.sort_by(f64::total_cmp);
+            row.median_epsilon = match e.len() {
+                0 => None,
+                n if n % 2 == 1 => Some(e[n / 2]),
+                n => Some((e[n / 2 - 1] + e[n / 2]) / 2.0),
+            };
+        }
+        Summary { rows }
+    }
+}
+
+impl Summary {
+    /// The table a person reads: one line per object × hand.
+    pub fn table(&self) -> String {
+        let mut out = format!(
+            "{:<28} {:<24} {:>6} {:>6} {:>8} {:>10}  failures\n",
+            "object", "hand", "items", "found", "best", "median ε"
+        );
+        let num = |x: Option<f64>, p: usize| x.map_or("-".to_owned(), |v| format!("{v:.p$}"));
+        for r in &self.rows {
+            let failures: Vec<String> = r.failures.iter().map(|(k, n)| format!("{k} {n}")).collect();
+            let _ = writeln!(
+                out,
+                "{:<28} {:<24} {:>6} {:>6} {:>8} {:>10}  {}",
+                r.object,
+                r.hand,
+                r.items,
+                r.found,
+                num(r.best_score, 3),
+                num(r.median_epsilon, 4),
+                if failures.is_empty() { "-".to_owned() } else { failures.join(", ") }
+            );
+        }
+        out
+    }
+}
