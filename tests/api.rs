@@ -13,6 +13,8 @@ mod domain;
 mod fuzz;
 #[path = "api_hands.rs"]
 mod hands;
+#[path = "api_jobs.rs"]
+mod jobs;
 #[path = "api_scene.rs"]
 mod scene;
 #[path = "api_server.rs"]

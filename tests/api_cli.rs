@@ -160,3 +160,223 @@ fn serve_starts_ready_and_stops_on_sigterm() {
     assert!(err.contains("\"id\":"), "request ids in the logs: {err}");
     assert!(err.contains("graspd stopped"), "{err}");
 }
+
+/// A response body without the one field that differs between runs.
+fn steady_line(line: &str) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(line).expect("a JSON line");
+    if let Some(stats) = v["response"].get_mut("stats").and_then(|s| s.as_object_mut()) {
+        stats.remove("elapsed_ms");
+    }
+    v
+}
+
+/// The lines of NDJSON files, each without `elapsed_ms`, sorted by `index`.
+fn union(files: &[std::path::PathBuf]) -> Vec<serde_json::Value> {
+    let mut all: Vec<serde_json::Value> = files
+        .iter()
+        .flat_map(|f| {
+            std::fs::read_to_string(f)
+                .unwrap()
+                .lines()
+                .map(steady_line)
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    all.sort_by_key(|v| v["index"].as_u64());
+    all
+}
+
+/// `graspd batch ARGS` in `dir`; (status, stdout, stderr).
+fn batch(args: &[&str], envs: &[(&str, String)]) -> (i32, String, String) {
+    let out = graspd()
+        .arg("batch")
+        .args(args)
+        .envs(envs.iter().map(|(k, v)| (*k, v.as_str())))
+        .env_remove("JOB_COMPLETION_INDEX")
+        .env_remove("JOB_COMPLETIONS")
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn batch_shards_union_to_the_whole_and_resume_skips_what_is_there() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest = dir.path().join("job.yaml");
+    std::fs::write(
+        &manifest,
+        "objects: [builtin:can, builtin:nope, builtin:box]\n\
+         hands: [builtin:robotiq-2f-85]\n\
+         loads: [{mass: 0.2}, {mass: 0.3}]\n\
+         search: {candidates: 300, seed: 2, top_k: 2}\n",
+    )
+    .unwrap();
+    let m = manifest.to_str().unwrap();
+    let all = dir.path().join("all.ndjson");
+    let summary = dir.path().join("summary.json");
+    let (code, stdout, stderr) = batch(
+        &[m, "--out", all.to_str().unwrap(), "--summary", summary.to_str().unwrap()],
+        &[],
+    );
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.starts_with("object") && stdout.contains("builtin:nope"), "{stdout}");
+    assert!(stderr.contains("6/6 items"), "plain progress lines off a terminal: {stderr}");
+    let whole = union(std::slice::from_ref(&all));
+    assert_eq!(whole.len(), 6);
+    assert_eq!(whole[2]["status"], "failed");
+    assert_eq!(whole[2]["problem"]["status"], 404);
+    let rows: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
+    assert_eq!(rows["rows"][1]["failures"]["not-found"], 2, "{rows}");
+
+    let shards: Vec<std::path::PathBuf> = (0..3)
+        .map(|k| {
+            let out = dir.path().join(format!("shard-{k}.ndjson"));
+            let shard = format!("{k}/3");
+            let (code, _, stderr) = batch(&[m, "--out", out.to_str().unwrap(), "--shard", &shard], &[]);
+            assert_eq!(code, 0, "{stderr}");
+            out
+        })
+        .collect();
+    assert_eq!(union(&shards), whole, "the shards' union is the whole");
+
+    // A stop mid-line: --resume keeps the whole lines, runs the rest, appends.
+    let text = std::fs::read_to_string(&all).unwrap();
+    let cut = text.match_indices('\n').nth(2).unwrap().0 + 40;
+    let partial = dir.path().join("partial.ndjson");
+    std::fs::write(&partial, &text[..cut]).unwrap();
+    let (code, _, stderr) = batch(&[m, "--out", partial.to_str().unwrap(), "--resume"], &[]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(union(&[partial.clone()]), whole);
+    // Another manifest's file is refused rather than mixed in.
+    let other = dir.path().join("other.yaml");
+    std::fs::write(&other, "objects: [builtin:mug]\n").unwrap();
+    let (code, _, stderr) =
+        batch(&[other.to_str().unwrap(), "--out", partial.to_str().unwrap(), "--resume"], &[]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("request_hash"), "{stderr}");
+    let (code, _, stderr) = batch(&[m, "--out", partial.to_str().unwrap(), "--shard", "3/3"], &[]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("--shard"), "{stderr}");
+}
+
+#[test]
+fn the_indexed_job_manifest_runs_as_its_pods_would() {
+    use serde::Deserialize;
+    let text = include_str!("../deploy/indexed-job.yaml");
+    let docs: Vec<serde_json::Value> = serde_norway::Deserializer::from_str(text)
+        .map(|d| serde_json::Value::deserialize(d).unwrap())
+        .collect();
+    let config = docs.iter().find(|d| d["kind"] == "ConfigMap").unwrap();
+    let job = docs.iter().find(|d| d["kind"] == "Job").unwrap();
+    assert_eq!(job["spec"]["completionMode"], "Indexed");
+    let completions = job["spec"]["completions"].as_u64().unwrap();
+    let container = &job["spec"]["template"]["spec"]["containers"][0];
+    let command: Vec<String> = serde_json::from_value(container["command"].clone()).unwrap();
+    assert_eq!(&command[..2], ["graspd", "batch"]);
+    let env: Vec<(String, String)> = container["env"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| (e["name"].as_str().unwrap().to_owned(), e["value"].as_str().unwrap().to_owned()))
+        .collect();
+
+    let dir = tempfile::tempdir().unwrap();
+    let (manifest_dir, results) = (dir.path().join("manifest"), dir.path().join("results"));
+    std::fs::create_dir_all(&manifest_dir).unwrap();
+    std::fs::create_dir_all(&results).unwrap();
+    let manifest = config["data"]["job.yaml"].as_str().unwrap();
+    std::fs::write(manifest_dir.join("job.yaml"), manifest).unwrap();
+    let local = |arg: &str, k: u64| {
+        arg.replace("/manifest", manifest_dir.to_str().unwrap())
+            .replace("/results", results.to_str().unwrap())
+            .replace("$(JOB_COMPLETION_INDEX)", &k.to_string())
+    };
+    for k in 0..completions {
+        let args: Vec<String> = command[2..].iter().map(|a| local(a, k)).collect();
+        let mut envs: Vec<(&str, String)> = env.iter().map(|(n, v)| (n.as_str(), v.clone())).collect();
+        envs.push(("JOB_COMPLETION_INDEX", k.to_string()));
+        let out = graspd()
+            .arg("batch")
+            .args(&args)
+            .envs(envs.iter().map(|(k, v)| (*k, v.as_str())))
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let shards: Vec<std::path::PathBuf> = (0..completions)
+        .map(|k| results.join(format!("shard-{k}.ndjson")))
+        .collect();
+    let whole = dir.path().join("whole.ndjson");
+    let m = manifest_dir.join("job.yaml");
+    let (code, _, stderr) = batch(&[m.to_str().unwrap(), "--out", whole.to_str().unwrap()], &[]);
+    assert_eq!(code, 0, "{stderr}");
+    let whole = union(&[whole]);
+    assert_eq!(whole.len(), 12);
+    assert_eq!(union(&shards), whole);
+}
+
+#[test]
+fn a_job_survives_kill_9_complete_and_without_duplicate_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("data");
+    let port = free_port();
+    let addr = format!("127.0.0.1:{port}");
+    let sock: std::net::SocketAddr = addr.parse().unwrap();
+    let start = |share: &str| {
+        let child = graspd()
+            .args(["serve", "--addr", &addr, "--job-cpu-share", share, "--data-dir"])
+            .arg(&data)
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let t = Instant::now();
+        while util::http_try(sock, "GET", "/readyz").map(|r| r.status) != Some(200) {
+            assert!(t.elapsed() < Duration::from_secs(20), "never ready");
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        child
+    };
+    let view = |id: &str| util::http(sock, "GET", &format!("/v1/jobs/{id}"), &[], b"").json();
+    let mut server = start("0.01");
+    let loads: Vec<String> = (0..24).map(|k| format!("{{\"mass\": {}}}", 0.1 + 0.01 * k as f64)).collect();
+    let job = format!(
+        "{{\"objects\": [\"builtin:mug\"], \"hands\": [\"builtin:robotiq-2f-85\"], \"loads\": [{}], \
+         \"search\": {{\"candidates\": 1500}}}}",
+        loads.join(", ")
+    );
+    let r = util::http(sock, "POST", "/v1/jobs", &[("content-type", "application/json")], job.as_bytes());
+    assert_eq!(r.status, 202, "{}", r.text());
+    let id = r.json()["id"].as_str().unwrap().to_owned();
+    let t = Instant::now();
+    while view(&id)["done"].as_u64().unwrap() < 3 {
+        assert!(t.elapsed() < Duration::from_secs(60));
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    server.kill().unwrap(); // SIGKILL
+    server.wait().unwrap();
+    let mut server = start("0.5");
+    let t = Instant::now();
+    let done = loop {
+        let v = view(&id);
+        if v["status"] == "done" {
+            break v;
+        }
+        assert!(t.elapsed() < Duration::from_secs(120), "{v}");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert_eq!(done["done"], 24);
+    let results = util::http(sock, "GET", &format!("/v1/jobs/{id}/results"), &[], b"");
+    let indices: Vec<u64> = results
+        .text()
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["index"].as_u64().unwrap())
+        .collect();
+    assert_eq!(indices, (0..24).collect::<Vec<_>>(), "every item once, in order");
+    server.kill().unwrap();
+    server.wait().unwrap();
+}

@@ -285,3 +285,9 @@ impl Resp {
             .unwrap_or_default()
     }
 }
+
+/// [`http`] without a body, or `None` while nothing listens at `addr`.
+pub fn http_try(addr: SocketAddr, method: &str, path: &str) -> Option<Resp> {
+    TcpStream::connect(addr).ok()?;
+    Some(http(addr, method, path, &[], b""))
+}
