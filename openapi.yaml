@@ -11,7 +11,8 @@ info:
     undefined value is `null`.
 
     When the service is started with a token (`GRASPD_TOKEN`), every route except
-    `/healthz` and `/readyz` needs `Authorization: Bearer <token>`.
+    `/healthz`, `/readyz` and the viewer's page and assets (`/viewer`) needs
+    `Authorization: Bearer <token>`.
   license:
     name: MIT OR Apache-2.0
 servers:
@@ -378,6 +379,43 @@ paths:
             application/yaml:
               schema: { type: string }
         '401': { $ref: '#/components/responses/Unauthorized' }
+  /viewer:
+    get:
+      operationId: viewer_index
+      summary: The grasp viewer, a page that runs searches and draws their scenes (WebGL).
+      description: |
+        Static, and public like the probes: the page asks for the token when an API call
+        answers 401 and sends it with every call. No third-party code, no network but
+        this service.
+      security: []
+      responses:
+        '200':
+          description: The page.
+          content:
+            text/html:
+              schema: { type: string }
+  /viewer/viewer.js:
+    get:
+      operationId: viewer_js
+      summary: The viewer's script (GLB parser, WebGL renderer, the page's logic).
+      security: []
+      responses:
+        '200':
+          description: The script.
+          content:
+            text/javascript:
+              schema: { type: string }
+  /viewer/style.css:
+    get:
+      operationId: viewer_css
+      summary: The viewer's style sheet.
+      security: []
+      responses:
+        '200':
+          description: The style sheet.
+          content:
+            text/css:
+              schema: { type: string }
 components:
   securitySchemes:
     bearer:

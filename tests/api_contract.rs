@@ -126,6 +126,9 @@ fn infrastructure_cases() -> Vec<Case> {
         case("GET", "/readyz", "/readyz", NONE, b"", 200),
         case("GET", "/metrics", "/metrics", NONE, b"", 200),
         case("GET", "/openapi.yaml", "/openapi.yaml", NONE, b"", 200),
+        case("GET", "/viewer", "/viewer", NONE, b"", 200),
+        case("GET", "/viewer/viewer.js", "/viewer/viewer.js", NONE, b"", 200),
+        case("GET", "/viewer/style.css", "/viewer/style.css", NONE, b"", 200),
         case("POST", "/v1/evaluate", "/v1/evaluate", JSON, b"{\"contacts\": [", 400),
         case("POST", "/v1/evaluate", "/v1/evaluate", JSON, b"[1, 2]", 400),
         case("POST", "/v1/evaluate", "/v1/evaluate", NONE, EXAMPLE_A.as_bytes(), 415),
@@ -275,7 +278,7 @@ async fn not_ready_and_unauthorized_match_the_contract() {
     let state = ready_state(config);
     for route in ROUTES
         .iter()
-        .filter(|r| r.path != "/healthz" && r.path != "/readyz")
+        .filter(|r| !graspd::api::middleware::is_public(r.path))
     {
         let resp = oneshot(&state, route.method, &concrete(route.path), NONE, vec![]).await;
         assert_eq!(

@@ -56,13 +56,18 @@ fn unknown_routes_and_methods_are_problems() {
 }
 
 #[test]
-fn token_guards_every_route_but_the_probes() {
+fn token_guards_every_route_but_the_probes_and_the_viewer() {
     let s = TestServer::start(Config {
         token: Some("correct horse".into()),
         ..Config::default()
     });
     assert_eq!(s.get("/healthz").status, 200);
     assert_eq!(s.get("/readyz").status, 200);
+    // The viewer's static page and assets are public; its API calls are not.
+    for path in ["/viewer", "/viewer/viewer.js", "/viewer/style.css"] {
+        assert_eq!(s.get(path).status, 200, "{path}");
+    }
+    assert_eq!(s.get("/viewerx").status, 401);
     let none = s.get("/v1/objects");
     assert_eq!(none.status, 401);
     assert_eq!(none.header("www-authenticate"), Some("Bearer"));

@@ -96,9 +96,10 @@ pub async fn observe(State(state): State<AppState>, mut req: Request, next: Next
     resp
 }
 
-/// Paths that never need the token: liveness and readiness probes.
-fn is_public(path: &str) -> bool {
-    path == "/healthz" || path == "/readyz"
+/// Paths that never need the token: liveness and readiness probes, and the viewer's
+/// static page and assets (its API calls carry the token).
+pub fn is_public(path: &str) -> bool {
+    path == "/healthz" || path == "/readyz" || path == "/viewer" || path.starts_with("/viewer/")
 }
 
 /// Checks `Authorization: Bearer <token>` (constant time) when a token is set.

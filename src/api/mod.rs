@@ -18,6 +18,7 @@ pub mod middleware;
 pub mod objects;
 pub mod search;
 pub mod state;
+pub mod viewer;
 
 pub use config::{Config, Limits};
 pub use error::ApiError;
@@ -95,6 +96,18 @@ pub const ROUTES: &[Route] = &[
         method: "GET",
         path: "/openapi.yaml",
     },
+    Route {
+        method: "GET",
+        path: "/viewer",
+    },
+    Route {
+        method: "GET",
+        path: "/viewer/viewer.js",
+    },
+    Route {
+        method: "GET",
+        path: "/viewer/style.css",
+    },
 ];
 
 /// The handler of each entry of [`ROUTES`] (a `match`, so a route without a
@@ -118,6 +131,9 @@ fn handler(route: &Route, state: &AppState) -> MethodRouter<AppState> {
         ("GET", "/readyz") => get(health::ready_show),
         ("GET", "/metrics") => get(metrics::metrics_show),
         ("GET", "/openapi.yaml") => get(health::openapi_show),
+        ("GET", "/viewer") => get(viewer::viewer_index),
+        ("GET", "/viewer/viewer.js") => get(viewer::viewer_js),
+        ("GET", "/viewer/style.css") => get(viewer::viewer_css),
         (m, p) => unreachable!("route {m} {p} in ROUTES has no handler"),
     }
 }

@@ -1,0 +1,193 @@
+// The viewer in a real browser: headless Chromium (SwiftShader WebGL) opens /viewer on a
+// running graspd, gives it the token it asks for, runs a search and checks the grasp
+// list, the picture, selection, the numbers, the download link, a search without
+// grasps, a third-party GLB, and that the page logged no error. Run by run.sh, which
+// starts the service and sets GRASPD_URL, GRASPD_TOKEN, VIEWER_LOGS (and VIEWER_DOC_PNG).
+//
+// Last line: "N passed, N failed"; exit code 1 on any failure.
+import puppeteer from 'puppeteer-core';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const base = process.env.GRASPD_URL;
+const token = process.env.GRASPD_TOKEN || '';
+const logs = process.env.VIEWER_LOGS || path.join(here, '../../target/test-logs');
+const docPng = process.env.VIEWER_DOC_PNG || '';
+const chromium = process.env.CHROMIUM || '/usr/bin/chromium';
+const BOX_GLB = path.join(here, '../fixtures/models/gltf_box/Box.glb');
+
+// The request the page builds from its defaults plus these choices.
+const REQUEST = { object: 'builtin:mug', hand: { gripper: 'builtin:robotiq-2f-85' }, search: { candidates: 2000, seed: 7 } };
+
+let passed = 0, failed = 0;
+function check(name, ok, detail = '') {
+  if (ok) { passed++; console.log(`ok    ${name}`); } else { failed++; console.log(`FAIL  ${name}`); if (detail) console.log(`      ${String(detail).slice(0, 600)}`); }
+  return ok;
+}
+function finish(code) {
+  console.log(`${passed} passed, ${failed} failed`);
+  process.exit(code ?? (failed ? 1 : 0));
+}
+const deadline = setTimeout(() => { check('the suite finishes within 150 s', false); finish(1); }, 150_000);
+
+async function direct(body, accept = 'application/json') {
+  const resp = await fetch(`${base}/v1/search`, {
+    method: 'POST',
+    headers: { 'content-type': 'application/json', accept, authorization: `Bearer ${token}` },
+    body: JSON.stringify(body),
+  });
+  return resp;
+}
+
+// Runs in the page: the canvas's pixels; the share of non-background pixels in its
+// middle quarter; and, against the previous call's picture, how many pixels changed.
+function readCanvas() {
+  return new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => {
+    const c = document.getElementById('canvas'), w = c.width, h = c.height;
+    const t = document.createElement('canvas'); t.width = w; t.height = h;
+    const ctx = t.getContext('2d'); ctx.drawImage(c, 0, 0);
+    const d = ctx.getImageData(0, 0, w, h).data;
+    const bg = [d[0], d[1], d[2]]; // a corner is background
+    let fg = 0, middle = 0, red = 0, changed = 0;
+    const prev = window.__viewerTestPrev;
+    for (let y = 0; y < h; y++) {
+      for (let x = 0; x < w; x++) {
+        const i = (y * w + x) * 4;
+        if (prev && prev.length === d.length && Math.max(Math.abs(d[i] - prev[i]), Math.abs(d[i + 1] - prev[i + 1]), Math.abs(d[i + 2] - prev[i + 2])) > 24) changed++;
+        if (x < w / 4 || x >= 3 * w / 4 || y < h / 4 || y >= 3 * h / 4) continue;
+        middle++;
+        if (Math.max(Math.abs(d[i] - bg[0]), Math.abs(d[i + 1] - bg[1]), Math.abs(d[i + 2] - bg[2])) > 16) fg++;
+        if (d[i] > d[i + 1] + 60 && d[i] > d[i + 2] + 60) red++;
+      }
+    }
+    window.__viewerTestPrev = d;
+    resolve({ w, h, bg, share: fg / middle, redShare: red / middle, changed: prev ? changed : null });
+  })));
+}
+
+const state = (page) => page.$eval('body', (b) => b.dataset.state);
+async function waitState(page, states, timeout = 60_000) {
+  await page.waitForFunction((s) => s.includes(document.body.dataset.state), { timeout }, states);
+  return state(page);
+}
+const text = (page, sel) => page.$eval(sel, (e) => e.textContent);
+const visible = (page, sel) => page.$eval(sel, (e) => !e.hidden && e.getClientRects().length > 0);
+
+async function main() {
+  fs.mkdirSync(logs, { recursive: true });
+  const expected = await (await direct(REQUEST)).json();
+  check('a direct POST /v1/search of the request answers grasps', Array.isArray(expected.grasps) && expected.grasps.length >= 2,
+    JSON.stringify(expected).slice(0, 300));
+  const glbType = (await direct(REQUEST, 'model/gltf-binary')).headers.get('content-type') || '';
+  const serverGlb = glbType.startsWith('model/gltf-binary');
+  console.log(`      the service answers ${glbType} to Accept: model/gltf-binary: the page draws ${serverGlb ? "the service's GLB" : 'its own GLB from the JSON answer'}`);
+
+  const browser = await puppeteer.launch({
+    executablePath: chromium,
+    headless: true,
+    args: ['--no-sandbox', '--enable-unsafe-swiftshader', '--use-angle=swiftshader', '--window-size=1280,900'],
+  });
+  try {
+    const page = await browser.newPage();
+    await page.setViewport({ width: 1280, height: 900 });
+    const errors = [], foreign = [];
+    let phase = 'token';
+    page.on('console', (m) => { if (m.type() === 'error') errors.push({ phase, text: m.text() }); });
+    page.on('pageerror', (e) => errors.push({ phase, text: `page error: ${e.message}` }));
+    page.on('requestfailed', (r) => errors.push({ phase, text: `request failed: ${r.url()} ${r.failure()?.errorText}` }));
+    page.on('request', (r) => { const u = r.url(); if (!u.startsWith(base) && !u.startsWith('blob:') && !u.startsWith('data:')) foreign.push(u); });
+
+    // The page is public; its API calls need the token, which it asks for.
+    const resp = await page.goto(`${base}/viewer`, { waitUntil: 'load' });
+    check('GET /viewer answers the page without a token', resp.status() === 200 && resp.headers()['content-type'].startsWith('text/html'), `${resp.status()} ${resp.headers()['content-type']}`);
+    check('the lists answer 401 and the page asks for the token', (await waitState(page, ['token', 'ready', 'error'])) === 'token' && await visible(page, '#token-box'));
+    await page.type('#token', token);
+    await page.click('#token-form button[type=submit]');
+    check('with the token the objects and hands are listed', (await waitState(page, ['ready', 'error', 'token'])) === 'ready', await text(page, '#status'));
+    check('the 401s were the only console errors before the token', errors.every((e) => /401/.test(e.text)), JSON.stringify(errors));
+    phase = 'search';
+    const objects = await page.$$eval('#object option', (os) => os.map((o) => o.value));
+    const hands = await page.$$eval('#hand option', (os) => os.map((o) => o.value));
+    check('the object select lists builtin:mug and builtin:box', objects.includes('builtin:mug') && objects.includes('builtin:box'), objects.join(' '));
+    check('the hand select lists the built-in hands', ['builtin:robotiq-2f-85', 'builtin:franka-hand', 'builtin:allegro'].every((h) => hands.includes(h)), hands.join(' '));
+
+    // The search.
+    await page.select('#object', REQUEST.object);
+    await page.select('#hand', REQUEST.hand.gripper);
+    await page.$eval('#candidates', (e, v) => { e.value = v; }, String(REQUEST.search.candidates));
+    await page.$eval('#seed', (e, v) => { e.value = v; }, String(REQUEST.search.seed));
+    const t0 = Date.now();
+    await page.click('#run');
+    const done = await waitState(page, ['done', 'error']);
+    console.log(`      search and scene in ${Date.now() - t0} ms`);
+    check('the search runs to the end', done === 'done', await text(page, '#status'));
+    const sent = JSON.parse(await text(page, '#request'));
+    check('the page sent the request the test expects', JSON.stringify(sent) === JSON.stringify(REQUEST), JSON.stringify(sent));
+    const items = await page.$$eval('#grasps li', (ls) => ls.map((l) => l.textContent));
+    check(`the grasp list has the ${expected.grasps.length} grasps of a direct search`, items.length === expected.grasps.length, `${items.length} listed`);
+    check('the first grasp is selected, with its rank and score', items[0]?.startsWith('#1 ') && items[0].includes(String(Number(expected.grasps[0].score.toPrecision(4)))), items[0]);
+    const sceneErr = await visible(page, '#scene-error');
+    if (serverGlb) check("the service's GLB is drawn without an error line", !sceneErr, await text(page, '#scene-error'));
+    else check('without a GLB from the service the page says so and draws from the JSON', sceneErr && /bounding box/.test(await text(page, '#scene-error')), await text(page, '#scene-error'));
+
+    const first = await page.evaluate(readCanvas);
+    check(`the canvas shows the object (${(first.share * 100).toFixed(1)}% of its middle is not background)`, first.share > 0.08, JSON.stringify(first));
+
+    // Another grasp: another picture, its numbers beside it.
+    await page.click('#grasps li:nth-child(2)');
+    const second = await page.evaluate(readCanvas);
+    check(`selecting grasp 2 changes the picture (${second.changed} pixels)`, second.changed > 100, JSON.stringify(second));
+    check('grasp 2 is marked selected', await page.$eval('#grasps li:nth-child(2)', (l) => l.getAttribute('aria-selected') === 'true'));
+    const g2 = expected.grasps[1];
+    const detail = await text(page, '#detail');
+    check('the detail shows grasp 2 with every score', detail.includes('Grasp #2') && Object.keys(g2.scores).every((k) => detail.includes(k)), detail.slice(0, 400));
+    const fingerRows = await page.$$eval('#detail table', (ts) => ts.find((t) => t.textContent.includes('friction use'))?.rows.length - 1);
+    check("the detail has one row per finger with force, friction use and margin", fingerRows === g2.contacts.length, `${fingerRows} rows`);
+    check('the detail shows the pose', /Pose \(.+\)position\[.+\]quaternion xyzw\[/.test(detail), detail.slice(0, 400));
+    const moveit = await page.$eval('#moveit', (t) => t.value).catch(() => '');
+    let parsed = null; try { parsed = JSON.parse(moveit); } catch { /* checked below */ }
+    check('the moveit block is there as JSON, equal to the answer\'s', parsed && JSON.stringify(parsed) === JSON.stringify(g2.moveit), moveit.slice(0, 200));
+    check('the moveit block has a copy button', await page.$$eval('#detail button', (bs) => bs.some((b) => b.textContent === 'copy')));
+
+    // The download link holds the GLB it shows.
+    const dl = await page.$eval('#download', async (a) => {
+      const buf = new Uint8Array(await (await fetch(a.href)).arrayBuffer());
+      return { hidden: a.hidden, href: a.href, name: a.download, magic: String.fromCharCode(...buf.slice(0, 4)), length: buf.length };
+    });
+    check('the "download .glb" link is a blob of a GLB', !dl.hidden && dl.href.startsWith('blob:') && dl.magic === 'glTF' && dl.name.endsWith('.glb'), JSON.stringify(dl));
+
+    const shot = path.join(logs, 'viewer.png');
+    await page.screenshot({ path: shot });
+    console.log(`      screenshot: ${shot}`);
+    if (docPng) { fs.copyFileSync(shot, docPng); console.log(`      copied to ${docPng}`); }
+
+    // A search nothing survives: the hint and the rejection counts.
+    await page.$eval('#mass', (e) => { e.value = '1000'; });
+    await page.click('#run');
+    check('a search for a 1000 kg mug runs to the end', (await waitState(page, ['done', 'error'])) === 'done', await text(page, '#status'));
+    const none = await page.$$eval('#grasps li', (ls) => ls.length);
+    const hint = await visible(page, '#hint') ? await text(page, '#hint') : '';
+    const rejected = await page.$$eval('#rejected tr', (rs) => rs.map((r) => r.textContent));
+    check('it lists no grasp and shows the hint', none === 0 && hint.length > 10, `${none} grasps, hint ${hint}`);
+    check('the rejection counts are shown', rejected.length >= 2 && rejected.some((r) => /\d/.test(r)), rejected.join(' | '));
+
+    // A GLB from elsewhere (a matrix node, u16 indices, a red material) draws too.
+    const box = fs.readFileSync(BOX_GLB).toString('base64');
+    const shown = await page.evaluate((b64) => {
+      const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      return window.graspdViewer.showGlb(bytes.buffer, 'Box.glb');
+    }, box);
+    const boxPixels = await page.evaluate(readCanvas);
+    check(`Box.glb (glTF sample) draws its red box (${(boxPixels.redShare * 100).toFixed(1)}% red)`, shown.items === 1 && boxPixels.redShare > 0.08, JSON.stringify({ shown, boxPixels }));
+
+    check('the page asked nothing of any other origin', foreign.length === 0, foreign.join(' '));
+    const after = errors.filter((e) => e.phase !== 'token');
+    check('no console error and no page error', after.length === 0, JSON.stringify(after));
+  } finally {
+    await browser.close();
+  }
+}
+
+main().then(() => { clearTimeout(deadline); finish(); }, (e) => { check('the suite runs without an exception', false, e.stack || e); finish(1); });
