@@ -11,9 +11,10 @@ pub const INDEX_HTML: &str = include_str!("viewer/index.html");
 pub const VIEWER_JS: &str = include_str!("viewer/viewer.js");
 pub const STYLE_CSS: &str = include_str!("viewer/style.css");
 
-/// Scripts, styles and connections from this origin only: the page works offline.
-const CSP: &str = "default-src 'self'; img-src 'self' data: blob:; object-src 'none'; \
-                   base-uri 'none'; frame-ancestors 'none'";
+/// Scripts, styles and connections from this origin only (and the page's own blob:
+/// of the scene it offers for download): the page works offline.
+const CSP: &str = "default-src 'self'; img-src 'self' data: blob:; connect-src 'self' blob:; \
+                   object-src 'none'; base-uri 'none'; frame-ancestors 'none'";
 
 fn asset(body: &'static str, content_type: &'static str) -> Response {
     let mut resp = body.into_response();

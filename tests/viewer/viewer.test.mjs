@@ -140,6 +140,18 @@ async function main() {
     const second = await page.evaluate(readCanvas);
     check(`selecting grasp 2 changes the picture (${second.changed} pixels)`, second.changed > 100, JSON.stringify(second));
     check('grasp 2 is marked selected', await page.$eval('#grasps li:nth-child(2)', (l) => l.getAttribute('aria-selected') === 'true'));
+    // The camera: a left drag orbits, the wheel zooms, "reset view" comes back.
+    const canvas = await page.$('#canvas'), boxc = await canvas.boundingBox();
+    const cx = boxc.x + boxc.width / 2, cy = boxc.y + boxc.height / 2;
+    await page.mouse.move(cx, cy); await page.mouse.down(); await page.mouse.move(cx + 80, cy + 30, { steps: 4 }); await page.mouse.up();
+    check('a left drag orbits the camera', (await page.evaluate(readCanvas)).changed > 1000);
+    await page.mouse.wheel({ deltaY: -400 });
+    check('the wheel zooms', (await page.evaluate(readCanvas)).changed > 1000);
+    await page.click('#reframe');
+    await page.evaluate(() => { window.__viewerTestPrev = null; });
+    const again = await page.evaluate(readCanvas);
+    check('"reset view" frames the scene as before', Math.abs(again.share - second.share) < 0.01, `${again.share} vs ${second.share}`);
+
     const g2 = expected.grasps[1];
     const detail = await text(page, '#detail');
     check('the detail shows grasp 2 with every score', detail.includes('Grasp #2') && Object.keys(g2.scores).every((k) => detail.includes(k)), detail.slice(0, 400));
@@ -151,17 +163,17 @@ async function main() {
     check('the moveit block is there as JSON, equal to the answer\'s', parsed && JSON.stringify(parsed) === JSON.stringify(g2.moveit), moveit.slice(0, 200));
     check('the moveit block has a copy button', await page.$$eval('#detail button', (bs) => bs.some((b) => b.textContent === 'copy')));
 
+    const shot = path.join(logs, 'viewer.png');
+    await page.screenshot({ path: shot });
+    console.log(`      screenshot: ${shot}`);
+    if (docPng) { fs.copyFileSync(shot, docPng); console.log(`      copied to ${docPng}`); }
+
     // The download link holds the GLB it shows.
     const dl = await page.$eval('#download', async (a) => {
       const buf = new Uint8Array(await (await fetch(a.href)).arrayBuffer());
       return { hidden: a.hidden, href: a.href, name: a.download, magic: String.fromCharCode(...buf.slice(0, 4)), length: buf.length };
     });
     check('the "download .glb" link is a blob of a GLB', !dl.hidden && dl.href.startsWith('blob:') && dl.magic === 'glTF' && dl.name.endsWith('.glb'), JSON.stringify(dl));
-
-    const shot = path.join(logs, 'viewer.png');
-    await page.screenshot({ path: shot });
-    console.log(`      screenshot: ${shot}`);
-    if (docPng) { fs.copyFileSync(shot, docPng); console.log(`      copied to ${docPng}`); }
 
     // A search nothing survives: the hint and the rejection counts.
     await page.$eval('#mass', (e) => { e.value = '1000'; });

@@ -450,6 +450,14 @@
     return { pos, nrm: Array.from(faceNormals(Float32Array.from(pos))) };
   }
 
+  // The 12 edges of an axis-aligned box, as LINES.
+  function boxEdges(min, max) {
+    const c = (i) => [i & 1 ? max[0] : min[0], i & 2 ? max[1] : min[1], i & 4 ? max[2] : min[2]];
+    const pos = [];
+    for (let i = 0; i < 8; i++) for (const bit of [1, 2, 4]) if (!(i & bit)) pos.push(...c(i), ...c(i | bit));
+    return pos;
+  }
+
   // An octahedron of radius r at p (a contact marker).
   function octahedron(p, r) {
     const v = [[r, 0, 0], [-r, 0, 0], [0, r, 0], [0, -r, 0], [0, 0, r], [0, 0, -r]].map((d) => V3.add(p, d));
@@ -469,14 +477,15 @@
     const radius = Math.max(V3.len(V3.sub(bb[1], bb[0])) / 2, 1e-6);
     const objMatrix = answer.pose_frame?.object_pose?.matrix;
     const place = objMatrix ? { matrix: Array.from(M4.fromRows(objMatrix)) } : {};
-    const box = boxTriangles(bb[0], bb[1]);
-    w.node({ name: 'object', mesh: w.mesh({ mode: 4, ...box, color: [0.55, 0.57, 0.6, 1] }), ...place }, root);
+    // The box is translucent, with its edges drawn, so the contacts inside it show.
+    const object = w.node({ name: 'object', mesh: w.mesh({ mode: 4, ...boxTriangles(bb[0], bb[1]), color: [0.55, 0.57, 0.6, 0.35], blend: true }), ...place }, root);
+    w.node({ name: 'object_edges', mesh: w.mesh({ mode: 1, pos: boxEdges(bb[0], bb[1]), color: [0.55, 0.57, 0.6, 1] }) }, object);
     const com = answer.object?.com || V3.scale(V3.add(bb[0], bb[1]), 0.5), s = radius * 0.08;
     const cross = [-s, 0, 0, s, 0, 0, 0, -s, 0, 0, s, 0, 0, 0, -s, 0, 0, s].map((d, i) => d + com[i % 3]);
     w.node({ name: 'centre_of_mass', mesh: w.mesh({ mode: 1, pos: cross, color: [1, 0.8, 0, 1] }), ...place }, root);
     const axis = answer.wrench?.axis;
     if (axis) {
-      const a = V3.add(axis.point, V3.scale(axis.direction, -1.5 * radius)), b = V3.add(axis.point, V3.scale(axis.direction, 1.5 * radius));
+      const a = V3.add(axis.point, V3.scale(axis.direction, -radius)), b = V3.add(axis.point, V3.scale(axis.direction, radius));
       w.node({ name: 'wrench_axis', mesh: w.mesh({ mode: 1, pos: [...a, ...b], color: [0.9, 0.3, 0.9, 1] }), ...place }, root);
     }
     const grasps = answer.grasps || [];
@@ -485,7 +494,7 @@
       const node = w.node({ name: `grasp_${g.rank}`, extras: { rank: g.rank, score: g.score, status: g.status } }, root);
       const contacts = w.node({ name: `grasp_${g.rank}_contacts`, ...place }, node); // contacts are in the object frame
       g.contacts.forEach((c, i) => {
-        w.node({ name: `contact_${i}`, mesh: w.mesh({ mode: 4, ...octahedron(c.position, radius * 0.05), color: [0.1, 0.75, 1, 1] }) }, contacts);
+        w.node({ name: `contact_${i}`, mesh: w.mesh({ mode: 4, ...octahedron(c.position, radius * 0.06), color: [0.1, 0.75, 1, 1] }) }, contacts);
         // The force the finger applies, pointing into the object, scaled to the largest.
         const tip = V3.add(c.position, V3.scale(c.force, -0.6 * radius / maxForce));
         w.node({ name: `force_${i}`, mesh: w.mesh({ mode: 1, pos: [...tip, ...c.position], color: [1, 0.25, 0.1, 1] }) }, contacts);
