@@ -9,6 +9,7 @@ import puppeteer from 'puppeteer-core';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { contractGlb } from './glb.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const base = process.env.GRASPD_URL;
@@ -42,7 +43,8 @@ async function direct(body, accept = 'application/json') {
 }
 
 // Runs in the page: the canvas's pixels; the share of non-background pixels in its
-// middle quarter; and, against the previous call's picture, how many pixels changed.
+// middle quarter; the shares of red and of green ones; and, against the previous
+// call's picture, how many pixels changed.
 function readCanvas() {
   return new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => {
     const c = document.getElementById('canvas'), w = c.width, h = c.height;
@@ -50,11 +52,13 @@ function readCanvas() {
     const ctx = t.getContext('2d'); ctx.drawImage(c, 0, 0);
     const d = ctx.getImageData(0, 0, w, h).data;
     const bg = [d[0], d[1], d[2]]; // a corner is background
-    let fg = 0, middle = 0, red = 0, changed = 0;
+    let fg = 0, middle = 0, red = 0, changed = 0, redAll = 0, greenAll = 0;
     const prev = window.__viewerTestPrev;
     for (let y = 0; y < h; y++) {
       for (let x = 0; x < w; x++) {
         const i = (y * w + x) * 4;
+        if (d[i] > d[i + 1] + 60 && d[i] > d[i + 2] + 60) redAll++;
+        if (d[i + 1] > d[i] + 60 && d[i + 1] > d[i + 2] + 60) greenAll++;
         if (prev && prev.length === d.length && Math.max(Math.abs(d[i] - prev[i]), Math.abs(d[i + 1] - prev[i + 1]), Math.abs(d[i + 2] - prev[i + 2])) > 24) changed++;
         if (x < w / 4 || x >= 3 * w / 4 || y < h / 4 || y >= 3 * h / 4) continue;
         middle++;
@@ -63,7 +67,7 @@ function readCanvas() {
       }
     }
     window.__viewerTestPrev = d;
-    resolve({ w, h, bg, share: fg / middle, redShare: red / middle, changed: prev ? changed : null });
+    resolve({ w, h, bg, share: fg / middle, redShare: red / middle, red: redAll / (w * h), green: greenAll / (w * h), changed: prev ? changed : null });
   })));
 }
 
@@ -193,6 +197,19 @@ async function main() {
     }, box);
     const boxPixels = await page.evaluate(readCanvas);
     check(`Box.glb (glTF sample) draws its red box (${(boxPixels.redShare * 100).toFixed(1)}% red)`, shown.items === 1 && boxPixels.redShare > 0.08, JSON.stringify({ shown, boxPixels }));
+
+    // A GLB shaped like the service's: selecting a grasp shows its subtree, hides the other's.
+    const info = await page.evaluate((b64) => {
+      const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      const shown = window.graspdViewer.showGlb(bytes.buffer, 'contract.glb');
+      window.graspdViewer.select(1);
+      return shown;
+    }, contractGlb().toString('base64'));
+    const one = await page.evaluate(readCanvas);
+    await page.evaluate(() => window.graspdViewer.select(2));
+    const two = await page.evaluate(readCanvas);
+    check('in a GLB of two grasps, selecting grasp_1 shows its (red) marker only', info.grasps === 2 && one.red > 0.002 && one.green === 0, JSON.stringify({ info, one }));
+    check('selecting grasp_2 shows its (green) marker only', two.green > 0.002 && two.red === 0, JSON.stringify(two));
 
     check('the page asked nothing of any other origin', foreign.length === 0, foreign.join(' '));
     const after = errors.filter((e) => e.phase !== 'token');

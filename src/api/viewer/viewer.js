@@ -98,6 +98,7 @@
       off = start + ((len + 3) & ~3);
     }
     if (!json) throw new Error('GLB without a JSON chunk');
+    if (json.extensionsRequired?.length) throw new Error(`the GLB needs ${json.extensionsRequired.join(', ')}`);
     return { json, bin };
   }
 
@@ -642,6 +643,7 @@
 
   // The service's GLB of the same request; the page's own from the JSON when there is none.
   async function showSceneOf(req, answer) {
+    if (!page.renderer) return; // no WebGL: the error line says so already
     let why;
     try {
       const resp = await api('v1/search', { method: 'POST', body: req, accept: GLB_TYPE });
@@ -681,7 +683,11 @@
       const li = el('li', { tabIndex: 0, role: 'option' }, `#${g.rank} · score ${fmt(g.score)} · ${g.status}${g.width !== undefined ? ` · width ${fmt(g.width)} m` : ''}`);
       li.dataset.rank = g.rank;
       li.addEventListener('click', () => select(g.rank));
-      li.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); select(g.rank); } });
+      li.addEventListener('keydown', (e) => {
+        const next = { ArrowDown: li.nextElementSibling, ArrowUp: li.previousElementSibling }[e.key];
+        if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); select(g.rank); }
+        else if (next) { e.preventDefault(); next.focus(); select(Number(next.dataset.rank)); }
+      });
       return li;
     }));
     const rejected = Object.entries(st.rejected || {}).sort((a, b) => b[1] - a[1]);
@@ -764,8 +770,8 @@
       $('token-box').hidden = true;
       loadLists();
     });
-    // For tests and debugging: draw any GLB (an ArrayBuffer) as the page would.
-    window.graspdViewer = { showGlb: (buffer, name) => showGlb(buffer, name), page };
+    // For tests and debugging: draw any GLB (an ArrayBuffer) as the page would, select a grasp.
+    window.graspdViewer = { showGlb: (buffer, name) => showGlb(buffer, name), select, page };
     loadLists();
   }
 
