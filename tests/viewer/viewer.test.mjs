@@ -187,7 +187,8 @@ async function main() {
     const hint = await visible(page, '#hint') ? await text(page, '#hint') : '';
     const rejected = await page.$$eval('#rejected tr', (rs) => rs.map((r) => r.textContent));
     check('it lists no grasp and shows the hint', none === 0 && hint.length > 10, `${none} grasps, hint ${hint}`);
-    check('the rejection counts are shown', rejected.length >= 2 && rejected.some((r) => /\d/.test(r)), rejected.join(' | '));
+    check('the rejection counts are shown', rejected.length >= 2 && rejected.some((r) => /\d/.test(r)) && await visible(page, '#rejected'), rejected.join(' | '));
+    await page.screenshot({ path: path.join(logs, 'viewer-no-grasp.png') });
 
     // A GLB from elsewhere (a matrix node, u16 indices, a red material) draws too.
     const box = fs.readFileSync(BOX_GLB).toString('base64');

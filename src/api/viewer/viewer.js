@@ -572,7 +572,8 @@
   function table(rows, head) {
     const t = el('table');
     if (head) t.append(el('tr', {}, ...head.map((h) => el('th', {}, h))));
-    for (const r of rows) t.append(el('tr', {}, ...r.map((c, i) => el(i ? 'td' : 'th', i ? { className: 'num' } : {}, c))));
+    const numeric = (c) => /^[-+\d.[\]e, ]+$/.test(c);
+    for (const r of rows) t.append(el('tr', {}, ...r.map((c, i) => el(i ? 'td' : 'th', i && numeric(c) ? { className: 'num' } : {}, c))));
     return t;
   }
 
@@ -696,7 +697,6 @@
     if (zero.length) rows.push(['none', zero.join(', ')]);
     $('rejected').replaceChildren(...table(rows, ['reason', 'candidates']).childNodes);
     $('rejected-box').hidden = false;
-    $('rejected-box').open = answer.grasps.length === 0;
     select(answer.grasps.length ? answer.grasps[0].rank : null);
   }
 
