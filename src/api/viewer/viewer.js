@@ -542,8 +542,8 @@
   }
 
   function setState(s) { document.body.dataset.state = s; }
-  function status(text, isError = false) { const el = $('status'); el.textContent = text; el.classList.toggle('error', isError); }
-  function sceneError(text) { const el = $('scene-error'); el.textContent = text || ''; el.hidden = !text; }
+  function status(text, isError = false) { const n = $('status'); n.textContent = text; n.classList.toggle('error', isError); }
+  function sceneError(text) { const n = $('scene-error'); n.textContent = text || ''; n.hidden = !text; }
 
   function askForToken(why) {
     $('token-why').textContent = why;
@@ -584,8 +584,10 @@
         api('v1/objects').then((r) => r.json()),
         api('v1/hands').then((r) => r.json()),
       ]);
-      fillSelect($('object'), objects.objects.map((o) => [o.id, o.builtin ? o.id : `${o.name} (${o.id})`]), 'builtin:mug');
-      fillSelect($('hand'), [['', 'no hand model (3 fingers)'], ...hands.hands.map((h) => [h.id, `${h.builtin === false ? `${h.name} (${h.id})` : h.id} · ${h.fingers} fingers`])], 'builtin:robotiq-2f-85');
+      // Built-ins by id; stored ones (content ids) by name and the id's start.
+      const label = (x) => (x.id.startsWith('builtin:') ? x.id : `${x.name} (${x.id.slice(0, 10)}…)`);
+      fillSelect($('object'), objects.objects.map((o) => [o.id, label(o)]), 'builtin:mug');
+      fillSelect($('hand'), [['', 'no hand model (3 fingers)'], ...hands.hands.map((h) => [h.id, `${label(h)} · ${h.fingers} fingers`])], 'builtin:robotiq-2f-85');
       status(`${objects.objects.length} objects, ${hands.hands.length} hands`);
       setState('ready');
     } catch (e) {
