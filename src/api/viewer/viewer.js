@@ -680,7 +680,8 @@
     const st = answer.stats, list = $('grasps');
     $('summary').textContent = `${answer.grasps.length} grasps · ${st.candidates} candidates, ${st.evaluated} evaluated, ${st.feasible ?? '—'} feasible${st.posed !== undefined ? `, ${st.posed} posed` : ''} · ${fmt(st.elapsed_ms)} ms`;
     const hint = $('hint');
-    hint.textContent = answer.hint ? `No grasp: ${answer.hint}` : answer.grasps.length ? '' : 'No grasp found.';
+    const none = answer.grasps.length === 0;
+    hint.textContent = answer.hint ? `${none ? 'No grasp' : 'Hint'}: ${answer.hint}` : none ? 'No grasp found.' : '';
     hint.hidden = !hint.textContent;
     list.replaceChildren(...answer.grasps.map((g) => {
       const li = el('li', { tabIndex: 0, role: 'option' }, `#${g.rank} · score ${fmt(g.score)} · ${g.status}${g.width !== undefined ? ` · width ${fmt(g.width)} m` : ''}`);
