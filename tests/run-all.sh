@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test of graspd: `cargo test` (unit, integration, contract, CLI), then the
-# curl suite and the scene checks against the binary those tests built.
+# curl suite, the scene checks and the viewer's browser suite against the binary those
+# tests built.
 #
 #   bash tests/run-all.sh             # release build (what CI runs)
 #   GRASPD_PROFILE=debug bash tests/run-all.sh   # quicker to compile while developing
@@ -30,5 +31,8 @@ fi
 echo "== curl suite"
 GRASPD_BIN="$bin" bash tests/curl/run.sh
 
-echo "== scenes: Khronos glTF validator and trimesh"
+echo "== scenes: Khronos glTF validator, trimesh and Blender"
 GRASPD_BIN="$bin" bash tests/scenes/run.sh
+
+echo "== viewer suite (headless Chromium)"
+GRASPD_BIN="$bin" bash tests/viewer/run.sh
