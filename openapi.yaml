@@ -157,15 +157,33 @@ paths:
           schema: { type: number, minimum: 0, maximum: 180, default: 30 }
       requestBody:
         required: true
+        description: |
+          The media type goes with `format`: a mesh file's bytes as any of the raw types
+          (or with no `Content-Type`), `application/json` only for a `.gltf`, and
+          `multipart/form-data` for `format=urdf` (and a `.gltf` with its buffers); any
+          other pairing is a 415. A body that is not a usable file of its format is a
+          422, an empty one too.
         content:
           application/octet-stream:
-            schema: { type: string, contentMediaType: application/octet-stream }
+            schema: { type: string, format: binary, minLength: 1 }
+          application/sla:
+            schema: { type: string, format: binary, minLength: 1 }
+          application/vnd.ms-pki.stl:
+            schema: { type: string, format: binary, minLength: 1 }
+          application/x-ply:
+            schema: { type: string, format: binary, minLength: 1 }
+          model/*:
+            schema: { type: string, format: binary, minLength: 1 }
+          text/plain:
+            schema: { type: string, minLength: 1 }
           application/json:
             schema: { type: object, description: 'A .gltf (format=gltf) with embedded buffers.' }
           multipart/form-data:
             schema:
               type: object
-              additionalProperties: { type: string, contentMediaType: application/octet-stream }
+              description: One part per file, each named by its path in the bundle.
+              minProperties: 1
+              additionalProperties: { type: string, format: binary }
       responses:
         '200':
           description: This object was stored before; its id and report.
@@ -376,7 +394,9 @@ paths:
           description: The OpenAPI document.
           content:
             application/yaml:
-              schema: { type: string }
+              schema:
+                type: object
+                required: [openapi, info, paths, components]
         '401': { $ref: '#/components/responses/Unauthorized' }
 components:
   securitySchemes:
@@ -503,13 +523,22 @@ components:
       properties:
         position: { $ref: '#/components/schemas/Vec3' }
         normal:
-          $ref: '#/components/schemas/Vec3'
-          description: True outward unit surface normal, when the geometry is known.
+          description: True outward surface normal, when the geometry is known (normalised; not the zero vector). `null` is the same as leaving it out.
+          oneOf:
+            - { $ref: '#/components/schemas/NonZeroVec3' }
+            - { type: 'null' }
         mu: { type: number, exclusiveMinimum: 0, description: Real friction coefficient. }
         model:
-          $ref: '#/components/schemas/ContactModel'
-          description: 'Default point; a `gamma` alone means soft.'
-        gamma: { type: number, minimum: 0, description: 'A soft contact''s torsional friction length, m (2/3 mu a for a pad pressed over a disc of radius a). Only with model soft (or no model).' }
+          description: 'Default point; a `gamma` alone means soft (`null`: left out).'
+          oneOf:
+            - { $ref: '#/components/schemas/ContactModel' }
+            - { type: 'null' }
+        gamma: { type: [number, 'null'], minimum: 0, description: 'A soft contact''s torsional friction length, m (2/3 mu a for a pad pressed over a disc of radius a). Only with model soft (or no model): with model point it is a 422, and model soft without it is a 422.' }
+    NonZeroVec3:
+      description: A direction, any length but zero.
+      allOf:
+        - { $ref: '#/components/schemas/Vec3' }
+        - contains: { anyOf: [{ exclusiveMinimum: 0 }, { exclusiveMaximum: 0 }] }
     ContactModel:
       type: string
       enum: [point, soft]
@@ -527,35 +556,38 @@ components:
       type: object
       required: [contacts, load]
       additionalProperties: false
-      description: Unknown fields are refused (400, with the pointer of the field).
+      description: Unknown fields are refused (400, with the pointer of the field). An optional field given as `null` is the same as leaving it out.
       properties:
         contacts:
           type: array
           minItems: 2
           maxItems: 16
+          description: More than 16 contacts is a 413.
           items: { $ref: '#/components/schemas/Contact' }
         load: { $ref: '#/components/schemas/Load' }
-        method: { type: string, enum: ['I', 'II'], default: 'I' }
-        interaction: { type: string, enum: [combinatorial, paper, radial], default: combinatorial }
-        safety: { type: number, exclusiveMinimum: 0, default: 1, description: The forces are built for mu / safety. }
+        method: { enum: ['I', 'II', null], default: 'I' }
+        interaction: { enum: [combinatorial, paper, radial, null], default: combinatorial }
+        safety: { type: [number, 'null'], exclusiveMinimum: 0, default: 1, description: The forces are built for mu / safety. }
         optimal: { type: boolean, default: false }
         object:
-          type: string
-          description: Project the contacts onto this object (`builtin:NAME` or a stored id) and use its true normals.
+          type: [string, 'null']
+          minLength: 1
+          pattern: '^(?!builtin:$)'
+          description: Project the contacts onto this object (`builtin:NAME` or a stored id) and use its true normals; an unknown one is a 404.
         quality:
-          description: '`true` (the defaults) or the settings: also answer force closure, Ferrari-Canny epsilon, the hull volume, the GraspNet score and, with `robust`, the robust epsilon.'
+          description: '`true` (the defaults), `false` or `null` (none) or the settings: also answer force closure, Ferrari-Canny epsilon, the hull volume, the GraspNet score and, with `robust`, the robust epsilon. Without an `object`, `robust.position_sigma` must be 0 (the noisy point is projected back onto a surface): else 422.'
           oneOf:
-            - { type: boolean }
+            - { type: [boolean, 'null'] }
             - { $ref: '#/components/schemas/QualitySpec' }
     QualitySpec:
       type: object
       additionalProperties: false
-      description: How the quality measures are taken (docs/quality.md).
+      description: How the quality measures are taken (docs/quality.md). `null` for a field is the same as leaving it out.
       properties:
-        cone_edges: { type: integer, minimum: 3, maximum: 64, default: 8, description: Edges of each friction pyramid. }
-        torque_scale: { type: number, exclusiveMinimum: 0, description: 'lambda (m), torques are divided by it; default the object''s largest centre-of-mass-to-vertex distance (GraspIt!), without an object the largest contact distance from the load point.' }
+        cone_edges: { type: [integer, 'null'], minimum: 3, maximum: 64, default: 8, description: Edges of each friction pyramid. }
+        torque_scale: { type: [number, 'null'], exclusiveMinimum: 0, description: 'lambda (m), torques are divided by it; default the object''s largest centre-of-mass-to-vertex distance (GraspIt!), without an object the largest contact distance from the load point.' }
         robust:
-          type: object
+          type: [object, 'null']
           additionalProperties: false
           description: Dex-Net's robust epsilon under Gaussian noise; seeded and deterministic.
           properties:
@@ -563,7 +595,7 @@ components:
             position_sigma: { type: number, minimum: 0, default: 0.002, description: 'm; the noisy point is projected back onto the mesh (needs an object).' }
             normal_sigma_deg: { type: number, minimum: 0, default: 5 }
             mu_sigma: { type: number, minimum: 0, default: 0.05 }
-            seed: { type: integer, minimum: 0, default: 1 }
+            seed: { type: integer, minimum: 0, maximum: 18446744073709551615, default: 1 }
     QualityMeasures:
       type: object
       required: [force_closure, epsilon, volume, graspnet_score, reason, robust]
@@ -702,49 +734,55 @@ components:
     SearchRequest:
       type: object
       required: [object]
+      additionalProperties: false
+      description: Unknown fields are refused (400). An optional field given as `null` is the same as leaving it out, where its schema allows `null`.
       properties:
-        object: { type: string, description: '`builtin:NAME` or a stored id.' }
-        object_pose: { $ref: '#/components/schemas/ObjectPose' }
+        object: { type: string, description: '`builtin:NAME` or a stored id; an unknown one is a 404.' }
+        object_pose:
+          oneOf:
+            - { $ref: '#/components/schemas/ObjectPose' }
+            - { type: 'null' }
         quality: { $ref: '#/components/schemas/QualitySpec' }
         filters:
           type: object
-          description: Filters on the returned grasps; directions and boxes in the planning frame. All but min_score need hand.gripper.
+          additionalProperties: false
+          description: Filters on the returned grasps; directions and boxes in the planning frame. All but min_score need hand.gripper (else 422).
           properties:
             approach_cone:
-              type: object
+              type: [object, 'null']
+              additionalProperties: false
               required: [axis, half_angle_deg]
               properties:
-                axis: { $ref: '#/components/schemas/Vec3' }
+                axis: { $ref: '#/components/schemas/NonZeroVec3' }
                 half_angle_deg: { type: number, exclusiveMinimum: 0, maximum: 180 }
             workspace:
-              type: object
+              type: [object, 'null']
+              additionalProperties: false
               description: The pose origin must lie in this axis-aligned box.
               required: [min, max]
               properties:
                 min: { $ref: '#/components/schemas/Vec3' }
                 max: { $ref: '#/components/schemas/Vec3' }
-            min_score: { type: number }
+            min_score: { type: [number, 'null'] }
             pose_nms:
-              type: object
+              type: [object, 'null']
+              additionalProperties: false
               required: [translation, rotation_deg]
               properties:
                 translation: { type: number, exclusiveMinimum: 0 }
                 rotation_deg: { type: number, exclusiveMinimum: 0 }
-        load:
-          type: object
-          properties:
-            gravity: { $ref: '#/components/schemas/Vec3' }
-            mass: { type: number, exclusiveMinimum: 0, description: Overrides the object's mass, kg. }
-            com: { $ref: '#/components/schemas/Vec3' }
-            force: { $ref: '#/components/schemas/Vec3' }
-            point: { $ref: '#/components/schemas/Vec3' }
-            couple: { $ref: '#/components/schemas/Vec3' }
+        load: { $ref: '#/components/schemas/TaskLoad' }
         hand:
           type: object
+          additionalProperties: false
           properties:
-            gripper: { $ref: '#/components/schemas/HandRef' }
+            gripper:
+              description: A hand model; `null` is none.
+              oneOf:
+                - { $ref: '#/components/schemas/HandRef' }
+                - { type: 'null' }
             fingers:
-              description: Default 3, or the hand model's finger count.
+              description: Default 3, or the hand model's finger count; a range needs min <= max (else 422).
               oneOf:
                 - { type: integer, minimum: 2, maximum: 10 }
                 - type: object
@@ -752,29 +790,27 @@ components:
                   properties:
                     min: { type: integer, minimum: 2, maximum: 10 }
                     max: { type: integer, minimum: 2, maximum: 10 }
-            mu: { type: number, exclusiveMinimum: 0 }
-            safety: { type: number, exclusiveMinimum: 0, description: The forces are built for mu / safety (default 1.5). }
-            design_mu: { type: number, exclusiveMinimum: 0, description: 'Alternative to safety: the friction the forces are built for (at most mu).' }
-            max_finger_force: { type: number, exclusiveMinimum: 0, description: 'N; default the hand model''s max_force, or 100 N for a bare finger count.' }
-            min_spacing: { type: number, minimum: 0, description: 'm; default the hand model''s finger_width (0 for a parallel jaw), or 0.01 for a bare finger count.' }
-            max_span: { type: number, exclusiveMinimum: 0 }
-            contact_model: { $ref: '#/components/schemas/ContactModel' }
-            torsion_gamma: { type: number, minimum: 0, description: 'A soft pad''s torsional friction length, m; default the hand model''s (2/3) mu patch_radius.' }
-            keep_out:
-              type: array
-              items:
-                type: object
-                required: [point, normal]
-                properties:
-                  point: { $ref: '#/components/schemas/Vec3' }
-                  normal: { $ref: '#/components/schemas/Vec3' }
+                - { type: 'null' }
+            mu: { type: [number, 'null'], exclusiveMinimum: 0 }
+            safety: { type: [number, 'null'], exclusiveMinimum: 0, description: The forces are built for mu / safety (default 1.5). Not with design_mu (422). }
+            design_mu: { type: [number, 'null'], exclusiveMinimum: 0, description: 'Alternative to safety: the friction the forces are built for (at most mu).' }
+            max_finger_force: { type: [number, 'null'], exclusiveMinimum: 0, description: 'N; default the hand model''s max_force, or 100 N for a bare finger count.' }
+            min_spacing: { type: [number, 'null'], minimum: 0, description: 'm; default the hand model''s finger_width (0 for a parallel jaw), or 0.01 for a bare finger count.' }
+            max_span: { type: [number, 'null'], exclusiveMinimum: 0 }
+            contact_model:
+              oneOf:
+                - { $ref: '#/components/schemas/ContactModel' }
+                - { type: 'null' }
+            torsion_gamma: { type: [number, 'null'], minimum: 0, description: 'A soft pad''s torsional friction length, m; default the hand model''s (2/3) mu patch_radius.' }
+            keep_out: { $ref: '#/components/schemas/KeepOut' }
         search:
           type: object
+          additionalProperties: false
           properties:
-            candidates: { type: integer, minimum: 1, description: At most the service's --max-candidates. }
-            seed: { type: integer, minimum: 0 }
-            top_k: { type: integer, minimum: 1 }
-            strategy: { type: string, enum: [mixed, uniform, antipodal, axis] }
+            candidates: { type: integer, minimum: 1, maximum: 200000, default: 10000, description: 'At most the service''s --max-candidates (default 200000; over it, 413).' }
+            seed: { type: integer, minimum: 0, maximum: 18446744073709551615, default: 1 }
+            top_k: { type: integer, minimum: 1, maximum: 100, default: 10 }
+            strategy: { type: string, enum: [mixed, uniform, antipodal, axis], default: mixed }
             objective:
               type: string
               enum: [load, closure, both]
@@ -782,7 +818,8 @@ components:
               description: 'load - hold the load, ranked by the paper''s scores; closure - force closure ranked by epsilon, no particular load; both - hold the load, epsilon joins the ranking.'
             weights:
               type: object
-              description: Weights of the combined score (each >= 0, default 1).
+              additionalProperties: false
+              description: Weights of the combined score (each >= 0, default 1; not all 0, else 422).
               properties:
                 friction: { type: number, minimum: 0 }
                 symmetry: { type: number, minimum: 0 }
@@ -790,9 +827,33 @@ components:
                 alignment: { type: number, minimum: 0 }
                 quality: { type: number, minimum: 0, description: Ferrari-Canny epsilon (objective both). }
                 stability: { type: number, minimum: 0, description: 'Two-contact grasps under gravity: hanging below the pads'' line beats balancing above it.' }
-            diversity: { type: number, minimum: 0, description: 'Near-duplicate distance, m (default 10% of the bounding radius).' }
+            diversity: { type: [number, 'null'], exclusiveMinimum: 0, description: 'Near-duplicate distance, m (default 10% of the bounding radius).' }
             refine: { type: boolean, default: true }
             optimal: { type: boolean, default: true, description: Solve the SOCP optimum for the returned grasps. }
+    TaskLoad:
+      type: object
+      additionalProperties: false
+      description: Gravity on the object's mass at its centre of mass plus a task wrench (object frame). A load whose net force is zero is a 422.
+      properties:
+        gravity: { $ref: '#/components/schemas/Vec3', description: 'm/s^2; default [0, 0, -9.81].' }
+        mass: { type: [number, 'null'], exclusiveMinimum: 0, description: Overrides the object's mass, kg. }
+        com:
+          oneOf:
+            - { $ref: '#/components/schemas/Vec3' }
+            - { type: 'null' }
+        force: { $ref: '#/components/schemas/Vec3' }
+        point: { $ref: '#/components/schemas/Vec3' }
+        couple: { $ref: '#/components/schemas/Vec3' }
+    KeepOut:
+      type: array
+      description: Keep-out half-spaces; `normal` points out of the forbidden region.
+      items:
+        type: object
+        additionalProperties: false
+        required: [point, normal]
+        properties:
+          point: { $ref: '#/components/schemas/Vec3' }
+          normal: { $ref: '#/components/schemas/NonZeroVec3' }
     GraspContact:
       type: object
       required: [position, normal, force, tan_phi_actual, margin]
@@ -884,10 +945,11 @@ components:
         - { $ref: '#/components/schemas/HandDescription' }
     ObjectPose:
       type: object
+      additionalProperties: false
       description: The object's pose in the planning frame; every hand pose is answered in that frame.
       required: [frame_id, position, quaternion]
       properties:
-        frame_id: { type: string, minLength: 1 }
+        frame_id: { type: string, minLength: 1, description: 'Not blank (else 422).' }
         position: { $ref: '#/components/schemas/Vec3' }
         quaternion: { $ref: '#/components/schemas/Quaternion' }
     Quaternion:
@@ -1022,6 +1084,8 @@ components:
     PoseEvaluateRequest:
       type: object
       required: [object, hand, poses]
+      additionalProperties: false
+      description: Unknown fields are refused (400). An optional field given as `null` is the same as leaving it out, where its schema allows `null`.
       properties:
         object: { type: string }
         hand: { $ref: '#/components/schemas/HandRef' }
@@ -1029,25 +1093,33 @@ components:
           type: array
           minItems: 1
           maxItems: 1000
+          description: Zero poses is a 422, more than 1000 a 413.
           items:
             type: object
+            additionalProperties: false
             required: [position, quaternion]
             properties:
               position: { $ref: '#/components/schemas/Vec3' }
               quaternion: { $ref: '#/components/schemas/Quaternion' }
               contacts:
-                type: array
+                type: [array, 'null']
                 description: Multi-finger hands only, planning frame.
                 items: { $ref: '#/components/schemas/Vec3' }
-        object_pose: { $ref: '#/components/schemas/ObjectPose' }
-        load: { type: object, description: As in SearchRequest (object frame). }
-        mu: { type: number, exclusiveMinimum: 0 }
-        safety: { type: number, exclusiveMinimum: 0 }
-        contact_model: { $ref: '#/components/schemas/ContactModel' }
-        torsion_gamma: { type: number, minimum: 0 }
-        clearance: { type: number, minimum: 0 }
+        object_pose:
+          oneOf:
+            - { $ref: '#/components/schemas/ObjectPose' }
+            - { type: 'null' }
+        load: { $ref: '#/components/schemas/TaskLoad' }
+        mu: { type: [number, 'null'], exclusiveMinimum: 0 }
+        safety: { type: [number, 'null'], exclusiveMinimum: 0 }
+        contact_model:
+          oneOf:
+            - { $ref: '#/components/schemas/ContactModel' }
+            - { type: 'null' }
+        torsion_gamma: { type: [number, 'null'], minimum: 0 }
+        clearance: { type: [number, 'null'], minimum: 0 }
         quality: { $ref: '#/components/schemas/QualitySpec' }
-        keep_out: { type: array, items: { type: object } }
+        keep_out: { $ref: '#/components/schemas/KeepOut' }
     PoseEvaluateResponse:
       type: object
       required: [object, hand, pose_frame, wrench, results, counts]
@@ -1254,7 +1326,7 @@ components:
       type: string
       enum: [parallel_jaw, multi_finger]
     HandWorkspace:
-      description: A fingertip's reachable region in the palm frame.
+      description: A fingertip's reachable region in the palm frame. An empty one (r_max <= r_min, z_max <= z_min, max <= min) is a 422.
       oneOf:
         - type: object
           additionalProperties: false
@@ -1266,7 +1338,8 @@ components:
             z_min: { type: number }
             z_max: { type: number }
             azimuth_deg:
-              type: array
+              type: [array, 'null']
+              description: '[lo, hi] degrees, lo < hi <= lo + 360 (else 422).'
               items: { type: number }
               minItems: 2
               maxItems: 2
@@ -1282,15 +1355,15 @@ components:
       additionalProperties: false
       required: [name, pad_normal]
       properties:
-        name: { type: string, minLength: 1 }
+        name: { type: string, minLength: 1, description: Not blank (else 422). }
         workspace:
           $ref: '#/components/schemas/HandWorkspace'
           description: Required unless the hand has a `urdf` block naming this finger's fingertip link, from which it is derived (and then always present in answers).
         pad_normal:
-          description: '`"radial"` (towards the palm axis) or a fixed direction in the palm frame.'
+          description: '`"radial"` (towards the palm axis) or a fixed direction in the palm frame (of length at least 1e-6, else 422).'
           oneOf:
             - { const: radial }
-            - { $ref: '#/components/schemas/Vec3' }
+            - { $ref: '#/components/schemas/NonZeroVec3' }
     HandUrdf:
       type: object
       additionalProperties: false
@@ -1299,7 +1372,8 @@ components:
         read. `tcp_link`'s frame is the TCP (palm) frame and must follow the convention
         (+Z approach, +X closing). A fingertip's workspace, when not given, is the box of
         its link origin over a grid of the joint values (within the joint limits)
-        between the palm and that fingertip, padded by 5 mm.
+        between the palm and that fingertip, padded by 5 mm. A URDF that does not parse,
+        or links it does not have, are a 422.
       required: [xml, base_link, tcp_link]
       properties:
         xml: { type: string, description: The URDF document. }
@@ -1310,8 +1384,10 @@ components:
           description: One link per finger, in the order of `fingertips.fingers`; required for a multi_finger hand.
           items: { type: string }
         tcp_in_base:
-          $ref: '#/components/schemas/HandPose'
-          description: Derived (always present in answers) - the TCP frame in `base_link`'s frame at zero joint values. When given, it must match the URDF.
+          description: Derived (always present in answers) - the TCP frame in `base_link`'s frame at zero joint values. When given, it must match the URDF (else 422); `null` is the same as leaving it out.
+          oneOf:
+            - { $ref: '#/components/schemas/HandPose' }
+            - { type: 'null' }
     HandPose:
       type: object
       additionalProperties: false
@@ -1329,11 +1405,27 @@ components:
       description: |
         A gripper as the planner models it, in SI units (angles in degrees). TCP frame:
         +Z approach, +X closing, origin between the pads at mid-pad; for a multi_finger
-        hand the same axes describe the palm frame.
+        hand the same axes describe the palm frame. Values that contradict each other
+        are a 422: min_aperture > max_aperture, pad_length > finger_depth, fingertips
+        on a parallel jaw or none on a multi_finger hand, a fingertips.count that is
+        not the number of fingers, a soft pad without its patch_radius. An optional
+        field given as `null` is the same as leaving it out, where its schema allows
+        `null`.
       required: [name, type, min_aperture, max_aperture, finger_width, finger_depth, finger_thickness,
                  pad_length, palm, max_force, mu]
+      if:
+        not:
+          required: [urdf]
+          properties: { urdf: { type: object } }
+      then:
+        description: Without a urdf block every finger gives its workspace (a missing one is a 400).
+        properties:
+          fingertips:
+            properties:
+              fingers:
+                items: { required: [workspace] }
       properties:
-        name: { type: string, minLength: 1 }
+        name: { type: string, minLength: 1, description: Not blank (else 422). }
         type: { $ref: '#/components/schemas/HandKind' }
         frame:
           type: object
@@ -1364,19 +1456,23 @@ components:
           description: 'How a pad touches: point (default) or soft with its contact patch; a soft pad''s torsional friction length is gamma = (2/3) mu patch_radius.'
           properties:
             model: { $ref: '#/components/schemas/ContactModel' }
-            patch_radius: { type: number, exclusiveMinimum: 0, description: 'Radius of the disc a pad presses on an object (m); required for soft.' }
+            patch_radius: { type: [number, 'null'], exclusiveMinimum: 0, description: 'Radius of the disc a pad presses on an object (m); required for soft.' }
         fingertips:
-          type: object
+          type: [object, 'null']
           additionalProperties: false
-          description: Required for a multi_finger hand, absent for a parallel jaw.
+          description: Required for a multi_finger hand, absent (or null) for a parallel jaw.
           required: [count, fingers]
           properties:
             count: { type: integer, minimum: 1, maximum: 10 }
             pad_cone_deg: { type: number, exclusiveMinimum: 0, maximum: 180, default: 90 }
             fingers:
               type: array
+              description: Exactly `count` fingers.
               items: { $ref: '#/components/schemas/HandFinger' }
-        urdf: { $ref: '#/components/schemas/HandUrdf' }
+        urdf:
+          oneOf:
+            - { $ref: '#/components/schemas/HandUrdf' }
+            - { type: 'null' }
     HandSummary:
       type: object
       required: [id, name, type, fingers, max_aperture, max_force]

@@ -11,5 +11,6 @@ mod hand_value;
 pub mod poses;
 pub mod quality;
 pub mod search;
+pub mod whole;
 
 pub use error::{WireError, WireErrorKind};

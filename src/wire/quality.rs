@@ -18,6 +18,7 @@ pub const MAX_ROBUST_SAMPLES: i64 = 10_000;
 #[serde(deny_unknown_fields)]
 pub struct QualitySpec {
     /// Edges of each friction pyramid, at least 3; default 8 (GraspIt!, Dex-Net).
+    #[serde(default, deserialize_with = "crate::wire::whole::opt")]
     pub cone_edges: Option<i64>,
     /// λ (m): torques are divided by it. Default: the object's largest distance from its
     /// centre of mass to a vertex (GraspIt!'s choice); without an object, the largest
@@ -32,7 +33,7 @@ pub struct QualitySpec {
 #[serde(deny_unknown_fields)]
 pub struct RobustSpec {
     /// Perturbed grasps to evaluate; default 100, at most [`MAX_ROBUST_SAMPLES`].
-    #[serde(default = "default_samples")]
+    #[serde(default = "default_samples", deserialize_with = "crate::wire::whole::int")]
     pub samples: i64,
     /// Standard deviation of each position's noise (m), then projected back onto the mesh;
     /// default 0.002.
@@ -45,7 +46,7 @@ pub struct RobustSpec {
     #[serde(default = "default_mu_sigma")]
     pub mu_sigma: Real,
     /// Default 1: the same seed gives the same answer.
-    #[serde(default = "default_seed")]
+    #[serde(default = "default_seed", deserialize_with = "crate::wire::whole::int")]
     pub seed: u64,
 }
 

@@ -137,8 +137,13 @@ impl Default for LoadSpec {
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(untagged)]
 pub enum Fingers {
-    Count(i64),
-    Range { min: i64, max: i64 },
+    Count(#[serde(deserialize_with = "crate::wire::whole::int")] i64),
+    Range {
+        #[serde(deserialize_with = "crate::wire::whole::int")]
+        min: i64,
+        #[serde(deserialize_with = "crate::wire::whole::int")]
+        max: i64,
+    },
 }
 
 /// A keep-out half-space: `normal` points out of the forbidden region.
@@ -259,11 +264,11 @@ impl Default for WeightsSpec {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SearchSpec {
-    #[serde(default = "default_candidates")]
+    #[serde(default = "default_candidates", deserialize_with = "crate::wire::whole::int")]
     pub candidates: i64,
-    #[serde(default = "default_seed")]
+    #[serde(default = "default_seed", deserialize_with = "crate::wire::whole::int")]
     pub seed: u64,
-    #[serde(default = "default_top_k")]
+    #[serde(default = "default_top_k", deserialize_with = "crate::wire::whole::int")]
     pub top_k: i64,
     #[serde(default = "default_strategy")]
     pub strategy: String,

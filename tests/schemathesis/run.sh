@@ -1,0 +1,136 @@
+#!/usr/bin/env bash
+# The schemathesis suite: property-based tests of every operation of openapi.yaml
+# against the running service, with every check (`--checks all`): no 5xx, status
+# codes, media types, headers and bodies as documented, schema-valid requests accepted
+# (positive data) and schema-invalid ones refused (negative data), plus the method,
+# auth and resource checks.
+#
+#   bash tests/schemathesis/run.sh    # uses $GRASPD_BIN or <target>/release/graspd
+#
+# schemathesis is installed, at the versions pinned in requirements.txt beside this
+# script, into a virtual environment of its own under the cargo target directory
+# (<target>/schemathesis-venv), made on the first run and reused while its pins match.
+# It starts graspd on a free port with a temporary data dir and a token like the curl
+# suite, runs schemathesis against the served /openapi.yaml with a fixed seed in
+# deterministic mode (the same requests every run) and stops graspd.
+#
+# Environment: GRASPD_BIN (the binary), SCHEMATHESIS_EXAMPLES (examples per operation
+# and phase, default 25), SCHEMATHESIS_SEED (default 1).
+#
+# Last line: "N passed, N failed", counting operations; exits non-zero on any failure.
+set -u
+
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+target=${CARGO_TARGET_DIR:-$root/target}
+bin=${GRASPD_BIN:-$target/release/graspd}
+examples=${SCHEMATHESIS_EXAMPLES:-25}
+seed=${SCHEMATHESIS_SEED:-1}
+venv=$target/schemathesis-venv
+
+die() { echo "$1"; echo "0 passed, 1 failed"; exit 1; }
+
+# --- tools -------------------------------------------------------------------
+need=()
+command -v jq >/dev/null || need+=(jq)
+command -v python3 >/dev/null || need+=(python3)
+python3 -c 'import venv, ensurepip' 2>/dev/null || need+=(python3-venv)
+if [ ${#need[@]} -gt 0 ]; then
+    echo "installing ${need[*]} with apt-get" >&2
+    if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
+    $sudo apt-get update -qq >&2 && $sudo apt-get install -y -qq "${need[@]}" >&2 \
+        || die "cannot install ${need[*]}"
+fi
+[ -x "$bin" ] || die "no graspd binary at $bin (build it with cargo build --release)"
+
+# --- the pinned schemathesis, in its own venv --------------------------------------
+# The venv is reused when it was made from this very requirements.txt.
+pins=$(sha256sum "$here/requirements.txt" | cut -d' ' -f1)
+if [ ! -x "$venv/bin/schemathesis" ] || [ "$(cat "$venv/.pins" 2>/dev/null)" != "$pins" ]; then
+    echo "== installing schemathesis into $venv" >&2
+    rm -rf "$venv"
+    mkdir -p "$(dirname "$venv")"
+    python3 -m venv "$venv" || die "cannot create a venv at $venv"
+    "$venv/bin/pip" install -q --disable-pip-version-check --no-deps \
+        -r "$here/requirements.txt" >&2 || die "cannot install $here/requirements.txt"
+    "$venv/bin/pip" check >&2 || die "the pins of $here/requirements.txt are not complete"
+    echo "$pins" >"$venv/.pins"
+fi
+"$venv/bin/schemathesis" --version
+
+# --- start the service ----------------------------------------------------------
+tmp=$(mktemp -d)
+pid=""
+cleanup() {
+    if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then kill -TERM "$pid" 2>/dev/null; wait "$pid" 2>/dev/null; fi
+    rm -rf "$tmp"
+}
+trap cleanup EXIT
+
+TOKEN="schemathesis-token"
+# Searches are the costly route: --max-candidates keeps each one small (the schema
+# states this bound as search.candidates' maximum), and a request over the timeout is
+# a 503 like any other.
+GRASPD_TOKEN=$TOKEN "$bin" serve --addr 127.0.0.1:0 --data-dir "$tmp/data" --json-logs \
+    \
+    2>"$tmp/log" &
+pid=$!
+base=""
+for _ in $(seq 1 200); do
+    addr=$(jq -r 'select(.fields.message == "graspd listening") | .fields.addr' "$tmp/log" 2>/dev/null | head -1)
+    if [ -n "$addr" ]; then base="http://$addr"; break; fi
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.05
+done
+[ -n "$base" ] || { cat "$tmp/log"; die "graspd did not start"; }
+echo "graspd at $base (pid $pid)"
+
+# --- schemathesis ------------------------------------------------------------------
+# Deterministic: a fixed seed, deterministic generation and no example database, so
+# every run sends the same requests. One worker: the service's CPU slots stay free
+# for one request at a time, so no answer is a 429 from the test's own concurrency.
+location=${SCHEMATHESIS_SCHEMA:-$base/openapi.yaml}
+start=$(date +%s)
+(
+    cd "$tmp" && "$venv/bin/schemathesis" --config-file "$here/schemathesis.toml" run "$location" \
+        --url "$base" \
+        --checks all \
+        --continue-on-failure \
+        --max-examples "$examples" \
+        --seed "$seed" \
+        --generation-deterministic \
+        --workers 1 \
+        --request-timeout 60 \
+        --header "Authorization: Bearer $TOKEN" \
+        --no-color \
+        --report junit --report-junit-path "$tmp/junit.xml"
+)
+code=$?
+echo "schemathesis exited $code after $(( $(date +%s) - start )) s"
+
+# --- tally ---------------------------------------------------------------------------
+# One line per operation from the JUnit report: passed when it has no failure or error.
+counts=$(python3 - "$tmp/junit.xml" <<'EOF'
+import sys, xml.etree.ElementTree as ET
+try:
+    cases = ET.parse(sys.argv[1]).getroot().iter("testcase")
+except Exception as e:
+    print(f"no JUnit report ({e})", file=sys.stderr); print("0 1"); sys.exit()
+passed = failed = 0
+for c in cases:
+    bad = [x for x in c if x.tag in ("failure", "error")]
+    if bad: failed += 1
+    else: passed += 1
+print(passed, failed)
+EOF
+)
+read -r passed failed <<<"$counts"
+
+# The service must still be up and must not have logged a panic.
+if ! kill -0 "$pid" 2>/dev/null; then echo "graspd died during the run"; failed=$((failed + 1)); fi
+if grep -q '"panic"\|panicked' "$tmp/log"; then echo "graspd logged a panic:"; grep 'panic' "$tmp/log" | head -5; failed=$((failed + 1)); fi
+if [ "$code" -ne 0 ] && [ "$failed" -eq 0 ]; then failed=1; fi
+
+echo
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
