@@ -46,6 +46,32 @@ paths:
               oneOf:
                 - { $ref: '#/components/schemas/EvaluateRequest' }
                 - { $ref: '#/components/schemas/PoseEvaluateRequest' }
+            examples:
+              example_a:
+                summary: Kumar & Waldron's Example (a), with the quality measures.
+                value:
+                  contacts:
+                    - { position: [0.021650635094610966, -0.0125, 0.0], normal: [0.8660254037844386, -0.5, 0.0], mu: 0.25 }
+                    - { position: [-0.021650635094610966, -0.0125, 0.0], normal: [-0.8660254037844386, -0.5, 0.0], mu: 0.25 }
+                    - { position: [0.0, 0.025, 0.0], normal: [0.0, 1.0, 0.0], mu: 0.25 }
+                  load: { force: [0, 0, 10], point: [0, 0, 0], couple: [0, 0, 1] }
+                  optimal: true
+                  quality: true
+              projected:
+                summary: Two contacts projected onto the built-in box.
+                value:
+                  contacts:
+                    - { position: [0.05, 0.0, 0.0], mu: 0.5 }
+                    - { position: [-0.05, 0.0, 0.0], mu: 0.5 }
+                  load: { force: [0, 0, 1] }
+                  object: 'builtin:box'
+              poses:
+                summary: One parallel-jaw pose on the built-in box.
+                value:
+                  object: 'builtin:box'
+                  hand: 'builtin:robotiq-2f-85'
+                  poses:
+                    - { position: [0.0, 0.0, 0.0], quaternion: [0, 0, 0, 1] }
       responses:
         '200':
           description: The force distribution (its `status` says whether it is usable), or one verdict per pose.
@@ -81,6 +107,13 @@ paths:
         content:
           application/json:
             schema: { $ref: '#/components/schemas/SearchRequest' }
+            examples:
+              bare:
+                summary: Three-finger grasps on the built-in box.
+                value: { object: 'builtin:box', search: { candidates: 500, top_k: 3 } }
+              gripper:
+                summary: A parallel jaw's grasps with hand poses.
+                value: { object: 'builtin:can', hand: { gripper: 'builtin:robotiq-2f-85' }, search: { candidates: 500, top_k: 3 } }
       responses:
         '200':
           description: Ranked grasps with their scores, and statistics of the search.
@@ -225,6 +258,7 @@ paths:
         required: true
         description: '`builtin:NAME` or the id an upload answered.'
         schema: { type: string }
+        example: 'builtin:box'
     get:
       operationId: objects_show
       summary: Metadata and validation report of one object.
@@ -315,6 +349,7 @@ paths:
         required: true
         description: '`builtin:NAME` or the id `POST /v1/hands` answered.'
         schema: { type: string }
+        example: 'builtin:robotiq-2f-85'
     get:
       operationId: hands_show
       summary: The full description of one hand, as JSON or (with `Accept` preferring it) YAML.
@@ -654,7 +689,7 @@ components:
         normal_force: { type: number }
         slips: { type: [boolean, 'null'] }
         mu: { type: number, description: The contact's real friction coefficient. }
-        design_mu: { type: number, description: 'mu / safety: the friction the forces were built for.' }
+        design_mu: { type: [number, 'null'], description: 'mu / safety: the friction the forces were built for; null when that overflows (a safety near 0).' }
         friction_note: { type: [string, 'null'], description: Why a tan phi is null, when one is. }
         model: { $ref: '#/components/schemas/ContactModel' }
         gamma: { type: [number, 'null'], minimum: 0, description: A soft contact's torsional friction length (m); null for a point contact. }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every test of graspd: `cargo test` (unit, integration, contract, CLI), then the
-# curl suite against the binary those tests built.
+# curl suite and the schemathesis suite against the binary those tests built.
 #
 #   bash tests/run-all.sh             # release build (what CI runs)
 #   GRASPD_PROFILE=debug bash tests/run-all.sh   # quicker to compile while developing
@@ -29,3 +29,6 @@ fi
 
 echo "== curl suite"
 GRASPD_BIN="$bin" bash tests/curl/run.sh
+
+echo "== schemathesis suite"
+GRASPD_BIN="$bin" bash tests/schemathesis/run.sh

@@ -32,6 +32,7 @@ die() { echo "$1"; echo "0 passed, 1 failed"; exit 1; }
 
 # --- tools -------------------------------------------------------------------
 need=()
+command -v curl >/dev/null || need+=(curl)
 command -v jq >/dev/null || need+=(jq)
 command -v python3 >/dev/null || need+=(python3)
 python3 -c 'import venv, ensurepip' 2>/dev/null || need+=(python3-venv)
@@ -92,7 +93,8 @@ echo "graspd at $base (pid $pid)"
 location=${SCHEMATHESIS_SCHEMA:-$base/openapi.yaml}
 start=$(date +%s)
 (
-    cd "$tmp" && "$venv/bin/schemathesis" --config-file "$here/schemathesis.toml" run "$location" \
+    cd "$tmp" && PYTHONPATH="$here" PYTHONDONTWRITEBYTECODE=1 SCHEMATHESIS_HOOKS=hooks \
+        "$venv/bin/schemathesis" --config-file "$here/schemathesis.toml" run "$location" \
         --url "$base" \
         --checks all \
         --continue-on-failure \
@@ -107,6 +109,9 @@ start=$(date +%s)
 )
 code=$?
 echo "schemathesis exited $code after $(( $(date +%s) - start )) s"
+# What the requests reached (a fuzzer that only ever hits 404s tests little).
+curl -s -H "Authorization: Bearer $TOKEN" "$base/metrics" 2>/dev/null \
+    | grep -E '^graspd_(http_requests_total\{route="/v1/(evaluate|search)"|candidates_evaluated_total)' || true
 
 # --- tally ---------------------------------------------------------------------------
 # One line per operation from the JUnit report: passed when it has no failure or error.

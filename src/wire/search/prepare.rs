@@ -280,11 +280,14 @@ pub(crate) fn task_load(l: &LoadSpec, object: &PreparedObject) -> Result<TaskLoa
     let force = finite_vec3("/load/force", &l.force)?;
     let point = finite_vec3("/load/point", &l.point)?;
     let couple = finite_vec3("/load/couple", &l.couple)?;
+    // A mass or centre of mass given is checked even where zero gravity leaves it unused.
+    let given_mass = l.mass.map(|m| positive("/load/mass", m)).transpose()?;
+    let given_com = l.com.map(|c| finite_vec3("/load/com", &c)).transpose()?;
     let (mass, com) = if gravity == Vec3::zeros() {
         (0.0, Vec3::zeros())
     } else {
-        let mass = match l.mass {
-            Some(m) => positive("/load/mass", m)?,
+        let mass = match given_mass {
+            Some(m) => m,
             None => object.mass.ok_or_else(|| {
                 WireError::invalid(
                     "/load/mass",
@@ -293,8 +296,8 @@ pub(crate) fn task_load(l: &LoadSpec, object: &PreparedObject) -> Result<TaskLoa
                 )
             })?,
         };
-        let com = match &l.com {
-            Some(c) => finite_vec3("/load/com", c)?,
+        let com = match given_com {
+            Some(c) => c,
             None => object.com.ok_or_else(|| {
                 WireError::invalid(
                     "/load/com",
