@@ -660,7 +660,7 @@ components:
       required: [cone_edges, torque_scale, torque_scale_source, reference, tangent_convention, soft_contacts]
       properties:
         cone_edges: { type: integer, minimum: 3 }
-        torque_scale: { type: number, exclusiveMinimum: 0 }
+        torque_scale: { type: [number, 'null'], exclusiveMinimum: 0, description: 'null when the default scale overflows (contacts too far apart for a finite distance); the measures are then 0, and their reason says why.' }
         torque_scale_source: { type: string, enum: [request, object_radius, contact_radius] }
         reference: { $ref: '#/components/schemas/Vec3' }
         tangent_convention: { type: string }
