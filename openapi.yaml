@@ -308,6 +308,10 @@ paths:
             schema: { $ref: '#/components/schemas/HandDescription' }
           application/yaml:
             schema: { $ref: '#/components/schemas/HandDescription' }
+          application/x-yaml:
+            schema: { $ref: '#/components/schemas/HandDescription' }
+          text/yaml:
+            schema: { $ref: '#/components/schemas/HandDescription' }
       responses:
         '200':
           description: This description was stored before; its id.

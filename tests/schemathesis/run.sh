@@ -11,11 +11,18 @@
 # script, into a virtual environment of its own under the cargo target directory
 # (<target>/schemathesis-venv), made on the first run and reused while its pins match.
 # It starts graspd on a free port with a temporary data dir and a token like the curl
-# suite, runs schemathesis against the served /openapi.yaml with a fixed seed in
-# deterministic mode (the same requests every run) and stops graspd.
+# suite, runs schemathesis against the served /openapi.yaml in deterministic mode (the
+# same requests every run) and stops graspd.
+#
+# Settings are in schemathesis.toml beside this script (which statuses count as a
+# refusal or an acceptance, and why), hooks.py points half of the schema-valid evaluate
+# and search requests at built-in objects and hands so they reach the computation.
+# No check and no operation is excluded.
 #
 # Environment: GRASPD_BIN (the binary), SCHEMATHESIS_EXAMPLES (examples per operation
-# and phase, default 25), SCHEMATHESIS_SEED (default 1).
+# and phase, default 100: about a minute on 2 cores), SCHEMATHESIS_SCHEMA (the schema's
+# location, default the served $base/openapi.yaml; a path to test an edited
+# openapi.yaml without rebuilding).
 #
 # Last line: "N passed, N failed", counting operations; exits non-zero on any failure.
 set -u
@@ -24,8 +31,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$root/target}
 bin=${GRASPD_BIN:-$target/release/graspd}
-examples=${SCHEMATHESIS_EXAMPLES:-25}
-seed=${SCHEMATHESIS_SEED:-1}
+examples=${SCHEMATHESIS_EXAMPLES:-100}
 venv=$target/schemathesis-venv
 
 die() { echo "$1"; echo "0 passed, 1 failed"; exit 1; }
@@ -69,11 +75,10 @@ cleanup() {
 trap cleanup EXIT
 
 TOKEN="schemathesis-token"
-# Searches are the costly route: --max-candidates keeps each one small (the schema
-# states this bound as search.candidates' maximum), and a request over the timeout is
-# a 503 like any other.
+# The default limits: openapi.yaml states them (search.candidates' maximum is the
+# default --max-candidates), and a request over the 30 s request timeout is a 503,
+# which fails the run like any other 5xx.
 GRASPD_TOKEN=$TOKEN "$bin" serve --addr 127.0.0.1:0 --data-dir "$tmp/data" --json-logs \
-    \
     2>"$tmp/log" &
 pid=$!
 base=""
@@ -87,9 +92,10 @@ done
 echo "graspd at $base (pid $pid)"
 
 # --- schemathesis ------------------------------------------------------------------
-# Deterministic: a fixed seed, deterministic generation and no example database, so
-# every run sends the same requests. One worker: the service's CPU slots stay free
-# for one request at a time, so no answer is a 429 from the test's own concurrency.
+# Deterministic: --generation-deterministic derives every example from the schema
+# alone (no random seed, no example database), so every run sends the same requests.
+# One worker: one request at a time, so no answer is a 429 or 503 from the test's own
+# concurrency.
 location=${SCHEMATHESIS_SCHEMA:-$base/openapi.yaml}
 start=$(date +%s)
 (
@@ -99,7 +105,6 @@ start=$(date +%s)
         --checks all \
         --continue-on-failure \
         --max-examples "$examples" \
-        --seed "$seed" \
         --generation-deterministic \
         --workers 1 \
         --request-timeout 60 \
