@@ -21,10 +21,11 @@
 #
 # Environment: GRASPD_BIN (the binary), SCHEMATHESIS_EXAMPLES (examples per operation
 # and phase, default 100: about a minute on 2 cores), SCHEMATHESIS_SCHEMA (the schema's
-# location, default the served $base/openapi.yaml; a path to test an edited
+# location, default the document $base/openapi.yaml serves; a path to test an edited
 # openapi.yaml without rebuilding).
 #
-# Last line: "N passed, N failed", counting operations; exits non-zero on any failure.
+# Last line: "N passed, N failed", counting the operations (and the stateful scenarios,
+# one more JUnit test case); exits non-zero on any failure.
 set -u
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -96,7 +97,13 @@ echo "graspd at $base (pid $pid)"
 # alone (no random seed, no example database), so every run sends the same requests.
 # One worker: one request at a time, so no answer is a 429 or 503 from the test's own
 # concurrency.
-location=${SCHEMATHESIS_SCHEMA:-$base/openapi.yaml}
+# The served document, saved to a file: loaded from its URL, schemathesis would leave
+# out the operation that serves it (GET /openapi.yaml).
+location=${SCHEMATHESIS_SCHEMA:-$tmp/openapi.yaml}
+if [ -z "${SCHEMATHESIS_SCHEMA:-}" ]; then
+    curl -sSf -H "Authorization: Bearer $TOKEN" "$base/openapi.yaml" -o "$location" \
+        || die "cannot fetch $base/openapi.yaml"
+fi
 start=$(date +%s)
 (
     cd "$tmp" && PYTHONPATH="$here" PYTHONDONTWRITEBYTECODE=1 SCHEMATHESIS_HOOKS=hooks \
@@ -119,7 +126,8 @@ curl -s -H "Authorization: Bearer $TOKEN" "$base/metrics" 2>/dev/null \
     | grep -E '^graspd_(http_requests_total\{route="/v1/(evaluate|search)"|candidates_evaluated_total)' || true
 
 # --- tally ---------------------------------------------------------------------------
-# One line per operation from the JUnit report: passed when it has no failure or error.
+# One JUnit test case per operation, and one for the stateful scenarios: passed when it
+# has no failure or error.
 counts=$(python3 - "$tmp/junit.xml" <<'EOF'
 import sys, xml.etree.ElementTree as ET
 try:
