@@ -223,7 +223,6 @@ pub struct PalmSize {
 #[serde(deny_unknown_fields)]
 pub struct Fingertips {
     /// Number of fingers; must equal `fingers.len()`.
-    #[serde(deserialize_with = "crate::wire::whole::int")]
     pub count: usize,
     /// Largest angle (degrees, in `(0, 180]`) between a finger's pad normal and the
     /// direction it pushes into the object (the contact's inward normal). 90 only asks

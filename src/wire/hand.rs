@@ -31,6 +31,10 @@ impl HandDescription {
     /// resolves its `urdf` block, if any, and validates it. Pointers are relative to
     /// `value`; prefix them with its own pointer ([`WireError::nested_in`]).
     pub fn from_value(mut value: Value) -> Result<Self, WireError> {
+        // JSON Schema's integer: a whole `count` written `4.0` is 4 (`super::whole`).
+        if let Some(count) = value.pointer_mut("/fingertips/count") {
+            super::whole::normalize(count);
+        }
         let tcp = apply(&mut value)?;
         let mut d: HandDescription = deserialize_at(value, "")?;
         store_tcp(&mut d, tcp)?;

@@ -3,7 +3,8 @@
 //! integer 5. serde alone refuses `5.0` where it expects an integer, though a schema
 //! valid request may carry it (a Python client's `float` that happens to be whole).
 //! Use with `#[serde(deserialize_with = "whole::int")]` (or `whole::opt` on an
-//! `Option`, with `#[serde(default)]`).
+//! `Option`, with `#[serde(default)]`); [`normalize`] for a value read into a type of
+//! a lower layer, which must not depend on `wire`.
 
 use serde::de::{Deserializer, Error, Unexpected, Visitor};
 use std::fmt;
@@ -79,6 +80,21 @@ pub fn opt<'de, D: Deserializer<'de>, T: Whole>(d: D) -> Result<Option<T>, D::Er
     d.deserialize_option(OptVisitor(PhantomData))
 }
 
+/// The same reading for a number inside a JSON value read into a type of a lower layer
+/// (a hand description's `fingertips.count`): a whole float becomes that integer.
+pub fn normalize(v: &mut serde_json::Value) {
+    if let Some(f) = v.as_f64().filter(|_| v.is_f64())
+        && f.is_finite()
+        && f.fract() == 0.0
+    {
+        if let Ok(n) = u64::try_from(f as i128) {
+            *v = n.into();
+        } else if let Ok(n) = i64::try_from(f as i128) {
+            *v = n.into();
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[derive(serde::Deserialize, Debug, PartialEq)]
@@ -98,6 +114,28 @@ mod tests {
         assert_eq!(read(r#"{"n": 5}"#).unwrap(), S { n: 5, m: None });
         assert_eq!(read(r#"{"n": 5.0, "m": -2e0}"#).unwrap(), S { n: 5, m: Some(-2) });
         assert_eq!(read(r#"{"n": 1, "m": null}"#).unwrap().m, None);
+    }
+
+    #[test]
+    fn whole_floats_in_values_become_integers() {
+        let mut v = serde_json::json!(4.0);
+        super::normalize(&mut v);
+        assert_eq!(v, serde_json::json!(4));
+        let mut v = serde_json::json!(-3.0);
+        super::normalize(&mut v);
+        assert_eq!(v, serde_json::json!(-3));
+        let mut v = serde_json::json!(4.5);
+        super::normalize(&mut v);
+        assert_eq!(v, serde_json::json!(4.5));
+    }
+
+    #[test]
+    fn a_hand_count_may_be_a_whole_float() {
+        let d = crate::hand::builtin::get("allegro").expect("built-in hand");
+        let mut v = serde_json::to_value(&d).unwrap();
+        v["fingertips"]["count"] = serde_json::json!(4.0);
+        let back = crate::hand::HandDescription::from_value(v).expect("4.0 is 4");
+        assert_eq!(back.finger_count(), 4);
     }
 
     #[test]
