@@ -33,7 +33,10 @@ pub struct QualitySpec {
 #[serde(deny_unknown_fields)]
 pub struct RobustSpec {
     /// Perturbed grasps to evaluate; default 100, at most [`MAX_ROBUST_SAMPLES`].
-    #[serde(default = "default_samples", deserialize_with = "crate::wire::whole::int")]
+    #[serde(
+        default = "default_samples",
+        deserialize_with = "crate::wire::whole::int"
+    )]
     pub samples: i64,
     /// Standard deviation of each position's noise (m), then projected back onto the mesh;
     /// default 0.002.

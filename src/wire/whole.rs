@@ -112,7 +112,10 @@ mod tests {
     #[test]
     fn whole_numbers_are_integers() {
         assert_eq!(read(r#"{"n": 5}"#).unwrap(), S { n: 5, m: None });
-        assert_eq!(read(r#"{"n": 5.0, "m": -2e0}"#).unwrap(), S { n: 5, m: Some(-2) });
+        assert_eq!(
+            read(r#"{"n": 5.0, "m": -2e0}"#).unwrap(),
+            S { n: 5, m: Some(-2) }
+        );
         assert_eq!(read(r#"{"n": 1, "m": null}"#).unwrap().m, None);
     }
 

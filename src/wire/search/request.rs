@@ -264,11 +264,17 @@ impl Default for WeightsSpec {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SearchSpec {
-    #[serde(default = "default_candidates", deserialize_with = "crate::wire::whole::int")]
+    #[serde(
+        default = "default_candidates",
+        deserialize_with = "crate::wire::whole::int"
+    )]
     pub candidates: i64,
     #[serde(default = "default_seed", deserialize_with = "crate::wire::whole::int")]
     pub seed: u64,
-    #[serde(default = "default_top_k", deserialize_with = "crate::wire::whole::int")]
+    #[serde(
+        default = "default_top_k",
+        deserialize_with = "crate::wire::whole::int"
+    )]
     pub top_k: i64,
     #[serde(default = "default_strategy")]
     pub strategy: String,
