@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every test of graspd: `cargo test` (unit, integration, contract, CLI), then the
-# curl suite, the scene checks and the viewer's browser suite against the binary those
-# tests built.
+# curl suite, the scene checks, the viewer's browser suite and the schemathesis suite
+# against the binary those tests built.
 #
 #   bash tests/run-all.sh             # release build (what CI runs)
 #   GRASPD_PROFILE=debug bash tests/run-all.sh   # quicker to compile while developing
@@ -36,3 +36,6 @@ GRASPD_BIN="$bin" bash tests/scenes/run.sh
 
 echo "== viewer suite (headless Chromium)"
 GRASPD_BIN="$bin" bash tests/viewer/run.sh
+
+echo "== schemathesis suite"
+GRASPD_BIN="$bin" bash tests/schemathesis/run.sh

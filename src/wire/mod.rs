@@ -14,6 +14,7 @@ pub mod poses;
 pub mod quality;
 pub mod scene;
 pub mod search;
+pub mod whole;
 
 pub use error::{WireError, WireErrorKind};
 pub use lookup::{Builtins, Catalog, Failure, Lookup};

@@ -127,8 +127,13 @@ impl Default for LoadSpec {
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(untagged, try_from = "serde_json::Value")]
 pub enum Fingers {
-    Count(i64),
-    Range { min: i64, max: i64 },
+    Count(#[serde(deserialize_with = "crate::wire::whole::int")] i64),
+    Range {
+        #[serde(deserialize_with = "crate::wire::whole::int")]
+        min: i64,
+        #[serde(deserialize_with = "crate::wire::whole::int")]
+        max: i64,
+    },
 }
 
 /// The message for a `fingers` that is neither form (serde's own for an untagged enum
@@ -245,8 +250,11 @@ impl Default for HandSpec {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct SearchSpec {
+    #[serde(deserialize_with = "crate::wire::whole::int")]
     pub candidates: i64,
+    #[serde(deserialize_with = "crate::wire::whole::int")]
     pub seed: u64,
+    #[serde(deserialize_with = "crate::wire::whole::int")]
     pub top_k: i64,
     pub strategy: Strategy,
     /// `load`, `closure` or `both` (default).
