@@ -82,6 +82,9 @@ paths:
                 oneOf:
                   - { $ref: '#/components/schemas/EvaluateResponse' }
                   - { $ref: '#/components/schemas/PoseEvaluateResponse' }
+            model/gltf-binary:
+              description: With `Accept` ranking `model/gltf-binary` above JSON, the answer's scene (glTF 2.0 binary; README "Scenes" gives its layout and colours).
+              schema: { type: string, format: binary }
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '404': { $ref: '#/components/responses/NotFound' }
@@ -121,6 +124,9 @@ paths:
           content:
             application/json:
               schema: { $ref: '#/components/schemas/SearchResponse' }
+            model/gltf-binary:
+              description: With `Accept` ranking `model/gltf-binary` above JSON, the answer's scene (glTF 2.0 binary; README "Scenes" gives its layout and colours).
+              schema: { type: string, format: binary }
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '404': { $ref: '#/components/responses/NotFound' }
@@ -286,6 +292,169 @@ paths:
         '403': { $ref: '#/components/responses/Forbidden' }
         '404': { $ref: '#/components/responses/NotFound' }
         '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /v1/objects/{id}/mesh:
+    parameters:
+      - name: id
+        in: path
+        required: true
+        description: '`builtin:NAME` or the id an upload answered.'
+        schema: { type: string }
+        example: 'builtin:box'
+      - name: format
+        in: query
+        required: false
+        description: '`glb` (default), binary `stl` or `obj`.'
+        schema: { type: string, enum: [glb, stl, obj], default: glb }
+    get:
+      operationId: objects_mesh
+      summary: The object's prepared surface (the triangles graspd uses, metres, object frame).
+      responses:
+        '200':
+          description: The mesh in the format asked for.
+          content:
+            model/gltf-binary:
+              schema: { type: string, format: binary }
+            model/stl:
+              schema: { type: string, format: binary }
+            model/obj:
+              schema: { type: string }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '429': { $ref: '#/components/responses/TooManyRequests' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /v1/jobs:
+    post:
+      operationId: jobs_create
+      summary: Submit a batch job of searches or evaluations.
+      description: |
+        Either an explicit list (`items`, each `{"search": request}` or
+        `{"evaluate": request}`), or a cross-product of searches: `objects` × `hands` ×
+        `loads` (objects outermost), each item `{"object", "hand", "load", "search",
+        "filters", "quality"}` from the lists and the shared blocks. Items are keyed by
+        the hash of their request; the job's id hashes its items, so the same job again
+        answers the stored one (200). A bad item fails alone: its results line carries
+        the problem the single call would answer.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/JobRequest' }
+            examples:
+              cross:
+                summary: Two objects, one hand, two loads.
+                value:
+                  objects: ['builtin:can', 'builtin:box']
+                  hands: ['builtin:robotiq-2f-85']
+                  loads: [{ mass: 0.2 }, { mass: 0.4 }]
+                  search: { candidates: 500 }
+      responses:
+        '202':
+          description: Queued; `Location` is the job.
+          headers:
+            Location: { schema: { type: string } }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Job' }
+        '200':
+          description: The same job was submitted before; this is it.
+          headers:
+            Location: { schema: { type: string } }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Job' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/TooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Unprocessable' }
+        '429': { $ref: '#/components/responses/TooManyRequests' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+    get:
+      operationId: jobs_index
+      summary: Every job, oldest first.
+      responses:
+        '200':
+          description: The jobs.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [jobs]
+                additionalProperties: false
+                properties:
+                  jobs: { type: array, items: { $ref: '#/components/schemas/Job' } }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /v1/jobs/{id}:
+    parameters:
+      - { name: id, in: path, required: true, schema: { type: string }, description: 'The id `POST /v1/jobs` answered.' }
+    get:
+      operationId: jobs_show
+      summary: A job's status, counts, timings, ETA and, once done, its summary.
+      responses:
+        '200':
+          description: The job.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Job' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+    delete:
+      operationId: jobs_delete
+      summary: Cancel a job; its finished items stay stored.
+      responses:
+        '200':
+          description: The job, `cancelled` (or as it was, when it had ended).
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Job' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /v1/jobs/{id}/results:
+    parameters:
+      - { name: id, in: path, required: true, schema: { type: string }, description: 'The id `POST /v1/jobs` answered.' }
+    get:
+      operationId: jobs_results
+      summary: The results as NDJSON, one line per finished item, in item order.
+      description: |
+        Streamed as the items finish, until the job ends. Each line is a `JobResultLine`:
+        `{index, request, request_hash, status, response | problem}`, where `response` is
+        byte for byte what the single call answers (its `stats.elapsed_ms` aside) and
+        `problem` the problem document it would answer.
+      responses:
+        '200':
+          description: NDJSON lines (`JobResultLine`).
+          content:
+            application/x-ndjson:
+              schema: { type: string }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /v1/jobs/{id}/events:
+    parameters:
+      - { name: id, in: path, required: true, schema: { type: string }, description: 'The id `POST /v1/jobs` answered.' }
+    get:
+      operationId: jobs_events
+      summary: Server-Sent Events of a job's progress.
+      description: |
+        `event: progress` with the `Job` as `data` whenever its status or `done` count
+        changes, then one `event: end` with the final `Job`; comments keep the
+        connection alive.
+      responses:
+        '200':
+          description: An SSE stream.
+          content:
+            text/event-stream:
+              schema: { type: string }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
         '503': { $ref: '#/components/responses/Unavailable' }
   /v1/hands:
     post:
@@ -745,8 +914,8 @@ components:
         lp_max_interaction: { $ref: '#/components/schemas/NullableNumber' }
         socp_max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
         socp_sum_normal: { $ref: '#/components/schemas/NullableNumber' }
-        socp_status: { type: string }
-        lp_status: { type: string }
+        socp_status: { type: string, enum: [optimal, almost_optimal, infeasible, failed, skipped] }
+        lp_status: { type: string, enum: [optimal, almost_optimal, infeasible, failed, skipped] }
         finger_force_ratio: { $ref: '#/components/schemas/NullableNumber' }
         interaction_ratio: { $ref: '#/components/schemas/NullableNumber' }
         normals_source: { type: string, enum: ['true', postulated, mixed] }
@@ -958,7 +1127,7 @@ components:
         socp_max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
         socp_sum_normal: { $ref: '#/components/schemas/NullableNumber' }
         suboptimal_to_optimal: { $ref: '#/components/schemas/NullableNumber' }
-        socp_status: { type: string }
+        socp_status: { type: string, enum: [not_requested, optimal, almost_optimal, infeasible, failed, skipped] }
     Grasp:
       type: object
       required: [rank, score, scores, status, contacts, quality]
@@ -966,9 +1135,9 @@ components:
         rank: { type: integer, minimum: 1 }
         score: { type: number }
         scores: { $ref: '#/components/schemas/Scores' }
-        status: { type: string }
+        status: { type: string, enum: [ok] }
         fingers: { type: integer, minimum: 2 }
-        strategy: { type: string }
+        strategy: { type: string, enum: [uniform, antipodal, axis] }
         refined: { type: boolean }
         centroid: { $ref: '#/components/schemas/Vec3' }
         contacts:
@@ -1243,6 +1412,7 @@ components:
                   - { type: 'null' }
         counts:
           type: object
+          propertyNames: { enum: [aperture, collision, force_limit, infeasible, ok, reach, slips, unstable] }
           additionalProperties: { type: integer, minimum: 1 }
     SearchResponse:
       type: object
@@ -1364,6 +1534,94 @@ components:
         files:
           type: array
           items: { type: string }
+    JobRequest:
+      description: An explicit list of requests, or a cross-product of searches.
+      oneOf:
+        - type: object
+          required: [items]
+          additionalProperties: false
+          properties:
+            items:
+              type: array
+              minItems: 1
+              items:
+                oneOf:
+                  - type: object
+                    required: [search]
+                    additionalProperties: false
+                    properties: { search: { $ref: '#/components/schemas/SearchRequest' } }
+                  - type: object
+                    required: [evaluate]
+                    additionalProperties: false
+                    properties:
+                      evaluate:
+                        oneOf:
+                          - { $ref: '#/components/schemas/EvaluateRequest' }
+                          - { $ref: '#/components/schemas/PoseEvaluateRequest' }
+        - type: object
+          required: [objects]
+          additionalProperties: false
+          properties:
+            objects: { type: array, minItems: 1, items: { type: string } }
+            hands:
+              type: array
+              description: Each a hand reference (the search's `hand.gripper`) or a search `hand` block.
+              items:
+                oneOf:
+                  - { type: string }
+                  - { type: object }
+            loads: { type: array, items: { type: object } }
+            search: { type: object }
+            filters: { type: object }
+            quality: {}
+    Job:
+      type: object
+      required: [id, status, total, done, failed, created, started, finished, elapsed_s, items_per_s, eta_s]
+      additionalProperties: false
+      properties:
+        id: { type: string }
+        status: { type: string, enum: [queued, running, done, failed, cancelled] }
+        total: { type: integer, minimum: 1 }
+        done: { type: integer, minimum: 0, description: Finished items, failed ones included. }
+        failed: { type: integer, minimum: 0, description: Finished items whose call failed. }
+        created: { type: number, description: Seconds since the Unix epoch. }
+        started: { type: [number, 'null'] }
+        finished: { type: [number, 'null'] }
+        elapsed_s: { type: [number, 'null'] }
+        items_per_s: { type: [number, 'null'] }
+        eta_s: { type: [number, 'null'] }
+        error: { type: string }
+        summary:
+          type: object
+          required: [rows]
+          additionalProperties: false
+          properties:
+            rows:
+              type: array
+              items:
+                type: object
+                required: [object, hand, items, found, best_score, median_epsilon, failures]
+                additionalProperties: false
+                properties:
+                  object: { type: string }
+                  hand: { type: string }
+                  items: { type: integer, minimum: 0 }
+                  found: { type: integer, minimum: 0 }
+                  best_score: { type: [number, 'null'] }
+                  median_epsilon: { type: [number, 'null'] }
+                  failures: { type: object, additionalProperties: { type: integer, minimum: 0 } }
+    JobResultLine:
+      description: One line of `GET /v1/jobs/{id}/results` and of `graspd batch --out`.
+      type: object
+      required: [index, request, request_hash, status]
+      additionalProperties: false
+      properties:
+        index: { type: integer, minimum: 0 }
+        request: { type: object }
+        request_hash: { type: string }
+        status: { type: string, enum: [ok, failed] }
+        response: { type: object, description: The single call's answer. }
+        problem: { $ref: '#/components/schemas/Problem' }
     ObjectSummary:
       type: object
       required: [id, name, builtin, format, triangles, mass, com]

@@ -323,6 +323,67 @@ async fn domain_responses_match_the_contract() {
     contract.check("POST", "/v1/evaluate", &resp);
 }
 
+/// A job's answers (its NDJSON lines each a `JobResultLine`), an object's mesh and a
+/// search's scene: every answer as documented.
+#[tokio::test]
+async fn job_mesh_and_scene_responses_match_the_contract() {
+    let contract = Contract::load();
+    let dir = tempfile::tempdir().unwrap();
+    let state = ready_state(Config {
+        data_dir: Some(dir.path().to_path_buf()),
+        limits: graspd::api::Limits {
+            jobs_active: 1,
+            ..Default::default()
+        },
+        ..Config::default()
+    });
+    let job = br#"{"objects": ["builtin:box", "builtin:nope"], "search": {"candidates": 200}}"#;
+    let created = oneshot(&state, "POST", "/v1/jobs", JSON, job.to_vec()).await;
+    assert_eq!(created.status, 202, "{}", created.text());
+    contract.check("POST", "/v1/jobs", &created);
+    let id = created.json()["id"].as_str().unwrap().to_owned();
+    let busy = oneshot(&state, "POST", "/v1/jobs", JSON, br#"{"objects": ["builtin:can"]}"#.to_vec()).await;
+    if busy.status == 429 {
+        contract.check("POST", "/v1/jobs", &busy);
+    }
+    let results = oneshot(&state, "GET", &format!("/v1/jobs/{id}/results"), NONE, vec![]).await;
+    contract.check("GET", "/v1/jobs/{id}/results", &results);
+    let lines: Vec<serde_json::Value> =
+        results.text().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 2);
+    for line in &lines {
+        contract.validate_named("JobResultLine", line);
+    }
+    contract.validate_named("SearchResponse", &lines[0]["response"]);
+    for (method, template) in [("GET", "/v1/jobs/{id}"), ("GET", "/v1/jobs/{id}/events"), ("DELETE", "/v1/jobs/{id}")] {
+        let path = template.replace("{id}", &id);
+        let resp = oneshot(&state, method, &path, NONE, vec![]).await;
+        assert_eq!(resp.status, 200, "{method} {path}: {}", resp.text());
+        contract.check(method, template, &resp);
+    }
+    let listed = oneshot(&state, "GET", "/v1/jobs", NONE, vec![]).await;
+    contract.check("GET", "/v1/jobs", &listed);
+    let again = oneshot(&state, "POST", "/v1/jobs", JSON, job.to_vec()).await;
+    assert_eq!(again.status, 200);
+    contract.check("POST", "/v1/jobs", &again);
+    for format in ["glb", "stl", "obj"] {
+        let path = format!("/v1/objects/builtin:box/mesh?format={format}");
+        let resp = oneshot(&state, "GET", &path, NONE, vec![]).await;
+        assert_eq!(resp.status, 200, "{path}");
+        contract.check("GET", "/v1/objects/{id}/mesh", &resp);
+    }
+    let scene = oneshot(
+        &state,
+        "POST",
+        "/v1/search",
+        &[("content-type", "application/json"), ("accept", "model/gltf-binary")],
+        br#"{"object": "builtin:box", "search": {"candidates": 200}}"#.to_vec(),
+    )
+    .await;
+    contract.check("POST", "/v1/search", &scene);
+    assert_eq!(scene.header("content-type"), Some("model/gltf-binary"));
+}
+
 /// The saturated answers (hard to provoke through the router on demand; the CPU
 /// gate that produces them is tested in api_server.rs) match the documented ones.
 #[tokio::test]

@@ -134,6 +134,8 @@ impl ApiError {
                 Some(*retry_after)
             }
             ApiError::Timeout { .. } | ApiError::NotReady => Some(1),
+            // A job takes a while: look again in a few seconds.
+            ApiError::Service(service::Error::JobQueueFull { .. }) => Some(5),
             _ => None,
         }
     }

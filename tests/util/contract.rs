@@ -95,7 +95,7 @@ impl Contract {
             panic!("{method} {path} {status}: media type {media:?} not documented")
         });
         let schema = &content["schema"];
-        if media.ends_with("json") {
+        if media == "application/json" || media.ends_with("+json") {
             let instance: Value = serde_json::from_slice(&resp.body)
                 .unwrap_or_else(|e| panic!("{method} {path} {status}: body is not JSON ({e})"));
             self.validate(schema, &instance, &format!("{method} {path} {status}"));
