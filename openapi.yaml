@@ -452,7 +452,13 @@ paths:
           description: An SSE stream.
           content:
             text/event-stream:
-              schema: { type: string }
+              schema:
+                description: One event; its `data` is the `Job`, as JSON.
+                type: object
+                required: [event, data]
+                properties:
+                  event: { type: string, enum: [progress, end] }
+                  data: { type: string }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '404': { $ref: '#/components/responses/NotFound' }
         '503': { $ref: '#/components/responses/Unavailable' }
@@ -1549,31 +1555,36 @@ components:
                   - type: object
                     required: [search]
                     additionalProperties: false
-                    properties: { search: { $ref: '#/components/schemas/SearchRequest' } }
+                    properties:
+                      search:
+                        type: object
+                        description: A `SearchRequest`. One the single call would refuse is taken all the same and fails alone, its problem in its results line.
                   - type: object
                     required: [evaluate]
                     additionalProperties: false
                     properties:
                       evaluate:
-                        oneOf:
-                          - { $ref: '#/components/schemas/EvaluateRequest' }
-                          - { $ref: '#/components/schemas/PoseEvaluateRequest' }
+                        type: object
+                        description: An `EvaluateRequest` or `PoseEvaluateRequest`, taken as a search item is.
         - type: object
           required: [objects]
           additionalProperties: false
           properties:
             objects: { type: array, minItems: 1, items: { type: string } }
             hands:
-              type: array
-              description: Each a hand reference (the search's `hand.gripper`) or a search `hand` block.
+              type: [array, 'null']
+              description: Each a hand reference (the search's `hand.gripper`) or a search `hand` block; absent, `null` or empty, the searches name no hand.
               items:
                 oneOf:
                   - { type: string }
                   - { type: object }
-            loads: { type: array, items: { type: object } }
-            search: { type: object }
-            filters: { type: object }
-            quality: {}
+            loads:
+              type: [array, 'null']
+              description: Each a search `load` block; absent, `null` or empty, the searches give none.
+              items: { type: object }
+            search: { type: [object, 'null'], description: The `search` block every item shares. }
+            filters: { type: [object, 'null'], description: The `filters` block every item shares. }
+            quality: { description: The `quality` block every item shares. }
     Job:
       type: object
       required: [id, status, total, done, failed, created, started, finished, elapsed_s, items_per_s, eta_s]

@@ -17,7 +17,7 @@
 # Settings are in schemathesis.toml beside this script (which statuses count as a
 # refusal or an acceptance, and why), hooks.py points half of the schema-valid evaluate
 # and search requests at built-in objects and hands so they reach the computation.
-# No check and no operation is excluded.
+# No operation is excluded; one check is, on one operation (see `st` below).
 #
 # Environment: GRASPD_BIN (the binary), SCHEMATHESIS_EXAMPLES (examples per operation
 # and phase, default 100: about a minute on 2 cores), SCHEMATHESIS_SCHEMA (the schema's
@@ -105,21 +105,32 @@ if [ -z "${SCHEMATHESIS_SCHEMA:-}" ]; then
         || die "cannot fetch $base/openapi.yaml"
 fi
 start=$(date +%s)
-(
-    cd "$tmp" && PYTHONPATH="$here" PYTHONDONTWRITEBYTECODE=1 SCHEMATHESIS_HOOKS=hooks \
-        "$venv/bin/schemathesis" --config-file "$here/schemathesis.toml" run "$location" \
-        --url "$base" \
-        --checks all \
-        --continue-on-failure \
-        --max-examples "$examples" \
-        --generation-deterministic \
-        --workers 1 \
-        --request-timeout 60 \
-        --header "Authorization: Bearer $TOKEN" \
-        --no-color \
-        --report junit --report-junit-path "$tmp/junit.xml"
-)
+# st NAME ARGS...: one schemathesis run, its JUnit report in $tmp/junit-NAME.xml.
+st() {
+    local name=$1; shift
+    (
+        cd "$tmp" && PYTHONPATH="$here" PYTHONDONTWRITEBYTECODE=1 SCHEMATHESIS_HOOKS=hooks \
+            "$venv/bin/schemathesis" --config-file "$here/schemathesis.toml" run "$location" \
+            --url "$base" \
+            --checks all \
+            --continue-on-failure \
+            --max-examples "$examples" \
+            --generation-deterministic \
+            --workers 1 \
+            --request-timeout 60 \
+            --header "Authorization: Bearer $TOKEN" \
+            --no-color \
+            --report junit --report-junit-path "$tmp/junit-$name.xml" "$@"
+    )
+}
+# Every operation but DELETE /v1/jobs/{id} with every check; then that one with every
+# check but use_after_free ("deleted resource still available"): it cancels a job,
+# which stays, shown with status "cancelled", by design. (schemathesis runs that check
+# in its stateful phase whatever the config says of an operation, hence two runs.)
+st all --exclude-operation-id jobs_delete
 code=$?
+st jobs_delete --include-operation-id jobs_delete --exclude-checks use_after_free
+code=$(( code | $? ))
 echo "schemathesis exited $code after $(( $(date +%s) - start )) s"
 # What the requests reached (a fuzzer that only ever hits 404s tests little).
 curl -s -H "Authorization: Bearer $TOKEN" "$base/metrics" 2>/dev/null \
@@ -128,12 +139,14 @@ curl -s -H "Authorization: Bearer $TOKEN" "$base/metrics" 2>/dev/null \
 # --- tally ---------------------------------------------------------------------------
 # One JUnit test case per operation, and one for the stateful scenarios: passed when it
 # has no failure or error.
-counts=$(python3 - "$tmp/junit.xml" <<'EOF'
+counts=$(python3 - "$tmp/junit-all.xml" "$tmp/junit-jobs_delete.xml" <<'EOF'
 import sys, xml.etree.ElementTree as ET
-try:
-    cases = ET.parse(sys.argv[1]).getroot().iter("testcase")
-except Exception as e:
-    print(f"no JUnit report ({e})", file=sys.stderr); print("0 1"); sys.exit()
+cases = []
+for path in sys.argv[1:]:
+    try:
+        cases += list(ET.parse(path).getroot().iter("testcase"))
+    except Exception as e:
+        print(f"no JUnit report {path} ({e})", file=sys.stderr); print("0 1"); sys.exit()
 passed = failed = 0
 for c in cases:
     bad = [x for x in c if x.tag in ("failure", "error")]

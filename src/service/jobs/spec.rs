@@ -51,8 +51,8 @@ impl Item {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ItemSpec {
-    search: Option<Value>,
-    evaluate: Option<Value>,
+    search: Option<serde_json::Map<String, Value>>,
+    evaluate: Option<serde_json::Map<String, Value>>,
 }
 
 /// The body of `POST /v1/jobs`.
@@ -65,11 +65,11 @@ struct Manifest {
     /// `hand.gripper`) or a search `hand` object.
     hands: Option<Vec<Value>>,
     /// Each a search `load` object.
-    loads: Option<Vec<Value>>,
+    loads: Option<Vec<serde_json::Map<String, Value>>>,
     /// The `search` block every item shares.
-    search: Option<Value>,
+    search: Option<serde_json::Map<String, Value>>,
     /// The `filters` block every item shares.
-    filters: Option<Value>,
+    filters: Option<serde_json::Map<String, Value>>,
     /// The `quality` block every item shares.
     quality: Option<Value>,
 }
@@ -118,16 +118,29 @@ pub fn expand(bytes: &[u8], yaml: bool, max_items: usize) -> Result<Vec<Item>, W
             }
             explicit(list)?
         }
-        (None, Some(objects)) => cross(
-            &objects,
-            manifest.hands.as_deref(),
-            manifest.loads.as_deref(),
-            [
-                ("search", manifest.search),
-                ("filters", manifest.filters),
-                ("quality", manifest.quality),
-            ],
-        ),
+        (None, Some(objects)) => {
+            if let Some(hands) = &manifest.hands
+                && let Some(i) = hands.iter().position(|h| !(h.is_string() || h.is_object()))
+            {
+                return Err(WireError::malformed(
+                    format!("/hands/{i}"),
+                    "a hand is a reference (\"builtin:robotiq-2f-85\", a stored id) or a search hand object",
+                ));
+            }
+            let loads: Option<Vec<Value>> = manifest
+                .loads
+                .map(|l| l.into_iter().map(Value::Object).collect());
+            cross(
+                &objects,
+                manifest.hands.as_deref(),
+                loads.as_deref(),
+                [
+                    ("search", manifest.search.map(Value::Object)),
+                    ("filters", manifest.filters.map(Value::Object)),
+                    ("quality", manifest.quality),
+                ],
+            )
+        }
     };
     if items.is_empty() {
         return Err(WireError::invalid("", "the job has no items"));
@@ -150,11 +163,11 @@ fn explicit(list: Vec<ItemSpec>) -> Result<Vec<Item>, WireError> {
         .map(|(i, spec)| match (spec.search, spec.evaluate) {
             (Some(request), None) => Ok(Item {
                 kind: ItemKind::Search,
-                request,
+                request: Value::Object(request),
             }),
             (None, Some(request)) => Ok(Item {
                 kind: ItemKind::Evaluate,
-                request,
+                request: Value::Object(request),
             }),
             _ => Err(WireError::invalid(
                 format!("/items/{i}"),
@@ -247,7 +260,7 @@ mod tests {
             (br#"{}"#, ""),
             (br#"{"items": [{"search": {}, "evaluate": {}}]}"#, "/items/0"),
             (br#"{"items": [], "loads": [{}]}"#, "/loads"),
-            (br#"{"objects": ["a"], "hands": [1], "sarch": {}}"#, ""),
+            (br#"{"objects": ["a"], "hands": [1], "sarch": {}}"#, "/sarch"),
         ];
         for (body, pointer) in cases {
             let e = expand(body, false, 10).unwrap_err();
