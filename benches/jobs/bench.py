@@ -22,12 +22,12 @@ import subprocess
 import tempfile
 import threading
 import time
+import urllib.error
 import urllib.request
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BIN = os.environ.get("GRASPD_BIN") or os.path.join(
     os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), "release", "graspd")
-SCANS = ["banana_011.obj", "mustard_bottle_006.obj", "power_drill_035.obj"]
 BUILTINS = ["builtin:hex-nut", "builtin:unit-sphere", "builtin:ball-40mm", "builtin:can",
             "builtin:box", "builtin:mug", "builtin:screwdriver"]
 HANDS = ["builtin:robotiq-2f-85", "builtin:franka-hand", "builtin:barrett-bh8", "builtin:allegro"]
@@ -43,8 +43,11 @@ def call(base, method, path, body=None, ctype="application/json"):
     req = urllib.request.Request(base + path, data=data, method=method)
     if data is not None:
         req.add_header("content-type", ctype)
-    with urllib.request.urlopen(req, timeout=120) as r:
-        return r.status, r.read()
+    try:
+        with urllib.request.urlopen(req, timeout=120) as r:
+            return r.status, r.read()
+    except urllib.error.HTTPError as e:  # a refused item counts like any other answer
+        return e.code, e.read()
 
 
 class Server:
@@ -66,13 +69,21 @@ class Server:
 
 
 def objects(base, count):
-    """The built-ins, then YCB scans uploaded, up to `count` object ids."""
+    """The built-ins, then closed meshes uploaded (built-ins scaled by 1.3, so each has a
+    centre of mass the loads' gravity acts at), up to `count` object ids."""
     ids = BUILTINS[:count]
-    for scan in SCANS[: max(0, count - len(ids))]:
-        with open(os.path.join(ROOT, "tests", "fixtures", "scans", scan), "rb") as f:
-            _, body = call(base, "POST", f"/v1/objects?format=obj&units=m&name={scan}", f.read(),
-                           "application/octet-stream")
-        ids.append(json.loads(body)["id"])
+    for name in ["can", "box", "ball-40mm", "hex-nut"][: max(0, count - len(ids))]:
+        _, text = call(base, "GET", f"/v1/objects/builtin:{name}/mesh?format=obj")
+        scaled = []
+        for line in text.decode().splitlines():
+            if line.startswith("v "):
+                x, y, z = (1.3 * float(c) for c in line.split()[1:4])
+                line = f"v {x} {y} {z}"
+            scaled.append(line)
+        body = ("\n".join(scaled) + "\n").encode()
+        _, answer = call(base, "POST", f"/v1/objects?format=obj&units=m&name={name}-1.3x", body,
+                         "application/octet-stream")
+        ids.append(json.loads(answer)["id"])
     return ids
 
 
@@ -119,9 +130,9 @@ def main():
         m = manifest(ids, a.loads)
         items = expand(m)
         t = time.perf_counter()
-        for item in items:
-            call(s.base, "POST", "/v1/search", item)
+        refused = sum(call(s.base, "POST", "/v1/search", item)[0] != 200 for item in items)
         results["one_by_one_s"] = time.perf_counter() - t
+        results["refused"] = refused
         s.stop()
 
         # Through /v1/jobs.
@@ -154,7 +165,8 @@ def main():
         results["batch_s"] = time.perf_counter() - t
 
     n = len(items)
-    print(f"items: {n} ({a.objects} objects x {len(HANDS)} hands x {a.loads} loads, 2,000 candidates)")
+    print(f"items: {n} ({a.objects} objects x {len(HANDS)} hands x {a.loads} loads, 2,000 candidates); "
+          f"{results['refused']} refused by the single call (they fail alone in a job)")
     for key, name in [("one_by_one_s", "one by one (POST /v1/search)"), ("jobs_s", "POST /v1/jobs"),
                       ("batch_s", "graspd batch")]:
         secs = results[key]

@@ -243,6 +243,29 @@ impl RecordDir {
         })
     }
 
+    /// Writes record `id` as [`RecordDir::write`] does but without syncing: for records
+    /// that are derived and recomputed when missing (a job's item results), where a
+    /// stop may lose the newest ones but never leaves a partial one under its name.
+    pub(crate) fn write_cache(&self, id: &str, parts: &[&[u8]]) -> Result<(), StoreError> {
+        let tmp = self.dir.join(format!(
+            "{TMP_PREFIX}{}-{}-{id}",
+            std::process::id(),
+            self.tmp_seq.fetch_add(1, Ordering::Relaxed)
+        ));
+        let path = self.path(id);
+        let write = || -> std::io::Result<()> {
+            let mut f = std::fs::File::create(&tmp)?;
+            for part in parts {
+                f.write_all(part)?;
+            }
+            std::fs::rename(&tmp, &path)
+        };
+        write().map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            io_error(&path, e)
+        })
+    }
+
     /// Removes record `id`'s file; `Ok(false)` when there was none (a store's delete
     /// then decides from its index whether the id existed).
     pub(crate) fn remove(&self, id: &str) -> Result<bool, StoreError> {

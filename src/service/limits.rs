@@ -42,6 +42,7 @@ impl Limits {
             max_items: self.job_items,
             max_active: self.jobs_active,
             workers: ((self.cpu_jobs as f64 * self.job_cpu_share).floor() as usize).max(1),
+            threads: self.cpu_jobs,
         }
     }
 }

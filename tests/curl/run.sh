@@ -93,17 +93,9 @@ problem_in() {
 }
 
 # --- start the service ----------------------------------------------------------
-GRASPD_TOKEN=$TOKEN "$bin" serve --addr 127.0.0.1:0 --data-dir "$tmp/data" --json-logs \
-    --max-json-bytes 65536 --max-upload-bytes 1048576 --max-candidates 5000 \
-    2>"$tmp/log" &
-pid=$!
-base=""
-for _ in $(seq 1 200); do
-    addr=$(jq -r 'select(.fields.message == "graspd listening") | .fields.addr' "$tmp/log" 2>/dev/null | head -1)
-    if [ -n "$addr" ]; then base="http://$addr"; break; fi
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.05
-done
+. "$root/tests/lib/graspd.sh"
+GRASPD_TOKEN=$TOKEN graspd_start "$tmp/log" --data-dir "$tmp/data" \
+    --max-json-bytes 65536 --max-upload-bytes 1048576 --max-candidates 5000
 if [ -z "$base" ]; then
     echo "graspd did not start:"; cat "$tmp/log"; echo "0 passed, 1 failed"; exit 1
 fi
@@ -452,6 +444,33 @@ else fail "metrics: hand requests are labelled by route template, not by id; sto
 
 # --- hands: poses, pose checks, the Python client ------------------------------------------
 . "$here/hands.sh"
+
+# --- batch jobs --------------------------------------------------------------------------
+job='{"objects": ["builtin:can", "builtin:nope"], "hands": ["builtin:robotiq-2f-85"], "loads": [{"mass": 0.2}, {"mass": 0.3}], "search": {"candidates": 300, "seed": 1}}'
+req POST /v1/jobs "${J[@]}" --data-binary "$job"
+expect "jobs: POST answers 202 queued with its total" 202 '.status == "queued" and .total == 4 and (.id | length) == 32'
+jid=$(jq -r .id "$tmp/body")
+[ "$(header location)" = "/v1/jobs/$jid" ] && pass "jobs: Location names the job" || fail "jobs: Location names the job" "$(header location)"
+# The results stream ends when the job does: every line, in item order.
+req GET "/v1/jobs/$jid/results" "${AUTH[@]}"
+if [ "$status" = 200 ] && [ "$ctype" = "application/x-ndjson" ] \
+    && [ "$(jq -s 'map(.index) == [0, 1, 2, 3]' "$tmp/body")" = true ] \
+    && [ "$(jq -s '[.[] | .status] == ["ok", "ok", "failed", "failed"]' "$tmp/body")" = true ] \
+    && [ "$(jq -s '.[2].problem.type' "$tmp/body")" = '"urn:graspd:problem:not-found"' ]; then
+    pass "jobs: NDJSON results, one line an item in order, the bad object's items failed alone"
+else fail "jobs: NDJSON results, one line an item in order, the bad object's items failed alone" "$status $ctype $(head -c 300 "$tmp/body")"; fi
+first=$(jq -sc '.[0].request' "$tmp/body")
+req POST /v1/search "${J[@]}" --data-binary "$first"
+single=$(jq -c 'del(.stats.elapsed_ms)' "$tmp/body")
+req GET "/v1/jobs/$jid/results" "${AUTH[@]}"
+[ "$(jq -sc '.[0].response | del(.stats.elapsed_ms)' "$tmp/body")" = "$single" ] \
+    && pass "jobs: an item's response is the single call's" || fail "jobs: an item's response is the single call's"
+req GET "/v1/jobs/$jid" "${AUTH[@]}"
+expect "jobs: done, with its summary per object and hand" 200 '.status == "done" and .done == 4 and .failed == 2 and (.summary.rows | length) == 2 and .summary.rows[1].failures["not-found"] == 2'
+req POST /v1/jobs "${J[@]}" --data-binary "$job"
+expect "jobs: the same job again is answered from the store" 200 ".id == \"$jid\" and .status == \"done\""
+req GET /v1/jobs/0123456789abcdef0123456789abcdef "${AUTH[@]}"; problem "jobs: an unknown job is 404" 404 not-found
+req POST /v1/jobs "${J[@]}" --data-binary '{"objects": ["builtin:can"], "items": []}'; problem "jobs: items and objects together are 422" 422 invalid /objects
 
 # --- no 500 anywhere, every answer counted -------------------------------------------------
 req GET /metrics "${AUTH[@]}"

@@ -52,15 +52,8 @@ cleanup() {
     rm -rf "$tmp"
 }
 trap cleanup EXIT
-"$bin" serve --addr 127.0.0.1:0 --data-dir "$tmp/data" --json-logs 2>"$tmp/log" &
-pid=$!
-base=""
-for _ in $(seq 1 200); do
-    addr=$(jq -r 'select(.fields.message == "graspd listening") | .fields.addr' "$tmp/log" 2>/dev/null | head -1)
-    if [ -n "$addr" ]; then base="http://$addr"; break; fi
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.05
-done
+. "$here/../lib/graspd.sh"
+graspd_start "$tmp/log" --data-dir "$tmp/data"
 [ -n "$base" ] || { cat "$tmp/log"; fail "graspd did not start"; finish; }
 
 rm -rf "$out" && mkdir -p "$out"

@@ -79,16 +79,8 @@ TOKEN="schemathesis-token"
 # The default limits: openapi.yaml states them (search.candidates' maximum is the
 # default --max-candidates), and a request over the 30 s request timeout is a 503,
 # which fails the run like any other 5xx.
-GRASPD_TOKEN=$TOKEN "$bin" serve --addr 127.0.0.1:0 --data-dir "$tmp/data" --json-logs \
-    2>"$tmp/log" &
-pid=$!
-base=""
-for _ in $(seq 1 200); do
-    addr=$(jq -r 'select(.fields.message == "graspd listening") | .fields.addr' "$tmp/log" 2>/dev/null | head -1)
-    if [ -n "$addr" ]; then base="http://$addr"; break; fi
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.05
-done
+. "$here/../lib/graspd.sh"
+GRASPD_TOKEN=$TOKEN graspd_start "$tmp/log" --data-dir "$tmp/data"
 [ -n "$base" ] || { cat "$tmp/log"; die "graspd did not start"; }
 echo "graspd at $base (pid $pid)"
 

@@ -32,6 +32,10 @@ if [ ! -x "$chromium" ]; then
         || die "cannot install chromium"
 fi
 command -v node >/dev/null && command -v npm >/dev/null || die "node and npm are needed (node 18 or later)"
+if ! command -v jq >/dev/null; then
+    if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
+    { $sudo apt-get update -qq && $sudo apt-get install -y -qq jq; } >&2 || die "cannot install jq"
+fi
 [ -x "$bin" ] || die "no graspd binary at $bin (build it with cargo build --release)"
 if [ ! -d "$here/node_modules/puppeteer-core" ] || [ "$here/package-lock.json" -nt "$here/node_modules/.package-lock.json" ]; then
     (cd "$here" && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error >&2) || die "npm ci failed"
@@ -48,15 +52,8 @@ cleanup() {
 trap cleanup EXIT
 
 TOKEN="viewer-suite-token"
-GRASPD_TOKEN=$TOKEN "$bin" serve --addr 127.0.0.1:0 --data-dir "$tmp/data" --json-logs 2>"$tmp/log" &
-pid=$!
-base=""
-for _ in $(seq 1 200); do
-    addr=$(grep '"graspd listening"' "$tmp/log" 2>/dev/null | grep -o '"addr":"[^"]*"' | head -1 | cut -d'"' -f4)
-    if [ -n "$addr" ]; then base="http://$addr"; break; fi
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.05
-done
+. "$root/tests/lib/graspd.sh"
+GRASPD_TOKEN=$TOKEN graspd_start "$tmp/log" --data-dir "$tmp/data"
 [ -n "$base" ] || { cat "$tmp/log"; die "graspd did not start"; }
 echo "graspd at $base (pid $pid)"
 

@@ -51,6 +51,9 @@ pub struct JobLimits {
     pub max_active: usize,
     /// Worker threads: items computed at once.
     pub workers: usize,
+    /// Threads of the jobs' own compute pool (each item's search runs on it), at the
+    /// lowest scheduling priority, so interactive requests go first.
+    pub threads: usize,
 }
 
 /// A job's stored record.
@@ -131,6 +134,8 @@ struct Inner {
     jobs_dir: RecordDir,
     results: RecordDir,
     limits: JobLimits,
+    /// Where items compute: low-priority threads of their own.
+    pool: rayon::ThreadPool,
     state: Mutex<State>,
     wake: Condvar,
     computed: AtomicU64,
@@ -161,6 +166,15 @@ fn now() -> f64 {
     SystemTime::now()
         .duration_since(UNIX_EPOCH)
         .map_or(0.0, |d| d.as_secs_f64())
+}
+
+/// Puts the calling thread at the lowest scheduling priority (the highest niceness on
+/// Linux); where that is refused, it stays as it is.
+fn lower_priority() {
+    use thread_priority::{ThreadPriority, set_current_thread_priority};
+    if let Err(e) = set_current_thread_priority(ThreadPriority::Min) {
+        tracing::debug!(why = ?e, "a job thread keeps its priority");
+    }
 }
 
 fn store_error(e: StoreError) -> Error {
@@ -194,11 +208,18 @@ impl Jobs {
             state.order.push(job.record.id.clone());
             state.jobs.insert(job.record.id.clone(), job);
         }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(limits.threads.max(1))
+            .thread_name(|k| format!("graspd-job-pool-{k}"))
+            .start_handler(|_| lower_priority())
+            .build()
+            .map_err(|e| Error::Internal(format!("starting the job pool: {e}")))?;
         let inner = Arc::new(Inner {
             service,
             jobs_dir,
             results,
             limits,
+            pool,
             state: Mutex::new(state),
             wake: Condvar::new(),
             computed: AtomicU64::new(0),
@@ -221,7 +242,10 @@ impl Jobs {
             let inner = inner.clone();
             std::thread::Builder::new()
                 .name(format!("graspd-job-{k}"))
-                .spawn(move || inner.work())
+                .spawn(move || {
+                    lower_priority();
+                    inner.work()
+                })
                 .map_err(|e| Error::Internal(format!("starting a job worker: {e}")))?;
         }
         Ok(Jobs { inner })
@@ -500,9 +524,10 @@ impl Inner {
                     (o, Ok(()))
                 }
                 None => {
-                    let o = run_item(&self.service, &item);
+                    let o = self.pool.install(|| run_item(&self.service, &item));
                     self.computed.fetch_add(1, Ordering::Relaxed);
-                    let written = self.results.write(&key, &[&o.to_bytes()]);
+                    // A result lost to a crash is computed again; no sync for each.
+                    let written = self.results.write_cache(&key, &[&o.to_bytes()]);
                     (o, written)
                 }
             };

@@ -1,9 +1,8 @@
 //! The scenes of `POST /v1/evaluate`: one contact set, or a hand's poses checked.
 
-use super::{ContactGlyph, Painter, colours, v3};
+use super::{ContactGlyph, Painter, colours, hand_boxes, v3};
 use crate::force::Vec3;
-use crate::hand::collision::{PAD_COMPLIANCE, jaw_boxes, palm_box};
-use crate::hand::{HandDescription, HandKind, Pose};
+use crate::hand::{HandDescription, Pose};
 use crate::object::PreparedObject;
 use crate::wire::evaluate::{EvaluateRequest, EvaluateResponse};
 use crate::wire::poses::{PoseEvaluateRequest, PoseEvaluateResponse};
@@ -65,12 +64,7 @@ pub fn contacts_scene(
         "max_interaction": response.max_interaction,
         "force_scale_m_per_n": painter.sizes.force_scale,
     });
-    top.push(painter.doc.node(super::glb::NodeSpec {
-        name: "contact_set".to_owned(),
-        children: vec![contacts],
-        extras: Some(extras),
-        ..Default::default()
-    }));
+    top.push(painter.group("contact_set".to_owned(), vec![contacts], extras));
     let root_extras = json!({"object": response.object});
     painter.finish("object", top, root_extras)
 }
@@ -111,13 +105,8 @@ pub fn poses_scene(
         let mut children =
             vec![painter.contacts(&name, &Isometry3::identity(), &glyphs, status)];
         let pose = Pose::from_wire(candidate.position, candidate.quaternion);
-        let boxes = match hand.kind {
-            HandKind::ParallelJaw => {
-                let width = result.width.unwrap_or(hand.max_aperture);
-                jaw_boxes(hand, &pose, width, PAD_COMPLIANCE).to_vec()
-            }
-            HandKind::MultiFinger => vec![palm_box(hand, &pose)],
-        };
+        // A jaw refused before it closed is drawn fully open.
+        let boxes = hand_boxes(hand, &pose, result.width.unwrap_or(hand.max_aperture));
         children.push(painter.hand(&name, &boxes, &pose.iso, status));
         let extras = json!({
             "index": result.index,
@@ -129,12 +118,7 @@ pub fn poses_scene(
             "quality": result.quality,
             "force_scale_m_per_n": painter.sizes.force_scale,
         });
-        top.push(painter.doc.node(super::glb::NodeSpec {
-            name,
-            children,
-            extras: Some(extras),
-            ..Default::default()
-        }));
+        top.push(painter.group(name, children, extras));
     }
     let frame_id = response.pose_frame.frame_id.clone();
     let extras = json!({"object": response.object, "hand": response.hand, "counts": response.counts});

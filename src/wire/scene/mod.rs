@@ -27,7 +27,8 @@ pub fn object_scene(object: &PreparedObject) -> Result<Vec<u8>, String> {
 }
 
 use crate::force::Vec3;
-use crate::hand::collision::HandBox;
+use crate::hand::collision::{HandBox, PAD_COMPLIANCE, jaw_boxes, palm_box};
+use crate::hand::{HandDescription, HandKind, Pose};
 use crate::object::PreparedObject;
 use glb::{Document, Mode, NodeSpec};
 use gltf_json::Index;
@@ -72,6 +73,15 @@ fn matrix(iso: &Isometry3<f64>) -> Option<[f32; 16]> {
     }
     let m = iso.to_homogeneous();
     Some(std::array::from_fn(|k| m[(k % 4, k / 4)] as f32))
+}
+
+/// The hand's collision boxes at `pose` (the TCP for a jaw open to `width`, the palm
+/// for a multi-finger hand), in the frame the pose is given in.
+fn hand_boxes(hand: &HandDescription, pose: &Pose, width: f64) -> Vec<HandBox> {
+    match hand.kind {
+        HandKind::ParallelJaw => jaw_boxes(hand, pose, width, PAD_COMPLIANCE).to_vec(),
+        HandKind::MultiFinger => vec![palm_box(hand, pose)],
+    }
 }
 
 /// One contact to draw: where, its outward normal, the force its finger exerts, the
@@ -227,6 +237,21 @@ impl Painter {
         self.doc.node(NodeSpec {
             name: format!("{owner}_hand"),
             children,
+            ..Default::default()
+        })
+    }
+
+    /// A node `name` grouping `children`, its numbers in `extras`.
+    fn group(
+        &mut self,
+        name: String,
+        children: Vec<Index<gltf_json::Node>>,
+        extras: serde_json::Value,
+    ) -> Index<gltf_json::Node> {
+        self.doc.node(NodeSpec {
+            name,
+            children,
+            extras: Some(extras),
             ..Default::default()
         })
     }

@@ -1,8 +1,7 @@
 //! The scene of a search: the object and every returned grasp.
 
-use super::{ContactGlyph, Painter, colours, v3};
-use crate::hand::collision::{PAD_COMPLIANCE, jaw_boxes, palm_box};
-use crate::hand::{HandDescription, HandKind, Pose};
+use super::{ContactGlyph, Painter, colours, hand_boxes, v3};
+use crate::hand::{HandDescription, Pose};
 use crate::object::PreparedObject;
 use crate::wire::search::SearchResponse;
 use nalgebra::Isometry3;
@@ -49,10 +48,7 @@ pub fn search_scene(
         let mut children = vec![painter.contacts(&name, object_pose, &glyphs, ok)];
         if let (Some(hp), Some(desc)) = (&g.hand_pose, hand) {
             let pose = Pose::from_wire(hp.pose.position, hp.pose.quaternion);
-            let boxes = match desc.kind {
-                HandKind::ParallelJaw => jaw_boxes(desc, &pose, hp.width, PAD_COMPLIANCE).to_vec(),
-                HandKind::MultiFinger => vec![palm_box(desc, &pose)],
-            };
+            let boxes = hand_boxes(desc, &pose, hp.width);
             children.push(painter.hand(&name, &boxes, &pose.iso, ok));
         }
         let extras = json!({
@@ -66,12 +62,7 @@ pub fn search_scene(
             "max_finger_force": g.max_finger_force,
             "force_scale_m_per_n": painter.sizes.force_scale,
         });
-        top.push(painter.doc.node(super::glb::NodeSpec {
-            name,
-            children,
-            extras: Some(extras),
-            ..Default::default()
-        }));
+        top.push(painter.group(name, children, extras));
     }
     let frame_id = response
         .pose_frame
