@@ -148,7 +148,8 @@ fn bench_socp(c: &mut Criterion, name: &str, n: usize) {
     let options = Options::default();
     assert!(
         sets.iter()
-            .all(|s| optimal::socp(s, &load, &options, Objective::MaxForce).0 == optimal::OptimalStatus::Optimal)
+            .all(|s| optimal::socp(s, &load, &options, Objective::MaxForce).0
+                == optimal::OptimalStatus::Optimal)
     );
     let mut i = 0;
     c.bench_function(name, |b| {

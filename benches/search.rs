@@ -110,12 +110,7 @@ fn print_strategy_figures() {
                     .and_then(|o| o.grasps.first().map(|g| g.assessed.score));
                 total += best.unwrap_or(0.0);
             }
-            write!(
-                line,
-                "  {strategy:?}={:.4}",
-                total / SEEDS.len() as f64
-            )
-            .unwrap();
+            write!(line, "  {strategy:?}={:.4}", total / SEEDS.len() as f64).unwrap();
         }
         eprintln!("{line}");
     }

@@ -39,9 +39,12 @@ fn shard(args: &BatchArgs) -> Result<(usize, usize), Failure> {
             _ => return Ok((0, 1)),
         },
     };
-    let parsed = text
-        .split_once('/')
-        .and_then(|(i, n)| Some((i.trim().parse::<usize>().ok()?, n.trim().parse::<usize>().ok()?)));
+    let parsed = text.split_once('/').and_then(|(i, n)| {
+        Some((
+            i.trim().parse::<usize>().ok()?,
+            n.trim().parse::<usize>().ok()?,
+        ))
+    });
     match parsed {
         Some((i, n)) if n > 0 && i < n => Ok((i, n)),
         _ => Err(input(format!(
@@ -76,7 +79,10 @@ fn resume(path: &std::path::Path, items: &[Item]) -> Result<Vec<(usize, Outcome)
         };
         let index = v["index"].as_u64().map(|i| i as usize);
         let Some(index) = index.filter(|&i| i < items.len()) else {
-            return Err(input(format!("{}: a line without a valid index", path.display())));
+            return Err(input(format!(
+                "{}: a line without a valid index",
+                path.display()
+            )));
         };
         if v["request_hash"].as_str() != Some(items[index].hash().as_str()) {
             return Err(input(format!(
@@ -94,8 +100,12 @@ fn resume(path: &std::path::Path, items: &[Item]) -> Result<Vec<(usize, Outcome)
         .write(true)
         .open(path)
         .map_err(|e| ours(format!("cannot open {}: {e}", path.display())))?;
-    file.set_len(whole)
-        .map_err(|e| ours(format!("cannot cut {} back to its whole lines: {e}", path.display())))?;
+    file.set_len(whole).map_err(|e| {
+        ours(format!(
+            "cannot cut {} back to its whole lines: {e}",
+            path.display()
+        ))
+    })?;
     Ok(kept)
 }
 
@@ -113,9 +123,9 @@ impl Progress {
     fn new(total: u64, done: u64) -> Progress {
         let bar = std::io::stderr().is_terminal().then(|| {
             let bar = ProgressBar::new(total).with_position(done);
-            if let Ok(style) = ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} items, {per_sec}, ETA {eta}",
-            ) {
+            if let Ok(style) =
+                ProgressStyle::with_template("{bar:40} {pos}/{len} items, {per_sec}, ETA {eta}")
+            {
                 bar.set_style(style);
             }
             bar
@@ -163,7 +173,10 @@ pub fn run(args: &BatchArgs) -> Result<(), Failure> {
         std::fs::read(&args.manifest)
     }
     .map_err(|e| input(format!("cannot read {}: {e}", args.manifest.display())))?;
-    let yaml = !bytes.iter().find(|b| !b.is_ascii_whitespace()).is_some_and(|&b| b == b'{');
+    let yaml = !bytes
+        .iter()
+        .find(|b| !b.is_ascii_whitespace())
+        .is_some_and(|&b| b == b'{');
     let limits = Limits::default();
     let items = expand(&bytes, yaml, limits.job_items)
         .map_err(|e| input(format!("{}: {e}", args.manifest.display())))?;
@@ -176,8 +189,8 @@ pub fn run(args: &BatchArgs) -> Result<(), Failure> {
     let done: BTreeSet<usize> = kept.iter().map(|(i, _)| *i).collect();
     let mine: Vec<usize> = (0..items.len()).filter(|i| i % shards == shard).collect();
     let todo: Vec<usize> = mine.iter().copied().filter(|i| !done.contains(i)).collect();
-    let service = Service::open(args.data_dir.as_deref(), limits)
-        .map_err(|e| ours(e.to_string()))?;
+    let service =
+        Service::open(args.data_dir.as_deref(), limits).map_err(|e| ours(e.to_string()))?;
     let mut out = std::fs::OpenOptions::new()
         .create(true)
         .append(args.resume)

@@ -12,9 +12,22 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("hand", &["force", "object"]),
     ("search", &["force", "object", "hand", "quality"]),
     ("wire", &["force", "object", "hand", "search", "quality"]),
-    ("service", &["force", "object", "hand", "search", "quality", "wire"]),
-    ("api", &["force", "object", "hand", "search", "quality", "wire", "service"]),
-    ("cli", &["force", "object", "hand", "search", "quality", "wire", "service", "api"]),
+    (
+        "service",
+        &["force", "object", "hand", "search", "quality", "wire"],
+    ),
+    (
+        "api",
+        &[
+            "force", "object", "hand", "search", "quality", "wire", "service",
+        ],
+    ),
+    (
+        "cli",
+        &[
+            "force", "object", "hand", "search", "quality", "wire", "service", "api",
+        ],
+    ),
 ];
 
 /// The top-level module of a file under `src/`; `None` for `lib.rs` and this file.
@@ -98,7 +111,10 @@ fn every_module_uses_only_the_layers_below_it() {
         let Some(layer) = layer_of(relative) else {
             continue;
         };
-        let allowed = ALLOWED.iter().find(|(m, _)| *m == layer).map_or(&[][..], |a| a.1);
+        let allowed = ALLOWED
+            .iter()
+            .find(|(m, _)| *m == layer)
+            .map_or(&[][..], |a| a.1);
         let source = std::fs::read_to_string(path).expect("a readable source file");
         for module in uses(&source) {
             checked += 1;
@@ -108,8 +124,15 @@ fn every_module_uses_only_the_layers_below_it() {
             }
         }
     }
-    assert!(checked > 100, "only {checked} uses found: is the scan broken?");
-    assert!(back_edges.is_empty(), "back-edges:\n{}", back_edges.join("\n"));
+    assert!(
+        checked > 100,
+        "only {checked} uses found: is the scan broken?"
+    );
+    assert!(
+        back_edges.is_empty(),
+        "back-edges:\n{}",
+        back_edges.join("\n")
+    );
 }
 
 #[test]
@@ -118,6 +141,8 @@ fn the_scan_sees_paths_and_skips_comments() {
         "use crate::wire::x; // crate::api\nlet y = graspd::service::Z; mycrate::no;\n\
          use crate::{\n    force::{a, b},\n    hand,\n};",
     );
-    let want: BTreeSet<String> = ["force", "hand", "service", "wire"].map(String::from).into();
+    let want: BTreeSet<String> = ["force", "hand", "service", "wire"]
+        .map(String::from)
+        .into();
     assert_eq!(found, want);
 }

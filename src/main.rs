@@ -84,12 +84,11 @@ fn one_shot(args: &FileArgs, kind: Kind) -> ExitCode {
     } else {
         Form::Json
     };
-    let result = Service::open(args.data_dir.as_deref(), Limits::default()).and_then(|svc| {
-        match kind {
+    let result =
+        Service::open(args.data_dir.as_deref(), Limits::default()).and_then(|svc| match kind {
             Kind::Evaluate => service::evaluate_plan(&svc, &bytes)?.run(form),
             Kind::Search => service::search_run(&svc, &bytes, form).map(|o| o.answer),
-        }
-    });
+        });
     match result {
         Ok(answer) => {
             if let (Some(path), Some(scene)) = (&args.glb, &answer.scene)
@@ -100,7 +99,9 @@ fn one_shot(args: &FileArgs, kind: Kind) -> ExitCode {
             }
             let mut out = std::io::stdout().lock();
             // A closed pipe (`| head`) is not an error worth reporting.
-            let _ = out.write_all(&answer.json).and_then(|_| out.write_all(b"\n"));
+            let _ = out
+                .write_all(&answer.json)
+                .and_then(|_| out.write_all(b"\n"));
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -164,7 +164,10 @@ fn serve_starts_ready_and_stops_on_sigterm() {
 /// A response body without the one field that differs between runs.
 fn steady_line(line: &str) -> serde_json::Value {
     let mut v: serde_json::Value = serde_json::from_str(line).expect("a JSON line");
-    if let Some(stats) = v["response"].get_mut("stats").and_then(|s| s.as_object_mut()) {
+    if let Some(stats) = v["response"]
+        .get_mut("stats")
+        .and_then(|s| s.as_object_mut())
+    {
         stats.remove("elapsed_ms");
     }
     v
@@ -219,12 +222,24 @@ fn batch_shards_union_to_the_whole_and_resume_skips_what_is_there() {
     let all = dir.path().join("all.ndjson");
     let summary = dir.path().join("summary.json");
     let (code, stdout, stderr) = batch(
-        &[m, "--out", all.to_str().unwrap(), "--summary", summary.to_str().unwrap()],
+        &[
+            m,
+            "--out",
+            all.to_str().unwrap(),
+            "--summary",
+            summary.to_str().unwrap(),
+        ],
         &[],
     );
     assert_eq!(code, 0, "{stderr}");
-    assert!(stdout.starts_with("object") && stdout.contains("builtin:nope"), "{stdout}");
-    assert!(stderr.contains("6/6 items"), "plain progress lines off a terminal: {stderr}");
+    assert!(
+        stdout.starts_with("object") && stdout.contains("builtin:nope"),
+        "{stdout}"
+    );
+    assert!(
+        stderr.contains("6/6 items"),
+        "plain progress lines off a terminal: {stderr}"
+    );
     let whole = union(std::slice::from_ref(&all));
     assert_eq!(whole.len(), 6);
     assert_eq!(whole[2]["status"], "failed");
@@ -237,7 +252,8 @@ fn batch_shards_union_to_the_whole_and_resume_skips_what_is_there() {
         .map(|k| {
             let out = dir.path().join(format!("shard-{k}.ndjson"));
             let shard = format!("{k}/3");
-            let (code, _, stderr) = batch(&[m, "--out", out.to_str().unwrap(), "--shard", &shard], &[]);
+            let (code, _, stderr) =
+                batch(&[m, "--out", out.to_str().unwrap(), "--shard", &shard], &[]);
             assert_eq!(code, 0, "{stderr}");
             out
         })
@@ -255,11 +271,21 @@ fn batch_shards_union_to_the_whole_and_resume_skips_what_is_there() {
     // Another manifest's file is refused rather than mixed in.
     let other = dir.path().join("other.yaml");
     std::fs::write(&other, "objects: [builtin:mug]\n").unwrap();
-    let (code, _, stderr) =
-        batch(&[other.to_str().unwrap(), "--out", partial.to_str().unwrap(), "--resume"], &[]);
+    let (code, _, stderr) = batch(
+        &[
+            other.to_str().unwrap(),
+            "--out",
+            partial.to_str().unwrap(),
+            "--resume",
+        ],
+        &[],
+    );
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("request_hash"), "{stderr}");
-    let (code, _, stderr) = batch(&[m, "--out", partial.to_str().unwrap(), "--shard", "3/3"], &[]);
+    let (code, _, stderr) = batch(
+        &[m, "--out", partial.to_str().unwrap(), "--shard", "3/3"],
+        &[],
+    );
     assert_eq!(code, 2);
     assert!(stderr.contains("--shard"), "{stderr}");
 }
@@ -282,7 +308,12 @@ fn the_indexed_job_manifest_runs_as_its_pods_would() {
         .as_array()
         .unwrap()
         .iter()
-        .map(|e| (e["name"].as_str().unwrap().to_owned(), e["value"].as_str().unwrap().to_owned()))
+        .map(|e| {
+            (
+                e["name"].as_str().unwrap().to_owned(),
+                e["value"].as_str().unwrap().to_owned(),
+            )
+        })
         .collect();
 
     let dir = tempfile::tempdir().unwrap();
@@ -298,7 +329,8 @@ fn the_indexed_job_manifest_runs_as_its_pods_would() {
     };
     for k in 0..completions {
         let args: Vec<String> = command[2..].iter().map(|a| local(a, k)).collect();
-        let mut envs: Vec<(&str, String)> = env.iter().map(|(n, v)| (n.as_str(), v.clone())).collect();
+        let mut envs: Vec<(&str, String)> =
+            env.iter().map(|(n, v)| (n.as_str(), v.clone())).collect();
         envs.push(("JOB_COMPLETION_INDEX", k.to_string()));
         let out = graspd()
             .arg("batch")
@@ -306,14 +338,21 @@ fn the_indexed_job_manifest_runs_as_its_pods_would() {
             .envs(envs.iter().map(|(k, v)| (*k, v.as_str())))
             .output()
             .unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
     let shards: Vec<std::path::PathBuf> = (0..completions)
         .map(|k| results.join(format!("shard-{k}.ndjson")))
         .collect();
     let whole = dir.path().join("whole.ndjson");
     let m = manifest_dir.join("job.yaml");
-    let (code, _, stderr) = batch(&[m.to_str().unwrap(), "--out", whole.to_str().unwrap()], &[]);
+    let (code, _, stderr) = batch(
+        &[m.to_str().unwrap(), "--out", whole.to_str().unwrap()],
+        &[],
+    );
     assert_eq!(code, 0, "{stderr}");
     let whole = union(&[whole]);
     assert_eq!(whole.len(), 12);
@@ -329,7 +368,14 @@ fn a_job_survives_kill_9_complete_and_without_duplicate_lines() {
     let sock: std::net::SocketAddr = addr.parse().unwrap();
     let start = |share: &str| {
         let child = graspd()
-            .args(["serve", "--addr", &addr, "--job-cpu-share", share, "--data-dir"])
+            .args([
+                "serve",
+                "--addr",
+                &addr,
+                "--job-cpu-share",
+                share,
+                "--data-dir",
+            ])
             .arg(&data)
             .stderr(Stdio::null())
             .spawn()
@@ -343,13 +389,21 @@ fn a_job_survives_kill_9_complete_and_without_duplicate_lines() {
     };
     let view = |id: &str| util::http(sock, "GET", &format!("/v1/jobs/{id}"), &[], b"").json();
     let mut server = start("0.01");
-    let loads: Vec<String> = (0..24).map(|k| format!("{{\"mass\": {}}}", 0.1 + 0.01 * k as f64)).collect();
+    let loads: Vec<String> = (0..24)
+        .map(|k| format!("{{\"mass\": {}}}", 0.1 + 0.01 * k as f64))
+        .collect();
     let job = format!(
         "{{\"objects\": [\"builtin:mug\"], \"hands\": [\"builtin:robotiq-2f-85\"], \"loads\": [{}], \
          \"search\": {{\"candidates\": 1500}}}}",
         loads.join(", ")
     );
-    let r = util::http(sock, "POST", "/v1/jobs", &[("content-type", "application/json")], job.as_bytes());
+    let r = util::http(
+        sock,
+        "POST",
+        "/v1/jobs",
+        &[("content-type", "application/json")],
+        job.as_bytes(),
+    );
     assert_eq!(r.status, 202, "{}", r.text());
     let id = r.json()["id"].as_str().unwrap().to_owned();
     let t = Instant::now();
@@ -374,9 +428,17 @@ fn a_job_survives_kill_9_complete_and_without_duplicate_lines() {
     let indices: Vec<u64> = results
         .text()
         .lines()
-        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["index"].as_u64().unwrap())
+        .map(|l| {
+            serde_json::from_str::<serde_json::Value>(l).unwrap()["index"]
+                .as_u64()
+                .unwrap()
+        })
         .collect();
-    assert_eq!(indices, (0..24).collect::<Vec<_>>(), "every item once, in order");
+    assert_eq!(
+        indices,
+        (0..24).collect::<Vec<_>>(),
+        "every item once, in order"
+    );
     server.kill().unwrap();
     server.wait().unwrap();
 }

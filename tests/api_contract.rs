@@ -342,20 +342,41 @@ async fn job_mesh_and_scene_responses_match_the_contract() {
     assert_eq!(created.status, 202, "{}", created.text());
     contract.check("POST", "/v1/jobs", &created);
     let id = created.json()["id"].as_str().unwrap().to_owned();
-    let busy = oneshot(&state, "POST", "/v1/jobs", JSON, br#"{"objects": ["builtin:can"]}"#.to_vec()).await;
+    let busy = oneshot(
+        &state,
+        "POST",
+        "/v1/jobs",
+        JSON,
+        br#"{"objects": ["builtin:can"]}"#.to_vec(),
+    )
+    .await;
     if busy.status == 429 {
         contract.check("POST", "/v1/jobs", &busy);
     }
-    let results = oneshot(&state, "GET", &format!("/v1/jobs/{id}/results"), NONE, vec![]).await;
+    let results = oneshot(
+        &state,
+        "GET",
+        &format!("/v1/jobs/{id}/results"),
+        NONE,
+        vec![],
+    )
+    .await;
     contract.check("GET", "/v1/jobs/{id}/results", &results);
-    let lines: Vec<serde_json::Value> =
-        results.text().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let lines: Vec<serde_json::Value> = results
+        .text()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     assert_eq!(lines.len(), 2);
     for line in &lines {
         contract.validate_named("JobResultLine", line);
     }
     contract.validate_named("SearchResponse", &lines[0]["response"]);
-    for (method, template) in [("GET", "/v1/jobs/{id}"), ("GET", "/v1/jobs/{id}/events"), ("DELETE", "/v1/jobs/{id}")] {
+    for (method, template) in [
+        ("GET", "/v1/jobs/{id}"),
+        ("GET", "/v1/jobs/{id}/events"),
+        ("DELETE", "/v1/jobs/{id}"),
+    ] {
         let path = template.replace("{id}", &id);
         let resp = oneshot(&state, method, &path, NONE, vec![]).await;
         assert_eq!(resp.status, 200, "{method} {path}: {}", resp.text());
@@ -376,7 +397,10 @@ async fn job_mesh_and_scene_responses_match_the_contract() {
         &state,
         "POST",
         "/v1/search",
-        &[("content-type", "application/json"), ("accept", "model/gltf-binary")],
+        &[
+            ("content-type", "application/json"),
+            ("accept", "model/gltf-binary"),
+        ],
         br#"{"object": "builtin:box", "search": {"candidates": 200}}"#.to_vec(),
     )
     .await;

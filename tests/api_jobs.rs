@@ -40,7 +40,10 @@ async fn wait(state: &AppState, id: &str) -> Value {
         if !matches!(view["status"].as_str(), Some("queued" | "running")) {
             return view;
         }
-        assert!(start.elapsed() < Duration::from_secs(120), "job stuck: {view}");
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "job stuck: {view}"
+        );
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
 }
@@ -78,11 +81,18 @@ async fn a_jobs_results_are_the_single_calls_and_a_bad_item_fails_alone() {
     assert_eq!(r.status, 202, "{}", r.text());
     let created = r.json();
     let id = created["id"].as_str().unwrap().to_owned();
-    assert_eq!(r.header("location"), Some(format!("/v1/jobs/{id}").as_str()));
+    assert_eq!(
+        r.header("location"),
+        Some(format!("/v1/jobs/{id}").as_str())
+    );
     assert_eq!(created["total"], 12);
     let view = wait(&state, &id).await;
     assert_eq!(
-        (view["status"].as_str(), view["done"].as_u64(), view["failed"].as_u64()),
+        (
+            view["status"].as_str(),
+            view["done"].as_u64(),
+            view["failed"].as_u64()
+        ),
         (Some("done"), Some(12), Some(4)),
         "{view}"
     );
@@ -93,7 +103,11 @@ async fn a_jobs_results_are_the_single_calls_and_a_bad_item_fails_alone() {
         let single = post(&state, "/v1/search", &line["request"]).await;
         if line["status"] == "ok" {
             assert_eq!(single.status, 200);
-            assert_eq!(steady(line["response"].clone()), steady(single.json()), "item {i}");
+            assert_eq!(
+                steady(line["response"].clone()),
+                steady(single.json()),
+                "item {i}"
+            );
         } else {
             // builtin:nope: the single call's problem, at the same pointer.
             assert_eq!(line["request"]["object"], "builtin:nope");
@@ -111,12 +125,18 @@ async fn a_jobs_results_are_the_single_calls_and_a_bad_item_fails_alone() {
 
     // The same job again is the same job, answered from the store.
     let again = post(&state, "/v1/jobs", &cross(300)).await;
-    assert_eq!((again.status, again.json()["id"].as_str()), (200, Some(id.as_str())));
+    assert_eq!(
+        (again.status, again.json()["id"].as_str()),
+        (200, Some(id.as_str()))
+    );
     assert_eq!(again.json()["status"], "done");
     let list = get(&state, "/v1/jobs").await.json();
     assert_eq!(list["jobs"].as_array().unwrap().len(), 1);
     let metrics = get(&state, "/metrics").await.text();
-    assert!(metrics.contains("graspd_job_items_computed_total 12"), "{metrics}");
+    assert!(
+        metrics.contains("graspd_job_items_computed_total 12"),
+        "{metrics}"
+    );
 }
 
 #[tokio::test]
@@ -154,14 +174,26 @@ async fn a_job_resumes_on_the_same_data_directory_without_computing_twice() {
     assert!(computed(&before) >= 3);
     // The first state's workers finish the item they hold and stop.
     std::thread::sleep(Duration::from_millis(300));
-    let stored = std::fs::read_dir(dir.path().join("results")).unwrap().count() as u64;
+    let stored = std::fs::read_dir(dir.path().join("results"))
+        .unwrap()
+        .count() as u64;
     let state = state_on(dir.path(), one_worker);
     let view = wait(&state, &id).await;
-    assert_eq!((view["status"].as_str(), view["done"].as_u64()), (Some("done"), Some(12)));
+    assert_eq!(
+        (view["status"].as_str(), view["done"].as_u64()),
+        (Some("done"), Some(12))
+    );
     let after = get(&state, "/metrics").await.text();
-    assert_eq!(computed(&after), 12 - stored, "finished items are not computed again");
+    assert_eq!(
+        computed(&after),
+        12 - stored,
+        "finished items are not computed again"
+    );
     let results = lines(&get(&state, &format!("/v1/jobs/{id}/results")).await);
-    let indices: Vec<u64> = results.iter().map(|l| l["index"].as_u64().unwrap()).collect();
+    let indices: Vec<u64> = results
+        .iter()
+        .map(|l| l["index"].as_u64().unwrap())
+        .collect();
     assert_eq!(indices, (0..12).collect::<Vec<_>>());
 }
 
@@ -178,14 +210,23 @@ async fn cancel_stops_a_job_and_the_limits_refuse_what_is_over_them() {
     let big = json!({"objects": ["builtin:mug"], "hands": ["builtin:robotiq-2f-85"],
         "loads": (0..20).map(|k| json!({"mass": 0.1 + 0.01 * k as f64})).collect::<Vec<_>>(),
         "search": {"candidates": 5000}});
-    let id = post(&state, "/v1/jobs", &big).await.json()["id"].as_str().unwrap().to_owned();
+    let id = post(&state, "/v1/jobs", &big).await.json()["id"]
+        .as_str()
+        .unwrap()
+        .to_owned();
 
     let over = json!({"objects": ["builtin:can"], "loads": (0..21).map(|_| json!({})).collect::<Vec<_>>()});
     let r = post(&state, "/v1/jobs", &over).await;
-    assert_eq!((r.status, r.json_type().as_str()), (413, "urn:graspd:problem:too-large"));
+    assert_eq!(
+        (r.status, r.json_type().as_str()),
+        (413, "urn:graspd:problem:too-large")
+    );
     let second = json!({"objects": ["builtin:can"]});
     let r = post(&state, "/v1/jobs", &second).await;
-    assert_eq!((r.status, r.json_type().as_str()), (429, "urn:graspd:problem:busy"));
+    assert_eq!(
+        (r.status, r.json_type().as_str()),
+        (429, "urn:graspd:problem:busy")
+    );
 
     let r = oneshot(&state, "DELETE", &format!("/v1/jobs/{id}"), &[], vec![]).await;
     assert_eq!(r.json()["status"], "cancelled");
@@ -197,7 +238,13 @@ async fn cancel_stops_a_job_and_the_limits_refuse_what_is_over_them() {
     assert!(results.len() < 20);
     assert_eq!(post(&state, "/v1/jobs", &second).await.status, 202);
     let metrics = get(&state, "/metrics").await.text();
-    for line in ["graspd_jobs_rejected_items_total 1", "graspd_jobs_rejected_queue_total 1", "graspd_jobs_active_limit 1", "graspd_job_items_limit 20", "graspd_job_workers 1"] {
+    for line in [
+        "graspd_jobs_rejected_items_total 1",
+        "graspd_jobs_rejected_queue_total 1",
+        "graspd_jobs_active_limit 1",
+        "graspd_job_items_limit 20",
+        "graspd_job_workers 1",
+    ] {
         assert!(metrics.contains(line), "{line} in {metrics}");
     }
     let missing = get(&state, "/v1/jobs/0123456789abcdef0123456789abcdef").await;
@@ -212,15 +259,31 @@ async fn events_report_progress_then_end() {
         {"search": {"object": "builtin:can", "search": {"candidates": 200}}},
         {"evaluate": serde_json::from_str::<Value>(util::EXAMPLE_A).unwrap()}
     ]});
-    let id = post(&state, "/v1/jobs", &job).await.json()["id"].as_str().unwrap().to_owned();
+    let id = post(&state, "/v1/jobs", &job).await.json()["id"]
+        .as_str()
+        .unwrap()
+        .to_owned();
     let events = get(&state, &format!("/v1/jobs/{id}/events")).await;
     assert_eq!(events.header("content-type"), Some("text/event-stream"));
     let text = events.text();
-    let names: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("event: ")).collect();
+    let names: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("event: "))
+        .collect();
     assert_eq!(names.last(), Some(&"end"), "{text}");
-    let last = text.lines().filter_map(|l| l.strip_prefix("data: ")).last().unwrap();
+    let last = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("data: "))
+        .last()
+        .unwrap();
     let view: Value = serde_json::from_str(last).unwrap();
-    assert_eq!((view["status"].as_str(), view["done"].as_u64()), (Some("done"), Some(2)));
+    assert_eq!(
+        (view["status"].as_str(), view["done"].as_u64()),
+        (Some("done"), Some(2))
+    );
     let results = lines(&get(&state, &format!("/v1/jobs/{id}/results")).await);
-    assert_eq!(results[1]["response"]["status"], "ok", "the evaluation of Example (a)");
+    assert_eq!(
+        results[1]["response"]["status"], "ok",
+        "the evaluation of Example (a)"
+    );
 }

@@ -75,7 +75,11 @@ impl Scene {
     }
 
     fn extras(&self, name: &str) -> Value {
-        let raw = self.node(name).extras().as_ref().map(|r| r.get().to_owned());
+        let raw = self
+            .node(name)
+            .extras()
+            .as_ref()
+            .map(|r| r.get().to_owned());
         serde_json::from_str(&raw.expect("extras")).expect("JSON extras")
     }
 }
@@ -121,7 +125,9 @@ async fn a_search_scene_draws_every_grasp_where_the_json_puts_it() {
     let mut want: Vec<String> = vec!["object".into()];
     want.extend((1..=grasps.len()).map(|r| format!("grasp_{r}")));
     assert_eq!(
-        root.children().map(|c| c.name().unwrap().to_owned()).collect::<Vec<_>>(),
+        root.children()
+            .map(|c| c.name().unwrap().to_owned())
+            .collect::<Vec<_>>(),
         want
     );
     assert_eq!(
@@ -142,10 +148,17 @@ async fn a_search_scene_draws_every_grasp_where_the_json_puts_it() {
         for (i, c) in contacts.iter().enumerate() {
             let p: [f64; 3] = serde_json::from_value(c["position"].clone()).unwrap();
             let f: [f64; 3] = serde_json::from_value(c["force"].clone()).unwrap();
-            assert!(close(mean(&scene.positions(&format!("{name}_contact_{i}"))), p, 1e-6));
+            assert!(close(
+                mean(&scene.positions(&format!("{name}_contact_{i}"))),
+                p,
+                1e-6
+            ));
             let arrow = scene.positions(&format!("{name}_force_{i}"));
             let tip = std::array::from_fn(|k| p[k] + f[k] * scale);
-            assert!(close(arrow[0], p, 1e-6) && close(arrow[1], tip, 1e-6), "{arrow:?}");
+            assert!(
+                close(arrow[0], p, 1e-6) && close(arrow[1], tip, 1e-6),
+                "{arrow:?}"
+            );
             let usage = c["friction_use"].as_f64().unwrap();
             assert_eq!(
                 scene.material(&format!("{name}_contact_{i}")),
@@ -155,13 +168,19 @@ async fn a_search_scene_draws_every_grasp_where_the_json_puts_it() {
         let hand = scene.children(&format!("{name}_hand"));
         let parts = ["finger_0", "finger_1", "palm", "tcp_x", "tcp_y", "tcp_z"];
         assert_eq!(hand, parts.map(|p| format!("{name}_{p}")));
-        let pose: [f64; 3] =
-            serde_json::from_value(g["pose"]["position"].clone()).unwrap();
-        assert!(close(scene.positions(&format!("{name}_tcp_x"))[0], pose, 1e-6));
+        let pose: [f64; 3] = serde_json::from_value(g["pose"]["position"].clone()).unwrap();
+        assert!(close(
+            scene.positions(&format!("{name}_tcp_x"))[0],
+            pose,
+            1e-6
+        ));
     }
 
     let again = post(&state, "/v1/search", &mug_search(), GLB).await;
-    assert_eq!(again.body, resp.body, "the same request gives the same scene");
+    assert_eq!(
+        again.body, resp.body,
+        "the same request gives the same scene"
+    );
 }
 
 #[tokio::test]
@@ -178,7 +197,13 @@ async fn json_stays_the_answer_unless_glb_ranks_above_it() {
         assert_eq!(r.header("content-type"), Some(want), "{accept}");
     }
     // A failed request is a problem document whatever the Accept.
-    let r = post(&state, "/v1/search", &json!({"object": "builtin:nope"}), GLB).await;
+    let r = post(
+        &state,
+        "/v1/search",
+        &json!({"object": "builtin:nope"}),
+        GLB,
+    )
+    .await;
     assert_eq!(
         (r.status, r.header("content-type")),
         (404, Some("application/problem+json"))
@@ -194,15 +219,25 @@ async fn an_evaluate_scene_draws_the_contacts_and_a_pose_check_colours_each_verd
     let contacts = example["contacts"].as_array().unwrap();
     for (i, c) in contacts.iter().enumerate() {
         let p: [f64; 3] = serde_json::from_value(c["position"].clone()).unwrap();
-        assert!(close(mean(&scene.positions(&format!("contact_set_contact_{i}"))), p, 1e-6));
-        assert_eq!(scene.material(&format!("contact_set_cone_{i}")), "status_ok_cone");
+        assert!(close(
+            mean(&scene.positions(&format!("contact_set_contact_{i}"))),
+            p,
+            1e-6
+        ));
+        assert_eq!(
+            scene.material(&format!("contact_set_cone_{i}")),
+            "status_ok_cone"
+        );
     }
 
     // A returned pose checks out green; the same pose pushed 5 cm into the mug collides.
-    let search = post(&state, "/v1/search", &mug_search(), "application/json").await.json();
+    let search = post(&state, "/v1/search", &mug_search(), "application/json")
+        .await
+        .json();
     let pose = &search["grasps"][0]["pose"];
     let position: [f64; 3] = serde_json::from_value(pose["position"].clone()).unwrap();
-    let approach: [f64; 3] = serde_json::from_value(search["grasps"][0]["approach"].clone()).unwrap();
+    let approach: [f64; 3] =
+        serde_json::from_value(search["grasps"][0]["approach"].clone()).unwrap();
     let pushed: Vec<f64> = (0..3).map(|k| position[k] + 0.05 * approach[k]).collect();
     let check = json!({
         "object": "builtin:mug", "hand": "builtin:robotiq-2f-85", "load": {"mass": 0.3},
@@ -211,7 +246,9 @@ async fn an_evaluate_scene_draws_the_contacts_and_a_pose_check_colours_each_verd
             {"position": pushed, "quaternion": pose["quaternion"]}
         ]
     });
-    let verdicts = post(&state, "/v1/evaluate", &check, "application/json").await.json();
+    let verdicts = post(&state, "/v1/evaluate", &check, "application/json")
+        .await
+        .json();
     let statuses: Vec<&str> = verdicts["results"]
         .as_array()
         .unwrap()
@@ -231,26 +268,64 @@ async fn an_evaluate_scene_draws_the_contacts_and_a_pose_check_colours_each_verd
 #[tokio::test]
 async fn the_mesh_route_writes_the_prepared_surface_in_three_formats() {
     let state = state();
-    let detail = oneshot(&state, "GET", "/v1/objects/builtin:mug", &[], vec![]).await.json();
+    let detail = oneshot(&state, "GET", "/v1/objects/builtin:mug", &[], vec![])
+        .await
+        .json();
     let triangles = detail["triangles"].as_u64().unwrap() as usize;
-    let stl = oneshot(&state, "GET", "/v1/objects/builtin:mug/mesh?format=stl", &[], vec![]).await;
+    let stl = oneshot(
+        &state,
+        "GET",
+        "/v1/objects/builtin:mug/mesh?format=stl",
+        &[],
+        vec![],
+    )
+    .await;
     assert_eq!(stl.header("content-type"), Some("model/stl"));
     assert_eq!(stl.body.len(), 84 + 50 * triangles);
-    assert_eq!(u32::from_le_bytes(stl.body[80..84].try_into().unwrap()) as usize, triangles);
-    let obj = oneshot(&state, "GET", "/v1/objects/builtin:mug/mesh?format=obj", &[], vec![]).await;
+    assert_eq!(
+        u32::from_le_bytes(stl.body[80..84].try_into().unwrap()) as usize,
+        triangles
+    );
+    let obj = oneshot(
+        &state,
+        "GET",
+        "/v1/objects/builtin:mug/mesh?format=obj",
+        &[],
+        vec![],
+    )
+    .await;
     let text = obj.text();
-    assert_eq!(text.lines().filter(|l| l.starts_with("f ")).count(), triangles);
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("f ")).count(),
+        triangles
+    );
     let glb = oneshot(&state, "GET", "/v1/objects/builtin:mug/mesh", &[], vec![]).await;
     let scene = Scene::parse(&glb);
     let blob = scene.gltf.blob.as_deref().unwrap();
     let mesh = scene.node("object_mesh").mesh().unwrap();
     let indices: usize = mesh
         .primitives()
-        .map(|p| p.reader(|_| Some(blob)).read_indices().unwrap().into_u32().count())
+        .map(|p| {
+            p.reader(|_| Some(blob))
+                .read_indices()
+                .unwrap()
+                .into_u32()
+                .count()
+        })
         .sum();
     assert_eq!(indices, 3 * triangles);
-    let bad = oneshot(&state, "GET", "/v1/objects/builtin:mug/mesh?format=ply", &[], vec![]).await;
-    assert_eq!((bad.status, bad.json_type().as_str()), (400, "urn:graspd:problem:bad-query"));
+    let bad = oneshot(
+        &state,
+        "GET",
+        "/v1/objects/builtin:mug/mesh?format=ply",
+        &[],
+        vec![],
+    )
+    .await;
+    assert_eq!(
+        (bad.status, bad.json_type().as_str()),
+        (400, "urn:graspd:problem:bad-query")
+    );
     let missing = oneshot(&state, "GET", "/v1/objects/builtin:nope/mesh", &[], vec![]).await;
     assert_eq!(missing.status, 404);
 }

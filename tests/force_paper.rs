@@ -145,7 +145,10 @@ fn example_a_optimal_baselines() {
         "{socp} > {}",
         ev.max_finger_force
     );
-    assert_eq!(opt.normals_source, graspd::force::optimal::ConeNormals::True);
+    assert_eq!(
+        opt.normals_source,
+        graspd::force::optimal::ConeNormals::True
+    );
 }
 
 /// The printed table: predicted 0.25, 0.16, 0.08, 0.00; actual 0.43, 0.32, 0.23, 0.00.

@@ -2,9 +2,9 @@
 //! every limit. Built by the CLI (`graspd serve` flags or `GRASPD_*` variables) or
 //! by tests with [`Config::default`].
 
+pub use crate::service::Limits;
 use std::net::SocketAddr;
 use std::path::PathBuf;
-pub use crate::service::Limits;
 
 /// Everything `graspd serve` needs to run.
 #[derive(Clone, Debug)]
@@ -34,4 +34,3 @@ impl Default for Config {
         }
     }
 }
-

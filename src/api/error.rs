@@ -82,7 +82,11 @@ impl ApiError {
         match self {
             ApiError::Service(e) => {
                 let (status, slug, title) = service::problem::classify(e);
-                (StatusCode::from_u16(status).unwrap_or(S::INTERNAL_SERVER_ERROR), slug, title)
+                (
+                    StatusCode::from_u16(status).unwrap_or(S::INTERNAL_SERVER_ERROR),
+                    slug,
+                    title,
+                )
             }
             ApiError::BadQuery { .. } => (S::BAD_REQUEST, "bad-query", "Bad query parameter"),
             ApiError::UnsupportedMediaType { .. } => (

@@ -5,10 +5,10 @@
 use super::error::ApiError;
 use super::evaluate::{json_bytes, stored_response};
 use super::extract::{media_type, prefers, read_body};
-use crate::wire::listing::{Deleted, HandCreated, HandList};
 use super::state::AppState;
 use crate::hand::HandDescription;
 use crate::wire::WireError;
+use crate::wire::listing::{Deleted, HandCreated, HandList};
 use axum::Json;
 use axum::extract::{Path, Request, State};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};

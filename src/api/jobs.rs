@@ -86,7 +86,10 @@ pub async fn jobs_results(
             let next = tokio::task::spawn_blocking(move || jobs.next_line(&job, index)).await;
             match next {
                 Ok(Ok(Next::Line(line))) => {
-                    return Some((Ok::<_, Infallible>(Bytes::from(line)), (state, id, index + 1)));
+                    return Some((
+                        Ok::<_, Infallible>(Bytes::from(line)),
+                        (state, id, index + 1),
+                    ));
                 }
                 Ok(Ok(Next::Pending)) => tokio::time::sleep(POLL).await,
                 // The job ended, or the store failed mid-stream (logged by the queue):

@@ -104,7 +104,10 @@ pub async fn objects_create(
     let units = match query.get("units") {
         None => Units::M,
         Some(u) => named::<Units>(u).ok_or_else(|| {
-            bad_query("units", format!("{u:?} is not a unit; one of m, cm, mm, in"))
+            bad_query(
+                "units",
+                format!("{u:?} is not a unit; one of m, cm, mm, in"),
+            )
         })?,
     };
     let surface = match query.get("surface") {
@@ -149,13 +152,9 @@ pub async fn objects_create(
         state
             .cpu
             .run(move || {
-                service.objects.put_urdf(
-                    parts,
-                    units,
-                    surface,
-                    name.as_deref(),
-                    crease,
-                )
+                service
+                    .objects
+                    .put_urdf(parts, units, surface, name.as_deref(), crease)
             })
             .await??
     } else if format == ObjectFormat::Mesh(MeshFormat::Gltf) && multipart {
@@ -186,13 +185,9 @@ pub async fn objects_create(
         state
             .cpu
             .run(move || {
-                service.objects.put_mesh(
-                    &bytes,
-                    format,
-                    units,
-                    name.as_deref(),
-                    crease,
-                )
+                service
+                    .objects
+                    .put_mesh(&bytes, format, units, name.as_deref(), crease)
             })
             .await??
     };

@@ -2,10 +2,10 @@
 
 use super::config::Config;
 use super::cpu::CpuGate;
-use crate::service::Service;
-use crate::service::jobs::Jobs;
 use super::error::ApiError;
 use super::metrics::Metrics;
+use crate::service::Service;
+use crate::service::jobs::Jobs;
 use sha2::{Digest, Sha256};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};

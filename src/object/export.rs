@@ -14,7 +14,9 @@ pub fn to_stl(object: &PreparedObject) -> Vec<u8> {
     out.extend_from_slice(&header);
     out.extend_from_slice(&(triangles.len() as u32).to_le_bytes());
     for (face, t) in triangles.iter().enumerate() {
-        let n = object.face_normal(face as u32).unwrap_or_else(crate::force::Vec3::zeros);
+        let n = object
+            .face_normal(face as u32)
+            .unwrap_or_else(crate::force::Vec3::zeros);
         for v in std::iter::once(n).chain(t.iter().map(|&i| vertices[i as usize])) {
             for x in [v.x, v.y, v.z] {
                 out.extend_from_slice(&(x as f32).to_le_bytes());
@@ -29,7 +31,10 @@ pub fn to_stl(object: &PreparedObject) -> Vec<u8> {
 /// (1-based), the vertices shared as graspd shares them.
 pub fn to_obj(object: &PreparedObject) -> String {
     let (vertices, triangles) = object.mesh();
-    let mut out = format!("# graspd {}: {} (metres, object frame)\n", object.id, object.name);
+    let mut out = format!(
+        "# graspd {}: {} (metres, object frame)\n",
+        object.id, object.name
+    );
     for v in vertices {
         let _ = writeln!(out, "v {} {} {}", v.x, v.y, v.z);
     }

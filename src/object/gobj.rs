@@ -2,8 +2,8 @@
 //! line ([`ObjectMeta`]) and the payload (the original upload bytes, concatenated in
 //! the header's file order), written through [`RecordDir`].
 
-use super::record::{RecordDir, StoreError, io_error, sha256};
 use super::formats::ObjectFormat;
+use super::record::{RecordDir, StoreError, io_error, sha256};
 use super::surface::Surface;
 use super::units::Units;
 

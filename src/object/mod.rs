@@ -24,13 +24,13 @@ pub mod error;
 pub mod export;
 mod faces;
 pub mod formats;
+mod gobj;
 pub mod halfspace;
 mod load;
 pub mod mesh;
 mod normals;
 mod orient;
 pub mod prepared;
-mod gobj;
 /// Shared with the hand store: atomic record writes, content ids, the store error.
 pub mod record;
 pub mod report;

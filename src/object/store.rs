@@ -12,11 +12,11 @@
 use super::cache::Cache;
 use super::error::LoadError;
 use super::formats::{MeshFormat, ObjectFormat};
-use super::prepared::PreparedObject;
 use super::gobj::{self, EXT, split};
 pub use super::gobj::{ObjectMeta, StoredFile};
-use super::record::{RecordDir, RecordKind, is_id, lock, read, sha256, write};
+use super::prepared::PreparedObject;
 pub use super::record::StoreError;
+use super::record::{RecordDir, RecordKind, is_id, lock, read, sha256, write};
 use super::surface::Surface;
 use super::units::Units;
 use super::urdf::{UrdfOptions, load_urdf_bundle_with};
@@ -140,10 +140,7 @@ impl ObjectStore {
         let obj = Arc::new(obj);
         let id = obj.id.clone();
         let _writing = lock(&self.write_lock);
-        if let Some(meta) = read(&self.index)
-            .get(&id)
-            .cloned()
-        {
+        if let Some(meta) = read(&self.index).get(&id).cloned() {
             lock(&self.cache).insert(obj.clone());
             return Ok(Put {
                 object: obj,
@@ -235,9 +232,7 @@ impl ObjectStore {
         if let Some(e) = lock(&self.corrupted).get(id) {
             return Err(e.clone());
         }
-        if !read(&self.index)
-            .contains_key(id)
-        {
+        if !read(&self.index).contains_key(id) {
             return Err(self.records.not_found(id));
         }
         match gobj::read_record(&self.records, id)
@@ -250,8 +245,7 @@ impl ObjectStore {
             }
             Err(e @ StoreError::Io { .. }) => Err(e),
             Err(e) => {
-                write(&self.index)
-                    .remove(id);
+                write(&self.index).remove(id);
                 lock(&self.corrupted).insert(id.to_string(), e.clone());
                 Err(e)
             }
@@ -260,9 +254,7 @@ impl ObjectStore {
 
     /// The header of stored object `id`.
     pub fn meta(&self, id: &str) -> Option<ObjectMeta> {
-        read(&self.index)
-            .get(id)
-            .cloned()
+        read(&self.index).get(id).cloned()
     }
 
     /// The original upload bytes of `id`: (path, bytes) per file.
@@ -276,10 +268,7 @@ impl ObjectStore {
 
     /// Every healthy stored object, by id.
     pub fn list(&self) -> Vec<ObjectMeta> {
-        read(&self.index)
-            .values()
-            .cloned()
-            .collect()
+        read(&self.index).values().cloned().collect()
     }
 
     /// Records that failed their integrity check (id, reason); they are not listed or served.
@@ -295,9 +284,7 @@ impl ObjectStore {
         if !is_id(id) {
             return Ok(false);
         }
-        let known = write(&self.index)
-            .remove(id)
-            .is_some();
+        let known = write(&self.index).remove(id).is_some();
         let bad = lock(&self.corrupted).remove(id).is_some();
         lock(&self.cache).remove(id);
         let removed = self.records.remove(id)?;

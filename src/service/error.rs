@@ -50,7 +50,9 @@ pub enum Error {
         id: String,
     },
     /// As many jobs are queued or running as the queue takes.
-    #[error("{limit} jobs are queued or running, the most this server takes; retry when one is done")]
+    #[error(
+        "{limit} jobs are queued or running, the most this server takes; retry when one is done"
+    )]
     JobQueueFull {
         /// The limit (`--max-jobs`).
         limit: usize,

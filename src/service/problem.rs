@@ -84,11 +84,9 @@ fn load_status(kind: LoadErrorKind) -> (u16, &'static str, &'static str) {
         TooLarge | TooManyTriangles => (413, "too-large", "Object over a limit"),
         Empty | UnsupportedFormat | Truncated | Syntax | NonFinite | BadIndex | AllDegenerate
         | TooSmall | TooBig | BadUnits | Xml | NoLinks | NoGeometry | MissingFile | PathEscape
-        | BadMass | BadInertia | BadCom | BadCreaseAngle | MovingJoint | Disconnected => (
-            422,
-            "unusable-object",
-            "Object cannot be used",
-        ),
+        | BadMass | BadInertia | BadCom | BadCreaseAngle | MovingJoint | Disconnected => {
+            (422, "unusable-object", "Object cannot be used")
+        }
     }
 }
 
@@ -98,20 +96,12 @@ pub fn classify(e: &Error) -> (u16, &'static str, &'static str) {
     match e {
         E::Request(e) => match e.kind {
             WireErrorKind::Malformed => (400, "malformed", "Malformed request"),
-            WireErrorKind::Invalid => (
-                422,
-                "invalid",
-                "Request values make no sense",
-            ),
+            WireErrorKind::Invalid => (422, "invalid", "Request values make no sense"),
             WireErrorKind::NotFound => (404, "not-found", "Unknown reference"),
             WireErrorKind::TooLarge => (413, "too-large", "Over a limit"),
         },
         E::Load(e) => load_status(e.kind),
-        E::Corrupted { .. } => (
-            500,
-            "corrupted",
-            "Stored record is corrupted",
-        ),
+        E::Corrupted { .. } => (500, "corrupted", "Stored record is corrupted"),
         E::ObjectNotFound { .. } => (404, "not-found", "Unknown object"),
         E::HandNotFound { .. } => (404, "not-found", "Unknown hand"),
         E::ReadOnly { .. } => (403, "read-only", "Built in, read-only"),
@@ -120,4 +110,3 @@ pub fn classify(e: &Error) -> (u16, &'static str, &'static str) {
         E::Internal(_) => (500, "internal", "Internal error"),
     }
 }
-

@@ -2,9 +2,9 @@
 //! every grasp, the objectives, the defaults, two-contact stability, and grasps that go
 //! back to the pose check as `ok`.
 
-use graspd::service::{Form, Limits, Service, evaluate_plan, search_run};
 use graspd::force::{Contact, ContactModel, Vec3};
 use graspd::quality::{self, QualityParams};
+use graspd::service::{Form, Limits, Service, evaluate_plan, search_run};
 use serde_json::{Value, json};
 use std::sync::Arc;
 

@@ -2,8 +2,8 @@
 //! returned grasp's physics independently of the code that produced it.
 
 use graspd::object::{PreparedObject, builtin};
-use graspd::wire::{Builtins, Failure, WireError};
 use graspd::wire::search::{SearchLimits, SearchResponse, run};
+use graspd::wire::{Builtins, Failure, WireError};
 use serde_json::Value;
 use std::sync::Arc;
 

@@ -185,8 +185,8 @@ impl Jobs {
     /// Opens the queue under `data_dir` (`jobs/` and `results/`), resumes every job
     /// that was neither finished nor cancelled, and starts the workers.
     pub fn open(service: Arc<Service>, data_dir: &Path, limits: JobLimits) -> Result<Jobs, Error> {
-        let (jobs_dir, ids) = RecordDir::open(data_dir, "jobs", "json", RecordKind::Job)
-            .map_err(store_error)?;
+        let (jobs_dir, ids) =
+            RecordDir::open(data_dir, "jobs", "json", RecordKind::Job).map_err(store_error)?;
         let (results, _) = RecordDir::open(data_dir, "results", "json", RecordKind::Result)
             .map_err(store_error)?;
         let mut state = State {
@@ -196,7 +196,10 @@ impl Jobs {
         };
         let mut records: Vec<JobRecord> = Vec::new();
         for id in ids {
-            match jobs_dir.read(&id).map(|b| serde_json::from_slice::<JobRecord>(&b)) {
+            match jobs_dir
+                .read(&id)
+                .map(|b| serde_json::from_slice::<JobRecord>(&b))
+            {
                 Ok(Ok(r)) if r.id == id => records.push(r),
                 Ok(_) => tracing::warn!(id, "job record does not parse; it is not resumed"),
                 Err(e) => tracing::warn!(id, why = %e, "job record cannot be read"),
@@ -311,7 +314,12 @@ impl Jobs {
     /// Every job, oldest first.
     pub fn list(&self) -> Vec<JobView> {
         let state = lock(&self.inner.state);
-        state.order.iter().filter_map(|id| state.jobs.get(id)).map(Job::view).collect()
+        state
+            .order
+            .iter()
+            .filter_map(|id| state.jobs.get(id))
+            .map(Job::view)
+            .collect()
     }
 
     /// Cancels job `id`: no item starts after this; finished items stay stored.
@@ -428,14 +436,14 @@ impl Job {
     fn view(&self) -> JobView {
         let total = self.keys.len() as u64;
         let end = self.finished_at.map(|f| f.0).unwrap_or_else(Instant::now);
-        let elapsed = self.started.map(|(t, _)| end.duration_since(t).as_secs_f64());
+        let elapsed = self
+            .started
+            .map(|(t, _)| end.duration_since(t).as_secs_f64());
         let rate = elapsed
             .filter(|e| *e > 0.0 && self.done_here > 0)
             .map(|e| self.done_here as f64 / e);
         let eta = match self.status {
-            JobStatus::Queued | JobStatus::Running => {
-                rate.map(|r| (total - self.done) as f64 / r)
-            }
+            JobStatus::Queued | JobStatus::Running => rate.map(|r| (total - self.done) as f64 / r),
             _ => None,
         };
         JobView {
@@ -460,11 +468,16 @@ impl Inner {
     fn persist(&self, record: &JobRecord) -> Result<(), Error> {
         let bytes = serde_json::to_vec(record)
             .map_err(|e| Error::Internal(format!("encoding job {}: {e}", record.id)))?;
-        self.jobs_dir.write(&record.id, &[&bytes]).map_err(store_error)
+        self.jobs_dir
+            .write(&record.id, &[&bytes])
+            .map_err(store_error)
     }
 
     fn stored(&self, key: &str) -> Option<Outcome> {
-        self.results.read(key).ok().and_then(|b| Outcome::from_bytes(&b))
+        self.results
+            .read(key)
+            .ok()
+            .and_then(|b| Outcome::from_bytes(&b))
     }
 
     /// The summary of a finished job, from its stored results in item order.
@@ -497,7 +510,12 @@ impl Inner {
                     job.status = JobStatus::Running;
                     job.started = Some((Instant::now(), now()));
                 }
-                return Some((id.clone(), index, job.record.items[index].clone(), job.keys[index].clone()));
+                return Some((
+                    id.clone(),
+                    index,
+                    job.record.items[index].clone(),
+                    job.keys[index].clone(),
+                ));
             }
         }
         None

@@ -19,7 +19,11 @@ pub struct Outcome {
 impl Outcome {
     /// The stored form: `ok\n` or `failed\n`, then the body.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut out = if self.ok { b"ok\n".to_vec() } else { b"failed\n".to_vec() };
+        let mut out = if self.ok {
+            b"ok\n".to_vec()
+        } else {
+            b"failed\n".to_vec()
+        };
         out.extend_from_slice(&self.body);
         out
     }
@@ -49,7 +53,10 @@ pub fn run(service: &Arc<Service>, item: &Item) -> Outcome {
         }
     };
     match result {
-        Ok(json) => Outcome { ok: true, body: json },
+        Ok(json) => Outcome {
+            ok: true,
+            body: json,
+        },
         Err(e) => Outcome {
             ok: false,
             body: serde_json::to_vec(&problem::of(&e)).unwrap_or_default(),

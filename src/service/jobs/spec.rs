@@ -246,7 +246,11 @@ mod tests {
         assert_eq!(items[2].request["load"]["mass"], 0.3);
         assert_eq!(items[3].request["hand"]["fingers"], 3);
         assert_eq!(items[6].request["object"], "builtin:mug");
-        assert!(items.iter().all(|i| i.request["search"]["candidates"] == 100));
+        assert!(
+            items
+                .iter()
+                .all(|i| i.request["search"]["candidates"] == 100)
+        );
         let yaml = "objects: [builtin:can, builtin:mug]\nhands: [builtin:robotiq-2f-85, {fingers: 3}]\n\
                     loads: [{mass: 0.1}, {mass: 0.2}, {mass: 0.3}]\nsearch: {candidates: 100}\n";
         assert_eq!(expand(yaml.as_bytes(), true, 100).unwrap(), items);
@@ -256,11 +260,20 @@ mod tests {
     #[test]
     fn bad_manifests_name_the_field() {
         let cases: [(&[u8], &str); 5] = [
-            (br#"{"items": [{"search": {}}], "objects": ["x"]}"#, "/objects"),
+            (
+                br#"{"items": [{"search": {}}], "objects": ["x"]}"#,
+                "/objects",
+            ),
             (br#"{}"#, ""),
-            (br#"{"items": [{"search": {}, "evaluate": {}}]}"#, "/items/0"),
+            (
+                br#"{"items": [{"search": {}, "evaluate": {}}]}"#,
+                "/items/0",
+            ),
             (br#"{"items": [], "loads": [{}]}"#, "/loads"),
-            (br#"{"objects": ["a"], "hands": [1], "sarch": {}}"#, "/sarch"),
+            (
+                br#"{"objects": ["a"], "hands": [1], "sarch": {}}"#,
+                "/sarch",
+            ),
         ];
         for (body, pointer) in cases {
             let e = expand(body, false, 10).unwrap_err();

@@ -84,7 +84,11 @@ impl Tally {
         let body: Value = serde_json::from_slice(&outcome.body).unwrap_or(Value::Null);
         let failure = if !outcome.ok {
             let kind = body["type"].as_str().unwrap_or("failed");
-            Some(kind.strip_prefix("urn:graspd:problem:").unwrap_or(kind).to_owned())
+            Some(
+                kind.strip_prefix("urn:graspd:problem:")
+                    .unwrap_or(kind)
+                    .to_owned(),
+            )
         } else if let Some(grasps) = body.get("grasps").and_then(Value::as_array) {
             match grasps.first() {
                 None => Some("no_grasp".to_owned()),
@@ -135,7 +139,8 @@ impl Summary {
         );
         let num = |x: Option<f64>, p: usize| x.map_or("-".to_owned(), |v| format!("{v:.p$}"));
         for r in &self.rows {
-            let failures: Vec<String> = r.failures.iter().map(|(k, n)| format!("{k} {n}")).collect();
+            let failures: Vec<String> =
+                r.failures.iter().map(|(k, n)| format!("{k} {n}")).collect();
             let _ = writeln!(
                 out,
                 "{:<28} {:<24} {:>6} {:>6} {:>8} {:>10}  {}",
@@ -145,7 +150,11 @@ impl Summary {
                 r.found,
                 num(r.best_score, 3),
                 num(r.median_epsilon, 4),
-                if failures.is_empty() { "-".to_owned() } else { failures.join(", ") }
+                if failures.is_empty() {
+                    "-".to_owned()
+                } else {
+                    failures.join(", ")
+                }
             );
         }
         out

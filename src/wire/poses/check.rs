@@ -18,9 +18,9 @@ use crate::search::score::com_above_line;
 use crate::wire::check::{array, finite, finite_vec3, positive};
 use crate::wire::contact::resolve_model;
 use crate::wire::error::{WireError, parse_json};
+use crate::wire::lookup::{self, Catalog, Failure};
 use crate::wire::quality::{QualityPlan, projector};
 use crate::wire::search::gripper::{Frame, frame, isometry_at, resolve};
-use crate::wire::lookup::{self, Catalog, Failure};
 use crate::wire::search::{DEFAULT_SAFETY, Form, keep_out, task_load};
 use std::collections::BTreeMap;
 

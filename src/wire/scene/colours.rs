@@ -52,7 +52,10 @@ pub fn friction_use(usage: Option<f64>) -> (String, [f32; 4]) {
         (HALF, LIMIT, (t - 0.5) / 0.5)
     };
     let mix = |k: usize| a[k] + (b[k] - a[k]) * s;
-    (format!("friction_use_{bin:.1}"), [mix(0), mix(1), mix(2), 1.0])
+    (
+        format!("friction_use_{bin:.1}"),
+        [mix(0), mix(1), mix(2), 1.0],
+    )
 }
 
 /// The material name and colour of an evaluation's status.
@@ -87,7 +90,10 @@ mod tests {
     fn the_gradient_runs_from_green_to_red() {
         let (n0, c0) = friction_use(Some(0.0));
         let (n1, c1) = friction_use(Some(1.0));
-        assert_eq!((n0.as_str(), n1.as_str()), ("friction_use_0.0", "friction_use_1.0"));
+        assert_eq!(
+            (n0.as_str(), n1.as_str()),
+            ("friction_use_0.0", "friction_use_1.0")
+        );
         assert!(c0[1] > c0[0] && c1[0] > c1[1], "{c0:?} {c1:?}");
         assert_eq!(friction_use(Some(1.3)).0, "friction_use_over");
         assert_eq!(friction_use(None).0, "friction_use_over");

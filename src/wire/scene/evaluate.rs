@@ -39,8 +39,7 @@ pub fn contacts_scene(
         })
         .collect();
     let largest = response.max_finger_force;
-    let centroid =
-        glyphs.iter().map(|g| g.position).sum::<Vec3>() / glyphs.len().max(1) as f64;
+    let centroid = glyphs.iter().map(|g| g.position).sum::<Vec3>() / glyphs.len().max(1) as f64;
     let spread = glyphs
         .iter()
         .map(|g| (g.position - centroid).norm())
@@ -102,8 +101,7 @@ pub fn poses_scene(
             })
             .collect();
         // Contacts and poses are both in the planning frame.
-        let mut children =
-            vec![painter.contacts(&name, &Isometry3::identity(), &glyphs, status)];
+        let mut children = vec![painter.contacts(&name, &Isometry3::identity(), &glyphs, status)];
         let pose = Pose::from_wire(candidate.position, candidate.quaternion);
         // A jaw refused before it closed is drawn fully open.
         let boxes = hand_boxes(hand, &pose, result.width.unwrap_or(hand.max_aperture));
@@ -121,6 +119,7 @@ pub fn poses_scene(
         top.push(painter.group(name, children, extras));
     }
     let frame_id = response.pose_frame.frame_id.clone();
-    let extras = json!({"object": response.object, "hand": response.hand, "counts": response.counts});
+    let extras =
+        json!({"object": response.object, "hand": response.hand, "counts": response.counts});
     painter.finish(&frame_id, top, extras)
 }

@@ -98,7 +98,11 @@ impl Document {
 
     /// Appends `bytes` to the buffer (4-byte aligned, as accessors of floats need) and
     /// answers its view.
-    fn view(&mut self, bytes: &[u8], target: json::buffer::Target) -> json::Index<json::buffer::View> {
+    fn view(
+        &mut self,
+        bytes: &[u8],
+        target: json::buffer::Target,
+    ) -> json::Index<json::buffer::View> {
         while self.bin.len() % 4 != 0 {
             self.bin.push(0);
         }
@@ -119,7 +123,11 @@ impl Document {
     /// An accessor of `VEC3` floats; `bounds` adds the min and max that glTF requires
     /// of positions.
     fn vec3s(&mut self, values: &[[f32; 3]], bounds: bool) -> json::Index<json::Accessor> {
-        let bytes: Vec<u8> = values.iter().flatten().flat_map(|v| v.to_le_bytes()).collect();
+        let bytes: Vec<u8> = values
+            .iter()
+            .flatten()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
         let view = self.view(&bytes, json::buffer::Target::ArrayBuffer);
         let (min, max) = if bounds {
             let mut lo = [f32::INFINITY; 3];
@@ -217,9 +225,9 @@ impl Document {
 
     /// Adds a node.
     pub fn node(&mut self, spec: NodeSpec) -> json::Index<json::Node> {
-        let extras = spec.extras.and_then(|value| {
-            serde_json::value::to_raw_value(&value).ok()
-        });
+        let extras = spec
+            .extras
+            .and_then(|value| serde_json::value::to_raw_value(&value).ok());
         self.root.push(json::Node {
             name: Some(spec.name),
             mesh: spec.mesh,

@@ -23,7 +23,11 @@ pub use search::search_scene;
 pub fn object_scene(object: &PreparedObject) -> Result<Vec<u8>, String> {
     let mut painter = Painter::new(object.bounding_radius(), 0.0);
     let node = painter.object(object, &Isometry3::identity(), object.com, None);
-    painter.finish("object", vec![node], serde_json::json!({"object": object.id}))
+    painter.finish(
+        "object",
+        vec![node],
+        serde_json::json!({"object": object.id}),
+    )
 }
 
 use crate::force::Vec3;
@@ -38,7 +42,12 @@ use nalgebra::Isometry3;
 pub const GLB_MEDIA: &str = "model/gltf-binary";
 
 /// Turns Z-up into glTF's Y-up: −90° about X.
-const Z_UP_TO_Y_UP: [f32; 4] = [-std::f32::consts::FRAC_1_SQRT_2, 0.0, 0.0, std::f32::consts::FRAC_1_SQRT_2];
+const Z_UP_TO_Y_UP: [f32; 4] = [
+    -std::f32::consts::FRAC_1_SQRT_2,
+    0.0,
+    0.0,
+    std::f32::consts::FRAC_1_SQRT_2,
+];
 
 /// The sizes of a scene's glyphs, from the object's size and the largest force.
 struct Sizes {
@@ -140,7 +149,10 @@ impl Painter {
     ) -> Index<gltf_json::Node> {
         let (vertices, triangles) = object.mesh();
         let geometry = glb::Geometry {
-            positions: vertices.iter().map(|v| [v.x as f32, v.y as f32, v.z as f32]).collect(),
+            positions: vertices
+                .iter()
+                .map(|v| [v.x as f32, v.y as f32, v.z as f32])
+                .collect(),
             normals: (0..vertices.len() as u32)
                 .map(|i| {
                     let n = object.vertex_normal(i).unwrap_or_else(Vec3::z);
@@ -150,17 +162,32 @@ impl Painter {
             indices: triangles.iter().flatten().copied().collect(),
         };
         let mut children: Vec<_> = self
-            .leaf("object_mesh", Mode::Triangles, &geometry, ("object", colours::OBJECT))
+            .leaf(
+                "object_mesh",
+                Mode::Triangles,
+                &geometry,
+                ("object", colours::OBJECT),
+            )
             .into_iter()
             .collect();
         if let Some(com) = com {
             let g = shapes::marker(&com, self.sizes.marker);
-            children.extend(self.leaf("centre_of_mass", Mode::Triangles, &g, ("centre_of_mass", colours::COM)));
+            children.extend(self.leaf(
+                "centre_of_mass",
+                Mode::Triangles,
+                &g,
+                ("centre_of_mass", colours::COM),
+            ));
         }
         if let Some((point, direction)) = axis {
             let half = 1.5 * object.bounding_radius();
             let g = shapes::lines(&[(point - direction * half, point + direction * half)]);
-            children.extend(self.leaf("wrench_axis", Mode::Lines, &g, ("wrench_axis", colours::WRENCH_AXIS)));
+            children.extend(self.leaf(
+                "wrench_axis",
+                Mode::Lines,
+                &g,
+                ("wrench_axis", colours::WRENCH_AXIS),
+            ));
         }
         self.doc.node(NodeSpec {
             name: "object".to_owned(),
@@ -185,16 +212,31 @@ impl Painter {
         for (i, c) in contacts.iter().enumerate() {
             let usage = colours::friction_use(c.usage);
             let g = shapes::marker(&c.position, self.sizes.marker);
-            children.extend(self.leaf(&format!("{owner}_contact_{i}"), Mode::Triangles, &g, (&usage.0, usage.1)));
+            children.extend(self.leaf(
+                &format!("{owner}_contact_{i}"),
+                Mode::Triangles,
+                &g,
+                (&usage.0, usage.1),
+            ));
             if let Some(f) = c.force {
                 let g = shapes::arrow(&c.position, &(f * self.sizes.force_scale));
-                children.extend(self.leaf(&format!("{owner}_force_{i}"), Mode::Lines, &g, (&usage.0, usage.1)));
+                children.extend(self.leaf(
+                    &format!("{owner}_force_{i}"),
+                    Mode::Lines,
+                    &g,
+                    (&usage.0, usage.1),
+                ));
             }
             if let Some(n) = c.normal.filter(|n| n.norm() > 0.0) {
                 let g = shapes::cone(&c.position, &n.normalize(), c.mu, self.sizes.cone);
                 let cone_colour = colours::with_alpha(status.1, colours::CONE_ALPHA);
                 let material = format!("{}_cone", status.0);
-                children.extend(self.leaf(&format!("{owner}_cone_{i}"), Mode::Triangles, &g, (&material, cone_colour)));
+                children.extend(self.leaf(
+                    &format!("{owner}_cone_{i}"),
+                    Mode::Triangles,
+                    &g,
+                    (&material, cone_colour),
+                ));
             }
         }
         self.doc.node(NodeSpec {
@@ -232,7 +274,12 @@ impl Painter {
             let tip = origin + pose.rotation * unit * self.sizes.triad;
             let g = shapes::lines(&[(origin, tip)]);
             let material = format!("tcp_{axis}");
-            children.extend(self.leaf(&format!("{owner}_tcp_{axis}"), Mode::Lines, &g, (&material, colours::AXES[k])));
+            children.extend(self.leaf(
+                &format!("{owner}_tcp_{axis}"),
+                Mode::Lines,
+                &g,
+                (&material, colours::AXES[k]),
+            ));
         }
         self.doc.node(NodeSpec {
             name: format!("{owner}_hand"),

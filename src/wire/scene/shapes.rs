@@ -14,7 +14,11 @@ fn flat(tris: &[[Vec3; 3]]) -> Geometry {
     let mut g = Geometry::default();
     for t in tris {
         let n = (t[1] - t[0]).cross(&(t[2] - t[0]));
-        let n = if n.norm() > 0.0 { n.normalize() } else { Vec3::z() };
+        let n = if n.norm() > 0.0 {
+            n.normalize()
+        } else {
+            Vec3::z()
+        };
         for p in t {
             g.indices.push(g.positions.len() as u32);
             g.positions.push(f32s(p));
@@ -60,7 +64,11 @@ pub fn lines(segments: &[(Vec3, Vec3)]) -> Geometry {
 
 /// Two unit vectors perpendicular to unit `axis` and to each other.
 fn basis(axis: &Vec3) -> (Vec3, Vec3) {
-    let helper = if axis.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
+    let helper = if axis.x.abs() < 0.9 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
     let u = axis.cross(&helper).normalize();
     (u, axis.cross(&u))
 }
@@ -151,7 +159,11 @@ mod tests {
         let g = cuboid(&corners);
         assert_eq!(g.indices.len(), 36);
         for t in g.positions.chunks(3).zip(g.normals.chunks(3)) {
-            let centre: Vec3 = t.0.iter().map(|p| Vec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).sum::<Vec3>() / 3.0;
+            let centre: Vec3 =
+                t.0.iter()
+                    .map(|p| Vec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+                    .sum::<Vec3>()
+                    / 3.0;
             let n = Vec3::new(t.1[0][0] as f64, t.1[0][1] as f64, t.1[0][2] as f64);
             assert!(centre.dot(&n) > 0.0);
         }

@@ -1,9 +1,7 @@
 //! Validating a search request into the engine's inputs; every error names its field.
 
-use super::request::{
-    DEFAULT_SAFETY, Fingers, HalfSpaceSpec, LoadSpec, SearchRequest,
-};
 use super::SearchLimits;
+use super::request::{DEFAULT_SAFETY, Fingers, HalfSpaceSpec, LoadSpec, SearchRequest};
 use crate::force::ContactModel;
 use crate::force::Vec3;
 use crate::hand::HandDescription;
