@@ -219,34 +219,19 @@ impl RecordDir {
     /// cannot cross file systems), synced, renamed over the record, then the directory
     /// synced so the rename itself is durable. On failure the temp file is removed.
     pub(crate) fn write(&self, id: &str, parts: &[&[u8]]) -> Result<(), StoreError> {
-        let tmp = self.dir.join(format!(
-            "{TMP_PREFIX}{}-{}-{id}",
-            std::process::id(),
-            self.tmp_seq.fetch_add(1, Ordering::Relaxed)
-        ));
-        let path = self.path(id);
-        let write = || -> std::io::Result<()> {
-            let mut f = std::fs::File::create(&tmp)?;
-            for part in parts {
-                f.write_all(part)?;
-            }
-            f.sync_all()?;
-            std::fs::rename(&tmp, &path)?;
-            if let Ok(d) = std::fs::File::open(&self.dir) {
-                let _ = d.sync_all();
-            }
-            Ok(())
-        };
-        write().map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            io_error(&path, e)
-        })
+        self.write_parts(id, parts, true)
     }
 
     /// Writes record `id` as [`RecordDir::write`] does but without syncing: for records
     /// that are derived and recomputed when missing (a job's item results), where a
     /// stop may lose the newest ones but never leaves a partial one under its name.
     pub(crate) fn write_cache(&self, id: &str, parts: &[&[u8]]) -> Result<(), StoreError> {
+        self.write_parts(id, parts, false)
+    }
+
+    /// Temp file, rename; with `durable`, the file synced before the rename and the
+    /// directory after it.
+    fn write_parts(&self, id: &str, parts: &[&[u8]], durable: bool) -> Result<(), StoreError> {
         let tmp = self.dir.join(format!(
             "{TMP_PREFIX}{}-{}-{id}",
             std::process::id(),
@@ -258,7 +243,14 @@ impl RecordDir {
             for part in parts {
                 f.write_all(part)?;
             }
-            std::fs::rename(&tmp, &path)
+            if durable {
+                f.sync_all()?;
+            }
+            std::fs::rename(&tmp, &path)?;
+            if durable && let Ok(d) = std::fs::File::open(&self.dir) {
+                let _ = d.sync_all();
+            }
+            Ok(())
         };
         write().map_err(|e| {
             let _ = std::fs::remove_file(&tmp);

@@ -34,13 +34,8 @@ fi
 
 # --- bookkeeping ---------------------------------------------------------------
 passed=0 failed=0
-tmp=$(mktemp -d)
-pid=""
-cleanup() {
-    if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then kill -TERM "$pid" 2>/dev/null; wait "$pid" 2>/dev/null; fi
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
+. "$root/tests/lib/graspd.sh"
+graspd_scratch
 
 pass() { passed=$((passed + 1)); echo "ok    $1"; }
 fail() { failed=$((failed + 1)); echo "FAIL  $1"; [ -n "${2:-}" ] && echo "      $2" | head -c 600 && echo; }
@@ -93,7 +88,6 @@ problem_in() {
 }
 
 # --- start the service ----------------------------------------------------------
-. "$root/tests/lib/graspd.sh"
 GRASPD_TOKEN=$TOKEN graspd_start "$tmp/log" --data-dir "$tmp/data" \
     --max-json-bytes 65536 --max-upload-bytes 1048576 --max-candidates 5000
 if [ -z "$base" ]; then

@@ -19,3 +19,19 @@ graspd_start() {
     done
     return 1
 }
+
+# graspd_scratch: makes $tmp, a directory removed when the script exits, and stops the
+# graspd that graspd_start started ($pid) first if it still runs.
+graspd_scratch() {
+    tmp=$(mktemp -d)
+    pid=""
+    trap graspd_cleanup EXIT
+}
+
+graspd_cleanup() {
+    if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then
+        kill -TERM "$pid" 2>/dev/null
+        wait "$pid" 2>/dev/null
+    fi
+    rm -rf "$tmp"
+}

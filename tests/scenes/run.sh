@@ -45,14 +45,8 @@ fi
 [ -x "$bin" ] || { fail "no graspd binary at $bin"; finish; }
 
 # --- the service -------------------------------------------------------------
-tmp=$(mktemp -d)
-pid=""
-cleanup() {
-    [ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null && wait "$pid" 2>/dev/null
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
 . "$here/../lib/graspd.sh"
+graspd_scratch
 graspd_start "$tmp/log" --data-dir "$tmp/data"
 [ -n "$base" ] || { cat "$tmp/log"; fail "graspd did not start"; finish; }
 

@@ -67,19 +67,13 @@ fi
 "$venv/bin/schemathesis" --version
 
 # --- start the service ----------------------------------------------------------
-tmp=$(mktemp -d)
-pid=""
-cleanup() {
-    if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then kill -TERM "$pid" 2>/dev/null; wait "$pid" 2>/dev/null; fi
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
+. "$here/../lib/graspd.sh"
+graspd_scratch
 
 TOKEN="schemathesis-token"
 # The default limits: openapi.yaml states them (search.candidates' maximum is the
 # default --max-candidates), and a request over the 30 s request timeout is a 503,
 # which fails the run like any other 5xx.
-. "$here/../lib/graspd.sh"
 GRASPD_TOKEN=$TOKEN graspd_start "$tmp/log" --data-dir "$tmp/data"
 [ -n "$base" ] || { cat "$tmp/log"; die "graspd did not start"; }
 echo "graspd at $base (pid $pid)"

@@ -43,16 +43,10 @@ fi
 mkdir -p "$logs"
 
 # --- start the service ------------------------------------------------------------
-tmp=$(mktemp -d)
-pid=""
-cleanup() {
-    if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then kill -TERM "$pid" 2>/dev/null; wait "$pid" 2>/dev/null; fi
-    rm -rf "$tmp"
-}
-trap cleanup EXIT
+. "$root/tests/lib/graspd.sh"
+graspd_scratch
 
 TOKEN="viewer-suite-token"
-. "$root/tests/lib/graspd.sh"
 GRASPD_TOKEN=$TOKEN graspd_start "$tmp/log" --data-dir "$tmp/data"
 [ -n "$base" ] || { cat "$tmp/log"; die "graspd did not start"; }
 echo "graspd at $base (pid $pid)"
