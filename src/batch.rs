@@ -7,7 +7,7 @@
 
 use crate::cli::BatchArgs;
 use graspd::service::jobs::{Item, Outcome, Tally, expand, line, run_item};
-use graspd::service::{Limits, Service};
+use graspd::service::{self, Limits, Service};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::BTreeSet;
 use std::io::{BufRead, IsTerminal, Write};
@@ -93,7 +93,7 @@ fn resume(path: &std::path::Path, items: &[Item]) -> Result<Vec<(usize, Outcome)
         let ok = v["status"] == "ok";
         let body = if ok { &v["response"] } else { &v["problem"] };
         let body = serde_json::to_vec(body).unwrap_or_default();
-        kept.push((index, Outcome { ok, body }));
+        kept.push((index, Outcome { ok, body, replica: None }));
         whole += n as u64;
     }
     let file = std::fs::OpenOptions::new()
@@ -190,7 +190,9 @@ pub fn run(args: &BatchArgs) -> Result<(), Failure> {
     let mine: Vec<usize> = (0..items.len()).filter(|i| i % shards == shard).collect();
     let todo: Vec<usize> = mine.iter().copied().filter(|i| !done.contains(i)).collect();
     let service =
-        Service::open(args.data_dir.as_deref(), limits).map_err(|e| ours(e.to_string()))?;
+        service::backend(args.store.as_deref(), args.data_dir.as_deref())
+            .and_then(|b| Service::open_in(b, limits))
+            .map_err(|e| ours(e.to_string()))?;
     let mut out = std::fs::OpenOptions::new()
         .create(true)
         .append(args.resume)

@@ -42,6 +42,9 @@ pub struct BatchArgs {
     /// Object and hand store to resolve stored ids in (built-ins need none).
     #[arg(long, env = "GRASPD_DATA_DIR")]
     pub data_dir: Option<PathBuf>,
+    /// An object store URL to resolve stored ids in instead (as `serve --store`).
+    #[arg(long, env = "GRASPD_STORE")]
+    pub store: Option<String>,
     /// Run one slice: the items whose index is I modulo N (default: an Indexed Job's
     /// JOB_COMPLETION_INDEX/JOB_COMPLETIONS when set, else everything).
     #[arg(long, value_name = "I/N")]
@@ -62,6 +65,9 @@ pub struct FileArgs {
     /// Object store to resolve stored object ids in (built-ins need none).
     #[arg(long, env = "GRASPD_DATA_DIR")]
     pub data_dir: Option<PathBuf>,
+    /// An object store URL to resolve stored ids in instead (as `serve --store`).
+    #[arg(long, env = "GRASPD_STORE")]
+    pub store: Option<String>,
     /// Also write the answer's scene (glTF 2.0 binary) to this file.
     #[arg(long, value_name = "FILE")]
     pub glb: Option<PathBuf>,
@@ -119,6 +125,26 @@ pub struct ServeArgs {
     /// Share of the CPU slots batch jobs may take, 0 to 1 (at least one worker).
     #[arg(long, env = "GRASPD_JOB_CPU_SHARE", default_value_t = Limits::default().job_cpu_share)]
     pub job_cpu_share: f64,
+    /// Bytes of prepared objects kept in memory, least recently used out first.
+    #[arg(long, env = "GRASPD_OBJECT_CACHE_BYTES", default_value_t = Limits::default().object_cache_bytes)]
+    pub object_cache_bytes: usize,
+    /// Keep objects, hands and job results in this object store instead of
+    /// --data-dir: s3://bucket/prefix, gs://bucket/prefix, az://container/prefix or
+    /// file:///path. Credentials and endpoints come from the AWS_*, GOOGLE_* and AZURE_*
+    /// variables.
+    #[arg(long, env = "GRASPD_STORE")]
+    pub store: Option<String>,
+    /// Share the job queue through PostgreSQL (postgres://user:password@host/db; needs
+    /// --store). Without it, jobs stay in this process.
+    #[arg(long, env = "GRASPD_QUEUE", hide_env_values = true)]
+    pub queue: Option<String>,
+    /// This replica's name in leases and results (default: host name and process id).
+    #[arg(long, env = "GRASPD_REPLICA")]
+    pub replica: Option<String>,
+    /// Seconds a claimed job item stays this replica's without a heartbeat; after that
+    /// another replica takes it over.
+    #[arg(long, env = "GRASPD_LEASE_SECS", default_value_t = 30.0)]
+    pub lease_secs: f64,
 }
 
 impl ServeArgs {
@@ -138,10 +164,28 @@ impl ServeArgs {
         if self.max_jobs == 0 || self.max_job_items == 0 {
             anyhow::bail!("--max-jobs and --max-job-items must be at least 1");
         }
+        if !(self.lease_secs.is_finite() && self.lease_secs >= 1.0) {
+            anyhow::bail!("--lease-secs must be at least 1");
+        }
+        let replica = self.replica.unwrap_or_else(graspd::api::config::default_replica);
+        if replica.is_empty()
+            || replica.len() > 64
+            || !replica
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b"._:-".contains(&b))
+        {
+            anyhow::bail!(
+                "--replica {replica:?}: use 1 to 64 letters, digits, '.', '_', ':' or '-'"
+            );
+        }
         Ok(Config {
             addr: self.addr,
             data_dir: Some(self.data_dir),
             token: self.token.filter(|t| !t.is_empty()),
+            store: self.store.filter(|s| !s.is_empty()),
+            queue: self.queue.filter(|q| !q.is_empty()),
+            replica,
+            lease: Duration::from_secs_f64(self.lease_secs),
             json_logs: self.json_logs,
             limits: Limits {
                 json_body_bytes: self.max_json_bytes,
@@ -156,6 +200,7 @@ impl ServeArgs {
                 job_items: self.max_job_items,
                 jobs_active: self.max_jobs,
                 job_cpu_share: self.job_cpu_share,
+                object_cache_bytes: self.object_cache_bytes,
             },
         })
     }

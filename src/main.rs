@@ -85,7 +85,9 @@ fn one_shot(args: &FileArgs, kind: Kind) -> ExitCode {
         Form::Json
     };
     let result =
-        Service::open(args.data_dir.as_deref(), Limits::default()).and_then(|svc| match kind {
+        service::backend(args.store.as_deref(), args.data_dir.as_deref())
+            .and_then(|b| Service::open_in(b, Limits::default()))
+            .and_then(|svc| match kind {
             Kind::Evaluate => service::evaluate_plan(&svc, &bytes)?.run(form),
             Kind::Search => service::search_run(&svc, &bytes, form).map(|o| o.answer),
         });
@@ -118,6 +120,6 @@ fn exit_code(e: &service::Error) -> u8 {
     match e {
         E::Request(_) | E::Load(_) | E::ObjectNotFound { .. } | E::HandNotFound { .. } => 2,
         E::ReadOnly { .. } | E::JobNotFound { .. } | E::JobQueueFull { .. } => 2,
-        E::Corrupted { .. } | E::Internal(_) => 1,
+        E::Corrupted { .. } | E::Unavailable { .. } | E::Internal(_) => 1,
     }
 }

@@ -5,6 +5,7 @@
 pub use crate::service::Limits;
 use std::net::SocketAddr;
 use std::path::PathBuf;
+use std::time::Duration;
 
 /// Everything `graspd serve` needs to run.
 #[derive(Clone, Debug)]
@@ -21,6 +22,27 @@ pub struct Config {
     pub json_logs: bool,
     /// Request, work and concurrency limits.
     pub limits: Limits,
+    /// An object store URL (`s3://bucket/prefix`, `gs://…`, `az://…`, `file:///…`) for
+    /// objects, hands and job results, shared by replicas; `None`: the data directory.
+    pub store: Option<String>,
+    /// A PostgreSQL URL for the shared job queue; `None`: the embedded queue.
+    pub queue: Option<String>,
+    /// This replica's name, in leases and in the results it computes.
+    pub replica: String,
+    /// How long a shared-queue claim holds without a heartbeat.
+    pub lease: Duration,
+}
+
+/// The default replica name: the host's name (a pod's name in Kubernetes) and the
+/// process id, so that two replicas on one host differ.
+pub fn default_replica() -> String {
+    let host = std::env::var("HOSTNAME")
+        .ok()
+        .or_else(|| std::fs::read_to_string("/etc/hostname").ok())
+        .map(|h| h.trim().to_owned())
+        .filter(|h| !h.is_empty())
+        .unwrap_or_else(|| "graspd".to_owned());
+    format!("{host}-{}", std::process::id())
 }
 
 impl Default for Config {
@@ -31,6 +53,10 @@ impl Default for Config {
             token: None,
             json_logs: false,
             limits: Limits::default(),
+            store: None,
+            queue: None,
+            replica: default_replica(),
+            lease: Duration::from_secs(30),
         }
     }
 }

@@ -57,9 +57,12 @@ pub enum ApiError {
     /// The request ran past the configured request timeout.
     #[error("request took longer than the limit of {limit:?}")]
     Timeout { limit: Duration },
-    /// The service is starting or shutting down.
-    #[error("service is not ready")]
-    NotReady,
+    /// The service is starting or shutting down, or its store or queue is down.
+    #[error("service is not ready: {why}")]
+    NotReady {
+        /// Which.
+        why: &'static str,
+    },
     /// A bug or an I/O failure on our side. The string is logged, never sent.
     #[error("internal error: {0}")]
     Internal(String),
@@ -108,7 +111,7 @@ impl ApiError {
             ApiError::Busy { .. } => (S::TOO_MANY_REQUESTS, "busy", "Too many requests"),
             ApiError::Overloaded { .. } => (S::SERVICE_UNAVAILABLE, "overloaded", "Overloaded"),
             ApiError::Timeout { .. } => (S::SERVICE_UNAVAILABLE, "timeout", "Request timed out"),
-            ApiError::NotReady => (S::SERVICE_UNAVAILABLE, "not-ready", "Not ready"),
+            ApiError::NotReady { .. } => (S::SERVICE_UNAVAILABLE, "not-ready", "Not ready"),
             ApiError::Internal(_) => (S::INTERNAL_SERVER_ERROR, "internal", "Internal error"),
         }
     }
@@ -137,9 +140,11 @@ impl ApiError {
             ApiError::Busy { retry_after } | ApiError::Overloaded { retry_after, .. } => {
                 Some(*retry_after)
             }
-            ApiError::Timeout { .. } | ApiError::NotReady => Some(1),
+            ApiError::Timeout { .. } | ApiError::NotReady { .. } => Some(1),
             // A job takes a while: look again in a few seconds.
             ApiError::Service(service::Error::JobQueueFull { .. }) => Some(5),
+            // The store's or the queue's client has already retried for a few seconds.
+            ApiError::Service(service::Error::Unavailable { .. }) => Some(2),
             _ => None,
         }
     }
@@ -164,7 +169,9 @@ impl IntoResponse for ApiError {
         match self {
             ApiError::Internal(cause)
             | ApiError::Service(
-                service::Error::Internal(cause) | service::Error::Corrupted { cause, .. },
+                service::Error::Internal(cause)
+                | service::Error::Corrupted { cause, .. }
+                | service::Error::Unavailable { cause, .. },
             ) => {
                 resp.extensions_mut().insert(InternalCause(cause));
             }

@@ -3,6 +3,7 @@
 //! ([`crate::service::Hands`]).
 
 use super::error::ApiError;
+use super::objects::blocking;
 use super::evaluate::{json_bytes, stored_response};
 use super::extract::{media_type, prefers, read_body};
 use super::state::AppState;
@@ -91,10 +92,10 @@ pub async fn hands_create(
 }
 
 /// `GET /v1/hands`.
-pub async fn hands_index(State(state): State<AppState>) -> Json<HandList> {
-    Json(HandList {
-        hands: state.service.hands.list(),
-    })
+pub async fn hands_index(State(state): State<AppState>) -> Result<Json<HandList>, ApiError> {
+    let service = state.service.clone();
+    let hands = blocking(move || service.hands.list()).await?;
+    Ok(Json(HandList { hands }))
 }
 
 /// `GET /v1/hands/{id}`: the description as JSON, or as YAML when `Accept` prefers it.
@@ -103,7 +104,9 @@ pub async fn hands_show(
     Path(id): Path<String>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let d = state.service.hands.get(&id)?;
+    let service = state.service.clone();
+    // A hand stored through another replica is read from the shared store.
+    let d = blocking(move || service.hands.get(&id)).await?;
     let mut resp = if prefers(&headers, YAML_MEDIA) {
         let mut resp = d.to_yaml().into_response();
         resp.headers_mut().insert(

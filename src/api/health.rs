@@ -20,15 +20,15 @@ pub async fn health_show() -> Json<Health> {
     })
 }
 
-/// `GET /readyz`: 200 once started and until shutdown begins, 503 otherwise.
+/// `GET /readyz`: 200 once started and until shutdown begins, while the shared store
+/// and queue (if any) answered their last check; 503 saying which is not, otherwise.
 pub async fn ready_show(State(state): State<AppState>) -> Result<Json<Health>, ApiError> {
-    if state.is_ready() {
-        Ok(Json(Health {
+    match state.not_ready() {
+        None => Ok(Json(Health {
             status: "ready",
             version: env!("CARGO_PKG_VERSION"),
-        }))
-    } else {
-        Err(ApiError::NotReady)
+        })),
+        Some(why) => Err(ApiError::NotReady { why }),
     }
 }
 

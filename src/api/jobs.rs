@@ -49,10 +49,11 @@ pub async fn jobs_create(
 }
 
 /// `GET /v1/jobs`.
-pub async fn jobs_index(State(state): State<AppState>) -> Json<JobList> {
-    Json(JobList {
-        jobs: state.jobs.list(),
-    })
+pub async fn jobs_index(State(state): State<AppState>) -> Result<Json<JobList>, ApiError> {
+    let jobs = state.jobs.clone();
+    Ok(Json(JobList {
+        jobs: blocking(move || jobs.list()).await?,
+    }))
 }
 
 /// `GET /v1/jobs/{id}`.
@@ -60,7 +61,14 @@ pub async fn jobs_show(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Json<JobView>, ApiError> {
-    Ok(Json(state.jobs.get(&id)?))
+    let jobs = state.jobs.clone();
+    Ok(Json(blocking(move || jobs.get(&id)).await?))
+}
+
+/// Job `id`'s view, off the async runtime (the shared queue asks its database).
+async fn view_of(state: &AppState, id: &str) -> Result<JobView, ApiError> {
+    let (jobs, id) = (state.jobs.clone(), id.to_owned());
+    blocking(move || jobs.get(&id)).await
 }
 
 /// `DELETE /v1/jobs/{id}`: cancels it; its finished items stay.
@@ -78,7 +86,7 @@ pub async fn jobs_results(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Response, ApiError> {
-    state.jobs.get(&id)?;
+    view_of(&state, &id).await?;
     let lines = stream::unfold((state, id, 0usize), |(state, id, index)| async move {
         loop {
             let jobs = state.jobs.clone();
@@ -112,7 +120,7 @@ pub async fn jobs_events(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
-    state.jobs.get(&id)?;
+    view_of(&state, &id).await?;
     let events = stream::unfold(
         (state, id, None::<(JobStatus, u64)>, false),
         |(state, id, last, ended)| async move {
@@ -120,7 +128,7 @@ pub async fn jobs_events(
                 return None;
             }
             loop {
-                let view = state.jobs.get(&id).ok()?;
+                let view = view_of(&state, &id).await.ok()?;
                 let now = (view.status, view.done);
                 let finished = !matches!(view.status, JobStatus::Queued | JobStatus::Running);
                 if Some(now) != last || finished {

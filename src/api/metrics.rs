@@ -6,6 +6,7 @@
 //! labelled by their template (`/v1/objects/{id}`), so the label set stays small.
 
 use super::state::AppState;
+use crate::object::blobs::{Backend, LATENCY_BUCKETS};
 use axum::extract::State;
 use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
@@ -88,8 +89,9 @@ impl Metrics {
         self.timeouts.fetch_add(1, Ordering::Relaxed);
     }
 
-    /// Renders every metric in the Prometheus text format.
-    pub fn render(&self, gauges: &Gauges) -> String {
+    /// Renders every metric in the Prometheus text format, the store's calls too when
+    /// `store` is given.
+    pub fn render(&self, gauges: &Gauges, store: Option<&Backend>) -> String {
         let mut out = String::with_capacity(4096);
         let routes = self.routes.lock().unwrap_or_else(|p| p.into_inner());
         out.push_str("# HELP graspd_http_requests_total HTTP requests by route template, method and status.\n");
@@ -175,6 +177,21 @@ impl Metrics {
                 "Jobs refused (429) because --max-jobs were queued or running.",
                 j.rejected_queue,
             ),
+            (
+                "graspd_job_items_claimed_total",
+                "Batch job items this replica took from the queue.",
+                j.claimed,
+            ),
+            (
+                "graspd_job_items_expired_total",
+                "Items taken over from another replica whose lease had run out (shared queue).",
+                j.expired,
+            ),
+            (
+                "graspd_job_items_retried_total",
+                "Items taken that had been taken before: by a replica that died, stopped or failed.",
+                j.retried,
+            ),
         ];
         for (name, help, v) in counters.into_iter().chain(job_counters) {
             let _ = writeln!(
@@ -214,6 +231,11 @@ impl Metrics {
                 j.active as f64,
             ),
             (
+                "graspd_job_queue_depth",
+                "Items of active jobs not finished yet (every replica's, with a shared queue).",
+                j.depth as f64,
+            ),
+            (
                 "graspd_jobs_active_limit",
                 "Most batch jobs queued or running at once (--max-jobs).",
                 j.max_active as f64,
@@ -237,8 +259,42 @@ impl Metrics {
         for (name, help, v) in gauges {
             let _ = writeln!(out, "# HELP {name} {help}\n# TYPE {name} gauge\n{name} {v}");
         }
+        if let Some(backend) = store {
+            render_store(&mut out, backend);
+        }
         out
     }
+}
+
+/// The store's calls: a latency histogram and an error counter, labelled by backend.
+fn render_store(out: &mut String, backend: &Backend) {
+    let s = &backend.stats;
+    let labels = format!("backend=\"{}\"", backend.kind);
+    let calls = s.calls.load(Ordering::Relaxed);
+    out.push_str("# HELP graspd_store_call_duration_seconds Time of each call to the object and result store.\n");
+    out.push_str("# TYPE graspd_store_call_duration_seconds histogram\n");
+    let mut cumulative = 0;
+    for (b, n) in LATENCY_BUCKETS.iter().zip(&s.buckets) {
+        cumulative += n.load(Ordering::Relaxed);
+        let _ = writeln!(
+            out,
+            "graspd_store_call_duration_seconds_bucket{{{labels},le=\"{b}\"}} {cumulative}"
+        );
+    }
+    let _ = writeln!(
+        out,
+        "graspd_store_call_duration_seconds_bucket{{{labels},le=\"+Inf\"}} {calls}\n\
+         graspd_store_call_duration_seconds_sum{{{labels}}} {}\n\
+         graspd_store_call_duration_seconds_count{{{labels}}} {calls}",
+        s.micros.load(Ordering::Relaxed) as f64 / 1e6
+    );
+    let _ = writeln!(
+        out,
+        "# HELP graspd_store_errors_total Store calls that failed (unreachable, timed out, refused).\n\
+         # TYPE graspd_store_errors_total counter\n\
+         graspd_store_errors_total{{{labels}}} {}",
+        s.errors.load(Ordering::Relaxed)
+    );
 }
 
 /// Point-in-time values read when `/metrics` is scraped.
@@ -263,7 +319,7 @@ pub async fn metrics_show(State(state): State<AppState>) -> Response {
         cpu_waiting: state.cpu.waiting(),
         jobs: state.jobs.metrics(),
     };
-    let body = state.metrics.render(&gauges);
+    let body = state.metrics.render(&gauges, state.service.backend.as_deref());
     let mut resp = body.into_response();
     resp.headers_mut().insert(
         header::CONTENT_TYPE,

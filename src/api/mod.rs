@@ -264,6 +264,9 @@ pub async fn serve_on(
     let signal = async move {
         shutdown.await;
         st.set_ready(false);
+        // Another replica takes this one's items now rather than when the leases run out.
+        let jobs = st.jobs.clone();
+        let _ = tokio::task::spawn_blocking(move || jobs.shutdown()).await;
         tracing::info!("shutting down: finishing in-flight requests");
         let _ = tx.send(());
     };

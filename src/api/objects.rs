@@ -272,7 +272,7 @@ async fn read_bundle(
 /// `GET /v1/objects`.
 pub async fn objects_index(State(state): State<AppState>) -> Result<Json<ObjectList>, ApiError> {
     let service = state.service.clone();
-    let objects = blocking(move || Ok::<_, ApiError>(service.objects.list())).await?;
+    let objects = blocking(move || service.objects.list()).await?;
     Ok(Json(ObjectList { objects }))
 }
 

@@ -4,19 +4,23 @@ use super::config::Config;
 use super::cpu::CpuGate;
 use super::error::ApiError;
 use super::metrics::Metrics;
-use crate::service::Service;
-use crate::service::jobs::Jobs;
+use crate::object::blobs::Backend;
+use crate::service::jobs::{Embedded, PgOptions, Postgres, Queue};
+use crate::service::{self, Service};
 use sha2::{Digest, Sha256};
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, Weak};
+use std::time::Duration;
 
 /// Shared state of the HTTP service.
 #[derive(Clone)]
 pub struct AppState {
     pub config: Arc<Config>,
     pub service: Arc<Service>,
-    /// The batch job queue (`/v1/jobs`).
-    pub jobs: Arc<Jobs>,
+    /// The batch job queue (`/v1/jobs`): embedded, or shared in PostgreSQL.
+    pub jobs: Arc<dyn Queue>,
+    /// The last check of a shared store: `None` when it answered.
+    store_down: Arc<Mutex<Option<String>>>,
     pub metrics: Arc<Metrics>,
     pub cpu: CpuGate,
     ready: Arc<AtomicBool>,
@@ -40,12 +44,39 @@ impl AppState {
             .data_dir
             .as_deref()
             .or(scratch.as_deref().map(|s| s.0.as_path()));
-        let service = Service::open(dir, config.limits.clone())?;
+        if config.queue.is_some() && config.store.is_none() {
+            return Err(ApiError::Internal(
+                "--queue needs --store: every replica must read the results the others write"
+                    .to_owned(),
+            ));
+        }
         // `dir` is always set: the configured data directory or the scratch one.
-        let jobs = match dir {
-            Some(d) => Arc::new(Jobs::open(service.clone(), d, config.limits.job_limits())?),
-            None => return Err(ApiError::Internal("no data directory for jobs".to_owned())),
+        let backend = service::backend(config.store.as_deref(), dir)?
+            .ok_or_else(|| ApiError::Internal("no data directory".to_owned()))?;
+        let service = Service::open_in(Some(backend.clone()), config.limits.clone())?;
+        let job_limits = config.limits.job_limits();
+        let jobs: Arc<dyn Queue> = match &config.queue {
+            Some(url) => Arc::new(Postgres::open(
+                service.clone(),
+                &backend,
+                job_limits,
+                PgOptions {
+                    url: url.clone(),
+                    replica: config.replica.clone(),
+                    lease: config.lease,
+                },
+            )?),
+            None => Arc::new(Embedded::open(
+                service.clone(),
+                &backend,
+                job_limits,
+                config.replica.clone(),
+            )?),
         };
+        let store_down = Arc::new(Mutex::new(None));
+        if backend.shared() {
+            watch_store(Arc::downgrade(&backend), Arc::downgrade(&store_down));
+        }
         let metrics = Arc::new(Metrics::default());
         let l = &config.limits;
         let cpu = CpuGate::new(l.cpu_jobs, l.cpu_queue, l.queue_wait, metrics.clone());
@@ -58,6 +89,7 @@ impl AppState {
             config: Arc::new(config),
             service,
             jobs,
+            store_down,
             metrics,
             cpu,
             ready: Arc::new(AtomicBool::new(false)),
@@ -68,7 +100,22 @@ impl AppState {
 
     /// Whether `/readyz` answers 200.
     pub fn is_ready(&self) -> bool {
-        self.ready.load(Ordering::Acquire)
+        self.not_ready().is_none()
+    }
+
+    /// Why `/readyz` answers 503, if it does: starting or stopping, or the shared
+    /// store or queue did not answer its last check.
+    pub fn not_ready(&self) -> Option<&'static str> {
+        if !self.ready.load(Ordering::Acquire) {
+            return Some("the service is starting or shutting down");
+        }
+        if self.store_down.lock().map_or(true, |d| d.is_some()) {
+            return Some("the object store does not answer");
+        }
+        if self.jobs.ready().is_err() {
+            return Some("the job queue does not answer");
+        }
+        None
     }
 
     /// Marks the service ready (after start-up) or not (during shutdown).
@@ -88,6 +135,35 @@ impl AppState {
             None => true,
             Some(expected) => bool::from(digest(presented).ct_eq(&expected[..])),
         }
+    }
+}
+
+/// How often a shared store is checked for `/readyz`.
+const STORE_CHECK: Duration = Duration::from_secs(1);
+
+/// Pings the shared store every [`STORE_CHECK`] on a thread of its own (so `/readyz`
+/// never waits on it) until the service is dropped.
+fn watch_store(backend: Weak<Backend>, down: Weak<Mutex<Option<String>>>) {
+    let spawned = std::thread::Builder::new()
+        .name("graspd-store-check".into())
+        .spawn(move || {
+            while let (Some(backend), Some(down)) = (backend.upgrade(), down.upgrade()) {
+                let now = backend.ping().err().map(|e| e.to_string());
+                drop(backend);
+                if let Ok(mut d) = down.lock() {
+                    match (&*d, &now) {
+                        (None, Some(why)) => tracing::warn!(why, "the object store does not answer"),
+                        (Some(_), None) => tracing::info!("the object store answers again"),
+                        _ => {}
+                    }
+                    *d = now;
+                }
+                drop(down);
+                std::thread::sleep(STORE_CHECK);
+            }
+        });
+    if let Err(e) = spawned {
+        tracing::warn!(why = %e, "no store check thread; /readyz will not see the store");
     }
 }
 

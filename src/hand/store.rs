@@ -9,11 +9,11 @@
 //! stored; the service layer puts the two together.
 
 use super::HandDescription;
+use crate::object::blobs::Backend;
 use crate::object::record::{
-    RecordDir, RecordKind, StoreError, io_error, lock, read, sha256, write,
+    RecordDir, RecordKind, StoreError, io_error, is_id, lock, read, sha256, write,
 };
 use std::collections::BTreeMap;
-use std::path::Path;
 use std::sync::{Arc, Mutex, RwLock};
 
 /// Extension of a stored hand's file.
@@ -36,6 +36,7 @@ pub struct PutHand {
 /// The stored hands. Share it behind an `Arc`; every method takes `&self`.
 pub struct HandStore {
     records: RecordDir,
+    validate: Validate,
     index: RwLock<BTreeMap<String, Arc<HandDescription>>>,
     /// Files that failed their check at open; kept on disk, never served.
     corrupted: Mutex<BTreeMap<String, StoreError>>,
@@ -47,17 +48,22 @@ pub struct HandStore {
 /// digits of the SHA-256 of its canonical JSON.
 pub fn hand_id(description: &HandDescription) -> Result<(String, Vec<u8>), StoreError> {
     let bytes = serde_json::to_vec(description)
-        .map_err(|e| io_error(Path::new("hand description"), format!("encoding: {e}")))?;
+        .map_err(|e| io_error("hand description", format!("encoding: {e}")))?;
     let mut id = sha256(&bytes);
     id.truncate(32);
     Ok((id, bytes))
 }
 
 impl HandStore {
-    /// Opens (creating) the store under `data_dir/hands`, sweeping temp files left by a
-    /// crash and checking every stored file with `validate`.
-    pub fn open(data_dir: &Path, validate: Validate) -> Result<HandStore, StoreError> {
-        let (records, ids) = RecordDir::open(data_dir, "hands", EXT, RecordKind::Hand)?;
+    /// Opens (creating) the store under `data_dir/hands`; see [`HandStore::open_in`].
+    pub fn open(data_dir: &std::path::Path, validate: Validate) -> Result<HandStore, StoreError> {
+        HandStore::open_in(&Arc::new(Backend::local(data_dir)?), validate)
+    }
+
+    /// Opens the store in `backend` (`hands/`), sweeping what a crash left and checking
+    /// every stored file with `validate`.
+    pub fn open_in(backend: &Arc<Backend>, validate: Validate) -> Result<HandStore, StoreError> {
+        let (records, ids) = RecordDir::open(backend, "hands", EXT, RecordKind::Hand)?;
         let mut index = BTreeMap::new();
         let mut corrupted = BTreeMap::new();
         for id in ids {
@@ -73,6 +79,7 @@ impl HandStore {
         }
         Ok(HandStore {
             records,
+            validate,
             index: RwLock::new(index),
             corrupted: Mutex::new(corrupted),
             write_lock: Mutex::new(()),
@@ -84,18 +91,45 @@ impl HandStore {
         if let Some(e) = lock(&self.corrupted).get(id) {
             return Err(e.clone());
         }
-        read(&self.index)
-            .get(id)
-            .cloned()
-            .ok_or_else(|| self.records.not_found(id))
+        if let Some(d) = read(&self.index).get(id).cloned() {
+            return Ok(d);
+        }
+        if !self.records.shared() || !is_id(id) {
+            return Err(self.records.not_found(id));
+        }
+        // Stored through another replica since this one opened.
+        let d = Arc::new(read_hand(&self.records, id, self.validate)?);
+        write(&self.index).insert(id.to_owned(), d.clone());
+        Ok(d)
     }
 
-    /// Every stored hand, by id.
-    pub fn list(&self) -> Vec<(String, Arc<HandDescription>)> {
-        read(&self.index)
+    /// Every stored hand, by id. On a shared backend the backend is listed again, so
+    /// hands other replicas stored are listed and deleted ones are not.
+    pub fn list(&self) -> Result<Vec<(String, Arc<HandDescription>)>, StoreError> {
+        if self.records.shared() {
+            let ids = self.records.ids()?;
+            write(&self.index).retain(|k, _| ids.contains(k));
+            for id in &ids {
+                let known = read(&self.index).contains_key(id);
+                if known || lock(&self.corrupted).contains_key(id) {
+                    continue;
+                }
+                match read_hand(&self.records, id, self.validate) {
+                    Ok(d) => {
+                        write(&self.index).insert(id.clone(), Arc::new(d));
+                    }
+                    Err(e @ StoreError::Unavailable(_)) => return Err(e),
+                    Err(StoreError::NotFound { .. }) => {}
+                    Err(e) => {
+                        lock(&self.corrupted).insert(id.clone(), e);
+                    }
+                }
+            }
+        }
+        Ok(read(&self.index)
             .iter()
             .map(|(id, d)| (id.clone(), d.clone()))
-            .collect()
+            .collect())
     }
 
     /// Stores a validated description under its content id; storing the same
@@ -110,7 +144,8 @@ impl HandStore {
                 created: false,
             });
         }
-        self.records.write(&id, &[&bytes])?;
+        // Content-addressed: if another replica stored it first, the bytes are the same.
+        let created = self.records.create(&id, &[&bytes], true)?;
         let description = Arc::new(description);
         write(&self.index).insert(id.clone(), description.clone());
         // A good copy replaces a corrupted file of the same id.
@@ -118,7 +153,7 @@ impl HandStore {
         Ok(PutHand {
             id,
             description,
-            created: true,
+            created,
         })
     }
 

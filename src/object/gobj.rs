@@ -60,15 +60,16 @@ pub struct ObjectMeta {
     pub created: u64,
 }
 
-/// Writes `meta` and `body` as `meta.id`'s record.
+/// Writes `meta` and `body` as `meta.id`'s record unless it is there already
+/// (`Ok(false)`: another writer stored the same object first).
 pub(super) fn write_record(
     records: &RecordDir,
     meta: &ObjectMeta,
     body: &[u8],
-) -> Result<(), StoreError> {
+) -> Result<bool, StoreError> {
     let header = serde_json::to_vec(meta)
-        .map_err(|e| io_error(&records.path(&meta.id), format!("encoding the header: {e}")))?;
-    records.write(&meta.id, &[MAGIC, &header, b"\n", body])
+        .map_err(|e| io_error(records.locate(&meta.id), format!("encoding the header: {e}")))?;
+    records.create(&meta.id, &[MAGIC, &header, b"\n", body], true)
 }
 
 /// Reads and checks record `id`: magic, header, id, payload length and hash.

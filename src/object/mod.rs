@@ -16,6 +16,8 @@
 
 #![warn(missing_docs)]
 
+pub mod blobs;
+pub mod bridge;
 mod build;
 pub mod builtin;
 pub mod bundle;
@@ -33,6 +35,7 @@ mod orient;
 pub mod prepared;
 /// Shared with the hand store: atomic record writes, content ids, the store error.
 pub mod record;
+pub mod remote;
 pub mod report;
 mod sampler;
 mod shapes;

@@ -1,17 +1,12 @@
-//! What the object store and the hand store share: a directory of content-addressed
-//! records, each `<id>.<ext>` where `<id>` is 32 hex digits of a SHA-256, written so
-//! that a crash leaves a whole record or none, and the one error type both stores
-//! answer with.
+//! What the object store, the hand store and the job queue share: content-addressed
+//! records, each `<sub>/<id>.<ext>` where `<id>` is 32 hex digits of a SHA-256, in a
+//! [`Backend`] (a local directory or an object store), written so that a crash leaves
+//! a whole record or none, and the one error type the stores answer with.
 
+use super::blobs::{Backend, BlobError, WriteMode};
 use super::error::LoadError;
 use sha2::{Digest, Sha256};
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Mutex, MutexGuard, RwLock, RwLockReadGuard, RwLockWriteGuard};
-
-/// Names of writes in progress start with this; they are swept on open.
-const TMP_PREFIX: &str = ".tmp-";
+use std::sync::{Arc, Mutex, MutexGuard, RwLock, RwLockReadGuard, RwLockWriteGuard};
 
 /// What a store holds, for its messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -81,6 +76,19 @@ pub enum StoreError {
         /// The OS error.
         message: String,
     },
+    /// The object store (`--store`) did not answer or refused the call; nothing was
+    /// written, and the call may be retried.
+    #[error("{0}")]
+    Unavailable(String),
+}
+
+impl From<BlobError> for StoreError {
+    fn from(e: BlobError) -> Self {
+        match e {
+            BlobError::Io { path, message } => StoreError::Io { path, message },
+            e @ BlobError::Unavailable { .. } => StoreError::Unavailable(e.to_string()),
+        }
+    }
 }
 
 impl StoreError {
@@ -96,15 +104,18 @@ impl StoreError {
                 kind.remedy()
             ),
             StoreError::Io { .. } => "the data directory could not be read or written".into(),
+            StoreError::Unavailable(_) => {
+                "the object store is unavailable; nothing was changed, retry shortly".into()
+            }
             other => other.to_string(),
         }
     }
 }
 
-/// The I/O failure of `path`.
-pub(crate) fn io_error(path: &Path, e: impl std::fmt::Display) -> StoreError {
+/// The I/O failure of `path` (a file, or what was being encoded).
+pub(crate) fn io_error(path: impl std::fmt::Display, e: impl std::fmt::Display) -> StoreError {
     StoreError::Io {
-        path: path.display().to_string(),
+        path: path.to_string(),
         message: e.to_string(),
     }
 }
@@ -141,59 +152,71 @@ pub(crate) fn is_id(id: &str) -> bool {
             .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
 }
 
-/// One store's directory of `<id>.<ext>` records.
+/// One store's records, `<sub>/<id>.<ext>` in a [`Backend`].
 pub(crate) struct RecordDir {
-    dir: PathBuf,
+    backend: Arc<Backend>,
+    sub: &'static str,
     ext: &'static str,
     kind: RecordKind,
-    tmp_seq: AtomicU64,
 }
 
 impl RecordDir {
-    /// Opens (creating) `data_dir/<sub>` and removes the temp files of writes that
-    /// never finished (they were never listed, so they go); answers the directory and
-    /// the ids of its records, in directory order.
+    /// Opens `<sub>` in `backend`, removing what writes cut short by a crash left
+    /// there (they were never listed, so they go); answers the records' ids, in the
+    /// backend's order.
     pub(crate) fn open(
-        data_dir: &Path,
-        sub: &str,
+        backend: &Arc<Backend>,
+        sub: &'static str,
         ext: &'static str,
         kind: RecordKind,
     ) -> Result<(RecordDir, Vec<String>), StoreError> {
-        let dir = data_dir.join(sub);
-        std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
-        let suffix = format!(".{ext}");
-        let mut ids = Vec::new();
-        let entries = std::fs::read_dir(&dir).map_err(|e| io_error(&dir, e))?;
-        for entry in entries {
-            let entry = entry.map_err(|e| io_error(&dir, e))?;
-            let name = entry.file_name().to_string_lossy().into_owned();
-            if name.starts_with(TMP_PREFIX) {
-                let _ = std::fs::remove_file(entry.path());
-            } else if let Some(id) = name.strip_suffix(&suffix) {
-                ids.push(id.to_owned());
-            }
-        }
+        backend.sweep(sub);
         let records = RecordDir {
-            dir,
+            backend: backend.clone(),
+            sub,
             ext,
             kind,
-            tmp_seq: AtomicU64::new(0),
         };
+        let ids = records.ids()?;
         Ok((records, ids))
     }
 
-    /// The file of record `id`.
-    pub(crate) fn path(&self, id: &str) -> PathBuf {
-        self.dir.join(format!("{id}.{}", self.ext))
+    /// The ids of the records there now.
+    pub(crate) fn ids(&self) -> Result<Vec<String>, StoreError> {
+        let suffix = format!(".{}", self.ext);
+        let names = self.backend.names(self.sub).map_err(StoreError::from)?;
+        Ok(names
+            .into_iter()
+            .filter_map(|n| n.strip_suffix(&suffix).map(str::to_owned))
+            .collect())
     }
 
-    /// The bytes of record `id` as they are on disk (`id` must be a content id).
+    /// Whether other replicas write here too (then a miss is read through).
+    pub(crate) fn shared(&self) -> bool {
+        self.backend.shared()
+    }
+
+    fn key(&self, id: &str) -> String {
+        format!("{}/{id}.{}", self.sub, self.ext)
+    }
+
+    /// Where record `id` is, for the operator's log.
+    pub(crate) fn locate(&self, id: &str) -> String {
+        self.backend.locate(&self.key(id))
+    }
+
+    /// The bytes of record `id` as stored (`id` must be a content id); a missing
+    /// record is [`StoreError::NotFound`].
     pub(crate) fn read(&self, id: &str) -> Result<Vec<u8>, StoreError> {
+        self.fetch(id)?.ok_or_else(|| self.not_found(id))
+    }
+
+    /// The bytes of record `id`, or `None` when there is none.
+    pub(crate) fn fetch(&self, id: &str) -> Result<Option<Vec<u8>>, StoreError> {
         if !is_id(id) {
             return Err(self.corrupted(id, "the file name is not a content id".into()));
         }
-        let path = self.path(id);
-        std::fs::read(&path).map_err(|e| io_error(&path, e))
+        self.backend.get(&self.key(id)).map_err(StoreError::from)
     }
 
     /// Record `id`, failed its check for `reason`.
@@ -201,7 +224,7 @@ impl RecordDir {
         StoreError::Corrupted {
             kind: self.kind,
             id: id.to_owned(),
-            path: self.path(id).display().to_string(),
+            path: self.locate(id),
             reason,
         }
     }
@@ -214,61 +237,31 @@ impl RecordDir {
         }
     }
 
-    /// Writes `parts`, concatenated, as record `id`, so that a crash leaves either the
-    /// old file or the whole new one: into a temp file in the same directory (a rename
-    /// cannot cross file systems), synced, renamed over the record, then the directory
-    /// synced so the rename itself is durable. On failure the temp file is removed.
-    pub(crate) fn write(&self, id: &str, parts: &[&[u8]]) -> Result<(), StoreError> {
-        self.write_parts(id, parts, true)
+    /// Writes `parts`, concatenated, as record `id`, replacing any; a crash leaves the
+    /// old record or the whole new one. `durable`: synced before returning; without
+    /// it, for records that are recomputed when missing.
+    pub(crate) fn write(&self, id: &str, parts: &[&[u8]], durable: bool) -> Result<(), StoreError> {
+        self.backend
+            .put(&self.key(id), &parts.concat(), WriteMode::Overwrite, durable)
+            .map(|_| ())
+            .map_err(StoreError::from)
     }
 
-    /// Writes record `id` as [`RecordDir::write`] does but without syncing: for records
-    /// that are derived and recomputed when missing (a job's item results), where a
-    /// stop may lose the newest ones but never leaves a partial one under its name.
-    pub(crate) fn write_cache(&self, id: &str, parts: &[&[u8]]) -> Result<(), StoreError> {
-        self.write_parts(id, parts, false)
+    /// Writes record `id` only if there is none (content-addressed records: every
+    /// writer of one id writes the same bytes, so the first one wins); `Ok(false)`
+    /// when it was there. `durable` as for [`RecordDir::write`].
+    pub(crate) fn create(&self, id: &str, parts: &[&[u8]], durable: bool) -> Result<bool, StoreError> {
+        self.backend
+            .put(&self.key(id), &parts.concat(), WriteMode::Create, durable)
+            .map_err(StoreError::from)
     }
 
-    /// Temp file, rename; with `durable`, the file synced before the rename and the
-    /// directory after it.
-    fn write_parts(&self, id: &str, parts: &[&[u8]], durable: bool) -> Result<(), StoreError> {
-        let tmp = self.dir.join(format!(
-            "{TMP_PREFIX}{}-{}-{id}",
-            std::process::id(),
-            self.tmp_seq.fetch_add(1, Ordering::Relaxed)
-        ));
-        let path = self.path(id);
-        let write = || -> std::io::Result<()> {
-            let mut f = std::fs::File::create(&tmp)?;
-            for part in parts {
-                f.write_all(part)?;
-            }
-            if durable {
-                f.sync_all()?;
-            }
-            std::fs::rename(&tmp, &path)?;
-            if durable && let Ok(d) = std::fs::File::open(&self.dir) {
-                let _ = d.sync_all();
-            }
-            Ok(())
-        };
-        write().map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            io_error(&path, e)
-        })
-    }
-
-    /// Removes record `id`'s file; `Ok(false)` when there was none (a store's delete
-    /// then decides from its index whether the id existed).
+    /// Removes record `id`; `Ok(false)` when there was none (a store's delete then
+    /// decides from its index whether the id existed).
     pub(crate) fn remove(&self, id: &str) -> Result<bool, StoreError> {
         if !is_id(id) {
             return Ok(false);
         }
-        let path = self.path(id);
-        match std::fs::remove_file(&path) {
-            Ok(()) => Ok(true),
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(false),
-            Err(e) => Err(io_error(&path, e)),
-        }
+        self.backend.delete(&self.key(id)).map_err(StoreError::from)
     }
 }

@@ -1,13 +1,15 @@
 //! The content-addressed object store.
 //!
-//! Each object is one record file `DATA/objects/<id>.gobj`: a magic line, a
+//! Each object is one record `objects/<id>.gobj` in the store's [`Backend`] (the data
+//! directory, or an object store shared by replicas): a magic line, a
 //! JSON header line (name, source format, units, mass, COM, file list, SHA-256
 //! of the payload) and the payload, the original upload bytes, so nothing the
-//! user stored is lost. Records are written to a temp file, synced and renamed,
-//! so a crash leaves either the whole record or none (temp files are swept on
-//! open). A record whose payload hash or re-derived content id does not match
-//! is reported as corrupted and never served. Prepared objects are cached in
-//! memory under a byte budget, least recently used first out.
+//! user stored is lost. A record is written whole or not at all, and only if absent,
+//! so replicas uploading one object at once store it once. A record whose payload
+//! hash or re-derived content id does not match is reported as corrupted and never
+//! served. Prepared objects are cached in memory under a byte budget, least recently
+//! used first out. On a shared backend the index is a cache too: an id it does not
+//! know is read through from the backend, and a listing re-reads the backend.
 
 use super::cache::Cache;
 use super::error::LoadError;
@@ -16,6 +18,7 @@ use super::gobj::{self, EXT, split};
 pub use super::gobj::{ObjectMeta, StoredFile};
 use super::prepared::PreparedObject;
 pub use super::record::StoreError;
+use super::blobs::Backend;
 use super::record::{RecordDir, RecordKind, is_id, lock, read, sha256, write};
 use super::surface::Surface;
 use super::units::Units;
@@ -24,7 +27,6 @@ use super::{Limits, Overlaps, load_mesh, load_mesh_bundle};
 use crate::force::Vec3;
 use lru::LruCache;
 use std::collections::BTreeMap;
-use std::path::Path;
 use std::sync::{Arc, Mutex, RwLock};
 
 /// What the user uploads.
@@ -96,14 +98,24 @@ pub struct ObjectStore {
 }
 
 impl ObjectStore {
-    /// Opens (creating if needed) the store under `data_dir`, sweeping temp files
-    /// left by a crash and checking every record's payload hash.
+    /// Opens (creating) the store under the directory `data_dir`; see
+    /// [`ObjectStore::open_in`].
     pub fn open(
-        data_dir: &Path,
+        data_dir: &std::path::Path,
         limits: Limits,
         cache_budget_bytes: usize,
     ) -> Result<Self, StoreError> {
-        let (records, ids) = RecordDir::open(data_dir, "objects", EXT, RecordKind::Object)?;
+        ObjectStore::open_in(&Arc::new(Backend::local(data_dir)?), limits, cache_budget_bytes)
+    }
+
+    /// Opens the store in `backend` (`objects/`), sweeping what a crash left and
+    /// checking every record's payload hash.
+    pub fn open_in(
+        backend: &Arc<Backend>,
+        limits: Limits,
+        cache_budget_bytes: usize,
+    ) -> Result<Self, StoreError> {
+        let (records, ids) = RecordDir::open(backend, "objects", EXT, RecordKind::Object)?;
         let store = ObjectStore {
             records,
             limits,
@@ -206,9 +218,14 @@ impl ObjectStore {
                 .map(|d| d.as_secs())
                 .unwrap_or(0),
         };
-        gobj::write_record(&self.records, &meta, &body)?;
+        let written = gobj::write_record(&self.records, &meta, &body)?;
+        // Another replica stored it first: serve its header, as a later upload would.
+        let meta = match written {
+            true => meta,
+            false => gobj::read_record(&self.records, &id).map(|(m, _)| m)?,
+        };
         let mut index = write(&self.index);
-        let created = !index.contains_key(&id);
+        let created = written && !index.contains_key(&id);
         let meta = index.entry(id.clone()).or_insert(meta).clone();
         drop(index);
         lock(&self.corrupted).remove(&id);
@@ -232,18 +249,21 @@ impl ObjectStore {
         if let Some(e) = lock(&self.corrupted).get(id) {
             return Err(e.clone());
         }
-        if !read(&self.index).contains_key(id) {
+        if !read(&self.index).contains_key(id) && !self.records.shared() {
             return Err(self.records.not_found(id));
         }
         match gobj::read_record(&self.records, id)
-            .and_then(|(meta, payload)| self.rebuild(&meta, &payload))
+            .and_then(|(meta, payload)| Ok((meta.clone(), self.rebuild(&meta, &payload)?)))
         {
-            Ok(obj) => {
+            Ok((meta, obj)) => {
                 let obj = Arc::new(obj);
+                write(&self.index).insert(id.to_owned(), meta);
                 lock(&self.cache).insert(obj.clone());
                 Ok(obj)
             }
-            Err(e @ StoreError::Io { .. }) => Err(e),
+            Err(e @ (StoreError::Io { .. } | StoreError::Unavailable(_) | StoreError::NotFound { .. })) => {
+                Err(e)
+            }
             Err(e) => {
                 write(&self.index).remove(id);
                 lock(&self.corrupted).insert(id.to_string(), e.clone());
@@ -252,9 +272,22 @@ impl ObjectStore {
         }
     }
 
-    /// The header of stored object `id`.
-    pub fn meta(&self, id: &str) -> Option<ObjectMeta> {
-        read(&self.index).get(id).cloned()
+    /// The header of stored object `id` (read through on a shared backend).
+    pub fn meta(&self, id: &str) -> Result<Option<ObjectMeta>, StoreError> {
+        if let Some(meta) = read(&self.index).get(id).cloned() {
+            return Ok(Some(meta));
+        }
+        if !self.records.shared() || !is_id(id) {
+            return Ok(None);
+        }
+        match gobj::read_record(&self.records, id) {
+            Ok((meta, _)) => {
+                write(&self.index).insert(id.to_owned(), meta.clone());
+                Ok(Some(meta))
+            }
+            Err(StoreError::NotFound { .. }) => Ok(None),
+            Err(e) => Err(e),
+        }
     }
 
     /// The original upload bytes of `id`: (path, bytes) per file.
@@ -266,8 +299,37 @@ impl ObjectStore {
         Ok(split(&meta, &payload))
     }
 
-    /// Every healthy stored object, by id.
-    pub fn list(&self) -> Vec<ObjectMeta> {
+    /// Every healthy stored object, by id. On a shared backend the backend is listed
+    /// again: objects other replicas stored join the index, deleted ones leave it.
+    pub fn list(&self) -> Result<Vec<ObjectMeta>, StoreError> {
+        if self.records.shared() {
+            let ids = self.records.ids()?;
+            let known: Vec<String> = read(&self.index).keys().cloned().collect();
+            for gone in known.iter().filter(|k| !ids.contains(k)) {
+                write(&self.index).remove(gone);
+                lock(&self.cache).remove(gone);
+            }
+            for id in ids.iter().filter(|i| !known.contains(i)) {
+                if lock(&self.corrupted).contains_key(id) {
+                    continue;
+                }
+                match gobj::read_record(&self.records, id) {
+                    Ok((meta, _)) => {
+                        write(&self.index).insert(id.clone(), meta);
+                    }
+                    Err(e @ StoreError::Unavailable(_)) => return Err(e),
+                    Err(StoreError::NotFound { .. }) => {}
+                    Err(e) => {
+                        lock(&self.corrupted).insert(id.clone(), e);
+                    }
+                }
+            }
+        }
+        Ok(read(&self.index).values().cloned().collect())
+    }
+
+    /// The objects this replica knows now, without asking the backend (for metrics).
+    pub fn indexed(&self) -> Vec<ObjectMeta> {
         read(&self.index).values().cloned().collect()
     }
 

@@ -57,6 +57,16 @@ pub enum Error {
         /// The limit (`--max-jobs`).
         limit: usize,
     },
+    /// The object store (`--store`) or the job queue (`--queue`) did not answer; the
+    /// call changed nothing and may be retried. `detail` is what the client is told,
+    /// `cause` (with the server's address) is logged.
+    #[error("{detail}")]
+    Unavailable {
+        /// For the client: what is down and that a retry may work.
+        detail: String,
+        /// For the log.
+        cause: String,
+    },
     /// A bug or an I/O failure on our side. The string is logged, never sent.
     #[error("internal error: {0}")]
     Internal(String),
@@ -79,6 +89,10 @@ impl From<StoreError> for Error {
                 id,
             } => Error::JobNotFound { id },
             StoreError::Corrupted { .. } => Error::Corrupted {
+                detail: e.public_message(),
+                cause: e.to_string(),
+            },
+            StoreError::Unavailable(_) => Error::Unavailable {
                 detail: e.public_message(),
                 cause: e.to_string(),
             },

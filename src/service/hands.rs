@@ -4,10 +4,10 @@
 
 use super::error::Error;
 use crate::hand::store::{HandStore, PutHand};
+use crate::object::blobs::Backend;
 use crate::hand::{HandDescription, builtin};
 use crate::wire::Lookup;
 use crate::wire::listing::HandSummary;
-use std::path::Path;
 use std::sync::Arc;
 
 /// Prefix of built-in hand ids.
@@ -25,11 +25,11 @@ fn validate(bytes: &[u8]) -> Result<HandDescription, String> {
 }
 
 impl Hands {
-    /// Opens (creating) the store under `data_dir/hands` (`None`: the built-ins only).
-    pub fn open(data_dir: Option<&Path>) -> Result<Hands, Error> {
-        let store = match data_dir {
+    /// Opens the store in `backend` (`hands/`; `None`: the built-ins only).
+    pub fn open(backend: Option<&Arc<Backend>>) -> Result<Hands, Error> {
+        let store = match backend {
             None => None,
-            Some(dir) => Some(HandStore::open(dir, validate)?),
+            Some(b) => Some(HandStore::open_in(b, validate)?),
         };
         Ok(Hands { store })
     }
@@ -54,7 +54,7 @@ impl Hands {
     }
 
     /// Every hand, sorted by id: the built-ins (`builtin:NAME`) and the stored ones.
-    pub fn list(&self) -> Vec<HandSummary> {
+    pub fn list(&self) -> Result<Vec<HandSummary>, Error> {
         let mut out: Vec<HandSummary> = builtin::NAMES
             .iter()
             .filter_map(|n| {
@@ -62,10 +62,10 @@ impl Hands {
             })
             .collect();
         if let Some(store) = &self.store {
-            out.extend(store.list().iter().map(|(id, d)| HandSummary::of(id, d)));
+            out.extend(store.list()?.iter().map(|(id, d)| HandSummary::of(id, d)));
         }
         out.sort_by(|a, b| a.id.cmp(&b.id));
-        out
+        Ok(out)
     }
 
     /// Stores a validated description under its content id; storing the same

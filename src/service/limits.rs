@@ -33,6 +33,9 @@ pub struct Limits {
     /// The share of the CPU slots batch jobs may take (0 to 1; at least one worker):
     /// interactive requests keep the rest.
     pub job_cpu_share: f64,
+    /// Bytes of prepared objects kept in memory (least recently used out first): a
+    /// search on a cached object does not read or re-prepare it.
+    pub object_cache_bytes: usize,
 }
 
 impl Limits {
@@ -63,6 +66,7 @@ impl Default for Limits {
             job_items: 100_000,
             jobs_active: 16,
             job_cpu_share: 0.5,
+            object_cache_bytes: 256 << 20,
         }
     }
 }

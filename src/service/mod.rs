@@ -19,6 +19,8 @@ pub use limits::Limits;
 pub use objects::{BUILTIN_PREFIX, BundlePart, Objects, Stored};
 pub use requests::{Answer, EvalJob, Form, SearchOutput, evaluate_plan, search_run};
 
+use crate::object::blobs::Backend;
+use crate::object::remote::Remote;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -30,18 +32,42 @@ pub struct Service {
     pub objects: Objects,
     /// Built-in and stored hands.
     pub hands: Hands,
+    /// Where stored objects, hands and job results are (`None`: built-ins only).
+    pub backend: Option<Arc<Backend>>,
+}
+
+/// The backend `--store URL` names (an object store), else the directory `data_dir`
+/// (created when missing), else none.
+pub fn backend(store: Option<&str>, data_dir: Option<&Path>) -> Result<Option<Arc<Backend>>, Error> {
+    match (store, data_dir) {
+        (Some(url), _) => {
+            let remote = Remote::open(url).map_err(|e| Error::Internal(e.to_string()))?;
+            let kind = remote.kind();
+            Ok(Some(Arc::new(Backend::new(Box::new(remote), kind))))
+        }
+        (None, Some(dir)) => Backend::local(dir)
+            .map(|b| Some(Arc::new(b)))
+            .map_err(|e| Error::from(crate::object::record::StoreError::from(e))),
+        (None, None) => Ok(None),
+    }
 }
 
 impl Service {
     /// Opens the object and hand stores under `data_dir` (created when missing;
     /// `None`: the built-ins only, as the CLI uses without `--data-dir`).
     pub fn open(data_dir: Option<&Path>, limits: Limits) -> Result<Arc<Service>, Error> {
-        let objects = Objects::open(data_dir, &limits)?;
-        let hands = Hands::open(data_dir)?;
+        Service::open_in(backend(None, data_dir)?, limits)
+    }
+
+    /// Opens the object and hand stores in `backend`.
+    pub fn open_in(backend: Option<Arc<Backend>>, limits: Limits) -> Result<Arc<Service>, Error> {
+        let objects = Objects::open(backend.as_ref(), &limits)?;
+        let hands = Hands::open(backend.as_ref())?;
         Ok(Arc::new(Service {
             limits,
             objects,
             hands,
+            backend,
         }))
     }
 }

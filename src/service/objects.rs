@@ -3,12 +3,12 @@
 
 use super::error::Error;
 use super::limits::Limits;
+use crate::object::blobs::Backend;
 use crate::object::store::{ObjectMeta, ObjectStore, Source, Upload};
 use crate::object::{MeshFormat, ObjectFormat, PreparedObject, Surface, Units, builtin};
 use crate::wire::Lookup;
 use crate::wire::listing::{ListedFormat, ObjectDetail, ObjectSummary, finite, finite3};
 use std::collections::BTreeMap;
-use std::path::Path;
 use std::sync::Arc;
 
 /// One part of a URDF bundle: its path inside the bundle and its bytes.
@@ -32,18 +32,16 @@ pub struct Objects {
 /// Prefix of built-in object ids.
 pub const BUILTIN_PREFIX: &str = "builtin:";
 
-/// Prepared objects kept in memory, bytes (LRU beyond it).
-const CACHE_BUDGET_BYTES: usize = 256 << 20;
-
 impl Objects {
-    /// Opens (creating) the store under `data_dir`.
-    pub fn open(data_dir: Option<&Path>, limits: &Limits) -> Result<Self, Error> {
-        let store = match data_dir {
+    /// Opens the store in `backend` (`None`: the built-ins only), with a cache of
+    /// prepared objects of `limits.object_cache_bytes`.
+    pub fn open(backend: Option<&Arc<Backend>>, limits: &Limits) -> Result<Self, Error> {
+        let store = match backend {
             None => None,
-            Some(dir) => Some(ObjectStore::open(
-                dir,
+            Some(b) => Some(ObjectStore::open_in(
+                b,
                 object_limits(limits),
-                CACHE_BUDGET_BYTES,
+                limits.object_cache_bytes,
             )?),
         };
         Ok(Objects { store })
@@ -103,15 +101,15 @@ impl Objects {
     }
 
     /// Every object: built-ins first, then uploads by id.
-    pub fn list(&self) -> Vec<ObjectSummary> {
+    pub fn list(&self) -> Result<Vec<ObjectSummary>, Error> {
         let mut out: Vec<ObjectSummary> = builtin::NAMES
             .iter()
             .filter_map(|n| builtin::get(n).map(|o| Self::builtin_summary(&o, n)))
             .collect();
         if let Some(store) = &self.store {
-            out.extend(store.list().iter().map(|m| Self::stored_summary(m, None)));
+            out.extend(store.list()?.iter().map(|m| Self::stored_summary(m, None)));
         }
-        out
+        Ok(out)
     }
 
     /// Metadata and report of one object.
@@ -121,7 +119,7 @@ impl Objects {
             (Some(name), _) => Self::builtin_summary(&obj, name),
             (None, Some(store)) => {
                 let meta = store
-                    .meta(id)
+                    .meta(id)?
                     .ok_or_else(|| Error::ObjectNotFound { id: id.to_owned() })?;
                 Self::stored_summary(&meta, Some(&obj))
             }
@@ -230,12 +228,12 @@ impl Objects {
         })
     }
 
-    /// `(uploads stored, bytes of their files)`.
+    /// `(uploads stored, bytes of their files)`, as this replica knows them.
     pub fn store_size(&self) -> (usize, u64) {
         match &self.store {
             None => (0, 0),
             Some(store) => {
-                let list = store.list();
+                let list = store.indexed();
                 let bytes = list
                     .iter()
                     .flat_map(|m| m.files.iter())

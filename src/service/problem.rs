@@ -107,6 +107,7 @@ pub fn classify(e: &Error) -> (u16, &'static str, &'static str) {
         E::ReadOnly { .. } => (403, "read-only", "Built in, read-only"),
         E::JobNotFound { .. } => (404, "not-found", "Unknown job"),
         E::JobQueueFull { .. } => (429, "busy", "Job queue full"),
+        E::Unavailable { .. } => (503, "unavailable", "Storage unavailable"),
         E::Internal(_) => (500, "internal", "Internal error"),
     }
 }

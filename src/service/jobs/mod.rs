@@ -1,30 +1,26 @@
-//! Batch jobs (`/v1/jobs`): many searches or evaluations run in the background, written
-//! to the data directory as each finishes, resumed after a restart.
+//! Batch jobs (`/v1/jobs`): many searches or evaluations run in the background, each
+//! item's result written to the store as it finishes, nothing lost to a crash.
 //!
-//! A job is one record `DATA/jobs/<id>.json` (its items and whether it was cancelled);
-//! its id hashes its items' keys, so the same job submitted again is the same job. Each
-//! finished item is one record `DATA/results/<key>.json` under the hash of its request
-//! ([`spec::Item::hash`]), written atomically: an item whose result is stored is never
-//! computed again, by this job or any other, and a restart (even after `kill -9`)
-//! resumes with the items that have none. Worker threads, as many as the job share of
-//! the CPU slots, take items in job order and, inside a job, in item order.
+//! Two queues answer the same [`Queue`] calls: the embedded one ([`embedded`], one
+//! process, the default) and the shared one ([`postgres`], `--queue postgres://…`),
+//! where replicas claim items from PostgreSQL under a lease. Results go to the store
+//! either way, under the hash of their request, so any replica reads any result.
 
+mod embedded;
 mod outcome;
+pub mod postgres;
 pub mod spec;
 mod summary;
 
+pub use embedded::Embedded;
 pub use outcome::{Outcome, line, run as run_item};
+pub use postgres::{PgOptions, Postgres};
 pub use spec::{Item, ItemKind, expand, job_id};
 pub use summary::{Row, Summary, Tally};
 
-use super::{Error, Service};
-use crate::object::record::{RecordDir, RecordKind, StoreError, lock};
+use super::Error;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
-use std::path::Path;
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, Condvar, Mutex};
-use std::time::{Instant, SystemTime, UNIX_EPOCH};
+use std::time::{SystemTime, UNIX_EPOCH};
 
 /// Where a job is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -56,14 +52,50 @@ pub struct JobLimits {
     pub threads: usize,
 }
 
-/// A job's stored record.
-#[derive(Serialize, Deserialize)]
-struct JobRecord {
-    id: String,
-    items: Vec<Item>,
-    /// Seconds since the Unix epoch.
-    created: f64,
-    cancelled: bool,
+/// What the results stream can take next.
+pub enum Next {
+    /// Item `index`'s line.
+    Line(Vec<u8>),
+    /// Not finished yet.
+    Pending,
+    /// No more lines will come (the job ended, or was cancelled before this item).
+    End,
+}
+
+/// Counters of the job queue, for `/metrics`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct JobMetrics {
+    pub active: u64,
+    pub workers: u64,
+    pub max_active: u64,
+    pub max_items: u64,
+    pub computed: u64,
+    pub reused: u64,
+    pub rejected_items: u64,
+    pub rejected_queue: u64,
+    /// Items of active jobs not finished yet (all replicas).
+    pub depth: u64,
+    /// Items this replica took.
+    pub claimed: u64,
+    /// Of those, items another replica held whose lease had run out.
+    pub expired: u64,
+    /// Of those, items taken before (by a replica that died, stopped or failed).
+    pub retried: u64,
+}
+
+pub(crate) fn now() -> f64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
+}
+
+/// Puts the calling thread at the lowest scheduling priority (the highest niceness on
+/// Linux); where that is refused, it stays as it is.
+pub(crate) fn lower_priority() {
+    use thread_priority::{ThreadPriority, set_current_thread_priority};
+    if let Err(e) = set_current_thread_priority(ThreadPriority::Min) {
+        tracing::debug!(why = ?e, "a job thread keeps its priority");
+    }
 }
 
 /// `GET /v1/jobs/{id}`: a job's progress.
@@ -94,486 +126,36 @@ pub struct JobView {
     pub error: Option<String>,
 }
 
-/// What the results stream can take next.
-pub enum Next {
-    /// Item `index`'s line.
-    Line(Vec<u8>),
-    /// Not finished yet.
-    Pending,
-    /// No more lines will come (the job ended, or was cancelled before this item).
-    End,
-}
-
-struct Job {
-    record: JobRecord,
-    keys: Vec<String>,
-    /// Per item: `Some(ok)` once finished.
-    finished: Vec<Option<bool>>,
-    /// The next item to hand to a worker.
-    next: usize,
-    done: u64,
-    failed: u64,
-    /// Items finished in this process's run of it (for the rate).
-    done_here: u64,
-    status: JobStatus,
-    started: Option<(Instant, f64)>,
-    finished_at: Option<(Instant, f64)>,
-    summary: Option<Summary>,
-    error: Option<String>,
-}
-
-struct State {
-    jobs: BTreeMap<String, Job>,
-    /// Job ids in submission order (workers serve the oldest first).
-    order: Vec<String>,
-    stopping: bool,
-}
-
-struct Inner {
-    service: Arc<Service>,
-    jobs_dir: RecordDir,
-    results: RecordDir,
-    limits: JobLimits,
-    /// Where items compute: low-priority threads of their own.
-    pool: rayon::ThreadPool,
-    state: Mutex<State>,
-    wake: Condvar,
-    computed: AtomicU64,
-    reused: AtomicU64,
-    rejected_items: AtomicU64,
-    rejected_queue: AtomicU64,
-}
-
-/// The job queue and its workers. Dropping it stops the workers after their item.
-pub struct Jobs {
-    inner: Arc<Inner>,
-}
-
-/// Counters of the job queue, for `/metrics`.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct JobMetrics {
-    pub active: u64,
-    pub workers: u64,
-    pub max_active: u64,
-    pub max_items: u64,
-    pub computed: u64,
-    pub reused: u64,
-    pub rejected_items: u64,
-    pub rejected_queue: u64,
-}
-
-fn now() -> f64 {
-    SystemTime::now()
-        .duration_since(UNIX_EPOCH)
-        .map_or(0.0, |d| d.as_secs_f64())
-}
-
-/// Puts the calling thread at the lowest scheduling priority (the highest niceness on
-/// Linux); where that is refused, it stays as it is.
-fn lower_priority() {
-    use thread_priority::{ThreadPriority, set_current_thread_priority};
-    if let Err(e) = set_current_thread_priority(ThreadPriority::Min) {
-        tracing::debug!(why = ?e, "a job thread keeps its priority");
-    }
-}
-
-fn store_error(e: StoreError) -> Error {
-    Error::from(e)
-}
-
-impl Jobs {
-    /// Opens the queue under `data_dir` (`jobs/` and `results/`), resumes every job
-    /// that was neither finished nor cancelled, and starts the workers.
-    pub fn open(service: Arc<Service>, data_dir: &Path, limits: JobLimits) -> Result<Jobs, Error> {
-        let (jobs_dir, ids) =
-            RecordDir::open(data_dir, "jobs", "json", RecordKind::Job).map_err(store_error)?;
-        let (results, _) = RecordDir::open(data_dir, "results", "json", RecordKind::Result)
-            .map_err(store_error)?;
-        let mut state = State {
-            jobs: BTreeMap::new(),
-            order: Vec::new(),
-            stopping: false,
-        };
-        let mut records: Vec<JobRecord> = Vec::new();
-        for id in ids {
-            match jobs_dir
-                .read(&id)
-                .map(|b| serde_json::from_slice::<JobRecord>(&b))
-            {
-                Ok(Ok(r)) if r.id == id => records.push(r),
-                Ok(_) => tracing::warn!(id, "job record does not parse; it is not resumed"),
-                Err(e) => tracing::warn!(id, why = %e, "job record cannot be read"),
-            }
-        }
-        records.sort_by(|a, b| a.created.total_cmp(&b.created).then(a.id.cmp(&b.id)));
-        for record in records {
-            let job = Job::resume(record, &results);
-            state.order.push(job.record.id.clone());
-            state.jobs.insert(job.record.id.clone(), job);
-        }
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(limits.threads.max(1))
-            .thread_name(|k| format!("graspd-job-pool-{k}"))
-            .start_handler(|_| lower_priority())
-            .build()
-            .map_err(|e| Error::Internal(format!("starting the job pool: {e}")))?;
-        let inner = Arc::new(Inner {
-            service,
-            jobs_dir,
-            results,
-            limits,
-            pool,
-            state: Mutex::new(state),
-            wake: Condvar::new(),
-            computed: AtomicU64::new(0),
-            reused: AtomicU64::new(0),
-            rejected_items: AtomicU64::new(0),
-            rejected_queue: AtomicU64::new(0),
-        });
-        {
-            let mut state = lock(&inner.state);
-            let ids: Vec<String> = state.order.clone();
-            for id in ids {
-                if let Some(job) = state.jobs.get_mut(&id)
-                    && job.status == JobStatus::Done
-                {
-                    job.summary = Some(inner.summary_of(job));
-                }
-            }
-        }
-        for k in 0..limits.workers.max(1) {
-            let inner = inner.clone();
-            std::thread::Builder::new()
-                .name(format!("graspd-job-{k}"))
-                .spawn(move || {
-                    lower_priority();
-                    inner.work()
-                })
-                .map_err(|e| Error::Internal(format!("starting a job worker: {e}")))?;
-        }
-        Ok(Jobs { inner })
-    }
-
+/// A job queue, as the job routes call it. Every call may block on its backend (call it
+/// off the async runtime); none waits longer than the backend's timeout.
+pub trait Queue: Send + Sync {
     /// Submits a job (the body of `POST /v1/jobs`); the same job again answers the one
     /// stored (resumed if it was cancelled). `Ok((view, created))`.
-    pub fn submit(&self, body: &[u8]) -> Result<(JobView, bool), Error> {
-        let inner = &self.inner;
-        let items = expand(body, false, inner.limits.max_items).inspect_err(|e| {
-            if e.kind == crate::wire::WireErrorKind::TooLarge {
-                inner.rejected_items.fetch_add(1, Ordering::Relaxed);
-            }
-        })?;
-        let id = job_id(&items);
-        let mut state = lock(&inner.state);
-        if let Some(job) = state.jobs.get_mut(&id) {
-            if job.status == JobStatus::Cancelled {
-                job.record.cancelled = false;
-                inner.persist(&job.record)?;
-                job.status = JobStatus::Queued;
-                job.next = 0;
-                inner.wake.notify_all();
-            }
-            return Ok((job.view(), false));
-        }
-        let active = state
-            .jobs
-            .values()
-            .filter(|j| matches!(j.status, JobStatus::Queued | JobStatus::Running))
-            .count();
-        if active >= inner.limits.max_active {
-            inner.rejected_queue.fetch_add(1, Ordering::Relaxed);
-            return Err(Error::JobQueueFull {
-                limit: inner.limits.max_active,
-            });
-        }
-        let record = JobRecord {
-            id: id.clone(),
-            items,
-            created: now(),
-            cancelled: false,
-        };
-        inner.persist(&record)?;
-        let job = Job::resume(record, &inner.results);
-        let view = job.view();
-        state.order.push(id.clone());
-        state.jobs.insert(id, job);
-        inner.wake.notify_all();
-        Ok((view, true))
-    }
-
+    fn submit(&self, body: &[u8]) -> Result<(JobView, bool), Error>;
     /// Job `id`'s progress.
-    pub fn get(&self, id: &str) -> Result<JobView, Error> {
-        let state = lock(&self.inner.state);
-        state
-            .jobs
-            .get(id)
-            .map(Job::view)
-            .ok_or_else(|| Error::JobNotFound { id: id.to_owned() })
-    }
-
+    fn get(&self, id: &str) -> Result<JobView, Error>;
     /// Every job, oldest first.
-    pub fn list(&self) -> Vec<JobView> {
-        let state = lock(&self.inner.state);
-        state
-            .order
-            .iter()
-            .filter_map(|id| state.jobs.get(id))
-            .map(Job::view)
-            .collect()
-    }
-
+    fn list(&self) -> Result<Vec<JobView>, Error>;
     /// Cancels job `id`: no item starts after this; finished items stay stored.
-    pub fn cancel(&self, id: &str) -> Result<JobView, Error> {
-        let inner = &self.inner;
-        let mut state = lock(&inner.state);
-        let job = state
-            .jobs
-            .get_mut(id)
-            .ok_or_else(|| Error::JobNotFound { id: id.to_owned() })?;
-        if matches!(job.status, JobStatus::Queued | JobStatus::Running) {
-            job.record.cancelled = true;
-            inner.persist(&job.record)?;
-            job.status = JobStatus::Cancelled;
-            job.finished_at = Some((Instant::now(), now()));
-            inner.wake.notify_all();
-        }
-        Ok(job.view())
-    }
-
+    fn cancel(&self, id: &str) -> Result<JobView, Error>;
     /// The results line of item `index` of job `id`, if it is there yet.
-    pub fn next_line(&self, id: &str, index: usize) -> Result<Next, Error> {
-        let inner = &self.inner;
-        let state = lock(&inner.state);
-        let job = state
-            .jobs
-            .get(id)
-            .ok_or_else(|| Error::JobNotFound { id: id.to_owned() })?;
-        if index >= job.keys.len() {
-            return Ok(Next::End);
-        }
-        if job.finished[index].is_none() {
-            return Ok(match job.status {
-                JobStatus::Queued | JobStatus::Running => Next::Pending,
-                _ => Next::End,
-            });
-        }
-        let key = job.keys[index].clone();
-        let item = job.record.items[index].clone();
-        drop(state);
-        let outcome = inner.stored(&key).ok_or_else(|| {
-            Error::Internal(format!("the result of item {index} of job {id} is gone"))
-        })?;
-        Ok(Next::Line(line(index, &item, &key, &outcome)))
-    }
-
-    /// The queue's counters.
-    pub fn metrics(&self) -> JobMetrics {
-        let inner = &self.inner;
-        let state = lock(&inner.state);
-        JobMetrics {
-            active: state
-                .jobs
-                .values()
-                .filter(|j| matches!(j.status, JobStatus::Queued | JobStatus::Running))
-                .count() as u64,
-            workers: inner.limits.workers.max(1) as u64,
-            max_active: inner.limits.max_active as u64,
-            max_items: inner.limits.max_items as u64,
-            computed: inner.computed.load(Ordering::Relaxed),
-            reused: inner.reused.load(Ordering::Relaxed),
-            rejected_items: inner.rejected_items.load(Ordering::Relaxed),
-            rejected_queue: inner.rejected_queue.load(Ordering::Relaxed),
-        }
-    }
+    fn next_line(&self, id: &str, index: usize) -> Result<Next, Error>;
+    /// The queue's counters (never blocks: shared figures are refreshed in the
+    /// background).
+    fn metrics(&self) -> JobMetrics;
+    /// Whether the queue's backend answered its last check; `Err` says what failed.
+    fn ready(&self) -> Result<(), String>;
+    /// Stops taking items and hands back the items this replica holds.
+    fn shutdown(&self);
 }
 
-impl Drop for Jobs {
-    fn drop(&mut self) {
-        lock(&self.inner.state).stopping = true;
-        self.inner.wake.notify_all();
-    }
-}
-
-impl Job {
-    /// A job from its record, with the results already stored counted as finished.
-    fn resume(record: JobRecord, results: &RecordDir) -> Job {
-        let keys: Vec<String> = record.items.iter().map(Item::hash).collect();
-        let finished: Vec<Option<bool>> = keys
-            .iter()
-            .map(|k| {
-                results
-                    .read(k)
-                    .ok()
-                    .and_then(|b| Outcome::from_bytes(&b))
-                    .map(|o| o.ok)
-            })
-            .collect();
-        let done = finished.iter().filter(|f| f.is_some()).count() as u64;
-        let failed = finished.iter().filter(|f| **f == Some(false)).count() as u64;
-        let status = if record.cancelled {
-            JobStatus::Cancelled
-        } else if done == keys.len() as u64 {
-            JobStatus::Done
-        } else {
-            JobStatus::Queued
-        };
-        Job {
-            next: 0,
-            done,
-            failed,
-            done_here: 0,
-            status,
-            started: None,
-            finished_at: None,
-            summary: None,
-            error: None,
-            finished,
-            keys,
-            record,
-        }
-    }
-
-    fn view(&self) -> JobView {
-        let total = self.keys.len() as u64;
-        let end = self.finished_at.map(|f| f.0).unwrap_or_else(Instant::now);
-        let elapsed = self
-            .started
-            .map(|(t, _)| end.duration_since(t).as_secs_f64());
-        let rate = elapsed
-            .filter(|e| *e > 0.0 && self.done_here > 0)
-            .map(|e| self.done_here as f64 / e);
-        let eta = match self.status {
-            JobStatus::Queued | JobStatus::Running => rate.map(|r| (total - self.done) as f64 / r),
-            _ => None,
-        };
-        JobView {
-            id: self.record.id.clone(),
-            status: self.status,
-            total,
-            done: self.done,
-            failed: self.failed,
-            created: self.record.created,
-            started: self.started.map(|s| s.1),
-            finished: self.finished_at.map(|f| f.1),
-            elapsed_s: elapsed,
-            items_per_s: rate,
-            eta_s: eta,
-            summary: self.summary.clone(),
-            error: self.error.clone(),
-        }
-    }
-}
-
-impl Inner {
-    fn persist(&self, record: &JobRecord) -> Result<(), Error> {
-        let bytes = serde_json::to_vec(record)
-            .map_err(|e| Error::Internal(format!("encoding job {}: {e}", record.id)))?;
-        self.jobs_dir
-            .write(&record.id, &[&bytes])
-            .map_err(store_error)
-    }
-
-    fn stored(&self, key: &str) -> Option<Outcome> {
-        self.results
-            .read(key)
-            .ok()
-            .and_then(|b| Outcome::from_bytes(&b))
-    }
-
-    /// The summary of a finished job, from its stored results in item order.
-    fn summary_of(&self, job: &Job) -> Summary {
-        let mut tally = Tally::default();
-        for (item, key) in job.record.items.iter().zip(&job.keys) {
-            if let Some(outcome) = self.stored(key) {
-                tally.add(item, &outcome);
-            }
-        }
-        tally.summary()
-    }
-
-    /// The next item to compute: the oldest active job's next unfinished item.
-    fn claim(&self, state: &mut State) -> Option<(String, usize, Item, String)> {
-        for id in &state.order {
-            let Some(job) = state.jobs.get_mut(id) else {
-                continue;
-            };
-            if !matches!(job.status, JobStatus::Queued | JobStatus::Running) {
-                continue;
-            }
-            while job.next < job.keys.len() && job.finished[job.next].is_some() {
-                job.next += 1;
-            }
-            if job.next < job.keys.len() {
-                let index = job.next;
-                job.next += 1;
-                if job.status == JobStatus::Queued {
-                    job.status = JobStatus::Running;
-                    job.started = Some((Instant::now(), now()));
-                }
-                return Some((
-                    id.clone(),
-                    index,
-                    job.record.items[index].clone(),
-                    job.keys[index].clone(),
-                ));
-            }
-        }
-        None
-    }
-
-    /// A worker: computes claimed items until the queue stops.
-    fn work(self: Arc<Self>) {
-        loop {
-            let (id, index, item, key) = {
-                let mut state = lock(&self.state);
-                loop {
-                    if state.stopping {
-                        return;
-                    }
-                    if let Some(claim) = self.claim(&mut state) {
-                        break claim;
-                    }
-                    state = self.wake.wait(state).unwrap_or_else(|p| p.into_inner());
-                }
-            };
-            let (outcome, written) = match self.stored(&key) {
-                Some(o) => {
-                    self.reused.fetch_add(1, Ordering::Relaxed);
-                    (o, Ok(()))
-                }
-                None => {
-                    let o = self.pool.install(|| run_item(&self.service, &item));
-                    self.computed.fetch_add(1, Ordering::Relaxed);
-                    // A result lost to a crash is computed again; no sync for each.
-                    let written = self.results.write_cache(&key, &[&o.to_bytes()]);
-                    (o, written)
-                }
-            };
-            let mut state = lock(&self.state);
-            let Some(job) = state.jobs.get_mut(&id) else {
-                continue;
-            };
-            if let Err(e) = written {
-                tracing::error!(job = id, index, why = %e, "a job result cannot be stored");
-                job.status = JobStatus::Failed;
-                job.error = Some(Error::from(e).to_string());
-                job.finished_at = Some((Instant::now(), now()));
-                self.wake.notify_all();
-                continue;
-            }
-            if job.finished[index].is_none() {
-                job.finished[index] = Some(outcome.ok);
-                job.done += 1;
-                job.done_here += 1;
-                job.failed += u64::from(!outcome.ok);
-            }
-            if job.done == job.keys.len() as u64 && job.status == JobStatus::Running {
-                job.status = JobStatus::Done;
-                job.finished_at = Some((Instant::now(), now()));
-                let summary = self.summary_of(job);
-                job.summary = Some(summary);
-            }
-            self.wake.notify_all();
-        }
-    }
+/// The jobs' own compute pool: `threads` threads at the lowest scheduling priority,
+/// so interactive requests go first.
+pub(crate) fn compute_pool(threads: usize) -> Result<rayon::ThreadPool, Error> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .thread_name(|k| format!("graspd-job-pool-{k}"))
+        .start_handler(|_| lower_priority())
+        .build()
+        .map_err(|e| Error::Internal(format!("starting the job pool: {e}")))
 }

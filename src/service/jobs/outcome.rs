@@ -14,31 +14,47 @@ pub struct Outcome {
     pub ok: bool,
     /// The response or the problem, JSON.
     pub body: Vec<u8>,
+    /// The replica that computed it (`--replica`), when a queue computed it.
+    pub replica: Option<String>,
 }
 
 impl Outcome {
-    /// The stored form: `ok\n` or `failed\n`, then the body.
+    /// The stored form: a first line `ok` or `failed`, then ` <replica>` when known,
+    /// then the body.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut out = if self.ok {
-            b"ok\n".to_vec()
+            b"ok".to_vec()
         } else {
-            b"failed\n".to_vec()
+            b"failed".to_vec()
         };
+        if let Some(r) = &self.replica {
+            out.push(b' ');
+            out.extend_from_slice(r.as_bytes());
+        }
+        out.push(b'\n');
         out.extend_from_slice(&self.body);
         out
     }
 
     /// Reads the stored form back; `None` for bytes it did not write.
     pub fn from_bytes(bytes: &[u8]) -> Option<Outcome> {
-        let (ok, body) = if let Some(b) = bytes.strip_prefix(b"ok\n") {
-            (true, b)
-        } else {
-            (false, bytes.strip_prefix(b"failed\n")?)
+        let cut = bytes.iter().position(|&b| b == b'\n')?;
+        let head = std::str::from_utf8(&bytes[..cut]).ok()?;
+        let body = &bytes[cut + 1..];
+        let (status, replica) = match head.split_once(' ') {
+            Some((s, r)) => (s, Some(r.to_owned())),
+            None => (head, None),
+        };
+        let ok = match status {
+            "ok" => true,
+            "failed" => false,
+            _ => return None,
         };
         serde_json::from_slice::<serde::de::IgnoredAny>(body).ok()?;
         Some(Outcome {
             ok,
             body: body.to_vec(),
+            replica,
         })
     }
 }
@@ -56,10 +72,12 @@ pub fn run(service: &Arc<Service>, item: &Item) -> Outcome {
         Ok(json) => Outcome {
             ok: true,
             body: json,
+            replica: None,
         },
         Err(e) => Outcome {
             ok: false,
             body: serde_json::to_vec(&problem::of(&e)).unwrap_or_default(),
+            replica: None,
         },
     }
 }
@@ -75,10 +93,13 @@ struct Line<'a> {
     response: Option<&'a RawValue>,
     #[serde(skip_serializing_if = "Option::is_none")]
     problem: Option<&'a RawValue>,
+    /// The replica that computed it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    replica: Option<&'a str>,
 }
 
 /// The NDJSON line of item `index` (with its newline): `{index, request, request_hash,
-/// status, response | problem}`, the body copied in verbatim.
+/// status, response | problem, replica}`, the body copied in verbatim.
 pub fn line(index: usize, item: &Item, hash: &str, outcome: &Outcome) -> Vec<u8> {
     let raw = std::str::from_utf8(&outcome.body)
         .ok()
@@ -92,6 +113,7 @@ pub fn line(index: usize, item: &Item, hash: &str, outcome: &Outcome) -> Vec<u8>
         status: if outcome.ok { "ok" } else { "failed" },
         response: outcome.ok.then_some(body),
         problem: (!outcome.ok).then_some(body),
+        replica: outcome.replica.as_deref(),
     };
     let mut out = serde_json::to_vec(&line).unwrap_or_default();
     out.push(b'\n');

@@ -3,13 +3,13 @@
 
 use super::outcome::Outcome;
 use super::spec::Item;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
 /// One object × hand of a job.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     pub object: String,
     /// The hand reference, `inline` for a description given in the request, or `none`.
@@ -28,7 +28,7 @@ pub struct Row {
 }
 
 /// The summary of a job: one row per object × hand, in the order they first appear.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     pub rows: Vec<Row>,
 }
