@@ -573,7 +573,12 @@ paths:
   /readyz:
     get:
       operationId: ready_show
-      summary: Readiness. 503 while starting and once shutdown has begun.
+      summary: Readiness. 503 while starting, once shutdown has begun, and while the shared store or queue does not answer.
+      description: |
+        Ready means this replica can serve: it has started, is not shutting down, and the
+        object store (`--store`) and the job queue (`--queue`), when configured, answered
+        their last check (each is checked every second, off the request path, so this
+        answer never waits on them). The 503's `detail` says which is not.
       security: []
       responses:
         '200':
@@ -708,7 +713,11 @@ components:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
     Unavailable:
-      description: No CPU slot freed within the queue wait, the request ran past the request timeout, or the service is not ready.
+      description: |
+        No CPU slot freed within the queue wait, the request ran past the request timeout,
+        the service is not ready, or (type `urn:graspd:problem:unavailable`) the shared
+        object store (`--store`) or job queue (`--queue`) did not answer: nothing was
+        changed, and the call may be retried after `Retry-After` seconds.
       headers:
         Retry-After:
           schema: { type: integer }
@@ -1632,6 +1641,11 @@ components:
         request_hash: { type: string }
         status: { type: string, enum: [ok, failed] }
         response: { type: object, description: The single call's answer. }
+        replica:
+          type: string
+          description: |
+            The replica that computed this result (`--replica`; by default the host name
+            and process id). Absent in `graspd batch` output.
         problem: { $ref: '#/components/schemas/Problem' }
     ObjectSummary:
       type: object

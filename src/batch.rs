@@ -93,7 +93,14 @@ fn resume(path: &std::path::Path, items: &[Item]) -> Result<Vec<(usize, Outcome)
         let ok = v["status"] == "ok";
         let body = if ok { &v["response"] } else { &v["problem"] };
         let body = serde_json::to_vec(body).unwrap_or_default();
-        kept.push((index, Outcome { ok, body, replica: None }));
+        kept.push((
+            index,
+            Outcome {
+                ok,
+                body,
+                replica: None,
+            },
+        ));
         whole += n as u64;
     }
     let file = std::fs::OpenOptions::new()
@@ -189,10 +196,9 @@ pub fn run(args: &BatchArgs) -> Result<(), Failure> {
     let done: BTreeSet<usize> = kept.iter().map(|(i, _)| *i).collect();
     let mine: Vec<usize> = (0..items.len()).filter(|i| i % shards == shard).collect();
     let todo: Vec<usize> = mine.iter().copied().filter(|i| !done.contains(i)).collect();
-    let service =
-        service::backend(args.store.as_deref(), args.data_dir.as_deref())
-            .and_then(|b| Service::open_in(b, limits))
-            .map_err(|e| ours(e.to_string()))?;
+    let service = service::backend(args.store.as_deref(), args.data_dir.as_deref())
+        .and_then(|b| Service::open_in(b, limits))
+        .map_err(|e| ours(e.to_string()))?;
     let mut out = std::fs::OpenOptions::new()
         .create(true)
         .append(args.resume)

@@ -167,7 +167,9 @@ impl ServeArgs {
         if !(self.lease_secs.is_finite() && self.lease_secs >= 1.0) {
             anyhow::bail!("--lease-secs must be at least 1");
         }
-        let replica = self.replica.unwrap_or_else(graspd::api::config::default_replica);
+        let replica = self
+            .replica
+            .unwrap_or_else(graspd::api::config::default_replica);
         if replica.is_empty()
             || replica.len() > 64
             || !replica

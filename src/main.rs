@@ -84,10 +84,9 @@ fn one_shot(args: &FileArgs, kind: Kind) -> ExitCode {
     } else {
         Form::Json
     };
-    let result =
-        service::backend(args.store.as_deref(), args.data_dir.as_deref())
-            .and_then(|b| Service::open_in(b, Limits::default()))
-            .and_then(|svc| match kind {
+    let result = service::backend(args.store.as_deref(), args.data_dir.as_deref())
+        .and_then(|b| Service::open_in(b, Limits::default()))
+        .and_then(|svc| match kind {
             Kind::Evaluate => service::evaluate_plan(&svc, &bytes)?.run(form),
             Kind::Search => service::search_run(&svc, &bytes, form).map(|o| o.answer),
         });

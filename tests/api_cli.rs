@@ -442,3 +442,189 @@ fn a_job_survives_kill_9_complete_and_without_duplicate_lines() {
     server.kill().unwrap();
     server.wait().unwrap();
 }
+
+/// The variables `graspd serve` reads: each `[env: NAME=…]` of its help.
+fn serve_env_names() -> std::collections::BTreeSet<String> {
+    let out = graspd().args(["serve", "--help"]).output().unwrap();
+    let help = String::from_utf8_lossy(&out.stdout).into_owned();
+    help.split("[env: ")
+        .skip(1)
+        .map(|rest| rest.split(['=', ']']).next().unwrap().to_owned())
+        .collect()
+}
+
+/// A variable the binary reads: one of its flags', or one the object store's client
+/// takes from the environment (AWS_*, GOOGLE_*, AZURE_*: object_store's own keys).
+fn read_by_graspd(name: &str, flags: &std::collections::BTreeSet<String>) -> bool {
+    use std::str::FromStr;
+    let key = name.to_ascii_lowercase();
+    flags.contains(name)
+        || (name.starts_with("AWS_")
+            && object_store::aws::AmazonS3ConfigKey::from_str(&key).is_ok())
+        || (name.starts_with("GOOGLE_")
+            && object_store::gcp::GoogleConfigKey::from_str(&key).is_ok())
+        || (name.starts_with("AZURE_")
+            && object_store::azure::AzureConfigKey::from_str(&key).is_ok())
+}
+
+fn yaml_docs(text: &str) -> Vec<serde_json::Value> {
+    use serde::Deserialize;
+    serde_norway::Deserializer::from_str(text)
+        .map(|d| {
+            let mut v = serde_norway::Value::deserialize(d).unwrap();
+            v.apply_merge().unwrap();
+            serde_json::to_value(v).unwrap()
+        })
+        .collect()
+}
+
+/// The port of a `host:port` address.
+fn port_of(addr: &str) -> u64 {
+    addr.rsplit(':').next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn the_deployment_and_compose_files_match_what_the_binary_reads() {
+    let flags = serve_env_names();
+    for must in [
+        "GRASPD_STORE",
+        "GRASPD_QUEUE",
+        "GRASPD_REPLICA",
+        "GRASPD_ADDR",
+        "GRASPD_TOKEN",
+    ] {
+        assert!(flags.contains(must), "serve reads {must}: {flags:?}");
+    }
+    let routes: Vec<&str> = graspd::api::ROUTES.iter().map(|r| r.path).collect();
+    let dockerfile = include_str!("../Dockerfile");
+    assert!(
+        dockerfile.contains("EXPOSE 8080"),
+        "the image listens on 8080"
+    );
+
+    // --- Kubernetes: ConfigMap, Secret, Deployment, Service ---------------------
+    let docs = yaml_docs(include_str!("../deploy/replicas.yaml"));
+    let kind = |k: &str| {
+        docs.iter()
+            .find(|d| d["kind"] == k)
+            .unwrap_or_else(|| panic!("no {k}"))
+    };
+    let (config, secret, deployment, service) = (
+        kind("ConfigMap"),
+        kind("Secret"),
+        kind("Deployment"),
+        kind("Service"),
+    );
+    assert!(deployment["spec"]["replicas"].as_u64().unwrap() >= 2);
+    let pod = &deployment["spec"]["template"]["spec"];
+    let c = &pod["containers"][0];
+    let batch_job = yaml_docs(include_str!("../deploy/indexed-job.yaml"));
+    let job = batch_job.iter().find(|d| d["kind"] == "Job").unwrap();
+    assert_eq!(
+        c["image"],
+        job["spec"]["template"]["spec"]["containers"][0]["image"]
+    );
+    assert_eq!(c["args"][0], "serve");
+    let mut env: Vec<(String, Option<String>)> = c["env"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            (
+                e["name"].as_str().unwrap().to_owned(),
+                e["value"].as_str().map(str::to_owned),
+            )
+        })
+        .collect();
+    for from in c["envFrom"].as_array().unwrap() {
+        let source = match (&from["configMapRef"]["name"], &from["secretRef"]["name"]) {
+            (serde_json::Value::String(n), _) if *n == config["metadata"]["name"] => {
+                &config["data"]
+            }
+            (_, serde_json::Value::String(n)) if *n == secret["metadata"]["name"] => {
+                &secret["stringData"]
+            }
+            other => panic!("envFrom names nothing in the file: {other:?}"),
+        };
+        for (k, v) in source.as_object().unwrap() {
+            env.push((k.clone(), v.as_str().map(str::to_owned)));
+        }
+    }
+    for (name, _) in &env {
+        assert!(
+            read_by_graspd(name, &flags),
+            "the Deployment sets {name}, which graspd does not read"
+        );
+    }
+    let value = |n: &str| env.iter().find(|e| e.0 == n).and_then(|e| e.1.clone());
+    for needed in ["GRASPD_STORE", "GRASPD_QUEUE", "GRASPD_TOKEN"] {
+        assert!(value(needed).is_some(), "the Deployment sets {needed}");
+    }
+    assert!(
+        env.iter().any(|e| e.0 == "GRASPD_REPLICA"),
+        "each pod names its replica"
+    );
+    let port = &c["ports"][0];
+    assert_eq!(
+        port["containerPort"].as_u64().unwrap(),
+        port_of(&value("GRASPD_ADDR").unwrap())
+    );
+    for (probe, path) in [("livenessProbe", "/healthz"), ("readinessProbe", "/readyz")] {
+        let get = &c[probe]["httpGet"];
+        assert_eq!(get["path"], path, "{probe}");
+        assert!(routes.contains(&path));
+        assert_eq!(
+            get["port"], port["name"],
+            "{probe} probes the container's port"
+        );
+    }
+    assert_eq!(
+        service["spec"]["selector"],
+        deployment["spec"]["selector"]["matchLabels"]
+    );
+    assert_eq!(service["spec"]["ports"][0]["targetPort"], port["name"]);
+
+    // --- docker compose: graspd x2, PostgreSQL, an S3-compatible server ----------
+    let compose = yaml_docs(include_str!("../docker-compose.yml")).remove(0);
+    let services = compose["services"].as_object().unwrap();
+    let graspds: Vec<_> = services
+        .iter()
+        .filter(|(_, s)| s["image"] == c["image"])
+        .collect();
+    assert_eq!(graspds.len(), 2, "two graspd replicas");
+    assert!(
+        services
+            .values()
+            .any(|s| s["image"].as_str().unwrap_or("").starts_with("postgres:"))
+    );
+    assert!(
+        services
+            .values()
+            .any(|s| s["image"].as_str().unwrap_or("").starts_with("minio/minio"))
+    );
+    let mut names = Vec::new();
+    for (name, s) in &graspds {
+        let env = s["environment"].as_object().unwrap();
+        for k in env.keys() {
+            assert!(
+                read_by_graspd(k, &flags),
+                "{name} sets {k}, which graspd does not read"
+            );
+        }
+        for k in ["GRASPD_STORE", "GRASPD_QUEUE", "GRASPD_REPLICA"] {
+            assert!(env.contains_key(k), "{name} sets {k}");
+        }
+        names.push(env["GRASPD_REPLICA"].clone());
+        let inner = port_of(env["GRASPD_ADDR"].as_str().unwrap());
+        let mapped = s["ports"][0].as_str().unwrap();
+        assert_eq!(
+            port_of(mapped),
+            inner,
+            "{name} publishes the port it listens on"
+        );
+        let check = s["healthcheck"]["test"].as_array().unwrap();
+        let url = check.last().unwrap().as_str().unwrap();
+        assert!(url.ends_with(":8080/readyz") && port_of(url.trim_end_matches("/readyz")) == inner);
+    }
+    assert_ne!(names[0], names[1], "the replicas have names of their own");
+}

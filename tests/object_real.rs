@@ -820,10 +820,13 @@ fn stored_gltf_bundles_and_auto_urdfs_rebuild_to_the_same_id() {
             ids.push((put.object.id.clone(), put.object.triangle_count()));
         }
         assert_eq!(
-            store.meta(&ids[0].0).unwrap().format,
+            store.meta(&ids[0].0).unwrap().unwrap().format,
             graspd::object::ObjectFormat::Mesh(graspd::object::MeshFormat::Gltf)
         );
-        assert_eq!(store.meta(&ids[1].0).unwrap().surface, Surface::Collision);
+        assert_eq!(
+            store.meta(&ids[1].0).unwrap().unwrap().surface,
+            Surface::Collision
+        );
     }
     // A fresh store re-derives each object from its record (and checks the content id).
     let store = ObjectStore::open(dir.path(), Limits::default(), 1 << 20).unwrap();

@@ -50,7 +50,7 @@ fn same_object_same_id_and_original_bytes_kept() {
     let mut heavier = upload("block");
     heavier.mass = Some(1.0);
     assert_ne!(s.put(&heavier).unwrap().object.id, a.object.id);
-    assert_eq!(s.list().len(), 2);
+    assert_eq!(s.list().unwrap().len(), 2);
     let original = s.original(&a.object.id).unwrap();
     let Source::Mesh { bytes, .. } = upload("block").source else {
         unreachable!()
@@ -68,7 +68,7 @@ fn survives_a_restart() {
         s.put(&u).unwrap().object.id.clone()
     };
     let s = open(dir.path());
-    let listed = s.list();
+    let listed = s.list().unwrap();
     assert_eq!(listed.len(), 1);
     assert_eq!(
         (
@@ -107,7 +107,11 @@ fn killed_mid_upload_leaves_nothing_half_listed() {
     std::fs::write(objects.join(format!("{cut}.gobj")), &full[..full.len() / 2]).unwrap();
     let s = open(dir.path());
     assert_eq!(
-        s.list().iter().map(|m| m.id.clone()).collect::<Vec<_>>(),
+        s.list()
+            .unwrap()
+            .iter()
+            .map(|m| m.id.clone())
+            .collect::<Vec<_>>(),
         vec![good.clone()]
     );
     assert!(matches!(s.get(cut), Err(StoreError::Corrupted { .. })));
@@ -141,14 +145,14 @@ fn two_concurrent_uploads_of_one_object() {
     let puts: Vec<_> = handles.into_iter().map(|h| h.join().unwrap()).collect();
     assert_eq!(puts[0].object.id, puts[1].object.id);
     assert_eq!(puts.iter().filter(|p| p.created).count(), 1);
-    assert_eq!(s.list().len(), 1);
+    assert_eq!(s.list().unwrap().len(), 1);
     assert_eq!(
         record_files(dir.path()),
         vec![format!("{}.gobj", puts[0].object.id)]
     );
     drop(s);
     let again = open(dir.path());
-    assert_eq!(again.list().len(), 1);
+    assert_eq!(again.list().unwrap().len(), 1);
     assert!(again.get(&puts[0].object.id).is_ok());
 }
 
@@ -167,7 +171,7 @@ fn corrupted_record_is_reported_never_served() {
     bytes[last] ^= 0x40; // one flipped bit in a vertex coordinate
     std::fs::write(&path, &bytes).unwrap();
     let s = open(dir.path());
-    assert!(s.list().is_empty());
+    assert!(s.list().unwrap().is_empty());
     match s.get(&id) {
         Err(e @ StoreError::Corrupted { .. }) => {
             assert!(e.to_string().contains("hash mismatch"), "{e}")
@@ -199,11 +203,14 @@ fn consistent_header_with_wrong_content_is_caught_by_the_content_id() {
     record[at..at + a.len()].copy_from_slice(a.as_bytes());
     std::fs::write(objects.join(format!("{a}.gobj")), &record).unwrap();
     let s = open(dir.path());
-    assert!(s.list().iter().any(|m| m.id == a), "the header looks fine");
+    assert!(
+        s.list().unwrap().iter().any(|m| m.id == a),
+        "the header looks fine"
+    );
     let e = s.get(&a).map(|o| o.id.clone()).unwrap_err();
     assert!(e.to_string().contains("content hash mismatch"), "{e}");
     assert!(
-        !s.list().iter().any(|m| m.id == a),
+        !s.list().unwrap().iter().any(|m| m.id == a),
         "no longer listed once found out"
     );
 }
@@ -225,7 +232,7 @@ fn delete_and_not_found() {
         s.get("builtin:hex-nut"),
         Err(StoreError::NotFound { .. })
     ));
-    assert!(open(dir.path()).list().is_empty());
+    assert!(open(dir.path()).list().unwrap().is_empty());
 }
 
 #[test]
@@ -330,5 +337,62 @@ fn a_record_from_before_the_union_is_served_as_stored() {
     assert!(warning.contains(&union.object.id), "{warning}");
     // Both stay: nothing stored is lost.
     assert!(s.get(&old_id).is_ok() && s.get(&union.object.id).is_ok());
-    assert_eq!(s.list().len(), 2);
+    assert_eq!(s.list().unwrap().len(), 2);
+}
+
+/// Two stores on one shared backend (`file://`, the object_store client's local
+/// store, standing in for S3 between replicas).
+fn shared_pair(dir: &std::path::Path) -> (ObjectStore, ObjectStore) {
+    use graspd::object::blobs::Backend;
+    use graspd::object::remote::Remote;
+    let open = || {
+        let remote = Remote::open(&format!("file://{}", dir.display())).unwrap();
+        let backend = Arc::new(Backend::new(Box::new(remote), "file"));
+        ObjectStore::open_in(&backend, Limits::default(), 64 << 20).unwrap()
+    };
+    (open(), open())
+}
+
+#[test]
+fn replicas_on_a_shared_store_see_each_others_objects() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = shared_pair(dir.path());
+    let put = a.put(&upload("shared")).unwrap();
+    assert!(put.created);
+    // B opened before A stored it: a miss is read through, and the listing re-reads.
+    let got = b.get(&put.object.id).unwrap();
+    assert_eq!(got.id, put.object.id);
+    assert_eq!(got.triangle_count(), put.object.triangle_count());
+    assert_eq!(b.meta(&put.object.id).unwrap().unwrap(), put.meta);
+    assert_eq!(b.list().unwrap(), vec![put.meta.clone()]);
+    // The same upload through B is not stored again: the first writer's header stays.
+    let again = b.put(&upload("shared")).unwrap();
+    assert!(!again.created);
+    assert_eq!(again.meta, put.meta);
+    // A delete through A leaves B's listing at its next read of the backend.
+    assert!(a.delete(&put.object.id).unwrap());
+    assert_eq!(b.list().unwrap(), vec![]);
+    assert!(matches!(
+        b.get(&put.object.id),
+        Err(StoreError::NotFound { .. })
+    ));
+}
+
+#[test]
+fn racing_uploads_through_two_replicas_store_one_record() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = shared_pair(dir.path());
+    let (ra, rb) = std::thread::scope(|s| {
+        let ta = s.spawn(|| a.put(&upload("race")).unwrap());
+        let tb = s.spawn(|| b.put(&upload("race")).unwrap());
+        (ta.join().unwrap(), tb.join().unwrap())
+    });
+    assert_eq!(ra.object.id, rb.object.id);
+    assert_eq!(
+        u8::from(ra.created) + u8::from(rb.created),
+        1,
+        "exactly one writer creates it"
+    );
+    assert_eq!(record_files(dir.path()).len(), 1);
+    assert_eq!(ra.meta, rb.meta, "both answer the stored header");
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test of graspd: `cargo test` (unit, integration, contract, CLI), then the
-# curl suite, the scene checks, the viewer's browser suite and the schemathesis suite
-# against the binary those tests built.
+# curl suite, the scene checks, the viewer's browser suite, the schemathesis suite and
+# the replicas suite (two replicas on PostgreSQL and S3) against the binary those tests
+# built.
 #
 #   bash tests/run-all.sh             # release build (what CI runs)
 #   GRASPD_PROFILE=debug bash tests/run-all.sh   # quicker to compile while developing
@@ -39,3 +40,6 @@ GRASPD_BIN="$bin" bash tests/viewer/run.sh
 
 echo "== schemathesis suite"
 GRASPD_BIN="$bin" bash tests/schemathesis/run.sh
+
+echo "== replicas suite (PostgreSQL and an S3-compatible server on loopback)"
+GRASPD_BIN="$bin" bash tests/replicas/run.sh

@@ -85,9 +85,11 @@ impl CpuGate {
                 let _guard = WaitGuard(&inner.waiting);
                 match tokio::time::timeout(inner.wait, inner.slots.clone().acquire_owned()).await {
                     Ok(Ok(p)) => p,
-                    Ok(Err(_closed)) => return Err(ApiError::NotReady {
-                        why: "the service is shutting down",
-                    }),
+                    Ok(Err(_closed)) => {
+                        return Err(ApiError::NotReady {
+                            why: "the service is shutting down",
+                        });
+                    }
                     Err(_elapsed) => {
                         inner.metrics.cpu_rejected(false);
                         return Err(ApiError::Overloaded {

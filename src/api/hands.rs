@@ -3,9 +3,9 @@
 //! ([`crate::service::Hands`]).
 
 use super::error::ApiError;
-use super::objects::blocking;
 use super::evaluate::{json_bytes, stored_response};
 use super::extract::{media_type, prefers, read_body};
+use super::objects::blocking;
 use super::state::AppState;
 use crate::hand::HandDescription;
 use crate::wire::WireError;

@@ -319,7 +319,9 @@ pub async fn metrics_show(State(state): State<AppState>) -> Response {
         cpu_waiting: state.cpu.waiting(),
         jobs: state.jobs.metrics(),
     };
-    let body = state.metrics.render(&gauges, state.service.backend.as_deref());
+    let body = state
+        .metrics
+        .render(&gauges, state.service.backend.as_deref());
     let mut resp = body.into_response();
     resp.headers_mut().insert(
         header::CONTENT_TYPE,

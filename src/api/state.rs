@@ -152,7 +152,9 @@ fn watch_store(backend: Weak<Backend>, down: Weak<Mutex<Option<String>>>) {
                 drop(backend);
                 if let Ok(mut d) = down.lock() {
                     match (&*d, &now) {
-                        (None, Some(why)) => tracing::warn!(why, "the object store does not answer"),
+                        (None, Some(why)) => {
+                            tracing::warn!(why, "the object store does not answer")
+                        }
                         (Some(_), None) => tracing::info!("the object store answers again"),
                         _ => {}
                     }

@@ -48,9 +48,17 @@ pub trait Blobs: Send + Sync {
     /// Writes `bytes` at `key`; `Ok(false)` when `mode` is [`WriteMode::Create`] and
     /// the key was already there (nothing written). `durable`: synced before the call
     /// returns (a local directory; an object store acknowledges only durable writes).
-    fn put(&self, key: &str, bytes: &[u8], mode: WriteMode, durable: bool) -> Result<bool, BlobError>;
+    fn put(
+        &self,
+        key: &str,
+        bytes: &[u8],
+        mode: WriteMode,
+        durable: bool,
+    ) -> Result<bool, BlobError>;
     /// Removes `key`; `Ok(false)` when there was nothing.
     fn delete(&self, key: &str) -> Result<bool, BlobError>;
+    /// Whether `key` is there, without reading it.
+    fn exists(&self, key: &str) -> Result<bool, BlobError>;
     /// Whether the store answers (for `/readyz`).
     fn ping(&self) -> Result<(), BlobError>;
     /// Where `key` is, for an operator's log (a path, or a URL without credentials).
@@ -64,7 +72,9 @@ pub trait Blobs: Send + Sync {
 }
 
 /// Upper bounds of the store latency histogram, seconds.
-pub const LATENCY_BUCKETS: [f64; 10] = [0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.5, 2.5];
+pub const LATENCY_BUCKETS: [f64; 10] = [
+    0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.5, 2.5,
+];
 
 /// Counters of one backend's calls, for `/metrics`.
 #[derive(Default)]
@@ -110,7 +120,10 @@ impl Backend {
         ))
     }
 
-    fn timed<T>(&self, call: impl FnOnce(&dyn Blobs) -> Result<T, BlobError>) -> Result<T, BlobError> {
+    fn timed<T>(
+        &self,
+        call: impl FnOnce(&dyn Blobs) -> Result<T, BlobError>,
+    ) -> Result<T, BlobError> {
         let start = Instant::now();
         let out = call(self.blobs.as_ref());
         let secs = start.elapsed().as_secs_f64();
@@ -135,12 +148,22 @@ impl Backend {
         self.timed(|b| b.get(key))
     }
     /// [`Blobs::put`], timed.
-    pub fn put(&self, key: &str, bytes: &[u8], mode: WriteMode, durable: bool) -> Result<bool, BlobError> {
+    pub fn put(
+        &self,
+        key: &str,
+        bytes: &[u8],
+        mode: WriteMode,
+        durable: bool,
+    ) -> Result<bool, BlobError> {
         self.timed(|b| b.put(key, bytes, mode, durable))
     }
     /// [`Blobs::delete`], timed.
     pub fn delete(&self, key: &str) -> Result<bool, BlobError> {
         self.timed(|b| b.delete(key))
+    }
+    /// [`Blobs::exists`], timed.
+    pub fn exists(&self, key: &str) -> Result<bool, BlobError> {
+        self.timed(|b| b.exists(key))
     }
     /// [`Blobs::ping`], timed.
     pub fn ping(&self) -> Result<(), BlobError> {
@@ -211,11 +234,20 @@ impl Blobs for LocalDir {
     /// to its name, which fails if the name exists (`Create`: atomic even between
     /// processes), then the directory synced so the new name is durable. A crash leaves
     /// the old record or the whole new one; the temp file is removed on failure.
-    fn put(&self, key: &str, bytes: &[u8], mode: WriteMode, durable: bool) -> Result<bool, BlobError> {
+    fn put(
+        &self,
+        key: &str,
+        bytes: &[u8],
+        mode: WriteMode,
+        durable: bool,
+    ) -> Result<bool, BlobError> {
         let path = self.path(key);
         let dir = path.parent().unwrap_or(&self.root).to_path_buf();
         std::fs::create_dir_all(&dir).map_err(|e| io(&dir, e))?;
-        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let tmp = dir.join(format!(
             "{TMP_PREFIX}{}-{}-{name}",
             std::process::id(),
@@ -242,7 +274,10 @@ impl Blobs for LocalDir {
                     linked
                 }
             };
-            if durable && created && let Ok(d) = std::fs::File::open(&dir) {
+            if durable
+                && created
+                && let Ok(d) = std::fs::File::open(&dir)
+            {
                 let _ = d.sync_all();
             }
             Ok(created)
@@ -262,8 +297,15 @@ impl Blobs for LocalDir {
         }
     }
 
+    fn exists(&self, key: &str) -> Result<bool, BlobError> {
+        let path = self.path(key);
+        path.try_exists().map_err(|e| io(&path, e))
+    }
+
     fn ping(&self) -> Result<(), BlobError> {
-        std::fs::metadata(&self.root).map(|_| ()).map_err(|e| io(&self.root, e))
+        std::fs::metadata(&self.root)
+            .map(|_| ())
+            .map_err(|e| io(&self.root, e))
     }
 
     fn locate(&self, key: &str) -> String {
@@ -298,7 +340,8 @@ mod tests {
         assert!(b.put("k/a.json", b"one", WriteMode::Create, true).unwrap());
         assert!(!b.put("k/a.json", b"two", WriteMode::Create, false).unwrap());
         assert_eq!(b.get("k/a.json").unwrap().unwrap(), b"one");
-        b.put("k/a.json", b"three", WriteMode::Overwrite, true).unwrap();
+        b.put("k/a.json", b"three", WriteMode::Overwrite, true)
+            .unwrap();
         assert_eq!(b.get("k/a.json").unwrap().unwrap(), b"three");
         assert_eq!(b.names("k").unwrap(), vec!["a.json".to_owned()]);
         assert!(b.delete("k/a.json").unwrap());

@@ -67,8 +67,12 @@ pub(super) fn write_record(
     meta: &ObjectMeta,
     body: &[u8],
 ) -> Result<bool, StoreError> {
-    let header = serde_json::to_vec(meta)
-        .map_err(|e| io_error(records.locate(&meta.id), format!("encoding the header: {e}")))?;
+    let header = serde_json::to_vec(meta).map_err(|e| {
+        io_error(
+            records.locate(&meta.id),
+            format!("encoding the header: {e}"),
+        )
+    })?;
     records.create(&meta.id, &[MAGIC, &header, b"\n", body], true)
 }
 

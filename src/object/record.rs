@@ -219,6 +219,14 @@ impl RecordDir {
         self.backend.get(&self.key(id)).map_err(StoreError::from)
     }
 
+    /// Whether record `id` is there, without reading it.
+    pub(crate) fn exists(&self, id: &str) -> Result<bool, StoreError> {
+        if !is_id(id) {
+            return Ok(false);
+        }
+        self.backend.exists(&self.key(id)).map_err(StoreError::from)
+    }
+
     /// Record `id`, failed its check for `reason`.
     pub(crate) fn corrupted(&self, id: &str, reason: String) -> StoreError {
         StoreError::Corrupted {
@@ -242,7 +250,12 @@ impl RecordDir {
     /// it, for records that are recomputed when missing.
     pub(crate) fn write(&self, id: &str, parts: &[&[u8]], durable: bool) -> Result<(), StoreError> {
         self.backend
-            .put(&self.key(id), &parts.concat(), WriteMode::Overwrite, durable)
+            .put(
+                &self.key(id),
+                &parts.concat(),
+                WriteMode::Overwrite,
+                durable,
+            )
             .map(|_| ())
             .map_err(StoreError::from)
     }
@@ -250,7 +263,12 @@ impl RecordDir {
     /// Writes record `id` only if there is none (content-addressed records: every
     /// writer of one id writes the same bytes, so the first one wins); `Ok(false)`
     /// when it was there. `durable` as for [`RecordDir::write`].
-    pub(crate) fn create(&self, id: &str, parts: &[&[u8]], durable: bool) -> Result<bool, StoreError> {
+    pub(crate) fn create(
+        &self,
+        id: &str,
+        parts: &[&[u8]],
+        durable: bool,
+    ) -> Result<bool, StoreError> {
         self.backend
             .put(&self.key(id), &parts.concat(), WriteMode::Create, durable)
             .map_err(StoreError::from)

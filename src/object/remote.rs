@@ -7,7 +7,9 @@
 use super::blobs::{BlobError, Blobs, WriteMode};
 use super::bridge::Bridge;
 use object_store::path::Path as StorePath;
-use object_store::{ObjectStore, ObjectStoreExt, ObjectStoreScheme, PutMode, PutOptions, PutPayload};
+use object_store::{
+    ObjectStore, ObjectStoreExt, ObjectStoreScheme, PutMode, PutOptions, PutPayload,
+};
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -168,7 +170,13 @@ impl Blobs for Remote {
         })
     }
 
-    fn put(&self, key: &str, bytes: &[u8], mode: WriteMode, _durable: bool) -> Result<bool, BlobError> {
+    fn put(
+        &self,
+        key: &str,
+        bytes: &[u8],
+        mode: WriteMode,
+        _durable: bool,
+    ) -> Result<bool, BlobError> {
         let store = self.store.clone();
         let path = self.path(key);
         let payload = PutPayload::from(bytes.to_vec());
@@ -192,6 +200,18 @@ impl Blobs for Remote {
         self.call(async move {
             match store.head(&path).await {
                 Ok(_) => store.delete(&path).await.map(|()| true),
+                Err(object_store::Error::NotFound { .. }) => Ok(false),
+                Err(e) => Err(e),
+            }
+        })
+    }
+
+    fn exists(&self, key: &str) -> Result<bool, BlobError> {
+        let store = self.store.clone();
+        let path = self.path(key);
+        self.call(async move {
+            match store.head(&path).await {
+                Ok(_) => Ok(true),
                 Err(object_store::Error::NotFound { .. }) => Ok(false),
                 Err(e) => Err(e),
             }
@@ -223,8 +243,14 @@ mod tests {
         let url = format!("file://{}", dir.path().display());
         let r = Remote::open(&url).unwrap();
         assert_eq!(r.kind(), "file");
-        assert!(r.put("objects/a.gobj", b"one", WriteMode::Create, true).unwrap());
-        assert!(!r.put("objects/a.gobj", b"two", WriteMode::Create, true).unwrap());
+        assert!(
+            r.put("objects/a.gobj", b"one", WriteMode::Create, true)
+                .unwrap()
+        );
+        assert!(
+            !r.put("objects/a.gobj", b"two", WriteMode::Create, true)
+                .unwrap()
+        );
         assert_eq!(r.get("objects/a.gobj").unwrap().unwrap(), b"one");
         assert_eq!(r.get("objects/b.gobj").unwrap(), None);
         assert_eq!(r.names("objects").unwrap(), vec!["a.gobj".to_owned()]);

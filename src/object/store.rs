@@ -11,6 +11,7 @@
 //! used first out. On a shared backend the index is a cache too: an id it does not
 //! know is read through from the backend, and a listing re-reads the backend.
 
+use super::blobs::Backend;
 use super::cache::Cache;
 use super::error::LoadError;
 use super::formats::{MeshFormat, ObjectFormat};
@@ -18,7 +19,6 @@ use super::gobj::{self, EXT, split};
 pub use super::gobj::{ObjectMeta, StoredFile};
 use super::prepared::PreparedObject;
 pub use super::record::StoreError;
-use super::blobs::Backend;
 use super::record::{RecordDir, RecordKind, is_id, lock, read, sha256, write};
 use super::surface::Surface;
 use super::units::Units;
@@ -26,8 +26,9 @@ use super::urdf::{UrdfOptions, load_urdf_bundle_with};
 use super::{Limits, Overlaps, load_mesh, load_mesh_bundle};
 use crate::force::Vec3;
 use lru::LruCache;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex, RwLock};
+use std::time::{Duration, Instant};
 
 /// What the user uploads.
 #[derive(Clone, Debug)]
@@ -85,6 +86,11 @@ pub struct Put {
     pub created: bool,
 }
 
+/// On a shared backend, how long a cached object is served before the backend is asked
+/// again whether it is still there (another replica may have deleted it): deletes are
+/// seen within this, and a search on a cached object costs no store call in between.
+const RECHECK: Duration = Duration::from_secs(5);
+
 /// The object store. Share it behind an `Arc`; every method takes `&self`.
 pub struct ObjectStore {
     records: RecordDir,
@@ -92,6 +98,8 @@ pub struct ObjectStore {
     index: RwLock<BTreeMap<String, ObjectMeta>>,
     corrupted: Mutex<BTreeMap<String, StoreError>>,
     cache: Mutex<Cache>,
+    /// Shared backends: when each cached object was last seen in the backend.
+    seen: Mutex<HashMap<String, Instant>>,
     /// Serialises check-then-write of records (preparing runs outside it), so two
     /// concurrent uploads of one object write it once.
     write_lock: Mutex<()>,
@@ -105,7 +113,11 @@ impl ObjectStore {
         limits: Limits,
         cache_budget_bytes: usize,
     ) -> Result<Self, StoreError> {
-        ObjectStore::open_in(&Arc::new(Backend::local(data_dir)?), limits, cache_budget_bytes)
+        ObjectStore::open_in(
+            &Arc::new(Backend::local(data_dir)?),
+            limits,
+            cache_budget_bytes,
+        )
     }
 
     /// Opens the store in `backend` (`objects/`), sweeping what a crash left and
@@ -126,6 +138,7 @@ impl ObjectStore {
                 bytes: 0,
                 budget: cache_budget_bytes,
             }),
+            seen: Mutex::new(HashMap::new()),
             write_lock: Mutex::new(()),
         };
         let mut index = BTreeMap::new();
@@ -153,6 +166,7 @@ impl ObjectStore {
         let id = obj.id.clone();
         let _writing = lock(&self.write_lock);
         if let Some(meta) = read(&self.index).get(&id).cloned() {
+            lock(&self.seen).insert(id.clone(), Instant::now());
             lock(&self.cache).insert(obj.clone());
             return Ok(Put {
                 object: obj,
@@ -229,6 +243,7 @@ impl ObjectStore {
         let meta = index.entry(id.clone()).or_insert(meta).clone();
         drop(index);
         lock(&self.corrupted).remove(&id);
+        lock(&self.seen).insert(id.clone(), Instant::now());
         lock(&self.cache).insert(obj.clone());
         Ok(Put {
             object: obj,
@@ -243,8 +258,25 @@ impl ObjectStore {
         if !is_id(id) {
             return Err(self.records.not_found(id));
         }
-        if let Some(obj) = lock(&self.cache).lru.get(id).cloned() {
-            return Ok(obj);
+        let cached = lock(&self.cache).lru.get(id).cloned();
+        if let Some(obj) = cached {
+            if !self.records.shared() {
+                return Ok(obj);
+            }
+            let fresh = lock(&self.seen)
+                .get(id)
+                .is_some_and(|t| t.elapsed() < RECHECK);
+            // A store that does not answer does not stop searches on what is cached:
+            // the content cannot have changed under its id, only been deleted.
+            if fresh || !matches!(self.records.exists(id), Ok(false)) {
+                lock(&self.seen).insert(id.to_owned(), Instant::now());
+                return Ok(obj);
+            }
+            // Deleted through another replica.
+            lock(&self.cache).remove(id);
+            lock(&self.seen).remove(id);
+            write(&self.index).remove(id);
+            return Err(self.records.not_found(id));
         }
         if let Some(e) = lock(&self.corrupted).get(id) {
             return Err(e.clone());
@@ -258,12 +290,15 @@ impl ObjectStore {
             Ok((meta, obj)) => {
                 let obj = Arc::new(obj);
                 write(&self.index).insert(id.to_owned(), meta);
+                lock(&self.seen).insert(id.to_owned(), Instant::now());
                 lock(&self.cache).insert(obj.clone());
                 Ok(obj)
             }
-            Err(e @ (StoreError::Io { .. } | StoreError::Unavailable(_) | StoreError::NotFound { .. })) => {
-                Err(e)
-            }
+            Err(
+                e @ (StoreError::Io { .. }
+                | StoreError::Unavailable(_)
+                | StoreError::NotFound { .. }),
+            ) => Err(e),
             Err(e) => {
                 write(&self.index).remove(id);
                 lock(&self.corrupted).insert(id.to_string(), e.clone());
@@ -349,6 +384,7 @@ impl ObjectStore {
         let known = write(&self.index).remove(id).is_some();
         let bad = lock(&self.corrupted).remove(id).is_some();
         lock(&self.cache).remove(id);
+        lock(&self.seen).remove(id);
         let removed = self.records.remove(id)?;
         Ok(removed || known || bad)
     }

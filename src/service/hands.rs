@@ -4,8 +4,8 @@
 
 use super::error::Error;
 use crate::hand::store::{HandStore, PutHand};
-use crate::object::blobs::Backend;
 use crate::hand::{HandDescription, builtin};
+use crate::object::blobs::Backend;
 use crate::wire::Lookup;
 use crate::wire::listing::HandSummary;
 use std::sync::Arc;

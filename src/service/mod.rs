@@ -38,7 +38,10 @@ pub struct Service {
 
 /// The backend `--store URL` names (an object store), else the directory `data_dir`
 /// (created when missing), else none.
-pub fn backend(store: Option<&str>, data_dir: Option<&Path>) -> Result<Option<Arc<Backend>>, Error> {
+pub fn backend(
+    store: Option<&str>,
+    data_dir: Option<&Path>,
+) -> Result<Option<Arc<Backend>>, Error> {
     match (store, data_dir) {
         (Some(url), _) => {
             let remote = Remote::open(url).map_err(|e| Error::Internal(e.to_string()))?;

@@ -140,7 +140,8 @@ class Replica:
         self.proc = subprocess.Popen(
             [self.args.bin, "serve", "--addr", f"127.0.0.1:{self.port}", "--json-logs",
              "--replica", self.name, "--lease-secs", "3",
-             "--data-dir", os.path.join(self.tmp, f"data-{self.name}")],
+             "--data-dir", os.path.join(self.tmp, f"data-{self.name}"),
+             *getattr(self, "extra", [])],
             env=self.env, stdout=log, stderr=log)
         if not wait_for(lambda: self.get("/healthz")[0] == 200, 30):
             raise RuntimeError(f"replica {self.name} did not start")

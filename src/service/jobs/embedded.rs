@@ -97,8 +97,8 @@ impl Embedded {
     ) -> Result<Embedded, Error> {
         let (jobs_dir, ids) =
             RecordDir::open(backend, "jobs", "json", RecordKind::Job).map_err(store_error)?;
-        let (results, _) = RecordDir::open(backend, "results", "json", RecordKind::Result)
-            .map_err(store_error)?;
+        let (results, _) =
+            RecordDir::open(backend, "results", "json", RecordKind::Result).map_err(store_error)?;
         let mut state = State {
             jobs: BTreeMap::new(),
             order: Vec::new(),
@@ -463,7 +463,10 @@ impl Inner {
                     o.replica = Some(self.replica.clone());
                     self.computed.fetch_add(1, Ordering::Relaxed);
                     // A result lost to a crash is computed again; no sync for each.
-                    let written = self.results.create(&key, &[&o.to_bytes()], false).map(|_| ());
+                    let written = self
+                        .results
+                        .create(&key, &[&o.to_bytes()], false)
+                        .map(|_| ());
                     (o, written)
                 }
             };

@@ -32,10 +32,14 @@ pub enum MigrateError {
 
 /// Applies the migrations `client`'s database lacks; answers the versions applied now.
 pub async fn migrate(client: &mut Client) -> Result<Vec<i32>, MigrateError> {
-    client.execute("SELECT pg_advisory_lock($1)", &[&LOCK]).await?;
+    client
+        .execute("SELECT pg_advisory_lock($1)", &[&LOCK])
+        .await?;
     let applied = apply(client).await;
     // A lost connection releases the lock by itself; an error here changes nothing.
-    let _ = client.execute("SELECT pg_advisory_unlock($1)", &[&LOCK]).await;
+    let _ = client
+        .execute("SELECT pg_advisory_unlock($1)", &[&LOCK])
+        .await;
     applied
 }
 

@@ -155,7 +155,9 @@ impl Postgres {
         let pool = inner.pool.clone();
         let migrated = inner.bridge.run(Duration::from_secs(60), async move {
             let mut client = pool.get().await.map_err(|e| e.to_string())?;
-            migrate::migrate(&mut client).await.map_err(|e| e.to_string())
+            migrate::migrate(&mut client)
+                .await
+                .map_err(|e| e.to_string())
         });
         match migrated {
             Ok(Ok(_)) => {}
@@ -200,7 +202,10 @@ impl Inner {
 
     /// The stored result of item `key`.
     fn stored(&self, key: &str) -> Result<Option<Outcome>, Error> {
-        Ok(self.results.fetch(key)?.and_then(|b| Outcome::from_bytes(&b)))
+        Ok(self
+            .results
+            .fetch(key)?
+            .and_then(|b| Outcome::from_bytes(&b)))
     }
 
     /// A job's view from its row (`id, created, cancelled, total, started, finished,
@@ -237,7 +242,9 @@ impl Inner {
             _ => None,
         };
         let elapsed = started.map(|s| (finished.unwrap_or_else(now) - s).max(0.0));
-        let rate = elapsed.filter(|e| *e > 0.0 && done > 0).map(|e| done as f64 / e);
+        let rate = elapsed
+            .filter(|e| *e > 0.0 && done > 0)
+            .map(|e| done as f64 / e);
         let eta = match status {
             JobStatus::Queued | JobStatus::Running => rate.map(|r| (total - done) as f64 / r),
             _ => None,
