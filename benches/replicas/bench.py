@@ -42,8 +42,30 @@ def run_job(submit_to, watch, body):
     s, _, b = submit_to.post("/v1/jobs", body)
     assert s == 202, (s, b[:300])
     jid = json.loads(b)["id"]
-    assert r.wait_done(watch, jid, 1800)
+
+    def done():
+        s, _, v = watch.get(f"/v1/jobs/{jid}", timeout=10)
+        return s == 200 and json.loads(v)["status"] == "done"
+    assert r.wait_for(done, 1800, 0.02)
     return time.monotonic() - t0
+
+
+def cpu_seconds(pids):
+    """User + system CPU seconds of processes so far (from /proc)."""
+    tick = os.sysconf("SC_CLK_TCK")
+    total = 0
+    for pid in pids:
+        try:
+            f = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+            total += (int(f[11]) + int(f[12])) / tick
+        except (OSError, IndexError, ValueError):
+            pass
+    return total
+
+
+def server_pids(s3):
+    out = subprocess.run(["pgrep", "-x", "postgres"], capture_output=True, text=True).stdout
+    return [s3.proc.pid] + [int(p) for p in out.split()]
 
 
 def search_ms(rep, body):
@@ -57,7 +79,7 @@ def main():
     global ARGS
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", default=os.path.join(ROOT, "target/release/graspd"))
-    ap.add_argument("--items", type=int, default=200)
+    ap.add_argument("--items", type=int, default=400)
     ap.add_argument("--candidates", type=int, default=2000)
     ap.add_argument("--runs", type=int, default=2)
     ARGS = ap.parse_args()
@@ -85,14 +107,17 @@ def main():
             one.stop()
             body = r.job_body(loads, ARGS.candidates, mass0=mass0 + 0.001)
             a = serve("a", tmp, queued)
+            pids = server_pids(s3)
+            c0 = cpu_seconds(pids)
             t_one = run_job(a, a, body)
+            servers_cpu = (cpu_seconds(pids) - c0) / t_one
             body = r.job_body(loads, ARGS.candidates, mass0=mass0 + 0.002)
             b = serve("b", tmp, queued)
             t_two = run_job(a, b, body)
             a.stop()
             b.stop()
             n = loads * 4
-            rows.append((run, n / t_local, n / t_one, n / t_two))
+            rows.append((run, n / t_local, n / t_one, n / t_two, servers_cpu))
         # --- search latency ----------------------------------------------------------
         scan = open(os.path.join(ROOT, "tests/fixtures/scans/mustard_bottle_006.obj"), "rb").read()
         verts = [list(map(float, l.split()[1:4])) for l in scan.decode().splitlines()
@@ -121,10 +146,12 @@ def main():
         pg.stop()
         subprocess.run(["rm", "-rf", tmp])
     print(f"\n{ARGS.items} searches of {ARGS.candidates} candidates a job; items/s\n")
-    print("| run | embedded, local directory | 1 replica, PostgreSQL + S3 | 2 replicas |")
-    print("| --- | --- | --- | --- |")
-    for run, loc, one, two in rows:
-        print(f"| {run + 1} | {loc:.1f} | {one:.1f} ({one / loc:.2f}x) | {two:.1f} ({two / loc:.2f}x) |")
+    print("| run | embedded, local directory | 1 replica, PostgreSQL + S3 | 2 replicas "
+          "| cores the servers took (1 replica) |")
+    print("| --- | --- | --- | --- | --- |")
+    for run, loc, one, two, cpu in rows:
+        print(f"| {run + 1} | {loc:.1f} | {one:.1f} ({one / loc:.2f}x) | {two:.1f} ({two / loc:.2f}x) "
+              f"| {cpu:.2f} |")
     print("\nsearch latency, ms (median)\n")
     print("| store | warm | cold |")
     print("| --- | --- | --- |")

@@ -34,6 +34,7 @@ mod normals;
 mod orient;
 pub mod prepared;
 /// Shared with the hand store: atomic record writes, content ids, the store error.
+mod rebuild;
 pub mod record;
 pub mod remote;
 pub mod report;

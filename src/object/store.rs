@@ -11,19 +11,18 @@
 //! used first out. On a shared backend the index is a cache too: an id it does not
 //! know is read through from the backend, and a listing re-reads the backend.
 
+use super::Limits;
 use super::blobs::Backend;
 use super::cache::Cache;
-use super::error::LoadError;
 use super::formats::{MeshFormat, ObjectFormat};
 use super::gobj::{self, EXT, split};
 pub use super::gobj::{ObjectMeta, StoredFile};
 use super::prepared::PreparedObject;
+use super::rebuild::prepare;
 pub use super::record::StoreError;
 use super::record::{RecordDir, RecordKind, is_id, lock, read, sha256, write};
 use super::surface::Surface;
 use super::units::Units;
-use super::urdf::{UrdfOptions, load_urdf_bundle_with};
-use super::{Limits, Overlaps, load_mesh, load_mesh_bundle};
 use crate::force::Vec3;
 use lru::LruCache;
 use std::collections::{BTreeMap, HashMap};
@@ -93,8 +92,8 @@ const RECHECK: Duration = Duration::from_secs(5);
 
 /// The object store. Share it behind an `Arc`; every method takes `&self`.
 pub struct ObjectStore {
-    records: RecordDir,
-    limits: Limits,
+    pub(super) records: RecordDir,
+    pub(super) limits: Limits,
     index: RwLock<BTreeMap<String, ObjectMeta>>,
     corrupted: Mutex<BTreeMap<String, StoreError>>,
     cache: Mutex<Cache>,
@@ -402,92 +401,4 @@ impl ObjectStore {
             .map(|(k, _)| k.clone())
             .collect()
     }
-
-    /// Re-derives the prepared object from a record and checks it hashes to its id.
-    fn rebuild(&self, meta: &ObjectMeta, payload: &[u8]) -> Result<PreparedObject, StoreError> {
-        let files = split(meta, payload);
-        let source = match meta.format {
-            ObjectFormat::Urdf => Source::Urdf {
-                files: files.into_iter().collect(),
-                urdf_path: meta.urdf_path.clone(),
-            },
-            _ if files.len() > 1 || meta.urdf_path.is_some() => Source::MeshBundle {
-                files: files.into_iter().collect(),
-                main: meta.urdf_path.clone(),
-            },
-            ObjectFormat::Mesh(format) => Source::Mesh {
-                format,
-                bytes: files.into_iter().next().map(|f| f.1).unwrap_or_default(),
-            },
-        };
-        let upload = Upload {
-            name: meta.name.clone(),
-            source,
-            units: meta.units,
-            mass: meta.mass,
-            com: meta.com.map(Vec3::from),
-            surface: meta.surface,
-            crease_angle_deg: meta.crease_angle_deg,
-        };
-        let corrupt = |reason: String| self.records.corrupted(&meta.id, reason);
-        let build = |limits: &Limits| -> Result<PreparedObject, StoreError> {
-            let mut obj = prepare(&upload, limits)
-                .map_err(|e| corrupt(format!("stored upload no longer loads: {e}")))?;
-            obj.set_mass_properties(upload.mass, upload.com)
-                .map_err(|e| corrupt(e.to_string()))?;
-            Ok(obj)
-        };
-        let obj = build(&self.limits)?;
-        if obj.id == meta.id {
-            return Ok(obj);
-        }
-        // Stored before overlapping closed pieces were united: its id is the hash of
-        // every piece's faces, so it is rebuilt that way, as it was stored.
-        let keep = Limits {
-            overlaps: Overlaps::Keep,
-            ..self.limits
-        };
-        if let Ok(mut old) = build(&keep)
-            && old.id == meta.id
-        {
-            old.report.warnings.push(format!(
-                "stored before overlapping closed pieces were united, so it is served as \
-                 stored, with the faces buried inside other pieces; upload the same files \
-                 again for the union's surface (id {})",
-                obj.id
-            ));
-            return Ok(old);
-        }
-        Err(corrupt(format!(
-            "content hash mismatch: the stored files hash to {}",
-            obj.id
-        )))
-    }
-}
-
-fn prepare(upload: &Upload, limits: &Limits) -> Result<PreparedObject, LoadError> {
-    match &upload.source {
-        Source::Mesh { format, bytes } => {
-            load_mesh(bytes, *format, upload.units, limits, &upload.name)
-        }
-        Source::MeshBundle { files, main } => {
-            load_mesh_bundle(files, main.as_deref(), upload.units, limits, &upload.name)
-        }
-        Source::Urdf { files, urdf_path } => load_urdf_bundle_with(
-            files,
-            urdf_path.as_deref(),
-            &UrdfOptions {
-                units: upload.units,
-                limits,
-                name: &upload.name,
-                surface: upload.surface,
-            },
-        ),
-    }
-    .and_then(|mut obj| {
-        if let Some(deg) = upload.crease_angle_deg {
-            obj.set_crease_angle(deg)?;
-        }
-        Ok(obj)
-    })
 }

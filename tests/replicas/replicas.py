@@ -236,8 +236,9 @@ def main():
         b.start()
         check("both replicas ready on the shared store and queue",
               wait_for(lambda: a.ready() == 200 and b.ready() == 200, 15))
-        check("the queue's migration ran once",
-              pg.sql("SELECT string_agg(version::text, ',') FROM graspd_migrations") == "1")
+        check("the queue's migrations ran, once each",
+              pg.sql("SELECT string_agg(version::text, ',' ORDER BY version) FROM graspd_migrations")
+              == "1,2")
 
         # --- objects and hands across replicas -------------------------------------
         scan = open(os.path.join(ROOT, "tests/fixtures/scans/mustard_bottle_006.obj"), "rb").read()
@@ -303,7 +304,8 @@ def main():
         jid2 = json.loads(body).get("id", "")
         q = f"SELECT count(*) FROM graspd_items WHERE job_id = '{jid2}'"
         held = wait_for(lambda: int(pg.sql(q + " AND state = 'done'")) >= 30 and
-                        pg.sql(q + " AND state = 'claimed' AND replica = 'a'") == "1", 300, 0.02)
+                        int(pg.sql(q + " AND state = 'claimed' AND replica = 'a'")) >= 1,
+                        300, 0.02)
         a.kill()
         check("A killed (-9) holding an item, mid-job", held,
               pg.sql(q + " AND state = 'done'"))
@@ -377,7 +379,8 @@ def main():
         s, _, body = a.post("/v1/jobs", job_body(50, 1500, mass0=3.0))
         jid4 = json.loads(body).get("id", "")
         q4 = f"SELECT count(*) FROM graspd_items WHERE job_id = '{jid4}'"
-        wait_for(lambda: pg.sql(q4 + " AND state = 'claimed' AND replica = 'a'") == "1", 120, 0.02)
+        wait_for(lambda: int(pg.sql(q4 + " AND state = 'claimed' AND replica = 'a'")) >= 1,
+                 120, 0.02)
         b.stop()
         a.stop()
         check("shutdown hands back every lease it held",

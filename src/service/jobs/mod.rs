@@ -16,7 +16,7 @@ pub use embedded::Embedded;
 pub use outcome::{Outcome, line, run as run_item};
 pub use postgres::{PgOptions, Postgres};
 pub use spec::{Item, ItemKind, expand, job_id};
-pub use summary::{Row, Summary, Tally};
+pub use summary::{Gist, Row, Summary, Tally};
 
 use super::Error;
 use serde::{Deserialize, Serialize};

@@ -33,6 +33,51 @@ pub struct Summary {
     pub rows: Vec<Row>,
 }
 
+/// What a summary needs of one finished item, small enough to keep beside it (the shared
+/// queue keeps it in the item's row, so a summary reads no results back).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Gist {
+    /// Whether the call succeeded.
+    pub ok: bool,
+    /// Why no grasp: the problem's type for a failed call, `no_grasp` for a search that
+    /// found none, an evaluation's status; `None` when it found one.
+    pub failure: Option<String>,
+    /// The best grasp's score.
+    pub best_score: Option<f64>,
+    /// The best grasp's Ferrari-Canny ε.
+    pub epsilon: Option<f64>,
+}
+
+impl Gist {
+    /// The gist of `outcome`.
+    pub fn of(outcome: &Outcome) -> Gist {
+        let body: Value = serde_json::from_slice(&outcome.body).unwrap_or(Value::Null);
+        let mut gist = Gist {
+            ok: outcome.ok,
+            ..Gist::default()
+        };
+        if !outcome.ok {
+            let kind = body["type"].as_str().unwrap_or("failed");
+            gist.failure = Some(
+                kind.strip_prefix("urn:graspd:problem:")
+                    .unwrap_or(kind)
+                    .to_owned(),
+            );
+        } else if let Some(grasps) = body.get("grasps").and_then(Value::as_array) {
+            match grasps.first() {
+                None => gist.failure = Some("no_grasp".to_owned()),
+                Some(best) => {
+                    gist.best_score = best["score"].as_f64();
+                    gist.epsilon = best["quality"]["epsilon"].as_f64();
+                }
+            }
+        } else if let Some(other) = body["status"].as_str().filter(|s| *s != "ok") {
+            gist.failure = Some(other.to_owned());
+        }
+        gist
+    }
+}
+
 /// Accumulates a summary item by item.
 #[derive(Default)]
 pub struct Tally {
@@ -56,6 +101,11 @@ fn hand_of(request: &Value) -> String {
 impl Tally {
     /// Counts one finished item.
     pub fn add(&mut self, item: &Item, outcome: &Outcome) {
+        self.add_gist(item, &Gist::of(outcome));
+    }
+
+    /// Counts one finished item from its gist.
+    pub fn add_gist(&mut self, item: &Item, gist: &Gist) {
         let object = item
             .request
             .get("object")
@@ -81,35 +131,14 @@ impl Tally {
         };
         let row = &mut self.rows[at];
         row.items += 1;
-        let body: Value = serde_json::from_slice(&outcome.body).unwrap_or(Value::Null);
-        let failure = if !outcome.ok {
-            let kind = body["type"].as_str().unwrap_or("failed");
-            Some(
-                kind.strip_prefix("urn:graspd:problem:")
-                    .unwrap_or(kind)
-                    .to_owned(),
-            )
-        } else if let Some(grasps) = body.get("grasps").and_then(Value::as_array) {
-            match grasps.first() {
-                None => Some("no_grasp".to_owned()),
-                Some(best) => {
-                    if let Some(score) = best["score"].as_f64() {
-                        row.best_score = Some(row.best_score.map_or(score, |b| b.max(score)));
-                    }
-                    if let Some(eps) = best["quality"]["epsilon"].as_f64() {
-                        self.epsilons[at].push(eps);
-                    }
-                    None
-                }
-            }
-        } else {
-            match body["status"].as_str() {
-                Some("ok") | None => None,
-                Some(other) => Some(other.to_owned()),
-            }
-        };
-        match failure {
-            Some(reason) => *row.failures.entry(reason).or_insert(0) += 1,
+        if let Some(score) = gist.best_score {
+            row.best_score = Some(row.best_score.map_or(score, |b| b.max(score)));
+        }
+        if let Some(eps) = gist.epsilon {
+            self.epsilons[at].push(eps);
+        }
+        match &gist.failure {
+            Some(reason) => *row.failures.entry(reason.clone()).or_insert(0) += 1,
             None => row.found += 1,
         }
     }

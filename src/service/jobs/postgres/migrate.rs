@@ -6,7 +6,14 @@
 use tokio_postgres::Client;
 
 /// Every migration: version, name, SQL. Append only; never edit one that shipped.
-const MIGRATIONS: &[(i32, &str, &str)] = &[(1, "jobs", include_str!("migrations/0001_jobs.sql"))];
+const MIGRATIONS: &[(i32, &str, &str)] = &[
+    (1, "jobs", include_str!("migrations/0001_jobs.sql")),
+    (
+        2,
+        "item_gist",
+        include_str!("migrations/0002_item_gist.sql"),
+    ),
+];
 
 /// The advisory lock key of the migrations ("graspd" in ASCII).
 const LOCK: i64 = 0x6772_6173_7064;

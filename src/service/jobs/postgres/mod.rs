@@ -10,11 +10,12 @@
 //! timeout: a database that stops answering makes calls fail (503), never hang.
 
 mod migrate;
+mod view;
 mod worker;
 
 use super::{
-    Item, JobLimits, JobMetrics, JobStatus, JobView, Next, Outcome, Queue, Summary, Tally,
-    compute_pool, expand, job_id, line, now,
+    Item, JobLimits, JobMetrics, JobView, Next, Outcome, Queue, compute_pool, expand, job_id, line,
+    now,
 };
 use crate::object::blobs::Backend;
 use crate::object::bridge::Bridge;
@@ -25,7 +26,7 @@ use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
-use tokio_postgres::Row;
+use view::VIEW;
 
 /// Longest wait for one database call, a connection included.
 const CALL_TIMEOUT: Duration = Duration::from_secs(5);
@@ -207,108 +208,7 @@ impl Inner {
             .fetch(key)?
             .and_then(|b| Outcome::from_bytes(&b)))
     }
-
-    /// A job's view from its row (`id, created, cancelled, total, started, finished,
-    /// summary, error, done, failed`), its summary computed and kept once it is done.
-    fn view(&self, row: &Row) -> Result<JobView, Error> {
-        let id: String = row.get(0);
-        let created: f64 = row.get(1);
-        let cancelled: bool = row.get(2);
-        let total = row.get::<_, i32>(3) as u64;
-        let started: Option<f64> = row.get(4);
-        let finished: Option<f64> = row.get(5);
-        let summary: Option<String> = row.get(6);
-        let error: Option<String> = row.get(7);
-        let done = row.get::<_, i64>(8) as u64;
-        let failed = row.get::<_, i64>(9) as u64;
-        let status = if error.is_some() {
-            JobStatus::Failed
-        } else if cancelled {
-            JobStatus::Cancelled
-        } else if done == total {
-            JobStatus::Done
-        } else if started.is_none() {
-            JobStatus::Queued
-        } else {
-            JobStatus::Running
-        };
-        let finished = match status {
-            JobStatus::Done | JobStatus::Failed | JobStatus::Cancelled => finished.or(Some(now())),
-            _ => None,
-        };
-        let summary = match (status, summary) {
-            (JobStatus::Done, Some(s)) => serde_json::from_str::<Summary>(&s).ok(),
-            (JobStatus::Done, None) => Some(self.summarise(&id)?),
-            _ => None,
-        };
-        let elapsed = started.map(|s| (finished.unwrap_or_else(now) - s).max(0.0));
-        let rate = elapsed
-            .filter(|e| *e > 0.0 && done > 0)
-            .map(|e| done as f64 / e);
-        let eta = match status {
-            JobStatus::Queued | JobStatus::Running => rate.map(|r| (total - done) as f64 / r),
-            _ => None,
-        };
-        Ok(JobView {
-            id,
-            status,
-            total,
-            done,
-            failed,
-            created,
-            started,
-            finished,
-            elapsed_s: elapsed,
-            items_per_s: rate,
-            eta_s: eta,
-            summary,
-            error,
-        })
-    }
-
-    /// The summary of done job `id`, from its stored results in item order; kept in
-    /// its row so that it is computed once.
-    fn summarise(&self, id: &str) -> Result<Summary, Error> {
-        let job = id.to_owned();
-        let rows = self.call(move |c| async move {
-            c.query(
-                "SELECT item, key FROM graspd_items WHERE job_id = $1 ORDER BY idx",
-                &[&job],
-            )
-            .await
-            .map_err(|e| db_error(&e))
-        })?;
-        let mut tally = Tally::default();
-        for row in &rows {
-            let item: String = row.get(0);
-            let key: String = row.get(1);
-            if let (Ok(item), Some(outcome)) =
-                (serde_json::from_str::<Item>(&item), self.stored(&key)?)
-            {
-                tally.add(&item, &outcome);
-            }
-        }
-        let summary = tally.summary();
-        let text = serde_json::to_string(&summary).unwrap_or_default();
-        let job = id.to_owned();
-        self.call(move |c| async move {
-            c.execute(
-                "UPDATE graspd_jobs SET summary = $2 WHERE id = $1 AND summary IS NULL",
-                &[&job, &text],
-            )
-            .await
-            .map_err(|e| db_error(&e))
-        })?;
-        Ok(summary)
-    }
 }
-
-/// The columns [`Inner::view`] reads, for one job or all.
-const VIEW: &str = "SELECT j.id, j.created, j.cancelled, j.total, j.started, j.finished, \
-     j.summary, j.error, \
-     count(i.idx) FILTER (WHERE i.state = 'done'), \
-     count(i.idx) FILTER (WHERE i.state = 'done' AND NOT i.ok) \
-     FROM graspd_jobs j LEFT JOIN graspd_items i ON i.job_id = j.id";
 
 impl Queue for Postgres {
     fn submit(&self, body: &[u8]) -> Result<(JobView, bool), Error> {

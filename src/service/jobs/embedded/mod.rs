@@ -10,45 +10,19 @@
 //! slots, take items in job order and, inside a job, in item order.
 
 use super::{
-    Item, JobLimits, JobMetrics, JobStatus, JobView, Next, Outcome, Queue, Summary, Tally,
+    Gist, Item, JobLimits, JobMetrics, JobStatus, JobView, Next, Outcome, Queue, Summary, Tally,
     compute_pool, expand, job_id, line, lower_priority, now, run_item,
 };
 use crate::object::blobs::Backend;
 use crate::object::record::{RecordDir, RecordKind, StoreError, lock};
 use crate::service::{Error, Service};
-use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::Instant;
 
-/// A job's stored record.
-#[derive(Serialize, Deserialize)]
-struct JobRecord {
-    id: String,
-    items: Vec<Item>,
-    /// Seconds since the Unix epoch.
-    created: f64,
-    cancelled: bool,
-}
-
-struct Job {
-    record: JobRecord,
-    keys: Vec<String>,
-    /// Per item: `Some(ok)` once finished.
-    finished: Vec<Option<bool>>,
-    /// The next item to hand to a worker.
-    next: usize,
-    done: u64,
-    failed: u64,
-    /// Items finished in this process's run of it (for the rate).
-    done_here: u64,
-    status: JobStatus,
-    started: Option<(Instant, f64)>,
-    finished_at: Option<(Instant, f64)>,
-    summary: Option<Summary>,
-    error: Option<String>,
-}
+mod job;
+use job::{Job, JobRecord};
 
 struct State {
     jobs: BTreeMap<String, Job>,
@@ -310,76 +284,6 @@ impl Drop for Embedded {
     }
 }
 
-impl Job {
-    /// A job from its record, with the results already stored counted as finished.
-    fn resume(record: JobRecord, results: &RecordDir) -> Job {
-        let keys: Vec<String> = record.items.iter().map(Item::hash).collect();
-        let finished: Vec<Option<bool>> = keys
-            .iter()
-            .map(|k| {
-                results
-                    .read(k)
-                    .ok()
-                    .and_then(|b| Outcome::from_bytes(&b))
-                    .map(|o| o.ok)
-            })
-            .collect();
-        let done = finished.iter().filter(|f| f.is_some()).count() as u64;
-        let failed = finished.iter().filter(|f| **f == Some(false)).count() as u64;
-        let status = if record.cancelled {
-            JobStatus::Cancelled
-        } else if done == keys.len() as u64 {
-            JobStatus::Done
-        } else {
-            JobStatus::Queued
-        };
-        Job {
-            next: 0,
-            done,
-            failed,
-            done_here: 0,
-            status,
-            started: None,
-            finished_at: None,
-            summary: None,
-            error: None,
-            finished,
-            keys,
-            record,
-        }
-    }
-
-    fn view(&self) -> JobView {
-        let total = self.keys.len() as u64;
-        let end = self.finished_at.map(|f| f.0).unwrap_or_else(Instant::now);
-        let elapsed = self
-            .started
-            .map(|(t, _)| end.duration_since(t).as_secs_f64());
-        let rate = elapsed
-            .filter(|e| *e > 0.0 && self.done_here > 0)
-            .map(|e| self.done_here as f64 / e);
-        let eta = match self.status {
-            JobStatus::Queued | JobStatus::Running => rate.map(|r| (total - self.done) as f64 / r),
-            _ => None,
-        };
-        JobView {
-            id: self.record.id.clone(),
-            status: self.status,
-            total,
-            done: self.done,
-            failed: self.failed,
-            created: self.record.created,
-            started: self.started.map(|s| s.1),
-            finished: self.finished_at.map(|f| f.1),
-            elapsed_s: elapsed,
-            items_per_s: rate,
-            eta_s: eta,
-            summary: self.summary.clone(),
-            error: self.error.clone(),
-        }
-    }
-}
-
 impl Inner {
     fn persist(&self, record: &JobRecord) -> Result<(), Error> {
         let bytes = serde_json::to_vec(record)
@@ -396,12 +300,12 @@ impl Inner {
             .and_then(|b| Outcome::from_bytes(&b))
     }
 
-    /// The summary of a finished job, from its stored results in item order.
+    /// The summary of a finished job, from its items' gists in item order.
     fn summary_of(&self, job: &Job) -> Summary {
         let mut tally = Tally::default();
-        for (item, key) in job.record.items.iter().zip(&job.keys) {
-            if let Some(outcome) = self.stored(key) {
-                tally.add(item, &outcome);
+        for (item, gist) in job.record.items.iter().zip(&job.gists) {
+            if let Some(gist) = gist {
+                tally.add_gist(item, gist);
             }
         }
         tally.summary()
@@ -484,6 +388,7 @@ impl Inner {
             }
             if job.finished[index].is_none() {
                 job.finished[index] = Some(outcome.ok);
+                job.gists[index] = Some(Gist::of(&outcome));
                 job.done += 1;
                 job.done_here += 1;
                 job.failed += u64::from(!outcome.ok);
