@@ -196,3 +196,37 @@ fn read_hand(
     }
     validate(&bytes).map_err(|why| records.corrupted(id, format!("no longer validates: {why}")))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::object::remote::Remote;
+
+    fn parse(bytes: &[u8]) -> Result<HandDescription, String> {
+        serde_json::from_slice(bytes).map_err(|e| e.to_string())
+    }
+
+    fn shared(dir: &std::path::Path) -> HandStore {
+        let remote = Remote::open(&format!("file://{}", dir.display())).unwrap();
+        let backend = Arc::new(Backend::new(Box::new(remote), "file"));
+        HandStore::open_in(&backend, parse).unwrap()
+    }
+
+    #[test]
+    fn replicas_on_a_shared_store_see_each_others_hands() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (shared(dir.path()), shared(dir.path()));
+        let mut hand = crate::hand::builtin::get("robotiq-2f-85").unwrap();
+        hand.name = "shared-jaw".into();
+        let put = a.put(hand.clone()).unwrap();
+        assert!(put.created);
+        // B opened before the put: a miss is read through from the store.
+        assert_eq!(*b.get(&put.id).unwrap(), hand);
+        assert_eq!(b.list().unwrap().len(), 1);
+        // The same description through B is the same record, not a second one.
+        let again = b.put(hand).unwrap();
+        assert_eq!((again.id.as_str(), again.created), (put.id.as_str(), false));
+        assert!(a.delete(&put.id).unwrap());
+        assert!(b.list().unwrap().is_empty());
+    }
+}

@@ -246,6 +246,12 @@ def main():
                             headers={"Content-Type": "application/octet-stream"})
         check("an upload through A is stored (201)", s == 201, f"{s} {body[:300]}")
         oid = json.loads(body)["id"] if s == 201 else ""
+        s, _, body = b.post("/v1/objects?format=obj&name=mustard", scan,
+                            headers={"Content-Type": "application/octet-stream"})
+        check("the same upload through B finds A's record: 200, the same id, one record",
+              s == 200 and json.loads(body)["id"] == oid
+              and len(os.listdir(os.path.join(s3.dir, BUCKET, "run", "objects"))) == 1,
+              f"{s} {body[:200]}")
         s, _, body = a.post("/v1/objects?format=obj&name=mustard", scan,
                             headers={"Content-Type": "application/octet-stream"})
         check("the same upload again is the same object (200)",

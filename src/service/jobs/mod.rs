@@ -149,6 +149,22 @@ pub trait Queue: Send + Sync {
     fn shutdown(&self);
 }
 
+/// The items of a submitted job (see [`expand`]), a job refused for having more than
+/// `max_items` counted in `rejected` (the metric `graspd_jobs_rejected_items_total`).
+pub(crate) fn expand_counted(
+    body: &[u8],
+    max_items: usize,
+    rejected: &std::sync::atomic::AtomicU64,
+) -> Result<Vec<Item>, Error> {
+    expand(body, false, max_items)
+        .inspect_err(|e| {
+            if e.kind == crate::wire::WireErrorKind::TooLarge {
+                rejected.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
+        })
+        .map_err(Error::from)
+}
+
 /// The jobs' own compute pool: `threads` threads at the lowest scheduling priority,
 /// so interactive requests go first.
 pub(crate) fn compute_pool(threads: usize) -> Result<rayon::ThreadPool, Error> {

@@ -11,7 +11,7 @@
 
 use super::{
     Gist, Item, JobLimits, JobMetrics, JobStatus, JobView, Next, Outcome, Queue, Summary, Tally,
-    compute_pool, expand, job_id, line, lower_priority, now, run_item,
+    compute_pool, expand_counted, job_id, line, lower_priority, now, run_item,
 };
 use crate::object::blobs::Backend;
 use crate::object::record::{RecordDir, RecordKind, StoreError, lock};
@@ -139,11 +139,7 @@ impl Embedded {
 impl Queue for Embedded {
     fn submit(&self, body: &[u8]) -> Result<(JobView, bool), Error> {
         let inner = &self.inner;
-        let items = expand(body, false, inner.limits.max_items).inspect_err(|e| {
-            if e.kind == crate::wire::WireErrorKind::TooLarge {
-                inner.rejected_items.fetch_add(1, Ordering::Relaxed);
-            }
-        })?;
+        let items = expand_counted(body, inner.limits.max_items, &inner.rejected_items)?;
         let id = job_id(&items);
         let mut state = lock(&inner.state);
         if let Some(job) = state.jobs.get_mut(&id) {

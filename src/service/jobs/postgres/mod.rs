@@ -14,8 +14,8 @@ mod view;
 mod worker;
 
 use super::{
-    Item, JobLimits, JobMetrics, JobView, Next, Outcome, Queue, compute_pool, expand, job_id, line,
-    now,
+    Item, JobLimits, JobMetrics, JobView, Next, Outcome, Queue, compute_pool, expand_counted,
+    job_id, line, now,
 };
 use crate::object::blobs::Backend;
 use crate::object::bridge::Bridge;
@@ -60,6 +60,8 @@ struct Inner {
     opts: PgOptions,
     compute: rayon::ThreadPool,
     stopping: AtomicBool,
+    /// Whether the feeder still runs (it may be in the middle of a claim).
+    feeding: AtomicBool,
     /// The items this replica is computing now: the heartbeat renews only these.
     held: Mutex<BTreeSet<(String, i32)>>,
     /// The last check of the database: `None` when it answered.
@@ -141,6 +143,7 @@ impl Postgres {
             opts,
             compute: compute_pool(limits.threads)?,
             stopping: AtomicBool::new(false),
+            feeding: AtomicBool::new(true),
             held: Mutex::new(BTreeSet::new()),
             down: Mutex::new(None),
             depth: AtomicU64::new(0),
@@ -213,11 +216,7 @@ impl Inner {
 impl Queue for Postgres {
     fn submit(&self, body: &[u8]) -> Result<(JobView, bool), Error> {
         let inner = &self.inner;
-        let items = expand(body, false, inner.limits.max_items).inspect_err(|e| {
-            if e.kind == crate::wire::WireErrorKind::TooLarge {
-                inner.rejected_items.fetch_add(1, Ordering::Relaxed);
-            }
-        })?;
+        let items = expand_counted(body, inner.limits.max_items, &inner.rejected_items)?;
         let id = job_id(&items);
         let mut idx = Vec::with_capacity(items.len());
         let mut keys = Vec::with_capacity(items.len());
@@ -393,6 +392,12 @@ impl Queue for Postgres {
     fn shutdown(&self) {
         if self.inner.stopping.swap(true, Ordering::AcqRel) {
             return;
+        }
+        // A claim in flight commits after this; wait for the feeder to stop so that
+        // the process does not exit holding it (it would wait for its lease to run out).
+        let deadline = std::time::Instant::now() + CALL_TIMEOUT + Duration::from_secs(1);
+        while self.inner.feeding.load(Ordering::Acquire) && std::time::Instant::now() < deadline {
+            std::thread::sleep(Duration::from_millis(10));
         }
         match self.inner.hand_back() {
             Ok(n) => tracing::info!(items = n, "leases handed back"),

@@ -63,7 +63,10 @@ pub(super) fn start(inner: &Arc<Inner>) -> Result<(), Error> {
         let inner = inner.clone();
         std::thread::Builder::new()
             .name("graspd-job-feeder".into())
-            .spawn(move || feed(&inner, &fed_tx, &tx))
+            .spawn(move || {
+                feed(&inner, &fed_tx, &tx);
+                inner.feeding.store(false, Ordering::Release);
+            })
             .map_err(|e| Error::Internal(format!("starting the job feeder: {e}")))?;
     }
     for k in 0..WRITERS {
@@ -88,7 +91,7 @@ fn feed(inner: &Inner, fed: &SyncSender<Claim>, written: &SyncSender<Computed>) 
         match claim(inner) {
             Ok(Some(c)) => {
                 if inner.stopping.load(Ordering::Acquire) {
-                    // Claimed while shutdown handed the leases back: this one goes too.
+                    // Claimed as shutdown began: it goes back at once.
                     give_back(inner, &c);
                     return;
                 }
