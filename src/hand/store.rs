@@ -1,12 +1,13 @@
 //! The stored hand descriptions (`POST /v1/hands`), beside the object store and on the
 //! same record files ([`crate::object::record`]).
 //!
-//! A stored hand is one file `DATA/hands/<id>.json` holding the canonical JSON of the
-//! validated description (URDF-derived fields filled in), where `<id>` is the first 32
-//! hex digits of that file's SHA-256: the same description always gets the same id, and
-//! a file whose bytes no longer hash to its name is reported as corrupted, never served.
-//! Descriptions are small, so all of them are kept in memory. The built-ins are not
-//! stored; the service layer puts the two together.
+//! A stored hand is one record `hands/<id>.json` (in the data directory or a shared
+//! object store) holding the canonical JSON of the validated description (URDF-derived
+//! fields filled in), where `<id>` is the first 32 hex digits of its SHA-256: the same
+//! description always gets the same id, and a record whose bytes no longer hash to its
+//! name is reported as corrupted, never served. Descriptions are small, so all of them
+//! are kept in memory; on a shared store one another replica stored is read through on
+//! its first use. The built-ins are not stored; the service layer puts the two together.
 
 use super::HandDescription;
 use crate::object::blobs::Backend;

@@ -11,13 +11,13 @@ use std::sync::{Arc, Mutex, MutexGuard, RwLock, RwLockReadGuard, RwLockWriteGuar
 /// What a store holds, for its messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RecordKind {
-    /// Uploaded objects (`DATA/objects`).
+    /// Uploaded objects (`objects/`).
     Object,
-    /// Stored hand descriptions (`DATA/hands`).
+    /// Stored hand descriptions (`hands/`).
     Hand,
-    /// Batch jobs (`DATA/jobs`).
+    /// Batch jobs (`jobs/`).
     Job,
-    /// Finished job items, by request hash (`DATA/results`).
+    /// Finished job items, by request hash (`results/`).
     Result,
 }
 

@@ -286,8 +286,17 @@ impl Resp {
     }
 }
 
-/// [`http`] without a body, or `None` while nothing listens at `addr`.
+/// [`http`] without a body, or `None` while nothing answers at `addr`: nothing listens
+/// yet, or a connection was taken and closed without an answer (a server binding or
+/// stopping).
 pub fn http_try(addr: SocketAddr, method: &str, path: &str) -> Option<Resp> {
-    TcpStream::connect(addr).ok()?;
-    Some(http(addr, method, path, &[], b""))
+    let mut s = TcpStream::connect(addr).ok()?;
+    s.set_read_timeout(Some(Duration::from_secs(30))).ok()?;
+    let req = format!("{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n");
+    s.write_all(req.as_bytes()).ok()?;
+    let mut raw = Vec::new();
+    let _ = s.read_to_end(&mut raw);
+    raw.windows(4)
+        .any(|w| w == b"\r\n\r\n")
+        .then(|| parse_response(&raw))
 }
