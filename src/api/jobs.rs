@@ -61,8 +61,7 @@ pub async fn jobs_show(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Json<JobView>, ApiError> {
-    let jobs = state.jobs.clone();
-    Ok(Json(blocking(move || jobs.get(&id)).await?))
+    Ok(Json(view_of(&state, &id).await?))
 }
 
 /// Job `id`'s view, off the async runtime (the shared queue asks its database).

@@ -146,6 +146,15 @@ impl Remote {
     }
 }
 
+/// Whether `path` is in `store` (a HEAD request).
+async fn present(store: &dyn ObjectStore, path: &StorePath) -> Result<bool, object_store::Error> {
+    match store.head(path).await {
+        Ok(_) => Ok(true),
+        Err(object_store::Error::NotFound { .. }) => Ok(false),
+        Err(e) => Err(e),
+    }
+}
+
 impl Blobs for Remote {
     fn names(&self, dir: &str) -> Result<Vec<String>, BlobError> {
         let store = self.store.clone();
@@ -198,10 +207,9 @@ impl Blobs for Remote {
         let path = self.path(key);
         // S3 answers a delete of nothing with success: ask first.
         self.call(async move {
-            match store.head(&path).await {
-                Ok(_) => store.delete(&path).await.map(|()| true),
-                Err(object_store::Error::NotFound { .. }) => Ok(false),
-                Err(e) => Err(e),
+            match present(store.as_ref(), &path).await? {
+                true => store.delete(&path).await.map(|()| true),
+                false => Ok(false),
             }
         })
     }
@@ -209,13 +217,7 @@ impl Blobs for Remote {
     fn exists(&self, key: &str) -> Result<bool, BlobError> {
         let store = self.store.clone();
         let path = self.path(key);
-        self.call(async move {
-            match store.head(&path).await {
-                Ok(_) => Ok(true),
-                Err(object_store::Error::NotFound { .. }) => Ok(false),
-                Err(e) => Err(e),
-            }
-        })
+        self.call(async move { present(store.as_ref(), &path).await })
     }
 
     fn ping(&self) -> Result<(), BlobError> {

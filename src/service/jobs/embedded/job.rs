@@ -19,9 +19,8 @@ pub(super) struct JobRecord {
 pub(super) struct Job {
     pub(super) record: JobRecord,
     pub(super) keys: Vec<String>,
-    /// Per item: `Some(ok)` once finished.
-    pub(super) finished: Vec<Option<bool>>,
-    /// Per item: the gist of its result once finished (for the summary).
+    /// Per item: the gist of its result once finished (whether it failed, and what the
+    /// summary needs).
     pub(super) gists: Vec<Option<Gist>>,
     /// The next item to hand to a worker.
     pub(super) next: usize,
@@ -50,9 +49,8 @@ impl Job {
                     .map(|o| Gist::of(&o))
             })
             .collect();
-        let finished: Vec<Option<bool>> = gists.iter().map(|g| g.as_ref().map(|g| g.ok)).collect();
-        let done = finished.iter().filter(|f| f.is_some()).count() as u64;
-        let failed = finished.iter().filter(|f| **f == Some(false)).count() as u64;
+        let done = gists.iter().flatten().count() as u64;
+        let failed = gists.iter().flatten().filter(|g| !g.ok).count() as u64;
         let status = if record.cancelled {
             JobStatus::Cancelled
         } else if done == keys.len() as u64 {
@@ -70,7 +68,6 @@ impl Job {
             finished_at: None,
             summary: None,
             error: None,
-            finished,
             gists,
             keys,
             record,

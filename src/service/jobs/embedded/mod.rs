@@ -224,7 +224,7 @@ impl Queue for Embedded {
         if index >= job.keys.len() {
             return Ok(Next::End);
         }
-        if job.finished[index].is_none() {
+        if job.gists[index].is_none() {
             return Ok(match job.status {
                 JobStatus::Queued | JobStatus::Running => Next::Pending,
                 _ => Next::End,
@@ -316,7 +316,7 @@ impl Inner {
             if !matches!(job.status, JobStatus::Queued | JobStatus::Running) {
                 continue;
             }
-            while job.next < job.keys.len() && job.finished[job.next].is_some() {
+            while job.next < job.keys.len() && job.gists[job.next].is_some() {
                 job.next += 1;
             }
             if job.next < job.keys.len() {
@@ -382,8 +382,7 @@ impl Inner {
                 self.wake.notify_all();
                 continue;
             }
-            if job.finished[index].is_none() {
-                job.finished[index] = Some(outcome.ok);
+            if job.gists[index].is_none() {
                 job.gists[index] = Some(Gist::of(&outcome));
                 job.done += 1;
                 job.done_here += 1;
