@@ -11,6 +11,8 @@ mod contract;
 mod domain;
 #[path = "api_fuzz.rs"]
 mod fuzz;
+#[path = "api_golden.rs"]
+mod golden;
 #[path = "api_hands.rs"]
 mod hands;
 #[path = "api_jobs.rs"]
