@@ -4,7 +4,7 @@
 #   docker compose up --build
 #   curl localhost:8081/readyz; curl localhost:8082/readyz
 #
-# tests/api_cli.rs checks that the graspd services' image, ports, probes and variable
+# tests/api/cli.rs checks that the graspd services' image, ports, probes and variable
 # names match what the binary reads. (No Docker engine runs on the development machine;
 # tests/replicas/run.sh runs the same set-up there without containers.)
 x-graspd: &graspd

@@ -2,7 +2,7 @@
 # k modulo 4 (graspd reads JOB_COMPLETION_INDEX and JOB_COMPLETIONS, which an Indexed
 # Job sets) and writes /results/shard-<k>.ndjson. The union of the four files, sorted
 # by "index", is what one `graspd batch` of the whole manifest writes.
-# tests/api_cli.rs runs this pod's command four times locally with those variables set.
+# tests/api/cli.rs runs this pod's command four times locally with those variables set.
 apiVersion: v1
 kind: ConfigMap
 metadata:

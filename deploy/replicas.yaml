@@ -1,6 +1,6 @@
 # graspd past one machine: N stateless replicas behind one Service, sharing an
 # S3-compatible bucket (objects, hands, job results) and a PostgreSQL job queue.
-# README "More than one machine" walks through it; tests/api_cli.rs checks that the
+# README "More than one machine" walks through it; tests/api/cli.rs checks that the
 # image, port, probes and variable names here are the ones the binary reads.
 #
 #   kubectl apply -f deploy/replicas.yaml      # after editing the Secret below

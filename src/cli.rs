@@ -2,7 +2,7 @@
 //! into the service's [`Config`] (the "high args").
 
 use clap::{Args, Parser, Subcommand};
-use graspd::api::{Config, Limits};
+use graspd::service::{Config, Limits};
 use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -169,7 +169,7 @@ impl ServeArgs {
         }
         let replica = self
             .replica
-            .unwrap_or_else(graspd::api::config::default_replica);
+            .unwrap_or_else(graspd::service::default_replica);
         if replica.is_empty()
             || replica.len() > 64
             || !replica

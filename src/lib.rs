@@ -1,15 +1,21 @@
 //! graspd: grasp evaluation for multifingered grippers.
 //!
 //! Layers, dependencies pointing one way (a module uses only those to its left):
-//! `force` (pure maths: the sub-optimal force distribution and its optimal baselines,
-//! docs/method.md) ← `object` (meshes, URDFs, sampling, store) ← `hand` (gripper
-//! descriptions, hand poses, collision checks) ← `search` (candidates, scores, ranking)
-//! ← `wire` (JSON models and their validation) ← `service` (the stores, lookups and
-//! calls both front ends share) ← `api` (HTTP) and the CLI (`main.rs`, `cli.rs`).
-//! A unit test (`src/layers.rs`) checks every `crate::` path against this order.
 //!
-//! `quality` (force closure, epsilon, volume, the GraspNet score; docs/quality.md)
-//! sits beside that chain: it uses only `force`, and `search` and `wire` use it.
+//! - the domain: `force` (pure maths: the sub-optimal force distribution and its
+//!   optimal baselines, docs/method.md) ← `quality` (force closure, ε, volume, the
+//!   GraspNet score; docs/quality.md) ← `object` (meshes, URDFs, sampling, store) ←
+//!   `hand` (gripper descriptions, hand poses, collision checks) ← `search`
+//!   (candidates, scores, ranking, and the verdict on a proposed pose);
+//! - ← `wire`: the JSON models; it parses and validates requests and builds answers,
+//!   and runs nothing;
+//! - ← `service`: runs the requests (the evaluation, the pose check, the search, the
+//!   jobs) on its stores and lookups;
+//! - ← `api` (HTTP) and the CLI (`main.rs`, `cli.rs`, `batch.rs`), which reach the
+//!   domain only through `service` (and read and write `wire`'s models).
+//!
+//! Unit tests (`src/layers/`) check every `crate::` path against this order, that
+//! `wire` calls no pipeline, and that no two files import each other.
 
 pub mod api;
 pub mod force;

@@ -7,8 +7,7 @@ use super::evaluate::{json_bytes, stored_response};
 use super::extract::{media_type, prefers, read_body};
 use super::objects::blocking;
 use super::state::AppState;
-use crate::hand::HandDescription;
-use crate::wire::WireError;
+use crate::service::hands::{HandFormat, parse};
 use crate::wire::listing::{Deleted, HandCreated, HandList};
 use axum::Json;
 use axum::extract::{Path, Request, State};
@@ -22,42 +21,19 @@ const ACCEPTED: &str =
 /// The YAML media types, in the order of preference for answers.
 const YAML_MEDIA: &[&str] = &["application/yaml", "application/x-yaml", "text/yaml"];
 
-/// How a posted description is written.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Format {
-    Json,
-    Yaml,
-}
-
-fn body_format(headers: &HeaderMap) -> Result<Format, ApiError> {
+fn body_format(headers: &HeaderMap) -> Result<HandFormat, ApiError> {
     match media_type(headers) {
         Some(m)
             if m == "application/json"
                 || (m.starts_with("application/") && m.ends_with("+json")) =>
         {
-            Ok(Format::Json)
+            Ok(HandFormat::Json)
         }
-        Some(m) if YAML_MEDIA.contains(&m.as_str()) => Ok(Format::Yaml),
+        Some(m) if YAML_MEDIA.contains(&m.as_str()) => Ok(HandFormat::Yaml),
         got => Err(ApiError::UnsupportedMediaType {
             expected: ACCEPTED,
             got,
         }),
-    }
-}
-
-/// Parses and validates a posted description (URDF-derived fields are filled here).
-fn parse(bytes: &[u8], format: Format) -> Result<HandDescription, WireError> {
-    match format {
-        Format::Json => HandDescription::from_json(bytes),
-        Format::Yaml => {
-            let text = std::str::from_utf8(bytes).map_err(|e| {
-                WireError::malformed(
-                    "",
-                    format!("the YAML body is not UTF-8 (at byte {})", e.valid_up_to()),
-                )
-            })?;
-            HandDescription::from_yaml(text)
-        }
     }
 }
 

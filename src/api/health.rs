@@ -1,6 +1,8 @@
-//! Probes and the contract: `/healthz` (alive), `/readyz` (ready), `/openapi.yaml`.
+//! The operational routes: `/healthz` (alive), `/readyz` (ready), `/metrics` and the
+//! contract, `/openapi.yaml`.
 
 use super::error::ApiError;
+use super::metrics::Gauges;
 use super::state::AppState;
 use axum::Json;
 use axum::extract::State;
@@ -47,4 +49,26 @@ pub async fn openapi_show() -> Response {
 pub struct Health {
     pub status: &'static str,
     pub version: &'static str,
+}
+
+/// `GET /metrics`.
+pub async fn metrics_show(State(state): State<AppState>) -> Response {
+    let (objects_stored, store_bytes) = state.service.objects.store_size();
+    let gauges = Gauges {
+        objects_stored,
+        store_bytes,
+        hands_stored: state.service.hands.stored(),
+        cpu_running: state.cpu.running(),
+        cpu_waiting: state.cpu.waiting(),
+        jobs: state.jobs.metrics(),
+    };
+    let body = state
+        .metrics
+        .render(&gauges, state.service.backend.as_deref());
+    let mut resp = body.into_response();
+    resp.headers_mut().insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("text/plain; version=0.0.4; charset=utf-8"),
+    );
+    resp
 }

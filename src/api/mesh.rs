@@ -4,18 +4,17 @@
 use super::error::ApiError;
 use super::extract::query_map;
 use super::state::AppState;
-use crate::object::export::{to_obj, to_stl};
-use crate::service;
-use crate::wire::scene::{GLB_MEDIA, object_scene};
+use crate::service::MeshExport;
+use crate::wire::scene::GLB_MEDIA;
 use axum::extract::{Path, State};
 use axum::http::{HeaderValue, StatusCode, Uri, header};
 use axum::response::{IntoResponse, Response};
 
 /// The formats, as `format=` names them, with their media types.
-const FORMATS: [(&str, &str); 3] = [
-    ("glb", GLB_MEDIA),
-    ("stl", "model/stl"),
-    ("obj", "model/obj"),
+const FORMATS: [(&str, MeshExport, &str); 3] = [
+    ("glb", MeshExport::Glb, GLB_MEDIA),
+    ("stl", MeshExport::Stl, "model/stl"),
+    ("obj", MeshExport::Obj, "model/obj"),
 ];
 
 /// `GET /v1/objects/{id}/mesh`; `format` defaults to `glb`.
@@ -32,7 +31,7 @@ pub async fn objects_mesh(
         });
     }
     let wanted = query.get("format").map_or("glb", String::as_str);
-    let Some(&(format, media)) = FORMATS.iter().find(|(name, _)| *name == wanted) else {
+    let Some(&(_, format, media)) = FORMATS.iter().find(|(name, ..)| *name == wanted) else {
         return Err(ApiError::BadQuery {
             parameter: "format".to_owned(),
             message: format!("{wanted:?} is not a mesh format; one of glb, stl, obj"),
@@ -42,15 +41,7 @@ pub async fn objects_mesh(
     // A stored object may be rebuilt from its record first: CPU work.
     let body = state
         .cpu
-        .run(move || -> Result<Vec<u8>, service::Error> {
-            let object = service.objects.prepared(&id)?;
-            Ok(match format {
-                "stl" => to_stl(&object),
-                "obj" => to_obj(&object).into_bytes(),
-                _ => object_scene(&object)
-                    .map_err(|e| service::Error::Internal(format!("writing the scene: {e}")))?,
-            })
-        })
+        .run(move || service.objects.export(&id, format))
         .await??;
     let mut resp = (StatusCode::OK, body).into_response();
     resp.headers_mut()

@@ -5,11 +5,7 @@
 //! A mutex-guarded map is plenty here: one short lock per request, and routes are
 //! labelled by their template (`/v1/objects/{id}`), so the label set stays small.
 
-use super::state::AppState;
-use crate::object::blobs::{Backend, LATENCY_BUCKETS};
-use axum::extract::State;
-use axum::http::{HeaderValue, header};
-use axum::response::{IntoResponse, Response};
+use crate::service::{Backend, LATENCY_BUCKETS};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::sync::Mutex;
@@ -29,7 +25,7 @@ struct RouteStats {
     sum_seconds: f64,
 }
 
-/// The service's counters; one per process, shared through [`AppState`].
+/// The service's counters; one per process, shared through `AppState`.
 pub struct Metrics {
     started: Instant,
     routes: Mutex<BTreeMap<(String, String), RouteStats>>,
@@ -306,26 +302,4 @@ pub struct Gauges {
     pub cpu_running: usize,
     pub cpu_waiting: usize,
     pub jobs: crate::service::jobs::JobMetrics,
-}
-
-/// `GET /metrics`.
-pub async fn metrics_show(State(state): State<AppState>) -> Response {
-    let (objects_stored, store_bytes) = state.service.objects.store_size();
-    let gauges = Gauges {
-        objects_stored,
-        store_bytes,
-        hands_stored: state.service.hands.stored(),
-        cpu_running: state.cpu.running(),
-        cpu_waiting: state.cpu.waiting(),
-        jobs: state.jobs.metrics(),
-    };
-    let body = state
-        .metrics
-        .render(&gauges, state.service.backend.as_deref());
-    let mut resp = body.into_response();
-    resp.headers_mut().insert(
-        header::CONTENT_TYPE,
-        HeaderValue::from_static("text/plain; version=0.0.4; charset=utf-8"),
-    );
-    resp
 }

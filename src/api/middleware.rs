@@ -55,7 +55,7 @@ pub async fn observe(State(state): State<AppState>, mut req: Request, next: Next
     let id = request_id_of(&req);
     req.extensions_mut().insert(RequestId(id.clone()));
     let method = req.method().clone();
-    let route = super::route_template(req.uri().path());
+    let route = super::routes::route_template(req.uri().path());
     let span = tracing::info_span!("request", id = %id, method = %method, path = %req.uri().path());
     let limit = state.config.limits.request_timeout;
     let mut resp = match tokio::time::timeout(limit, next.run(req).instrument(span.clone())).await {

@@ -1,12 +1,11 @@
 //! The HTTP service (axum on tokio).
 //!
-//! [`app`] builds the router from [`ROUTES`], the one table of every route it
-//! serves (the openapi contract test compares the two), wrapped in the middleware
+//! [`app`] builds the router from [`ROUTES`] (`routes.rs`), the one table of every
+//! route it serves (the openapi contract test compares the two), wrapped in the middleware
 //! of [`middleware`]. [`serve`] binds, marks the service ready and shuts down
 //! gracefully on SIGTERM or Ctrl-C. Everything else is the service's (`crate::service`):
 //! handlers parse HTTP, call it, and answer.
 
-pub mod config;
 pub mod cpu;
 pub mod error;
 pub mod evaluate;
@@ -18,127 +17,22 @@ pub mod mesh;
 pub mod metrics;
 pub mod middleware;
 pub mod objects;
+pub mod routes;
 pub mod search;
 pub mod state;
 pub mod viewer;
 
-pub use config::{Config, Limits};
 pub use error::ApiError;
+pub use routes::{ROUTES, Route, route_template};
 pub use state::AppState;
 
+use crate::service::Config;
 use axum::Router;
 use axum::extract::DefaultBodyLimit;
 use axum::http::{Method, Uri};
 use axum::routing::{MethodRouter, delete, get, post};
 use std::future::Future;
 use tower_http::catch_panic::CatchPanicLayer;
-
-/// One route the router serves: method and path template.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Route {
-    pub method: &'static str,
-    pub path: &'static str,
-}
-
-/// Every route of the service, as the router registers them.
-pub const ROUTES: &[Route] = &[
-    Route {
-        method: "POST",
-        path: "/v1/evaluate",
-    },
-    Route {
-        method: "POST",
-        path: "/v1/search",
-    },
-    Route {
-        method: "POST",
-        path: "/v1/objects",
-    },
-    Route {
-        method: "GET",
-        path: "/v1/objects",
-    },
-    Route {
-        method: "GET",
-        path: "/v1/objects/{id}",
-    },
-    Route {
-        method: "DELETE",
-        path: "/v1/objects/{id}",
-    },
-    Route {
-        method: "GET",
-        path: "/v1/objects/{id}/mesh",
-    },
-    Route {
-        method: "POST",
-        path: "/v1/hands",
-    },
-    Route {
-        method: "GET",
-        path: "/v1/hands",
-    },
-    Route {
-        method: "GET",
-        path: "/v1/hands/{id}",
-    },
-    Route {
-        method: "DELETE",
-        path: "/v1/hands/{id}",
-    },
-    Route {
-        method: "POST",
-        path: "/v1/jobs",
-    },
-    Route {
-        method: "GET",
-        path: "/v1/jobs",
-    },
-    Route {
-        method: "GET",
-        path: "/v1/jobs/{id}",
-    },
-    Route {
-        method: "DELETE",
-        path: "/v1/jobs/{id}",
-    },
-    Route {
-        method: "GET",
-        path: "/v1/jobs/{id}/results",
-    },
-    Route {
-        method: "GET",
-        path: "/v1/jobs/{id}/events",
-    },
-    Route {
-        method: "GET",
-        path: "/healthz",
-    },
-    Route {
-        method: "GET",
-        path: "/readyz",
-    },
-    Route {
-        method: "GET",
-        path: "/metrics",
-    },
-    Route {
-        method: "GET",
-        path: "/openapi.yaml",
-    },
-    Route {
-        method: "GET",
-        path: "/viewer",
-    },
-    Route {
-        method: "GET",
-        path: "/viewer/viewer.js",
-    },
-    Route {
-        method: "GET",
-        path: "/viewer/style.css",
-    },
-];
 
 /// The handler of each entry of [`ROUTES`] (a `match`, so a route without a
 /// handler, or a handler without a route, does not compile unnoticed).
@@ -166,42 +60,13 @@ fn handler(route: &Route, state: &AppState) -> MethodRouter<AppState> {
         ("GET", "/v1/jobs/{id}/events") => get(jobs::jobs_events),
         ("GET", "/healthz") => get(health::health_show),
         ("GET", "/readyz") => get(health::ready_show),
-        ("GET", "/metrics") => get(metrics::metrics_show),
+        ("GET", "/metrics") => get(health::metrics_show),
         ("GET", "/openapi.yaml") => get(health::openapi_show),
         ("GET", "/viewer") => get(viewer::viewer_index),
         ("GET", "/viewer/viewer.js") => get(viewer::viewer_js),
         ("GET", "/viewer/style.css") => get(viewer::viewer_css),
         (m, p) => unreachable!("route {m} {p} in ROUTES has no handler"),
     }
-}
-
-/// The route template a concrete path belongs to (the metrics label), or
-/// `"unmatched"`, so random paths cannot blow up the label set.
-pub fn route_template(path: &str) -> &'static str {
-    if let Some(r) = ROUTES.iter().find(|r| r.path == path) {
-        return r.path;
-    }
-    // `/v1/<collection>/{id}` and `/v1/<collection>/{id}/<tail>`, an id of one segment.
-    let under = |prefix: &str, tail: &str| {
-        path.strip_prefix(prefix)
-            .and_then(|rest| match tail {
-                "" => Some(rest),
-                t => rest.strip_suffix(t),
-            })
-            .is_some_and(|id| !id.is_empty() && !id.contains('/'))
-    };
-    const TEMPLATES: [(&str, &str, &str); 6] = [
-        ("/v1/objects/", "", "/v1/objects/{id}"),
-        ("/v1/objects/", "/mesh", "/v1/objects/{id}/mesh"),
-        ("/v1/hands/", "", "/v1/hands/{id}"),
-        ("/v1/jobs/", "", "/v1/jobs/{id}"),
-        ("/v1/jobs/", "/results", "/v1/jobs/{id}/results"),
-        ("/v1/jobs/", "/events", "/v1/jobs/{id}/events"),
-    ];
-    TEMPLATES
-        .iter()
-        .find(|(prefix, tail, _)| under(prefix, tail))
-        .map_or("unmatched", |t| t.2)
 }
 
 /// Builds the service's router (no server: tests drive it with `oneshot`).

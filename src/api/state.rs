@@ -1,10 +1,10 @@
 //! [`AppState`]: what every handler shares, cheap to clone (all `Arc`s).
 
-use super::config::Config;
 use super::cpu::CpuGate;
 use super::error::ApiError;
 use super::metrics::Metrics;
-use crate::object::blobs::Backend;
+use crate::service::Backend;
+use crate::service::Config;
 use crate::service::jobs::{Embedded, PgOptions, Postgres, Queue};
 use crate::service::{self, Service};
 use sha2::{Digest, Sha256};

@@ -4,7 +4,7 @@
 //! live on the stack).
 
 use super::equilibrating;
-use super::evaluate::{Evaluation, Finger, RESIDUAL_TOL, Status, ill_posed_input, reason};
+use super::evaluation::{Evaluation, Finger, RESIDUAL_TOL, Status, ill_posed_input, reason};
 use super::frame::{self, BodyFrame};
 use super::friction;
 use super::interaction::{self, Rank};

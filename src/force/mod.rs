@@ -25,6 +25,7 @@
 
 pub mod equilibrating;
 pub mod evaluate;
+pub mod evaluation;
 pub mod frame;
 pub mod friction;
 pub mod interaction;
@@ -35,7 +36,8 @@ mod soft;
 pub mod validation;
 pub mod wrench_axis;
 
-pub use evaluate::{Evaluation, Finger, Status, evaluate, evaluate_into, evaluate_with_x_axis};
+pub use evaluate::{evaluate, evaluate_into, evaluate_with_x_axis};
+pub use evaluation::{Evaluation, Finger, RESIDUAL_TOL, Status};
 pub use frame::BodyFrame;
 pub use optimal::Optimal;
 pub use problem::{Contact, ContactModel, Interaction, Load, Method, Options};

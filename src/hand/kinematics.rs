@@ -5,10 +5,12 @@
 //! translation along its unit `<axis>`). Errors are [`UrdfError`]s at the field the
 //! caller names.
 
-use super::urdf::{MAX_CHAIN, UrdfError, UrdfField, err};
+use super::urdf_error::{UrdfError, UrdfField, err};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 
+/// Most joints between the palm and one fingertip.
+pub const MAX_CHAIN: usize = 64;
 /// Longest chain of mimic joints followed (a joint mimicking one that mimics another...).
 const MAX_MIMIC_DEPTH: usize = 16;
 

@@ -45,6 +45,7 @@ pub mod store;
 pub mod suppress;
 pub mod sweep;
 pub mod urdf;
+mod urdf_error;
 
 pub use collision::{HandBox, Part, Rejection};
 pub use description::{ContactKind, HandDescription, HandKind, PadContact};

@@ -19,8 +19,11 @@
 //! ([`UrdfField`]); `wire::hand` turns them into JSON pointers.
 
 use super::description::{HandUrdf, Workspace};
+pub use super::kinematics::MAX_CHAIN;
 use super::kinematics::{Chain, Tree};
 use super::pose::Pose;
+use super::urdf_error::err;
+pub use super::urdf_error::{UrdfError, UrdfField};
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
@@ -31,41 +34,9 @@ pub const GRID_PER_JOINT: usize = 5;
 pub const MAX_SAMPLES: usize = 4096;
 /// Padding of a derived workspace box on every side (m).
 pub const PAD: f64 = 0.005;
-/// Most joints between the palm and one fingertip.
-pub const MAX_CHAIN: usize = 64;
 /// Most independent moving joints per fingertip: 2 grid values and zero each,
 /// `3^7 = 2187 <= MAX_SAMPLES < 3^8`.
 pub const MAX_FREE_JOINTS: usize = 7;
-
-/// The field of the `urdf` block an error is about.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum UrdfField {
-    /// `xml`: it does not parse, or its tree is broken.
-    Xml,
-    /// `base_link`.
-    BaseLink,
-    /// `tcp_link`.
-    TcpLink,
-    /// `fingertip_links[i]`.
-    FingertipLink(usize),
-}
-
-/// Why a URDF cannot describe the hand, and which field says so.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{message}")]
-pub struct UrdfError {
-    /// The field at fault.
-    pub field: UrdfField,
-    /// Lowercase; says what is wrong and what would do.
-    pub message: String,
-}
-
-pub(super) fn err(field: UrdfField, message: impl Into<String>) -> UrdfError {
-    UrdfError {
-        field,
-        message: message.into(),
-    }
-}
 
 /// What a URDF gives a hand description.
 #[derive(Clone, Debug, PartialEq)]

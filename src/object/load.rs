@@ -86,7 +86,7 @@ pub fn load_triangles(
     limits: &Limits,
     name: &str,
 ) -> Result<PreparedObject, LoadError> {
-    super::formats::check_triangle_limit(triangles.len(), limits)?;
+    limits.check_triangles(triangles.len())?;
     let raw = RawMesh {
         vertices,
         triangles,

@@ -44,10 +44,8 @@ pub mod store;
 pub mod surface;
 pub mod union;
 pub mod units;
+pub mod upload;
 pub mod urdf;
-mod urdf_links;
-mod urdf_mass;
-mod urdf_xml;
 
 pub use error::{LoadError, LoadErrorKind};
 pub use formats::{MeshFormat, ObjectFormat};
@@ -82,6 +80,19 @@ pub enum Overlaps {
     /// Every piece's faces are kept, buried ones too: how objects were loaded before the
     /// union, so that the store can rebuild a record it kept from then to the same id.
     Keep,
+}
+
+impl Limits {
+    /// Refuses more triangles than `max_triangles`.
+    pub fn check_triangles(&self, n: usize) -> Result<(), LoadError> {
+        if n > self.max_triangles {
+            return Err(LoadError::new(
+                LoadErrorKind::TooManyTriangles,
+                format!("{n} triangles, above the limit of {}", self.max_triangles),
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl Default for Limits {

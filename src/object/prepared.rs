@@ -128,6 +128,18 @@ impl PreparedObject {
         }
     }
 
+    /// The surface point nearest `point` and the true normal there, when both are
+    /// finite: how the robust quality measures put a perturbed contact back.
+    pub fn surface_at(&self, point: &Vec3) -> Option<(Vec3, Vec3)> {
+        let s = self.project(point);
+        let finite = s
+            .position
+            .iter()
+            .chain(s.normal.iter())
+            .all(|x| x.is_finite());
+        finite.then_some((s.position, s.normal))
+    }
+
     /// Projects `point` onto the surface (closest point) with its true normal.
     /// A non-finite `point` is taken as the bounding-box centre.
     pub fn project(&self, point: &Vec3) -> SurfacePoint {

@@ -1,13 +1,12 @@
-//! Preparing an upload, and re-deriving a stored record's prepared object (checked
-//! against its content id) when it is read back.
+//! Re-deriving a stored record's prepared object (checked against its content id)
+//! when it is read back.
 
-use super::error::LoadError;
 use super::formats::ObjectFormat;
 use super::gobj::split;
 use super::prepared::PreparedObject;
-use super::store::{ObjectMeta, ObjectStore, Source, StoreError, Upload};
-use super::urdf::{UrdfOptions, load_urdf_bundle_with};
-use super::{Limits, Overlaps, load_mesh, load_mesh_bundle};
+use super::store::{ObjectMeta, ObjectStore, StoreError};
+use super::upload::{Source, Upload, prepare};
+use super::{Limits, Overlaps};
 use crate::force::Vec3;
 
 impl ObjectStore {
@@ -75,31 +74,4 @@ impl ObjectStore {
             obj.id
         )))
     }
-}
-
-pub(super) fn prepare(upload: &Upload, limits: &Limits) -> Result<PreparedObject, LoadError> {
-    match &upload.source {
-        Source::Mesh { format, bytes } => {
-            load_mesh(bytes, *format, upload.units, limits, &upload.name)
-        }
-        Source::MeshBundle { files, main } => {
-            load_mesh_bundle(files, main.as_deref(), upload.units, limits, &upload.name)
-        }
-        Source::Urdf { files, urdf_path } => load_urdf_bundle_with(
-            files,
-            urdf_path.as_deref(),
-            &UrdfOptions {
-                units: upload.units,
-                limits,
-                name: &upload.name,
-                surface: upload.surface,
-            },
-        ),
-    }
-    .and_then(|mut obj| {
-        if let Some(deg) = upload.crease_angle_deg {
-            obj.set_crease_angle(deg)?;
-        }
-        Ok(obj)
-    })
 }

@@ -18,62 +18,14 @@ use super::formats::{MeshFormat, ObjectFormat};
 use super::gobj::{self, EXT, split};
 pub use super::gobj::{ObjectMeta, StoredFile};
 use super::prepared::PreparedObject;
-use super::rebuild::prepare;
 pub use super::record::StoreError;
 use super::record::{RecordDir, RecordKind, is_id, lock, read, sha256, write};
-use super::surface::Surface;
-use super::units::Units;
-use crate::force::Vec3;
+use super::upload::prepare;
+pub use super::upload::{Source, Upload};
 use lru::LruCache;
 use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex, RwLock};
 use std::time::{Duration, Instant};
-
-/// What the user uploads.
-#[derive(Clone, Debug)]
-pub enum Source {
-    /// One mesh file.
-    Mesh {
-        /// Its format.
-        format: MeshFormat,
-        /// Its bytes.
-        bytes: Vec<u8>,
-    },
-    /// A mesh file with the files it refers to (a `.gltf` and its buffers).
-    MeshBundle {
-        /// Path -> bytes.
-        files: BTreeMap<String, Vec<u8>>,
-        /// The file to load (else the only mesh file).
-        main: Option<String>,
-    },
-    /// A URDF with its mesh files (path -> bytes).
-    Urdf {
-        /// Path -> bytes.
-        files: BTreeMap<String, Vec<u8>>,
-        /// The URDF to load (else the only `.urdf`).
-        urdf_path: Option<String>,
-    },
-}
-
-/// An upload: the files and the parameters that go into the content id.
-#[derive(Clone, Debug)]
-pub struct Upload {
-    /// A label; part of the content id.
-    pub name: String,
-    /// The files.
-    pub source: Source,
-    /// Units of the mesh coordinates.
-    pub units: Units,
-    /// kg; overrides a URDF's.
-    pub mass: Option<f64>,
-    /// m; overrides a URDF's and the mesh centroid.
-    pub com: Option<Vec3>,
-    /// Which geometry of each URDF link is the contact surface (ignored for meshes).
-    pub surface: Surface,
-    /// Degrees; `None`: the default (30). Normals are smoothed only across edges
-    /// whose faces are less than this apart.
-    pub crease_angle_deg: Option<f64>,
-}
 
 /// The result of a put.
 pub struct Put {

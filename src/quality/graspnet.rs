@@ -26,9 +26,7 @@ pub fn with_mu(c: &Contact, mu: Real) -> Contact {
 /// would reject.
 pub fn graspnet_score(contacts: &[Contact], params: &QualityParams) -> Option<Real> {
     // The contacts as given must be valid: replacing a bad mu must not hide it.
-    if wrench::check_params(params).is_err()
-        || contacts.iter().any(|c| wrench::check_contact(c).is_err())
-    {
+    if params.validate().is_err() || contacts.iter().any(|c| wrench::check_contact(c).is_err()) {
         return None;
     }
     let mut scaled = contacts.to_vec();

@@ -20,46 +20,17 @@ pub mod hull;
 mod measures;
 pub mod nearest;
 mod pair;
+pub mod params;
 pub mod robust;
 pub mod wrench;
 
 pub use graspnet::{GRASPNET_MUS, graspnet_score};
 pub use measures::{Measures, measure};
+pub use params::{DEFAULT_CONE_EDGES, QualityParams};
 pub use robust::{Robust, RobustParams, robust};
 pub use wrench::{SOFT_CONVENTION, TANGENT_CONVENTION, Wrench, contact_wrenches, tangents};
 
 use crate::force::{Contact, Real, Vec3};
-
-/// The friction pyramid's edge count when none is given (GraspIt! and Dex-Net use 8 too).
-pub const DEFAULT_CONE_EDGES: usize = 8;
-
-/// How the contact wrenches are built.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct QualityParams {
-    /// Edges `m >= 3` of each friction pyramid.
-    pub cone_edges: usize,
-    /// `lambda > 0`, metres: torques are divided by it to be commensurable with forces.
-    pub torque_scale: Real,
-    /// Moments are taken about this point: the object's centre of mass.
-    pub reference: Vec3,
-}
-
-impl QualityParams {
-    /// [`DEFAULT_CONE_EDGES`] edges, the given torque scale and reference point.
-    pub fn new(torque_scale: Real, reference: Vec3) -> Self {
-        QualityParams {
-            cone_edges: DEFAULT_CONE_EDGES,
-            torque_scale,
-            reference,
-        }
-    }
-
-    /// Why these parameters cannot be used, if they cannot (the same reasons
-    /// [`evaluate`] reports).
-    pub fn validate(&self) -> Result<(), &'static str> {
-        wrench::check_params(self)
-    }
-}
 
 /// The quality of one grasp.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -95,7 +66,7 @@ fn prepare(
     contacts: &[Contact],
     params: &QualityParams,
 ) -> Result<(Vec<Wrench>, Vec<Vec3>), &'static str> {
-    wrench::check_params(params)?;
+    params.validate()?;
     if contacts.is_empty() {
         return Err("no contacts");
     }
@@ -200,7 +171,7 @@ pub fn force_closure(contacts: &[Contact], params: &QualityParams) -> bool {
 /// The two contacts of a pair in the form the exact test takes, or `None` when the inputs are
 /// invalid (then the hull path answers with the reason).
 fn pair_contacts(contacts: &[Contact], params: &QualityParams) -> Option<[pair::PairContact; 2]> {
-    wrench::check_params(params).ok()?;
+    params.validate().ok()?;
     let one = |c: &Contact| -> Option<pair::PairContact> {
         let n = wrench::check_contact(c).ok()?;
         let (t1, t2) = tangents(&n, &c.position, &params.reference);

@@ -1,7 +1,7 @@
 //! Contact wrenches: the tangent convention, the friction pyramid and the soft-finger
 //! torsion wrenches (docs/quality.md, "Contact wrenches").
 
-use super::QualityParams;
+use super::params::QualityParams;
 use crate::force::{Contact, Real, Vec3};
 
 /// One wrench `(fx, fy, fz, tx, ty, tz)`, the torque already divided by the torque scale.
@@ -54,20 +54,6 @@ pub fn inward_normal(c: &Contact) -> Result<Vec3, &'static str> {
         return Err("a zero or non-finite normal");
     }
     Ok(-n / len)
-}
-
-/// Checks the parameters; the reason is one of the [`Quality`](super::Quality) reasons.
-pub fn check_params(params: &QualityParams) -> Result<(), &'static str> {
-    if params.cone_edges < 3 {
-        return Err("fewer than 3 cone edges");
-    }
-    if !(params.torque_scale.is_finite() && params.torque_scale > 0.0) {
-        return Err("a torque scale that is not positive and finite");
-    }
-    if !params.reference.iter().all(|v| v.is_finite()) {
-        return Err("a non-finite reference point");
-    }
-    Ok(())
 }
 
 /// Checks one contact and answers its unit inward normal.
@@ -132,7 +118,7 @@ pub fn contact_wrenches(
     contacts: &[Contact],
     params: &QualityParams,
 ) -> Result<Vec<Wrench>, &'static str> {
-    check_params(params)?;
+    params.validate()?;
     if contacts.is_empty() {
         return Err("no contacts");
     }

@@ -9,8 +9,9 @@
 
 use super::assess::Judge;
 use super::candidates::{ContactSet, Geometry, generate};
-use super::engine::{Problem, Stats};
+use super::outcome::Stats;
 use super::params::{Hand, Settings, Strategy};
+use super::problem::Problem;
 use super::rank::Ranked;
 use crate::force::Evaluation;
 use rand::SeedableRng;

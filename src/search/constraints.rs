@@ -116,6 +116,19 @@ pub struct Rejections {
     pub best_score_below: Option<Real>,
 }
 
+/// On the wire (`stats.rejected`): each reason's [`Rejection::as_str`] and its count,
+/// in the order of [`Rejection::ALL`]; the nearest misses are the hint's, not listed.
+impl serde::Serialize for Rejections {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(Rejection::ALL.len()))?;
+        for reason in Rejection::ALL {
+            map.serialize_entry(reason.as_str(), &self.count(reason))?;
+        }
+        map.end()
+    }
+}
+
 fn keep_min(slot: &mut Option<Real>, v: Real) {
     *slot = Some(slot.map_or(v, |s| s.min(v)));
 }

@@ -5,111 +5,27 @@
 //! Determinism: every chunk draws from its own seeded generator and chunks are merged in
 //! index order, so the answer is the same whatever the number of threads.
 
-use super::assess::{Assessed, Judge};
+use super::assess::Judge;
 use super::candidates::{ContactSet, Geometry};
 use super::chunks::{self, run_chunk, stream_seed};
 use super::constraints::{Rejection, Rejections};
-use super::gripper::{Gripper, HandPlan};
+use super::gripper::HandPlan;
 use super::hint::explain;
-use super::load::Stability;
-use super::params::{Hand, Objective, Settings, Strategy};
+use super::outcome::{Grasp, Outcome, Stats};
+use super::params::{Objective, Settings};
 use super::posing::{self, ChunkPool};
+use super::problem::{Problem, SearchError};
 use super::rank::{Ranked, TopList};
 use super::refine::refine;
 use crate::force::Vec3;
-use crate::force::optimal::{self, Optimal};
-use crate::force::{Evaluation, Interaction, Load, Method, Options, Real, WrenchAxis};
+use crate::force::optimal;
+use crate::force::{Evaluation, Interaction, Method, Options, Real, WrenchAxis};
 use crate::hand::suppress::pose_distance;
-use crate::object::PreparedObject;
-use crate::quality::{self, Measures, QualityParams, RobustParams};
+use crate::quality;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use std::time::{Duration, Instant};
-
-/// What to search.
-#[derive(Clone, Copy)]
-pub struct Problem<'a> {
-    pub object: &'a PreparedObject,
-    /// The wrench the fingers must supply (see `load::TaskLoad::supplied`).
-    pub load: Load,
-    /// Gravity's direction and the centre of mass (`TaskLoad::stability`), for the
-    /// stability of two-contact grasps; `None` without gravity.
-    pub stability: Option<Stability>,
-    pub hand: &'a Hand,
-    pub settings: &'a Settings,
-    /// The hand model: with one, every result also gets a hand pose.
-    pub gripper: Option<&'a Gripper>,
-    /// How the quality measures are taken (docs/quality.md): with them every result
-    /// carries its measures, and objectives `closure` and `both` rank by ε.
-    pub quality: Option<&'a QualityParams>,
-    /// Dex-Net's robust ε for every result, when asked for.
-    pub robust: Option<&'a RobustParams>,
-}
-
-/// One ranked grasp.
-#[derive(Clone, Debug)]
-pub struct Grasp {
-    /// 1 for the best.
-    pub rank: usize,
-    pub contacts: ContactSet,
-    pub assessed: Assessed,
-    pub strategy: Strategy,
-    pub refined: bool,
-    /// The SOCP optimum on the true cones, when `settings.optimal`.
-    pub optimal: Option<Optimal>,
-    /// The hand pose (object frame), when the problem has a hand model.
-    pub plan: Option<HandPlan>,
-    /// Force closure, ε, volume, the GraspNet score (and the robust ε), when the
-    /// problem has quality parameters.
-    pub measures: Option<Measures>,
-}
-
-/// Counts of one search.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Stats {
-    /// Candidates asked for.
-    pub candidates: u64,
-    /// Contact sets placed on the surface.
-    pub generated: u64,
-    /// Candidates whose generator found no set (a ray missed, no opposing face).
-    pub generation_failed: u64,
-    /// Candidates the force core evaluated (those past the geometric checks).
-    pub evaluated: u64,
-    /// Candidates that passed every contact and force constraint and `min_score`.
-    pub feasible: u64,
-    /// Feasible candidates the pose stage planned a hand pose for: best first, until
-    /// the best list was full (planning the others would not change the answer).
-    /// Its refusals are counted in `rejected` (`approach`, `workspace`, `reach`,
-    /// `collision`, `keep_out`).
-    pub posed: u64,
-    pub rejected: Rejections,
-    /// Generated sets per strategy: uniform, antipodal, axis.
-    pub by_strategy: [u64; 3],
-    /// Results whose contacts the local refinement moved.
-    pub refined: u64,
-    pub elapsed: Duration,
-}
-
-/// A finished search.
-#[derive(Clone, Debug)]
-pub struct Outcome {
-    pub axis: WrenchAxis,
-    pub grasps: Vec<Grasp>,
-    pub stats: Stats,
-    /// What to relax, when no grasp survived.
-    pub hint: Option<String>,
-}
-
-/// Why a search could not start.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-pub enum SearchError {
-    /// The load has no force, so it has no wrench axis (Kumar & Waldron need one).
-    #[error(
-        "the load has no force, so its wrench axis is undefined; give gravity with a mass or a task force"
-    )]
-    NoLoadForce,
-}
+use std::time::Instant;
 
 /// The near-duplicate distance of a search.
 fn diversity(settings: &Settings, radius: Real) -> Real {
@@ -346,15 +262,7 @@ fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> O
             &assessed.evaluation,
         )
     });
-    let project = |p: &Vec3| {
-        let s = problem.object.project(p);
-        let ok = s
-            .position
-            .iter()
-            .chain(s.normal.iter())
-            .all(|x| x.is_finite());
-        ok.then_some((s.position, s.normal))
-    };
+    let project = |p: &Vec3| problem.object.surface_at(p);
     let measures = problem
         .quality
         .map(|q| quality::measure(&contacts, q, problem.robust, &project));

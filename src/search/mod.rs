@@ -13,7 +13,9 @@
 //! - [`hint`]: what to relax when nothing survived.
 //! - [`gripper`]: hand poses for a contact set, with a hand model (`crate::hand`).
 //! - [`posing`]: the pose stage: poses planned in rank order until the best list is full.
+//! - [`problem`], [`outcome`]: what a search is asked and what it answers.
 //! - [`engine`]: the parallel, deterministic search itself.
+//! - [`verify`]: the verdict on one hand pose a planner proposes (the pose check).
 
 pub mod assess;
 pub mod candidates;
@@ -23,15 +25,20 @@ pub mod engine;
 pub mod gripper;
 pub mod hint;
 pub mod load;
+pub mod outcome;
 pub mod params;
 pub mod posing;
+pub mod problem;
 pub mod rank;
 pub mod refine;
 pub mod score;
+pub mod verify;
 
 pub use constraints::{Rejection, Rejections};
-pub use engine::{Grasp, Outcome, Problem, SearchError, Stats, run};
+pub use engine::run;
 pub use gripper::{Gripper, HandPlan};
 pub use load::TaskLoad;
+pub use outcome::{Grasp, Outcome, Stats};
 pub use params::{HalfSpace, Hand, PoseNms, Settings, Strategy, Weights};
+pub use problem::{Problem, SearchError};
 pub use score::Scores;

@@ -15,7 +15,7 @@
 //! same candidates) and what it left out joins the walk.
 
 use super::constraints::Rejection;
-use super::engine::Stats;
+use super::outcome::Stats;
 use super::rank::{Ranked, TopList};
 use crate::force::Real;
 use rayon::prelude::*;

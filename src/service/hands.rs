@@ -6,7 +6,8 @@ use super::error::Error;
 use crate::hand::store::{HandStore, PutHand};
 use crate::hand::{HandDescription, builtin};
 use crate::object::blobs::Backend;
-use crate::wire::Lookup;
+use crate::service::Lookup;
+use crate::wire::WireError;
 use crate::wire::listing::HandSummary;
 use std::sync::Arc;
 
@@ -17,6 +18,31 @@ pub const BUILTIN_HAND_PREFIX: &str = "builtin:";
 pub struct Hands {
     /// `None`: the built-ins only (the CLI without `--data-dir`).
     store: Option<HandStore>,
+}
+
+/// How a posted description is written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HandFormat {
+    /// JSON.
+    Json,
+    /// YAML.
+    Yaml,
+}
+
+/// Parses and validates a posted description (URDF-derived fields are filled here).
+pub fn parse(bytes: &[u8], format: HandFormat) -> Result<HandDescription, WireError> {
+    match format {
+        HandFormat::Json => HandDescription::from_json(bytes),
+        HandFormat::Yaml => {
+            let text = std::str::from_utf8(bytes).map_err(|e| {
+                WireError::malformed(
+                    "",
+                    format!("the YAML body is not UTF-8 (at byte {})", e.valid_up_to()),
+                )
+            })?;
+            HandDescription::from_yaml(text)
+        }
+    }
 }
 
 /// A stored file read back: the wire layer's parser and validation.
@@ -44,7 +70,7 @@ impl Hands {
         Ok(store.get(id)?)
     }
 
-    /// The hand a request's reference names, for [`crate::wire::Catalog`].
+    /// The hand a request's reference names, for [`crate::service::Catalog`].
     pub fn lookup(&self, reference: &str) -> Result<HandDescription, Lookup<Error>> {
         match self.get(reference) {
             Ok(d) => Ok((*d).clone()),

@@ -1,25 +1,43 @@
 //! The service layer: the stores (objects and hands, built-ins included), the
-//! lookups a request's references go through, and the evaluate and search calls.
+//! lookups a request's references go through, and the calls that run requests: the
+//! evaluation ([`evaluate`]), the pose check ([`poses`]), the search ([`search`]) and
+//! the jobs ([`jobs`]).
 //! Both front ends call only this: the HTTP API (`crate::api`) maps its [`Error`] to a
 //! status, the CLI to an exit code.
 //!
-//! Layers: force ← object ← hand ← search ← wire ← service ← api and the CLI.
+//! Layers: force ← quality ← object ← hand ← search ← wire ← service ← api and the CLI.
 
+mod answer;
+mod config;
 mod error;
-mod hands;
+pub mod evaluate;
+pub mod hands;
 pub mod jobs;
 mod limits;
+pub mod lookup;
 mod objects;
+pub mod poses;
 pub mod problem;
-mod requests;
+mod quality;
+pub mod search;
 
+pub use config::{Config, default_replica};
 pub use error::Error;
-pub use hands::{BUILTIN_HAND_PREFIX, Hands};
+pub use hands::{BUILTIN_HAND_PREFIX, HandFormat, Hands};
 pub use limits::Limits;
-pub use objects::{BUILTIN_PREFIX, BundlePart, Objects, Stored};
-pub use requests::{Answer, EvalJob, Form, SearchOutput, evaluate_plan, search_run};
+pub use objects::{BUILTIN_PREFIX, BundlePart, MeshExport, Objects, Stored};
 
-use crate::object::blobs::Backend;
+/// Where stored objects, hands and job results live, with the store's latency
+/// histogram bounds (s) that the metrics report.
+pub use crate::object::blobs::{Backend, LATENCY_BUCKETS};
+/// The upload parameters of `POST /v1/objects` (`format`, `units`, `surface`), as the
+/// object layer defines them.
+pub use crate::object::{MeshFormat, ObjectFormat, Surface, Units};
+pub use answer::{Answer, Form};
+pub use evaluate::{EvalJob, evaluate_plan};
+pub use lookup::{Builtins, Catalog, Failure, Lookup};
+pub use search::{SearchOutput, search_run};
+
 use crate::object::remote::Remote;
 use std::path::Path;
 use std::sync::Arc;

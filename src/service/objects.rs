@@ -3,10 +3,11 @@
 
 use super::error::Error;
 use super::limits::Limits;
+use super::lookup::Lookup;
 use crate::object::blobs::Backend;
+use crate::object::export;
 use crate::object::store::{ObjectMeta, ObjectStore, Source, Upload};
 use crate::object::{MeshFormat, ObjectFormat, PreparedObject, Surface, Units, builtin};
-use crate::wire::Lookup;
 use crate::wire::listing::{ListedFormat, ObjectDetail, ObjectSummary, finite, finite3};
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -27,6 +28,17 @@ pub struct Stored {
 pub struct Objects {
     /// `None`: built-ins only (the CLI without `--data-dir`).
     store: Option<ObjectStore>,
+}
+
+/// The files an object's prepared surface can be exported as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshExport {
+    /// A binary glTF scene.
+    Glb,
+    /// Binary STL.
+    Stl,
+    /// Wavefront OBJ.
+    Obj,
 }
 
 /// Prefix of built-in object ids.
@@ -65,7 +77,19 @@ impl Objects {
         Ok(store.get(id)?)
     }
 
-    /// The object a request's reference names, for [`crate::wire::Catalog`].
+    /// Object `id`'s prepared surface (the triangles graspd uses, metres, object
+    /// frame) written as `format`.
+    pub fn export(&self, id: &str, format: MeshExport) -> Result<Vec<u8>, Error> {
+        let object = self.prepared(id)?;
+        Ok(match format {
+            MeshExport::Stl => export::to_stl(&object),
+            MeshExport::Obj => export::to_obj(&object).into_bytes(),
+            MeshExport::Glb => crate::wire::scene::object_scene(&object)
+                .map_err(|e| Error::Internal(format!("writing the scene: {e}")))?,
+        })
+    }
+
+    /// The object a request's reference names, for [`crate::service::Catalog`].
     pub fn lookup(&self, id: &str) -> Result<Arc<PreparedObject>, Lookup<Error>> {
         self.prepared(id).map_err(|e| match e {
             Error::ObjectNotFound { .. } => Lookup::NotFound,

@@ -6,10 +6,7 @@ pub mod contact;
 pub mod error;
 pub mod evaluate;
 pub mod hand;
-mod hand_urdf;
-mod hand_value;
 pub mod listing;
-pub mod lookup;
 pub mod poses;
 pub mod quality;
 pub mod scene;
@@ -17,4 +14,3 @@ pub mod search;
 pub mod whole;
 
 pub use error::{WireError, WireErrorKind};
-pub use lookup::{Builtins, Catalog, Failure, Lookup};

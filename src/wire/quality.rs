@@ -213,7 +213,9 @@ pub fn contact_radius(contacts: &[Contact], reference: &Vec3) -> Real {
         .fold(0.0, |m: Real, c| m.max((c.position - reference).norm()))
 }
 
-/// The quality of one contact set.
+/// The quality of one contact set: `quality::Measures` with non-finite values as 0,
+/// the reason as text and the robust noise beside the robust values, so the answer
+/// says what it was measured under.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct QualityOut {
     /// Whether the contacts resist every wrench (ε > 0), each with its own model and mu.
@@ -274,19 +276,6 @@ impl QualityPlan {
             soft_contacts: quality::SOFT_CONVENTION.to_owned(),
         }
     }
-
-    /// Every measure of `contacts`; the robust one projects perturbed positions with
-    /// `project` (position and outward normal on the surface).
-    pub fn measure(
-        &self,
-        contacts: &[Contact],
-        project: &(dyn Fn(&Vec3) -> Option<(Vec3, Vec3)> + Sync),
-    ) -> QualityOut {
-        measures_out(
-            &quality::measure(contacts, &self.params, self.robust.as_ref(), project),
-            self.robust.as_ref(),
-        )
-    }
 }
 
 /// The wire form of `m`, taken with the robust noise `noise`.
@@ -310,19 +299,5 @@ pub fn measures_out(m: &quality::Measures, noise: Option<&RobustParams>) -> Qual
         graspnet_score: m.graspnet_score,
         reason: q.reason.map(str::to_owned),
         robust,
-    }
-}
-
-/// The projection of a perturbed point onto `object`: the nearest surface point and the
-/// true normal there.
-pub fn projector(object: &PreparedObject) -> impl Fn(&Vec3) -> Option<(Vec3, Vec3)> + Sync + '_ {
-    move |p: &Vec3| {
-        let s = object.project(p);
-        let ok = s
-            .position
-            .iter()
-            .chain(s.normal.iter())
-            .all(|x| x.is_finite());
-        ok.then_some((s.position, s.normal))
     }
 }

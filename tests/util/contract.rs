@@ -14,7 +14,7 @@ pub struct Contract {
 impl Contract {
     /// Parses the repository's openapi.yaml.
     pub fn load() -> Contract {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/openapi.yaml");
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../openapi.yaml");
         let text = std::fs::read_to_string(path).expect("read openapi.yaml");
         let doc: Value = serde_norway::from_str(&text).expect("openapi.yaml is not valid YAML");
         Contract { doc }

@@ -2,8 +2,10 @@
 //! returned grasp's physics independently of the code that produced it.
 
 use graspd::object::{PreparedObject, builtin};
-use graspd::wire::search::{SearchLimits, SearchResponse, run};
-use graspd::wire::{Builtins, Failure, WireError};
+use graspd::service::search::run;
+use graspd::service::{Builtins, Failure};
+use graspd::wire::WireError;
+use graspd::wire::search::{SearchLimits, SearchResponse};
 use serde_json::Value;
 use std::sync::Arc;
 

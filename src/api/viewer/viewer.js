@@ -3,6 +3,11 @@
 // a small WebGL renderer of its own: GLB parsing, the node tree and its transforms,
 // TRIANGLES / LINES / POINTS in their materials' colours, an orbit camera.
 // No third-party code; no network but this service.
+// One file on purpose: it is the page's one script, served as one route of the
+// contract (`/viewer/viewer.js`), with no bundler and no module loader. Its sections
+// (4x4 maths, GLB parsing, the WebGL renderer, the fallback scene, the page) are in
+// the order each uses the one before; splitting them would add routes and requests
+// for the page without separating anything a reader needs apart.
 'use strict';
 (() => {
   const $ = (id) => document.getElementById(id);

@@ -5,7 +5,7 @@
 //! URDF origins are written against the file's own axes.
 
 use super::super::error::{LoadError, LoadErrorKind};
-use super::Scene;
+use super::scene::Scene;
 
 /// Parses COLLADA bytes into a mesh with one component per geometry.
 pub fn parse(bytes: &[u8]) -> Result<Scene, LoadError> {

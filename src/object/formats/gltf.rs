@@ -5,7 +5,7 @@
 //! triangle, strip or fan mode becomes triangles. glTF is in metres.
 
 use super::super::error::{LoadError, LoadErrorKind};
-use super::Scene;
+use super::scene::Scene;
 use base64::Engine;
 use gltf::mesh::Mode;
 use nalgebra::Matrix4;

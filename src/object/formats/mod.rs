@@ -5,7 +5,10 @@ pub mod dae;
 pub mod gltf;
 pub mod obj;
 pub mod ply;
+mod scene;
 pub mod stl;
+
+pub use scene::Scene;
 
 use super::Limits;
 use super::error::{LoadError, LoadErrorKind};
@@ -29,19 +32,6 @@ pub enum MeshFormat {
     Gltf,
     /// Binary glTF 2.0 (`.glb`).
     Glb,
-}
-
-/// What a parser read: the mesh (file units), warnings, and the names of the
-/// scene's meshes for formats that have a scene (COLLADA geometries, glTF
-/// primitives); empty for STL, OBJ and PLY.
-#[derive(Clone, Debug, Default)]
-pub struct Scene {
-    /// All triangles of the file.
-    pub mesh: RawMesh,
-    /// Things the user should know.
-    pub warnings: Vec<String>,
-    /// One name per scene mesh, in file order.
-    pub components: Vec<String>,
 }
 
 /// The names [`MeshFormat::from_str`] accepts, for error messages.
@@ -112,7 +102,7 @@ impl MeshFormat {
             MeshFormat::Dae => dae::parse(bytes)?,
             MeshFormat::Gltf | MeshFormat::Glb => gltf::parse(bytes, resolve)?,
         };
-        check_triangle_limit(scene.mesh.triangles.len(), limits)?;
+        limits.check_triangles(scene.mesh.triangles.len())?;
         scene.mesh.check()?;
         Ok(scene)
     }
@@ -127,17 +117,6 @@ fn no_files(uri: &str) -> Result<Vec<u8>, LoadError> {
              (data:) buffers, or the .gltf with its buffer files as a multipart bundle"
         ),
     ))
-}
-
-/// Refuses more triangles than `limits.max_triangles`.
-pub fn check_triangle_limit(n: usize, limits: &Limits) -> Result<(), LoadError> {
-    if n > limits.max_triangles {
-        return Err(LoadError::new(
-            LoadErrorKind::TooManyTriangles,
-            format!("{n} triangles, above the limit of {}", limits.max_triangles),
-        ));
-    }
-    Ok(())
 }
 
 impl fmt::Display for MeshFormat {

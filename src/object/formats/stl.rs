@@ -31,7 +31,7 @@ pub fn parse(bytes: &[u8], limits: &Limits) -> Result<(RawMesh, Vec<String>), Lo
             )
             .at("header"));
         };
-        super::check_triangle_limit(n, limits)?;
+        limits.check_triangles(n)?;
         let have = (bytes.len() - HEADER) / RECORD;
         if n > have {
             return Err(LoadError::new(
@@ -82,7 +82,7 @@ pub fn parse(bytes: &[u8], limits: &Limits) -> Result<(RawMesh, Vec<String>), Lo
             LoadError::new(kind, format!("{e} (after {i} good facets){also}")).at(format!("facet {}", i + 1))
         })?;
         if mesh.triangles.len() >= limits.max_triangles {
-            super::check_triangle_limit(i + 1, limits)?;
+            limits.check_triangles(i + 1)?;
         }
         for (k, v) in tri.vertices.iter().enumerate() {
             if let Some(axis) = v.0.iter().position(|c| !c.is_finite()) {

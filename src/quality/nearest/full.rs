@@ -8,7 +8,7 @@
 //! union of the simplices from the interior point to each facet.
 
 use super::facet::PLANE_TOL;
-use super::{Scratch, start, support, with_scratch};
+use super::start::{Scratch, start, support, with_scratch};
 use crate::force::Real;
 use crate::quality::wrench::Wrench;
 use nalgebra::Matrix6;

@@ -21,6 +21,11 @@ pub(super) struct Facet {
 /// No facet (a neighbour not yet known).
 pub(super) const NONE: u32 = u32::MAX;
 /// Facet ids must fit the ridge table's 29 bits.
+/// From this distance of the nearest facet (the points scaled to a largest norm of 1) the
+/// facets that see the new point are found by a walk from the nearest one; below it (or
+/// with the origin outside) by a scan of every facet.
+pub(super) const WALK_FROM: Real = 0.02;
+
 const MAX_FACETS: usize = 1 << 28;
 
 /// The facets, dead ones included (ids are indices), and the buffers of one step.
@@ -49,7 +54,7 @@ impl Polytope {
     /// `beyond` past its plane), and records the horizon: each ridge between a removed facet
     /// and a kept one.
     ///
-    /// With the origin at least [`super::WALK_FROM`] inside every facet (`near`, the nearest
+    /// With the origin at least [`WALK_FROM`] inside every facet (`near`, the nearest
     /// facet's distance), a facet at distance `d` counts as seeing `s` when `s` is beyond it
     /// by more than `PLANE_TOL * d / near`: it sees `s` in the polytope scaled about the
     /// origin by `1 + PLANE_TOL / near`. Those facets are exactly the ones that see `s` in a
@@ -73,7 +78,7 @@ impl Polytope {
         f.seen = step;
         f.beyond = beyond;
         self.visible.push(first as u32);
-        if near >= super::WALK_FROM {
+        if near >= WALK_FROM {
             let mut at = 0;
             while let Some(&v) = self.visible.get(at) {
                 at += 1;

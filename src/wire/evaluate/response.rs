@@ -11,7 +11,9 @@ use crate::wire::contact::ContactKind;
 use crate::wire::quality::{ConventionsOut, QualityOut};
 use serde::{Deserialize, Serialize};
 
-/// The wrench axis in a response.
+/// The wrench axis in a response: `force::WrenchAxis` with its vectors as arrays (the
+/// force core's nalgebra vectors are not serialised; that would need nalgebra's serde
+/// feature in every build for three arrays).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WrenchAxisResponse {
     pub direction: [Real; 3],
@@ -33,7 +35,8 @@ impl From<&WrenchAxis> for WrenchAxisResponse {
     }
 }
 
-/// One finger in a response (world frame, SI units).
+/// One finger in a response (world frame, SI units): `force::Finger` with its
+/// infinite values as `null` and its vectors as arrays.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FingerResponse {
     pub force: [Real; 3],
@@ -114,6 +117,11 @@ pub struct OptimalResponse {
 /// The response: `{"status", "reason", "wrench_axis", "fingers", "max_finger_force",
 /// "max_interaction", "residual", "optimal" (when asked), ...}`. Never holds NaN or
 /// infinity.
+///
+/// A wire type of its own, not `force::Evaluation` serialised: the evaluation is a
+/// fixed-capacity, allocation-free record with infinities in it; the answer turns those
+/// into `null` with a note, adds the request's echo (model, method, normals source),
+/// the projections and the baselines, and reads back with `Deserialize`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EvaluateResponse {
     /// `"ok" | "infeasible" | "ill_posed" | "interaction_failed"`.

@@ -4,8 +4,9 @@
 //! `aperture`, `force_limit`, `slips`, `infeasible`, or `reach` (a multi-finger contact
 //! no fingertip reaches).
 //!
-//! A parallel jaw is closed at its pose ([`crate::hand::close`]): its pads meet the
-//! object where they meet it, and the force core then runs on those contacts with the
+//! This module parses, validates and answers; the check runs in `crate::service::poses`,
+//! its physics in [`crate::search::verify`]. A parallel jaw is closed at its pose
+//! ([`crate::hand::close`]): its pads meet the object where they meet it, and the force core then runs on those contacts with the
 //! mesh's normals. A multi-finger pose comes with its contacts (projected onto the
 //! mesh) and is checked for reach and palm collision ([`crate::hand::palm::palm_at`]).
 //!
@@ -13,13 +14,13 @@
 //! planning frame (`object_pose.frame_id`, or the object frame without `object_pose`);
 //! the load is given in the object frame, as in `/v1/search`.
 
-mod check;
 pub mod request;
 pub mod response;
+pub mod validate;
 
-pub use check::{run, run_as};
 pub use request::{PoseCandidate, PoseEvaluateRequest};
-pub use response::{PoseEvaluateResponse, PoseResult, PoseStatus};
+pub use response::{PoseEvaluateResponse, PoseResult, PoseStatus, respond};
+pub use validate::{PoseInput, Settings, parse, pose, settings};
 
 /// Most poses one request may carry.
 pub const MAX_POSES: usize = 1000;

@@ -1,8 +1,12 @@
 //! The pose-check answer. Every number is finite.
 
-use crate::force::Real;
+use crate::force::{Load, Real};
+pub use crate::search::verify::PoseStatus;
+use crate::search::verify::Verdict;
+use crate::wire::check::array;
 use crate::wire::quality::{ConventionsOut, QualityOut};
-use crate::wire::search::response::PoseFrameOut;
+use crate::wire::search::gripper::Frame;
+use crate::wire::search::response::{PoseFrameOut, pose_frame_out};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -30,66 +34,41 @@ pub struct WrenchOut {
     pub moment: [Real; 3],
 }
 
-/// What became of one pose, as MoveIt's grasp filter would say it. Declared in
-/// alphabetical order, the order of `counts`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum PoseStatus {
-    /// The opening the grasp needs is outside the hand's range.
-    Aperture,
-    /// The hand meets the object or enters a keep-out.
-    Collision,
-    /// A finger needs more than the hand's `max_force`.
-    ForceLimit,
-    /// The pose defines no grasp, or its contacts cannot supply the load.
-    Infeasible,
-    /// The grasp holds.
-    Ok,
-    /// No free fingertip reaches some contact.
-    Reach,
-    /// A finger needs more friction on the true normal than it has.
-    Slips,
-    /// Two point contacts with the centre of mass above their line: it only balances.
-    Unstable,
-}
-
-/// The verdict on one pose.
+/// The verdict on one pose: the check's own (`search::verify::Verdict`, serialised
+/// as it is) with the pose's index and its quality measures.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct PoseResult {
     /// Index in the request's `poses`.
     pub index: usize,
-    pub status: PoseStatus,
-    /// What failed, where; `null` for `ok`.
-    pub reason: Option<String>,
-    /// Opening at the grasp (m), once the contacts are known.
-    pub width: Option<Real>,
-    /// The contacts (planning frame), when found.
-    pub contacts: Vec<PoseContactOut>,
-    /// Force each finger pushes (N), hand finger order; empty before the force core ran.
-    pub efforts: Vec<Real>,
-    /// Largest finger force (N), when the force core ran.
-    pub max_finger_force: Option<Real>,
-    /// Two contacts under gravity: the centre of mass's height above the line through
-    /// them, along −gravity (m), when the contacts are known.
-    pub com_above_contact_line: Option<Real>,
+    #[serde(flatten)]
+    pub verdict: Verdict,
     /// The quality measures of the contacts, when they are known.
     pub quality: Option<QualityOut>,
 }
 
-/// One contact of a checked pose.
-#[derive(Clone, Debug, Serialize, PartialEq)]
-pub struct PoseContactOut {
-    /// Which finger makes it.
-    pub finger: usize,
-    pub position: [Real; 3],
-    /// The mesh's outward normal there.
-    pub normal: [Real; 3],
-    /// The force the finger exerts (N), when the force core ran.
-    pub force: Option<[Real; 3]>,
-    /// `tan φ` on the true normal, when the force core ran.
-    pub tan_phi_actual: Option<Real>,
-    /// The torsion about the normal (N·m; 0 for a point contact), when the force core ran.
-    pub torsion: Option<Real>,
-    /// The share of the friction limit used (1 at the limit), when the force core ran.
-    pub friction_use: Option<Real>,
+/// The answer: `results` in request order, with the count of each status.
+pub fn respond(
+    object: &str,
+    hand: &str,
+    frame: &Frame,
+    load: &Load,
+    quality: ConventionsOut,
+    results: Vec<PoseResult>,
+) -> PoseEvaluateResponse {
+    let mut counts = BTreeMap::new();
+    for r in &results {
+        *counts.entry(r.verdict.status).or_insert(0) += 1;
+    }
+    PoseEvaluateResponse {
+        object: object.to_owned(),
+        hand: hand.to_owned(),
+        pose_frame: pose_frame_out(frame),
+        quality,
+        wrench: WrenchOut {
+            force: array(&load.force),
+            moment: array(&load.couple),
+        },
+        results,
+        counts,
+    }
 }

@@ -80,16 +80,17 @@ pub fn poses_scene(
     let largest = response
         .results
         .iter()
-        .flat_map(|r| &r.contacts)
+        .flat_map(|r| &r.verdict.contacts)
         .filter_map(|c| c.force.map(|f| v3(&f).norm()))
         .fold(0.0, f64::max);
     let mu = request.mu.unwrap_or(hand.mu);
     let mut painter = Painter::new(object.bounding_radius(), largest);
     let mut top = vec![painter.object(object, object_pose, object.com, None)];
     for (result, candidate) in response.results.iter().zip(&request.poses) {
-        let status = colours::pose_status(result.status);
+        let status = colours::pose_status(result.verdict.status);
         let name = format!("pose_{}", result.index);
         let glyphs: Vec<ContactGlyph> = result
+            .verdict
             .contacts
             .iter()
             .map(|c| ContactGlyph {
@@ -104,15 +105,19 @@ pub fn poses_scene(
         let mut children = vec![painter.contacts(&name, &Isometry3::identity(), &glyphs, status)];
         let pose = Pose::from_wire(candidate.position, candidate.quaternion);
         // A jaw refused before it closed is drawn fully open.
-        let boxes = hand_boxes(hand, &pose, result.width.unwrap_or(hand.max_aperture));
+        let boxes = hand_boxes(
+            hand,
+            &pose,
+            result.verdict.width.unwrap_or(hand.max_aperture),
+        );
         children.push(painter.hand(&name, &boxes, &pose.iso, status));
         let extras = json!({
             "index": result.index,
-            "status": result.status,
-            "reason": result.reason,
-            "width": result.width,
-            "efforts": result.efforts,
-            "max_finger_force": result.max_finger_force,
+            "status": result.verdict.status,
+            "reason": result.verdict.reason,
+            "width": result.verdict.width,
+            "efforts": result.verdict.efforts,
+            "max_finger_force": result.verdict.max_finger_force,
             "quality": result.quality,
             "force_scale_m_per_n": painter.sizes.force_scale,
         });

@@ -68,7 +68,7 @@ pub fn isometry_at(
 }
 
 /// The hand model `gripper` (at JSON pointer `at`) holds, validated, or `named`: the
-/// hand its reference was looked up as (see [`crate::wire::lookup`]).
+/// hand its reference was looked up as (see `crate::service::lookup`).
 pub fn resolve(
     gripper: Option<&serde_json::Value>,
     named: Option<HandDescription>,

@@ -8,7 +8,7 @@ use crate::force::{ContactModel, Real, Status, Vec3, friction};
 use crate::hand::ContactKind;
 use crate::object::PreparedObject;
 use crate::search::params::Objective;
-use crate::search::{Grasp, Outcome, Rejection};
+use crate::search::{Grasp, Outcome, Stats};
 use crate::search::{Hand, Strategy};
 use crate::wire::check::array;
 use crate::wire::evaluate::WrenchAxisResponse;
@@ -32,7 +32,8 @@ pub struct SearchResponse {
     /// The conventions of every grasp's `quality`, so another program can recompute it.
     pub quality: ConventionsOut,
     pub grasps: Vec<GraspOut>,
-    pub stats: StatsOut,
+    /// The search's counts, serialised from the search's own (`crate::search::Stats`).
+    pub stats: Stats,
     /// What to relax when no grasp survived; `null` otherwise.
     pub hint: Option<String>,
 }
@@ -77,7 +78,8 @@ pub struct AxesOut {
     pub lateral: &'static str,
 }
 
-/// The hand model a search used.
+/// The hand model a search used: a summary of its description (the whole one is at
+/// `GET /v1/hands/{id}`).
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct GripperOut {
     pub name: String,
@@ -111,7 +113,8 @@ pub struct WrenchOut {
     pub axis: WrenchAxisResponse,
 }
 
-/// The hand as the search used it.
+/// The hand as the search used it: `search::Hand` with what a reader needs beside it
+/// (the design mu, the contact model's name and torsion length, the hand model).
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct HandOut {
     pub fingers_min: usize,
@@ -211,59 +214,11 @@ pub struct ResidualOut {
     pub moment: Real,
 }
 
-/// Search statistics.
-#[derive(Clone, Debug, Serialize, PartialEq)]
-pub struct StatsOut {
-    pub candidates: u64,
-    pub generated: u64,
-    pub generation_failed: u64,
-    pub evaluated: u64,
-    pub feasible: u64,
-    /// Feasible candidates a hand pose was planned for (0 without a hand model): the
-    /// ones that could still enter the best list.
-    pub posed: u64,
-    pub rejected: RejectedOut,
-    pub by_strategy: ByStrategyOut,
-    pub refined: u64,
-    /// Wall time; the one field that differs between runs of the same request.
-    pub elapsed_ms: Real,
-}
-
-/// Rejected candidates by reason, in the order they are checked.
-#[derive(Clone, Debug, Serialize, PartialEq)]
-pub struct RejectedOut {
-    pub keep_out: u64,
-    pub too_close: u64,
-    pub too_wide: u64,
-    pub aperture: u64,
-    pub ill_posed: u64,
-    pub infeasible: u64,
-    pub interaction_failed: u64,
-    pub slips: u64,
-    pub force_limit: u64,
-    pub unstable: u64,
-    pub not_force_closure: u64,
-    pub min_score: u64,
-    pub approach: u64,
-    pub workspace: u64,
-    pub reach: u64,
-    pub collision: u64,
-}
-
-/// Generated candidates by strategy.
-#[derive(Clone, Debug, Serialize, PartialEq)]
-pub struct ByStrategyOut {
-    pub uniform: u64,
-    pub antipodal: u64,
-    pub axis: u64,
-}
-
 /// Builds the wire answer.
 pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) -> SearchResponse {
     let load = prepared.task.supplied();
     let (lo, hi) = object.aabb();
     let hand = &prepared.hand;
-    let r = &outcome.stats.rejected;
     SearchResponse {
         object: ObjectOut {
             id: object.id.clone(),
@@ -317,39 +272,7 @@ pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) 
             .iter()
             .map(|g| grasp_out(g, hand, prepared, &object.id))
             .collect(),
-        stats: StatsOut {
-            candidates: outcome.stats.candidates,
-            generated: outcome.stats.generated,
-            generation_failed: outcome.stats.generation_failed,
-            evaluated: outcome.stats.evaluated,
-            feasible: outcome.stats.feasible,
-            posed: outcome.stats.posed,
-            rejected: RejectedOut {
-                keep_out: r.count(Rejection::KeepOut),
-                too_close: r.count(Rejection::TooClose),
-                too_wide: r.count(Rejection::TooWide),
-                aperture: r.count(Rejection::Aperture),
-                ill_posed: r.count(Rejection::IllPosed),
-                infeasible: r.count(Rejection::Infeasible),
-                interaction_failed: r.count(Rejection::InteractionFailed),
-                slips: r.count(Rejection::Slips),
-                force_limit: r.count(Rejection::ForceLimit),
-                unstable: r.count(Rejection::Unstable),
-                not_force_closure: r.count(Rejection::NotForceClosure),
-                min_score: r.count(Rejection::MinScore),
-                approach: r.count(Rejection::Approach),
-                workspace: r.count(Rejection::Workspace),
-                reach: r.count(Rejection::Reach),
-                collision: r.count(Rejection::Collision),
-            },
-            by_strategy: ByStrategyOut {
-                uniform: outcome.stats.by_strategy[0],
-                antipodal: outcome.stats.by_strategy[1],
-                axis: outcome.stats.by_strategy[2],
-            },
-            refined: outcome.stats.refined,
-            elapsed_ms: outcome.stats.elapsed.as_secs_f64() * 1e3,
-        },
+        stats: outcome.stats.clone(),
         hint: outcome.hint.clone(),
     }
 }

@@ -9,97 +9,35 @@
 //! Shutdown hands this replica's leases back. Every call runs on a [`Bridge`] with a
 //! timeout: a database that stops answering makes calls fail (503), never hang.
 
+mod inner;
 mod migrate;
 mod view;
 mod worker;
 
 use super::{
-    Item, JobLimits, JobMetrics, JobView, Next, Outcome, Queue, compute_pool, expand_counted,
-    job_id, line, now,
+    Item, JobLimits, JobMetrics, JobView, Next, Queue, compute_pool, expand_counted, job_id, line,
+    now,
 };
 use crate::object::blobs::Backend;
 use crate::object::bridge::Bridge;
 use crate::object::record::{RecordDir, RecordKind};
 use crate::service::{Error, Service};
 use deadpool_postgres::{Manager, ManagerConfig, Pool, RecyclingMethod};
+pub use inner::PgOptions;
+use inner::{CALL_TIMEOUT, Inner, db_error};
 use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 use view::VIEW;
 
-/// Longest wait for one database call, a connection included.
-const CALL_TIMEOUT: Duration = Duration::from_secs(5);
-
 /// The advisory lock that serialises submissions across replicas (the active-job
 /// limit is checked and the job inserted in one transaction).
 const SUBMIT_LOCK: i64 = 0x6772_6173_7065;
 
-/// How the shared queue is set up.
-#[derive(Clone, Debug)]
-pub struct PgOptions {
-    /// `postgres://user:password@host:port/db`.
-    pub url: String,
-    /// This replica's name, in leases and in each result it computes.
-    pub replica: String,
-    /// How long a claim holds without a heartbeat.
-    pub lease: Duration,
-}
-
 /// The shared queue; see the module docs.
 pub struct Postgres {
     inner: Arc<Inner>,
-}
-
-struct Inner {
-    service: Arc<Service>,
-    results: RecordDir,
-    pool: Pool,
-    bridge: Bridge,
-    limits: JobLimits,
-    opts: PgOptions,
-    compute: rayon::ThreadPool,
-    stopping: AtomicBool,
-    /// Whether the feeder still runs (it may be in the middle of a claim).
-    feeding: AtomicBool,
-    /// The items this replica is computing now: the heartbeat renews only these.
-    held: Mutex<BTreeSet<(String, i32)>>,
-    /// The last check of the database: `None` when it answered.
-    down: Mutex<Option<String>>,
-    depth: AtomicU64,
-    active: AtomicU64,
-    claimed: AtomicU64,
-    expired: AtomicU64,
-    retried: AtomicU64,
-    computed: AtomicU64,
-    reused: AtomicU64,
-    rejected_items: AtomicU64,
-    rejected_queue: AtomicU64,
-}
-
-/// A failed database call: the queue is unavailable, or (a statement we got wrong)
-/// an internal error.
-fn db_error(e: &tokio_postgres::Error) -> Error {
-    use tokio_postgres::error::SqlState;
-    let code = e.code().map(SqlState::code).unwrap_or("");
-    // Connection failures, operator intervention (a restart), too many connections.
-    let transient = code.is_empty()
-        || code.starts_with("08")
-        || code.starts_with("57")
-        || code.starts_with("53");
-    if transient {
-        unavailable(e.to_string())
-    } else {
-        Error::Internal(format!("job queue: {e}"))
-    }
-}
-
-fn unavailable(cause: String) -> Error {
-    Error::Unavailable {
-        detail: "the job queue (PostgreSQL) is unavailable; nothing was changed, retry shortly"
-            .to_owned(),
-        cause: format!("job queue: {cause}"),
-    }
 }
 
 impl Postgres {
@@ -171,45 +109,6 @@ impl Postgres {
         inner.hand_back()?;
         worker::start(&inner)?;
         Ok(Postgres { inner })
-    }
-}
-
-impl Inner {
-    /// Runs `f` with a pooled connection on the bridge, within the call timeout.
-    fn call<T, F, Fut>(&self, f: F) -> Result<T, Error>
-    where
-        T: Send + 'static,
-        F: FnOnce(deadpool_postgres::Object) -> Fut + Send + 'static,
-        Fut: Future<Output = Result<T, Error>> + Send,
-    {
-        let pool = self.pool.clone();
-        let out = self.bridge.run(CALL_TIMEOUT, async move {
-            let client = pool.get().await.map_err(|e| unavailable(e.to_string()))?;
-            f(client).await
-        });
-        out.unwrap_or_else(|_| Err(unavailable(format!("no answer within {CALL_TIMEOUT:?}"))))
-    }
-
-    /// Puts every item this replica holds back in the queue.
-    fn hand_back(&self) -> Result<u64, Error> {
-        let replica = self.opts.replica.clone();
-        self.call(move |c| async move {
-            c.execute(
-                "UPDATE graspd_items SET state = 'queued', replica = NULL, lease_until = NULL \
-                 WHERE replica = $1 AND state = 'claimed'",
-                &[&replica],
-            )
-            .await
-            .map_err(|e| db_error(&e))
-        })
-    }
-
-    /// The stored result of item `key`.
-    fn stored(&self, key: &str) -> Result<Option<Outcome>, Error> {
-        Ok(self
-            .results
-            .fetch(key)?
-            .and_then(|b| Outcome::from_bytes(&b)))
     }
 }
 

@@ -1,7 +1,7 @@
 //! A shared job's view, read from its row: status, counts, timings, and the summary,
 //! computed from the stored results once the job is done and kept in its row.
 
-use super::{Inner, db_error};
+use super::inner::{Inner, db_error};
 use crate::service::Error;
 use crate::service::jobs::{Gist, Item, JobStatus, JobView, Summary, Tally, now};
 use tokio_postgres::Row;

@@ -5,7 +5,7 @@
 //! leases of the items in hand, checks the database for `/readyz` and refreshes the
 //! queue-depth gauge.
 
-use super::{Inner, db_error};
+use super::inner::{Inner, db_error};
 use crate::object::record::lock;
 use crate::service::Error;
 use crate::service::jobs::{Gist, Outcome};

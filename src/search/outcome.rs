@@ -1,0 +1,87 @@
+//! What one search answers: the ranked grasps, the wrench axis, the counts and the hint.
+
+use super::assess::Assessed;
+use super::candidates::ContactSet;
+use super::constraints::Rejections;
+use super::gripper::HandPlan;
+use super::params::Strategy;
+use crate::force::WrenchAxis;
+use crate::force::optimal::Optimal;
+use crate::quality::Measures;
+use serde::Serialize;
+use std::time::Duration;
+
+/// One ranked grasp.
+#[derive(Clone, Debug)]
+pub struct Grasp {
+    /// 1 for the best.
+    pub rank: usize,
+    pub contacts: ContactSet,
+    pub assessed: Assessed,
+    pub strategy: Strategy,
+    pub refined: bool,
+    /// The SOCP optimum on the true cones, when `settings.optimal`.
+    pub optimal: Option<Optimal>,
+    /// The hand pose (object frame), when the problem has a hand model.
+    pub plan: Option<HandPlan>,
+    /// Force closure, ε, volume, the GraspNet score (and the robust ε), when the
+    /// problem has quality parameters.
+    pub measures: Option<Measures>,
+}
+
+/// Counts of one search, as the answer's `stats` gives them.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Stats {
+    /// Candidates asked for.
+    pub candidates: u64,
+    /// Contact sets placed on the surface.
+    pub generated: u64,
+    /// Candidates whose generator found no set (a ray missed, no opposing face).
+    pub generation_failed: u64,
+    /// Candidates the force core evaluated (those past the geometric checks).
+    pub evaluated: u64,
+    /// Candidates that passed every contact and force constraint and `min_score`.
+    pub feasible: u64,
+    /// Feasible candidates the pose stage planned a hand pose for: best first, until
+    /// the best list was full (planning the others would not change the answer).
+    /// Its refusals are counted in `rejected` (`approach`, `workspace`, `reach`,
+    /// `collision`, `keep_out`). 0 without a hand model.
+    pub posed: u64,
+    /// Rejected candidates by reason, in the order they are checked.
+    pub rejected: Rejections,
+    /// Generated sets per strategy: uniform, antipodal, axis (on the wire, an object
+    /// with those keys).
+    #[serde(serialize_with = "by_strategy")]
+    pub by_strategy: [u64; 3],
+    /// Results whose contacts the local refinement moved.
+    pub refined: u64,
+    /// Wall time (on the wire `elapsed_ms`, milliseconds): the one field that differs
+    /// between runs of the same request.
+    #[serde(rename = "elapsed_ms", serialize_with = "milliseconds")]
+    pub elapsed: Duration,
+}
+
+/// A finished search.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    pub axis: WrenchAxis,
+    pub grasps: Vec<Grasp>,
+    pub stats: Stats,
+    /// What to relax, when no grasp survived.
+    pub hint: Option<String>,
+}
+
+/// `by_strategy` as `{"uniform": …, "antipodal": …, "axis": …}`.
+fn by_strategy<S: serde::Serializer>(counts: &[u64; 3], serializer: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeStruct;
+    let mut out = serializer.serialize_struct("ByStrategy", 3)?;
+    out.serialize_field("uniform", &counts[0])?;
+    out.serialize_field("antipodal", &counts[1])?;
+    out.serialize_field("axis", &counts[2])?;
+    out.end()
+}
+
+/// A duration in milliseconds.
+fn milliseconds<S: serde::Serializer>(d: &Duration, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_f64(d.as_secs_f64() * 1e3)
+}

@@ -1,0 +1,364 @@
+//! The verdict on one hand pose a planner proposes (the pose check): close a jaw at the
+//! pose, or reach the given fingertip contacts from it; refuse what a real hand could
+//! not do; run the force core on the contacts with the mesh's true normals and say
+//! whether the grasp holds, and if not, why.
+//!
+//! The check runs in the object frame; the verdict is given in the planning frame.
+
+use crate::force::friction;
+use crate::force::{self, Contact, ContactModel, Evaluation, Load, Options, Real, Status, Vec3};
+use crate::hand::close::{CloseFailure, close_jaw};
+use crate::hand::collision::{PAD_COMPLIANCE, Part, Rejection};
+use crate::hand::effort::contact_efforts;
+use crate::hand::palm::palm_at;
+use crate::hand::{HandDescription, HandKind, Pose};
+use crate::object::{HalfSpace, PreparedObject, SurfacePoint};
+use crate::search::constraints::balances_only;
+use crate::search::load::Stability;
+use crate::search::score::com_above_line;
+use nalgebra::Isometry3;
+use serde::Serialize;
+
+/// Default pre-grasp clearance a side (m), as the search's jaw planning uses.
+pub const DEFAULT_CLEARANCE: Real = crate::search::gripper::JAW_CLEARANCE;
+
+/// What became of one pose, as MoveIt's grasp filter would say it. Declared in
+/// alphabetical order, the order of the answer's `counts`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PoseStatus {
+    /// The opening the grasp needs is outside the hand's range.
+    Aperture,
+    /// The hand meets the object or enters a keep-out.
+    Collision,
+    /// A finger needs more than the hand's `max_force`.
+    ForceLimit,
+    /// The pose defines no grasp, or its contacts cannot supply the load.
+    Infeasible,
+    /// The grasp holds.
+    Ok,
+    /// No free fingertip reaches some contact.
+    Reach,
+    /// A finger needs more friction on the true normal than it has.
+    Slips,
+    /// Two point contacts with the centre of mass above their line: it only balances.
+    Unstable,
+}
+
+/// What every pose of one check shares.
+pub struct PoseCheck<'a> {
+    /// The object, in its own frame.
+    pub object: &'a PreparedObject,
+    /// The hand.
+    pub hand: &'a HandDescription,
+    /// The wrench the fingers must supply.
+    pub load: Load,
+    /// Friction coefficient of every contact.
+    pub mu: Real,
+    /// Point or soft contacts.
+    pub contact: ContactModel,
+    /// Gravity's direction and the centre of mass, when the load has a mass.
+    pub stability: Option<Stability>,
+    /// The force core's options.
+    pub options: Options,
+    /// Half-spaces the hand must stay out of.
+    pub keep_out: &'a [HalfSpace],
+    /// Pre-grasp clearance a side (m) of a jaw.
+    pub clearance: Real,
+    /// The object's pose in the planning frame, which the verdict is given in.
+    pub frame: Isometry3<Real>,
+}
+
+/// The verdict on one pose, in the planning frame: what the answer's `results[i]` says
+/// (the wire adds the pose's index and its quality measures).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Verdict {
+    /// What became of the pose.
+    pub status: PoseStatus,
+    /// What failed, where; `None` for [`PoseStatus::Ok`].
+    pub reason: Option<String>,
+    /// Opening at the grasp (m), once the contacts are known.
+    pub width: Option<Real>,
+    /// The contacts, when found.
+    pub contacts: Vec<PoseContact>,
+    /// Force each finger pushes (N), hand finger order; empty before the force core ran.
+    pub efforts: Vec<Real>,
+    /// Largest finger force (N), when the force core ran.
+    pub max_finger_force: Option<Real>,
+    /// Two contacts under gravity: the centre of mass's height above the line through
+    /// them, along −gravity (m), when the contacts are known.
+    pub com_above_contact_line: Option<Real>,
+    /// The contacts as the force core took them (object frame), when found: what the
+    /// quality measures are taken on.
+    #[serde(skip)]
+    pub input: Option<Vec<Contact>>,
+}
+
+/// One contact of a checked pose (planning frame).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PoseContact {
+    /// Which finger makes it.
+    pub finger: usize,
+    pub position: [Real; 3],
+    /// The mesh's outward normal there.
+    pub normal: [Real; 3],
+    /// The force the finger exerts (N), when the force core ran.
+    pub force: Option<[Real; 3]>,
+    /// `tan φ` on the true normal, when the force core ran.
+    pub tan_phi_actual: Option<Real>,
+    /// The torsion about the normal (N·m; 0 for a point contact), when the force core ran.
+    pub torsion: Option<Real>,
+    /// The share of the friction limit used (1 at the limit), when the force core ran.
+    pub friction_use: Option<Real>,
+}
+
+/// `v` as an array, signed zeros made positive (as every answer writes them).
+fn array(v: &Vec3) -> [Real; 3] {
+    [v.x + 0.0, v.y + 0.0, v.z + 0.0]
+}
+
+/// Contacts, width and each contact's finger; or a status and reason.
+type Found = Result<(Vec<SurfacePoint>, Real, Vec<usize>), (PoseStatus, String)>;
+
+impl PoseCheck<'_> {
+    /// A parallel jaw closed at `pose`: its pads meet the object where they meet it.
+    pub fn jaw(&self, pose: &Pose) -> Verdict {
+        self.verdict(self.close(pose))
+    }
+
+    /// A multi-finger hand at `pose` reaching `points` (object frame), each projected
+    /// onto the mesh first.
+    pub fn fingertips(&self, pose: &Pose, points: &[Vec3]) -> Verdict {
+        self.verdict(self.reach(pose, points))
+    }
+
+    fn verdict(&self, found: Found) -> Verdict {
+        match found {
+            Ok((contacts, width, fingers)) => self.forces(&contacts, width, &fingers),
+            Err((status, reason)) => Verdict {
+                status,
+                reason: Some(reason),
+                width: None,
+                contacts: Vec::new(),
+                efforts: Vec::new(),
+                max_finger_force: None,
+                com_above_contact_line: None,
+                input: None,
+            },
+        }
+    }
+
+    /// The jaw's contacts at `pose`, or the refusal.
+    fn close(&self, pose: &Pose) -> Found {
+        match close_jaw(
+            self.hand,
+            self.object,
+            pose,
+            self.clearance,
+            PAD_COMPLIANCE,
+            self.keep_out,
+        ) {
+            Ok(c) => Ok((c.contacts.to_vec(), c.width, vec![0, 1])),
+            Err(CloseFailure::NoContact(f)) => Err((
+                PoseStatus::Infeasible,
+                format!("finger {f} closes on nothing: the object is not between the pads"),
+            )),
+            Err(CloseFailure::OnCrease(f)) => Err((
+                PoseStatus::Infeasible,
+                format!("finger {f} meets the object on a crease edge, where no normal is defined"),
+            )),
+            Err(CloseFailure::Pose(r)) => Err(self.refusal(&r)),
+        }
+    }
+
+    /// The multi-finger contacts nearest `points`, with their fingers, or the refusal.
+    fn reach(&self, pose: &Pose, points: &[Vec3]) -> Found {
+        let contacts: Vec<SurfacePoint> = points.iter().map(|q| self.object.project(q)).collect();
+        if let Some(k) = contacts.iter().position(|c| self.object.on_crease(c)) {
+            return Err((
+                PoseStatus::Infeasible,
+                format!(
+                    "contact {k} lies on a crease edge of the object, where no normal is defined"
+                ),
+            ));
+        }
+        match palm_at(self.hand, self.object, &contacts, pose, self.keep_out) {
+            Ok(g) => {
+                let mut fingers = vec![0; contacts.len()];
+                for t in &g.targets {
+                    fingers[t.contact] = t.finger;
+                }
+                Ok((contacts, g.span, fingers))
+            }
+            Err(r) => Err(self.refusal(&r)),
+        }
+    }
+
+    /// Status and reason of a pose refusal.
+    fn refusal(&self, r: &Rejection) -> (PoseStatus, String) {
+        let part = |p: &Part| match p {
+            Part::Palm => "the palm".to_owned(),
+            Part::Finger(f) => format!("finger {f}"),
+        };
+        let h = self.hand;
+        match r {
+            Rejection::Aperture { width } if *width >= h.max_aperture => (
+                PoseStatus::Aperture,
+                format!(
+                    "the object is wider along the closing axis than the {:.6} m {} opens",
+                    h.max_aperture, h.name
+                ),
+            ),
+            Rejection::Aperture { width } => (
+                PoseStatus::Aperture,
+                format!(
+                    "the grasp needs an opening of {width:.6} m; {} opens {:.6}..{:.6} m",
+                    h.name, h.min_aperture, h.max_aperture
+                ),
+            ),
+            Rejection::Collision { part: p } => {
+                (PoseStatus::Collision, format!("{} intersects the object", part(p)))
+            }
+            Rejection::KeepOut { part: p, plane } => (
+                PoseStatus::Collision,
+                format!("{} enters keep_out {plane}", part(p)),
+            ),
+            Rejection::Workspace | Rejection::Fingers { .. } => (
+                PoseStatus::Reach,
+                "some contact lies outside every free fingertip's workspace (or its pad would pull)"
+                    .to_owned(),
+            ),
+            Rejection::ForceLimit { finger, force } => (
+                PoseStatus::ForceLimit,
+                format!("finger {finger} needs {force:.3} N against max_force {:.3} N", h.max_force),
+            ),
+            Rejection::Approach | Rejection::Degenerate => {
+                (PoseStatus::Infeasible, "the pose defines no grasp".to_owned())
+            }
+        }
+    }
+
+    /// Runs the force core on the contacts and gives the verdict.
+    fn forces(&self, contacts: &[SurfacePoint], width: Real, fingers: &[usize]) -> Verdict {
+        let input: Vec<Contact> = contacts
+            .iter()
+            .map(|c| c.contact(self.mu, self.contact))
+            .collect();
+        let com_above = match (contacts, &self.stability) {
+            ([a, b], Some(s)) => com_above_line(&a.position, &b.position, s),
+            _ => None,
+        };
+        let e = force::evaluate(&input, &self.load, &self.options);
+        let per_contact = contact_efforts(&e);
+        let efforts = match self.hand.kind {
+            HandKind::ParallelJaw => per_contact.clone(),
+            HandKind::MultiFinger => {
+                let mut out = vec![0.0; self.hand.finger_count()];
+                for (c, &f) in fingers.iter().enumerate() {
+                    if let (Some(slot), Some(v)) = (out.get_mut(f), per_contact.get(c)) {
+                        *slot = *v;
+                    }
+                }
+                out
+            }
+        };
+        let to_frame = &self.frame;
+        let rotation = to_frame.rotation;
+        let verdicts = contacts
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let finger = e.fingers().get(k);
+                PoseContact {
+                    finger: fingers[k],
+                    position: array(&(to_frame * nalgebra::Point3::from(c.position)).coords),
+                    normal: array(&(rotation * c.normal)),
+                    force: finger.map(|f| array(&(rotation * f.force))),
+                    tan_phi_actual: finger.and_then(|f| f.tan_phi_actual),
+                    torsion: finger.map(|f| f.torsion),
+                    friction_use: finger.and_then(|f| {
+                        friction::grip(
+                            f.tan_phi_actual,
+                            f.normal_force,
+                            f.torsion,
+                            self.mu,
+                            self.contact.gamma(),
+                        )
+                        .usage
+                    }),
+                }
+            })
+            .collect();
+        let (status, reason) = self.status(&e, fingers, com_above);
+        Verdict {
+            status,
+            reason,
+            width: Some(width).filter(|w| w.is_finite()),
+            contacts: verdicts,
+            efforts,
+            max_finger_force: Some(e.max_finger_force).filter(|v| v.is_finite()),
+            com_above_contact_line: com_above,
+            input: Some(input),
+        }
+    }
+
+    /// Whether the force core's answer holds: solvable, no slip, within the force
+    /// limit, and not merely balanced.
+    fn status(
+        &self,
+        e: &Evaluation,
+        fingers: &[usize],
+        com_above: Option<Real>,
+    ) -> (PoseStatus, Option<String>) {
+        let (status, reason) = if e.status != Status::Ok {
+            (
+                PoseStatus::Infeasible,
+                e.reason
+                    .unwrap_or("the force problem has no solution")
+                    .to_owned(),
+            )
+        } else if let Some((k, f)) = e
+            .fingers()
+            .iter()
+            .enumerate()
+            .find(|(_, f)| f.slips != Some(false))
+        {
+            let t = f.tan_phi_actual.unwrap_or(Real::INFINITY);
+            (
+                PoseStatus::Slips,
+                match (t.is_finite(), f.torsion == 0.0) {
+                    (true, true) => format!(
+                        "finger {} needs mu {t:.4} on the true normal, has {:.4}",
+                        fingers[k], self.mu
+                    ),
+                    (true, false) => format!(
+                        "finger {} needs more than its friction limit on the true normal \
+                         (tan phi {t:.4} at mu {:.4} with a torsion of {:.6} N·m)",
+                        fingers[k], self.mu, f.torsion
+                    ),
+                    (false, _) => format!("finger {} would pull on the surface", fingers[k]),
+                },
+            )
+        } else if e.max_finger_force > self.hand.max_force {
+            (
+                PoseStatus::ForceLimit,
+                format!(
+                    "a finger needs {:.3} N against max_force {:.3} N",
+                    e.max_finger_force, self.hand.max_force
+                ),
+            )
+        } else if balances_only(&self.contact, com_above) {
+            (
+                PoseStatus::Unstable,
+                format!(
+                    "the centre of mass sits {:.6} m above the line between the two point \
+                     contacts: the grasp only balances (use soft pads: contact_model \"soft\")",
+                    com_above.unwrap_or(0.0)
+                ),
+            )
+        } else {
+            return (PoseStatus::Ok, None);
+        };
+        (status, Some(reason))
+    }
+}

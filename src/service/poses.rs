@@ -1,0 +1,91 @@
+//! The pose check, run: `POST /v1/evaluate` with a `hand` and `poses`, and `graspd
+//! evaluate` with the same JSON. The request is validated in the order its errors are
+//! reported (the poses, the frame, the hand, the object, the load, then the settings),
+//! then each pose is validated and checked in turn ([`crate::search::verify`]).
+
+use super::answer::Form;
+use super::lookup::{self, Catalog, Failure};
+use super::quality::measure;
+use crate::force::{Interaction, Method, Options, Vec3};
+use crate::search::verify::PoseCheck;
+use crate::wire::WireError;
+use crate::wire::poses::{self, PoseEvaluateResponse, PoseResult};
+use crate::wire::search::gripper::{frame, resolve};
+use crate::wire::search::task_load;
+
+/// Parses, validates and checks every pose of one request.
+pub fn run<C: Catalog + ?Sized>(
+    bytes: &[u8],
+    catalog: &C,
+) -> Result<PoseEvaluateResponse, Failure<C::Error>> {
+    run_as(bytes, catalog, Form::Json).map(|(response, _)| response)
+}
+
+/// [`run`], with the scene of the answer when `form` asks for it.
+pub fn run_as<C: Catalog + ?Sized>(
+    bytes: &[u8],
+    catalog: &C,
+    form: Form,
+) -> Result<(PoseEvaluateResponse, Option<Vec<u8>>), Failure<C::Error>> {
+    let req = poses::parse(bytes)?;
+    let frame = frame(req.object_pose.as_ref())?;
+    let named = match &req.hand {
+        serde_json::Value::String(reference) => Some(lookup::hand(catalog, reference, "/hand")?),
+        _ => None,
+    };
+    let hand = resolve(Some(&req.hand), named, "/hand")?
+        .ok_or_else(|| WireError::invalid("/hand", "a hand is required"))?;
+    let object = lookup::object(catalog, &req.object, "/object")?;
+    let task = task_load(&req.load, &object)?;
+    let load = task.supplied();
+    let settings = poses::settings(&req, &hand, &object, &task)?;
+    let check = PoseCheck {
+        object: &object,
+        hand: &hand,
+        load,
+        mu: settings.mu,
+        contact: settings.contact,
+        stability: task.stability(),
+        options: Options {
+            method: Method::I,
+            interaction: Interaction::Combinatorial,
+            safety: settings.safety,
+        },
+        keep_out: &settings.keep_out,
+        clearance: settings.clearance,
+        frame: frame.object_pose,
+    };
+    let mut results = Vec::with_capacity(req.poses.len());
+    for (i, p) in req.poses.iter().enumerate() {
+        let input = poses::pose(i, p, &hand, &frame)?;
+        let verdict = match &input.contacts {
+            None => check.jaw(&input.pose),
+            Some(points) => check.fingertips(&input.pose, points),
+        };
+        let quality = verdict
+            .input
+            .as_ref()
+            .map(|input| measure(&settings.quality, input, &|p: &Vec3| object.surface_at(p)));
+        results.push(PoseResult {
+            index: i,
+            verdict,
+            quality,
+        });
+    }
+    let response = poses::respond(
+        &object.id,
+        &hand.name,
+        &frame,
+        &load,
+        settings.quality.conventions(),
+        results,
+    );
+    let scene = match form {
+        Form::Json => None,
+        Form::Glb => Some(
+            crate::wire::scene::poses_scene(&req, &response, &object, &hand, &frame.object_pose)
+                .map_err(|e| Failure::Internal(format!("writing the scene: {e}")))?,
+        ),
+    };
+    Ok((response, scene))
+}

@@ -1,0 +1,88 @@
+//! The search call, run: parse and validate the request, look its object and hand up,
+//! search (`crate::search`), and answer in JSON and, when asked, as a scene.
+
+use super::Service;
+use super::answer::{Answer, Form, to_json};
+use super::error::Error;
+use super::lookup::{self, Catalog, Failure};
+use crate::search;
+use crate::wire::WireError;
+use crate::wire::search::{SearchLimits, SearchResponse, parse_request, response};
+
+/// Parses, validates, searches and answers one request, looking its object and a
+/// hand named by reference up in `catalog`.
+pub fn run<C: Catalog + ?Sized>(
+    bytes: &[u8],
+    catalog: &C,
+    limits: &SearchLimits,
+) -> Result<SearchResponse, Failure<C::Error>> {
+    run_as(bytes, catalog, limits, Form::Json).map(|(response, _)| response)
+}
+
+/// [`run`], with the scene of the answer when `form` asks for it.
+pub fn run_as<C: Catalog + ?Sized>(
+    bytes: &[u8],
+    catalog: &C,
+    limits: &SearchLimits,
+    form: Form,
+) -> Result<(SearchResponse, Option<Vec<u8>>), Failure<C::Error>> {
+    let request = parse_request(bytes)?;
+    let object = lookup::object(catalog, &request.object, "/object")?;
+    let hand = match request.hand.gripper.as_ref() {
+        Some(serde_json::Value::String(reference)) => {
+            Some(lookup::hand(catalog, reference, "/hand/gripper")?)
+        }
+        _ => None,
+    };
+    let prepared = request.prepare(&object, limits, hand)?;
+    let load = prepared.task.supplied();
+    let problem = search::Problem {
+        object: &object,
+        load,
+        stability: prepared.task.stability(),
+        hand: &prepared.hand,
+        settings: &prepared.settings,
+        gripper: prepared.gripper.as_ref(),
+        quality: Some(&prepared.quality.params),
+        robust: prepared.quality.robust.as_ref(),
+    };
+    let outcome = search::run(&problem).map_err(|e| WireError::invalid("/load", e.to_string()))?;
+    let response = response::respond(&object, &prepared, &outcome);
+    let scene = match form {
+        Form::Json => None,
+        Form::Glb => Some(
+            crate::wire::scene::search_scene(
+                &response,
+                &object,
+                prepared.gripper.as_ref().map(|g| &g.description),
+                &prepared.frame.object_pose,
+            )
+            .map_err(|e| Failure::Internal(format!("writing the scene: {e}")))?,
+        ),
+    };
+    Ok((response, scene))
+}
+
+/// A search's answer and the number of candidates it scored.
+pub struct SearchOutput {
+    /// The response and its scene.
+    pub answer: Answer,
+    /// Candidates scored.
+    pub evaluated: u64,
+}
+
+/// Runs a search (CPU-heavy: call it through the CPU gate) and answers it in `form`.
+pub fn search_run(service: &Service, body: &[u8], form: Form) -> Result<SearchOutput, Error> {
+    let limits = SearchLimits {
+        max_candidates: service.limits.max_candidates,
+        ..Default::default()
+    };
+    let (response, scene) = run_as(body, service, &limits, form)?;
+    Ok(SearchOutput {
+        evaluated: response.stats.evaluated,
+        answer: Answer {
+            json: to_json(&response)?,
+            scene,
+        },
+    })
+}

@@ -1,0 +1,14 @@
+//! The api tests, one binary (linking each test file on its own cost CI minutes):
+//! each module is one file of this folder, and `util` is the shared `tests/util/` crate.
+
+use graspd_test_util as util;
+
+mod cli;
+mod contract;
+mod domain;
+mod fuzz;
+mod golden;
+mod hands;
+mod jobs;
+mod scene;
+mod server;
