@@ -37,28 +37,12 @@ fn main() -> ExitCode {
 
 fn serve(args: cli::ServeArgs) -> anyhow::Result<()> {
     let config = args.into_config()?;
-    init_logs(config.json_logs);
+    // Held until the server stops: queued log lines get a moment to be written.
+    let _logs = graspd::api::logs::init(config.json_logs, "graspd=info,tower_http=info");
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()?;
     rt.block_on(graspd::api::serve(config))
-}
-
-fn init_logs(json: bool) {
-    use tracing_subscriber::EnvFilter;
-    let filter = EnvFilter::try_from_default_env()
-        .unwrap_or_else(|_| EnvFilter::new("graspd=info,tower_http=info"));
-    // Colours only on a terminal, never in log files.
-    let ansi = std::io::IsTerminal::is_terminal(&std::io::stderr());
-    let builder = tracing_subscriber::fmt()
-        .with_env_filter(filter)
-        .with_writer(std::io::stderr)
-        .with_ansi(ansi);
-    if json {
-        builder.json().init();
-    } else {
-        builder.init();
-    }
 }
 
 #[derive(Clone, Copy)]

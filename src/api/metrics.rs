@@ -150,6 +150,11 @@ impl Metrics {
                 "Requests answered 503 after the request timeout.",
                 self.timeouts.load(Ordering::Relaxed),
             ),
+            (
+                "graspd_log_lines_dropped_total",
+                "Log lines dropped because the log sink (stderr) did not keep up.",
+                super::logs::dropped(),
+            ),
         ];
         let j = &gauges.jobs;
         let job_counters = [

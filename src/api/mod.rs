@@ -13,6 +13,7 @@ pub mod extract;
 pub mod hands;
 pub mod health;
 pub mod jobs;
+pub mod logs;
 pub mod mesh;
 pub mod metrics;
 pub mod middleware;

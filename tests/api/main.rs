@@ -10,5 +10,6 @@ mod fuzz;
 mod golden;
 mod hands;
 mod jobs;
+mod logs;
 mod scene;
 mod server;

@@ -1,0 +1,113 @@
+//! A log sink that stops reading never stops the server (issue 25): `graspd serve` with
+//! stderr a pipe nobody reads keeps answering, counts the lines it dropped, says so once
+//! the sink reads again, and stops on SIGTERM.
+
+use std::io::{Read, Write};
+use std::net::{SocketAddr, TcpStream};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// One request with short timeouts: `None` when the server does not answer in time.
+fn answer(addr: SocketAddr, path: &str) -> Option<(u16, String)> {
+    let mut s = TcpStream::connect_timeout(&addr, Duration::from_secs(2)).ok()?;
+    s.set_read_timeout(Some(Duration::from_secs(3))).ok()?;
+    s.set_write_timeout(Some(Duration::from_secs(3))).ok()?;
+    let req = format!("GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n");
+    s.write_all(req.as_bytes()).ok()?;
+    let mut raw = Vec::new();
+    s.read_to_end(&mut raw).ok()?;
+    let text = String::from_utf8_lossy(&raw).into_owned();
+    let status = text.get(9..12)?.parse().ok()?;
+    Some((status, text))
+}
+
+/// The server process, killed if the test fails before it stops it.
+struct Server(std::process::Child);
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+#[test]
+fn a_stalled_log_sink_drops_lines_and_never_stops_the_server() {
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let addr: SocketAddr = format!("127.0.0.1:{port}").parse().unwrap();
+    let mut server = Server(
+        Command::new(env!("CARGO_BIN_EXE_graspd"))
+            .args(["serve", "--addr", &addr.to_string()])
+            .env_remove("RUST_LOG")
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap(),
+    );
+    let child = &mut server.0;
+    let start = Instant::now();
+    while answer(addr, "/readyz").is_none_or(|(s, _)| s != 200) {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "never became ready"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    // Each refused request logs a line at info: far more than a pipe (64 KiB) and the
+    // writer's queue hold. Before issue 25 the server stopped answering after about 400.
+    let lines = graspd::api::logs::QUEUED_LINES + 3000;
+    for i in 0..lines {
+        let got = answer(addr, &format!("/no/such/route/{i}"));
+        assert_eq!(
+            got.map(|(s, _)| s),
+            Some(404),
+            "request {i} with a stalled log sink"
+        );
+    }
+    let (status, _) = answer(addr, "/healthz").expect("healthz answers");
+    assert_eq!(status, 200);
+    let (_, metrics) = answer(addr, "/metrics").expect("metrics answer");
+    let dropped: u64 = metrics
+        .lines()
+        .find_map(|l| l.strip_prefix("graspd_log_lines_dropped_total "))
+        .expect("the dropped-lines counter")
+        .trim()
+        .parse()
+        .unwrap();
+    assert!(dropped > 1000, "{dropped} lines dropped");
+    // The sink reads again: one line says how many were lost.
+    let mut stderr = child.stderr.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut all = String::new();
+        let _ = stderr.read_to_string(&mut all);
+        all
+    });
+    std::thread::sleep(Duration::from_secs(3));
+    let term = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(term.success());
+    let stop = Instant::now();
+    let code = child.wait().unwrap();
+    assert!(code.success(), "graspd exited with {code:?}");
+    assert!(
+        stop.elapsed() < Duration::from_secs(10),
+        "SIGTERM took {:?}",
+        stop.elapsed()
+    );
+    let log = reader.join().unwrap();
+    assert!(
+        log.contains("log lines were dropped"),
+        "no line about the drops in: {}",
+        &log[log.len().saturating_sub(2000)..]
+    );
+    assert!(
+        log.contains("graspd stopped"),
+        "the last lines were written"
+    );
+}
