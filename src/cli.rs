@@ -128,6 +128,13 @@ pub struct ServeArgs {
     /// Bytes of prepared objects kept in memory, least recently used out first.
     #[arg(long, env = "GRASPD_OBJECT_CACHE_BYTES", default_value_t = Limits::default().object_cache_bytes)]
     pub object_cache_bytes: usize,
+    /// Longest time a client may take to send a request's head, and to start its next
+    /// request on a kept-alive connection, milliseconds; then the connection is closed.
+    #[arg(long, env = "GRASPD_HEADER_READ_TIMEOUT_MS", default_value_t = 10_000)]
+    pub header_read_timeout_ms: u64,
+    /// Connections served at once; more wait in the listen backlog.
+    #[arg(long, env = "GRASPD_MAX_CONNECTIONS", default_value_t = Limits::default().max_connections)]
+    pub max_connections: usize,
     /// Keep objects, hands and job results in this object store instead of
     /// --data-dir: s3://bucket/prefix, gs://bucket/prefix, az://container/prefix or
     /// file:///path. Credentials and endpoints come from the AWS_*, GOOGLE_* and AZURE_*
@@ -163,6 +170,9 @@ impl ServeArgs {
         }
         if self.max_jobs == 0 || self.max_job_items == 0 {
             anyhow::bail!("--max-jobs and --max-job-items must be at least 1");
+        }
+        if self.header_read_timeout_ms == 0 || self.max_connections == 0 {
+            anyhow::bail!("--header-read-timeout-ms and --max-connections must be at least 1");
         }
         if !(self.lease_secs.is_finite() && self.lease_secs >= 1.0) {
             anyhow::bail!("--lease-secs must be at least 1");
@@ -203,6 +213,8 @@ impl ServeArgs {
                 jobs_active: self.max_jobs,
                 job_cpu_share: self.job_cpu_share,
                 object_cache_bytes: self.object_cache_bytes,
+                header_read_timeout: Duration::from_millis(self.header_read_timeout_ms),
+                max_connections: self.max_connections,
             },
         })
     }

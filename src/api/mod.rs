@@ -13,6 +13,7 @@ pub mod extract;
 pub mod hands;
 pub mod health;
 pub mod jobs;
+pub mod listen;
 pub mod logs;
 pub mod mesh;
 pub mod metrics;
@@ -141,8 +142,11 @@ pub async fn serve_on(
     // requests do not pay for it.
     let service = state.service.clone();
     tokio::task::spawn_blocking(move || service.objects.warm_up());
-    let server = axum::serve(listener, app(state)).with_graceful_shutdown(signal);
-    let server = std::pin::pin!(server.into_future());
+    let listening = listen::Listening {
+        header_read_timeout: state.config.limits.header_read_timeout,
+        max_connections: state.config.limits.max_connections,
+    };
+    let server = std::pin::pin!(listen::serve(listener, app(state), listening, signal));
     // After the signal, in-flight requests get `grace`; then the process stops anyway.
     let deadline = async move {
         if rx.await.is_ok() {
@@ -152,7 +156,7 @@ pub async fn serve_on(
         }
     };
     tokio::select! {
-        r = server => r,
+        () = server => Ok(()),
         _ = deadline => {
             tracing::warn!(?grace, "shutdown grace ran out; dropping remaining connections");
             Ok(())

@@ -36,6 +36,13 @@ pub struct Limits {
     /// Bytes of prepared objects kept in memory (least recently used out first): a
     /// search on a cached object does not read or re-prepare it.
     pub object_cache_bytes: usize,
+    /// Longest time a client may take to send a request's head (request line and
+    /// headers), and so also to start its next request on a kept-alive connection: past
+    /// it the connection is closed. A slow body is bounded by `request_timeout`.
+    pub header_read_timeout: Duration,
+    /// Connections served at once; more wait in the listen backlog until one closes,
+    /// and the open ones are unharmed.
+    pub max_connections: usize,
 }
 
 impl Limits {
@@ -67,6 +74,8 @@ impl Default for Limits {
             jobs_active: 16,
             job_cpu_share: 0.5,
             object_cache_bytes: 256 << 20,
+            header_read_timeout: Duration::from_secs(10),
+            max_connections: 1024,
         }
     }
 }

@@ -13,3 +13,4 @@ mod jobs;
 mod logs;
 mod scene;
 mod server;
+mod slow;
