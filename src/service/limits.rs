@@ -75,7 +75,7 @@ impl Default for Limits {
             job_cpu_share: 0.5,
             object_cache_bytes: 256 << 20,
             header_read_timeout: Duration::from_secs(10),
-            max_connections: 1024,
+            max_connections: 8192,
         }
     }
 }

@@ -58,16 +58,31 @@ fn a_stalled_log_sink_drops_lines_and_never_stops_the_server() {
         std::thread::sleep(Duration::from_millis(10));
     }
     // Each refused request logs a line at info: far more than a pipe (64 KiB) and the
-    // writer's queue hold. Before issue 25 the server stopped answering after about 400.
-    let lines = graspd::api::logs::QUEUED_LINES + 3000;
-    for i in 0..lines {
+    // writer's queue hold. Before issue 25 the server stopped answering after about 370.
+    let requests = 10_000;
+    assert!(requests > graspd::api::logs::QUEUED_LINES + 1000);
+    let mut probes = Vec::new();
+    for i in 0..requests {
         let got = answer(addr, &format!("/no/such/route/{i}"));
         assert_eq!(
             got.map(|(s, _)| s),
             Some(404),
             "request {i} with a stalled log sink"
         );
+        if i % 100 == 0 {
+            let t = Instant::now();
+            let (status, _) = answer(addr, "/healthz").expect("healthz answers");
+            assert_eq!(status, 200);
+            probes.push(t.elapsed());
+        }
     }
+    probes.sort();
+    eprintln!(
+        "stalled log sink: {requests} requests answered, /healthz p99 {:?} max {:?} over {} probes",
+        probes[probes.len() * 99 / 100],
+        probes[probes.len() - 1],
+        probes.len()
+    );
     let (status, _) = answer(addr, "/healthz").expect("healthz answers");
     assert_eq!(status, 200);
     let (_, metrics) = answer(addr, "/metrics").expect("metrics answer");

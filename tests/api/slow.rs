@@ -141,3 +141,111 @@ fn past_max_connections_new_ones_wait_and_open_ones_are_served() {
         .expect("served once a connection closed");
     assert!(String::from_utf8_lossy(&buf[..n]).starts_with("HTTP/1.1 200"));
 }
+
+/// The server process, killed if the test fails before it stops.
+struct Server(std::process::Child);
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// This process's limit of open files (Linux), to size the connection flood to it.
+fn open_files_limit() -> usize {
+    std::fs::read_to_string("/proc/self/limits")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("Max open files"))
+                .and_then(|l| l.split_whitespace().nth(3).and_then(|v| v.parse().ok()))
+        })
+        .unwrap_or(1024)
+}
+
+/// The peak resident memory of process `pid` (kB), from /proc.
+fn peak_rss_kb(pid: u32) -> u64 {
+    std::fs::read_to_string(format!("/proc/{pid}/status"))
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find_map(|l| l.strip_prefix("VmHWM:"))
+                .and_then(|v| v.split_whitespace().next().and_then(|n| n.parse().ok()))
+        })
+        .unwrap_or(0)
+}
+
+/// One `/healthz` on a fresh connection: its latency, `None` when unanswered in 3 s.
+fn healthz(addr: SocketAddr) -> Option<Duration> {
+    let start = Instant::now();
+    let mut c = TcpStream::connect_timeout(&addr, Duration::from_secs(3)).ok()?;
+    c.set_read_timeout(Some(Duration::from_secs(3))).ok()?;
+    let status = get(&mut c, addr, "/healthz")?;
+    status.contains(" 200 ").then(|| start.elapsed())
+}
+
+#[test]
+fn a_slowloris_flood_is_closed_and_the_probes_stay_answered() {
+    // 2,000 connections as the issue measured, fewer where this process may not open
+    // that many files (the server and the test each hold one per connection).
+    let flood = 2000.min(open_files_limit().saturating_sub(200) / 2);
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let addr: SocketAddr = format!("127.0.0.1:{port}").parse().unwrap();
+    let mut server = Server(
+        std::process::Command::new(env!("CARGO_BIN_EXE_graspd"))
+            .args(["serve", "--addr", &addr.to_string()])
+            .args(["--header-read-timeout-ms", "1500"])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
+    let start = Instant::now();
+    while healthz(addr).is_none() {
+        assert!(start.elapsed() < Duration::from_secs(20), "never answered");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let mut slow: Vec<TcpStream> = (0..flood)
+        .map(|_| {
+            let mut c = TcpStream::connect(addr).unwrap();
+            c.write_all(b"GET /healthz HTTP/1.1\r\nHost: x\r\n")
+                .unwrap();
+            c
+        })
+        .collect();
+    // A header line every 250 ms from every connection, a probe each round.
+    let mut latencies = Vec::new();
+    let flood_start = Instant::now();
+    while flood_start.elapsed() < Duration::from_secs(3) {
+        for c in &mut slow {
+            let _ = c.write_all(b"x-slow: 1\r\n");
+        }
+        latencies.push(healthz(addr).expect("/healthz answers during the flood"));
+        std::thread::sleep(Duration::from_millis(250));
+    }
+    // Every trickling connection has been cut off by now (1.5 s without a whole head).
+    let open = slow
+        .iter_mut()
+        .map(|c| closed_within(c, Duration::from_millis(200)))
+        .filter(Option::is_none)
+        .count();
+    assert_eq!(
+        open, 0,
+        "{open} of {flood} trickling connections still open"
+    );
+    latencies.sort();
+    let p99 = latencies[(latencies.len() * 99 / 100).min(latencies.len() - 1)];
+    let rss_mb = peak_rss_kb(server.0.id()) as f64 / 1024.0;
+    eprintln!(
+        "slowloris: {flood} connections, {} probes, /healthz max {:?} p99 {p99:?}, peak RSS {rss_mb:.1} MB",
+        latencies.len(),
+        latencies.last().unwrap()
+    );
+    // Memory stays bounded: the flood costs a few kB a connection.
+    assert!(rss_mb < 256.0, "peak RSS {rss_mb:.1} MB");
+}
