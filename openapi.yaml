@@ -1048,6 +1048,7 @@ components:
                 - { type: integer, minimum: 2, maximum: 10 }
                 - type: object
                   required: [min, max]
+                  additionalProperties: false
                   properties:
                     min: { type: integer, minimum: 2, maximum: 10 }
                     max: { type: integer, minimum: 2, maximum: 10 }

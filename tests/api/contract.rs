@@ -460,3 +460,49 @@ async fn saturation_answers_match_the_contract() {
         }
     }
 }
+
+/// The schema and the server agree on `hand.fingers` as a range: `{min, max}` and
+/// nothing else (issue 25: the schema allowed other keys that the server refuses).
+#[tokio::test]
+async fn a_finger_range_takes_min_and_max_only_in_the_schema_and_the_server() {
+    let contract = Contract::load();
+    let state = ready_state(Config::default());
+    let request = |fingers: serde_json::Value| {
+        serde_json::json!({
+            "object": "builtin:ball-40mm",
+            "load": {"gravity": [0, 0, 0], "force": [0, 0, 1]},
+            "hand": {"fingers": fingers, "mu": 0.5},
+            "search": {"candidates": 200, "seed": 1, "top_k": 1}
+        })
+    };
+    for (fingers, ok) in [
+        (serde_json::json!({"min": 2, "max": 3}), true),
+        (serde_json::json!({"min": 2, "max": 3, "extra": 1}), false),
+        (serde_json::json!({"min": 2, "max": 3, "step": 1}), false),
+    ] {
+        let body = request(fingers.clone());
+        assert_eq!(
+            contract.accepts("SearchRequest", &body),
+            ok,
+            "the schema on {fingers}"
+        );
+        let resp = oneshot(
+            &state,
+            "POST",
+            "/v1/search",
+            &[("content-type", "application/json")],
+            body.to_string().into_bytes(),
+        )
+        .await;
+        assert_eq!(
+            resp.status == 200,
+            ok,
+            "the server on {fingers}: {}",
+            resp.status
+        );
+        if !ok {
+            assert_eq!(resp.status, 400, "{}", resp.text());
+            assert!(resp.text().contains("/hand/fingers"), "{}", resp.text());
+        }
+    }
+}

@@ -145,6 +145,20 @@ impl Contract {
         );
     }
 
+    /// Whether `instance` matches `#/components/schemas/<name>`.
+    pub fn accepts(&self, name: &str, instance: &Value) -> bool {
+        let mut root = serde_json::Map::new();
+        root.insert(
+            "$schema".into(),
+            json!("https://json-schema.org/draft/2020-12/schema"),
+        );
+        root.insert("$ref".into(), json!(format!("#/components/schemas/{name}")));
+        root.insert("components".into(), self.doc["components"].clone());
+        jsonschema::validator_for(&Value::Object(root))
+            .unwrap_or_else(|e| panic!("{name}: bad schema: {e}"))
+            .is_valid(instance)
+    }
+
     /// Validates `instance` against `#/components/schemas/<name>`.
     pub fn validate_named(&self, name: &str, instance: &Value) {
         let schema = json!({ "$ref": format!("#/components/schemas/{name}") });
