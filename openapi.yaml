@@ -144,8 +144,10 @@ paths:
         `format=stl|obj|ply|dae|glb|gltf`: the request body is the raw mesh file
         (`Content-Type: application/octet-stream`, `model/*` or `text/plain`; also
         `application/json` for a `.gltf`). COLLADA (`.dae`) applies its `<unit meter>` and
-        node transforms; glTF is in metres and applies node transforms; for both, `units`
-        is not applied (a warning says so). A `.gltf` sent alone must embed its buffers
+        node transforms; glTF is in metres and applies node transforms. `units` applies to
+        STL, OBJ, PLY and a COLLADA file without `<unit>`; for a file that declares its unit,
+        a `units` other than the default `m` must name the same one (else 422
+        `units_conflict`). A `.gltf` sent alone must embed its buffers
         (`data:` URIs); a `.gltf` with its `.bin` files is sent like a URDF bundle
         (`multipart/form-data`, exactly one part ending in `.gltf`).
         `format=urdf`: `multipart/form-data`, one part per file of the bundle, each part's

@@ -34,6 +34,8 @@ pub enum LoadErrorKind {
     TooManyTriangles,
     /// The `units` value is not one of m, cm, mm, in.
     BadUnits,
+    /// The file declares a length unit and the upload's `units` names another.
+    UnitsConflict,
     /// The URDF is not well-formed XML or not a URDF robot.
     Xml,
     /// The URDF has no `<link>`.
@@ -75,6 +77,7 @@ impl LoadErrorKind {
             TooBig => "too_big",
             TooManyTriangles => "too_many_triangles",
             BadUnits => "bad_units",
+            UnitsConflict => "units_conflict",
             Xml => "xml",
             NoLinks => "no_links",
             NoGeometry => "no_geometry",
@@ -105,6 +108,7 @@ impl LoadErrorKind {
             TooBig => "mesh too big",
             TooManyTriangles => "too many triangles",
             BadUnits => "unknown units",
+            UnitsConflict => "conflicting units",
             Xml => "malformed URDF",
             NoLinks => "URDF has no links",
             NoGeometry => "URDF has no geometry",
@@ -139,6 +143,7 @@ impl LoadErrorKind {
             TooBig => "check the `units` field (a mesh in mm declared as m is 1000x too big)",
             TooManyTriangles => "decimate the mesh below the limit",
             BadUnits => "use one of m, cm, mm, in",
+            UnitsConflict => "leave units out for a file that declares its own, or give the same",
             Xml => "fix the XML at the position named above",
             NoLinks => "describe the object as at least one <link>",
             NoGeometry => "give a link a <collision> or <visual> geometry",

@@ -27,7 +27,7 @@ pub fn load_mesh(
             ),
         ))
     })?;
-    load_scene(scene, format, units, limits, name)
+    load_scene(scene, units, limits, name)
 }
 
 /// Loads a mesh file inside a bundle of files (a `.gltf` and its buffers): `main`
@@ -47,27 +47,17 @@ pub fn load_mesh_bundle(
     let scene = format
         .parse_with(bytes, limits, &|uri| bundle.read_beside(uri, &dir))
         .map_err(|e| e.in_file(path.clone()))?;
-    load_scene(scene, format, units, limits, name).map_err(|e| e.in_file(path.clone()))
+    load_scene(scene, units, limits, name).map_err(|e| e.in_file(path.clone()))
 }
 
 fn load_scene(
     scene: super::formats::Scene,
-    format: MeshFormat,
     units: Units,
     limits: &Limits,
     name: &str,
 ) -> Result<PreparedObject, LoadError> {
-    let mut warnings = scene.warnings;
-    let raw = if format.has_units() {
-        if units != Units::M {
-            warnings.push(format!(
-                "{format} files carry their own length unit (converted to metres); units={units} was not applied"
-            ));
-        }
-        scene.mesh
-    } else {
-        scale(scene.mesh, units)
-    };
+    let (raw, units) = super::units::applied(scene.mesh, scene.declared_unit, units)?;
+    let warnings = scene.warnings;
     let provenance = Provenance {
         surface: "mesh".into(),
         scene_meshes: scene.components,
@@ -97,7 +87,7 @@ pub fn load_triangles(
         ..Provenance::default()
     };
     prepare_from(
-        scale(raw, units),
+        super::units::scale(raw, units),
         units,
         Vec::new(),
         name,
@@ -105,16 +95,6 @@ pub fn load_triangles(
         None,
         provenance,
     )
-}
-
-/// Converts `raw` from `units` to metres.
-pub fn scale(mut raw: RawMesh, units: Units) -> RawMesh {
-    if units != Units::M {
-        for v in &mut raw.vertices {
-            *v = v.map(|x| units.to_metres(x));
-        }
-    }
-    raw
 }
 
 /// Cleans and prepares a mesh already in metres, recording where the surface came from

@@ -2,6 +2,7 @@
 //! and the "declared units look wrong" check.
 
 use super::error::{LoadError, LoadErrorKind};
+use super::mesh::RawMesh;
 use std::fmt;
 use std::str::FromStr;
 
@@ -59,6 +60,47 @@ impl Units {
     pub fn metres_per_unit(self) -> f64 {
         self.to_metres(1.0)
     }
+}
+
+/// Converts `raw` from `units` to metres.
+pub fn scale(mut raw: RawMesh, units: Units) -> RawMesh {
+    if units != Units::M {
+        for v in &mut raw.vertices {
+            *v = v.map(|x| units.to_metres(x));
+        }
+    }
+    raw
+}
+
+/// The unit a file's coordinates are taken in, and the mesh in metres: the unit the
+/// file declares (`declared`, metres a unit, already applied to `mesh`), else `given`
+/// (the upload's `units`, applied here). A declared unit and a given one that is not
+/// the default (`m`) must agree: two answers to one question are refused rather than
+/// one of them silently ignored. A declared unit that is none of m, cm, mm, in is
+/// reported as `m`, as the mesh is then in metres.
+pub fn applied(
+    mesh: RawMesh,
+    declared: Option<f64>,
+    given: Units,
+) -> Result<(RawMesh, Units), LoadError> {
+    let Some(metres) = declared else {
+        return Ok((scale(mesh, given), given));
+    };
+    let close = |u: Units| (u.metres_per_unit() - metres).abs() <= 1e-9 * metres;
+    if given != Units::M && !close(given) {
+        return Err(LoadError::new(
+            LoadErrorKind::UnitsConflict,
+            format!(
+                "the file declares its unit as {metres} m (<unit meter=\"{metres}\">) and units={given} \
+                 disagrees: leave units out, or give the file's own"
+            ),
+        ));
+    }
+    let unit = ALL_UNITS
+        .into_iter()
+        .find(|u| close(*u))
+        .unwrap_or(Units::M);
+    Ok((mesh, unit))
 }
 
 impl fmt::Display for Units {

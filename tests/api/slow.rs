@@ -196,7 +196,7 @@ fn a_slowloris_flood_is_closed_and_the_probes_stay_answered() {
         .unwrap()
         .port();
     let addr: SocketAddr = format!("127.0.0.1:{port}").parse().unwrap();
-    let mut server = Server(
+    let server = Server(
         std::process::Command::new(env!("CARGO_BIN_EXE_graspd"))
             .args(["serve", "--addr", &addr.to_string()])
             .args(["--header-read-timeout-ms", "1500"])

@@ -868,3 +868,59 @@ fn search_contacts_on_a_vhacd_urdf_lie_on_the_visual_surface() {
         }
     }
 }
+
+/// The largest side of `o`'s bounding box (m).
+fn largest_side(o: &PreparedObject) -> f64 {
+    let (lo, hi) = o.aabb();
+    (hi - lo).max()
+}
+
+fn dae(bytes: &[u8], units: Units) -> Result<PreparedObject, graspd::object::LoadError> {
+    load_mesh(bytes, MeshFormat::Dae, units, &Limits::default(), "knuckle")
+}
+
+/// COLLADA units (issue 25): a file without `<unit>` takes the upload's `units`; a file
+/// with one is in its own unit, and a `units` that names another is refused; the report
+/// says the unit applied.
+#[test]
+fn collada_units_apply_where_the_file_names_none() {
+    // ROS-Industrial's inner knuckle: millimetres, no <unit> element.
+    let mm_file = read("robotiq_arg2f_85/robotiq_arg2f_85_inner_knuckle.dae");
+    assert!(!String::from_utf8_lossy(&mm_file).contains("<unit"));
+    let in_mm = dae(&mm_file, Units::Mm).unwrap();
+    let side = largest_side(&in_mm);
+    // The 2F-85's inner knuckle is a few centimetres long (it was 55 m before).
+    assert!((0.02..0.1).contains(&side), "{side} m");
+    assert_eq!(in_mm.report.units, Units::Mm);
+    let in_m = dae(&mm_file, Units::M).unwrap();
+    let ratio = largest_side(&in_m) / side;
+    assert!((ratio / 1000.0 - 1.0).abs() < 1e-9, "{ratio}");
+    // PickNik's knuckle declares <unit meter="1">: metres whatever the default says...
+    let m_file = read("robotiq_2f_85/meshes/left_inner_knuckle.dae");
+    let text = String::from_utf8(m_file.clone()).unwrap();
+    assert!(text.contains(r#"meter="1""#));
+    let own = dae(&m_file, Units::M).unwrap();
+    assert_eq!(own.report.units, Units::M);
+    // ... and units=mm contradicts it: refused, naming both.
+    let e = dae(&m_file, Units::Mm).err().expect("a conflict");
+    assert_eq!(e.kind, K::UnitsConflict, "{e}");
+    assert!(e.to_string().contains("units=mm"), "{e}");
+    // The same file declaring millimetres agrees with units=mm, and is 1000 times smaller.
+    let declared_mm = text.replace(r#"meter="1""#, r#"meter="0.001""#);
+    for units in [Units::M, Units::Mm] {
+        let o = dae(declared_mm.as_bytes(), units).unwrap();
+        let r = largest_side(&own) / largest_side(&o);
+        // mesh-loader reads and scales in f32.
+        assert!((r / 1000.0 - 1.0).abs() < 1e-6, "{units}: {r}");
+        assert_eq!(o.report.units, Units::Mm, "the unit applied");
+    }
+    // Without its <unit> element the file takes units=: metres by default, as before.
+    let start = text.find("<unit ").unwrap();
+    let end = start + text[start..].find("/>").unwrap() + 2;
+    let no_unit = format!("{}{}", &text[..start], &text[end..]);
+    let o = dae(no_unit.as_bytes(), Units::M).unwrap();
+    assert!((largest_side(&o) - largest_side(&own)).abs() < 1e-12);
+    let o = dae(no_unit.as_bytes(), Units::Cm).unwrap();
+    let r = largest_side(&own) / largest_side(&o);
+    assert!((r / 100.0 - 1.0).abs() < 1e-6, "{r}");
+}

@@ -1,7 +1,8 @@
 //! COLLADA (.dae) through `mesh-loader` (openrr's, the loader urdf-viz uses):
 //! every `<geometry>` becomes one component, with the transform of the visual
 //! scene node that instances it and the `<unit meter>` scale applied, so the
-//! result is in metres. `<up_axis>` is not applied, as in urdf-viz and RViz:
+//! result is in metres when the file declares its unit; a file without `<unit>`
+//! takes the upload's `units` (`object::units::applied`). `<up_axis>` is not applied, as in urdf-viz and RViz:
 //! URDF origins are written against the file's own axes.
 
 use super::super::error::{LoadError, LoadErrorKind};
@@ -27,7 +28,10 @@ pub fn parse(bytes: &[u8]) -> Result<Scene, LoadError> {
             None => err,
         }
     })?;
-    let mut scene = Scene::default();
+    let mut scene = Scene {
+        declared_unit: declared_unit(bytes),
+        ..Scene::default()
+    };
     for m in &loaded.meshes {
         if m.faces.is_empty() {
             continue;
@@ -55,6 +59,23 @@ pub fn parse(bytes: &[u8]) -> Result<Scene, LoadError> {
         ));
     }
     Ok(scene)
+}
+
+/// The `meter` of the file's `<asset><unit>`, when it has one (mesh-loader has applied it).
+fn declared_unit(bytes: &[u8]) -> Option<f64> {
+    let text = std::str::from_utf8(bytes).ok()?;
+    let doc = roxmltree::Document::parse(text).ok()?;
+    let asset = doc
+        .root_element()
+        .children()
+        .find(|n| n.has_tag_name("asset"))?;
+    let unit = asset.children().find(|n| n.has_tag_name("unit"))?;
+    // COLLADA's default `meter` is 1.
+    let meter: f64 = match unit.attribute("meter") {
+        None => 1.0,
+        Some(m) => m.trim().parse().ok()?,
+    };
+    (meter.is_finite() && meter > 0.0).then_some(meter)
 }
 
 /// Where roxmltree itself stops on malformed XML (mesh-loader drops some positions).

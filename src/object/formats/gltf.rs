@@ -33,7 +33,10 @@ fn parse_inner(bytes: &[u8], resolve: Resolver<'_>) -> Result<Scene, LoadError> 
     let gltf = gltf::Gltf::from_slice(bytes).map_err(gltf_error)?;
     let buffers = load_buffers(&gltf, resolve)?;
     let doc = &gltf.document;
-    let mut scene = Scene::default();
+    let mut scene = Scene {
+        declared_unit: Some(1.0),
+        ..Scene::default()
+    };
     let roots: Vec<gltf::Node<'_>> = match doc.default_scene().or_else(|| doc.scenes().next()) {
         Some(s) => s.nodes().collect(),
         None => {

@@ -50,12 +50,6 @@ impl MeshFormat {
         }
     }
 
-    /// Whether the file states its own length unit (COLLADA `<unit>`; glTF is metres),
-    /// so the upload's `units` does not apply.
-    pub fn has_units(self) -> bool {
-        matches!(self, MeshFormat::Dae | MeshFormat::Gltf | MeshFormat::Glb)
-    }
-
     /// The format of a file path, from its extension.
     pub fn from_path(path: &str) -> Result<Self, LoadError> {
         let ext = path.rsplit_once('.').map(|(_, e)| e).unwrap_or("");
@@ -94,6 +88,7 @@ impl MeshFormat {
             mesh,
             warnings,
             components: Vec::new(),
+            declared_unit: None,
         };
         let scene = match self {
             MeshFormat::Stl => plain(stl::parse(bytes, limits)?),

@@ -13,4 +13,8 @@ pub struct Scene {
     pub warnings: Vec<String>,
     /// One name per scene mesh, in file order.
     pub components: Vec<String>,
+    /// The length unit the file declares, in metres (COLLADA `<unit meter>`; glTF is
+    /// metres by its specification), already applied to `mesh`; `None` when the file
+    /// says nothing (STL, OBJ, PLY, a COLLADA file without `<unit>`).
+    pub declared_unit: Option<f64>,
 }

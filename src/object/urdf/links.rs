@@ -7,7 +7,6 @@ use crate::object::Limits;
 use crate::object::bundle::{self, Bundle};
 use crate::object::error::{LoadError, LoadErrorKind};
 use crate::object::formats::MeshFormat;
-use crate::object::load;
 use crate::object::mesh::RawMesh;
 use crate::object::report::{LinkReport, Provenance};
 use crate::object::shapes;
@@ -248,13 +247,10 @@ fn geometry_mesh(
             provenance
                 .scene_meshes
                 .extend(scene.components.iter().map(|c| format!("{path}: {c}")));
-            // COLLADA and glTF carry their own units (already metres); `units` is for the rest.
-            let raw = if format.has_units() {
-                scene.mesh
-            } else {
-                load::scale(scene.mesh, ctx.units)
-            };
-            let mut raw = raw;
+            // A file that declares its unit (COLLADA, glTF) is already in metres.
+            let (mut raw, _) =
+                crate::object::units::applied(scene.mesh, scene.declared_unit, ctx.units)
+                    .map_err(|e| e.in_file(path.clone()))?;
             for v in &mut raw.vertices {
                 for k in 0..3 {
                     v[k] *= scale[k];
