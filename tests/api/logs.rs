@@ -21,25 +21,10 @@ fn answer(addr: SocketAddr, path: &str) -> Option<(u16, String)> {
     Some((status, text))
 }
 
-/// The server process, killed if the test fails before it stops it.
-struct Server(std::process::Child);
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
 #[test]
 fn a_stalled_log_sink_drops_lines_and_never_stops_the_server() {
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let addr: SocketAddr = format!("127.0.0.1:{port}").parse().unwrap();
-    let mut server = Server(
+    let addr = crate::util::free_addr();
+    let mut server = crate::util::Killed(
         Command::new(env!("CARGO_BIN_EXE_graspd"))
             .args(["serve", "--addr", &addr.to_string()])
             .env_remove("RUST_LOG")

@@ -142,16 +142,6 @@ fn past_max_connections_new_ones_wait_and_open_ones_are_served() {
     assert!(String::from_utf8_lossy(&buf[..n]).starts_with("HTTP/1.1 200"));
 }
 
-/// The server process, killed if the test fails before it stops.
-struct Server(std::process::Child);
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
 /// This process's limit of open files (Linux), to size the connection flood to it.
 fn open_files_limit() -> usize {
     std::fs::read_to_string("/proc/self/limits")
@@ -190,13 +180,8 @@ fn a_slowloris_flood_is_closed_and_the_probes_stay_answered() {
     // 2,000 connections as the issue measured, fewer where this process may not open
     // that many files (the server and the test each hold one per connection).
     let flood = 2000.min(open_files_limit().saturating_sub(200) / 2);
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let addr: SocketAddr = format!("127.0.0.1:{port}").parse().unwrap();
-    let server = Server(
+    let addr = crate::util::free_addr();
+    let server = crate::util::Killed(
         std::process::Command::new(env!("CARGO_BIN_EXE_graspd"))
             .args(["serve", "--addr", &addr.to_string()])
             .args(["--header-read-timeout-ms", "1500"])

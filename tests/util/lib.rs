@@ -303,3 +303,21 @@ pub fn http_try(addr: SocketAddr, method: &str, path: &str) -> Option<Resp> {
         .any(|w| w == b"\r\n\r\n")
         .then(|| parse_response(&raw))
 }
+
+/// A loopback address whose port was free a moment ago.
+pub fn free_addr() -> SocketAddr {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .expect("a free port")
+}
+
+/// A child process (a `graspd serve`), killed and reaped when dropped, so a failing test
+/// leaves no server behind.
+pub struct Killed(pub std::process::Child);
+
+impl Drop for Killed {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
