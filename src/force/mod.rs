@@ -54,6 +54,12 @@ pub const MAX_CONTACTS: usize = 16;
 /// instructions per call on x86-64. For the hot path, where the operands are finite
 /// or a NaN is caught by the finiteness guard either way.
 #[inline(always)]
+/// `v` as an array, signed zeros made positive (`-0.0 + 0.0 = 0.0`): how every answer
+/// writes a vector.
+pub fn array(v: &Vec3) -> [Real; 3] {
+    [v.x + 0.0, v.y + 0.0, v.z + 0.0]
+}
+
 pub(crate) fn fmax(a: Real, b: Real) -> Real {
     if a > b { a } else { b }
 }

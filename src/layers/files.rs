@@ -43,7 +43,7 @@ pub fn module(relative: &Path, text: &str) -> Module {
 
 /// `text` without line comments and without its `#[cfg(test)]` modules (a unit test's
 /// `use super::*` names its own file).
-fn strip(text: &str) -> String {
+pub fn strip(text: &str) -> String {
     let mut out = String::new();
     let mut lines = text.lines().peekable();
     while let Some(line) = lines.next() {

@@ -42,7 +42,7 @@ const PIPELINE: &[&str] = &[
 
 /// The pipeline entry points `source` names outside comments.
 fn pipeline_calls(source: &str) -> Vec<&'static str> {
-    let code = files::module(Path::new("x.rs"), source).code;
+    let code = files::strip(source);
     PIPELINE
         .iter()
         .copied()

@@ -6,7 +6,9 @@
 //! The check runs in the object frame; the verdict is given in the planning frame.
 
 use crate::force::friction;
-use crate::force::{self, Contact, ContactModel, Evaluation, Load, Options, Real, Status, Vec3};
+use crate::force::{
+    self, Contact, ContactModel, Evaluation, Load, Options, Real, Status, Vec3, array,
+};
 use crate::hand::close::{CloseFailure, close_jaw};
 use crate::hand::collision::{PAD_COMPLIANCE, Part, Rejection};
 use crate::hand::effort::contact_efforts;
@@ -110,11 +112,6 @@ pub struct PoseContact {
     pub torsion: Option<Real>,
     /// The share of the friction limit used (1 at the limit), when the force core ran.
     pub friction_use: Option<Real>,
-}
-
-/// `v` as an array, signed zeros made positive (as every answer writes them).
-fn array(v: &Vec3) -> [Real; 3] {
-    [v.x + 0.0, v.y + 0.0, v.z + 0.0]
 }
 
 /// Contacts, width and each contact's finger; or a status and reason.

@@ -11,6 +11,22 @@ pub enum Form {
     Glb,
 }
 
+impl Form {
+    /// The scene `write` makes, when this form asks for one; a failure to write it is
+    /// ours, never the request's, and comes back as its message.
+    pub(crate) fn scene(
+        self,
+        write: impl FnOnce() -> Result<Vec<u8>, String>,
+    ) -> Result<Option<Vec<u8>>, String> {
+        match self {
+            Form::Json => Ok(None),
+            Form::Glb => write()
+                .map(Some)
+                .map_err(|e| format!("writing the scene: {e}")),
+        }
+    }
+}
+
 /// A call's answer: the JSON response and, when asked for, its scene.
 pub struct Answer {
     /// The response, JSON.

@@ -143,13 +143,9 @@ fn run_contacts(service: &Service, request: EvaluateRequest, form: Form) -> Resu
         }
     };
     let response = run_request(&request, object.as_deref())?;
-    let scene = match form {
-        Form::Json => None,
-        Form::Glb => Some(
-            crate::wire::scene::contacts_scene(&request, &response, object.as_deref())
-                .map_err(|e| Error::Internal(format!("writing the scene: {e}")))?,
-        ),
-    };
+    let scene = form
+        .scene(|| crate::wire::scene::contacts_scene(&request, &response, object.as_deref()))
+        .map_err(Error::Internal)?;
     Ok(Answer {
         json: to_json(&response)?,
         scene,

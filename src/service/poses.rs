@@ -80,12 +80,10 @@ pub fn run_as<C: Catalog + ?Sized>(
         settings.quality.conventions(),
         results,
     );
-    let scene = match form {
-        Form::Json => None,
-        Form::Glb => Some(
+    let scene = form
+        .scene(|| {
             crate::wire::scene::poses_scene(&req, &response, &object, &hand, &frame.object_pose)
-                .map_err(|e| Failure::Internal(format!("writing the scene: {e}")))?,
-        ),
-    };
+        })
+        .map_err(Failure::Internal)?;
     Ok((response, scene))
 }

@@ -48,18 +48,16 @@ pub fn run_as<C: Catalog + ?Sized>(
     };
     let outcome = search::run(&problem).map_err(|e| WireError::invalid("/load", e.to_string()))?;
     let response = response::respond(&object, &prepared, &outcome);
-    let scene = match form {
-        Form::Json => None,
-        Form::Glb => Some(
+    let scene = form
+        .scene(|| {
             crate::wire::scene::search_scene(
                 &response,
                 &object,
                 prepared.gripper.as_ref().map(|g| &g.description),
                 &prepared.frame.object_pose,
             )
-            .map_err(|e| Failure::Internal(format!("writing the scene: {e}")))?,
-        ),
-    };
+        })
+        .map_err(Failure::Internal)?;
     Ok((response, scene))
 }
 

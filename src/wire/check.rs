@@ -33,7 +33,4 @@ pub fn positive(pointer: &str, x: Real) -> Result<Real, WireError> {
     }
 }
 
-/// `v` as a JSON array, signed zeros made positive (`-0.0 + 0.0 = 0.0`).
-pub fn array(v: &Vec3) -> [Real; 3] {
-    [v.x + 0.0, v.y + 0.0, v.z + 0.0]
-}
+pub use crate::force::array;

@@ -93,20 +93,10 @@ fn serve_flags_are_documented() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--cpu-jobs"));
 }
 
-/// A port that was free a moment ago.
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
-}
-
 #[test]
 fn serve_starts_ready_and_stops_on_sigterm() {
     let dir = tempfile::tempdir().unwrap();
-    let port = free_port();
-    let addr = format!("127.0.0.1:{port}");
+    let addr = util::free_addr().to_string();
     let mut child = graspd()
         .args(["serve", "--addr", &addr, "--json-logs", "--data-dir"])
         .arg(dir.path().join("store"))
@@ -363,9 +353,8 @@ fn the_indexed_job_manifest_runs_as_its_pods_would() {
 fn a_job_survives_kill_9_complete_and_without_duplicate_lines() {
     let dir = tempfile::tempdir().unwrap();
     let data = dir.path().join("data");
-    let port = free_port();
-    let addr = format!("127.0.0.1:{port}");
-    let sock: std::net::SocketAddr = addr.parse().unwrap();
+    let sock = util::free_addr();
+    let addr = sock.to_string();
     let start = |share: &str| {
         let child = graspd()
             .args([

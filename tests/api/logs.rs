@@ -2,23 +2,16 @@
 //! stderr a pipe nobody reads keeps answering, counts the lines it dropped, says so once
 //! the sink reads again, and stops on SIGTERM.
 
-use std::io::{Read, Write};
-use std::net::{SocketAddr, TcpStream};
+use std::io::Read;
+use std::net::SocketAddr;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// One request with short timeouts: `None` when the server does not answer in time.
+/// One GET with short timeouts: its status and body, `None` when the server does not
+/// answer in time.
 fn answer(addr: SocketAddr, path: &str) -> Option<(u16, String)> {
-    let mut s = TcpStream::connect_timeout(&addr, Duration::from_secs(2)).ok()?;
-    s.set_read_timeout(Some(Duration::from_secs(3))).ok()?;
-    s.set_write_timeout(Some(Duration::from_secs(3))).ok()?;
-    let req = format!("GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n");
-    s.write_all(req.as_bytes()).ok()?;
-    let mut raw = Vec::new();
-    s.read_to_end(&mut raw).ok()?;
-    let text = String::from_utf8_lossy(&raw).into_owned();
-    let status = text.get(9..12)?.parse().ok()?;
-    Some((status, text))
+    crate::util::http_within(addr, "GET", path, Duration::from_secs(3))
+        .map(|r| (r.status, r.text()))
 }
 
 #[test]

@@ -169,10 +169,8 @@ fn peak_rss_kb(pid: u32) -> u64 {
 /// One `/healthz` on a fresh connection: its latency, `None` when unanswered in 3 s.
 fn healthz(addr: SocketAddr) -> Option<Duration> {
     let start = Instant::now();
-    let mut c = TcpStream::connect_timeout(&addr, Duration::from_secs(3)).ok()?;
-    c.set_read_timeout(Some(Duration::from_secs(3))).ok()?;
-    let status = get(&mut c, addr, "/healthz")?;
-    status.contains(" 200 ").then(|| start.elapsed())
+    let r = crate::util::http_within(addr, "GET", "/healthz", Duration::from_secs(3))?;
+    (r.status == 200).then(|| start.elapsed())
 }
 
 #[test]

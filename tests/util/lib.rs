@@ -293,8 +293,15 @@ impl Resp {
 /// yet, or a connection was taken and closed without an answer (a server binding or
 /// stopping).
 pub fn http_try(addr: SocketAddr, method: &str, path: &str) -> Option<Resp> {
-    let mut s = TcpStream::connect(addr).ok()?;
-    s.set_read_timeout(Some(Duration::from_secs(30))).ok()?;
+    http_within(addr, method, path, Duration::from_secs(30))
+}
+
+/// [`http_try`] with `timeout` on the connect and on each read and write: `None` when
+/// the server does not answer a whole response head in time.
+pub fn http_within(addr: SocketAddr, method: &str, path: &str, timeout: Duration) -> Option<Resp> {
+    let mut s = TcpStream::connect_timeout(&addr, timeout).ok()?;
+    s.set_read_timeout(Some(timeout)).ok()?;
+    s.set_write_timeout(Some(timeout)).ok()?;
     let req = format!("{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n");
     s.write_all(req.as_bytes()).ok()?;
     let mut raw = Vec::new();
