@@ -101,6 +101,9 @@ pub struct ServeArgs {
     /// Largest number of candidates per search.
     #[arg(long, env = "GRASPD_MAX_CANDIDATES", default_value_t = Limits::default().max_candidates)]
     pub max_candidates: usize,
+    /// Most cloud points one request's scene (or one stored scene) may hold.
+    #[arg(long, env = "GRASPD_MAX_SCENE_POINTS", default_value_t = Limits::default().max_scene_points)]
+    pub max_scene_points: usize,
     /// Longest time one request may take, milliseconds.
     #[arg(long, env = "GRASPD_REQUEST_TIMEOUT_MS", default_value_t = 30_000)]
     pub request_timeout_ms: u64,
@@ -204,6 +207,7 @@ impl ServeArgs {
                 upload_body_bytes: self.max_upload_bytes,
                 max_triangles: self.max_triangles,
                 max_candidates: self.max_candidates,
+                max_scene_points: self.max_scene_points,
                 request_timeout: Duration::from_millis(self.request_timeout_ms),
                 cpu_jobs,
                 cpu_queue: self.cpu_queue.unwrap_or(4 * cpu_jobs),

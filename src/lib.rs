@@ -5,7 +5,7 @@
 //! - the domain: `force` (pure maths: the sub-optimal force distribution and its
 //!   optimal baselines, docs/method.md) ← `quality` (force closure, ε, volume, the
 //!   GraspNet score; docs/quality.md) ← `object` (meshes, URDFs, sampling, store) ←
-//!   `hand` (gripper descriptions, hand poses, collision checks) ← `search`
+//!   `scene` (obstacles around the object: shapes, clouds, clearance) ← `hand` (gripper descriptions, hand poses, collision checks) ← `search`
 //!   (candidates, scores, ranking, and the verdict on a proposed pose);
 //! - ← `wire`: the JSON models; it parses and validates requests and builds answers,
 //!   and runs nothing;
@@ -24,6 +24,7 @@ pub mod hand;
 mod layers;
 pub mod object;
 pub mod quality;
+pub mod scene;
 pub mod search;
 pub mod service;
 pub mod wire;

@@ -102,6 +102,7 @@ fn exit_code(e: &service::Error) -> u8 {
     use service::Error as E;
     match e {
         E::Request(_) | E::Load(_) | E::ObjectNotFound { .. } | E::HandNotFound { .. } => 2,
+        E::SceneNotFound { .. } => 2,
         E::ReadOnly { .. } | E::JobNotFound { .. } | E::JobQueueFull { .. } => 2,
         E::Corrupted { .. } | E::Unavailable { .. } | E::Internal(_) => 1,
     }

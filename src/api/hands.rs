@@ -7,7 +7,7 @@ use super::evaluate::{json_bytes, stored_response};
 use super::extract::{media_type, prefers, read_body};
 use super::objects::blocking;
 use super::state::AppState;
-use crate::service::hands::{HandFormat, parse};
+use crate::service::hands::{DocFormat, parse};
 use crate::wire::listing::{Deleted, HandCreated, HandList};
 use axum::Json;
 use axum::extract::{Path, Request, State};
@@ -21,15 +21,15 @@ const ACCEPTED: &str =
 /// The YAML media types, in the order of preference for answers.
 const YAML_MEDIA: &[&str] = &["application/yaml", "application/x-yaml", "text/yaml"];
 
-fn body_format(headers: &HeaderMap) -> Result<HandFormat, ApiError> {
+fn body_format(headers: &HeaderMap) -> Result<DocFormat, ApiError> {
     match media_type(headers) {
         Some(m)
             if m == "application/json"
                 || (m.starts_with("application/") && m.ends_with("+json")) =>
         {
-            Ok(HandFormat::Json)
+            Ok(DocFormat::Json)
         }
-        Some(m) if YAML_MEDIA.contains(&m.as_str()) => Ok(HandFormat::Yaml),
+        Some(m) if YAML_MEDIA.contains(&m.as_str()) => Ok(DocFormat::Yaml),
         got => Err(ApiError::UnsupportedMediaType {
             expected: ACCEPTED,
             got,
@@ -56,7 +56,7 @@ pub async fn hands_create(
             service.hands.put(description)
         })
         .await??;
-    let d = &put.description;
+    let d = &put.doc;
     let body = HandCreated {
         id: put.id.clone(),
         name: d.name.clone(),

@@ -16,7 +16,8 @@ use super::description::{HandDescription, HandKind};
 use super::pose::Pose;
 use super::sweep::{FirstTouch, PadFace};
 use crate::force::Vec3;
-use crate::object::{HalfSpace, PreparedObject, SurfacePoint};
+use super::surroundings::Surroundings;
+use crate::object::{PreparedObject, SurfacePoint};
 
 /// Where a closed jaw touches the object.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -42,14 +43,14 @@ pub enum CloseFailure {
 
 /// Closes the jaw of `desc` at `tcp` (`T_obj_tcp`) on `object`, then checks its boxes,
 /// swept from `width + 2 * clearance` down to the contacts, against the object and the
-/// keep-outs. `pad_gap` is the pads' compliance (see [`PAD_COMPLIANCE`](super::collision::PAD_COMPLIANCE)).
+/// keep-outs, then against the scene (`world`). `pad_gap` is the pads' compliance (see [`PAD_COMPLIANCE`](super::collision::PAD_COMPLIANCE)).
 pub fn close_jaw(
     desc: &HandDescription,
     object: &PreparedObject,
     tcp: &Pose,
     clearance: f64,
     pad_gap: f64,
-    keep_out: &[HalfSpace],
+    world: &Surroundings<'_>,
 ) -> Result<ClosedJaw, CloseFailure> {
     if desc.kind != HandKind::ParallelJaw {
         return Err(CloseFailure::Pose(Rejection::Fingers { contacts: 2 }));
@@ -104,7 +105,13 @@ pub fn close_jaw(
     on_contacts.iso.translation.vector += x * shift;
     let [f0, f1, _] = jaw_boxes_swept(desc, &on_contacts, width, open_width, pad_gap);
     let [_, _, palm] = jaw_boxes_swept(desc, tcp, width, open_width, pad_gap);
-    check_boxes(object, &[f0, f1, palm], keep_out).map_err(CloseFailure::Pose)?;
+    let open = [f0, f1, palm];
+    check_boxes(object, &open, world.keep_out).map_err(CloseFailure::Pose)?;
+    let [c0, c1, _] = jaw_boxes_swept(desc, &on_contacts, width, width, pad_gap);
+    let [_, _, cp] = jaw_boxes_swept(desc, tcp, width, width, pad_gap);
+    world
+        .clear(object, &open, &[c0, c1, cp])
+        .map_err(CloseFailure::Pose)?;
     Ok(ClosedJaw {
         contacts: [a, b],
         width,

@@ -75,11 +75,35 @@ pub enum Rejection {
     },
     /// Coincident contacts or non-finite input: no pose is defined.
     Degenerate,
+    /// A hand part at its pre-grasp opening comes within the scene's clearance of an
+    /// obstacle.
+    Scene {
+        /// Which part.
+        part: Part,
+        /// The obstacle's index in the scene.
+        obstacle: usize,
+    },
+    /// The straight approach brings a hand part within the clearance of an obstacle.
+    ApproachBlocked {
+        /// Which part.
+        part: Part,
+        /// The obstacle's index in the scene.
+        obstacle: usize,
+    },
+    /// The retreat, with the object held, brings a hand part (or, `None`, the object)
+    /// against an obstacle.
+    RetreatBlocked {
+        /// Which part; `None`: the held object.
+        part: Option<Part>,
+        /// The obstacle's index in the scene.
+        obstacle: usize,
+    },
 }
 
 impl Rejection {
     /// The wire name: `aperture`, `collision`, `keep_out`, `workspace`, `fingers`,
-    /// `approach`, `force_limit`, `degenerate`.
+    /// `approach`, `force_limit`, `degenerate`, `scene_collision`, `approach_blocked`,
+    /// `retreat_blocked`.
     pub fn reason(&self) -> &'static str {
         match self {
             Rejection::Aperture { .. } => "aperture",
@@ -90,6 +114,19 @@ impl Rejection {
             Rejection::Approach => "approach",
             Rejection::ForceLimit { .. } => "force_limit",
             Rejection::Degenerate => "degenerate",
+            Rejection::Scene { .. } => "scene_collision",
+            Rejection::ApproachBlocked { .. } => "approach_blocked",
+            Rejection::RetreatBlocked { .. } => "retreat_blocked",
+        }
+    }
+
+    /// The scene obstacle that caused the refusal, if one did.
+    pub fn obstacle(&self) -> Option<usize> {
+        match self {
+            Rejection::Scene { obstacle, .. }
+            | Rejection::ApproachBlocked { obstacle, .. }
+            | Rejection::RetreatBlocked { obstacle, .. } => Some(*obstacle),
+            _ => None,
         }
     }
 }

@@ -12,11 +12,11 @@
 //! from the inputs alone, so moving the object, the contacts and the hint by a rigid
 //! motion `T` moves every candidate pose by exactly `T`.
 
-use super::collision::{PAD_COMPLIANCE, Rejection, check_boxes, jaw_boxes_swept};
+use super::collision::{PAD_COMPLIANCE, Rejection, check_boxes, jaw_boxes, jaw_boxes_swept};
 use super::description::{HandDescription, HandKind};
 use super::pose::{GripperTranslation, Motions, Pose, perpendicular};
 use crate::force::Vec3;
-use crate::object::HalfSpace;
+use super::surroundings::Surroundings;
 use crate::object::PreparedObject;
 use nalgebra::{Unit, UnitQuaternion};
 
@@ -145,10 +145,10 @@ pub fn plan_jaw(
     a: &Vec3,
     b: &Vec3,
     hint: &Vec3,
-    keep_out: &[HalfSpace],
+    world: &Surroundings<'_>,
     options: &JawOptions,
 ) -> Result<JawGrasp, Rejection> {
-    plan_jaw_closing(desc, object, a, b, &(b - a), hint, keep_out, options)
+    plan_jaw_closing(desc, object, a, b, &(b - a), hint, world, options)
 }
 
 /// As [`plan_jaw`], closing along `closing` instead of along the pair (see the module
@@ -162,7 +162,7 @@ pub fn plan_jaw_closing(
     b: &Vec3,
     closing: &Vec3,
     hint: &Vec3,
-    keep_out: &[HalfSpace],
+    world: &Surroundings<'_>,
     options: &JawOptions,
 ) -> Result<JawGrasp, Rejection> {
     if desc.kind != HandKind::ParallelJaw {
@@ -206,7 +206,10 @@ pub fn plan_jaw_closing(
             continue;
         }
         let boxes = jaw_boxes_swept(desc, &pose, width, open, options.pad_gap);
-        match check_boxes(object, &boxes, keep_out) {
+        let closed = jaw_boxes(desc, &pose, width, options.pad_gap);
+        match check_boxes(object, &boxes, world.keep_out)
+            .and_then(|()| world.clear(object, &boxes, &closed))
+        {
             Ok(()) => {
                 return Ok(JawGrasp {
                     pose,
@@ -218,8 +221,14 @@ pub fn plan_jaw_closing(
                 });
             }
             Err(r) => {
-                // Report a collision over a keep-out: it is the more telling reason.
-                if !matches!(worst, Some(Rejection::Collision { .. })) {
+                // Report a collision over a scene's refusal, and either over a
+                // keep-out: the more telling reason first.
+                let rank = |r: &Option<Rejection>| match r {
+                    Some(Rejection::Collision { .. }) => 2,
+                    Some(r) if r.obstacle().is_some() => 1,
+                    _ => 0,
+                };
+                if rank(&Some(r)) > rank(&worst) || worst.is_none() {
                     worst = Some(r);
                 }
             }

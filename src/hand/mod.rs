@@ -11,6 +11,8 @@
 //! - [`palm`]: a contact set -> palm pose and fingertip targets (multi-finger).
 //! - [`collision`]: finger and palm boxes against the mesh and keep-out half-spaces;
 //!   [`Rejection`] says why a pose was refused.
+//! - [`surroundings`]: the keep-outs and the scene, and the scene's checks of a pose
+//!   (pre-grasp, approach, retreat with the object held).
 //! - [`effort`]: finger efforts from the force core, checked against `max_force`.
 //! - [`suppress`]: pose-level non-maximum suppression.
 //! - [`sweep`]: where a closing pad first meets the mesh.
@@ -41,8 +43,8 @@ mod kinematics;
 pub mod moveit;
 pub mod palm;
 pub mod pose;
-pub mod store;
 pub mod suppress;
+pub mod surroundings;
 pub mod sweep;
 pub mod urdf;
 mod urdf_error;
@@ -52,6 +54,7 @@ pub use description::{ContactKind, HandDescription, HandKind, PadContact};
 pub use jaw::{JawGrasp, JawOptions, plan_jaw};
 pub use palm::{FingertipTarget, PalmGrasp, PalmOptions, plan_palm};
 pub use pose::{GripperTranslation, Motions, Pose};
+pub use surroundings::Surroundings;
 
 /// The most fingers a hand description may have (also the search's limit).
 pub const MAX_HAND_FINGERS: usize = 10;

@@ -18,7 +18,7 @@ use super::collision::{Rejection, check_boxes, palm_box};
 use super::description::{Finger, Fingertips, HandDescription, HandKind, PadNormal, Workspace};
 use super::pose::Pose;
 use crate::force::Vec3;
-use crate::object::HalfSpace;
+use super::surroundings::{Surroundings, finger_boxes};
 use crate::object::{PreparedObject, SurfacePoint};
 use nalgebra::{Matrix3, SymmetricEigen, Unit, UnitQuaternion};
 
@@ -145,7 +145,7 @@ pub fn plan_palm(
     contacts: &[SurfacePoint],
     centre: &Vec3,
     hint: &Vec3,
-    keep_out: &[HalfSpace],
+    world: &Surroundings<'_>,
     options: &PalmOptions,
 ) -> Result<PalmGrasp, Rejection> {
     let tips = fingertips_for(desc, contacts.len())?;
@@ -187,11 +187,14 @@ pub fn plan_palm(
                     continue;
                 }
                 let pose = Pose::from_xz(frame.to_parent(&t), x, z);
-                match check_boxes(object, &[palm_box(desc, &pose)], keep_out) {
+                let targets = targets(assign, &in_frame(&pose, contacts));
+                match check_boxes(object, &[palm_box(desc, &pose)], world.keep_out)
+                    .and_then(|()| scene_clear(desc, object, &pose, &targets, world))
+                {
                     Ok(()) => {
                         return Ok(PalmGrasp {
                             pose,
-                            targets: targets(assign, &in_frame(&pose, contacts)),
+                            targets,
                             span,
                         });
                     }
@@ -332,7 +335,7 @@ pub fn palm_at(
     object: &PreparedObject,
     contacts: &[SurfacePoint],
     pose: &Pose,
-    keep_out: &[HalfSpace],
+    world: &Surroundings<'_>,
 ) -> Result<PalmGrasp, Rejection> {
     let tips = fingertips_for(desc, contacts.len())?;
     let n = contacts.len();
@@ -352,12 +355,30 @@ pub fn palm_at(
         .into_iter()
         .find(fits)
         .ok_or(Rejection::Workspace)?;
-    check_boxes(object, &[palm_box(desc, pose)], keep_out)?;
+    check_boxes(object, &[palm_box(desc, pose)], world.keep_out)?;
+    let targets = targets(&assign, &local);
+    scene_clear(desc, object, pose, &targets, world)?;
     Ok(PalmGrasp {
         pose: *pose,
-        targets: targets(&assign, &local),
+        targets,
         span,
     })
+}
+
+/// The scene's checks of a multi-finger pose: its palm and finger boxes (the fingers
+/// at the grasp, the same boxes closed) over the approach and the retreat.
+fn scene_clear(
+    desc: &HandDescription,
+    object: &PreparedObject,
+    pose: &Pose,
+    targets: &[FingertipTarget],
+    world: &Surroundings<'_>,
+) -> Result<(), Rejection> {
+    if world.scene.is_none() {
+        return Ok(());
+    }
+    let boxes = finger_boxes(pose, palm_box(desc, pose), targets, desc.finger_width);
+    world.clear(object, &boxes, &boxes)
 }
 
 /// Each contact's position and normal in the frame `frame` (`T_obj_frame`).

@@ -8,18 +8,24 @@ use std::collections::BTreeSet;
 use std::path::Path;
 
 /// Each top-level module and the modules it may use: the domain chain force ← quality ←
-/// object ← hand ← search, then wire (the models) and service (which runs them); the
+/// object ← scene ← hand ← search, then wire (the models) and service (which runs them); the
 /// front ends reach the domain only through the service.
 const ALLOWED: &[(&str, &[&str])] = &[
     ("force", &[]),
     ("quality", &["force"]),
     ("object", &["force", "quality"]),
-    ("hand", &["force", "quality", "object"]),
-    ("search", &["force", "quality", "object", "hand"]),
-    ("wire", &["force", "quality", "object", "hand", "search"]),
+    ("scene", &["force", "quality", "object"]),
+    ("hand", &["force", "quality", "object", "scene"]),
+    ("search", &["force", "quality", "object", "scene", "hand"]),
+    (
+        "wire",
+        &["force", "quality", "object", "scene", "hand", "search"],
+    ),
     (
         "service",
-        &["force", "quality", "object", "hand", "search", "wire"],
+        &[
+            "force", "quality", "object", "scene", "hand", "search", "wire",
+        ],
     ),
     ("api", &["wire", "service"]),
     ("cli", &["service", "api"]),

@@ -108,6 +108,7 @@ impl PreparedObject {
             area,
             aabb,
             radius,
+            hull: std::sync::OnceLock::new(),
         };
         obj.set_mass_properties(mass, com)?;
         Ok(obj)

@@ -10,7 +10,7 @@ use super::sampler::AliasTable;
 use crate::force::{Contact, ContactModel, Real, Vec3};
 use parry3d_f64::math::Vector as DVec3;
 use parry3d_f64::query::Ray;
-use parry3d_f64::shape::TriMesh;
+use parry3d_f64::shape::{ConvexPolyhedron, TriMesh};
 use rand::{Rng, RngExt};
 
 /// A point on the object's surface with its true outward unit normal.
@@ -74,6 +74,8 @@ pub struct PreparedObject {
     pub(super) area: Real,
     pub(super) aabb: (Vec3, Vec3),
     pub(super) radius: Real,
+    /// The convex hull of the vertices, built on first use (a scene's retreat check).
+    pub(super) hull: std::sync::OnceLock<Option<ConvexPolyhedron>>,
 }
 
 #[inline]
@@ -305,6 +307,17 @@ impl PreparedObject {
     /// built from the input triangles, so it covers the same surface as [`mesh`](Self::mesh).
     pub fn trimesh(&self) -> &TriMesh {
         &self.mesh
+    }
+
+    /// The convex hull of the mesh's vertices (parry3d), built once and kept: what a
+    /// held object sweeps on a retreat is checked with it. `None` for a flat mesh.
+    pub fn convex_hull(&self) -> Option<&ConvexPolyhedron> {
+        self.hull
+            .get_or_init(|| {
+                let points: Vec<DVec3> = self.vertices.iter().map(to_d).collect();
+                ConvexPolyhedron::from_convex_hull(&points)
+            })
+            .as_ref()
     }
 
     /// Vertices (m) and outward-oriented triangles of the cleaned mesh.

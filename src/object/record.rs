@@ -15,6 +15,8 @@ pub enum RecordKind {
     Object,
     /// Stored hand descriptions (`hands/`).
     Hand,
+    /// Stored scenes (`scenes/`).
+    Scene,
     /// Batch jobs (`jobs/`).
     Job,
     /// Finished job items, by request hash (`results/`).
@@ -26,6 +28,7 @@ impl RecordKind {
         match self {
             RecordKind::Object => "object",
             RecordKind::Hand => "hand",
+            RecordKind::Scene => "scene",
             RecordKind::Job => "job",
             RecordKind::Result => "job result",
         }
@@ -34,7 +37,7 @@ impl RecordKind {
     fn remedy(self) -> &'static str {
         match self {
             RecordKind::Object => "delete it and upload it again",
-            RecordKind::Hand => "delete it and store it again",
+            RecordKind::Hand | RecordKind::Scene => "delete it and store it again",
             RecordKind::Job | RecordKind::Result => "submit the job again",
         }
     }

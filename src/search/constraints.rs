@@ -46,11 +46,37 @@ pub enum Rejection {
     Reach,
     /// Every hand pose tried interpenetrates the object (or enters a keep-out region).
     Collision,
+    /// Every hand pose tried comes, at its pre-grasp opening, within the scene's
+    /// clearance of an obstacle.
+    SceneCollision,
+    /// The straight pre-grasp approach of every pose tried passes an obstacle.
+    ApproachBlocked,
+    /// The retreat with the object held of every pose tried runs into an obstacle.
+    RetreatBlocked,
+}
+
+/// A refusal of the pose stage: the reason and, for the scene's reasons, the obstacle
+/// (its index in the scene) that caused it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Refusal {
+    /// Why.
+    pub reason: Rejection,
+    /// Which obstacle, for `scene_collision`, `approach_blocked`, `retreat_blocked`.
+    pub obstacle: Option<usize>,
+}
+
+impl From<Rejection> for Refusal {
+    fn from(reason: Rejection) -> Refusal {
+        Refusal {
+            reason,
+            obstacle: None,
+        }
+    }
 }
 
 impl Rejection {
     /// Every reason, in the order a candidate is checked.
-    pub const ALL: [Rejection; 16] = [
+    pub const ALL: [Rejection; 19] = [
         Rejection::KeepOut,
         Rejection::TooClose,
         Rejection::TooWide,
@@ -67,6 +93,9 @@ impl Rejection {
         Rejection::Workspace,
         Rejection::Reach,
         Rejection::Collision,
+        Rejection::SceneCollision,
+        Rejection::ApproachBlocked,
+        Rejection::RetreatBlocked,
     ];
 
     /// The wire name, a key of `stats.rejected`.
@@ -88,6 +117,9 @@ impl Rejection {
             Rejection::Workspace => "workspace",
             Rejection::Reach => "reach",
             Rejection::Collision => "collision",
+            Rejection::SceneCollision => "scene_collision",
+            Rejection::ApproachBlocked => "approach_blocked",
+            Rejection::RetreatBlocked => "retreat_blocked",
         }
     }
 
@@ -97,9 +129,12 @@ impl Rejection {
 }
 
 /// Rejections by reason, with the nearest miss of each (what the hint quotes).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Rejections {
     counts: [u64; Rejection::ALL.len()],
+    /// Scene refusals by obstacle index (grown on the first one: no allocation without
+    /// a scene).
+    pub by_obstacle: Vec<u64>,
     /// Smallest span among `too_wide` rejections, metres.
     pub narrowest_span: Option<Real>,
     /// Largest closest-pair distance among `too_close` rejections, metres.
@@ -153,9 +188,38 @@ impl Rejections {
         self.counts[reason.index()] += 1;
     }
 
+    /// Counts a refusal of the pose stage, and its obstacle.
+    pub fn refuse(&mut self, refusal: &Refusal) {
+        self.add(refusal.reason);
+        if let Some(o) = refusal.obstacle {
+            if self.by_obstacle.len() <= o {
+                self.by_obstacle.resize(o + 1, 0);
+            }
+            self.by_obstacle[o] += 1;
+        }
+    }
+
+    /// The obstacle that refused the most poses and how many (the lowest index on a tie).
+    pub fn most_blocking(&self) -> Option<(usize, u64)> {
+        self.by_obstacle
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| **c > 0)
+            .fold(None, |best: Option<(usize, u64)>, (i, &c)| match best {
+                Some((_, b)) if b >= c => best,
+                _ => Some((i, c)),
+            })
+    }
+
     /// Adds `other`'s counts and nearest misses to these.
     pub fn merge(&mut self, other: &Rejections) {
         for (a, b) in self.counts.iter_mut().zip(other.counts) {
+            *a += b;
+        }
+        if self.by_obstacle.len() < other.by_obstacle.len() {
+            self.by_obstacle.resize(other.by_obstacle.len(), 0);
+        }
+        for (a, b) in self.by_obstacle.iter_mut().zip(&other.by_obstacle) {
             *a += b;
         }
         if let Some(v) = other.narrowest_span {

@@ -8,10 +8,10 @@
 use super::assess::Judge;
 use super::candidates::{ContactSet, Geometry};
 use super::chunks::{self, run_chunk, stream_seed};
-use super::constraints::{Rejection, Rejections};
+use super::constraints::{Refusal, Rejection, Rejections};
 use super::gripper::HandPlan;
 use super::hint::explain;
-use super::outcome::{Grasp, Outcome, Stats};
+use super::outcome::{Grasp, Outcome, SceneClearance, Stats};
 use super::params::{Objective, Settings};
 use super::posing::{self, ChunkPool};
 use super::problem::{Problem, SearchError};
@@ -58,10 +58,13 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         let (lo, hi) = problem.object.aabb();
         (lo + hi) / 2.0
     });
-    let pose_of = |set: &ContactSet| -> Result<Option<HandPlan>, Rejection> {
+    let pose_of = |set: &ContactSet| -> Result<Option<HandPlan>, Refusal> {
         problem
             .gripper
-            .map(|g| g.plan(problem.object, set, &centre, &hand.keep_out))
+            .map(|g| {
+                let world = g.surroundings(&hand.keep_out, problem.scene);
+                g.plan(problem.object, set, &centre, &world)
+            })
             .transpose()
     };
     let jobs = chunks::jobs(hand, settings);
@@ -90,7 +93,7 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         }
         // Only the finalists are kept past here, so only they need poses.
         let rerun = |job: usize| feasible(job).1;
-        let pose = |cand: &Ranked| -> Result<Ranked, Rejection> {
+        let pose = |cand: &Ranked| -> Result<Ranked, Refusal> {
             let plan = pose_of(&cand.contacts)?;
             settle(
                 problem,
@@ -172,9 +175,15 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         .enumerate()
         .filter_map(|(i, r)| finish(i + 1, r, problem, &judge))
         .collect();
-    let hint = grasps
-        .is_empty()
-        .then(|| explain(&stats.rejected, hand, settings, stats.generated));
+    let hint = grasps.is_empty().then(|| {
+        explain(
+            &stats.rejected,
+            hand,
+            settings,
+            stats.generated,
+            problem.scene,
+        )
+    });
     stats.elapsed = started.elapsed();
     Ok(Outcome {
         axis,
@@ -224,12 +233,12 @@ fn add_stats(total: &mut Stats, s: &Stats) {
 /// A candidate with a jaw plan, its contacts replaced by where the pads close at the
 /// pose and scored again there (the score without ε, as in the first pass); other
 /// candidates unchanged.
-fn settle(problem: &Problem<'_>, judge: &Judge<'_>, mut cand: Ranked) -> Result<Ranked, Rejection> {
+fn settle(problem: &Problem<'_>, judge: &Judge<'_>, mut cand: Ranked) -> Result<Ranked, Refusal> {
     let (Some(gripper), Some(plan)) = (problem.gripper, &cand.plan) else {
         return Ok(cand);
     };
-    let Some((plan, contacts)) = gripper.settle(problem.object, plan, &problem.hand.keep_out)?
-    else {
+    let world = gripper.surroundings(&problem.hand.keep_out, problem.scene);
+    let Some((plan, contacts)) = gripper.settle(problem.object, plan, &world)? else {
         return Ok(cand);
     };
     let mut rejected = Rejections::default();
@@ -242,7 +251,7 @@ fn settle(problem: &Problem<'_>, judge: &Judge<'_>, mut cand: Ranked) -> Result<
                 .unwrap_or(Rejection::Infeasible)
         })?;
     if problem.settings.min_score.is_some_and(|m| score < m) {
-        return Err(Rejection::MinScore);
+        return Err(Rejection::MinScore.into());
     }
     cand.contacts = contacts;
     cand.score = score;
@@ -266,6 +275,16 @@ fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> O
     let measures = problem
         .quality
         .map(|q| quality::measure(&contacts, q, problem.robust, &project));
+    let scene = match (problem.gripper, problem.scene, &r.plan) {
+        (Some(g), Some(placed), Some(plan)) => g
+            .surroundings(&problem.hand.keep_out, Some(placed))
+            .nearest(&g.open_boxes(plan))
+            .map(|(d, i)| SceneClearance {
+                min_distance: d,
+                nearest: placed.label(i).to_owned(),
+            }),
+        _ => None,
+    };
     Some(Grasp {
         rank,
         contacts: r.contacts,
@@ -275,5 +294,6 @@ fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> O
         optimal,
         plan: r.plan,
         measures,
+        scene,
     })
 }

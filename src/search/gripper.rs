@@ -9,7 +9,7 @@
 //! `object_pose`, so the stage gives the same answer whatever frame the caller plans in.
 
 use super::candidates::ContactSet;
-use super::constraints::Rejection;
+use super::constraints::{Refusal, Rejection};
 use crate::force::{Real, Vec3};
 use crate::hand::close::{CloseFailure, close_jaw};
 use crate::hand::collision::Rejection as PoseRejection;
@@ -18,7 +18,10 @@ use crate::hand::jaw::plan_jaw_closing;
 use crate::hand::{
     HandDescription, HandKind, JawGrasp, JawOptions, PalmGrasp, PalmOptions, Pose, plan_palm,
 };
+use crate::hand::collision::{HandBox, jaw_boxes_swept, palm_box};
+use crate::hand::surroundings::{Surroundings, finger_boxes};
 use crate::object::{HalfSpace, PreparedObject, SurfacePoint};
+use crate::scene::Placed;
 use nalgebra::Isometry3;
 
 /// A hand model and how its poses are chosen and filtered.
@@ -81,18 +84,18 @@ impl Gripper {
         object: &PreparedObject,
         set: &ContactSet,
         centre: &Vec3,
-        keep_out: &[HalfSpace],
-    ) -> Result<HandPlan, Rejection> {
+        world: &Surroundings<'_>,
+    ) -> Result<HandPlan, Refusal> {
         let cone = self.cone_in_object();
         let plan = match self.description.kind {
             HandKind::ParallelJaw => {
                 let [a, b] = set.as_slice() else {
-                    return Err(Rejection::Reach);
+                    return Err(Rejection::Reach.into());
                 };
                 // The jaw's origin is the contacts' midpoint whatever the approach:
                 // test it before the collision checks.
                 if !self.in_workspace(&((a.position + b.position) / 2.0)) {
-                    return Err(Rejection::Workspace);
+                    return Err(Rejection::Workspace.into());
                 }
                 let options = JawOptions {
                     approach_cone: cone,
@@ -106,7 +109,7 @@ impl Gripper {
                     &b.position,
                     &closing_direction(a, b),
                     &hint,
-                    keep_out,
+                    world,
                     &options,
                 )
                 .map(HandPlan::Jaw)
@@ -119,7 +122,7 @@ impl Gripper {
                     set,
                     centre,
                     &hint,
-                    keep_out,
+                    world,
                     &self.palm,
                 )
                 .and_then(|p| match cone {
@@ -130,9 +133,35 @@ impl Gripper {
         }
         .map_err(search_reason)?;
         if !self.in_workspace(&plan.pose().position()) {
-            return Err(Rejection::Workspace);
+            return Err(Rejection::Workspace.into());
         }
         Ok(plan)
+    }
+
+    /// The world this hand moves in: the keep-outs, the placed scene, and this hand's
+    /// approach and retreat distances.
+    pub fn surroundings<'a>(
+        &self,
+        keep_out: &'a [HalfSpace],
+        scene: Option<&'a Placed>,
+    ) -> Surroundings<'a> {
+        Surroundings {
+            keep_out,
+            scene,
+            motions: self.jaw.motions,
+        }
+    }
+
+    /// The hand's boxes at `plan`'s pre-grasp opening (object frame), for the distance
+    /// to the scene an answer reports.
+    pub fn open_boxes(&self, plan: &HandPlan) -> Vec<HandBox> {
+        let d = &self.description;
+        match plan {
+            HandPlan::Jaw(j) => {
+                jaw_boxes_swept(d, &j.pose, j.width, j.open_width, self.jaw.pad_gap).to_vec()
+            }
+            HandPlan::Palm(p) => finger_boxes(&p.pose, palm_box(d, &p.pose), &p.targets, d.finger_width),
+        }
     }
 
     /// A parallel jaw's planned pose closed as the caller will read it back from the
@@ -145,8 +174,8 @@ impl Gripper {
         &self,
         object: &PreparedObject,
         plan: &HandPlan,
-        keep_out: &[HalfSpace],
-    ) -> Result<Option<(HandPlan, ContactSet)>, Rejection> {
+        world: &Surroundings<'_>,
+    ) -> Result<Option<(HandPlan, ContactSet)>, Refusal> {
         let HandPlan::Jaw(jaw) = plan else {
             return Ok(None);
         };
@@ -158,12 +187,14 @@ impl Gripper {
                 &pose.as_read_back(&self.object_pose),
                 self.jaw.open_clearance.unwrap_or(JAW_CLEARANCE),
                 self.jaw.pad_gap,
-                keep_out,
+                world,
             )
             .map_err(|f| match f {
                 CloseFailure::Pose(r) => search_reason(r),
                 // The pads close past the aimed contacts or onto a crease: no grasp there.
-                CloseFailure::NoContact(_) | CloseFailure::OnCrease(_) => Rejection::Collision,
+                CloseFailure::NoContact(_) | CloseFailure::OnCrease(_) => {
+                    Rejection::Collision.into()
+                }
             })
         };
         let mut closed = close(&jaw.pose)?;
@@ -178,7 +209,7 @@ impl Gripper {
             closed = close(&jaw.pose)?;
         }
         if !self.in_workspace(&jaw.pose.position()) {
-            return Err(Rejection::Workspace);
+            return Err(Rejection::Workspace.into());
         }
         jaw.width = closed.width;
         jaw.open_width = closed.open_width;
@@ -211,9 +242,9 @@ fn closing_direction(a: &SurfacePoint, b: &SurfacePoint) -> Vec3 {
     }
 }
 
-/// The search's name for a pose-stage refusal.
-fn search_reason(r: PoseRejection) -> Rejection {
-    match r {
+/// The search's name for a pose-stage refusal, with the obstacle of a scene's.
+fn search_reason(r: PoseRejection) -> Refusal {
+    let reason = match r {
         PoseRejection::Aperture { .. } => Rejection::Aperture,
         PoseRejection::Collision { .. } => Rejection::Collision,
         PoseRejection::KeepOut { .. } => Rejection::KeepOut,
@@ -221,5 +252,12 @@ fn search_reason(r: PoseRejection) -> Rejection {
         PoseRejection::Approach => Rejection::Approach,
         PoseRejection::ForceLimit { .. } => Rejection::ForceLimit,
         PoseRejection::Degenerate => Rejection::IllPosed,
+        PoseRejection::Scene { .. } => Rejection::SceneCollision,
+        PoseRejection::ApproachBlocked { .. } => Rejection::ApproachBlocked,
+        PoseRejection::RetreatBlocked { .. } => Rejection::RetreatBlocked,
+    };
+    Refusal {
+        reason,
+        obstacle: r.obstacle(),
     }
 }

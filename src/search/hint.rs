@@ -3,6 +3,7 @@
 
 use super::constraints::{Rejection, Rejections};
 use super::params::{Hand, Settings};
+use crate::scene::Placed;
 
 /// A sentence naming the binding constraints, or `None` when nothing was rejected (no
 /// candidate could be generated at all, which the caller words itself).
@@ -11,6 +12,7 @@ pub fn explain(
     hand: &Hand,
     settings: &Settings,
     generated: u64,
+    scene: Option<&Placed>,
 ) -> String {
     let mut reasons: Vec<(Rejection, u64)> = Rejection::ALL
         .iter()
@@ -30,7 +32,7 @@ pub fn explain(
             format!(
                 "{} removed {c} ({})",
                 r.as_str(),
-                advice(r, rejections, hand, settings)
+                advice(r, rejections, hand, settings, scene)
             )
         })
         .collect();
@@ -40,7 +42,18 @@ pub fn explain(
     )
 }
 
-fn advice(reason: Rejection, r: &Rejections, hand: &Hand, settings: &Settings) -> String {
+fn advice(
+    reason: Rejection,
+    r: &Rejections,
+    hand: &Hand,
+    settings: &Settings,
+    scene: Option<&Placed>,
+) -> String {
+    let blocker = match (r.most_blocking(), scene) {
+        (Some((i, c)), Some(s)) => format!("'{}' refused the most poses ({c})", s.label(i)),
+        _ => "an obstacle".to_owned(),
+    };
+    let clearance = scene.map_or(0.0, Placed::clearance);
     let (lo, hi) = hand.aperture.unwrap_or((0.0, 0.0));
     // A hand model fixes the finger count: only a bare search can add fingers.
     let more_fingers = if hand.aperture.is_none() {
@@ -88,6 +101,20 @@ fn advice(reason: Rejection, r: &Rejections, hand: &Hand, settings: &Settings) -
                 .into()
         }
         Rejection::KeepOut => "contacts fell in a keep-out half-space; check hand.keep_out".into(),
+        Rejection::SceneCollision => format!(
+            "the hand at its pre-grasp opening came within scene.clearance ({clearance:.4} m) \
+             of an obstacle; {blocker}: check the scene's poses, lower scene.clearance, or \
+             leave the hand more room"
+        ),
+        Rejection::ApproachBlocked => format!(
+            "the straight approach passed an obstacle; {blocker}: shorten \
+             pre_grasp_approach.desired_distance or approach from another side \
+             (filters.approach_cone)"
+        ),
+        Rejection::RetreatBlocked => format!(
+            "the retreat with the object held ran into an obstacle; {blocker}: shorten \
+             post_grasp_retreat.desired_distance or approach from a side the object can leave by"
+        ),
         Rejection::TooClose => match r.widest_spacing {
             Some(s) => format!("the best spacing found was {s:.6} m; lower hand.min_spacing"),
             None => "lower hand.min_spacing".into(),

@@ -27,6 +27,18 @@ pub struct Grasp {
     /// Force closure, ε, volume, the GraspNet score (and the robust ε), when the
     /// problem has quality parameters.
     pub measures: Option<Measures>,
+    /// How far the hand at its pre-grasp opening stays from the scene, when the
+    /// problem has a scene and a hand model.
+    pub scene: Option<SceneClearance>,
+}
+
+/// The hand's distance to the scene (`results[i].scene`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SceneClearance {
+    /// The least distance from the hand at its pre-grasp opening to an obstacle (m).
+    pub min_distance: f64,
+    /// That obstacle's name (or `obstacles/i`, `objects/j` when it has none).
+    pub nearest: String,
 }
 
 /// Counts of one search, as the answer's `stats` gives them.

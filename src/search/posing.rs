@@ -14,7 +14,7 @@
 //! of a chunk that left candidates out, that chunk is run again in full (it draws the
 //! same candidates) and what it left out joins the walk.
 
-use super::constraints::Rejection;
+use super::constraints::Refusal;
 use super::outcome::Stats;
 use super::rank::{Ranked, TopList};
 use crate::force::Real;
@@ -29,7 +29,7 @@ const BATCH: usize = 16;
 
 /// Gives a candidate its hand pose (for a jaw, settled where its pads close: its
 /// contacts and score may change), or says why it has none.
-pub type Posed<'a> = dyn Fn(&Ranked) -> Result<Ranked, Rejection> + Sync + 'a;
+pub type Posed<'a> = dyn Fn(&Ranked) -> Result<Ranked, Refusal> + Sync + 'a;
 
 /// One chunk's candidates for the pose stage, best first.
 pub struct ChunkPool {
@@ -112,13 +112,13 @@ pub fn pose_in_rank_order(
             next = 0;
             continue;
         }
-        let posed: Vec<Result<Ranked, Rejection>> =
+        let posed: Vec<Result<Ranked, Refusal>> =
             batch.par_iter().map(|&i| pose(&pool[i])).collect();
         stats.posed += batch.len() as u64;
         for p in posed {
             match p {
                 Ok(candidate) => best.offer(candidate),
-                Err(reason) => stats.rejected.add(reason),
+                Err(refusal) => stats.rejected.refuse(&refusal),
             }
         }
     }
@@ -173,7 +173,7 @@ mod tests {
             if r.key % 7 == 0 {
                 Ok(r.clone())
             } else {
-                Err(Rejection::Collision)
+                Err(crate::search::Rejection::Collision.into())
             }
         };
         let rerun = |job: usize| chunk(job as u64, 40);

@@ -7,6 +7,7 @@ use super::params::{Hand, Settings};
 use crate::force::Load;
 use crate::object::PreparedObject;
 use crate::quality::{QualityParams, RobustParams};
+use crate::scene::Placed;
 
 /// What to search.
 #[derive(Clone, Copy)]
@@ -26,6 +27,9 @@ pub struct Problem<'a> {
     pub quality: Option<&'a QualityParams>,
     /// Dex-Net's robust ε for every result, when asked for.
     pub robust: Option<&'a RobustParams>,
+    /// The scene around the object, placed in its frame: with a hand model, poses that
+    /// come within its clearance of an obstacle are refused.
+    pub scene: Option<&'a Placed>,
 }
 
 /// Why a search could not start.

@@ -4,7 +4,7 @@
 
 use super::assess::Judge;
 use super::candidates::ContactSet;
-use super::constraints::{Rejection, Rejections};
+use super::constraints::{Refusal, Rejections};
 use super::gripper::HandPlan;
 use super::rank::Ranked;
 use crate::force::{Evaluation, Real, Vec3};
@@ -25,7 +25,7 @@ pub fn refine(
     candidate: &mut Ranked,
     object: &PreparedObject,
     judge: &Judge<'_>,
-    pose_of: &(dyn Fn(&ContactSet) -> Result<Option<HandPlan>, Rejection> + Sync),
+    pose_of: &(dyn Fn(&ContactSet) -> Result<Option<HandPlan>, Refusal> + Sync),
     radius: Real,
     rng: &mut impl Rng,
 ) -> usize {

@@ -10,10 +10,13 @@ use crate::force::{
     self, Contact, ContactModel, Evaluation, Load, Options, Real, Status, Vec3, array,
 };
 use crate::hand::close::{CloseFailure, close_jaw};
-use crate::hand::collision::{PAD_COMPLIANCE, Part, Rejection};
+use crate::hand::collision::{HandBox, PAD_COMPLIANCE, Part, Rejection, jaw_boxes_swept, palm_box};
+use crate::hand::surroundings::{Surroundings, finger_boxes};
 use crate::hand::effort::contact_efforts;
 use crate::hand::palm::palm_at;
-use crate::hand::{HandDescription, HandKind, Pose};
+use crate::hand::{HandDescription, HandKind, Motions, Pose};
+use crate::scene::Placed;
+use crate::search::outcome::SceneClearance;
 use crate::object::{HalfSpace, PreparedObject, SurfacePoint};
 use crate::search::constraints::balances_only;
 use crate::search::load::Stability;
@@ -31,6 +34,8 @@ pub const DEFAULT_CLEARANCE: Real = crate::search::gripper::JAW_CLEARANCE;
 pub enum PoseStatus {
     /// The opening the grasp needs is outside the hand's range.
     Aperture,
+    /// The straight pre-grasp approach passes within the scene's clearance of an obstacle.
+    ApproachBlocked,
     /// The hand meets the object or enters a keep-out.
     Collision,
     /// A finger needs more than the hand's `max_force`.
@@ -41,6 +46,10 @@ pub enum PoseStatus {
     Ok,
     /// No free fingertip reaches some contact.
     Reach,
+    /// The retreat with the object held runs into an obstacle.
+    RetreatBlocked,
+    /// The hand at its pre-grasp opening comes within the scene's clearance of an obstacle.
+    SceneCollision,
     /// A finger needs more friction on the true normal than it has.
     Slips,
     /// Two point contacts with the centre of mass above their line: it only balances.
@@ -67,6 +76,10 @@ pub struct PoseCheck<'a> {
     pub keep_out: &'a [HalfSpace],
     /// Pre-grasp clearance a side (m) of a jaw.
     pub clearance: Real,
+    /// The scene around the object, placed in its frame.
+    pub scene: Option<&'a Placed>,
+    /// The approach and retreat the scene checks sweep over.
+    pub motions: Motions,
     /// The object's pose in the planning frame, which the verdict is given in.
     pub frame: Isometry3<Real>,
 }
@@ -90,6 +103,10 @@ pub struct Verdict {
     /// Two contacts under gravity: the centre of mass's height above the line through
     /// them, along −gravity (m), when the contacts are known.
     pub com_above_contact_line: Option<Real>,
+    /// How far the hand at its pre-grasp opening stays from the scene, when the check
+    /// has a scene and the pose clears it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub scene: Option<SceneClearance>,
     /// The contacts as the force core took them (object frame), when found: what the
     /// quality measures are taken on.
     #[serde(skip)]
@@ -115,7 +132,7 @@ pub struct PoseContact {
 }
 
 /// Contacts, width and each contact's finger; or a status and reason.
-type Found = Result<(Vec<SurfacePoint>, Real, Vec<usize>), (PoseStatus, String)>;
+type Found = Result<(Vec<SurfacePoint>, Real, Vec<usize>, Vec<HandBox>), (PoseStatus, String)>;
 
 impl PoseCheck<'_> {
     /// A parallel jaw closed at `pose`: its pads meet the object where they meet it.
@@ -131,7 +148,11 @@ impl PoseCheck<'_> {
 
     fn verdict(&self, found: Found) -> Verdict {
         match found {
-            Ok((contacts, width, fingers)) => self.forces(&contacts, width, &fingers),
+            Ok((contacts, width, fingers, open)) => {
+                let mut v = self.forces(&contacts, width, &fingers);
+                v.scene = self.nearest(&open);
+                v
+            }
             Err((status, reason)) => Verdict {
                 status,
                 reason: Some(reason),
@@ -140,9 +161,29 @@ impl PoseCheck<'_> {
                 efforts: Vec::new(),
                 max_finger_force: None,
                 com_above_contact_line: None,
+                scene: None,
                 input: None,
             },
         }
+    }
+
+    /// The world the hand moves in.
+    fn world(&self) -> Surroundings<'_> {
+        Surroundings {
+            keep_out: self.keep_out,
+            scene: self.scene,
+            motions: self.motions,
+        }
+    }
+
+    /// The nearest obstacle to the hand's boxes `open`, when there is a scene.
+    fn nearest(&self, open: &[HandBox]) -> Option<SceneClearance> {
+        let placed = self.scene?;
+        let (d, i) = self.world().nearest(open)?;
+        Some(SceneClearance {
+            min_distance: d,
+            nearest: placed.label(i).to_owned(),
+        })
     }
 
     /// The jaw's contacts at `pose`, or the refusal.
@@ -153,9 +194,12 @@ impl PoseCheck<'_> {
             pose,
             self.clearance,
             PAD_COMPLIANCE,
-            self.keep_out,
+            &self.world(),
         ) {
-            Ok(c) => Ok((c.contacts.to_vec(), c.width, vec![0, 1])),
+            Ok(c) => {
+                let open = jaw_boxes_swept(self.hand, pose, c.width, c.open_width, PAD_COMPLIANCE);
+                Ok((c.contacts.to_vec(), c.width, vec![0, 1], open.to_vec()))
+            }
             Err(CloseFailure::NoContact(f)) => Err((
                 PoseStatus::Infeasible,
                 format!("finger {f} closes on nothing: the object is not between the pads"),
@@ -179,13 +223,19 @@ impl PoseCheck<'_> {
                 ),
             ));
         }
-        match palm_at(self.hand, self.object, &contacts, pose, self.keep_out) {
+        match palm_at(self.hand, self.object, &contacts, pose, &self.world()) {
             Ok(g) => {
                 let mut fingers = vec![0; contacts.len()];
                 for t in &g.targets {
                     fingers[t.contact] = t.finger;
                 }
-                Ok((contacts, g.span, fingers))
+                let open = finger_boxes(
+                    &g.pose,
+                    palm_box(self.hand, &g.pose),
+                    &g.targets,
+                    self.hand.finger_width,
+                );
+                Ok((contacts, g.span, fingers, open))
             }
             Err(r) => Err(self.refusal(&r)),
         }
@@ -229,10 +279,54 @@ impl PoseCheck<'_> {
                 PoseStatus::ForceLimit,
                 format!("finger {finger} needs {force:.3} N against max_force {:.3} N", h.max_force),
             ),
+            Rejection::Scene { part: p, obstacle } => (
+                PoseStatus::SceneCollision,
+                format!(
+                    "{} comes within the scene's clearance ({:.4} m) of {}",
+                    part(p),
+                    self.scene_clearance(),
+                    self.obstacle(*obstacle)
+                ),
+            ),
+            Rejection::ApproachBlocked { part: p, obstacle } => (
+                PoseStatus::ApproachBlocked,
+                format!(
+                    "on the {:.4} m approach {} comes within the scene's clearance of {}",
+                    self.motions.pre_grasp_approach().desired_distance,
+                    part(p),
+                    self.obstacle(*obstacle)
+                ),
+            ),
+            Rejection::RetreatBlocked { part: p, obstacle } => (
+                PoseStatus::RetreatBlocked,
+                format!(
+                    "on the {:.4} m retreat {} {}",
+                    self.motions.post_grasp_retreat().desired_distance,
+                    p.as_ref()
+                        .map_or("the held object".to_owned(), |p| part(p)),
+                    match p {
+                        Some(_) => format!(
+                            "comes within the scene's clearance of {}",
+                            self.obstacle(*obstacle)
+                        ),
+                        None => format!("runs into {}", self.obstacle(*obstacle)),
+                    }
+                ),
+            ),
             Rejection::Approach | Rejection::Degenerate => {
                 (PoseStatus::Infeasible, "the pose defines no grasp".to_owned())
             }
         }
+    }
+
+    fn scene_clearance(&self) -> Real {
+        self.scene.map_or(0.0, Placed::clearance)
+    }
+
+    /// An obstacle as a reason names it.
+    fn obstacle(&self, index: usize) -> String {
+        self.scene
+            .map_or_else(|| format!("obstacle {index}"), |s| format!("'{}'", s.label(index)))
     }
 
     /// Runs the force core on the contacts and gives the verdict.
@@ -295,6 +389,7 @@ impl PoseCheck<'_> {
             efforts,
             max_finger_force: Some(e.max_finger_force).filter(|v| v.is_finite()),
             com_above_contact_line: com_above,
+            scene: None,
             input: Some(input),
         }
     }

@@ -36,6 +36,12 @@ pub enum Error {
         /// The id asked for.
         id: String,
     },
+    /// No scene with this id (`GET`/`DELETE /v1/scenes/{id}`).
+    #[error("no scene with id {id:?}; GET /v1/scenes lists them")]
+    SceneNotFound {
+        /// The id asked for.
+        id: String,
+    },
     /// A built-in (object or hand) cannot be deleted: it is part of the service, not of
     /// the store.
     #[error("{id} is built in and cannot be deleted; only what was stored with POST can be")]
@@ -84,6 +90,10 @@ impl From<StoreError> for Error {
                 kind: RecordKind::Hand,
                 id,
             } => Error::HandNotFound { id },
+            StoreError::NotFound {
+                kind: RecordKind::Scene,
+                id,
+            } => Error::SceneNotFound { id },
             StoreError::NotFound {
                 kind: RecordKind::Job | RecordKind::Result,
                 id,

@@ -1,9 +1,10 @@
 //! The hands behind `/v1/hands` and behind every `hand` reference of a request: the
 //! built-ins (`builtin:NAME`) and the descriptions stored with `POST /v1/hands`
-//! ([`crate::hand::store`]).
+//! ([`crate::object::docs`]).
 
 use super::error::Error;
-use crate::hand::store::{HandStore, PutHand};
+use crate::object::docs::{DocStore, Put};
+use crate::object::record::RecordKind;
 use crate::hand::{HandDescription, builtin};
 use crate::object::blobs::Backend;
 use crate::service::Lookup;
@@ -17,12 +18,12 @@ pub const BUILTIN_HAND_PREFIX: &str = "builtin:";
 /// The built-in and stored hands. Share it behind an `Arc`; every method takes `&self`.
 pub struct Hands {
     /// `None`: the built-ins only (the CLI without `--data-dir`).
-    store: Option<HandStore>,
+    store: Option<DocStore<HandDescription>>,
 }
 
 /// How a posted description is written.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum HandFormat {
+pub enum DocFormat {
     /// JSON.
     Json,
     /// YAML.
@@ -30,10 +31,10 @@ pub enum HandFormat {
 }
 
 /// Parses and validates a posted description (URDF-derived fields are filled here).
-pub fn parse(bytes: &[u8], format: HandFormat) -> Result<HandDescription, WireError> {
+pub fn parse(bytes: &[u8], format: DocFormat) -> Result<HandDescription, WireError> {
     match format {
-        HandFormat::Json => HandDescription::from_json(bytes),
-        HandFormat::Yaml => {
+        DocFormat::Json => HandDescription::from_json(bytes),
+        DocFormat::Yaml => {
             let text = std::str::from_utf8(bytes).map_err(|e| {
                 WireError::malformed(
                     "",
@@ -55,7 +56,7 @@ impl Hands {
     pub fn open(backend: Option<&Arc<Backend>>) -> Result<Hands, Error> {
         let store = match backend {
             None => None,
-            Some(b) => Some(HandStore::open_in(b, validate)?),
+            Some(b) => Some(DocStore::open_in(b, "hands", RecordKind::Hand, validate)?),
         };
         Ok(Hands { store })
     }
@@ -96,7 +97,7 @@ impl Hands {
 
     /// Stores a validated description under its content id; storing the same
     /// description again answers the same id with `created == false`.
-    pub fn put(&self, description: HandDescription) -> Result<PutHand, Error> {
+    pub fn put(&self, description: HandDescription) -> Result<Put<HandDescription>, Error> {
         let store = self.store.as_ref().ok_or_else(|| {
             Error::Internal("storing hands needs a data directory (--data-dir)".to_owned())
         })?;
@@ -121,6 +122,6 @@ impl Hands {
 
     /// Number of stored hands (built-ins not counted).
     pub fn stored(&self) -> usize {
-        self.store.as_ref().map_or(0, HandStore::len)
+        self.store.as_ref().map_or(0, DocStore::len)
     }
 }

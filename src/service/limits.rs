@@ -15,6 +15,8 @@ pub struct Limits {
     pub max_triangles: usize,
     /// Largest `search.candidates` a search may ask for.
     pub max_candidates: usize,
+    /// Most cloud points one request's scene (or one stored scene) may hold.
+    pub max_scene_points: usize,
     /// Longest time one request may take before it is answered with 503.
     pub request_timeout: Duration,
     /// CPU-heavy requests (searches, optimal baselines, projections, uploads)
@@ -65,6 +67,7 @@ impl Default for Limits {
             upload_body_bytes: 64 << 20,
             max_triangles: 1_000_000,
             max_candidates: 200_000,
+            max_scene_points: crate::wire::obstacles::validate::DEFAULT_MAX_SCENE_POINTS,
             request_timeout: Duration::from_secs(30),
             cpu_jobs: cores,
             cpu_queue: 4 * cores,

@@ -7,7 +7,9 @@ use super::Service;
 use super::error::Error;
 use crate::hand::{HandDescription, builtin as builtin_hands};
 use crate::object::{PreparedObject, builtin as builtin_objects};
+use crate::scene::Scene;
 use crate::wire::WireError;
+use crate::wire::obstacles::validate::DEFAULT_MAX_SCENE_POINTS;
 use std::convert::Infallible;
 use std::sync::Arc;
 
@@ -57,6 +59,15 @@ pub trait Catalog {
     fn object(&self, id: &str) -> Result<Arc<PreparedObject>, Lookup<Self::Error>>;
     /// The hand `reference` (`builtin:NAME` or a stored id).
     fn hand(&self, reference: &str) -> Result<HandDescription, Lookup<Self::Error>>;
+    /// The stored scene `id`, resolved; none by default (only the service stores them).
+    fn scene(&self, id: &str) -> Result<Arc<Scene>, Lookup<Self::Error>> {
+        let _ = id;
+        Err(Lookup::NotFound)
+    }
+    /// The most cloud points one request's scene may hold.
+    fn max_scene_points(&self) -> usize {
+        DEFAULT_MAX_SCENE_POINTS
+    }
 }
 
 /// The built-in objects and hands only.
@@ -139,6 +150,14 @@ impl Catalog for Service {
 
     fn hand(&self, reference: &str) -> Result<HandDescription, Lookup<Error>> {
         self.hands.lookup(reference)
+    }
+
+    fn scene(&self, id: &str) -> Result<Arc<Scene>, Lookup<Error>> {
+        self.scenes.resolved(id, self)
+    }
+
+    fn max_scene_points(&self) -> usize {
+        self.limits.max_scene_points
     }
 }
 

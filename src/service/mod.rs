@@ -5,7 +5,8 @@
 //! Both front ends call only this: the HTTP API (`crate::api`) maps its [`Error`] to a
 //! status, the CLI to an exit code.
 //!
-//! Layers: force ← quality ← object ← hand ← search ← wire ← service ← api and the CLI.
+//! Layers: force ← quality ← object ← scene ← hand ← search ← wire ← service ← api and
+//! the CLI.
 
 mod answer;
 mod config;
@@ -19,11 +20,12 @@ mod objects;
 pub mod poses;
 pub mod problem;
 mod quality;
+pub mod scenes;
 pub mod search;
 
 pub use config::{Config, default_replica};
 pub use error::Error;
-pub use hands::{BUILTIN_HAND_PREFIX, HandFormat, Hands};
+pub use hands::{BUILTIN_HAND_PREFIX, DocFormat, Hands};
 pub use limits::Limits;
 pub use objects::{BUILTIN_PREFIX, BundlePart, MeshExport, Objects, Stored};
 
@@ -50,6 +52,8 @@ pub struct Service {
     pub objects: Objects,
     /// Built-in and stored hands.
     pub hands: Hands,
+    /// Stored scenes.
+    pub scenes: scenes::Scenes,
     /// Where stored objects, hands and job results are (`None`: built-ins only).
     pub backend: Option<Arc<Backend>>,
 }
@@ -84,10 +88,12 @@ impl Service {
     pub fn open_in(backend: Option<Arc<Backend>>, limits: Limits) -> Result<Arc<Service>, Error> {
         let objects = Objects::open(backend.as_ref(), &limits)?;
         let hands = Hands::open(backend.as_ref())?;
+        let scenes = scenes::Scenes::open(backend.as_ref())?;
         Ok(Arc::new(Service {
             limits,
             objects,
             hands,
+            scenes,
             backend,
         }))
     }

@@ -6,6 +6,9 @@
 use super::answer::Form;
 use super::lookup::{self, Catalog, Failure};
 use super::quality::measure;
+use super::scenes;
+use crate::hand::Motions;
+use crate::wire::obstacles::SceneField;
 use crate::force::{Interaction, Method, Options, Vec3};
 use crate::search::verify::PoseCheck;
 use crate::wire::WireError;
@@ -39,6 +42,9 @@ pub fn run_as<C: Catalog + ?Sized>(
     let task = task_load(&req.load, &object)?;
     let load = task.supplied();
     let settings = poses::settings(&req, &hand, &object, &task)?;
+    let scene = scenes::resolve(catalog, req.scene.as_ref())?;
+    let stored = matches!(req.scene, Some(SceneField::Stored(_)));
+    let placed = scenes::place(scene.as_deref(), &object, &frame.object_pose, stored)?;
     let check = PoseCheck {
         object: &object,
         hand: &hand,
@@ -53,6 +59,8 @@ pub fn run_as<C: Catalog + ?Sized>(
         },
         keep_out: &settings.keep_out,
         clearance: settings.clearance,
+        scene: placed.as_ref(),
+        motions: Motions::default(),
         frame: frame.object_pose,
     };
     let mut results = Vec::with_capacity(req.poses.len());

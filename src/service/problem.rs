@@ -103,6 +103,7 @@ pub fn classify(e: &Error) -> (u16, &'static str, &'static str) {
         E::Corrupted { .. } => (500, "corrupted", "Stored record is corrupted"),
         E::ObjectNotFound { .. } => (404, "not-found", "Unknown object"),
         E::HandNotFound { .. } => (404, "not-found", "Unknown hand"),
+        E::SceneNotFound { .. } => (404, "not-found", "Unknown scene"),
         E::ReadOnly { .. } => (403, "read-only", "Built in, read-only"),
         E::JobNotFound { .. } => (404, "not-found", "Unknown job"),
         E::JobQueueFull { .. } => (429, "busy", "Job queue full"),

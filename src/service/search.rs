@@ -5,6 +5,8 @@ use super::Service;
 use super::answer::{Answer, Form, to_json};
 use super::error::Error;
 use super::lookup::{self, Catalog, Failure};
+use super::scenes;
+use crate::wire::obstacles::SceneField;
 use crate::search;
 use crate::wire::WireError;
 use crate::wire::search::{SearchLimits, SearchResponse, parse_request, response};
@@ -35,6 +37,22 @@ pub fn run_as<C: Catalog + ?Sized>(
         _ => None,
     };
     let prepared = request.prepare(&object, limits, hand)?;
+    let scene = scenes::resolve(catalog, request.scene.as_ref())?;
+    if scene.is_some() && prepared.gripper.is_none() {
+        return Err(WireError::invalid(
+            "/scene",
+            "a scene refuses hand poses that come near its obstacles, so it needs a hand model: \
+             give hand.gripper",
+        )
+        .into());
+    }
+    let stored = matches!(request.scene, Some(SceneField::Stored(_)));
+    let placed = scenes::place(
+        scene.as_deref(),
+        &object,
+        &prepared.frame.object_pose,
+        stored,
+    )?;
     let load = prepared.task.supplied();
     let problem = search::Problem {
         object: &object,
@@ -45,6 +63,7 @@ pub fn run_as<C: Catalog + ?Sized>(
         gripper: prepared.gripper.as_ref(),
         quality: Some(&prepared.quality.params),
         robust: prepared.quality.robust.as_ref(),
+        scene: placed.as_ref(),
     };
     let outcome = search::run(&problem).map_err(|e| WireError::invalid("/load", e.to_string()))?;
     let response = response::respond(&object, &prepared, &outcome);

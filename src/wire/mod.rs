@@ -7,6 +7,7 @@ pub mod error;
 pub mod evaluate;
 pub mod hand;
 pub mod listing;
+pub mod obstacles;
 pub mod poses;
 pub mod quality;
 pub mod scene;

@@ -7,7 +7,7 @@
 //! itself is read.
 
 mod urdf;
-mod value;
+pub(crate) mod value;
 
 use crate::hand::description::{
     ContactKind, Fingertips, HandDescription, HandKind, HandUrdf, PadNormal, Workspace,

@@ -1,4 +1,4 @@
-//! A hand description's text (JSON or YAML) as a JSON value, checked on the way for
+//! A document's text (a hand description or a scene, JSON or YAML) as a JSON value, checked on the way for
 //! what the value would hide: duplicate keys (a typed read refuses them, a plain value
 //! keeps the last; an ignored duplicate would also change the content id silently)
 //! and YAML's non-finite numbers, which JSON cannot hold.
@@ -10,13 +10,13 @@ use serde_json::{Map, Value};
 use std::fmt;
 
 /// Parses JSON text into a value; a syntax error or a duplicate key names its pointer.
-pub(super) fn json_value(bytes: &[u8]) -> Result<Value, WireError> {
+pub(crate) fn json_value(bytes: &[u8]) -> Result<Value, WireError> {
     parse_json::<Unique>(bytes).map(|u| u.0)
 }
 
 /// Parses YAML text into a JSON value; `.nan`/`.inf` are invalid at their pointer, and
 /// keys must be strings.
-pub(super) fn yaml_value(text: &str) -> Result<Value, WireError> {
+pub(crate) fn yaml_value(text: &str) -> Result<Value, WireError> {
     let yaml: serde_norway::Value = serde_norway::from_str(text)
         .map_err(|e| WireError::malformed("", format!("not valid YAML: {e}")))?;
     yaml_to_json(yaml, &mut String::new())

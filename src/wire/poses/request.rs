@@ -2,6 +2,7 @@
 
 use crate::force::Real;
 use crate::hand::ContactKind;
+use crate::wire::obstacles::SceneField;
 use crate::wire::quality::QualitySpec;
 use crate::wire::search::{HalfSpaceSpec, LoadSpec, ObjectPoseSpec};
 use serde::Deserialize;
@@ -38,6 +39,8 @@ pub struct PoseEvaluateRequest {
     /// How the quality measures of each pose's contacts are taken (as `/v1/search`'s).
     #[serde(default)]
     pub quality: QualitySpec,
+    /// The obstacles around the object, as `/v1/search`'s `scene`.
+    pub scene: Option<SceneField>,
 }
 
 /// One pose to check.

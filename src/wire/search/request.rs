@@ -5,6 +5,7 @@ use crate::force::Real;
 use crate::hand::ContactKind;
 use crate::search::params::Objective;
 use crate::search::{self, Strategy, Weights};
+use crate::wire::obstacles::SceneField;
 use crate::wire::quality::QualitySpec;
 
 use serde::{Deserialize, Serialize};
@@ -29,6 +30,9 @@ pub struct SearchRequest {
     /// How the quality measures of every returned grasp are taken.
     #[serde(default)]
     pub quality: QualitySpec,
+    /// The obstacles around the object (planning frame), or `"scene:<id>"`: with a hand
+    /// model, poses that come within its clearance of one are refused.
+    pub scene: Option<SceneField>,
 }
 
 /// A pose in the planning frame, as a `geometry_msgs/PoseStamped` says it.

@@ -1,84 +1,80 @@
-//! The stored hand descriptions (`POST /v1/hands`), beside the object store and on the
-//! same record files ([`crate::object::record`]).
+//! Small JSON documents stored by content (hand descriptions, scenes), beside the object
+//! store and on the same record files ([`super::record`]).
 //!
-//! A stored hand is one record `hands/<id>.json` (in the data directory or a shared
-//! object store) holding the canonical JSON of the validated description (URDF-derived
-//! fields filled in), where `<id>` is the first 32 hex digits of its SHA-256: the same
-//! description always gets the same id, and a record whose bytes no longer hash to its
-//! name is reported as corrupted, never served. Descriptions are small, so all of them
-//! are kept in memory; on a shared store one another replica stored is read through on
-//! its first use. The built-ins are not stored; the service layer puts the two together.
+//! A stored document is one record `<dir>/<id>.json` (in the data directory or a shared
+//! object store) holding its canonical JSON, where `<id>` is the first 32 hex digits of
+//! its SHA-256: the same document always gets the same id, and a record whose bytes no
+//! longer hash to its name is reported as corrupted, never served. Documents are small,
+//! so all of them are kept in memory; on a shared store one another replica stored is
+//! read through on its first use.
 
-use super::HandDescription;
-use crate::object::blobs::Backend;
-use crate::object::record::{
-    RecordDir, RecordKind, StoreError, io_error, is_id, lock, read, sha256, write,
-};
+use super::blobs::Backend;
+use super::record::{RecordDir, RecordKind, StoreError, io_error, is_id, lock, read, sha256, write};
+use serde::Serialize;
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex, RwLock};
 
-/// Extension of a stored hand's file.
+/// Extension of a stored document's file.
 const EXT: &str = "json";
 
-/// Reads a stored file back into a validated description (the wire layer's parser,
-/// which this layer cannot name); `Err` says why it no longer validates.
-pub type Validate = fn(&[u8]) -> Result<HandDescription, String>;
+/// Reads a stored file back into a validated document (the wire layer's parser, which
+/// this layer cannot name); `Err` says why it no longer validates.
+pub type Validate<T> = fn(&[u8]) -> Result<T, String>;
 
-/// The result of [`HandStore::put`].
-pub struct PutHand {
+/// The result of [`DocStore::put`].
+pub struct Put<T> {
     /// The content id.
     pub id: String,
-    /// The description as stored.
-    pub description: Arc<HandDescription>,
-    /// False when this description was stored before (same id).
+    /// The document as stored.
+    pub doc: Arc<T>,
+    /// False when this document was stored before (same id).
     pub created: bool,
 }
 
-/// The stored hands. Share it behind an `Arc`; every method takes `&self`.
-pub struct HandStore {
+/// Stored documents of one kind. Share it behind an `Arc`; every method takes `&self`.
+pub struct DocStore<T> {
     records: RecordDir,
-    validate: Validate,
-    index: RwLock<BTreeMap<String, Arc<HandDescription>>>,
+    validate: Validate<T>,
+    index: RwLock<BTreeMap<String, Arc<T>>>,
     /// Files that failed their check at open; kept on disk, never served.
     corrupted: Mutex<BTreeMap<String, StoreError>>,
     /// Serialises check-then-write, so two posts of one description write it once.
     write_lock: Mutex<()>,
 }
 
-/// The content id of a description and the bytes stored under it: the first 32 hex
-/// digits of the SHA-256 of its canonical JSON.
-pub fn hand_id(description: &HandDescription) -> Result<(String, Vec<u8>), StoreError> {
-    let bytes = serde_json::to_vec(description)
-        .map_err(|e| io_error("hand description", format!("encoding: {e}")))?;
+/// The content id of a document and the bytes stored under it: the first 32 hex digits
+/// of the SHA-256 of its canonical JSON.
+pub fn doc_id<T: Serialize>(doc: &T) -> Result<(String, Vec<u8>), StoreError> {
+    let bytes = serde_json::to_vec(doc).map_err(|e| io_error("document", format!("encoding: {e}")))?;
     let mut id = sha256(&bytes);
     id.truncate(32);
     Ok((id, bytes))
 }
 
-impl HandStore {
-    /// Opens (creating) the store under `data_dir/hands`; see [`HandStore::open_in`].
-    pub fn open(data_dir: &std::path::Path, validate: Validate) -> Result<HandStore, StoreError> {
-        HandStore::open_in(&Arc::new(Backend::local(data_dir)?), validate)
-    }
-
-    /// Opens the store in `backend` (`hands/`), sweeping what a crash left and checking
-    /// every stored file with `validate`.
-    pub fn open_in(backend: &Arc<Backend>, validate: Validate) -> Result<HandStore, StoreError> {
-        let (records, ids) = RecordDir::open(backend, "hands", EXT, RecordKind::Hand)?;
+impl<T: Serialize> DocStore<T> {
+    /// Opens the store in `backend` (`dir/`, records of `kind`), sweeping what a crash
+    /// left and checking every stored file with `validate`.
+    pub fn open_in(
+        backend: &Arc<Backend>,
+        dir: &'static str,
+        kind: RecordKind,
+        validate: Validate<T>,
+    ) -> Result<DocStore<T>, StoreError> {
+        let (records, ids) = RecordDir::open(backend, dir, EXT, kind)?;
         let mut index = BTreeMap::new();
         let mut corrupted = BTreeMap::new();
         for id in ids {
-            match read_hand(&records, &id, validate) {
+            match read_doc(&records, &id, validate) {
                 Ok(d) => {
                     index.insert(id, Arc::new(d));
                 }
                 Err(e) => {
-                    tracing::warn!(id, why = %e, "stored hand cannot be read; it is not served");
+                    tracing::warn!(id, why = %e, "stored document cannot be read; it is not served");
                     corrupted.insert(id, e);
                 }
             }
         }
-        Ok(HandStore {
+        Ok(DocStore {
             records,
             validate,
             index: RwLock::new(index),
@@ -87,8 +83,8 @@ impl HandStore {
         })
     }
 
-    /// The description stored as `id`.
-    pub fn get(&self, id: &str) -> Result<Arc<HandDescription>, StoreError> {
+    /// The document stored as `id`.
+    pub fn get(&self, id: &str) -> Result<Arc<T>, StoreError> {
         if let Some(e) = lock(&self.corrupted).get(id) {
             return Err(e.clone());
         }
@@ -99,14 +95,14 @@ impl HandStore {
             return Err(self.records.not_found(id));
         }
         // Stored through another replica since this one opened.
-        let d = Arc::new(read_hand(&self.records, id, self.validate)?);
+        let d = Arc::new(read_doc(&self.records, id, self.validate)?);
         write(&self.index).insert(id.to_owned(), d.clone());
         Ok(d)
     }
 
-    /// Every stored hand, by id. On a shared backend the backend is listed again, so
-    /// hands other replicas stored are listed and deleted ones are not.
-    pub fn list(&self) -> Result<Vec<(String, Arc<HandDescription>)>, StoreError> {
+    /// Every stored document, by id. On a shared backend the backend is listed again,
+    /// so documents other replicas stored are listed and deleted ones are not.
+    pub fn list(&self) -> Result<Vec<(String, Arc<T>)>, StoreError> {
         if self.records.shared() {
             let ids = self.records.ids()?;
             write(&self.index).retain(|k, _| ids.contains(k));
@@ -115,7 +111,7 @@ impl HandStore {
                 if known || lock(&self.corrupted).contains_key(id) {
                     continue;
                 }
-                match read_hand(&self.records, id, self.validate) {
+                match read_doc(&self.records, id, self.validate) {
                     Ok(d) => {
                         write(&self.index).insert(id.clone(), Arc::new(d));
                     }
@@ -133,32 +129,28 @@ impl HandStore {
             .collect())
     }
 
-    /// Stores a validated description under its content id; storing the same
-    /// description again answers the same id with `created == false`.
-    pub fn put(&self, description: HandDescription) -> Result<PutHand, StoreError> {
-        let (id, bytes) = hand_id(&description)?;
+    /// Stores a validated document under its content id; storing the same document
+    /// again answers the same id with `created == false`.
+    pub fn put(&self, doc: T) -> Result<Put<T>, StoreError> {
+        let (id, bytes) = doc_id(&doc)?;
         let _writing = lock(&self.write_lock);
         if let Some(d) = read(&self.index).get(&id) {
-            return Ok(PutHand {
+            return Ok(Put {
                 id,
-                description: d.clone(),
+                doc: d.clone(),
                 created: false,
             });
         }
         // Content-addressed: if another replica stored it first, the bytes are the same.
         let created = self.records.create(&id, &[&bytes], true)?;
-        let description = Arc::new(description);
-        write(&self.index).insert(id.clone(), description.clone());
+        let doc = Arc::new(doc);
+        write(&self.index).insert(id.clone(), doc.clone());
         // A good copy replaces a corrupted file of the same id.
         lock(&self.corrupted).remove(&id);
-        Ok(PutHand {
-            id,
-            description,
-            created,
-        })
+        Ok(Put { id, doc, created })
     }
 
-    /// Deletes stored hand `id` (healthy or corrupted); `Ok(false)` when there was none.
+    /// Deletes stored document `id` (healthy or corrupted); `Ok(false)` when there was none.
     pub fn delete(&self, id: &str) -> Result<bool, StoreError> {
         let _writing = lock(&self.write_lock);
         let known = write(&self.index).remove(id).is_some();
@@ -167,23 +159,19 @@ impl HandStore {
         Ok(removed || known || bad)
     }
 
-    /// Number of stored hands.
+    /// Number of stored documents.
     pub fn len(&self) -> usize {
         read(&self.index).len()
     }
 
-    /// Whether no hand is stored.
+    /// Whether none is stored.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
 }
 
-/// Reads and checks a stored hand: its bytes hash to its name and it still validates.
-fn read_hand(
-    records: &RecordDir,
-    id: &str,
-    validate: Validate,
-) -> Result<HandDescription, StoreError> {
+/// Reads and checks a stored document: its bytes hash to its name and it still validates.
+fn read_doc<T>(records: &RecordDir, id: &str, validate: Validate<T>) -> Result<T, StoreError> {
     let bytes = records.read(id)?;
     let got = sha256(&bytes);
     if !got.starts_with(id) {
@@ -201,16 +189,17 @@ fn read_hand(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::hand::HandDescription;
     use crate::object::remote::Remote;
 
     fn parse(bytes: &[u8]) -> Result<HandDescription, String> {
         serde_json::from_slice(bytes).map_err(|e| e.to_string())
     }
 
-    fn shared(dir: &std::path::Path) -> HandStore {
+    fn shared(dir: &std::path::Path) -> DocStore<HandDescription> {
         let remote = Remote::open(&format!("file://{}", dir.display())).unwrap();
         let backend = Arc::new(Backend::new(Box::new(remote), "file"));
-        HandStore::open_in(&backend, parse).unwrap()
+        DocStore::open_in(&backend, "hands", RecordKind::Hand, parse).unwrap()
     }
 
     #[test]

@@ -1,0 +1,132 @@
+//! What the hand must stay out of besides the object: the keep-out half-spaces and a
+//! placed scene ([`crate::scene`]), and the scene's three checks of a hand pose.
+//!
+//! A pose is refused when any of these comes within the scene's clearance of an
+//! obstacle, checked in this order:
+//! 1. `scene_collision`: the hand at its pre-grasp opening (a jaw's fingers swept over
+//!    their closing stroke, the palm; a multi-finger hand's palm and finger boxes);
+//! 2. `approach_blocked`: the same pieces swept back along the approach axis over
+//!    `pre_grasp_approach.desired_distance` (the straight approach);
+//! 3. `retreat_blocked`: the hand closed on the object, swept along the retreat over
+//!    `post_grasp_retreat.desired_distance`, and the object it holds, moved as far.
+//!
+//! Every piece is a box aligned with the hand's frame, so a piece swept along its own
+//! Z axis is again a box: the sweeps are exact, not sampled.
+
+use super::collision::{HandBox, Part, Rejection};
+use super::palm::FingertipTarget;
+use super::pose::Motions;
+use crate::force::Vec3;
+use crate::object::{HalfSpace, PreparedObject};
+use crate::scene::{Piece, Placed};
+
+/// The world the hand moves in.
+#[derive(Clone, Copy)]
+pub struct Surroundings<'a> {
+    /// Half-spaces no part of the hand may enter.
+    pub keep_out: &'a [HalfSpace],
+    /// The scene around the object, placed in its frame.
+    pub scene: Option<&'a Placed>,
+    /// The approach and retreat distances the scene checks sweep over.
+    pub motions: Motions,
+}
+
+impl<'a> Surroundings<'a> {
+    /// Keep-outs alone, no scene.
+    pub fn keep_out(keep_out: &'a [HalfSpace]) -> Surroundings<'a> {
+        Surroundings {
+            keep_out,
+            scene: None,
+            motions: Motions::default(),
+        }
+    }
+
+    /// The scene's checks of a pose whose pieces at the pre-grasp opening are `open`
+    /// and, closed on the object, `closed` (all aligned with the hand's frame, whose +Z
+    /// is the approach).
+    pub fn clear(
+        &self,
+        object: &PreparedObject,
+        open: &[HandBox],
+        closed: &[HandBox],
+    ) -> Result<(), Rejection> {
+        let Some(scene) = self.scene else {
+            return Ok(());
+        };
+        let pieces: Vec<Piece> = open.iter().map(|b| piece(b, 0.0)).collect();
+        if let Some((k, obstacle)) = scene.blocked(&pieces) {
+            return Err(Rejection::Scene {
+                part: open[k].part,
+                obstacle,
+            });
+        }
+        let approach = self.motions.pre_grasp_approach().desired_distance;
+        let swept: Vec<Piece> = open.iter().map(|b| piece(b, approach)).collect();
+        if let Some((k, obstacle)) = scene.blocked(&swept) {
+            return Err(Rejection::ApproachBlocked {
+                part: open[k].part,
+                obstacle,
+            });
+        }
+        let retreat = self.motions.post_grasp_retreat().desired_distance;
+        let swept: Vec<Piece> = closed.iter().map(|b| piece(b, retreat)).collect();
+        if let Some((k, obstacle)) = scene.blocked(&swept) {
+            return Err(Rejection::RetreatBlocked {
+                part: Some(closed[k].part),
+                obstacle,
+            });
+        }
+        if let Some(first) = closed.first() {
+            let back = -first.pose.approach() * retreat;
+            if let Some(obstacle) = scene.retreat_blocked(object, &back) {
+                return Err(Rejection::RetreatBlocked {
+                    part: None,
+                    obstacle,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The nearest obstacle to the hand at its pre-grasp opening: distance and index.
+    pub fn nearest(&self, open: &[HandBox]) -> Option<(f64, usize)> {
+        let pieces: Vec<Piece> = open.iter().map(|b| piece(b, 0.0)).collect();
+        self.scene?.nearest(&pieces)
+    }
+}
+
+/// Box `b` swept back along its own -Z by `back` metres, as a [`Piece`].
+pub fn piece(b: &HandBox, back: f64) -> Piece {
+    let mut pose = b.pose.iso;
+    let z: Vec3 = pose.rotation * Vec3::z();
+    pose.translation.vector -= z * (back / 2.0);
+    Piece {
+        pose,
+        half: b.half + Vec3::new(0.0, 0.0, back / 2.0),
+    }
+}
+
+/// The boxes of a multi-finger hand at palm pose `palm`: the palm, and one box a finger
+/// from the palm face (`z = 0`) to its fingertip target (palm frame), `width` across.
+pub fn finger_boxes(
+    palm: &super::Pose,
+    palm_box: HandBox,
+    targets: &[FingertipTarget],
+    width: f64,
+) -> Vec<HandBox> {
+    let mut out = Vec::with_capacity(targets.len() + 1);
+    out.push(palm_box);
+    for target in targets {
+        let t = &target.position;
+        let reach = t.z.max(width / 2.0);
+        let centre = palm.to_parent(&Vec3::new(t.x, t.y, reach / 2.0));
+        let mut pose = *palm;
+        pose.iso.translation.vector = centre;
+        out.push(HandBox {
+            part: Part::Finger(target.finger),
+            pose,
+            half: Vec3::new(width / 2.0, width / 2.0, reach / 2.0),
+        });
+    }
+    out
+}
