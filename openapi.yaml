@@ -464,6 +464,102 @@ paths:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '404': { $ref: '#/components/responses/NotFound' }
         '503': { $ref: '#/components/responses/Unavailable' }
+  /v1/scenes:
+    post:
+      operationId: scenes_create
+      summary: Store a scene (JSON or YAML).
+      description: |
+        The body is a `Scene`, as JSON (`application/json`) or YAML (`application/yaml`,
+        `application/x-yaml`, `text/yaml`); any other or no `Content-Type` is 415. It is
+        validated as a request's inline `scene` is, before it is stored: every object a
+        `mesh` or `objects` entry names must exist (else 404 at its pointer), every value
+        must make sense (else 422 at its pointer), and its clouds together hold at most
+        `--max-scene-points` points (else 413). Scenes are content-addressed (the SHA-256
+        of the scene's canonical JSON): posting the same scene again answers 200 with the
+        same id. They are kept in the same store as objects and hands (a directory, or S3
+        with `--store`), so every replica sees them. A request names one as
+        `"scene": "scene:<id>"`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/Scene' }
+          application/yaml:
+            schema: { $ref: '#/components/schemas/Scene' }
+          application/x-yaml:
+            schema: { $ref: '#/components/schemas/Scene' }
+          text/yaml:
+            schema: { $ref: '#/components/schemas/Scene' }
+      responses:
+        '200':
+          description: This scene was stored before; its id.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SceneSummary' }
+        '201':
+          description: Stored; `Location` names the new scene.
+          headers:
+            Location:
+              schema: { type: string }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SceneSummary' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '413': { $ref: '#/components/responses/TooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Unprocessable' }
+        '429': { $ref: '#/components/responses/TooManyRequests' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+    get:
+      operationId: scenes_index
+      summary: List the stored scenes, sorted by id.
+      responses:
+        '200':
+          description: The scenes.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SceneList' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /v1/scenes/{id}:
+    parameters:
+      - name: id
+        in: path
+        required: true
+        description: The id `POST /v1/scenes` answered.
+        schema: { type: string }
+    get:
+      operationId: scenes_show
+      summary: One stored scene as it was posted (canonical), as JSON or (with `Accept` preferring it) YAML.
+      responses:
+        '200':
+          description: The scene.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Scene' }
+            application/yaml:
+              schema: { $ref: '#/components/schemas/Scene' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+    delete:
+      operationId: scenes_delete
+      summary: Delete a stored scene.
+      responses:
+        '200':
+          description: Deleted.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Deleted' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '500': { $ref: '#/components/responses/Internal' }
+        '503': { $ref: '#/components/responses/Unavailable' }
   /v1/hands:
     post:
       operationId: hands_create
@@ -1035,6 +1131,7 @@ components:
                 translation: { type: number, exclusiveMinimum: 0 }
                 rotation_deg: { type: number, exclusiveMinimum: 0 }
         load: { $ref: '#/components/schemas/TaskLoad' }
+        scene: { $ref: '#/components/schemas/SceneRef' }
         hand:
           type: object
           additionalProperties: false
@@ -1202,6 +1299,7 @@ components:
               position_in_palm: { $ref: '#/components/schemas/Vec3' }
               effort: { type: number, minimum: 0 }
         moveit: { $ref: '#/components/schemas/MoveItGrasp' }
+        scene: { $ref: '#/components/schemas/SceneClearance' }
     HandRef:
       description: A hand model - `builtin:NAME`, a stored hand's id (POST /v1/hands), or a hand description inline.
       oneOf:
@@ -1384,6 +1482,7 @@ components:
         clearance: { type: [number, 'null'], minimum: 0 }
         quality: { $ref: '#/components/schemas/QualitySpec' }
         keep_out: { $ref: '#/components/schemas/KeepOut' }
+        scene: { $ref: '#/components/schemas/SceneRef' }
     PoseEvaluateResponse:
       type: object
       required: [object, hand, pose_frame, wrench, results, counts]
@@ -1405,7 +1504,7 @@ components:
             required: [index, status, reason, width, contacts, efforts, max_finger_force]
             properties:
               index: { type: integer, minimum: 0 }
-              status: { type: string, enum: [ok, collision, aperture, force_limit, slips, unstable, infeasible, reach] }
+              status: { type: string, enum: [ok, collision, scene_collision, approach_blocked, retreat_blocked, aperture, force_limit, slips, unstable, infeasible, reach] }
               reason: { type: [string, 'null'] }
               width: { $ref: '#/components/schemas/NullableNumber' }
               contacts:
@@ -1428,9 +1527,10 @@ components:
                 oneOf:
                   - { $ref: '#/components/schemas/QualityMeasures' }
                   - { type: 'null' }
+              scene: { $ref: '#/components/schemas/SceneClearance' }
         counts:
           type: object
-          propertyNames: { enum: [aperture, collision, force_limit, infeasible, ok, reach, slips, unstable] }
+          propertyNames: { enum: [aperture, approach_blocked, collision, force_limit, infeasible, ok, reach, retreat_blocked, scene_collision, slips, unstable] }
           additionalProperties: { type: integer, minimum: 1 }
     SearchResponse:
       type: object
@@ -1487,6 +1587,15 @@ components:
               type: object
               additionalProperties: { type: integer, minimum: 0 }
             refined: { type: integer, minimum: 0 }
+            by_obstacle:
+              type: array
+              description: 'With a scene: each obstacle and the hand poses it refused (scene_collision, approach_blocked, retreat_blocked), counted at the first obstacle met.'
+              items:
+                type: object
+                required: [obstacle, refused]
+                properties:
+                  obstacle: { type: string }
+                  refused: { type: integer, minimum: 0 }
             elapsed_ms: { type: number, minimum: 0 }
         hint: { type: [string, 'null'] }
     ObjectReport:
@@ -1597,6 +1706,7 @@ components:
             search: { type: [object, 'null'], description: The `search` block every item shares. }
             filters: { type: [object, 'null'], description: The `filters` block every item shares. }
             quality: { description: The `quality` block every item shares. }
+            scene: { $ref: '#/components/schemas/SceneRef' }
     Job:
       type: object
       required: [id, status, total, done, failed, created, started, finished, elapsed_s, items_per_s, eta_s]
@@ -1836,6 +1946,125 @@ components:
           oneOf:
             - { $ref: '#/components/schemas/HandUrdf' }
             - { type: 'null' }
+    SceneRef:
+      description: 'The obstacles around the object, in the planning frame (the object stands where `object_pose` says): a `Scene` inline, or a stored one as `"scene:<id>"` (an unknown id is a 404; another string a 422). Needs a hand model (else 422). An empty scene is the same as none.'
+      oneOf:
+        - { type: string }
+        - { $ref: '#/components/schemas/Scene' }
+        - { type: 'null' }
+    Scene:
+      type: object
+      additionalProperties: false
+      description: 'Obstacles in the planning frame (docs/scenes.md). A hand pose is refused when the hand at its pre-grasp opening, its straight approach or its retreat with the object held comes within `clearance` of any of them. The object overlapping an obstacle by more than `clearance` is a 422 that names the obstacle and the depth.'
+      properties:
+        obstacles:
+          type: array
+          items: { $ref: '#/components/schemas/Obstacle' }
+        objects:
+          type: array
+          description: Clutter - other stored objects (or built-ins), each an obstacle. The grasped object may be listed too and is then skipped (the entry of the same object within a quarter of its bounding radius of object_pose).
+          items: { $ref: '#/components/schemas/SceneObject' }
+        clearance: { type: [number, 'null'], minimum: 0, default: 0.005, description: 'm: the distance the hand keeps from every obstacle.' }
+    ScenePose:
+      type: object
+      additionalProperties: false
+      description: A pose in the planning frame; each field defaults to the identity's.
+      properties:
+        position: { $ref: '#/components/schemas/Vec3' }
+        quaternion: { $ref: '#/components/schemas/Quaternion' }
+    SceneObject:
+      type: object
+      additionalProperties: false
+      required: [object]
+      properties:
+        object: { type: string, description: '`builtin:NAME` or a stored id (unknown, 404).' }
+        name: { type: [string, 'null'] }
+        pose:
+          oneOf:
+            - { $ref: '#/components/schemas/ScenePose' }
+            - { type: 'null' }
+    Obstacle:
+      type: object
+      additionalProperties: false
+      description: 'An optional name (answers and hints call it so; else `obstacles/i`), a pose (the identity when left out) and exactly one shape (none or two is a 422).'
+      properties:
+        name: { type: [string, 'null'] }
+        pose:
+          oneOf:
+            - { $ref: '#/components/schemas/ScenePose' }
+            - { type: 'null' }
+        box:
+          type: [object, 'null']
+          additionalProperties: false
+          required: [size]
+          description: Centred on the pose.
+          properties:
+            size:
+              type: array
+              description: Edge lengths along the pose's X, Y, Z (m), each > 0.
+              items: { type: number, exclusiveMinimum: 0 }
+              minItems: 3
+              maxItems: 3
+        cylinder:
+          type: [object, 'null']
+          additionalProperties: false
+          required: [radius, height]
+          description: Along +Z of the pose, centred on it.
+          properties:
+            radius: { type: number, exclusiveMinimum: 0 }
+            height: { type: number, exclusiveMinimum: 0 }
+        sphere:
+          type: [object, 'null']
+          additionalProperties: false
+          required: [radius]
+          properties:
+            radius: { type: number, exclusiveMinimum: 0 }
+        plane:
+          type: [object, 'null']
+          additionalProperties: false
+          required: [normal]
+          description: A half-space, solid on the side opposite `normal` (a table top, a wall), in the pose's frame.
+          properties:
+            normal: { $ref: '#/components/schemas/NonZeroVec3' }
+            point: { $ref: '#/components/schemas/Vec3' }
+        mesh:
+          type: [object, 'null']
+          additionalProperties: false
+          required: [object]
+          properties:
+            object: { type: string, description: '`builtin:NAME` or a stored id (unknown, 404).' }
+        points:
+          type: [object, 'null']
+          additionalProperties: false
+          description: 'A sensed cloud in the pose''s frame, voxelised (one point a cell, at the cell''s centre): exactly one of `points` and `points_f32` (else 422). All clouds of a scene together hold at most --max-scene-points (default 1000000, else 413).'
+          properties:
+            points:
+              type: [array, 'null']
+              items: { $ref: '#/components/schemas/Vec3' }
+            points_f32: { type: [string, 'null'], description: Base64 of little-endian f32 triples. }
+            voxel: { type: [number, 'null'], exclusiveMinimum: 0, default: 0.005, description: m. }
+    SceneClearance:
+      type: object
+      required: [min_distance, nearest]
+      description: How far the hand at its pre-grasp opening stays from the scene.
+      properties:
+        min_distance: { type: number, description: m. }
+        nearest: { type: string, description: The nearest obstacle's name, else its place (`obstacles/2`, `objects/0`). }
+    SceneSummary:
+      type: object
+      required: [id, obstacles, clearance, points]
+      properties:
+        id: { type: string, description: 'A request names it as "scene:<id>".' }
+        obstacles: { type: array, items: { type: string }, description: 'Each obstacle''s label: `obstacles` first, then `objects`.' }
+        clearance: { type: number, minimum: 0 }
+        points: { type: integer, minimum: 0, description: Cloud points as given (before voxelising). }
+    SceneList:
+      type: object
+      required: [scenes]
+      properties:
+        scenes:
+          type: array
+          items: { $ref: '#/components/schemas/SceneSummary' }
     HandSummary:
       type: object
       required: [id, name, type, fingers, max_aperture, max_force]

@@ -14,14 +14,16 @@ use axum::extract::{Path, Request, State};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 
-/// Media types a hand description may be posted as, as the 415 answer lists them.
+/// Media types a hand description or a scene may be posted as, as the 415 answer
+/// lists them.
 const ACCEPTED: &str =
     "application/json, or YAML as application/yaml, application/x-yaml or text/yaml";
 
 /// The YAML media types, in the order of preference for answers.
-const YAML_MEDIA: &[&str] = &["application/yaml", "application/x-yaml", "text/yaml"];
+pub(super) const YAML_MEDIA: &[&str] = &["application/yaml", "application/x-yaml", "text/yaml"];
 
-fn body_format(headers: &HeaderMap) -> Result<DocFormat, ApiError> {
+/// JSON or YAML, by `Content-Type`; anything else is a 415 that lists both.
+pub(super) fn body_format(headers: &HeaderMap) -> Result<DocFormat, ApiError> {
     match media_type(headers) {
         Some(m)
             if m == "application/json"

@@ -11,6 +11,7 @@ pub mod error;
 pub mod evaluate;
 pub mod extract;
 pub mod hands;
+pub mod scenes;
 pub mod health;
 pub mod jobs;
 pub mod listen;
@@ -54,6 +55,10 @@ fn handler(route: &Route, state: &AppState) -> MethodRouter<AppState> {
         ("GET", "/v1/hands") => get(hands::hands_index),
         ("GET", "/v1/hands/{id}") => get(hands::hands_show),
         ("DELETE", "/v1/hands/{id}") => delete(hands::hands_delete),
+        ("POST", "/v1/scenes") => post(scenes::scenes_create),
+        ("GET", "/v1/scenes") => get(scenes::scenes_index),
+        ("GET", "/v1/scenes/{id}") => get(scenes::scenes_show),
+        ("DELETE", "/v1/scenes/{id}") => delete(scenes::scenes_delete),
         ("POST", "/v1/jobs") => post(jobs::jobs_create),
         ("GET", "/v1/jobs") => get(jobs::jobs_index),
         ("GET", "/v1/jobs/{id}") => get(jobs::jobs_show),

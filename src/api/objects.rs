@@ -294,7 +294,7 @@ pub async fn objects_delete(
 ) -> Result<Json<Deleted>, ApiError> {
     let service = state.service.clone();
     let id2 = id.clone();
-    blocking(move || service.objects.delete(&id2)).await?;
+    blocking(move || service.delete_object(&id2)).await?;
     Ok(Json(Deleted { id, deleted: true }))
 }
 

@@ -56,6 +56,22 @@ pub const ROUTES: &[Route] = &[
     },
     Route {
         method: "POST",
+        path: "/v1/scenes",
+    },
+    Route {
+        method: "GET",
+        path: "/v1/scenes",
+    },
+    Route {
+        method: "GET",
+        path: "/v1/scenes/{id}",
+    },
+    Route {
+        method: "DELETE",
+        path: "/v1/scenes/{id}",
+    },
+    Route {
+        method: "POST",
         path: "/v1/jobs",
     },
     Route {
@@ -123,10 +139,11 @@ pub fn route_template(path: &str) -> &'static str {
             })
             .is_some_and(|id| !id.is_empty() && !id.contains('/'))
     };
-    const TEMPLATES: [(&str, &str, &str); 6] = [
+    const TEMPLATES: [(&str, &str, &str); 7] = [
         ("/v1/objects/", "", "/v1/objects/{id}"),
         ("/v1/objects/", "/mesh", "/v1/objects/{id}/mesh"),
         ("/v1/hands/", "", "/v1/hands/{id}"),
+        ("/v1/scenes/", "", "/v1/scenes/{id}"),
         ("/v1/jobs/", "", "/v1/jobs/{id}"),
         ("/v1/jobs/", "/results", "/v1/jobs/{id}/results"),
         ("/v1/jobs/", "/events", "/v1/jobs/{id}/events"),

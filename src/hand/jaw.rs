@@ -221,11 +221,12 @@ pub fn plan_jaw_closing(
                 });
             }
             Err(r) => {
-                // Report a collision over a scene's refusal, and either over a
-                // keep-out: the more telling reason first.
+                // The approach that got furthest tells most: a scene's refusal (that
+                // pose missed the object), then a collision with the object, then a
+                // keep-out.
                 let rank = |r: &Option<Rejection>| match r {
-                    Some(Rejection::Collision { .. }) => 2,
-                    Some(r) if r.obstacle().is_some() => 1,
+                    Some(r) if r.obstacle().is_some() => 2,
+                    Some(Rejection::Collision { .. }) => 1,
                     _ => 0,
                 };
                 if rank(&Some(r)) > rank(&worst) || worst.is_none() {

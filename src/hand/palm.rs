@@ -198,7 +198,13 @@ pub fn plan_palm(
                             span,
                         });
                     }
-                    Err(r) => collided = collided.or(Some(r)),
+                    // A scene's refusal tells more than a collision with the
+                    // object: that palm pose missed the object.
+                    Err(r) => {
+                        if collided.is_none_or(|c: Rejection| c.obstacle().is_none() && r.obstacle().is_some()) {
+                            collided = Some(r);
+                        }
+                    }
                 }
             }
         }

@@ -2,6 +2,10 @@
 //! `voxel`-sized grid, grouped into bricks of `BRICK`³ cells so that a query visits
 //! only the bricks near the box it asks about.
 //!
+//! Distances are conservative: an occupied cell counts as the ball around its centre
+//! that holds the whole cell (radius `voxel·√3/2`), so every sensed point is at least
+//! as far from the hand as the answer says, wherever in its cell it lay.
+//!
 //! Why not parry3d's `Voxels`: it answers intersection tests but not distances, and the
 //! checks need "within the clearance" and the nearest distance (see `Cargo.toml`).
 
@@ -92,9 +96,15 @@ impl Cloud {
         &self.points
     }
 
-    /// The bounding box of the cell centres; `None` when empty.
+    /// The radius of the ball around a cell's centre that holds the cell.
+    pub fn cell_radius(&self) -> f64 {
+        self.voxel * 3f64.sqrt() / 2.0
+    }
+
+    /// The bounding box of the occupied cells' balls; `None` when empty.
     pub fn aabb(&self) -> Option<(Vec3, Vec3)> {
-        (!self.is_empty()).then_some(self.aabb)
+        let r = Vec3::repeat(self.cell_radius());
+        (!self.is_empty()).then(|| (self.aabb.0 - r, self.aabb.1 + r))
     }
 
     /// The same cloud without the points `drop` says to drop; `None` when it drops none
@@ -156,16 +166,17 @@ impl Cloud {
         out
     }
 
-    /// Whether some point lies within `reach` of the box `piece` (cloud frame).
+    /// Whether some occupied cell comes within `reach` of the box `piece` (cloud frame).
     pub fn within(&self, piece: &Piece, reach: f64) -> bool {
+        let reach = reach + self.cell_radius();
         let (lo, hi) = piece.aabb(reach);
         self.bricks_in((lo, hi))
             .into_iter()
             .any(|r| self.points[r].iter().any(|p| piece.distance_to(p) < reach))
     }
 
-    /// The least distance from the box `piece` (cloud frame) to a point; `None` when
-    /// the cloud is empty.
+    /// The least distance from the box `piece` (cloud frame) to an occupied cell (0
+    /// when it reaches into one); `None` when the cloud is empty.
     pub fn nearest(&self, piece: &Piece) -> Option<f64> {
         let edge = self.voxel * BRICK as f64;
         let radius = piece.half.norm();
@@ -189,7 +200,7 @@ impl Cloud {
                 }
             }
         }
-        best
+        best.map(|d| (d - self.cell_radius()).max(0.0))
     }
 
     /// Points (cloud frame) within the box `region`, for the retreat check.
@@ -241,7 +252,8 @@ mod tests {
                 Vec3::new((t * 1.3).sin() * 0.3, (t * 0.7).cos() * 0.3, (t * 0.3).sin() * 0.3)
             })
             .collect();
-        let cloud = Cloud::voxelise(pts, 0.005);
+        let cloud = Cloud::voxelise(pts.iter().copied(), 0.005);
+        let r = cloud.cell_radius();
         for k in 0..20 {
             let a = k as f64 * 0.31;
             let piece = Piece {
@@ -256,10 +268,14 @@ mod tests {
                 .iter()
                 .map(|p| piece.distance_to(p))
                 .fold(f64::INFINITY, f64::min);
-            assert_eq!(cloud.nearest(&piece), Some(brute));
+            assert_eq!(cloud.nearest(&piece), Some((brute - r).max(0.0)));
             for reach in [0.001, 0.01, 0.05] {
-                assert_eq!(cloud.within(&piece, reach), brute < reach, "{k} {reach}");
+                assert_eq!(cloud.within(&piece, reach), brute < reach + r, "{k} {reach}");
             }
+            // Conservative: no sensed point is nearer than the answer, wherever in its
+            // cell it lay.
+            let raw = pts.iter().map(|p| piece.distance_to(p)).fold(f64::INFINITY, f64::min);
+            assert!(raw >= cloud.nearest(&piece).unwrap() - 1e-12, "{k}: {raw}");
         }
     }
 }

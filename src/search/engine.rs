@@ -11,7 +11,7 @@ use super::chunks::{self, run_chunk, stream_seed};
 use super::constraints::{Refusal, Rejection, Rejections};
 use super::gripper::HandPlan;
 use super::hint::explain;
-use super::outcome::{Grasp, Outcome, SceneClearance, Stats};
+use super::outcome::{Grasp, ObstacleRefusals, Outcome, SceneClearance, Stats};
 use super::params::{Objective, Settings};
 use super::posing::{self, ChunkPool};
 use super::problem::{Problem, SearchError};
@@ -184,6 +184,14 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
             problem.scene,
         )
     });
+    if let Some(placed) = problem.scene {
+        stats.by_obstacle = (0..placed.len())
+            .map(|i| ObstacleRefusals {
+                obstacle: placed.label(i).to_owned(),
+                refused: stats.rejected.by_obstacle.get(i).copied().unwrap_or(0),
+            })
+            .collect();
+    }
     stats.elapsed = started.elapsed();
     Ok(Outcome {
         axis,

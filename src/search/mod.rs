@@ -38,7 +38,7 @@ pub use constraints::{Rejection, Rejections};
 pub use engine::run;
 pub use gripper::{Gripper, HandPlan};
 pub use load::TaskLoad;
-pub use outcome::{Grasp, Outcome, Stats};
+pub use outcome::{Grasp, Outcome, SceneClearance, Stats};
 pub use params::{HalfSpace, Hand, PoseNms, Settings, Strategy, Weights};
 pub use problem::{Problem, SearchError};
 pub use score::Scores;

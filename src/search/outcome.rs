@@ -67,10 +67,23 @@ pub struct Stats {
     pub by_strategy: [u64; 3],
     /// Results whose contacts the local refinement moved.
     pub refined: u64,
+    /// With a scene: every obstacle and the hand poses it refused (each refusal is
+    /// counted once, at the obstacle the check met first). Absent without a scene.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub by_obstacle: Vec<ObstacleRefusals>,
     /// Wall time (on the wire `elapsed_ms`, milliseconds): the one field that differs
     /// between runs of the same request.
     #[serde(rename = "elapsed_ms", serialize_with = "milliseconds")]
     pub elapsed: Duration,
+}
+
+/// One obstacle's share of a scene's refusals (`stats.by_obstacle[i]`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ObstacleRefusals {
+    /// Its name, else its place (`obstacles/2`, `objects/0`).
+    pub obstacle: String,
+    /// Hand poses it refused (`scene_collision`, `approach_blocked`, `retreat_blocked`).
+    pub refused: u64,
 }
 
 /// A finished search.

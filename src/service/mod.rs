@@ -78,6 +78,14 @@ pub fn backend(
 }
 
 impl Service {
+    /// Deletes an uploaded object; stored scenes that named it are resolved again on
+    /// their next use (and then answer which object is missing).
+    pub fn delete_object(&self, id: &str) -> Result<(), Error> {
+        self.objects.delete(id)?;
+        self.scenes.forget_resolved();
+        Ok(())
+    }
+
     /// Opens the object and hand stores under `data_dir` (created when missing;
     /// `None`: the built-ins only, as the CLI uses without `--data-dir`).
     pub fn open(data_dir: Option<&Path>, limits: Limits) -> Result<Arc<Service>, Error> {

@@ -115,3 +115,35 @@ pub struct HandCreated {
     /// The validated description as stored (URDF-derived fields filled in).
     pub description: crate::hand::HandDescription,
 }
+
+/// One line of `GET /v1/scenes`, and the answer of `POST /v1/scenes` (201 when new,
+/// 200 when this scene was stored before).
+#[derive(Clone, Debug, Serialize)]
+pub struct SceneSummary {
+    /// The scene's content id; a request names it as `"scene:<id>"`.
+    pub id: String,
+    /// What answers and hints call each obstacle: `obstacles` first, then `objects`.
+    pub obstacles: Vec<String>,
+    /// The distance the hand keeps from every obstacle (m).
+    pub clearance: f64,
+    /// Points of its clouds, as given (before voxelising).
+    pub points: usize,
+}
+
+impl SceneSummary {
+    /// The summary of a stored scene.
+    pub fn of(id: &str, spec: &crate::wire::obstacles::SceneSpec) -> SceneSummary {
+        SceneSummary {
+            id: id.to_owned(),
+            obstacles: spec.labels(),
+            clearance: spec.clearance.unwrap_or(crate::scene::DEFAULT_CLEARANCE),
+            points: spec.points(),
+        }
+    }
+}
+
+/// `GET /v1/scenes` answer.
+#[derive(Clone, Debug, Serialize)]
+pub struct SceneList {
+    pub scenes: Vec<SceneSummary>,
+}

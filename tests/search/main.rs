@@ -5,3 +5,5 @@ use graspd_test_util as util;
 
 mod behaviour;
 mod candidates;
+mod scene_check;
+mod scenes;

@@ -72,6 +72,8 @@ struct Manifest {
     filters: Option<serde_json::Map<String, Value>>,
     /// The `quality` block every item shares.
     quality: Option<Value>,
+    /// The `scene` every item shares (inline, or `"scene:<id>"`).
+    scene: Option<Value>,
 }
 
 /// The items of a manifest given as JSON, or YAML when `yaml` (the `graspd batch`
@@ -101,13 +103,14 @@ pub fn expand(bytes: &[u8], yaml: bool, max_items: usize) -> Result<Vec<Item>, W
             ));
         }
         (Some(list), None) => {
-            for key in ["hands", "loads", "search", "filters", "quality"] {
+            for key in ["hands", "loads", "search", "filters", "quality", "scene"] {
                 let given = match key {
                     "hands" => manifest.hands.is_some(),
                     "loads" => manifest.loads.is_some(),
                     "search" => manifest.search.is_some(),
                     "filters" => manifest.filters.is_some(),
-                    _ => manifest.quality.is_some(),
+                    "quality" => manifest.quality.is_some(),
+                    _ => manifest.scene.is_some(),
                 };
                 if given {
                     return Err(WireError::invalid(
@@ -138,6 +141,7 @@ pub fn expand(bytes: &[u8], yaml: bool, max_items: usize) -> Result<Vec<Item>, W
                     ("search", manifest.search.map(Value::Object)),
                     ("filters", manifest.filters.map(Value::Object)),
                     ("quality", manifest.quality),
+                    ("scene", manifest.scene),
                 ],
             )
         }
@@ -182,7 +186,7 @@ fn cross(
     objects: &[String],
     hands: Option<&[Value]>,
     loads: Option<&[Value]>,
-    shared: [(&str, Option<Value>); 3],
+    shared: [(&str, Option<Value>); 4],
 ) -> Vec<Item> {
     let none = [Value::Null];
     let hands = hands.filter(|h| !h.is_empty()).unwrap_or(&none);

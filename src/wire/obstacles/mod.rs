@@ -166,6 +166,35 @@ impl SceneSpec {
             .map_err(|e| WireError::malformed(pointer_of(e.path()), e.into_inner().to_string()))
     }
 
+    /// What answers and hints call each obstacle, `obstacles` first, then `objects`:
+    /// its `name`, else its place (`obstacles/2`, `objects/0`).
+    pub fn labels(&self) -> Vec<String> {
+        let obstacles = self.obstacles.iter().enumerate();
+        let objects = self.objects.iter().enumerate();
+        obstacles
+            .map(|(i, o)| validate::label(o.name.as_deref(), &format!("obstacles/{i}")))
+            .chain(objects.map(|(j, c)| validate::label(c.name.as_deref(), &format!("objects/{j}"))))
+            .collect()
+    }
+
+    /// Points its clouds hold, before voxelising (as given; base64 counted by length).
+    pub fn points(&self) -> usize {
+        self.obstacles
+            .iter()
+            .filter_map(|o| o.points.as_ref())
+            .map(|p| {
+                p.points.as_ref().map_or(0, Vec::len)
+                    + p.points_f32.as_ref().map_or(0, |b| b.len() / 16)
+            })
+            .sum()
+    }
+
+    /// The scene as YAML (`GET /v1/scenes/{id}` with `Accept: application/yaml`).
+    pub fn to_yaml(&self) -> String {
+        // Serialising plain structs of finite numbers cannot fail.
+        serde_norway::to_string(self).unwrap_or_default()
+    }
+
     /// Whether it holds nothing (then it is the same as no scene).
     pub fn is_empty(&self) -> bool {
         self.obstacles.is_empty() && self.objects.is_empty()

@@ -87,7 +87,7 @@ pub fn build<E>(
     })
 }
 
-fn label(name: Option<&str>, place: &str) -> String {
+pub(crate) fn label(name: Option<&str>, place: &str) -> String {
     match name {
         Some(n) if !n.trim().is_empty() => n.to_owned(),
         _ => place.to_owned(),

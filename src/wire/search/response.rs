@@ -162,6 +162,9 @@ pub struct GraspOut {
     /// With a hand model: the hand pose and its motions, in `pose_frame`.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub hand_pose: Option<HandPoseOut>,
+    /// With a scene: how far the hand at its pre-grasp opening stays from it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub scene: Option<crate::search::SceneClearance>,
 }
 
 /// The separate scores of a grasp.
@@ -374,5 +377,6 @@ fn grasp_out(g: &Grasp, hand: &Hand, prepared: &Prepared, object_id: &str) -> Gr
             },
         },
         hand_pose,
+        scene: g.scene.clone(),
     }
 }
