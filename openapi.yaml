@@ -2049,7 +2049,7 @@ components:
       description: How far the hand at its pre-grasp opening stays from the scene.
       properties:
         min_distance: { type: number, description: m. }
-        nearest: { type: string, description: The nearest obstacle's name, else its place (`obstacles/2`, `objects/0`). }
+        nearest: { type: string, description: 'The nearest obstacle''s name, else its place (`obstacles/2`, `objects/0`).' }
     SceneSummary:
       type: object
       required: [id, obstacles, clearance, points]

@@ -14,3 +14,4 @@ mod logs;
 mod scene;
 mod server;
 mod slow;
+mod obstacles;

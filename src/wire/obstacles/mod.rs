@@ -11,13 +11,35 @@ use crate::wire::hand::value::{json_value, yaml_value};
 use serde::{Deserialize, Serialize};
 
 /// `scene` in a request: a stored scene's reference (`"scene:<id>"`) or the scene itself.
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+/// Read by hand rather than as an untagged enum, so that a mistake inside an inline
+/// scene is reported at its own field, not as "no variant matched" at `/scene`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
 #[serde(untagged)]
 pub enum SceneField {
     /// `"scene:<id>"`.
     Stored(String),
     /// The scene, inline.
     Inline(SceneSpec),
+}
+
+impl<'de> Deserialize<'de> for SceneField {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Field;
+        impl<'de> serde::de::Visitor<'de> for Field {
+            type Value = SceneField;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a scene object or a stored scene's reference \"scene:<id>\"")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<SceneField, E> {
+                Ok(SceneField::Stored(v.to_owned()))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<SceneField, A::Error> {
+                SceneSpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(SceneField::Inline)
+            }
+        }
+        d.deserialize_any(Field)
+    }
 }
 
 /// What a stored scene's reference starts with.
