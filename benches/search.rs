@@ -104,6 +104,7 @@ fn print_strategy_figures() {
                     stability: task.stability(),
                     hand: &hand,
                     settings: &settings,
+                    scene: None,
                 };
                 let best = search::run(&problem)
                     .ok()
@@ -164,6 +165,7 @@ fn bench_hand_search(c: &mut Criterion) {
         stability: task.stability(),
         hand: &jaw,
         settings: &settings,
+        scene: None,
     };
     let outcome = search::run(&with_hand).unwrap();
     eprintln!(
@@ -240,6 +242,7 @@ fn bench_search(c: &mut Criterion) {
         stability: task.stability(),
         hand: &h3,
         settings: &full,
+        scene: None,
     };
 
     let mut group = c.benchmark_group("search");

@@ -13,9 +13,7 @@ use super::pose::Pose;
 use crate::force::Vec3;
 use crate::object::HalfSpace;
 use crate::object::PreparedObject;
-use parry3d_f64::math::{Pose as PPose, Vector as PVec};
-use parry3d_f64::query::details::intersection_test_cuboid_triangle;
-use parry3d_f64::shape::{Cuboid, TriMesh, Triangle};
+use crate::object::overlap::box_hits_mesh;
 
 /// How far the object may stand proud of a contact's pad plane, within the finger's
 /// footprint, and still be pad contact rather than collision (m). A fingertip pad
@@ -259,56 +257,11 @@ pub fn check_boxes(
         }
         let corner = b.corners()[0];
         let corner_in_box = (0..3).all(|k| corner[k] >= lo[k] && corner[k] <= hi[k]);
-        if box_hits_mesh(object.trimesh(), b) || (corner_in_box && point_inside(object, &corner)) {
+        if box_hits_mesh(object.trimesh(), &b.pose.iso, &b.half) || (corner_in_box && point_inside(object, &corner)) {
             return Err(Rejection::Collision { part: b.part });
         }
     }
     Ok(())
-}
-
-/// Whether the solid box overlaps any triangle of `mesh`. parry's own composite test
-/// culls BVH nodes with the box's world AABB, which for a tilted palm box covers most
-/// of a nearby object (thousands of triangle tests); culling with the box itself (a
-/// separating-axis test on the box's and the node's face axes, exact enough to never
-/// drop an overlapping node) keeps it to the triangles near the box.
-fn box_hits_mesh(mesh: &TriMesh, b: &HandBox) -> bool {
-    let rot = b.pose.iso.rotation.to_rotation_matrix();
-    let r = rot.matrix(); // columns: the box axes in the object frame
-    let abs_r = r.abs();
-    let c = b.pose.position();
-    let h = b.half;
-    // The box's world half-extents: its world AABB, for the node test on world axes.
-    let world_half = abs_r * h;
-    let node_overlaps = |mins: PVec, maxs: PVec| {
-        let ca = Vec3::new(mins.x + maxs.x, mins.y + maxs.y, mins.z + maxs.z) / 2.0;
-        let ha = Vec3::new(maxs.x - mins.x, maxs.y - mins.y, maxs.z - mins.z) / 2.0;
-        let d = c - ca;
-        // Separated along a world axis?
-        if (0..3).any(|i| d[i].abs() > ha[i] + world_half[i]) {
-            return false;
-        }
-        // Separated along a box axis?
-        let node_in_box = abs_r.transpose() * ha;
-        let d_box = r.transpose() * d;
-        !(0..3).any(|k| d_box[k].abs() > h[k] + node_in_box[k])
-    };
-    let cuboid = Cuboid::new(PVec::new(h.x, h.y, h.z));
-    let to_box = |v: PVec| {
-        let q = b.pose.to_local(&Vec3::new(v.x, v.y, v.z));
-        PVec::new(q.x, q.y, q.z)
-    };
-    mesh.bvh()
-        .leaves(|node| node_overlaps(node.mins(), node.maxs()))
-        .any(|leaf| {
-            let t = mesh.triangle(leaf);
-            let local = Triangle::new(to_box(t.a), to_box(t.b), to_box(t.c));
-            // Cheap reject first: all three corners beyond one face of the box.
-            let beyond = (0..3).any(|k| {
-                let v = [local.a[k], local.b[k], local.c[k]];
-                v.iter().all(|x| *x > h[k]) || v.iter().all(|x| *x < -h[k])
-            });
-            !beyond && intersection_test_cuboid_triangle(&PPose::IDENTITY, &cuboid, &local)
-        })
 }
 
 /// Whether `p` lies inside the object ([`PreparedObject::contains`]: the pseudo-normal

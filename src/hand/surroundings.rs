@@ -50,6 +50,12 @@ impl<'a> Surroundings<'a> {
         open: &[HandBox],
         closed: &[HandBox],
     ) -> Result<(), Rejection> {
+        self.clear_hand(open, closed)?;
+        self.clear_held(object, closed)
+    }
+
+    /// Checks 1 and 2, and 3 for the hand alone.
+    pub fn clear_hand(&self, open: &[HandBox], closed: &[HandBox]) -> Result<(), Rejection> {
         let Some(scene) = self.scene else {
             return Ok(());
         };
@@ -76,6 +82,16 @@ impl<'a> Surroundings<'a> {
                 obstacle,
             });
         }
+        Ok(())
+    }
+
+    /// Check 3 for the held object: moved with the hand over the retreat, it must not
+    /// run into an obstacle.
+    pub fn clear_held(&self, object: &PreparedObject, closed: &[HandBox]) -> Result<(), Rejection> {
+        let Some(scene) = self.scene else {
+            return Ok(());
+        };
+        let retreat = self.motions.post_grasp_retreat().desired_distance;
         if let Some(first) = closed.first() {
             let back = -first.pose.approach() * retreat;
             if let Some(obstacle) = scene.retreat_blocked(object, &back) {

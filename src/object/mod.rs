@@ -33,6 +33,7 @@ mod load;
 pub mod mesh;
 mod normals;
 mod orient;
+pub mod overlap;
 pub mod prepared;
 /// Shared with the hand store: atomic record writes, content ids, the store error.
 mod rebuild;

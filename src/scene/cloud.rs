@@ -166,6 +166,20 @@ impl Cloud {
         out
     }
 
+    /// The bricks meeting the box `region` (cloud frame): each brick's centre, the
+    /// radius of the ball that holds it, and its cell centres.
+    pub fn bricks_near(&self, region: (Vec3, Vec3)) -> impl Iterator<Item = (Vec3, f64, &[Vec3])> {
+        let edge = self.voxel * BRICK as f64;
+        let radius = edge * 3f64.sqrt() / 2.0;
+        self.bricks_in(region).into_iter().map(move |r| {
+            // Every point of a range lies in one brick: its cell gives the brick.
+            let p = self.points[r.start];
+            let b = [0, 1, 2].map(|k| ((p[k] / self.voxel).floor() as i64).div_euclid(BRICK));
+            let centre = Vec3::new(b[0] as f64 + 0.5, b[1] as f64 + 0.5, b[2] as f64 + 0.5) * edge;
+            (centre, radius, &self.points[r])
+        })
+    }
+
     /// Whether some occupied cell comes within `reach` of the box `piece` (cloud frame).
     pub fn within(&self, piece: &Piece, reach: f64) -> bool {
         let reach = reach + self.cell_radius();

@@ -3,10 +3,11 @@
 //! queries for meshes (with an inside test, since a mesh is a surface to parry).
 
 use super::Shape;
+use crate::object;
 use crate::force::Vec3;
 use nalgebra::Isometry3;
 use parry3d_f64::math::{Pose as PPose, Rot3, Vector as PVec};
-use parry3d_f64::query::{self, ClosestPoints};
+use parry3d_f64::query;
 use parry3d_f64::shape::{Ball, Cuboid, Cylinder};
 
 /// An oriented box: a palm, a finger, or one of them swept along its own Z.
@@ -101,17 +102,28 @@ pub(super) fn distance(piece: &Piece, shape: &Shape, cap: f64) -> Option<f64> {
             &Cylinder::new(*half_height, *radius),
         )?,
         Shape::Mesh { object, .. } => {
-            // A box wholly inside the mesh meets no triangle: test its centre.
-            if object.contains(&piece.pose.translation.vector) {
-                0.0
+            let mesh = object.trimesh();
+            let near = if cap.is_finite() {
+                // Within `cap` of the mesh: the box grown by `cap` along its own axes
+                // meets a triangle. The grown box holds every point within `cap` of the
+                // box, and a little more at its edges and corners (up to √3·cap at a
+                // corner): conservative, and a separating-axis test on the triangles
+                // near the box rather than GJK on every triangle its bounds reach.
+                object::overlap::box_hits_mesh(mesh, &piece.pose, &(piece.half + Vec3::repeat(cap)))
+                    .then_some(0.0)
             } else {
-                let mesh = object.trimesh();
-                let max = if cap.is_finite() { cap } else { f64::MAX };
-                match query::closest_points(&at, &cuboid, &PPose::IDENTITY, mesh, max).ok()? {
-                    ClosestPoints::Intersecting => 0.0,
-                    ClosestPoints::WithinMargin(a, b) => (a - b).length(),
-                    ClosestPoints::Disjoint => return None,
-                }
+                // parry's distance to a composite shape walks its BVH nearest first.
+                query::distance(&at, &cuboid, &PPose::IDENTITY, mesh).ok().map(|d| d.distance)
+            };
+            // A box wholly inside the mesh meets no triangle: test its centre, when it
+            // lies within the mesh's bounds (the costlier query, so the last).
+            let centre = piece.pose.translation.vector;
+            let (lo, hi) = object.aabb();
+            let within = (0..3).all(|k| centre[k] >= lo[k] && centre[k] <= hi[k]);
+            match near {
+                Some(d) => d,
+                None if within && object.contains(&centre) => 0.0,
+                None => return None,
             }
         }
         Shape::Cloud(cloud) => {

@@ -16,6 +16,7 @@
 pub mod cloud;
 mod distance;
 mod placed;
+mod sweep;
 
 pub use cloud::Cloud;
 pub use distance::Piece;

@@ -11,13 +11,14 @@
 //!   by more than the clearance: that is an [`Overlap`], the poses are wrong.
 
 use super::distance::{Piece, cylinder_frame, distance, ppose, pvec};
+use super::sweep::SweptHull;
 use super::{Scene, Shape};
 use crate::force::Vec3;
 use crate::object::PreparedObject;
 use nalgebra::{Isometry3, Point3};
 use parry3d_f64::math::{Pose as PPose, Vector as PVec};
-use parry3d_f64::query::{self, PointQuery, Ray, RayCast, ShapeCastOptions};
-use parry3d_f64::shape::{Ball, ConvexPolyhedron, Cuboid, Cylinder};
+use parry3d_f64::query::{self, ShapeCastOptions};
+use parry3d_f64::shape::{Ball, Cuboid, Cylinder};
 use std::sync::Arc;
 
 /// The object sinks into an obstacle by more than the clearance.
@@ -40,11 +41,17 @@ struct Item {
     shape: Shape,
     /// Bounds in the object frame; `None` for a half-space.
     aabb: Option<(Vec3, Vec3)>,
+    /// A cloud's cells less those the held object's hull already meets where it
+    /// stands: every retreat would pass them over (they are its own surroundings),
+    /// so they are dropped once here rather than tested on every retreat.
+    for_retreat: Option<Arc<super::Cloud>>,
 }
 
 /// A scene placed around one object.
 pub struct Placed {
     items: Vec<Item>,
+    /// The object's hull as planes, for the retreat through clouds.
+    held: Option<SweptHull>,
     labels: Vec<String>,
     clearance: f64,
 }
@@ -59,6 +66,7 @@ impl Placed {
         let to_object = object_pose.inverse();
         let (lo, hi) = object.aabb();
         let own_centre = object_pose * Point3::from((lo + hi) / 2.0);
+        let held = object.convex_hull().map(SweptHull::new);
         let mut items = Vec::with_capacity(scene.obstacles.len());
         for (index, o) in scene.obstacles.iter().enumerate() {
             let pose = to_object * o.pose;
@@ -88,11 +96,21 @@ impl Placed {
                 _ => o.shape.clone(),
             };
             let aabb = bounds(&shape).map(|b| local_bounds(&pose, b, 0.0));
+            let for_retreat = match (&shape, &held) {
+                (Shape::Cloud(cloud), Some(hull)) => {
+                    let grow = cloud.cell_radius();
+                    let region = local_bounds(&pose.inverse(), (lo, hi), grow);
+                    let kept = cloud.without(region, |p| hull.holds(&(pose * Point3::from(*p)).coords, grow));
+                    Some(kept.map_or_else(|| cloud.clone(), Arc::new))
+                }
+                _ => None,
+            };
             let item = Item {
                 index,
                 pose,
                 shape,
                 aabb,
+                for_retreat,
             };
             if let Some(depth) = overlap_depth(&item, object)
                 && depth > scene.clearance
@@ -105,8 +123,13 @@ impl Placed {
             }
             items.push(item);
         }
+        // The cheap shapes first: a plane or a box refuses most poses it refuses
+        // before a mesh's or a cloud's costlier test runs (a refusal is counted at the
+        // first obstacle met, so this order is also the answer's).
+        items.sort_by_key(|item| (cost_class(&item.shape), item.index));
         Ok(Placed {
             items,
+            held,
             labels: scene.obstacles.iter().map(|o| o.label.clone()).collect(),
             clearance: scene.clearance,
         })
@@ -157,15 +180,27 @@ impl Placed {
 
     /// The nearest obstacle to any of `pieces` (object frame): its distance and index.
     pub fn nearest(&self, pieces: &[Piece]) -> Option<(f64, usize)> {
-        let mut best: Option<(f64, usize)> = None;
+        // Pairs nearest by their bounds first: a pair whose bounds lie farther apart
+        // than the best distance so far cannot improve it (and a mesh's exact distance
+        // is the costly one).
+        let mut pairs: Vec<(f64, &Item, &Piece)> = Vec::with_capacity(self.items.len() * pieces.len());
         for item in &self.items {
-            let inverse = item.pose.inverse();
             for piece in pieces {
-                if let Some(d) = distance(&piece.moved(&inverse), &item.shape, f64::INFINITY)
-                    && best.is_none_or(|(b, _)| d < b)
-                {
-                    best = Some((d, item.index));
-                }
+                let bound = item.aabb.map_or(0.0, |b| gap_between(&b, &piece.aabb(0.0)));
+                pairs.push((bound, item, piece));
+            }
+        }
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.index.cmp(&b.1.index)));
+        let mut best: Option<(f64, usize)> = None;
+        for (bound, item, piece) in pairs {
+            if best.is_some_and(|(b, _)| bound >= b) {
+                break;
+            }
+            let local = piece.moved(&item.pose.inverse());
+            if let Some(d) = distance(&local, &item.shape, f64::INFINITY)
+                && best.is_none_or(|(b, i)| d < b || (d == b && item.index < i))
+            {
+                best = Some((d, item.index));
             }
         }
         best
@@ -227,8 +262,16 @@ impl Placed {
                     &(item.pose * cylinder_frame()),
                     &Cylinder::new(*half_height, *radius),
                 ),
-                Shape::Mesh { object: other, .. } => cast(&item.pose, other.trimesh()),
-                Shape::Cloud(cloud) => cloud_meets_hull(cloud, &item.pose, hull, motion, swept),
+                // The other's hull first: what misses the hull misses the mesh, and
+                // hull against hull is one GJK cast, not one a triangle.
+                Shape::Mesh { object: other, .. } => {
+                    other.convex_hull().is_none_or(|h| cast(&item.pose, h))
+                        && cast(&item.pose, other.trimesh())
+                }
+                Shape::Cloud(cloud) => self.held.as_ref().is_some_and(|h| {
+                    let cells = item.for_retreat.as_ref().unwrap_or(cloud);
+                    cloud_meets_hull(cells, &item.pose, h, motion, swept)
+                }),
             };
             if hit {
                 return Some(item.index);
@@ -238,24 +281,27 @@ impl Placed {
     }
 }
 
-/// Whether a cloud point (cloud frame, `pose` into the object frame) lies in the path
-/// of `hull` moved by `motion`: a ray from it against the motion meets the hull. Points
-/// the hull already holds at the start are the object's own surroundings, not in the way.
+/// Whether an occupied cell of `cloud` (cloud frame, `pose` into the object frame)
+/// lies in the path of the held object's hull moved by `motion` (each cell as the ball
+/// that holds it). Cells the hull already meets at the start are the object's own
+/// surroundings, not in the way.
 fn cloud_meets_hull(
     cloud: &super::Cloud,
     pose: &Isometry3<f64>,
-    hull: &ConvexPolyhedron,
+    hull: &SweptHull,
     motion: &Vec3,
     swept: (Vec3, Vec3),
 ) -> bool {
-    let region = local_bounds(&pose.inverse(), swept, 0.0);
-    let back = pvec(&-motion);
-    cloud.points_in(region).any(|p| {
-        let q = pvec(&(pose * Point3::from(*p)).coords);
-        !hull.contains_local_point(q)
-            && hull
-                .cast_local_ray(&Ray::new(q, back), 1.0, true)
-                .is_some()
+    let grow = cloud.cell_radius();
+    let region = local_bounds(&pose.inverse(), swept, grow);
+    let sweep = hull.along(motion, grow);
+    // A brick none of whose points can meet the sweep is passed over whole.
+    cloud.bricks_near(region).any(|(centre, radius, points)| {
+        sweep.may_meet_ball(&(pose * Point3::from(centre)).coords, radius)
+            && points.iter().any(|p| {
+                (0..3).all(|k| p[k] >= region.0[k] && p[k] <= region.1[k])
+                    && sweep.meets(&(pose * Point3::from(*p)).coords)
+            })
     })
 }
 
@@ -301,6 +347,15 @@ fn overlap_depth(item: &Item, object: &PreparedObject) -> Option<f64> {
     }
 }
 
+/// The order the checks visit obstacles in: analytic shapes, meshes, clouds.
+fn cost_class(shape: &Shape) -> u8 {
+    match shape {
+        Shape::Plane { .. } | Shape::Box { .. } | Shape::Sphere { .. } | Shape::Cylinder { .. } => 0,
+        Shape::Mesh { .. } => 1,
+        Shape::Cloud(_) => 2,
+    }
+}
+
 /// A shape's bounds in its own frame; `None` for a half-space.
 fn bounds(shape: &Shape) -> Option<(Vec3, Vec3)> {
     match shape {
@@ -328,6 +383,14 @@ fn local_bounds(pose: &Isometry3<f64>, b: (Vec3, Vec3), margin: f64) -> (Vec3, V
         half: (b.1 - b.0) / 2.0,
     };
     piece.aabb(margin)
+}
+
+/// The distance between two axis-aligned boxes (0 when they meet).
+fn gap_between(a: &(Vec3, Vec3), b: &(Vec3, Vec3)) -> f64 {
+    (0..3)
+        .map(|k| (a.0[k] - b.1[k]).max(b.0[k] - a.1[k]).max(0.0).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 fn meets(a: &(Vec3, Vec3), b: &(Vec3, Vec3)) -> bool {
