@@ -15,7 +15,12 @@ use graspd::wire::search::SearchLimits;
 use serde_json::{Value, json};
 use std::hint::black_box;
 
-const SCANS: [&str; 4] = ["banana_011", "mustard_bottle_006", "power_drill_035", "scissors_037"];
+const SCANS: [&str; 4] = [
+    "banana_011",
+    "mustard_bottle_006",
+    "power_drill_035",
+    "scissors_037",
+];
 
 /// A 100,000-point cloud of the tote: its floor on a 1.2 mm grid and its walls' inner
 /// faces, as a camera above it would see them (a little noise, deterministic).
@@ -24,14 +29,20 @@ fn tote_cloud() -> Vec<Vec3> {
     let mut out = Vec::with_capacity(100_000);
     let mut k = 0u64;
     let mut noise = || {
-        k = k.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        k = k
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((k >> 33) as f64 / (1u64 << 31) as f64 - 0.5) * 0.002
     };
     let step = 0.0012;
     let (nx, ny) = (((x1 - x0) / step) as usize, ((y1 - y0) / step) as usize);
     for i in 0..nx {
         for j in 0..ny {
-            out.push(Vec3::new(x0 + i as f64 * step, y0 + j as f64 * step, noise()));
+            out.push(Vec3::new(
+                x0 + i as f64 * step,
+                y0 + j as f64 * step,
+                noise(),
+            ));
         }
     }
     // The walls, 80 mm high, until there are 100,000 points.
@@ -57,10 +68,19 @@ fn bench_scene(c: &mut Criterion) {
     let mut id = std::collections::BTreeMap::new();
     let mut floor_of = std::collections::BTreeMap::new();
     for name in SCANS {
-        let path = format!("{}/tests/fixtures/scans/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+        let path = format!(
+            "{}/tests/fixtures/scans/{name}.obj",
+            env!("CARGO_MANIFEST_DIR")
+        );
         let stored = service
             .objects
-            .put_mesh(&std::fs::read(path).unwrap(), ObjectFormat::Mesh(MeshFormat::Obj), Units::M, Some(name), None)
+            .put_mesh(
+                &std::fs::read(path).unwrap(),
+                ObjectFormat::Mesh(MeshFormat::Obj),
+                Units::M,
+                Some(name),
+                None,
+            )
             .unwrap();
         floor_of.insert(name, -stored.detail.report.bbox_min[2] + 0.0005);
         id.insert(name, stored.detail.summary.id);
@@ -118,7 +138,9 @@ fn bench_scene(c: &mut Criterion) {
 
     let mut group = c.benchmark_group("scene_search");
     group.sample_size(20);
-    group.bench_function("robotiq_10k_drill_no_scene", |bench| bench.iter(|| black_box(run(black_box(&bare)))));
+    group.bench_function("robotiq_10k_drill_no_scene", |bench| {
+        bench.iter(|| black_box(run(black_box(&bare))))
+    });
     group.bench_function("robotiq_10k_drill_table_tote_4_parts_100k_cloud", |bench| {
         bench.iter(|| black_box(run(black_box(&full))))
     });

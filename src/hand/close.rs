@@ -14,9 +14,9 @@
 use super::collision::{Rejection, check_boxes, jaw_boxes_swept, point_inside};
 use super::description::{HandDescription, HandKind};
 use super::pose::Pose;
+use super::surroundings::Surroundings;
 use super::sweep::{FirstTouch, PadFace};
 use crate::force::Vec3;
-use super::surroundings::Surroundings;
 use crate::object::{PreparedObject, SurfacePoint};
 
 /// Where a closed jaw touches the object.

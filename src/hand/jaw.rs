@@ -15,8 +15,8 @@
 use super::collision::{PAD_COMPLIANCE, Rejection, check_boxes, jaw_boxes, jaw_boxes_swept};
 use super::description::{HandDescription, HandKind};
 use super::pose::{GripperTranslation, Motions, Pose, perpendicular};
-use crate::force::Vec3;
 use super::surroundings::Surroundings;
+use crate::force::Vec3;
 use crate::object::PreparedObject;
 use nalgebra::{Unit, UnitQuaternion};
 

@@ -17,8 +17,8 @@
 use super::collision::{Rejection, check_boxes, palm_box};
 use super::description::{Finger, Fingertips, HandDescription, HandKind, PadNormal, Workspace};
 use super::pose::Pose;
-use crate::force::Vec3;
 use super::surroundings::{Surroundings, finger_boxes};
+use crate::force::Vec3;
 use crate::object::{PreparedObject, SurfacePoint};
 use nalgebra::{Matrix3, SymmetricEigen, Unit, UnitQuaternion};
 
@@ -201,7 +201,9 @@ pub fn plan_palm(
                     // A scene's refusal tells more than a collision with the
                     // object: that palm pose missed the object.
                     Err(r) => {
-                        if collided.is_none_or(|c: Rejection| c.obstacle().is_none() && r.obstacle().is_some()) {
+                        if collided.is_none_or(|c: Rejection| {
+                            c.obstacle().is_none() && r.obstacle().is_some()
+                        }) {
                             collided = Some(r);
                         }
                     }

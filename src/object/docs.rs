@@ -9,7 +9,9 @@
 //! read through on its first use.
 
 use super::blobs::Backend;
-use super::record::{RecordDir, RecordKind, StoreError, io_error, is_id, lock, read, sha256, write};
+use super::record::{
+    RecordDir, RecordKind, StoreError, io_error, is_id, lock, read, sha256, write,
+};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex, RwLock};
@@ -45,7 +47,8 @@ pub struct DocStore<T> {
 /// The content id of a document and the bytes stored under it: the first 32 hex digits
 /// of the SHA-256 of its canonical JSON.
 pub fn doc_id<T: Serialize>(doc: &T) -> Result<(String, Vec<u8>), StoreError> {
-    let bytes = serde_json::to_vec(doc).map_err(|e| io_error("document", format!("encoding: {e}")))?;
+    let bytes =
+        serde_json::to_vec(doc).map_err(|e| io_error("document", format!("encoding: {e}")))?;
     let mut id = sha256(&bytes);
     id.truncate(32);
     Ok((id, bytes))

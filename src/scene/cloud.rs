@@ -59,7 +59,9 @@ impl Cloud {
         }
         let points: Vec<Vec3> = keys
             .iter()
-            .map(|(_, c)| Vec3::new(c[0] as f64 + 0.5, c[1] as f64 + 0.5, c[2] as f64 + 0.5) * voxel)
+            .map(|(_, c)| {
+                Vec3::new(c[0] as f64 + 0.5, c[1] as f64 + 0.5, c[2] as f64 + 0.5) * voxel
+            })
             .collect();
         let mut lo = Vec3::repeat(f64::INFINITY);
         let mut hi = Vec3::repeat(f64::NEG_INFINITY);
@@ -201,7 +203,12 @@ impl Cloud {
             // less the piece's half-diagonal.
             let blo = Vec3::new(b[0] as f64, b[1] as f64, b[2] as f64) * edge;
             let gap = (0..3)
-                .map(|k| (blo[k] - centre[k]).max(centre[k] - blo[k] - edge).max(0.0).powi(2))
+                .map(|k| {
+                    (blo[k] - centre[k])
+                        .max(centre[k] - blo[k] - edge)
+                        .max(0.0)
+                        .powi(2)
+                })
                 .sum::<f64>()
                 .sqrt();
             if best.is_some_and(|d| gap - radius >= d) {
@@ -263,7 +270,11 @@ mod tests {
         let pts: Vec<Vec3> = (0..3000)
             .map(|i| {
                 let t = i as f64 * 0.7131;
-                Vec3::new((t * 1.3).sin() * 0.3, (t * 0.7).cos() * 0.3, (t * 0.3).sin() * 0.3)
+                Vec3::new(
+                    (t * 1.3).sin() * 0.3,
+                    (t * 0.7).cos() * 0.3,
+                    (t * 0.3).sin() * 0.3,
+                )
             })
             .collect();
         let cloud = Cloud::voxelise(pts.iter().copied(), 0.005);
@@ -272,7 +283,11 @@ mod tests {
             let a = k as f64 * 0.31;
             let piece = Piece {
                 pose: Isometry3::new(
-                    Vec3::new(a.sin() * 0.2, a.cos() * 0.1, 0.05 * (k as f64 - 10.0) / 10.0),
+                    Vec3::new(
+                        a.sin() * 0.2,
+                        a.cos() * 0.1,
+                        0.05 * (k as f64 - 10.0) / 10.0,
+                    ),
                     Vec3::new(0.3 * a, 0.2, -0.1 * a),
                 ),
                 half: Vec3::new(0.01, 0.02, 0.04),
@@ -284,11 +299,18 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             assert_eq!(cloud.nearest(&piece), Some((brute - r).max(0.0)));
             for reach in [0.001, 0.01, 0.05] {
-                assert_eq!(cloud.within(&piece, reach), brute < reach + r, "{k} {reach}");
+                assert_eq!(
+                    cloud.within(&piece, reach),
+                    brute < reach + r,
+                    "{k} {reach}"
+                );
             }
             // Conservative: no sensed point is nearer than the answer, wherever in its
             // cell it lay.
-            let raw = pts.iter().map(|p| piece.distance_to(p)).fold(f64::INFINITY, f64::min);
+            let raw = pts
+                .iter()
+                .map(|p| piece.distance_to(p))
+                .fold(f64::INFINITY, f64::min);
             assert!(raw >= cloud.nearest(&piece).unwrap() - 1e-12, "{k}: {raw}");
         }
     }

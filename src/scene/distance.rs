@@ -3,8 +3,8 @@
 //! queries for meshes (with an inside test, since a mesh is a surface to parry).
 
 use super::Shape;
-use crate::object;
 use crate::force::Vec3;
+use crate::object;
 use nalgebra::Isometry3;
 use parry3d_f64::math::{Pose as PPose, Rot3, Vector as PVec};
 use parry3d_f64::query;
@@ -48,7 +48,9 @@ impl Piece {
 
     /// Distance from the solid box to point `p` (0 inside).
     pub fn distance_to(&self, p: &Vec3) -> f64 {
-        let q = self.pose.inverse_transform_point(&nalgebra::Point3::from(*p));
+        let q = self
+            .pose
+            .inverse_transform_point(&nalgebra::Point3::from(*p));
         let out = Vec3::new(
             (q.x.abs() - self.half.x).max(0.0),
             (q.y.abs() - self.half.y).max(0.0),
@@ -62,7 +64,10 @@ impl Piece {
 pub(super) fn ppose(iso: &Isometry3<f64>) -> PPose {
     let t = iso.translation.vector;
     let q = iso.rotation.coords;
-    PPose::from_parts(PVec::new(t.x, t.y, t.z), Rot3::from_xyzw(q.x, q.y, q.z, q.w))
+    PPose::from_parts(
+        PVec::new(t.x, t.y, t.z),
+        Rot3::from_xyzw(q.x, q.y, q.z, q.w),
+    )
 }
 
 /// A vector as parry3d's.
@@ -113,7 +118,9 @@ pub(super) fn distance(piece: &Piece, shape: &Shape, cap: f64) -> Option<f64> {
                     .then_some(0.0)
             } else {
                 // parry's distance to a composite shape walks its BVH nearest first.
-                query::distance(&at, &cuboid, &PPose::IDENTITY, mesh).ok().map(|d| d.distance)
+                query::distance(&at, &cuboid, &PPose::IDENTITY, mesh)
+                    .ok()
+                    .map(|d| d.distance)
             };
             // A box wholly inside the mesh meets no triangle: test its centre, when it
             // lies within the mesh's bounds (the costlier query, so the last).
@@ -176,7 +183,10 @@ mod tests {
         for (shape, reach) in shapes {
             let d = distance(&unit_box_at(reach + 0.5 + 0.25), &shape, f64::INFINITY).unwrap();
             assert!((d - 0.25).abs() < 1e-9, "{d}");
-            assert_eq!(distance(&unit_box_at(reach + 0.5 + 0.25), &shape, 0.2), None);
+            assert_eq!(
+                distance(&unit_box_at(reach + 0.5 + 0.25), &shape, 0.2),
+                None
+            );
         }
     }
 

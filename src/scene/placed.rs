@@ -100,7 +100,9 @@ impl Placed {
                 (Shape::Cloud(cloud), Some(hull)) => {
                     let grow = cloud.cell_radius();
                     let region = local_bounds(&pose.inverse(), (lo, hi), grow);
-                    let kept = cloud.without(region, |p| hull.holds(&(pose * Point3::from(*p)).coords, grow));
+                    let kept = cloud.without(region, |p| {
+                        hull.holds(&(pose * Point3::from(*p)).coords, grow)
+                    });
                     Some(kept.map_or_else(|| cloud.clone(), Arc::new))
                 }
                 _ => None,
@@ -183,7 +185,8 @@ impl Placed {
         // Pairs nearest by their bounds first: a pair whose bounds lie farther apart
         // than the best distance so far cannot improve it (and a mesh's exact distance
         // is the costly one).
-        let mut pairs: Vec<(f64, &Item, &Piece)> = Vec::with_capacity(self.items.len() * pieces.len());
+        let mut pairs: Vec<(f64, &Item, &Piece)> =
+            Vec::with_capacity(self.items.len() * pieces.len());
         for item in &self.items {
             for piece in pieces {
                 let bound = item.aabb.map_or(0.0, |b| gap_between(&b, &piece.aabb(0.0)));
@@ -350,7 +353,9 @@ fn overlap_depth(item: &Item, object: &PreparedObject) -> Option<f64> {
 /// The order the checks visit obstacles in: analytic shapes, meshes, clouds.
 fn cost_class(shape: &Shape) -> u8 {
     match shape {
-        Shape::Plane { .. } | Shape::Box { .. } | Shape::Sphere { .. } | Shape::Cylinder { .. } => 0,
+        Shape::Plane { .. } | Shape::Box { .. } | Shape::Sphere { .. } | Shape::Cylinder { .. } => {
+            0
+        }
         Shape::Mesh { .. } => 1,
         Shape::Cloud(_) => 2,
     }
@@ -371,7 +376,10 @@ fn bounds(shape: &Shape) -> Option<(Vec3, Vec3)> {
         Shape::Plane { .. } => None,
         Shape::Mesh { object, .. } => Some(object.aabb()),
         // An empty cloud: bounds that meet nothing.
-        Shape::Cloud(c) => Some(c.aabb().unwrap_or((Vec3::repeat(f64::MAX), Vec3::repeat(f64::MAX)))),
+        Shape::Cloud(c) => Some(
+            c.aabb()
+                .unwrap_or((Vec3::repeat(f64::MAX), Vec3::repeat(f64::MAX))),
+        ),
     }
 }
 
@@ -379,7 +387,12 @@ fn bounds(shape: &Shape) -> Option<(Vec3, Vec3)> {
 /// own frame) grown by `margin`.
 fn local_bounds(pose: &Isometry3<f64>, b: (Vec3, Vec3), margin: f64) -> (Vec3, Vec3) {
     let piece = Piece {
-        pose: pose * Isometry3::translation((b.0.x + b.1.x) / 2.0, (b.0.y + b.1.y) / 2.0, (b.0.z + b.1.z) / 2.0),
+        pose: pose
+            * Isometry3::translation(
+                (b.0.x + b.1.x) / 2.0,
+                (b.0.y + b.1.y) / 2.0,
+                (b.0.z + b.1.z) / 2.0,
+            ),
         half: (b.1 - b.0) / 2.0,
     };
     piece.aabb(margin)

@@ -38,20 +38,35 @@ impl SweptHull {
             .collect();
         let mut dop = Vec::with_capacity(26);
         for (a, b, c) in [
-            (1, 0, 0), (0, 1, 0), (0, 0, 1),
-            (1, 1, 0), (1, -1, 0), (1, 0, 1), (1, 0, -1), (0, 1, 1), (0, 1, -1),
-            (1, 1, 1), (1, 1, -1), (1, -1, 1), (1, -1, -1),
+            (1, 0, 0),
+            (0, 1, 0),
+            (0, 0, 1),
+            (1, 1, 0),
+            (1, -1, 0),
+            (1, 0, 1),
+            (1, 0, -1),
+            (0, 1, 1),
+            (0, 1, -1),
+            (1, 1, 1),
+            (1, 1, -1),
+            (1, -1, 1),
+            (1, -1, -1),
         ] {
             let d = Vec3::new(a as f64, b as f64, c as f64).normalize();
-            let (lo, hi) = points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                let s = v(p).dot(&d);
-                (lo.min(s), hi.max(s))
-            });
+            let (lo, hi) = points
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    let s = v(p).dot(&d);
+                    (lo.min(s), hi.max(s))
+                });
             dop.push((d, hi));
             dop.push((-d, -lo));
         }
         let centre = points.iter().map(v).sum::<Vec3>() / points.len().max(1) as f64;
-        let radius = points.iter().map(|p| (v(p) - centre).norm()).fold(0.0, f64::max);
+        let radius = points
+            .iter()
+            .map(|p| (v(p) - centre).norm())
+            .fold(0.0, f64::max);
         SweptHull {
             planes,
             dop,
@@ -72,21 +87,34 @@ impl SweptHull {
     /// Whether `q` lies within `grow` of the hull where it stands (every face plane
     /// moved out by `grow`: the hull grown, a little more at its edges).
     pub fn holds(&self, q: &Vec3, grow: f64) -> bool {
-        self.dop.iter().chain(&self.planes).all(|(n, d)| n.dot(q) <= d + grow)
+        self.dop
+            .iter()
+            .chain(&self.planes)
+            .all(|(n, d)| n.dot(q) <= d + grow)
     }
 
     /// The sweep along `motion`, with what every point's test shares computed once.
     pub fn along<'a>(&'a self, motion: &'a Vec3, grow: f64) -> Sweep<'a> {
         let length = motion.norm();
-        let axis = if length > 0.0 { motion / length } else { Vec3::zeros() };
+        let axis = if length > 0.0 {
+            motion / length
+        } else {
+            Vec3::zeros()
+        };
         // The hull's extent along the motion: a point behind its start or past its
         // end is never met (the test most points of a floor under a lift fail).
         let (lo, hi) = self.extent(&axis);
         // Across the motion the swept hull's shadow is the hull's own: two slabs that
         // hold it, on axes perpendicular to the motion.
-        let least = (0..3).min_by(|&a, &b| axis[a].abs().total_cmp(&axis[b].abs())).unwrap_or(0);
+        let least = (0..3)
+            .min_by(|&a, &b| axis[a].abs().total_cmp(&axis[b].abs()))
+            .unwrap_or(0);
         let side = axis.cross(&Vec3::ith(least, 1.0));
-        let side = if side.norm() > 0.0 { side.normalize() } else { Vec3::x() };
+        let side = if side.norm() > 0.0 {
+            side.normalize()
+        } else {
+            Vec3::x()
+        };
         let other = axis.cross(&side);
         let slab = |d: Vec3| {
             let (a, b) = self.extent(&d);
@@ -104,10 +132,12 @@ impl SweptHull {
     }
 
     fn extent(&self, axis: &Vec3) -> (f64, f64) {
-        self.points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-            let s = p.dot(axis);
-            (lo.min(s), hi.max(s))
-        })
+        self.points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                let s = p.dot(axis);
+                (lo.min(s), hi.max(s))
+            })
     }
 }
 
@@ -127,7 +157,8 @@ impl Sweep<'_> {
     /// Whether some point within `extra` of `q` may meet the sweep (a whole brick of a
     /// cloud, `extra` its half-diagonal): `false` only when none can.
     pub fn may_meet_ball(&self, q: &Vec3, extra: f64) -> bool {
-        self.bounds_hold(q, extra) && instants(&self.hull.dop, q, self.motion, self.grow + extra).is_some()
+        self.bounds_hold(q, extra)
+            && instants(&self.hull.dop, q, self.motion, self.grow + extra).is_some()
     }
 
     /// The motion axis and the two slabs across it, grown by `extra`.
@@ -160,7 +191,8 @@ impl Sweep<'_> {
             return false;
         }
         // The bounding 26-DOP's sweep holds the hull's: what misses it misses the hull.
-        instants(&h.dop, q, motion, grow).is_some() && instants(&h.planes, q, motion, grow).is_some_and(|lo| lo > 0.0)
+        instants(&h.dop, q, motion, grow).is_some()
+            && instants(&h.planes, q, motion, grow).is_some_and(|lo| lo > 0.0)
     }
 }
 
@@ -212,22 +244,45 @@ mod tests {
         let up = Vec3::new(0.0, 0.0, 0.1);
         assert!(h.meets(&Vec3::new(0.0, 0.0, 0.05), &up, 0.0));
         assert!(h.meets(&Vec3::new(0.009, -0.009, 0.109), &up, 0.0));
-        assert!(!h.meets(&Vec3::new(0.0, 0.0, 0.111), &up, 0.0), "beyond the end");
-        assert!(!h.meets(&Vec3::new(0.0, 0.0, -0.02), &up, 0.0), "behind the start");
-        assert!(!h.meets(&Vec3::new(0.02, 0.0, 0.05), &up, 0.0), "beside the path");
-        assert!(h.meets(&Vec3::new(0.02, 0.0, 0.05), &up, 0.011), "within the growth");
-        assert!(!h.meets(&Vec3::new(0.0, 0.0, 0.0), &up, 0.0), "held at the start");
-        assert!(!h.meets(&Vec3::new(0.0, 0.0, 0.015), &up, 0.006), "near at the start");
+        assert!(
+            !h.meets(&Vec3::new(0.0, 0.0, 0.111), &up, 0.0),
+            "beyond the end"
+        );
+        assert!(
+            !h.meets(&Vec3::new(0.0, 0.0, -0.02), &up, 0.0),
+            "behind the start"
+        );
+        assert!(
+            !h.meets(&Vec3::new(0.02, 0.0, 0.05), &up, 0.0),
+            "beside the path"
+        );
+        assert!(
+            h.meets(&Vec3::new(0.02, 0.0, 0.05), &up, 0.011),
+            "within the growth"
+        );
+        assert!(
+            !h.meets(&Vec3::new(0.0, 0.0, 0.0), &up, 0.0),
+            "held at the start"
+        );
+        assert!(
+            !h.meets(&Vec3::new(0.0, 0.0, 0.015), &up, 0.006),
+            "near at the start"
+        );
     }
 
     #[test]
     fn it_agrees_with_sampling_the_motion() {
         let h = cube();
         let motion = Vec3::new(0.03, -0.05, 0.08);
-        let inside = |q: &Vec3, t: f64| h.planes.iter().all(|(n, d)| n.dot(&(q - motion * t)) <= *d);
+        let inside =
+            |q: &Vec3, t: f64| h.planes.iter().all(|(n, d)| n.dot(&(q - motion * t)) <= *d);
         for i in 0..2000 {
             let f = i as f64;
-            let q = Vec3::new((f * 0.37).sin() * 0.06, (f * 0.71).cos() * 0.08, (f * 0.13).sin() * 0.1 + 0.04);
+            let q = Vec3::new(
+                (f * 0.37).sin() * 0.06,
+                (f * 0.71).cos() * 0.08,
+                (f * 0.13).sin() * 0.1 + 0.04,
+            );
             let sampled = !inside(&q, 0.0) && (1..=2000).any(|k| inside(&q, k as f64 / 2000.0));
             let exact = h.meets(&q, &motion, 0.0);
             // Sampling misses a point the path only grazes between samples.
@@ -237,7 +292,9 @@ mod tests {
             if exact && !sampled {
                 let near = (0..=2000).any(|k| {
                     let t = k as f64 / 2000.0;
-                    h.planes.iter().all(|(n, d)| n.dot(&(q - motion * t)) <= d + 1e-4)
+                    h.planes
+                        .iter()
+                        .all(|(n, d)| n.dot(&(q - motion * t)) <= d + 1e-4)
                 });
                 assert!(near, "{q:?}");
             }

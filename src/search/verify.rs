@@ -11,15 +11,15 @@ use crate::force::{
 };
 use crate::hand::close::{CloseFailure, close_jaw};
 use crate::hand::collision::{HandBox, PAD_COMPLIANCE, Part, Rejection, jaw_boxes_swept, palm_box};
-use crate::hand::surroundings::{Surroundings, finger_boxes};
 use crate::hand::effort::contact_efforts;
 use crate::hand::palm::palm_at;
+use crate::hand::surroundings::{Surroundings, finger_boxes};
 use crate::hand::{HandDescription, HandKind, Motions, Pose};
-use crate::scene::Placed;
-use crate::search::outcome::SceneClearance;
 use crate::object::{HalfSpace, PreparedObject, SurfacePoint};
+use crate::scene::Placed;
 use crate::search::constraints::balances_only;
 use crate::search::load::Stability;
+use crate::search::outcome::SceneClearance;
 use crate::search::score::com_above_line;
 use nalgebra::Isometry3;
 use serde::Serialize;
@@ -325,8 +325,10 @@ impl PoseCheck<'_> {
 
     /// An obstacle as a reason names it.
     fn obstacle(&self, index: usize) -> String {
-        self.scene
-            .map_or_else(|| format!("obstacle {index}"), |s| format!("'{}'", s.label(index)))
+        self.scene.map_or_else(
+            || format!("obstacle {index}"),
+            |s| format!("'{}'", s.label(index)),
+        )
     }
 
     /// Runs the force core on the contacts and gives the verdict.

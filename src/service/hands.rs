@@ -3,10 +3,10 @@
 //! ([`crate::object::docs`]).
 
 use super::error::Error;
-use crate::object::docs::{DocStore, Put};
-use crate::object::record::RecordKind;
 use crate::hand::{HandDescription, builtin};
 use crate::object::blobs::Backend;
+use crate::object::docs::{DocStore, Put};
+use crate::object::record::RecordKind;
 use crate::service::Lookup;
 use crate::wire::WireError;
 use crate::wire::listing::HandSummary;

@@ -198,21 +198,23 @@ pub fn place(
     let Some(scene) = scene else {
         return Ok(None);
     };
-    Placed::new(scene, object, object_pose).map(Some).map_err(|o| {
-        let pointer = if stored {
-            "/scene".to_owned()
-        } else {
-            format!("/scene{}", scene.obstacles[o.index].place)
-        };
-        WireError::invalid(
-            pointer,
-            format!(
-                "the object overlaps '{}' by {:.1} mm (more than the {:.1} mm clearance): \
+    Placed::new(scene, object, object_pose)
+        .map(Some)
+        .map_err(|o| {
+            let pointer = if stored {
+                "/scene".to_owned()
+            } else {
+                format!("/scene{}", scene.obstacles[o.index].place)
+            };
+            WireError::invalid(
+                pointer,
+                format!(
+                    "the object overlaps '{}' by {:.1} mm (more than the {:.1} mm clearance): \
                  check the poses (object_pose and the obstacle's)",
-                o.obstacle,
-                o.depth * 1e3,
-                scene.clearance * 1e3
-            ),
-        )
-    })
+                    o.obstacle,
+                    o.depth * 1e3,
+                    scene.clearance * 1e3
+                ),
+            )
+        })
 }

@@ -6,9 +6,9 @@ use super::answer::{Answer, Form, to_json};
 use super::error::Error;
 use super::lookup::{self, Catalog, Failure};
 use super::scenes;
-use crate::wire::obstacles::SceneField;
 use crate::search;
 use crate::wire::WireError;
+use crate::wire::obstacles::SceneField;
 use crate::wire::search::{SearchLimits, SearchResponse, parse_request, response};
 
 /// Parses, validates, searches and answers one request, looking its object and a

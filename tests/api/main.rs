@@ -11,7 +11,7 @@ mod golden;
 mod hands;
 mod jobs;
 mod logs;
+mod obstacles;
 mod scene;
 mod server;
 mod slow;
-mod obstacles;

@@ -38,8 +38,20 @@ fn search(scene: Value) -> Value {
     })
 }
 
-async fn post(state: &graspd::api::AppState, path: &str, headers: &[(&str, &str)], body: &Value) -> util::Resp {
-    oneshot(state, "POST", path, headers, serde_json::to_vec(body).unwrap()).await
+async fn post(
+    state: &graspd::api::AppState,
+    path: &str,
+    headers: &[(&str, &str)],
+    body: &Value,
+) -> util::Resp {
+    oneshot(
+        state,
+        "POST",
+        path,
+        headers,
+        serde_json::to_vec(body).unwrap(),
+    )
+    .await
 }
 
 #[tokio::test]
@@ -52,16 +64,40 @@ async fn stored_scenes_behave_like_hands_and_match_the_contract() {
     let body = created.json();
     let id = body["id"].as_str().unwrap().to_owned();
     assert_eq!(id.len(), 32);
-    assert_eq!(created.header("location"), Some(format!("/v1/scenes/{id}").as_str()));
-    assert_eq!(body["obstacles"], json!(["table", "wall", "obstacles/2", "obstacles/3", "cloud", "can"]));
-    assert_eq!((body["clearance"].as_f64(), body["points"].as_u64()), (Some(0.005), Some(3)));
+    assert_eq!(
+        created.header("location"),
+        Some(format!("/v1/scenes/{id}").as_str())
+    );
+    assert_eq!(
+        body["obstacles"],
+        json!([
+            "table",
+            "wall",
+            "obstacles/2",
+            "obstacles/3",
+            "cloud",
+            "can"
+        ])
+    );
+    assert_eq!(
+        (body["clearance"].as_f64(), body["points"].as_u64()),
+        (Some(0.005), Some(3))
+    );
 
     // The same scene again, in JSON or YAML: the same id, 200.
     let again = post(&state, "/v1/scenes", JSON, &scene()).await;
-    assert_eq!((again.status, again.json()["id"].as_str()), (200, Some(id.as_str())));
+    assert_eq!(
+        (again.status, again.json()["id"].as_str()),
+        (200, Some(id.as_str()))
+    );
     let yaml = serde_norway::to_string(&scene()).unwrap();
     let y = oneshot(&state, "POST", "/v1/scenes", YAML, yaml.into_bytes()).await;
-    assert_eq!((y.status, y.json()["id"].as_str()), (200, Some(id.as_str())), "{}", y.text());
+    assert_eq!(
+        (y.status, y.json()["id"].as_str()),
+        (200, Some(id.as_str())),
+        "{}",
+        y.text()
+    );
 
     for headers in [NONE, ACCEPT_YAML] {
         let shown = oneshot(&state, "GET", &format!("/v1/scenes/{id}"), headers, vec![]).await;
@@ -81,7 +117,13 @@ async fn stored_scenes_behave_like_hands_and_match_the_contract() {
 
     // A stored scene answers as the same scene inline, byte for byte.
     let inline = post(&state, "/v1/search", JSON, &search(scene())).await;
-    let stored = post(&state, "/v1/search", JSON, &search(format!("scene:{id}").into())).await;
+    let stored = post(
+        &state,
+        "/v1/search",
+        JSON,
+        &search(format!("scene:{id}").into()),
+    )
+    .await;
     assert_eq!(inline.status, 200, "{}", inline.text());
     contract.check("POST", "/v1/search", &inline);
     let zero = |r: &util::Resp| {
@@ -91,23 +133,59 @@ async fn stored_scenes_behave_like_hands_and_match_the_contract() {
     };
     assert_eq!(zero(&inline), zero(&stored));
     let answer = zero(&inline);
-    let names: Vec<&str> = answer["stats"]["by_obstacle"].as_array().unwrap().iter().map(|o| o["obstacle"].as_str().unwrap()).collect();
-    assert_eq!(names, ["table", "wall", "obstacles/2", "obstacles/3", "cloud", "can"]);
+    let names: Vec<&str> = answer["stats"]["by_obstacle"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| o["obstacle"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "table",
+            "wall",
+            "obstacles/2",
+            "obstacles/3",
+            "cloud",
+            "can"
+        ]
+    );
     for g in answer["grasps"].as_array().unwrap() {
-        assert!(g["scene"]["min_distance"].as_f64().unwrap() >= 0.005, "{}", g["scene"]);
+        assert!(
+            g["scene"]["min_distance"].as_f64().unwrap() >= 0.005,
+            "{}",
+            g["scene"]
+        );
     }
 
     // The pose check takes the stored scene too, and its answer is in the contract.
-    let poses: Vec<Value> = answer["grasps"].as_array().unwrap().iter()
+    let poses: Vec<Value> = answer["grasps"]
+        .as_array()
+        .unwrap()
+        .iter()
         .map(|g| json!({"position": g["pose"]["position"], "quaternion": g["pose"]["quaternion"]}))
         .collect();
-    let check = post(&state, "/v1/evaluate", JSON, &json!({
-        "object": "builtin:box", "object_pose": search(Value::Null)["object_pose"],
-        "hand": "builtin:robotiq-2f-85", "scene": format!("scene:{id}"), "poses": poses
-    })).await;
+    let check = post(
+        &state,
+        "/v1/evaluate",
+        JSON,
+        &json!({
+            "object": "builtin:box", "object_pose": search(Value::Null)["object_pose"],
+            "hand": "builtin:robotiq-2f-85", "scene": format!("scene:{id}"), "poses": poses
+        }),
+    )
+    .await;
     assert_eq!(check.status, 200, "{}", check.text());
     contract.check("POST", "/v1/evaluate", &check);
-    assert!(check.json()["results"].as_array().unwrap().iter().all(|r| r["status"] == "ok"), "{}", check.text());
+    assert!(
+        check.json()["results"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|r| r["status"] == "ok"),
+        "{}",
+        check.text()
+    );
 
     let deleted = oneshot(&state, "DELETE", &format!("/v1/scenes/{id}"), NONE, vec![]).await;
     assert_eq!(deleted.status, 200, "{}", deleted.text());
@@ -115,8 +193,19 @@ async fn stored_scenes_behave_like_hands_and_match_the_contract() {
     let gone = oneshot(&state, "GET", &format!("/v1/scenes/{id}"), NONE, vec![]).await;
     assert_eq!(gone.status, 404);
     contract.check("GET", "/v1/scenes/{id}", &gone);
-    let r = post(&state, "/v1/search", JSON, &search(format!("scene:{id}").into())).await;
-    assert_eq!((r.status, r.json()["pointer"].as_str()), (404, Some("/scene")), "{}", r.text());
+    let r = post(
+        &state,
+        "/v1/search",
+        JSON,
+        &search(format!("scene:{id}").into()),
+    )
+    .await;
+    assert_eq!(
+        (r.status, r.json()["pointer"].as_str()),
+        (404, Some("/scene")),
+        "{}",
+        r.text()
+    );
 }
 
 #[tokio::test]
@@ -130,8 +219,16 @@ async fn an_empty_scene_is_no_scene_byte_for_byte() {
         serde_json::to_string(&v).unwrap()
     };
     let none = zero(post(&state, "/v1/search", JSON, &bare).await);
-    for empty in [json!({}), json!({"obstacles": [], "objects": []}), json!({"obstacles": [], "clearance": 0.02})] {
-        assert_eq!(none, zero(post(&state, "/v1/search", JSON, &search(empty.clone())).await), "{empty}");
+    for empty in [
+        json!({}),
+        json!({"obstacles": [], "objects": []}),
+        json!({"obstacles": [], "clearance": 0.02}),
+    ] {
+        assert_eq!(
+            none,
+            zero(post(&state, "/v1/search", JSON, &search(empty.clone())).await),
+            "{empty}"
+        );
     }
 }
 
@@ -146,30 +243,120 @@ async fn a_bad_scene_is_a_problem_naming_its_pointer() {
         search(s)
     };
     let cases: Vec<(Value, u16, &str, &str)> = vec![
-        (with(&|s| s["obstacles"][1]["box"]["size"][1] = 0.into()), 422, "/scene/obstacles/1/box/size/1", "> 0"),
-        (with(&|s| s["obstacles"][1]["pose"]["quaternion"] = json!([0, 0, 0.5, 0.5])), 422, "/scene/obstacles/1/pose/quaternion", "unit"),
-        (with(&|s| s["obstacles"][4]["points"]["voxel"] = 0.into()), 422, "/scene/obstacles/4/points/voxel", "> 0"),
-        (with(&|s| s["obstacles"][4]["points"]["voxel"] = (-0.01).into()), 422, "/scene/obstacles/4/points/voxel", "> 0"),
-        (with(&|s| s["obstacles"][0]["plane"]["normal"] = json!([0, 0, 0])), 422, "/scene/obstacles/0/plane/normal", "zero"),
-        (with(&|s| s["obstacles"][2]["sphere"] = json!({"radius": 0.1})), 422, "/scene/obstacles/2", "exactly one shape"),
-        (with(&|s| s["obstacles"][2] = json!({"name": "nothing"})), 422, "/scene/obstacles/2", "it has none"),
-        (with(&|s| s["obstacles"][2]["cylinder"]["height"] = (-1).into()), 422, "/scene/obstacles/2/cylinder/height", "> 0"),
-        (with(&|s| s["clearance"] = (-0.001).into()), 422, "/scene/clearance", ">= 0"),
-        (with(&|s| s["obstacles"][0] = json!({"mesh": {"object": "no-such-object"}})), 404, "/scene/obstacles/0/mesh/object", "no-such-object"),
-        (with(&|s| s["objects"][0]["object"] = "builtin:no-such".into()), 404, "/scene/objects/0/object", "builtin:no-such"),
-        (with(&|s| s["obstacles"][4]["points"]["points"] = json!(vec![[0, 0, 0]; 6])), 413, "/scene/obstacles/4/points/points", "--max-scene-points"),
-        (with(&|s| s["obstacles"][4]["points"] = json!({"points_f32": "AAAA"})), 422, "/scene/obstacles/4/points/points_f32", "triples"),
-        (with(&|s| s["obstacles"][4]["points"] = json!({"points_f32": "not base64!"})), 422, "/scene/obstacles/4/points/points_f32", "base64"),
-        (with(&|s| s["obstacles"][0]["plane"]["point"] = json!([0, 0, 0.7125])), 422, "/scene/obstacles/0", "overlaps 'table' by 12"),
-        (with(&|s| s["obstacles"][0]["box"] = json!({"size": [1, 1, 1]})), 422, "/scene/obstacles/0", "exactly one shape"),
-        (with(&|s| s["obstacles"][0]["colour"] = "red".into()), 400, "/scene/obstacles/0/colour", "unknown field `colour`"),
+        (
+            with(&|s| s["obstacles"][1]["box"]["size"][1] = 0.into()),
+            422,
+            "/scene/obstacles/1/box/size/1",
+            "> 0",
+        ),
+        (
+            with(&|s| s["obstacles"][1]["pose"]["quaternion"] = json!([0, 0, 0.5, 0.5])),
+            422,
+            "/scene/obstacles/1/pose/quaternion",
+            "unit",
+        ),
+        (
+            with(&|s| s["obstacles"][4]["points"]["voxel"] = 0.into()),
+            422,
+            "/scene/obstacles/4/points/voxel",
+            "> 0",
+        ),
+        (
+            with(&|s| s["obstacles"][4]["points"]["voxel"] = (-0.01).into()),
+            422,
+            "/scene/obstacles/4/points/voxel",
+            "> 0",
+        ),
+        (
+            with(&|s| s["obstacles"][0]["plane"]["normal"] = json!([0, 0, 0])),
+            422,
+            "/scene/obstacles/0/plane/normal",
+            "zero",
+        ),
+        (
+            with(&|s| s["obstacles"][2]["sphere"] = json!({"radius": 0.1})),
+            422,
+            "/scene/obstacles/2",
+            "exactly one shape",
+        ),
+        (
+            with(&|s| s["obstacles"][2] = json!({"name": "nothing"})),
+            422,
+            "/scene/obstacles/2",
+            "it has none",
+        ),
+        (
+            with(&|s| s["obstacles"][2]["cylinder"]["height"] = (-1).into()),
+            422,
+            "/scene/obstacles/2/cylinder/height",
+            "> 0",
+        ),
+        (
+            with(&|s| s["clearance"] = (-0.001).into()),
+            422,
+            "/scene/clearance",
+            ">= 0",
+        ),
+        (
+            with(&|s| s["obstacles"][0] = json!({"mesh": {"object": "no-such-object"}})),
+            404,
+            "/scene/obstacles/0/mesh/object",
+            "no-such-object",
+        ),
+        (
+            with(&|s| s["objects"][0]["object"] = "builtin:no-such".into()),
+            404,
+            "/scene/objects/0/object",
+            "builtin:no-such",
+        ),
+        (
+            with(&|s| s["obstacles"][4]["points"]["points"] = json!(vec![[0, 0, 0]; 6])),
+            413,
+            "/scene/obstacles/4/points/points",
+            "--max-scene-points",
+        ),
+        (
+            with(&|s| s["obstacles"][4]["points"] = json!({"points_f32": "AAAA"})),
+            422,
+            "/scene/obstacles/4/points/points_f32",
+            "triples",
+        ),
+        (
+            with(&|s| s["obstacles"][4]["points"] = json!({"points_f32": "not base64!"})),
+            422,
+            "/scene/obstacles/4/points/points_f32",
+            "base64",
+        ),
+        (
+            with(&|s| s["obstacles"][0]["plane"]["point"] = json!([0, 0, 0.7125])),
+            422,
+            "/scene/obstacles/0",
+            "overlaps 'table' by 12",
+        ),
+        (
+            with(&|s| s["obstacles"][0]["box"] = json!({"size": [1, 1, 1]})),
+            422,
+            "/scene/obstacles/0",
+            "exactly one shape",
+        ),
+        (
+            with(&|s| s["obstacles"][0]["colour"] = "red".into()),
+            400,
+            "/scene/obstacles/0/colour",
+            "unknown field `colour`",
+        ),
         (search("scene:0123".into()), 404, "/scene", "0123"),
         (search("bin".into()), 422, "/scene", "scene:<id>"),
     ];
     for (body, status, pointer, says) in cases {
         let r = post(&state, "/v1/search", JSON, &body).await;
         let p = r.json();
-        assert_eq!((r.status, p["pointer"].as_str()), (status, Some(pointer)), "{}", r.text());
+        assert_eq!(
+            (r.status, p["pointer"].as_str()),
+            (status, Some(pointer)),
+            "{}",
+            r.text()
+        );
         assert_eq!(r.header("content-type"), Some("application/problem+json"));
         let detail = p["detail"].as_str().unwrap();
         assert!(detail.contains(says), "{pointer}: {detail}");
@@ -178,14 +365,36 @@ async fn a_bad_scene_is_a_problem_naming_its_pointer() {
     let mut bare = search(scene());
     bare.as_object_mut().unwrap().remove("hand");
     let r = post(&state, "/v1/search", JSON, &bare).await;
-    assert_eq!((r.status, r.json()["pointer"].as_str()), (422, Some("/scene")), "{}", r.text());
+    assert_eq!(
+        (r.status, r.json()["pointer"].as_str()),
+        (422, Some("/scene")),
+        "{}",
+        r.text()
+    );
     // Stored: the same checks, pointers from the scene's root.
     let mut s = scene();
     s["obstacles"][1]["box"]["size"][0] = 0.into();
     let r = post(&state, "/v1/scenes", JSON, &s).await;
-    assert_eq!((r.status, r.json()["pointer"].as_str()), (422, Some("/obstacles/1/box/size/0")), "{}", r.text());
-    let r = oneshot(&state, "POST", "/v1/scenes", YAML, b"obstacles:\n  - sphere: {radius: .nan}\n".to_vec()).await;
-    assert_eq!((r.status, r.json()["pointer"].as_str()), (422, Some("/obstacles/0/sphere/radius")), "{}", r.text());
+    assert_eq!(
+        (r.status, r.json()["pointer"].as_str()),
+        (422, Some("/obstacles/1/box/size/0")),
+        "{}",
+        r.text()
+    );
+    let r = oneshot(
+        &state,
+        "POST",
+        "/v1/scenes",
+        YAML,
+        b"obstacles:\n  - sphere: {radius: .nan}\n".to_vec(),
+    )
+    .await;
+    assert_eq!(
+        (r.status, r.json()["pointer"].as_str()),
+        (422, Some("/obstacles/0/sphere/radius")),
+        "{}",
+        r.text()
+    );
     let r = oneshot(&state, "POST", "/v1/scenes", NONE, b"{}".to_vec()).await;
     assert_eq!(r.status, 415);
     let r = oneshot(&state, "GET", "/v1/scenes/../../etc/passwd", NONE, vec![]).await;
@@ -197,7 +406,14 @@ async fn a_stored_scene_whose_object_was_deleted_says_which() {
     let state = util::ready_state(Config::default());
     let (v, f) = util::object::boxes(&[([0.0; 3], [0.03; 3])]);
     let cube = util::object::stl_binary(&v, &f);
-    let up = oneshot(&state, "POST", "/v1/objects?format=stl", &[("content-type", "application/octet-stream")], cube).await;
+    let up = oneshot(
+        &state,
+        "POST",
+        "/v1/objects?format=stl",
+        &[("content-type", "application/octet-stream")],
+        cube,
+    )
+    .await;
     assert_eq!(up.status, 201, "{}", up.text());
     let object = up.json()["id"].as_str().unwrap().to_owned();
     let mut s = scene();
@@ -205,10 +421,34 @@ async fn a_stored_scene_whose_object_was_deleted_says_which() {
     let stored = post(&state, "/v1/scenes", JSON, &s).await;
     assert_eq!(stored.status, 201, "{}", stored.text());
     let id = stored.json()["id"].as_str().unwrap().to_owned();
-    let ok = post(&state, "/v1/search", JSON, &search(format!("scene:{id}").into())).await;
+    let ok = post(
+        &state,
+        "/v1/search",
+        JSON,
+        &search(format!("scene:{id}").into()),
+    )
+    .await;
     assert_eq!(ok.status, 200, "{}", ok.text());
-    let gone = oneshot(&state, "DELETE", &format!("/v1/objects/{object}"), NONE, vec![]).await;
+    let gone = oneshot(
+        &state,
+        "DELETE",
+        &format!("/v1/objects/{object}"),
+        NONE,
+        vec![],
+    )
+    .await;
     assert_eq!(gone.status, 200);
-    let r = post(&state, "/v1/search", JSON, &search(format!("scene:{id}").into())).await;
-    assert_eq!((r.status, r.json()["pointer"].as_str()), (404, Some("/scene/objects/0/object")), "{}", r.text());
+    let r = post(
+        &state,
+        "/v1/search",
+        JSON,
+        &search(format!("scene:{id}").into()),
+    )
+    .await;
+    assert_eq!(
+        (r.status, r.json()["pointer"].as_str()),
+        (404, Some("/scene/objects/0/object")),
+        "{}",
+        r.text()
+    );
 }

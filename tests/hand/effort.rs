@@ -22,7 +22,7 @@ fn barrett_efforts_are_the_force_cores_finger_forces() {
         &contacts,
         &Vec3::zeros(),
         &-Vec3::z(),
-        &[],
+        &graspd::hand::Surroundings::keep_out(&[]),
         &PalmOptions::default(),
     )
     .unwrap();

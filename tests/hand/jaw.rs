@@ -26,7 +26,15 @@ fn check_object(obj: &PreparedObject, seed: u64, pairs: usize) -> (usize, usize)
     for (a, b) in antipodal_pairs(obj, pairs, seed, 10.0) {
         // Approach preferred from above the object (-Z of the object frame).
         let hint = Vec3::new(0.0, 0.0, -1.0);
-        let g = match plan_jaw(&hand, obj, &a.position, &b.position, &hint, &[], &opts) {
+        let g = match plan_jaw(
+            &hand,
+            obj,
+            &a.position,
+            &b.position,
+            &hint,
+            &graspd::hand::Surroundings::keep_out(&[]),
+            &opts,
+        ) {
             Ok(g) => g,
             Err(r) => {
                 assert!(
@@ -102,7 +110,16 @@ fn a_box_120_mm_across_its_narrow_side_is_refused_with_aperture() {
     let obj = box_object([0.2, 0.15, 0.12], "big-box");
     let hand = builtin::get("robotiq-2f-85").unwrap();
     let (a, b) = (Vec3::new(0.0, 0.0, -0.06), Vec3::new(0.0, 0.0, 0.06));
-    let r = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &[], &JawOptions::default()).unwrap_err();
+    let r = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &Vec3::x(),
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &JawOptions::default(),
+    )
+    .unwrap_err();
     assert_eq!(r.reason(), "aperture");
     match r {
         Rejection::Aperture { width } => assert!((width - 0.12).abs() < 1e-12),
@@ -117,7 +134,7 @@ fn a_box_120_mm_across_its_narrow_side_is_refused_with_aperture() {
             &a,
             &b,
             &Vec3::x(),
-            &[],
+            &graspd::hand::Surroundings::keep_out(&[]),
             &JawOptions::default()
         ),
         Err(Rejection::Aperture { .. })
@@ -131,7 +148,7 @@ fn a_box_120_mm_across_its_narrow_side_is_refused_with_aperture() {
         &a,
         &b,
         &Vec3::y(),
-        &[],
+        &graspd::hand::Surroundings::keep_out(&[]),
         &JawOptions::default(),
     );
     assert!(
@@ -151,13 +168,40 @@ fn approaching_along_the_long_side_hits_the_palm() {
         approach_samples: 1,
         ..JawOptions::default()
     };
-    let r = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &[], &one).unwrap_err();
+    let r = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &Vec3::x(),
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &one,
+    )
+    .unwrap_err();
     assert_eq!(r, Rejection::Collision { part: Part::Palm });
     // Approach along y (30 mm half-size < 35 mm) fits.
-    let g = plan_jaw(&hand, &obj, &a, &b, &Vec3::y(), &[], &one).unwrap();
+    let g = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &Vec3::y(),
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &one,
+    )
+    .unwrap();
     assert!((g.pose.approach() - Vec3::y()).norm() < 1e-12);
     // With all 12 samples from the x hint, the planner finds the y approach (+-90 deg).
-    let g = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &[], &JawOptions::default()).unwrap();
+    let g = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &Vec3::x(),
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &JawOptions::default(),
+    )
+    .unwrap();
     assert!(g.pose.approach().y.abs() > 0.99, "{}", g.pose.approach());
 }
 
@@ -176,7 +220,16 @@ fn a_table_keep_out_forces_an_approach_from_above() {
         ..JawOptions::default()
     };
     // From below: through the table.
-    let r = plan_jaw(&hand, &obj, &a, &b, &Vec3::z(), &[table], &one).unwrap_err();
+    let r = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &Vec3::z(),
+        &graspd::hand::Surroundings::keep_out(&[table]),
+        &one,
+    )
+    .unwrap_err();
     assert!(matches!(r, Rejection::KeepOut { plane: 0, .. }), "{r:?}");
     assert_eq!(r.reason(), "keep_out");
     let g = plan_jaw(
@@ -185,7 +238,7 @@ fn a_table_keep_out_forces_an_approach_from_above() {
         &a,
         &b,
         &Vec3::z(),
-        &[table],
+        &graspd::hand::Surroundings::keep_out(&[table]),
         &JawOptions::default(),
     )
     .unwrap();
@@ -237,7 +290,16 @@ fn approaches_outside_the_cone_are_never_taken() {
         ..JawOptions::default()
     };
     // Even with the hint sideways, the taken approach is inside the cone.
-    let g = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &[], &opts).unwrap();
+    let g = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &Vec3::x(),
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &opts,
+    )
+    .unwrap();
     assert!(g.pose.approach().dot(&-Vec3::z()) >= 20f64.to_radians().cos() - 1e-12);
     // A cone around the closing axis holds no approach (all are perpendicular to it).
     let along = ApproachCone {
@@ -248,7 +310,16 @@ fn approaches_outside_the_cone_are_never_taken() {
         approach_cone: Some(along),
         ..JawOptions::default()
     };
-    let r = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &[], &opts).unwrap_err();
+    let r = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &Vec3::x(),
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &opts,
+    )
+    .unwrap_err();
     assert_eq!(r.reason(), "approach");
     // A cone whose only approaches collide reports the collision: across the 40 mm
     // faces, approaching along the 100 mm side.
@@ -261,7 +332,16 @@ fn approaches_outside_the_cone_are_never_taken() {
         approach_cone: Some(side),
         ..JawOptions::default()
     };
-    let r = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &[], &opts).unwrap_err();
+    let r = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &Vec3::x(),
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &opts,
+    )
+    .unwrap_err();
     assert_eq!(r.reason(), "collision");
 }
 
@@ -298,9 +378,27 @@ fn the_closing_stroke_is_checked_too() {
         pad_gap: 1e-4,
         ..JawOptions::default()
     };
-    let g = plan_jaw(&hand, &obj, &a, &b, &-Vec3::z(), &[], &one(None)).unwrap();
+    let g = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &-Vec3::z(),
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &one(None),
+    )
+    .unwrap();
     assert_eq!(g.open_width, g.width);
-    let r = plan_jaw(&hand, &obj, &a, &b, &-Vec3::z(), &[], &one(Some(0.01))).unwrap_err();
+    let r = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &-Vec3::z(),
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &one(Some(0.01)),
+    )
+    .unwrap_err();
     assert_eq!(
         r,
         Rejection::Collision {
@@ -308,6 +406,15 @@ fn the_closing_stroke_is_checked_too() {
         }
     );
     // 1 mm of clearance fits.
-    let g = plan_jaw(&hand, &obj, &a, &b, &-Vec3::z(), &[], &one(Some(0.001))).unwrap();
+    let g = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &-Vec3::z(),
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &one(Some(0.001)),
+    )
+    .unwrap();
     assert!((g.open_width - 0.032).abs() < 1e-15);
 }

@@ -33,7 +33,7 @@ fn a_planned_jaw_grasp_becomes_a_moveit_grasp() {
         &a,
         &b,
         &-Vec3::z(),
-        &[],
+        &graspd::hand::Surroundings::keep_out(&[]),
         &JawOptions::default(),
     )
     .unwrap();
@@ -140,7 +140,16 @@ fn non_finite_numbers_never_reach_the_json() {
     let hand = builtin::get("robotiq-2f-85").unwrap();
     let obj = objects::get("box").unwrap();
     let (a, b) = (Vec3::new(0.0, 0.0, -0.02), Vec3::new(0.0, 0.0, 0.02));
-    let jaw = plan_jaw(&hand, &obj, &a, &b, &Vec3::y(), &[], &JawOptions::default()).unwrap();
+    let jaw = plan_jaw(
+        &hand,
+        &obj,
+        &a,
+        &b,
+        &Vec3::y(),
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &JawOptions::default(),
+    )
+    .unwrap();
     let msg = Grasp::from_jaw(&jaw, input(vec![f64::NAN, 3.0], f64::INFINITY));
     let text = serde_json::to_string(&msg).unwrap();
     assert!(!text.contains("null") && !text.contains("NaN"), "{text}");

@@ -122,7 +122,7 @@ fn barrett_on_the_ball_and_the_can_reaches_every_contact() {
                 &contacts,
                 &Vec3::zeros(),
                 &Vec3::new(0.1, 0.0, -1.0),
-                &[],
+                &graspd::hand::Surroundings::keep_out(&[]),
                 &PalmOptions::default(),
             )
             .unwrap_or_else(|e| panic!("{name} phase {phase}: {e:?}"));
@@ -147,7 +147,7 @@ fn allegro_on_the_can_reaches_every_contact() {
         &contacts,
         &Vec3::zeros(),
         &Vec3::new(0.0, 1.0, 0.0),
-        &[],
+        &graspd::hand::Surroundings::keep_out(&[]),
         &PalmOptions::default(),
     )
     .unwrap();
@@ -170,7 +170,7 @@ fn allegro_on_the_ball_with_a_thumb_and_two_fingers() {
         &contacts,
         &Vec3::zeros(),
         &Vec3::new(0.0, 0.0, -1.0),
-        &[],
+        &graspd::hand::Surroundings::keep_out(&[]),
         &PalmOptions::default(),
     )
     .unwrap();
@@ -186,13 +186,31 @@ fn impossible_contact_sets_are_refused_with_the_reason() {
     // Four contacts for three fingers.
     let four = ring(&can, 4, 0.0, 0.0);
     assert_eq!(
-        plan_palm(&hand, &can, &four, &Vec3::zeros(), &hint, &[], &opts).unwrap_err(),
+        plan_palm(
+            &hand,
+            &can,
+            &four,
+            &Vec3::zeros(),
+            &hint,
+            &graspd::hand::Surroundings::keep_out(&[]),
+            &opts
+        )
+        .unwrap_err(),
         Rejection::Fingers { contacts: 4 }
     );
     // Wider than the hand spans: a 300 mm box.
     let big = box_object([0.3, 0.3, 0.3], "big");
     let wide = ring(&big, 3, 0.0, 0.0);
-    let r = plan_palm(&hand, &big, &wide, &Vec3::zeros(), &hint, &[], &opts).unwrap_err();
+    let r = plan_palm(
+        &hand,
+        &big,
+        &wide,
+        &Vec3::zeros(),
+        &hint,
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &opts,
+    )
+    .unwrap_err();
     assert_eq!(r.reason(), "aperture");
     // Three contacts in a line along one side of the can: no finger can push on them
     // from a place it reaches.
@@ -200,12 +218,29 @@ fn impossible_contact_sets_are_refused_with_the_reason() {
         .iter()
         .map(|&z| can.project(&Vec3::new(0.2, 0.0, z)))
         .collect();
-    let r = plan_palm(&hand, &can, &line, &Vec3::zeros(), &hint, &[], &opts).unwrap_err();
+    let r = plan_palm(
+        &hand,
+        &can,
+        &line,
+        &Vec3::zeros(),
+        &hint,
+        &graspd::hand::Surroundings::keep_out(&[]),
+        &opts,
+    )
+    .unwrap_err();
     assert_eq!(r, Rejection::Workspace);
     // A parallel jaw is not a multi-finger hand.
     let jaw = builtin::get("robotiq-2f-85").unwrap();
     assert!(matches!(
-        plan_palm(&jaw, &can, &line, &Vec3::zeros(), &hint, &[], &opts),
+        plan_palm(
+            &jaw,
+            &can,
+            &line,
+            &Vec3::zeros(),
+            &hint,
+            &graspd::hand::Surroundings::keep_out(&[]),
+            &opts
+        ),
         Err(Rejection::Fingers { .. })
     ));
 }
@@ -226,7 +261,7 @@ fn a_keep_out_under_the_palm_moves_it_or_refuses() {
         &contacts,
         &Vec3::zeros(),
         &Vec3::z(),
-        &[table],
+        &graspd::hand::Surroundings::keep_out(&[table]),
         &PalmOptions::default(),
     )
     .unwrap();
@@ -242,7 +277,7 @@ fn a_keep_out_under_the_palm_moves_it_or_refuses() {
         &contacts,
         &Vec3::zeros(),
         &Vec3::z(),
-        &[table, both],
+        &graspd::hand::Surroundings::keep_out(&[table, both]),
         &PalmOptions::default(),
     )
     .unwrap_err();

@@ -31,7 +31,7 @@ proptest! {
         let mut hand = builtin::get("robotiq-2f-85").unwrap();
         hand.max_aperture = aperture.abs();
         let opts = JawOptions { approach_samples: k, ..JawOptions::default() };
-        if let Ok(g) = plan_jaw(&hand, &obj, &a, &b, &hint, &[], &opts) {
+        if let Ok(g) = plan_jaw(&hand, &obj, &a, &b, &hint, &graspd::hand::Surroundings::keep_out(&[]), &opts) {
             prop_assert!(g.pose.is_finite() && g.width.is_finite() && g.open_width.is_finite());
         }
     }
@@ -54,7 +54,7 @@ proptest! {
             .map(|(p, n)| SurfacePoint { position: *p, normal: *n, face: 0 })
             .collect();
         let opts = PalmOptions { azimuth_samples: 6 };
-        if let Ok(g) = plan_palm(&hand, &obj, &contacts, &centre, &hint, &[], &opts) {
+        if let Ok(g) = plan_palm(&hand, &obj, &contacts, &centre, &hint, &graspd::hand::Surroundings::keep_out(&[]), &opts) {
             prop_assert!(g.pose.is_finite());
             prop_assert!(g.targets.iter().all(|t| t.position.iter().all(|v| v.is_finite())));
         }

@@ -133,7 +133,15 @@ fn a_known_free_and_a_known_colliding_pose_on_the_banana_scan() {
     // Free: the pads close on the banana's sides, and no vertex of the scan is inside
     // any box (the fingers' beyond the pads' compliance), nor any grid point of a box
     // inside the banana.
-    let closed = close_jaw(&hand, &obj, &pose, 0.01, PAD_COMPLIANCE, &[]).unwrap();
+    let closed = close_jaw(
+        &hand,
+        &obj,
+        &pose,
+        0.01,
+        PAD_COMPLIANCE,
+        &graspd::hand::Surroundings::keep_out(&[]),
+    )
+    .unwrap();
     assert!(
         closed.width > 0.02 && closed.width < 0.06,
         "{}",
@@ -165,7 +173,14 @@ fn a_known_free_and_a_known_colliding_pose_on_the_banana_scan() {
     // swallow scan vertices (independently of the box test), and the check says so.
     let mut low = pose;
     low.iso.translation.vector += pose.approach() * 0.03;
-    let got = close_jaw(&hand, &obj, &low, 0.01, PAD_COMPLIANCE, &[]);
+    let got = close_jaw(
+        &hand,
+        &obj,
+        &low,
+        0.01,
+        PAD_COMPLIANCE,
+        &graspd::hand::Surroundings::keep_out(&[]),
+    );
     let palm = &local[2];
     assert!(deepest_vertex(&obj, &low, &palm.0, &palm.1) > 0.005);
     assert!(
@@ -334,7 +349,15 @@ fn a_closing_pad_stops_on_the_first_bump_it_meets() {
         // A bump on the +x face, inside finger 1's pad but off its centre line.
         let bump = ([0.015, 0.005, -0.004], [0.015 + proud, 0.009, 0.004]);
         let obj = boxes(&[block, bump]);
-        let closed = close_jaw(&hand, &obj, &pose, 0.01, PAD_COMPLIANCE, &[]).unwrap();
+        let closed = close_jaw(
+            &hand,
+            &obj,
+            &pose,
+            0.01,
+            PAD_COMPLIANCE,
+            &graspd::hand::Surroundings::keep_out(&[]),
+        )
+        .unwrap();
         let [a, b] = closed.contacts;
         assert!((a.position.x + 0.015).abs() < 1e-9 && a.position.y.abs() < 1e-9);
         if stops_on_bump {

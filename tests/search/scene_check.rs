@@ -19,13 +19,20 @@ pub const STEP: f64 = 0.005;
 
 /// A YCB scan of `tests/fixtures/scans`, loaded as the service loads an upload.
 pub fn scan(name: &str) -> Arc<PreparedObject> {
-    let path = format!("{}/tests/fixtures/scans/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/tests/fixtures/scans/{name}.obj",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let bytes = std::fs::read(&path).unwrap();
     Arc::new(load_mesh(&bytes, MeshFormat::Obj, Units::M, &Limits::default(), name).unwrap())
 }
 
 pub fn v3(v: &Value) -> Vec3 {
-    Vec3::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap(), v[2].as_f64().unwrap())
+    Vec3::new(
+        v[0].as_f64().unwrap(),
+        v[1].as_f64().unwrap(),
+        v[2].as_f64().unwrap(),
+    )
 }
 
 /// `{position, quaternion}` (either may be missing: the identity's) as an isometry.
@@ -36,7 +43,12 @@ pub fn iso(pose: Option<&Value>) -> Isometry3<f64> {
     let t = p.get("position").map_or(Vec3::zeros(), v3);
     let q = match p.get("quaternion") {
         Some(q) => {
-            let c: Vec<f64> = q.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+            let c: Vec<f64> = q
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
             UnitQuaternion::from_quaternion(Quaternion::new(c[3], c[0], c[1], c[2]))
         }
         None => UnitQuaternion::identity(),
@@ -47,7 +59,10 @@ pub fn iso(pose: Option<&Value>) -> Isometry3<f64> {
 fn ppose(iso: &Isometry3<f64>) -> PPose {
     let t = iso.translation.vector;
     let q = iso.rotation.coords;
-    PPose::from_parts(PVec::new(t.x, t.y, t.z), PRot::from_xyzw(q.x, q.y, q.z, q.w))
+    PPose::from_parts(
+        PVec::new(t.x, t.y, t.z),
+        PRot::from_xyzw(q.x, q.y, q.z, q.w),
+    )
 }
 
 fn pv(v: &Vec3) -> PVec {
@@ -68,11 +83,21 @@ pub enum Solid {
 
 /// A scene's obstacles by label, rebuilt from its JSON; `objects` maps the object ids
 /// the scene names to the objects themselves.
-pub fn solids(scene: &Value, objects: &BTreeMap<String, Arc<PreparedObject>>) -> Vec<(String, Solid)> {
+pub fn solids(
+    scene: &Value,
+    objects: &BTreeMap<String, Arc<PreparedObject>>,
+) -> Vec<(String, Solid)> {
     let mut out = Vec::new();
     let empty = vec![];
-    for (i, o) in scene["obstacles"].as_array().unwrap_or(&empty).iter().enumerate() {
-        let label = o["name"].as_str().map_or(format!("obstacles/{i}"), str::to_owned);
+    for (i, o) in scene["obstacles"]
+        .as_array()
+        .unwrap_or(&empty)
+        .iter()
+        .enumerate()
+    {
+        let label = o["name"]
+            .as_str()
+            .map_or(format!("obstacles/{i}"), str::to_owned);
         let pose = iso(o.get("pose"));
         let solid = if let Some(b) = o.get("box") {
             Solid::Convex(pose, Box::new(Cuboid::new(pv(&(v3(&b["size"]) / 2.0)))))
@@ -86,18 +111,38 @@ pub fn solids(scene: &Value, objects: &BTreeMap<String, Arc<PreparedObject>>) ->
         } else if let Some(p) = o.get("plane") {
             let n = pose.rotation * v3(&p["normal"]).normalize();
             let point = pose * Point3::from(p.get("point").map_or(Vec3::zeros(), v3));
-            Solid::Plane { normal: n, point: point.coords }
+            Solid::Plane {
+                normal: n,
+                point: point.coords,
+            }
         } else if let Some(m) = o.get("mesh") {
             Solid::Mesh(pose, objects[m["object"].as_str().unwrap()].clone())
         } else {
             let pts = o["points"]["points"].as_array().unwrap();
-            Solid::Points(pts.iter().map(|p| (pose * Point3::from(v3(p))).coords).collect())
+            Solid::Points(
+                pts.iter()
+                    .map(|p| (pose * Point3::from(v3(p))).coords)
+                    .collect(),
+            )
         };
         out.push((label, solid));
     }
-    for (j, c) in scene["objects"].as_array().unwrap_or(&empty).iter().enumerate() {
-        let label = c["name"].as_str().map_or(format!("objects/{j}"), str::to_owned);
-        out.push((label, Solid::Mesh(iso(c.get("pose")), objects[c["object"].as_str().unwrap()].clone())));
+    for (j, c) in scene["objects"]
+        .as_array()
+        .unwrap_or(&empty)
+        .iter()
+        .enumerate()
+    {
+        let label = c["name"]
+            .as_str()
+            .map_or(format!("objects/{j}"), str::to_owned);
+        out.push((
+            label,
+            Solid::Mesh(
+                iso(c.get("pose")),
+                objects[c["object"].as_str().unwrap()].clone(),
+            ),
+        ));
     }
     out
 }
@@ -122,16 +167,20 @@ pub fn gap(solid: &Solid, pose: &Isometry3<f64>, half: &Vec3) -> f64 {
             }
             least.max(0.0)
         }
-        Solid::Convex(p, shape) => query::distance(&at, &cuboid, &ppose(p), shape.as_ref())
-            .unwrap()
-            .distance,
+        Solid::Convex(p, shape) => {
+            query::distance(&at, &cuboid, &ppose(p), shape.as_ref())
+                .unwrap()
+                .distance
+        }
         Solid::Mesh(p, obj) => {
             // A box wholly inside the mesh meets no triangle: its centre is inside.
             let centre = p.inverse() * Point3::from(pose.translation.vector);
             if inside(obj, &centre.coords) {
                 return 0.0;
             }
-            query::distance(&at, &cuboid, &ppose(p), obj.trimesh()).unwrap().distance
+            query::distance(&at, &cuboid, &ppose(p), obj.trimesh())
+                .unwrap()
+                .distance
         }
         Solid::Points(points) => points
             .iter()
@@ -141,16 +190,27 @@ pub fn gap(solid: &Solid, pose: &Isometry3<f64>, half: &Vec3) -> f64 {
 }
 
 /// Whether the object (at `pose`) sinks more than `tol` into `solid`.
-pub fn object_meets(solid: &Solid, object: &PreparedObject, pose: &Isometry3<f64>, tol: f64) -> bool {
+pub fn object_meets(
+    solid: &Solid,
+    object: &PreparedObject,
+    pose: &Isometry3<f64>,
+    tol: f64,
+) -> bool {
     let (verts, _) = object.mesh();
     match solid {
         Solid::Plane { normal, point } => verts
             .iter()
             .any(|v| normal.dot(&((pose * Point3::from(*v)).coords - point)) < -tol),
         Solid::Convex(p, shape) => {
-            let d = query::contact(&ppose(pose), object.trimesh(), &ppose(p), shape.as_ref(), 0.0)
-                .ok()
-                .flatten();
+            let d = query::contact(
+                &ppose(pose),
+                object.trimesh(),
+                &ppose(p),
+                shape.as_ref(),
+                0.0,
+            )
+            .ok()
+            .flatten();
             d.is_some_and(|c| c.dist < -tol)
         }
         Solid::Mesh(p, other) => {
@@ -160,7 +220,9 @@ pub fn object_meets(solid: &Solid, object: &PreparedObject, pose: &Isometry3<f64
                 a.mesh().0.iter().step_by(7).any(|v| {
                     let q = (m * Point3::from(*v)).coords;
                     inside(b, &q)
-                        && b.trimesh().distance_to_point(&PPose::IDENTITY, pv(&q), false) > tol
+                        && b.trimesh()
+                            .distance_to_point(&PPose::IDENTITY, pv(&q), false)
+                            > tol
                 })
             };
             sunk(object, other, &to_other) || sunk(other, object, &to_other.inverse())
@@ -168,7 +230,10 @@ pub fn object_meets(solid: &Solid, object: &PreparedObject, pose: &Isometry3<f64
         Solid::Points(points) => points.iter().any(|q| {
             let local = (pose.inverse() * Point3::from(*q)).coords;
             inside(object, &local)
-                && object.trimesh().distance_to_point(&PPose::IDENTITY, pv(&local), false) > tol
+                && object
+                    .trimesh()
+                    .distance_to_point(&PPose::IDENTITY, pv(&local), false)
+                    > tol
         }),
     }
 }
@@ -207,11 +272,21 @@ pub struct Breach {
 }
 
 /// The boxes `(pose, half)` of a jaw at TCP pose `tcp` closing from `open` to `width`.
-fn boxes(d: &HandDescription, tcp: &Isometry3<f64>, width: f64, open: f64) -> Vec<(Isometry3<f64>, Vec3)> {
+fn boxes(
+    d: &HandDescription,
+    tcp: &Isometry3<f64>,
+    width: f64,
+    open: f64,
+) -> Vec<(Isometry3<f64>, Vec3)> {
     let gap = JawOptions::default().pad_gap;
     crate::util::hand::jaw_boxes_local(d, width, open, gap)
         .into_iter()
-        .map(|(lo, hi)| (tcp * Isometry3::translation_from(&((lo + hi) / 2.0)), (hi - lo) / 2.0))
+        .map(|(lo, hi)| {
+            (
+                tcp * Isometry3::translation_from(&((lo + hi) / 2.0)),
+                (hi - lo) / 2.0,
+            )
+        })
         .collect()
 }
 
@@ -242,7 +317,8 @@ pub fn breaches(
 ) -> Vec<Breach> {
     let mut out = Vec::new();
     let tol = 1e-6;
-    let steps = |len: f64| (0..=((len / STEP).ceil() as usize)).map(move |k| (k as f64 * STEP).min(len));
+    let steps =
+        |len: f64| (0..=((len / STEP).ceil() as usize)).map(move |k| (k as f64 * STEP).min(len));
     let mut test = |phase: &'static str, offset: f64, pieces: &[(Isometry3<f64>, Vec3)]| {
         for (label, solid) in solids {
             if skip.contains(&label.as_str()) {
@@ -251,7 +327,12 @@ pub fn breaches(
             for (pose, half) in pieces {
                 let d = gap(solid, pose, half);
                 if d < clearance - tol {
-                    out.push(Breach { phase, offset, obstacle: label.clone(), distance: d });
+                    out.push(Breach {
+                        phase,
+                        offset,
+                        obstacle: label.clone(),
+                        distance: d,
+                    });
                     return;
                 }
             }
@@ -269,8 +350,15 @@ pub fn breaches(
     for s in steps(g.retreat.1).skip(1) {
         let lift = Isometry3::translation_from(&(g.retreat.0 * s));
         for (label, solid) in solids {
-            if !skip.contains(&label.as_str()) && object_meets(solid, object, &(lift * object_pose), sink) {
-                out.push(Breach { phase: "retreat (object)", offset: s, obstacle: label.clone(), distance: 0.0 });
+            if !skip.contains(&label.as_str())
+                && object_meets(solid, object, &(lift * object_pose), sink)
+            {
+                out.push(Breach {
+                    phase: "retreat (object)",
+                    offset: s,
+                    obstacle: label.clone(),
+                    distance: 0.0,
+                });
             }
         }
     }
@@ -280,11 +368,22 @@ pub fn breaches(
 /// A pinhole camera at `eye` looking down −Z of the planning frame (image X along +X),
 /// `w` × `h` pixels, focal length `f` pixels: the nearest hit of every pixel's ray among
 /// `targets` (convex shapes and meshes at poses), with the index of the target it hit.
-pub fn depth_camera(eye: &Vec3, w: usize, h: usize, f: f64, targets: &[&Solid]) -> Vec<(Vec3, usize)> {
+pub fn depth_camera(
+    eye: &Vec3,
+    w: usize,
+    h: usize,
+    f: f64,
+    targets: &[&Solid],
+) -> Vec<(Vec3, usize)> {
     let mut out = Vec::new();
     for v in 0..h {
         for u in 0..w {
-            let dir = Vec3::new(u as f64 + 0.5 - w as f64 / 2.0, -(v as f64 + 0.5 - h as f64 / 2.0), -f).normalize();
+            let dir = Vec3::new(
+                u as f64 + 0.5 - w as f64 / 2.0,
+                -(v as f64 + 0.5 - h as f64 / 2.0),
+                -f,
+            )
+            .normalize();
             let ray = Ray::new(pv(eye), pv(&dir));
             let mut best: Option<(f64, usize)> = None;
             for (k, t) in targets.iter().enumerate() {

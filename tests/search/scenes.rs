@@ -19,7 +19,12 @@ use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use std::sync::{Arc, OnceLock};
 
-const SCANS: [&str; 4] = ["banana_011", "mustard_bottle_006", "power_drill_035", "scissors_037"];
+const SCANS: [&str; 4] = [
+    "banana_011",
+    "mustard_bottle_006",
+    "power_drill_035",
+    "scissors_037",
+];
 const ROBOTIQ: &str = "builtin:robotiq-2f-85";
 /// The clearance every scene here keeps (the default).
 const CLEARANCE: f64 = 0.005;
@@ -37,11 +42,20 @@ fn bench() -> &'static Bench {
         let state = util::ready_state(Config::default());
         let (mut id, mut objects) = (BTreeMap::new(), BTreeMap::new());
         for name in SCANS {
-            let path = format!("{}/tests/fixtures/scans/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+            let path = format!(
+                "{}/tests/fixtures/scans/{name}.obj",
+                env!("CARGO_MANIFEST_DIR")
+            );
             let stored = state
                 .service
                 .objects
-                .put_mesh(&std::fs::read(path).unwrap(), ObjectFormat::Mesh(MeshFormat::Obj), Units::M, Some(name), None)
+                .put_mesh(
+                    &std::fs::read(path).unwrap(),
+                    ObjectFormat::Mesh(MeshFormat::Obj),
+                    Units::M,
+                    Some(name),
+                    None,
+                )
                 .unwrap();
             let key = stored.detail.summary.id.clone();
             objects.insert(key.clone(), scan(name));
@@ -58,8 +72,12 @@ impl Bench {
 
     /// The answer of `/v1/search`, as JSON, with `elapsed_ms` zeroed.
     fn search(&self, request: &Value) -> Value {
-        let r = graspd::service::search::run(request.to_string().as_bytes(), &*self.state.service, &SearchLimits::default())
-            .unwrap_or_else(|e| panic!("search refused: {e:?}"));
+        let r = graspd::service::search::run(
+            request.to_string().as_bytes(),
+            &*self.state.service,
+            &SearchLimits::default(),
+        )
+        .unwrap_or_else(|e| panic!("search refused: {e:?}"));
         let mut v = serde_json::to_value(r).unwrap();
         v["stats"]["elapsed_ms"] = 0.into();
         v
@@ -126,7 +144,10 @@ fn refused_by(answer: &Value, obstacle: &str) -> u64 {
         .unwrap()
         .iter()
         .find(|o| o["obstacle"] == obstacle)
-        .map_or_else(|| panic!("no obstacle {obstacle} in {}", answer["stats"]), |o| o["refused"].as_u64().unwrap())
+        .map_or_else(
+            || panic!("no obstacle {obstacle} in {}", answer["stats"]),
+            |o| o["refused"].as_u64().unwrap(),
+        )
 }
 
 /// Every returned grasp of `answer` clear of `scene` by the independent check.
@@ -136,10 +157,25 @@ fn assert_clear(answer: &Value, name: &str, pose: &Value, scene: &Value, skip: &
     let solids = solids(scene, &b.objects);
     let object_pose = check::iso(Some(pose));
     for (i, g) in grasps(answer).iter().enumerate() {
-        let found = check::breaches(&d, &JawGrasp::of(g), &solids, CLEARANCE, b.object(name), &object_pose, skip, 1e-3);
-        assert!(found.is_empty(), "{name}: grasp {i} breaches the scene: {found:?}");
+        let found = check::breaches(
+            &d,
+            &JawGrasp::of(g),
+            &solids,
+            CLEARANCE,
+            b.object(name),
+            &object_pose,
+            skip,
+            1e-3,
+        );
+        assert!(
+            found.is_empty(),
+            "{name}: grasp {i} breaches the scene: {found:?}"
+        );
         let sc = &g["scene"];
-        assert!(sc["min_distance"].as_f64().unwrap() >= CLEARANCE - 1e-9, "grasp {i}: {sc}");
+        assert!(
+            sc["min_distance"].as_f64().unwrap() >= CLEARANCE - 1e-9,
+            "grasp {i}: {sc}"
+        );
     }
 }
 
@@ -172,15 +208,31 @@ fn a_shelf_above_the_part_refuses_top_approaches() {
     let top = pose["position"][2].as_f64().unwrap() + bench().object("banana_011").aabb().1.z;
     let board = json!({"name": "shelf", "box": {"size": [0.6, 0.6, 0.01]},
                        "pose": {"position": [0.4, 0.0, top + 0.03 + 0.005]}});
-    let open = bench().search(&request("banana_011", &pose, json!({"obstacles": [table()]}), 30));
-    assert!(approaches(&open).iter().any(|a| a.z < -0.7), "{:?}", approaches(&open));
+    let open = bench().search(&request(
+        "banana_011",
+        &pose,
+        json!({"obstacles": [table()]}),
+        30,
+    ));
+    assert!(
+        approaches(&open).iter().any(|a| a.z < -0.7),
+        "{:?}",
+        approaches(&open)
+    );
     let scene = json!({"obstacles": [table(), board]});
     let shelved = bench().search(&request("banana_011", &pose, scene.clone(), 30));
-    assert!(approaches(&shelved).iter().all(|a| a.z >= -0.7), "{:?}", approaches(&shelved));
+    assert!(
+        approaches(&shelved).iter().all(|a| a.z >= -0.7),
+        "{:?}",
+        approaches(&shelved)
+    );
     assert!(refused_by(&shelved, "shelf") > 0, "{}", shelved["stats"]);
     if grasps(&shelved).is_empty() {
         let hint = shelved["hint"].as_str().unwrap();
-        assert!(hint.contains("'shelf'") || hint.contains("'table'"), "{hint}");
+        assert!(
+            hint.contains("'shelf'") || hint.contains("'table'"),
+            "{hint}"
+        );
     }
     assert_clear(&shelved, "banana_011", &pose, &scene, &[]);
 }
@@ -192,9 +244,7 @@ fn bin(shift: f64) -> Value {
     let (x0, x1, y0, y1, h) = (-0.215, 0.13, -0.178, 0.211, 0.08);
     let (cx, cy, sx, sy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0, x1 - x0, y1 - y0);
     let wall = |name: &str, c: [f64; 3], s: [f64; 3]| json!({"name": name, "box": {"size": s}, "pose": {"position": c}});
-    let neighbour = |name: &str, x: f64, y: f64| {
-        json!({"object": bench().id[name], "name": name, "pose": standing(name, x + shift, y, 0.0)})
-    };
+    let neighbour = |name: &str, x: f64, y: f64| json!({"object": bench().id[name], "name": name, "pose": standing(name, x + shift, y, 0.0)});
     json!({
         "obstacles": [
             wall("floor", [cx, cy, -0.005], [sx + 0.01, sy + 0.01, 0.01]),
@@ -221,12 +271,20 @@ const GRASPED: &str = "drill (grasped)";
 fn in_a_bin_the_walls_and_neighbours_refuse_what_would_hit_them() {
     let pose = standing(PART, 0.0, 0.0, 0.0);
     let free = bench().search(&request(PART, &pose, Value::Null, 40));
-    assert!(approaches(&free).iter().any(|a| a.x < -0.7), "from the +x side: {:?}", approaches(&free));
+    assert!(
+        approaches(&free).iter().any(|a| a.x < -0.7),
+        "from the +x side: {:?}",
+        approaches(&free)
+    );
     let scene = bin(0.0);
     let binned = bench().search(&request(PART, &pose, scene.clone(), 40));
     assert!(!grasps(&binned).is_empty(), "hint {}", binned["hint"]);
     // The wall 30 mm from the +x face leaves no room for a hand coming from there.
-    assert!(approaches(&binned).iter().all(|a| a.x >= -0.7), "{:?}", approaches(&binned));
+    assert!(
+        approaches(&binned).iter().all(|a| a.x >= -0.7),
+        "{:?}",
+        approaches(&binned)
+    );
     assert!(refused_by(&binned, "wall +x") > 0, "{}", binned["stats"]);
     // The grasped part is listed among the clutter and skipped: it refuses nothing.
     assert_eq!(refused_by(&binned, GRASPED), 0);
@@ -257,7 +315,10 @@ fn in_a_bin_the_walls_and_neighbours_refuse_what_would_hit_them() {
             !found.is_empty()
         })
         .count();
-    assert!(back > 0, "no returned grasp would have met the neighbours where they stood");
+    assert!(
+        back > 0,
+        "no returned grasp would have met the neighbours where they stood"
+    );
     assert!(grasps(&moved).len() >= grasps(&binned).len());
 }
 
@@ -272,7 +333,12 @@ fn every_grasp_found_in_a_scene_passes_the_pose_check_in_it() {
         "object": bench().id[PART], "object_pose": object_pose(&pose),
         "hand": ROBOTIQ, "mu": 0.8, "load": {"mass": 0.3, "com": com(PART)}, "scene": scene, "poses": poses
     }));
-    for (r, g) in checked["results"].as_array().unwrap().iter().zip(grasps(&answer)) {
+    for (r, g) in checked["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(grasps(&answer))
+    {
         assert_eq!(r["status"], "ok", "{r}");
         assert_eq!(r["scene"], g["scene"], "the same distance to the scene");
     }
@@ -284,9 +350,16 @@ fn every_grasp_found_in_a_scene_passes_the_pose_check_in_it() {
         "hand": ROBOTIQ, "mu": 0.8, "load": {"mass": 0.3, "com": com(PART)}, "scene": lid,
         "poses": grasps(&answer).iter().map(check::tcp_pose_json).collect::<Vec<_>>()
     }));
-    let statuses: Vec<&str> = blocked["results"].as_array().unwrap().iter().map(|r| r["status"].as_str().unwrap()).collect();
+    let statuses: Vec<&str> = blocked["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["status"].as_str().unwrap())
+        .collect();
     assert!(
-        statuses.iter().any(|s| ["scene_collision", "approach_blocked", "retreat_blocked"].contains(s)),
+        statuses
+            .iter()
+            .any(|s| ["scene_collision", "approach_blocked", "retreat_blocked"].contains(s)),
         "{statuses:?}"
     );
 }
@@ -296,14 +369,22 @@ fn a_scene_gives_the_same_bytes_whatever_the_threads_and_stored_or_inline() {
     let pose = standing(PART, 0.0, 0.0, 0.0);
     let req = request(PART, &pose, bin(0.0), 8);
     let run = |threads: usize, req: &Value| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| bench().search(req)).to_string()
     };
     let one = run(1, &req);
     assert_eq!(one, run(2, &req));
     assert_eq!(one, run(3, &req));
     let spec = serde_json::from_value(bin(0.0)).unwrap();
-    let (put, _) = bench().state.service.scenes.put(spec, &*bench().state.service).unwrap();
+    let (put, _) = bench()
+        .state
+        .service
+        .scenes
+        .put(spec, &*bench().state.service)
+        .unwrap();
     let mut stored = req.clone();
     stored["scene"] = format!("scene:{}", put.id).into();
     assert_eq!(one, run(2, &stored));
@@ -322,7 +403,10 @@ fn bin_targets(scene: &Value, pose: &Value) -> Vec<Solid> {
         .filter(|(l, _)| l != GRASPED)
         .map(|(_, s)| s)
         .collect();
-    out.insert(5, Solid::Mesh(check::iso(Some(pose)), bench().object(PART).clone()));
+    out.insert(
+        5,
+        Solid::Mesh(check::iso(Some(pose)), bench().object(PART).clone()),
+    );
     out
 }
 
@@ -344,7 +428,11 @@ fn a_depth_cameras_points_keep_the_hand_off_what_it_saw() {
     let answer = bench().search(&request(PART, &pose, scene, 30));
     assert!(!grasps(&answer).is_empty(), "hint {}", answer["hint"]);
     assert!(refused_by(&answer, "camera") > 0, "{}", answer["stats"]);
-    assert!(approaches(&answer).iter().all(|a| a.x >= -0.7), "the +x wall was seen: {:?}", approaches(&answer));
+    assert!(
+        approaches(&answer).iter().all(|a| a.x >= -0.7),
+        "the +x wall was seen: {:?}",
+        approaches(&answer)
+    );
     // The points the camera saw of everything but the grasped part, less those within
     // the service's margin of the part (two voxels, plus a cell's reach): none within
     // the clearance of the hand, wherever in its voxel a point lay.
@@ -370,8 +458,21 @@ fn a_depth_cameras_points_keep_the_hand_off_what_it_saw() {
     let object_pose = check::iso(Some(&pose));
     for (i, g) in grasps(&answer).iter().enumerate() {
         let jaw = JawGrasp::of(g);
-        let near: Vec<Vec3> = seen.iter().filter(|p| (*p - jaw.tcp.translation.vector).norm() < 0.3).copied().collect();
-        let found = check::breaches(&d, &jaw, &[("camera".into(), Solid::Points(near))], CLEARANCE, object, &object_pose, &[], 1e-3);
+        let near: Vec<Vec3> = seen
+            .iter()
+            .filter(|p| (*p - jaw.tcp.translation.vector).norm() < 0.3)
+            .copied()
+            .collect();
+        let found = check::breaches(
+            &d,
+            &jaw,
+            &[("camera".into(), Solid::Points(near))],
+            CLEARANCE,
+            object,
+            &object_pose,
+            &[],
+            1e-3,
+        );
         assert!(found.is_empty(), "grasp {i}: {found:?}");
     }
 }
@@ -390,8 +491,15 @@ fn a_multi_finger_hand_keeps_its_palm_and_fingertips_off_the_table() {
         // palm face (its frame's z = 0).
         let half = Vec3::new(d.palm.x / 2.0, d.palm.y / 2.0, d.palm.z / 2.0);
         let centre = palm * Isometry3::translation(0.0, 0.0, -d.palm.z / 2.0);
-        let floor = Solid::Plane { normal: Vec3::z(), point: Vec3::zeros() };
-        assert!(check::gap(&floor, &centre, &half) >= CLEARANCE - 1e-9, "{}", g["pose"]);
+        let floor = Solid::Plane {
+            normal: Vec3::z(),
+            point: Vec3::zeros(),
+        };
+        assert!(
+            check::gap(&floor, &centre, &half) >= CLEARANCE - 1e-9,
+            "{}",
+            g["pose"]
+        );
         for tip in g["fingertips"].as_array().unwrap() {
             assert!(v3(&tip["position"]).z >= CLEARANCE - 1e-9, "{tip}");
         }

@@ -33,7 +33,10 @@ impl<'de> Deserialize<'de> for SceneField {
             fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<SceneField, E> {
                 Ok(SceneField::Stored(v.to_owned()))
             }
-            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<SceneField, A::Error> {
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<SceneField, A::Error> {
                 SceneSpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
                     .map(SceneField::Inline)
             }
@@ -195,7 +198,9 @@ impl SceneSpec {
         let objects = self.objects.iter().enumerate();
         obstacles
             .map(|(i, o)| validate::label(o.name.as_deref(), &format!("obstacles/{i}")))
-            .chain(objects.map(|(j, c)| validate::label(c.name.as_deref(), &format!("objects/{j}"))))
+            .chain(
+                objects.map(|(j, c)| validate::label(c.name.as_deref(), &format!("objects/{j}"))),
+            )
             .collect()
     }
 

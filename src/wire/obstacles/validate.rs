@@ -105,7 +105,10 @@ fn place(at: &str, pose: Option<&PlaceSpec>) -> Result<Isometry3<f64>, WireError
 fn length(at: String, v: f64) -> Result<f64, WireError> {
     let v = finite(&at, v)?;
     if v <= 0.0 {
-        return Err(WireError::invalid(at, format!("must be > 0 (metres), got {v}")));
+        return Err(WireError::invalid(
+            at,
+            format!("must be > 0 (metres), got {v}"),
+        ));
     }
     Ok(v)
 }

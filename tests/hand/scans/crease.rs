@@ -215,11 +215,28 @@ fn the_pose_check_refuses_a_pad_on_a_crease_edge_and_the_search_never_returns_on
             .unwrap()
     };
     let pose = Pose::from_xz(Vec3::zeros(), Vec3::x(), -Vec3::z());
-    let got = close_jaw(&hand, &diamond, &pose, 0.01, PAD_COMPLIANCE, &[]);
+    let got = close_jaw(
+        &hand,
+        &diamond,
+        &pose,
+        0.01,
+        PAD_COMPLIANCE,
+        &graspd::hand::Surroundings::keep_out(&[]),
+    );
     assert!(matches!(got, Err(CloseFailure::OnCrease(_))), "{got:?}");
     // Square on, the same box is fine.
     let cube = super::hand_common::box_object([0.04, 0.04, 0.04], "cube");
-    assert!(close_jaw(&hand, &cube, &pose, 0.01, PAD_COMPLIANCE, &[]).is_ok());
+    assert!(
+        close_jaw(
+            &hand,
+            &cube,
+            &pose,
+            0.01,
+            PAD_COMPLIANCE,
+            &graspd::hand::Surroundings::keep_out(&[])
+        )
+        .is_ok()
+    );
 
     // No contact of a search on the built-ins lies on a crease edge.
     for name in ["box", "hex-nut", "can", "mug"] {
