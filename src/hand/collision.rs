@@ -223,6 +223,31 @@ pub fn palm_box(desc: &HandDescription, palm: &Pose) -> HandBox {
     )
 }
 
+/// The boxes of a multi-finger hand at palm pose `palm`: the palm, and one box a finger
+/// from the palm face (`z = 0`) to its fingertip target (`(finger, position)`, palm
+/// frame), `width` across.
+pub fn finger_boxes(
+    palm: &Pose,
+    palm_box: HandBox,
+    targets: impl ExactSizeIterator<Item = (usize, Vec3)>,
+    width: f64,
+) -> Vec<HandBox> {
+    let mut out = Vec::with_capacity(targets.len() + 1);
+    out.push(palm_box);
+    for (finger, t) in targets {
+        let reach = t.z.max(width / 2.0);
+        let centre = palm.to_parent(&Vec3::new(t.x, t.y, reach / 2.0));
+        let mut pose = *palm;
+        pose.iso.translation.vector = centre;
+        out.push(HandBox {
+            part: Part::Finger(finger),
+            pose,
+            half: Vec3::new(width / 2.0, width / 2.0, reach / 2.0),
+        });
+    }
+    out
+}
+
 /// Checks boxes against keep-out half-spaces (any corner inside: the box, convex,
 /// enters the half-space) and against the object: a box collides when it overlaps a
 /// triangle (parry3d's cuboid-triangle separating-axis test on the triangles the BVH

@@ -14,10 +14,10 @@
 //!    the offset is the middle of their intersection (in-plane: the point nearest the
 //!    axis through the centroid when an annulus is involved).
 
-use super::collision::{Rejection, check_boxes, palm_box};
+use super::collision::{Rejection, check_boxes, finger_boxes, palm_box};
 use super::description::{Finger, Fingertips, HandDescription, HandKind, PadNormal, Workspace};
 use super::pose::Pose;
-use super::surroundings::{Surroundings, finger_boxes};
+use super::surroundings::Surroundings;
 use crate::force::Vec3;
 use crate::object::{PreparedObject, SurfacePoint};
 use nalgebra::{Matrix3, SymmetricEigen, Unit, UnitQuaternion};
@@ -385,8 +385,13 @@ fn scene_clear(
     if world.scene.is_none() {
         return Ok(());
     }
-    let boxes = finger_boxes(pose, palm_box(desc, pose), targets, desc.finger_width);
+    let boxes = finger_boxes(pose, palm_box(desc, pose), tips(targets), desc.finger_width);
     world.clear(object, &boxes, &boxes)
+}
+
+/// Each target's finger and position, as [`finger_boxes`] takes them.
+pub fn tips(targets: &[FingertipTarget]) -> impl ExactSizeIterator<Item = (usize, Vec3)> + '_ {
+    targets.iter().map(|t| (t.finger, t.position))
 }
 
 /// Each contact's position and normal in the frame `frame` (`T_obj_frame`).

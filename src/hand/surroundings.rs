@@ -13,8 +13,7 @@
 //! Every piece is a box aligned with the hand's frame, so a piece swept along its own
 //! Z axis is again a box: the sweeps are exact, not sampled.
 
-use super::collision::{HandBox, Part, Rejection};
-use super::palm::FingertipTarget;
+use super::collision::{HandBox, Rejection};
 use super::pose::Motions;
 use crate::force::Vec3;
 use crate::object::{HalfSpace, PreparedObject};
@@ -120,29 +119,4 @@ pub fn piece(b: &HandBox, back: f64) -> Piece {
         pose,
         half: b.half + Vec3::new(0.0, 0.0, back / 2.0),
     }
-}
-
-/// The boxes of a multi-finger hand at palm pose `palm`: the palm, and one box a finger
-/// from the palm face (`z = 0`) to its fingertip target (palm frame), `width` across.
-pub fn finger_boxes(
-    palm: &super::Pose,
-    palm_box: HandBox,
-    targets: &[FingertipTarget],
-    width: f64,
-) -> Vec<HandBox> {
-    let mut out = Vec::with_capacity(targets.len() + 1);
-    out.push(palm_box);
-    for target in targets {
-        let t = &target.position;
-        let reach = t.z.max(width / 2.0);
-        let centre = palm.to_parent(&Vec3::new(t.x, t.y, reach / 2.0));
-        let mut pose = *palm;
-        pose.iso.translation.vector = centre;
-        out.push(HandBox {
-            part: Part::Finger(target.finger),
-            pose,
-            half: Vec3::new(width / 2.0, width / 2.0, reach / 2.0),
-        });
-    }
-    out
 }

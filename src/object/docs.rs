@@ -192,32 +192,41 @@ fn read_doc<T>(records: &RecordDir, id: &str, validate: Validate<T>) -> Result<T
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hand::HandDescription;
     use crate::object::remote::Remote;
+    use serde::Deserialize;
 
-    fn parse(bytes: &[u8]) -> Result<HandDescription, String> {
+    /// A document of the tests' own (the store is generic: hands and scenes use it).
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    struct Note {
+        name: String,
+        widths: Vec<f64>,
+    }
+
+    fn parse(bytes: &[u8]) -> Result<Note, String> {
         serde_json::from_slice(bytes).map_err(|e| e.to_string())
     }
 
-    fn shared(dir: &std::path::Path) -> DocStore<HandDescription> {
+    fn shared(dir: &std::path::Path) -> DocStore<Note> {
         let remote = Remote::open(&format!("file://{}", dir.display())).unwrap();
         let backend = Arc::new(Backend::new(Box::new(remote), "file"));
         DocStore::open_in(&backend, "hands", RecordKind::Hand, parse).unwrap()
     }
 
     #[test]
-    fn replicas_on_a_shared_store_see_each_others_hands() {
+    fn replicas_on_a_shared_store_see_each_others_documents() {
         let dir = tempfile::tempdir().unwrap();
         let (a, b) = (shared(dir.path()), shared(dir.path()));
-        let mut hand = crate::hand::builtin::get("robotiq-2f-85").unwrap();
-        hand.name = "shared-jaw".into();
-        let put = a.put(hand.clone()).unwrap();
+        let note = Note {
+            name: "shared-jaw".into(),
+            widths: vec![0.085, 0.0],
+        };
+        let put = a.put(note.clone()).unwrap();
         assert!(put.created);
         // B opened before the put: a miss is read through from the store.
-        assert_eq!(*b.get(&put.id).unwrap(), hand);
+        assert_eq!(*b.get(&put.id).unwrap(), note);
         assert_eq!(b.list().unwrap().len(), 1);
-        // The same description through B is the same record, not a second one.
-        let again = b.put(hand).unwrap();
+        // The same document through B is the same record, not a second one.
+        let again = b.put(note).unwrap();
         assert_eq!((again.id.as_str(), again.created), (put.id.as_str(), false));
         assert!(a.delete(&put.id).unwrap());
         assert!(b.list().unwrap().is_empty());

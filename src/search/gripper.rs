@@ -13,10 +13,11 @@ use super::constraints::{Refusal, Rejection};
 use crate::force::{Real, Vec3};
 use crate::hand::close::{CloseFailure, close_jaw};
 use crate::hand::collision::Rejection as PoseRejection;
+use crate::hand::collision::finger_boxes;
 use crate::hand::collision::{HandBox, jaw_boxes_swept, palm_box};
 use crate::hand::jaw::ApproachCone;
 use crate::hand::jaw::plan_jaw_closing;
-use crate::hand::surroundings::{Surroundings, finger_boxes};
+use crate::hand::surroundings::Surroundings;
 use crate::hand::{
     HandDescription, HandKind, JawGrasp, JawOptions, PalmGrasp, PalmOptions, Pose, plan_palm,
 };
@@ -160,9 +161,12 @@ impl Gripper {
             HandPlan::Jaw(j) => {
                 jaw_boxes_swept(d, &j.pose, j.width, j.open_width, self.jaw.pad_gap).to_vec()
             }
-            HandPlan::Palm(p) => {
-                finger_boxes(&p.pose, palm_box(d, &p.pose), &p.targets, d.finger_width)
-            }
+            HandPlan::Palm(p) => finger_boxes(
+                &p.pose,
+                palm_box(d, &p.pose),
+                crate::hand::palm::tips(&p.targets),
+                d.finger_width,
+            ),
         }
     }
 

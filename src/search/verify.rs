@@ -10,10 +10,11 @@ use crate::force::{
     self, Contact, ContactModel, Evaluation, Load, Options, Real, Status, Vec3, array,
 };
 use crate::hand::close::{CloseFailure, close_jaw};
+use crate::hand::collision::finger_boxes;
 use crate::hand::collision::{HandBox, PAD_COMPLIANCE, Part, Rejection, jaw_boxes_swept, palm_box};
 use crate::hand::effort::contact_efforts;
 use crate::hand::palm::palm_at;
-use crate::hand::surroundings::{Surroundings, finger_boxes};
+use crate::hand::surroundings::Surroundings;
 use crate::hand::{HandDescription, HandKind, Motions, Pose};
 use crate::object::{HalfSpace, PreparedObject, SurfacePoint};
 use crate::scene::Placed;
@@ -232,7 +233,7 @@ impl PoseCheck<'_> {
                 let open = finger_boxes(
                     &g.pose,
                     palm_box(self.hand, &g.pose),
-                    &g.targets,
+                    crate::hand::palm::tips(&g.targets),
                     self.hand.finger_width,
                 );
                 Ok((contacts, g.span, fingers, open))

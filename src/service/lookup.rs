@@ -1,9 +1,8 @@
 //! How a request's references (`object`, a hand by name) are looked up: a call asks
-//! a [`Catalog`] (the [`Service`]'s stores, the built-ins, or a test's own objects); the catalog answers the thing, [`Lookup::NotFound`] (the
+//! a [`Catalog`] (the [`Service`](super::Service)'s stores, the built-ins, or a test's own objects); the catalog answers the thing, [`Lookup::NotFound`] (the
 //! client's mistake, answered at the reference's JSON pointer) or
 //! [`Lookup::Failed`] with its own error (the store's, answered as what it is).
 
-use super::Service;
 use super::error::Error;
 use crate::hand::{HandDescription, builtin as builtin_hands};
 use crate::object::{PreparedObject, builtin as builtin_objects};
@@ -139,26 +138,6 @@ pub fn hand<C: Catalog + ?Sized>(
         )),
         Lookup::Failed(e) => Failure::Lookup(e),
     })
-}
-
-impl Catalog for Service {
-    type Error = Error;
-
-    fn object(&self, id: &str) -> Result<Arc<PreparedObject>, Lookup<Error>> {
-        self.objects.lookup(id)
-    }
-
-    fn hand(&self, reference: &str) -> Result<HandDescription, Lookup<Error>> {
-        self.hands.lookup(reference)
-    }
-
-    fn scene(&self, id: &str) -> Result<Arc<Scene>, Lookup<Error>> {
-        self.scenes.resolved(id, self)
-    }
-
-    fn max_scene_points(&self) -> usize {
-        self.limits.max_scene_points
-    }
 }
 
 impl From<Failure<Error>> for Error {

@@ -106,3 +106,27 @@ impl Service {
         }))
     }
 }
+
+/// The service's stores are a catalog: objects, hands and scenes by id.
+impl lookup::Catalog for Service {
+    type Error = Error;
+
+    fn object(
+        &self,
+        id: &str,
+    ) -> Result<Arc<crate::object::PreparedObject>, lookup::Lookup<Error>> {
+        self.objects.lookup(id)
+    }
+
+    fn hand(&self, reference: &str) -> Result<crate::hand::HandDescription, lookup::Lookup<Error>> {
+        self.hands.lookup(reference)
+    }
+
+    fn scene(&self, id: &str) -> Result<Arc<crate::scene::Scene>, lookup::Lookup<Error>> {
+        self.scenes.resolved(id, self)
+    }
+
+    fn max_scene_points(&self) -> usize {
+        self.limits.max_scene_points
+    }
+}

@@ -2,6 +2,7 @@
 
 use super::error::WireError;
 use crate::force::{Real, Vec3};
+use nalgebra::{Isometry3, Quaternion};
 
 /// `x` when finite; otherwise an invalid-value error at `pointer`.
 pub fn finite(pointer: &str, x: Real) -> Result<Real, WireError> {
@@ -34,3 +35,31 @@ pub fn positive(pointer: &str, x: Real) -> Result<Real, WireError> {
 }
 
 pub use crate::force::array;
+
+/// How far a quaternion's norm may be from 1 before it is refused rather than
+/// normalised: wider than text round-off, narrower than a real mistake.
+const QUATERNION_NORM_TOLERANCE: Real = 1e-3;
+
+/// The pose of `position` and unit quaternion `[x, y, z, w]` given at JSON pointer `at`
+/// (errors name `{at}/position`, `{at}/quaternion/{i}`); a quaternion whose norm is
+/// off 1 by more than round-off is refused rather than normalised.
+pub fn isometry_at(
+    at: &str,
+    position: &[Real; 3],
+    quaternion: &[Real; 4],
+) -> Result<Isometry3<Real>, WireError> {
+    let t = finite_vec3(&format!("{at}/position"), position)?;
+    for (i, v) in quaternion.iter().enumerate() {
+        finite(&format!("{at}/quaternion/{i}"), *v)?;
+    }
+    let [x, y, z, w] = *quaternion;
+    let norm = Quaternion::new(w, x, y, z).norm();
+    if (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
+        return Err(WireError::invalid(
+            format!("{at}/quaternion"),
+            format!("must be a unit quaternion [x, y, z, w]; its norm is {norm}"),
+        ));
+    }
+    // The same construction as the search's read-back of its own poses (`Pose::as_read_back`).
+    Ok(crate::hand::Pose::from_wire([t.x, t.y, t.z], *quaternion).iso)
+}

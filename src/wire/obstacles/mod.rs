@@ -45,6 +45,14 @@ impl<'de> Deserialize<'de> for SceneField {
     }
 }
 
+/// What answers and hints call an obstacle: its `name`, else `place` (`obstacles/2`).
+pub(crate) fn label(name: Option<&str>, place: &str) -> String {
+    match name {
+        Some(n) if !n.trim().is_empty() => n.to_owned(),
+        _ => place.to_owned(),
+    }
+}
+
 /// What a stored scene's reference starts with.
 pub const SCENE_PREFIX: &str = "scene:";
 
@@ -197,10 +205,8 @@ impl SceneSpec {
         let obstacles = self.obstacles.iter().enumerate();
         let objects = self.objects.iter().enumerate();
         obstacles
-            .map(|(i, o)| validate::label(o.name.as_deref(), &format!("obstacles/{i}")))
-            .chain(
-                objects.map(|(j, c)| validate::label(c.name.as_deref(), &format!("objects/{j}"))),
-            )
+            .map(|(i, o)| label(o.name.as_deref(), &format!("obstacles/{i}")))
+            .chain(objects.map(|(j, c)| label(c.name.as_deref(), &format!("objects/{j}"))))
             .collect()
     }
 

@@ -2,13 +2,12 @@
 //! are looked up through the caller's `mesh` (the service's catalog), so an unknown id
 //! is the caller's 404.
 
-use super::{ObstacleSpec, PlaceSpec, PointsShape, SceneSpec};
+use super::{ObstacleSpec, PlaceSpec, PointsShape, SceneSpec, label};
 use crate::force::Vec3;
 use crate::object::PreparedObject;
 use crate::scene::{Cloud, DEFAULT_CLEARANCE, DEFAULT_VOXEL, Obstacle, Scene, Shape};
 use crate::wire::WireError;
-use crate::wire::check::{finite, finite_vec3};
-use crate::wire::search::gripper::isometry_at;
+use crate::wire::check::{finite, finite_vec3, isometry_at};
 use base64::Engine;
 use nalgebra::Isometry3;
 use std::sync::Arc;
@@ -85,13 +84,6 @@ pub fn build<E>(
         obstacles,
         clearance,
     })
-}
-
-pub(crate) fn label(name: Option<&str>, place: &str) -> String {
-    match name {
-        Some(n) if !n.trim().is_empty() => n.to_owned(),
-        _ => place.to_owned(),
-    }
 }
 
 fn place(at: &str, pose: Option<&PlaceSpec>) -> Result<Isometry3<f64>, WireError> {

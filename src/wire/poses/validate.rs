@@ -9,11 +9,12 @@ use crate::hand::{HandDescription, HandKind, Pose};
 use crate::object::{HalfSpace, PreparedObject};
 use crate::search::TaskLoad;
 use crate::search::verify::DEFAULT_CLEARANCE;
+use crate::wire::check::isometry_at;
 use crate::wire::check::{finite, finite_vec3, positive};
 use crate::wire::contact::resolve_model;
 use crate::wire::error::{WireError, parse_json};
 use crate::wire::quality::QualityPlan;
-use crate::wire::search::gripper::{Frame, isometry_at};
+use crate::wire::search::gripper::Frame;
 use crate::wire::search::{DEFAULT_SAFETY, keep_out};
 
 /// Parses a pose-check request and bounds its number of poses.

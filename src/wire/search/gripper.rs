@@ -6,9 +6,9 @@ use crate::force::{Real, Vec3};
 use crate::hand::jaw::ApproachCone;
 use crate::hand::{HandDescription, JawOptions, PalmOptions};
 use crate::search::{self, PoseNms, TaskLoad};
-use crate::wire::check::{finite, finite_vec3, positive};
+use crate::wire::check::{finite, finite_vec3, isometry_at, positive};
 use crate::wire::error::WireError;
-use nalgebra::{Isometry3, Quaternion};
+use nalgebra::Isometry3;
 
 /// The frame hand poses are answered in.
 #[derive(Clone, Debug, PartialEq)]
@@ -18,10 +18,6 @@ pub struct Frame {
     /// The object's pose in that frame (identity without `object_pose`).
     pub object_pose: Isometry3<Real>,
 }
-
-/// How far a quaternion's norm may be from 1 before it is refused rather than
-/// normalised: wider than text round-off, narrower than a real mistake.
-const QUATERNION_NORM_TOLERANCE: Real = 1e-3;
 
 /// The answer frame of `object_pose`.
 pub fn frame(pose: Option<&ObjectPoseSpec>) -> Result<Frame, WireError> {
@@ -41,30 +37,6 @@ pub fn frame(pose: Option<&ObjectPoseSpec>) -> Result<Frame, WireError> {
         frame_id: p.frame_id.clone(),
         object_pose: isometry_at("/object_pose", &p.position, &p.quaternion)?,
     })
-}
-
-/// The pose of `position` and unit quaternion `[x, y, z, w]` given at JSON pointer `at`
-/// (errors name `{at}/position`, `{at}/quaternion/{i}`); a quaternion whose norm is
-/// off 1 by more than round-off is refused rather than normalised.
-pub fn isometry_at(
-    at: &str,
-    position: &[Real; 3],
-    quaternion: &[Real; 4],
-) -> Result<Isometry3<Real>, WireError> {
-    let t = finite_vec3(&format!("{at}/position"), position)?;
-    for (i, v) in quaternion.iter().enumerate() {
-        finite(&format!("{at}/quaternion/{i}"), *v)?;
-    }
-    let [x, y, z, w] = *quaternion;
-    let norm = Quaternion::new(w, x, y, z).norm();
-    if (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
-        return Err(WireError::invalid(
-            format!("{at}/quaternion"),
-            format!("must be a unit quaternion [x, y, z, w]; its norm is {norm}"),
-        ));
-    }
-    // The same construction as the search's read-back of its own poses (`Pose::as_read_back`).
-    Ok(crate::hand::Pose::from_wire([t.x, t.y, t.z], *quaternion).iso)
 }
 
 /// The hand model `gripper` (at JSON pointer `at`) holds, validated, or `named`: the
