@@ -1455,7 +1455,7 @@ components:
           type: array
           minItems: 1
           maxItems: 1000
-          description: Zero poses is a 422, more than 1000 a 413.
+          description: Zero poses is a 422, more than 1000 a 413, and so is a pose check whose poses times quality.robust.samples is over 20000.
           items:
             type: object
             additionalProperties: false
@@ -1706,7 +1706,7 @@ components:
             search: { type: [object, 'null'], description: The `search` block every item shares. }
             filters: { type: [object, 'null'], description: The `filters` block every item shares. }
             quality: { description: The `quality` block every item shares. }
-            scene: { $ref: '#/components/schemas/SceneRef' }
+            scene: { description: 'The `scene` every item shares (a `SceneRef`). Taken as given, as an explicit item is: an item whose scene the single call would refuse fails alone, its problem in its results line.' }
     Job:
       type: object
       required: [id, status, total, done, failed, created, started, finished, elapsed_s, items_per_s, eta_s]

@@ -155,14 +155,13 @@ pub fn inline<C: Catalog + ?Sized>(
 }
 
 /// The scene a request's `scene` gives (at `/scene`): `None` without one, and for an
-/// empty one (which changes nothing).
+/// empty one (which changes nothing, once its values are checked).
 pub fn resolve<C: Catalog + ?Sized>(
     catalog: &C,
     field: Option<&SceneField>,
 ) -> Result<Option<Arc<Scene>>, Failure<C::Error>> {
     let scene = match field {
         None => return Ok(None),
-        Some(SceneField::Inline(spec)) if spec.is_empty() => return Ok(None),
         Some(SceneField::Inline(spec)) => Arc::new(inline(catalog, spec, "/scene")?),
         Some(SceneField::Stored(reference)) => {
             let Some(id) = reference.strip_prefix(SCENE_PREFIX) else {

@@ -29,8 +29,29 @@ pub fn parse(bytes: &[u8]) -> Result<PoseEvaluateRequest, WireError> {
             format!("at most {MAX_POSES} poses, got {}", req.poses.len()),
         ));
     }
+    // Robust ε costs its samples at every pose: bound the product, not each factor,
+    // so that a legal-looking request cannot hold a CPU slot for many seconds.
+    if let Some(robust) = &req.quality.robust {
+        let work = req.poses.len() as i64 * robust.samples.max(0);
+        if work > MAX_ROBUST_EVALUATIONS {
+            return Err(WireError::too_large(
+                "/quality/robust/samples",
+                format!(
+                    "{} poses x {} robust samples is {work} evaluations of ε, over the \
+                     {MAX_ROBUST_EVALUATIONS} one pose check takes: send fewer poses or \
+                     fewer samples",
+                    req.poses.len(),
+                    robust.samples
+                ),
+            ));
+        }
+    }
     Ok(req)
 }
+
+/// The most robust ε evaluations (poses × `quality.robust.samples`) one pose check may
+/// ask for: about 2 s of one core (0.1 ms each on a 2-core Zen 1).
+pub const MAX_ROBUST_EVALUATIONS: i64 = 20_000;
 
 /// What every pose of a request shares, validated.
 pub struct Settings {
