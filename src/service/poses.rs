@@ -90,7 +90,14 @@ pub fn run_as<C: Catalog + ?Sized>(
     );
     let scene = form
         .scene(|| {
-            crate::wire::scene::poses_scene(&req, &response, &object, &hand, &frame.object_pose)
+            crate::wire::scene::poses_scene(
+                &req,
+                &response,
+                &object,
+                &hand,
+                &frame.object_pose,
+                scene.as_deref(),
+            )
         })
         .map_err(Failure::Internal)?;
     Ok((response, scene))

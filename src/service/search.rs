@@ -67,17 +67,18 @@ pub fn run_as<C: Catalog + ?Sized>(
     };
     let outcome = search::run(&problem).map_err(|e| WireError::invalid("/load", e.to_string()))?;
     let response = response::respond(&object, &prepared, &outcome);
-    let scene = form
+    let glb = form
         .scene(|| {
             crate::wire::scene::search_scene(
                 &response,
                 &object,
                 prepared.gripper.as_ref().map(|g| &g.description),
                 &prepared.frame.object_pose,
+                scene.as_deref(),
             )
         })
         .map_err(Failure::Internal)?;
-    Ok((response, scene))
+    Ok((response, glb))
 }
 
 /// A search's answer and the number of candidates it scored.

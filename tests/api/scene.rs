@@ -330,3 +330,78 @@ async fn the_mesh_route_writes_the_prepared_surface_in_three_formats() {
     let missing = oneshot(&state, "GET", "/v1/objects/builtin:nope/mesh", &[], vec![]).await;
     assert_eq!(missing.status, 404);
 }
+
+#[tokio::test]
+async fn a_scene_search_draws_every_obstacle_where_it_stands_with_its_refusals() {
+    let state = state();
+    let body = serde_json::json!({
+        "object": "builtin:box",
+        "object_pose": {"frame_id": "world", "position": [0.5, 0.0, 0.7205], "quaternion": [0, 0, 0, 1]},
+        "hand": {"gripper": "builtin:robotiq-2f-85"},
+        "search": {"candidates": 2000, "seed": 1, "top_k": 3},
+        "scene": {"obstacles": [
+            {"name": "table", "plane": {"normal": [0, 0, 1], "point": [0, 0, 0.70]}},
+            {"name": "wall", "box": {"size": [0.02, 0.5, 0.3]}, "pose": {"position": [0.58, 0, 0.85]}},
+            {"cylinder": {"radius": 0.02, "height": 0.1}, "pose": {"position": [0.5, 0.15, 0.75]}},
+            {"sphere": {"radius": 0.03}, "pose": {"position": [0.4, -0.15, 0.75]}},
+            {"name": "cloud", "points": {"points": [[0.5, -0.2, 0.71], [0.51, -0.2, 0.71], [0.5, -0.21, 0.72]]}}
+        ], "objects": [{"object": "builtin:can", "name": "can", "pose": {"position": [0.35, 0.12, 0.7615]}}]}
+    });
+    let json = post(&state, "/v1/search", &body, "application/json")
+        .await
+        .json();
+    let scene = Scene::parse(&post(&state, "/v1/search", &body, GLB).await);
+    let names: Vec<String> = (0..6).map(|i| format!("obstacle_{i}")).collect();
+    assert_eq!(scene.children("scene"), names);
+    for (i, o) in json["stats"]["by_obstacle"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+    {
+        let extras = scene.extras(&names[i]);
+        assert_eq!(
+            (&extras["name"], &extras["refused"]),
+            (&o["obstacle"], &o["refused"]),
+            "{i}"
+        );
+    }
+    // Each shape where the scene puts it (the root's frame is the planning frame).
+    let wall = scene.positions("obstacle_1_shape");
+    assert!(
+        close(mean(&wall), [0.58, 0.0, 0.85], 1e-6),
+        "{:?}",
+        mean(&wall)
+    );
+    assert!(
+        wall.iter()
+            .all(|p| (p[0] - 0.58).abs() <= 0.0100001 && p[2] >= 0.6999 && p[2] <= 0.0001 + 1.0)
+    );
+    let ball = scene.positions("obstacle_3_shape");
+    assert!(ball.iter().all(|p| {
+        let d = ((p[0] - 0.4).powi(2) + (p[1] + 0.15).powi(2) + (p[2] - 0.75).powi(2)).sqrt();
+        (d - 0.03).abs() < 1e-4
+    }));
+    let table = scene.positions("obstacle_0_shape");
+    assert!(
+        table
+            .iter()
+            .all(|p| p[2] <= 0.70 + 1e-6 && p[2] >= 0.70 - 0.0011),
+        "a slab under the table top"
+    );
+    // The cloud: its voxel centres (5 mm), as points.
+    let cloud = scene.positions("obstacle_4_shape");
+    assert_eq!(cloud.len(), 3);
+    let sensed = [[0.5, -0.2, 0.71], [0.51, -0.2, 0.71], [0.5, -0.21, 0.72]];
+    for p in &cloud {
+        // A cell centre lies within half a cell of the point it holds, on each axis.
+        assert!(sensed.iter().any(|q| close(*p, *q, 0.0025 + 1e-6)), "{p:?}");
+    }
+    assert_eq!(scene.extras("obstacle_4")["shape"], "points");
+    let can = scene.positions("obstacle_5_shape");
+    assert!(
+        close(mean(&can), [0.35, 0.12, 0.7615], 0.01),
+        "{:?}",
+        mean(&can)
+    );
+}

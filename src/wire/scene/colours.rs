@@ -24,6 +24,11 @@ pub const FAILED: [f32; 4] = [0.85, 0.1, 0.1, 1.0];
 /// Balances but does not hold (two point contacts below the centre of mass).
 pub const UNSTABLE: [f32; 4] = [0.95, 0.8, 0.1, 1.0];
 
+/// A scene's obstacles (translucent: the grasp inside a bin stays visible).
+pub const OBSTACLE: [f32; 4] = [0.55, 0.5, 0.45, 0.3];
+/// A sensed cloud's points.
+pub const OBSTACLE_POINTS: [f32; 4] = [0.2, 0.45, 0.75, 1.0];
+
 /// How opaque a friction cone is.
 pub const CONE_ALPHA: f32 = 0.3;
 /// How opaque the hand's boxes are.

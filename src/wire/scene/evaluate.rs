@@ -76,6 +76,7 @@ pub fn poses_scene(
     object: &PreparedObject,
     hand: &HandDescription,
     object_pose: &Isometry3<f64>,
+    scene: Option<&crate::scene::Scene>,
 ) -> Result<Vec<u8>, String> {
     let largest = response
         .results
@@ -124,6 +125,11 @@ pub fn poses_scene(
         top.push(painter.group(name, children, extras));
     }
     let frame_id = response.pose_frame.frame_id.clone();
+    if let Some(scene) = scene {
+        let (lo, hi) = object.aabb();
+        let centre = (object_pose * nalgebra::Point3::from((lo + hi) / 2.0)).coords;
+        top.push(painter.obstacles(scene, &[], &centre, 2.0 * object.bounding_radius()));
+    }
     let extras =
         json!({"object": response.object, "hand": response.hand, "counts": response.counts});
     painter.finish(&frame_id, top, extras)

@@ -14,6 +14,8 @@ pub enum Mode {
     Triangles,
     /// Every two indices a segment.
     Lines,
+    /// Every index a point.
+    Points,
 }
 
 /// One primitive's vertices (metres) and how they join.
@@ -211,6 +213,7 @@ impl Document {
             mode: Valid(match mode {
                 Mode::Triangles => json::mesh::Mode::Triangles,
                 Mode::Lines => json::mesh::Mode::Lines,
+                Mode::Points => json::mesh::Mode::Points,
             }),
             targets: None,
         };

@@ -12,6 +12,7 @@
 mod colours;
 mod evaluate;
 mod glb;
+mod obstacles;
 mod search;
 mod shapes;
 

@@ -3,6 +3,7 @@
 use super::{ContactGlyph, Painter, colours, hand_boxes, v3};
 use crate::hand::{HandDescription, Pose};
 use crate::object::PreparedObject;
+use crate::scene::Scene;
 use crate::wire::search::SearchResponse;
 use nalgebra::Isometry3;
 use serde_json::json;
@@ -14,6 +15,7 @@ pub fn search_scene(
     object: &PreparedObject,
     hand: Option<&HandDescription>,
     object_pose: &Isometry3<f64>,
+    scene: Option<&Scene>,
 ) -> Result<Vec<u8>, String> {
     let largest = response
         .grasps
@@ -63,6 +65,17 @@ pub fn search_scene(
             "force_scale_m_per_n": painter.sizes.force_scale,
         });
         top.push(painter.group(name, children, extras));
+    }
+    if let Some(scene) = scene {
+        let refused: Vec<u64> = response
+            .stats
+            .by_obstacle
+            .iter()
+            .map(|o| o.refused)
+            .collect();
+        let (lo, hi) = object.aabb();
+        let centre = (object_pose * nalgebra::Point3::from((lo + hi) / 2.0)).coords;
+        top.push(painter.obstacles(scene, &refused, &centre, 2.0 * object.bounding_radius()));
     }
     let frame_id = response
         .pose_frame

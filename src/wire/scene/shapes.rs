@@ -10,7 +10,7 @@ fn f32s(v: &Vec3) -> [f32; 3] {
 
 /// Flat-shaded triangles `tris` (three corners each): every triangle gets its own
 /// vertices and its face normal.
-fn flat(tris: &[[Vec3; 3]]) -> Geometry {
+pub(super) fn flat(tris: &[[Vec3; 3]]) -> Geometry {
     let mut g = Geometry::default();
     for t in tris {
         let n = (t[1] - t[0]).cross(&(t[2] - t[0]));
