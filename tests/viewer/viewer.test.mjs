@@ -190,6 +190,18 @@ async function main() {
     check('the rejection counts are shown', rejected.length >= 2 && rejected.some((r) => /\d/.test(r)) && await visible(page, '#rejected'), rejected.join(' | '));
     await page.screenshot({ path: path.join(logs, 'viewer-no-grasp.png') });
 
+    // A search in a scene: the poses each obstacle refused.
+    await page.$eval('#mass', (e) => { e.value = ''; });
+    await page.$eval('#scene-ref', (e) => { e.value = '{"obstacles": [{"name": "wall", "box": {"size": [0.02, 0.3, 0.3]}, "pose": {"position": [0.15, 0, 0]}}]}'; });
+    await page.click('#run');
+    check('a search in a scene runs to the end', (await waitState(page, ['done', 'error'])) === 'done', await text(page, '#status'));
+    const sentScene = JSON.parse(await text(page, '#request')).scene;
+    check('the page sent the scene', sentScene?.obstacles?.[0]?.name === 'wall', JSON.stringify(sentScene));
+    const refusedBy = await page.$$eval('#obstacles tr', (rs) => rs.map((r) => r.textContent));
+    check('the poses each obstacle refused are shown', await visible(page, '#obstacles') && refusedBy.some((r) => /^wall\d+$/.test(r)), refusedBy.join(' | '));
+    await page.screenshot({ path: path.join(logs, 'viewer-scene.png') });
+    await page.$eval('#scene-ref', (e) => { e.value = ''; });
+
     // A GLB from elsewhere (a matrix node, u16 indices, a red material) draws too.
     const box = fs.readFileSync(BOX_GLB).toString('base64');
     const shown = await page.evaluate((b64) => {

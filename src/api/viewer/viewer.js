@@ -623,6 +623,13 @@
     if (num('candidates') !== null) search.candidates = Math.round(num('candidates'));
     if (num('seed') !== null) search.seed = Math.round(num('seed'));
     req.search = search;
+    // A scene: inline JSON, or a stored one by id (with or without its "scene:").
+    const scene = $('scene-ref').value.trim();
+    if (scene.startsWith('{')) {
+      try { req.scene = JSON.parse(scene); } catch { req.scene = scene; }
+    } else if (scene) {
+      req.scene = scene.startsWith('scene:') ? scene : `scene:${scene}`;
+    }
     return req;
   }
 
@@ -705,6 +712,10 @@
     if (zero.length) rows.push(['none', zero.join(', ')]);
     $('rejected').replaceChildren(...table(rows, ['reason', 'candidates']).childNodes);
     $('rejected-box').hidden = false;
+    // With a scene: each obstacle and the hand poses it refused.
+    const obstacles = st.by_obstacle || [];
+    $('obstacles').replaceChildren(...table(obstacles.map((o) => [o.obstacle, String(o.refused)]), ['obstacle', 'poses refused']).childNodes);
+    $('obstacles-box').hidden = obstacles.length === 0;
     select(answer.grasps.length ? answer.grasps[0].rank : null);
   }
 
