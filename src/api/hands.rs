@@ -7,6 +7,7 @@ use super::evaluate::{json_bytes, stored_response};
 use super::extract::{media_type, prefers, read_body};
 use super::objects::blocking;
 use super::state::AppState;
+use crate::hand::HandDescription;
 use crate::service::hands::{DocFormat, parse};
 use crate::wire::listing::{Deleted, HandCreated, HandList};
 use axum::Json;
@@ -85,15 +86,25 @@ pub async fn hands_show(
     let service = state.service.clone();
     // A hand stored through another replica is read from the shared store.
     let d = blocking(move || service.hands.get(&id)).await?;
-    let mut resp = if prefers(&headers, YAML_MEDIA) {
-        let mut resp = d.to_yaml().into_response();
+    document(&headers, &*d, HandDescription::to_yaml)
+}
+
+/// A stored document (a hand description, a scene) as JSON, or as YAML when `Accept`
+/// prefers it.
+pub(super) fn document<T: serde::Serialize>(
+    headers: &HeaderMap,
+    doc: &T,
+    yaml: impl FnOnce(&T) -> String,
+) -> Result<Response, ApiError> {
+    let mut resp = if prefers(headers, YAML_MEDIA) {
+        let mut resp = yaml(doc).into_response();
         resp.headers_mut().insert(
             header::CONTENT_TYPE,
             HeaderValue::from_static("application/yaml"),
         );
         resp
     } else {
-        let body = serde_json::to_vec(&*d).map_err(|e| ApiError::Internal(e.to_string()))?;
+        let body = serde_json::to_vec(doc).map_err(|e| ApiError::Internal(e.to_string()))?;
         json_bytes(StatusCode::OK, body)
     };
     // The answer depends on Accept: a cache must not serve one form for the other.

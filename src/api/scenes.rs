@@ -3,9 +3,9 @@
 //! service's ([`crate::service::scenes::Scenes`]).
 
 use super::error::ApiError;
-use super::evaluate::{json_bytes, stored_response};
-use super::extract::{prefers, read_body};
-use super::hands::{YAML_MEDIA, body_format};
+use super::evaluate::stored_response;
+use super::extract::read_body;
+use super::hands::{body_format, document};
 use super::objects::blocking;
 use super::state::AppState;
 use crate::service::hands::DocFormat;
@@ -13,8 +13,8 @@ use crate::wire::listing::{Deleted, SceneList, SceneSummary};
 use crate::wire::obstacles::SceneSpec;
 use axum::Json;
 use axum::extract::{Path, Request, State};
-use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
-use axum::response::{IntoResponse, Response};
+use axum::http::HeaderMap;
+use axum::response::Response;
 
 /// `POST /v1/scenes`: 201 with `Location` when new, 200 when this scene was stored
 /// before. Every object it names must exist and every value be valid: the scene is
@@ -59,20 +59,7 @@ pub async fn scenes_show(
 ) -> Result<Response, ApiError> {
     let service = state.service.clone();
     let spec = blocking(move || service.scenes.get(&id)).await?;
-    let mut resp = if prefers(&headers, YAML_MEDIA) {
-        let mut resp = spec.to_yaml().into_response();
-        resp.headers_mut().insert(
-            header::CONTENT_TYPE,
-            HeaderValue::from_static("application/yaml"),
-        );
-        resp
-    } else {
-        let body = serde_json::to_vec(&*spec).map_err(|e| ApiError::Internal(e.to_string()))?;
-        json_bytes(StatusCode::OK, body)
-    };
-    resp.headers_mut()
-        .insert(header::VARY, HeaderValue::from_static("accept"));
-    Ok(resp)
+    document(&headers, &*spec, SceneSpec::to_yaml)
 }
 
 /// `DELETE /v1/scenes/{id}`: 200 with `{id, deleted}`, as for objects and hands.
