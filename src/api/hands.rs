@@ -7,7 +7,6 @@ use super::evaluate::{json_bytes, stored_response};
 use super::extract::{media_type, prefers, read_body};
 use super::objects::blocking;
 use super::state::AppState;
-use crate::hand::HandDescription;
 use crate::service::hands::{DocFormat, parse};
 use crate::wire::listing::{Deleted, HandCreated, HandList};
 use axum::Json;
@@ -86,7 +85,7 @@ pub async fn hands_show(
     let service = state.service.clone();
     // A hand stored through another replica is read from the shared store.
     let d = blocking(move || service.hands.get(&id)).await?;
-    document(&headers, &*d, HandDescription::to_yaml)
+    document(&headers, &*d, |d| d.to_yaml())
 }
 
 /// A stored document (a hand description, a scene) as JSON, or as YAML when `Accept`
