@@ -54,7 +54,7 @@ impl<'a> Surroundings<'a> {
     }
 
     /// Checks 1 and 2, and 3 for the hand alone.
-    pub fn clear_hand(&self, open: &[HandBox], closed: &[HandBox]) -> Result<(), Rejection> {
+    fn clear_hand(&self, open: &[HandBox], closed: &[HandBox]) -> Result<(), Rejection> {
         let Some(scene) = self.scene else {
             return Ok(());
         };
@@ -86,7 +86,7 @@ impl<'a> Surroundings<'a> {
 
     /// Check 3 for the held object: moved with the hand over the retreat, it must not
     /// run into an obstacle.
-    pub fn clear_held(&self, object: &PreparedObject, closed: &[HandBox]) -> Result<(), Rejection> {
+    fn clear_held(&self, object: &PreparedObject, closed: &[HandBox]) -> Result<(), Rejection> {
         let Some(scene) = self.scene else {
             return Ok(());
         };

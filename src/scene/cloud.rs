@@ -223,14 +223,6 @@ impl Cloud {
         }
         best.map(|d| (d - self.cell_radius()).max(0.0))
     }
-
-    /// Points (cloud frame) within the box `region`, for the retreat check.
-    pub fn points_in(&self, region: (Vec3, Vec3)) -> impl Iterator<Item = &Vec3> {
-        self.bricks_in(region)
-            .into_iter()
-            .flat_map(move |r| self.points[r].iter())
-            .filter(move |p| (0..3).all(|k| p[k] >= region.0[k] && p[k] <= region.1[k]))
-    }
 }
 
 #[cfg(test)]
