@@ -212,6 +212,64 @@ pub fn jaw_boxes_swept(
     [finger(0, -1.0), finger(1, 1.0), palm]
 }
 
+/// For each jaw finger, a box that every one of its closing strokes holds, whatever the
+/// approach: the approaches of one pair turn the TCP about its X axis, and a finger box
+/// that reaches across that axis holds the square of half-side `r / √2` around it,
+/// `r` the box's least reach from the axis. `tcp` is any of the pair's poses. `None`
+/// for a finger whose box does not reach across the axis.
+///
+/// A core that meets the mesh means every approach of the pair collides there, so the
+/// pose search refuses the pair after one test instead of one an approach.
+pub fn jaw_finger_cores(
+    desc: &HandDescription,
+    tcp: &Pose,
+    width: f64,
+    open: f64,
+    pad_gap: f64,
+) -> [Option<HandBox>; 2] {
+    let [f0, f1, _] = jaw_boxes_swept(desc, tcp, width, open, pad_gap);
+    let (tip, root) = (
+        desc.pad_length / 2.0,
+        desc.pad_length / 2.0 - desc.finger_depth,
+    );
+    let reach = (desc.finger_width / 2.0).min(tip).min(-root);
+    let core = |b: HandBox| {
+        (reach > 0.0).then(|| HandBox {
+            half: Vec3::new(b.half.x, reach / 2f64.sqrt(), reach / 2f64.sqrt()),
+            // On the axis: the finger box's centre moved onto X of the TCP.
+            pose: {
+                let mut pose = b.pose;
+                let local = tcp.to_local(&b.pose.position());
+                pose.iso.translation.vector = tcp.to_parent(&Vec3::new(local.x, 0.0, 0.0));
+                pose
+            },
+            ..b
+        })
+    };
+    [core(f0), core(f1)]
+}
+
+/// Whether `b` overlaps a triangle of the object (the test [`check_boxes`] makes first).
+pub fn box_meets_mesh(object: &PreparedObject, b: &HandBox) -> bool {
+    box_hits_mesh(object.trimesh(), &b.pose.iso, &b.half)
+}
+
+/// Checks boxes against the keep-out half-spaces alone (the first test of
+/// [`check_boxes`]).
+pub fn check_keep_out(boxes: &[HandBox], keep_out: &[HalfSpace]) -> Result<(), Rejection> {
+    for b in boxes {
+        for (plane, h) in keep_out.iter().enumerate() {
+            if b.corners().iter().any(|c| h.contains(c)) {
+                return Err(Rejection::KeepOut {
+                    part: b.part,
+                    plane,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The palm box of a multi-finger hand at palm pose `palm`: the palm face is the plane
 /// `z = 0` of the palm frame and the box lies behind it.
 pub fn palm_box(desc: &HandDescription, palm: &Pose) -> HandBox {
@@ -258,16 +316,7 @@ pub fn check_boxes(
     boxes: &[HandBox],
     keep_out: &[HalfSpace],
 ) -> Result<(), Rejection> {
-    for b in boxes {
-        for (plane, h) in keep_out.iter().enumerate() {
-            if b.corners().iter().any(|c| h.contains(c)) {
-                return Err(Rejection::KeepOut {
-                    part: b.part,
-                    plane,
-                });
-            }
-        }
-    }
+    check_keep_out(boxes, keep_out)?;
     let (lo, hi) = object.aabb();
     for b in boxes {
         if !b.pose.is_finite() || !b.half.iter().all(|v| v.is_finite() && *v >= 0.0) {
@@ -296,4 +345,37 @@ pub fn check_boxes(
 /// do not fool, as they do the parity of ray crossings).
 pub fn point_inside(object: &PreparedObject, p: &Vec3) -> bool {
     object.contains(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hand::jaw::jaw_poses_closing;
+
+    #[test]
+    fn every_approach_of_a_pair_holds_its_finger_cores() {
+        for name in ["robotiq-2f-85", "franka-hand"] {
+            let desc = crate::hand::builtin::get(name).unwrap();
+            let (a, b) = (Vec3::new(0.01, -0.02, 0.03), Vec3::new(0.05, 0.01, 0.02));
+            let poses = jaw_poses_closing(&a, &b, &(b - a), &Vec3::z(), 12).unwrap();
+            let width = (b - a).norm();
+            let cores = jaw_finger_cores(&desc, &poses[0], width, width + 0.02, PAD_COMPLIANCE);
+            for (i, core) in cores.iter().enumerate() {
+                let core = core.expect("the finger boxes reach across the closing axis");
+                for pose in &poses {
+                    let finger =
+                        jaw_boxes_swept(&desc, pose, width, width + 0.02, PAD_COMPLIANCE)[i];
+                    // Grown by a hair for round-off at the shared faces.
+                    let grown = HandBox {
+                        half: finger.half + Vec3::repeat(1e-12),
+                        ..finger
+                    };
+                    assert!(
+                        core.corners().iter().all(|c| grown.contains(c)),
+                        "{name}: finger {i}"
+                    );
+                }
+            }
+        }
+    }
 }

@@ -12,7 +12,10 @@
 //! from the inputs alone, so moving the object, the contacts and the hint by a rigid
 //! motion `T` moves every candidate pose by exactly `T`.
 
-use super::collision::{PAD_COMPLIANCE, Rejection, check_boxes, jaw_boxes, jaw_boxes_swept};
+use super::collision::{
+    PAD_COMPLIANCE, Rejection, box_meets_mesh, check_boxes, check_keep_out, jaw_boxes,
+    jaw_boxes_swept, jaw_finger_cores,
+};
 use super::description::{HandDescription, HandKind};
 use super::pose::{GripperTranslation, Motions, Pose, perpendicular};
 use super::surroundings::Surroundings;
@@ -194,6 +197,17 @@ pub fn plan_jaw_closing(
         Some(c) if c.is_finite() && c > 0.0 => (width + 2.0 * c).min(desc.max_aperture),
         _ => width,
     };
+    // A finger whose every stroke meets the object refuses every approach: found with
+    // one test, not one an approach (most of the pairs a search poses on a scan end so).
+    let always_hits = (poses.len() > 1)
+        .then(|| {
+            jaw_finger_cores(desc, &poses[0], width, open, options.pad_gap)
+                .into_iter()
+                .flatten()
+                .find(|core| box_meets_mesh(object, core))
+                .map(|core| core.part)
+        })
+        .flatten();
     let mut worst: Option<Rejection> = None;
     for (approach_index, pose) in poses.into_iter().enumerate() {
         if let Some(cone) = &options.approach_cone
@@ -207,9 +221,14 @@ pub fn plan_jaw_closing(
         }
         let boxes = jaw_boxes_swept(desc, &pose, width, open, options.pad_gap);
         let closed = jaw_boxes(desc, &pose, width, options.pad_gap);
-        match check_boxes(object, &boxes, world.keep_out)
-            .and_then(|()| world.clear(object, &boxes, &closed))
-        {
+        let checked = match always_hits {
+            Some(part) => {
+                check_keep_out(&boxes, world.keep_out).and(Err(Rejection::Collision { part }))
+            }
+            None => check_boxes(object, &boxes, world.keep_out)
+                .and_then(|()| world.clear(object, &boxes, &closed)),
+        };
+        match checked {
             Ok(()) => {
                 return Ok(JawGrasp {
                     pose,

@@ -5,6 +5,7 @@
 
 use crate::force::Vec3;
 use parry3d_f64::shape::ConvexPolyhedron;
+use std::cell::Cell;
 
 /// A convex hull as planes, with a bounding ball for the quick reject.
 #[derive(Clone, Debug)]
@@ -128,6 +129,8 @@ impl SweptHull {
             from: lo - grow,
             to: hi + length + grow,
             slabs: [slab(side), slab(other)],
+            dop_pair: Cell::new((0, 0)),
+            hull_pair: Cell::new((0, 0)),
         }
     }
 
@@ -151,6 +154,11 @@ pub struct Sweep<'a> {
     to: f64,
     /// Directions across the motion and the swept hull's extent along each.
     slabs: [(Vec3, f64, f64); 2],
+    /// The two planes (of the 26-DOP, of the hull) that last left a point's interval
+    /// empty: neighbouring cells are mostly cleared by the same pair, so it is tried
+    /// first.
+    dop_pair: Cell<(usize, usize)>,
+    hull_pair: Cell<(usize, usize)>,
 }
 
 impl Sweep<'_> {
@@ -158,7 +166,14 @@ impl Sweep<'_> {
     /// cloud, `extra` its half-diagonal): `false` only when none can.
     pub fn may_meet_ball(&self, q: &Vec3, extra: f64) -> bool {
         self.bounds_hold(q, extra)
-            && instants(&self.hull.dop, q, self.motion, self.grow + extra).is_some()
+            && instants(
+                &self.hull.dop,
+                q,
+                self.motion,
+                self.grow + extra,
+                &self.dop_pair,
+            )
+            .is_some()
     }
 
     /// The motion axis and the two slabs across it, grown by `extra`.
@@ -191,32 +206,71 @@ impl Sweep<'_> {
             return false;
         }
         // The bounding 26-DOP's sweep holds the hull's: what misses it misses the hull.
-        instants(&h.dop, q, motion, grow).is_some()
-            && instants(&h.planes, q, motion, grow).is_some_and(|lo| lo > 0.0)
+        instants(&h.dop, q, motion, grow, &self.dop_pair).is_some()
+            && instants(&h.planes, q, motion, grow, &self.hull_pair).is_some_and(|lo| lo > 0.0)
     }
 }
 
-/// The first instant `t` in (-inf, 1] at which `q` lies within `grow` of the convex
-/// solid `planes` moved by `t · motion` (inside when `n·(q - t·m) <= d + grow` for every
-/// plane), or `None` when there is none.
-fn instants(planes: &[(Vec3, f64)], q: &Vec3, motion: &Vec3, grow: f64) -> Option<f64> {
-    let (mut lo, mut hi) = (f64::NEG_INFINITY, 1.0f64);
-    for (n, d) in planes {
+/// The first instant `t` in [0, 1] at which `q` lies within `grow` of the convex solid
+/// `planes` moved by `t · motion` (inside when `n·(q - t·m) <= d + grow` for every
+/// plane), or `None` when there is none. A point the solid would only meet before the
+/// start (a floor cell under a lift) is `None` as soon as a plane says so, rather than
+/// after all of them. The planes of `pair` are tried first: when
+/// they alone leave no instant, none of the others can give one back. Otherwise `pair`
+/// becomes the two planes that bound the empty interval, when it is empty.
+fn instants(
+    planes: &[(Vec3, f64)],
+    q: &Vec3,
+    motion: &Vec3,
+    grow: f64,
+    pair: &Cell<(usize, usize)>,
+) -> Option<f64> {
+    // The bound plane `(n, d)` puts on `t`: `Some((bound, is_lower))`, or `None` when
+    // it holds `q` out at every instant; a plane along the motion that holds it in
+    // bounds nothing (an infinite lower bound).
+    let bound = |(n, d): &(Vec3, f64)| -> Option<(f64, bool)> {
         let a = n.dot(q) - d - grow;
         let b = n.dot(motion);
         if b.abs() < 1e-15 {
-            if a > 0.0 {
-                return None;
-            }
-            continue;
+            return (a <= 0.0).then_some((f64::NEG_INFINITY, true));
         }
-        let bound = a / b;
-        if b > 0.0 {
-            lo = lo.max(bound);
-        } else {
-            hi = hi.min(bound);
+        Some((a / b, b > 0.0))
+    };
+    let (first, second) = pair.get();
+    if let (Some(p), Some(r)) = (planes.get(first), planes.get(second)) {
+        let (Some((x, x_low)), Some((y, y_low))) = (bound(p), bound(r)) else {
+            return None;
+        };
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for (v, low) in [(x, x_low), (y, y_low)] {
+            if low {
+                lo = lo.max(v);
+            } else {
+                hi = hi.min(v);
+            }
         }
         if lo > hi {
+            return None;
+        }
+    }
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    let (mut lo_at, mut hi_at) = (0, 0);
+    for (i, plane) in planes.iter().enumerate() {
+        let Some((v, low)) = bound(plane) else {
+            pair.set((i, i));
+            return None;
+        };
+        if low {
+            if v > lo {
+                lo = v;
+                lo_at = i;
+            }
+        } else if v < hi {
+            hi = v;
+            hi_at = i;
+        }
+        if lo > hi {
+            pair.set((lo_at, hi_at));
             return None;
         }
     }
