@@ -617,3 +617,71 @@ fn the_deployment_and_compose_files_match_what_the_binary_reads() {
     }
     assert_ne!(names[0], names[1], "the replicas have names of their own");
 }
+
+#[test]
+fn search_and_evaluate_take_a_scene_and_name_its_mistakes() {
+    // The built-in box (100 x 60 x 40 mm) on a table, a wall 15 mm beyond its +x end.
+    let scene = serde_json::json!({
+        "obstacles": [
+            {"name": "table", "plane": {"normal": [0, 0, 1], "point": [0, 0, 0]}},
+            {"name": "wall", "box": {"size": [0.01, 0.4, 0.3]}, "pose": {"position": [0.07, 0, 0.15]}}
+        ]
+    });
+    let request = |scene: &serde_json::Value| {
+        serde_json::json!({
+            "object": "builtin:box",
+            "object_pose": {"frame_id": "world", "position": [0, 0, 0.0205], "quaternion": [0, 0, 0, 1]},
+            "hand": {"gripper": "builtin:robotiq-2f-85", "mu": 0.8},
+            "search": {"candidates": 2000, "seed": 3, "top_k": 5},
+            "scene": scene
+        })
+        .to_string()
+    };
+    let (code, out, err) = run(&["search", "-"], &request(&scene));
+    assert_eq!(code, 0, "{err}");
+    let answer: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let grasps = answer["grasps"].as_array().unwrap();
+    assert!(!grasps.is_empty(), "{out}");
+    for g in grasps {
+        let d = g["scene"]["min_distance"].as_f64().unwrap();
+        assert!(d >= 0.005, "a grasp within the clearance: {d}");
+        // No approach from below the table or through the wall.
+        let approach = &g["pre_grasp_approach"]["direction"];
+        let az = approach[2].as_f64().unwrap();
+        assert!(az < 0.5, "approach from under the table: {approach}");
+    }
+    let refused: u64 = answer["stats"]["by_obstacle"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| o["refused"].as_u64().unwrap())
+        .sum();
+    assert!(refused > 0, "the table and the wall refuse nothing: {out}");
+
+    // The first grasp's pose, checked by `evaluate` with the same scene, is ok.
+    let g = &grasps[0];
+    let check = serde_json::json!({
+        "object": "builtin:box",
+        "object_pose": {"frame_id": "world", "position": [0, 0, 0.0205], "quaternion": [0, 0, 0, 1]},
+        "hand": "builtin:robotiq-2f-85",
+        "mu": 0.8,
+        "poses": [{"position": g["pose"]["position"], "quaternion": g["pose"]["quaternion"]}],
+        "scene": scene
+    });
+    let (code, out, err) = run(&["evaluate", "-"], &check.to_string());
+    assert_eq!(code, 0, "{err}");
+    let checked: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(checked["results"][0]["status"], "ok", "{out}");
+
+    // A mistake in the scene is a one-line message naming its pointer, exit 2.
+    let mut bad = scene.clone();
+    bad["obstacles"][1]["box"]["size"][0] = serde_json::json!(0.0);
+    let (code, out, err) = run(&["search", "-"], &request(&bad));
+    assert_eq!(code, 2);
+    assert!(out.is_empty());
+    assert!(
+        err.starts_with("graspd: /scene/obstacles/1/box/size"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+}
