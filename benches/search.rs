@@ -33,6 +33,7 @@ fn hand(fingers: usize) -> Hand {
         fingers_max: fingers,
         mu: 0.5,
         contact: ContactModel::Point,
+        patch_torsion: true,
         safety: graspd::wire::search::DEFAULT_SAFETY,
         max_finger_force: None,
         min_spacing: 0.0,
@@ -139,6 +140,7 @@ fn bench_hand_search(c: &mut Criterion) {
         max_finger_force: Some(description.max_force),
         aperture: Some((description.min_aperture, description.max_aperture)),
         contact: description.contact_model(),
+        patch_torsion: true,
         ..hand(2)
     };
     let gripper = graspd::search::Gripper {
@@ -198,6 +200,7 @@ fn bench_hand_search(c: &mut Criterion) {
     // The hand search as it was before contact models and quality: point pads.
     let point_jaw = Hand {
         contact: ContactModel::Point,
+        patch_torsion: true,
         ..jaw.clone()
     };
     let point_pads = Problem {

@@ -13,6 +13,7 @@
 
 use super::collision::{Rejection, check_boxes, jaw_boxes_swept, point_inside};
 use super::description::{HandDescription, HandKind};
+use super::patch::{Patch, pad_patch};
 use super::pose::Pose;
 use super::surroundings::Surroundings;
 use super::sweep::{FirstTouch, PadFace};
@@ -28,7 +29,25 @@ pub struct ClosedJaw {
     pub width: f64,
     /// Opening checked for the approach (m): `width` plus the clearance a side.
     pub open_width: f64,
+    /// Each pad's contact patch (`None` when the pad closed on a point its grid of
+    /// cells missed: the contact is then its first touch).
+    pub patches: [Option<Patch>; 2],
 }
+
+/// How the pads meet the object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PadRules {
+    /// How deep a pad conforms to the surface (m): the patch is the pad's part within
+    /// this of its first touch ([`PAD_COMPLIANCE`](super::collision::PAD_COMPLIANCE)).
+    pub compliance: f64,
+    /// The least share of each pad face that must lie over the object (0 to 1); below
+    /// it the pad hangs over an edge and the grasp is refused.
+    pub min_overlap: f64,
+}
+
+/// The share of a pad that must lie over the object by default: a pad centred on a
+/// face's edge has half of itself over the face.
+pub const MIN_PAD_OVERLAP: f64 = 0.5;
 
 /// Why closing found no grasp, beyond the [`Rejection`]s.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,19 +58,29 @@ pub enum CloseFailure {
     NoContact(usize),
     /// Finger `0` or `1` meets the object on a crease edge, where no normal is defined.
     OnCrease(usize),
+    /// Finger `0` or `1` has less than the rules' share of its pad over the object.
+    EdgeContact {
+        /// The finger.
+        finger: usize,
+        /// The share of its pad over the object.
+        overlap: f64,
+    },
 }
 
 /// Closes the jaw of `desc` at `tcp` (`T_obj_tcp`) on `object`, then checks its boxes,
 /// swept from `width + 2 * clearance` down to the contacts, against the object and the
-/// keep-outs, then against the scene (`world`). `pad_gap` is the pads' compliance (see [`PAD_COMPLIANCE`](super::collision::PAD_COMPLIANCE)).
+/// keep-outs, then against the scene (`world`). Each contact is the centroid of its
+/// pad's patch ([`pad_patch`]), and a pad with less than `pads.min_overlap` of itself
+/// over the object refuses the grasp.
 pub fn close_jaw(
     desc: &HandDescription,
     object: &PreparedObject,
     tcp: &Pose,
     clearance: f64,
-    pad_gap: f64,
+    pads: &PadRules,
     world: &Surroundings<'_>,
 ) -> Result<ClosedJaw, CloseFailure> {
+    let pad_gap = pads.compliance;
     if desc.kind != HandKind::ParallelJaw {
         return Err(CloseFailure::Pose(Rejection::Fingers { contacts: 2 }));
     }
@@ -62,6 +91,7 @@ pub fn close_jaw(
     let x = tcp.closing();
     let centre = tcp.position();
     let mut hits = [None, None];
+    let mut patches = [None, None];
     for (finger, sign) in [(0usize, -1.0), (1, 1.0)] {
         let start = centre + x * (sign * half);
         if point_inside(object, &start) {
@@ -70,25 +100,39 @@ pub fn close_jaw(
             }));
         }
         let inward = x * -sign;
-        let hit = match pad_touch(desc, object, tcp, &start, &inward, half) {
+        let face = pad_face(desc, tcp, &start, &inward);
+        let (hit, patch) = match face.first_touch(object.trimesh(), half) {
             FirstTouch::AtStart => {
                 return Err(CloseFailure::Pose(Rejection::Aperture {
                     width: desc.max_aperture,
                 }));
             }
             FirstTouch::At(stop, first) => {
-                resting(desc, object, tcp, &start, &inward, stop, pad_gap, half)
-                    .unwrap_or_else(|| object.project(&first))
+                let patch = pad_patch(&face, object.trimesh(), stop, pad_gap);
+                let on_patch = patch.and_then(|p| under(object, &face, &p, stop + pad_gap, half));
+                let hit = on_patch
+                    .or_else(|| resting(desc, object, tcp, &start, &inward, stop, pad_gap, half))
+                    .unwrap_or_else(|| object.project(&first));
+                (hit, patch)
             }
             // The sweep found nothing: trust the centre line's ray alone.
-            FirstTouch::Nothing => object
-                .cast_ray(&start, &inward, half)
-                .ok_or(CloseFailure::NoContact(finger))?,
+            FirstTouch::Nothing => {
+                let hit = object
+                    .cast_ray(&start, &inward, half)
+                    .ok_or(CloseFailure::NoContact(finger))?;
+                let stop = (hit.position - start).dot(&inward);
+                (hit, pad_patch(&face, object.trimesh(), stop, pad_gap))
+            }
         };
         if object.on_crease(&hit) {
             return Err(CloseFailure::OnCrease(finger));
         }
+        let overlap = patch.map_or(0.0, |p| p.overlap);
+        if overlap < pads.min_overlap {
+            return Err(CloseFailure::EdgeContact { finger, overlap });
+        }
         hits[finger] = Some(hit);
+        patches[finger] = patch;
     }
     let [Some(a), Some(b)] = hits else {
         return Err(CloseFailure::NoContact(0));
@@ -116,7 +160,24 @@ pub fn close_jaw(
         contacts: [a, b],
         width,
         open_width,
+        patches,
     })
+}
+
+/// The surface point under the centroid of `patch` (the ray from the pad face there),
+/// when it lies within the patch (no deeper than `limit`): the centroid of a ring-shaped
+/// patch lies over its hole.
+fn under(
+    object: &PreparedObject,
+    face: &PadFace,
+    patch: &Patch,
+    limit: f64,
+    stroke: f64,
+) -> Option<SurfacePoint> {
+    let [u, v] = patch.centre;
+    let from = face.centre + face.across[0] * u + face.across[1] * v;
+    let hit = object.cast_ray(&from, &face.inward, stroke)?;
+    ((hit.position - from).dot(&face.inward) <= limit + 1e-9).then_some(hit)
 }
 
 /// Rays across a pad face, per side, to find where it rests.
@@ -158,22 +219,13 @@ fn resting(
     best.map(|(_, hit)| hit)
 }
 
-/// Sweeps the pad face of `desc` (centred on `start`, facing `inward`, oriented as `tcp`)
-/// along `inward` for `stroke` metres against the object's mesh ([`PadFace::first_touch`]).
-fn pad_touch(
-    desc: &HandDescription,
-    object: &PreparedObject,
-    tcp: &Pose,
-    start: &Vec3,
-    inward: &Vec3,
-    stroke: f64,
-) -> FirstTouch {
-    let face = PadFace {
+/// The pad face of `desc` centred on `start`, facing `inward`, oriented as `tcp`.
+fn pad_face(desc: &HandDescription, tcp: &Pose, start: &Vec3, inward: &Vec3) -> PadFace {
+    PadFace {
         centre: *start,
         inward: *inward,
         across: [tcp.lateral(), tcp.approach()],
         half: [desc.finger_width / 2.0, desc.pad_length / 2.0],
         thickness: desc.finger_thickness.max(1e-4),
-    };
-    face.first_touch(object.trimesh(), stroke)
+    }
 }

@@ -12,11 +12,13 @@
 //! from the inputs alone, so moving the object, the contacts and the hint by a rigid
 //! motion `T` moves every candidate pose by exactly `T`.
 
+use super::close::MIN_PAD_OVERLAP;
 use super::collision::{
     PAD_COMPLIANCE, Rejection, box_meets_mesh, check_boxes, check_keep_out, jaw_boxes,
     jaw_boxes_swept, jaw_finger_cores,
 };
 use super::description::{HandDescription, HandKind};
+use super::patch::Patch;
 use super::pose::{GripperTranslation, Motions, Pose, perpendicular};
 use super::surroundings::Surroundings;
 use crate::force::Vec3;
@@ -40,6 +42,9 @@ pub struct JawOptions {
     pub open_clearance: Option<f64>,
     /// Only approaches inside this cone are taken (object frame).
     pub approach_cone: Option<ApproachCone>,
+    /// The least share of each pad over the object when the jaw closes
+    /// ([`MIN_PAD_OVERLAP`] by default).
+    pub min_pad_overlap: f64,
 }
 
 /// A cone of allowed approach directions (the TCP's +Z).
@@ -71,6 +76,7 @@ impl Default for JawOptions {
             // little wider than the object before closing.
             open_clearance: Some(0.01),
             approach_cone: None,
+            min_pad_overlap: MIN_PAD_OVERLAP,
         }
     }
 }
@@ -90,6 +96,9 @@ pub struct JawGrasp {
     pub pre_grasp_approach: GripperTranslation,
     /// The post-grasp retreat (along -Z of the TCP).
     pub post_grasp_retreat: GripperTranslation,
+    /// Each pad's contact patch, once the jaw has been closed at the pose (the search
+    /// settles its candidates so); `None` before.
+    pub patches: [Option<Patch>; 2],
 }
 
 /// The candidate TCP poses for contacts `a`, `b`, in order of preference: sample `j`
@@ -237,6 +246,7 @@ pub fn plan_jaw_closing(
                     approach_index,
                     pre_grasp_approach: options.motions.pre_grasp_approach(),
                     post_grasp_retreat: options.motions.post_grasp_retreat(),
+                    patches: [None, None],
                 });
             }
             Err(r) => {

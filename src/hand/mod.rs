@@ -42,6 +42,7 @@ pub mod jaw;
 mod kinematics;
 pub mod moveit;
 pub mod palm;
+pub mod patch;
 pub mod pose;
 pub mod suppress;
 pub mod surroundings;

@@ -2,10 +2,12 @@
 
 use super::candidates::ContactSet;
 use super::constraints::{Rejection, Rejections, balances_only};
+use super::gripper::HandPlan;
 use super::load::Stability;
 use super::params::{Hand, MAX_FINGERS, Objective, Weights};
 use super::score::{Scores, combined, scores};
-use crate::force::{self, Contact, Evaluation, Load, Options, Real, WrenchAxis};
+use crate::force::{self, Contact, ContactModel, Evaluation, Load, Options, Real, WrenchAxis};
+use crate::hand::description::torsion_gamma;
 use crate::quality::{self, QualityParams};
 use arrayvec::ArrayVec;
 
@@ -22,6 +24,9 @@ pub struct Judge<'a> {
     pub objective: Objective,
     /// How ε is computed; required by objective `closure`, used by `both`.
     pub quality: Option<&'a QualityParams>,
+    /// Each jaw pad's torsion length from the patch it touches, once the jaw has
+    /// closed ([`Judge::for_plan`]); `None`: the hand's own contact model.
+    pub pad_gammas: Option<[Real; 2]>,
 }
 
 /// A candidate that passed every constraint.
@@ -32,12 +37,41 @@ pub struct Assessed {
     pub score: Real,
 }
 
-impl Judge<'_> {
+impl<'a> Judge<'a> {
     /// The force-core contacts of `set`: its true normals and the hand's real mu.
     pub fn contacts(&self, set: &ContactSet) -> ArrayVec<Contact, MAX_FINGERS> {
         set.iter()
-            .map(|p| p.contact(self.hand.mu, self.hand.contact))
+            .enumerate()
+            .map(|(i, p)| p.contact(self.hand.mu, self.model_of(i)))
             .collect()
+    }
+
+    /// Contact `i`'s model: a soft pad's torsion from its patch when known.
+    fn model_of(&self, i: usize) -> ContactModel {
+        match (self.hand.contact, self.pad_gammas) {
+            (ContactModel::Soft { .. }, Some(g)) if self.hand.patch_torsion && i < 2 => {
+                ContactModel::Soft { gamma: g[i] }
+            }
+            (model, _) => model,
+        }
+    }
+
+    /// This judge for a candidate posed as `plan`: a closed jaw's pads twist with the
+    /// torsion of the patches they touch (docs/contact-models.md).
+    pub fn for_plan(&self, plan: Option<&HandPlan>) -> Judge<'a> {
+        let pad_gammas = match plan {
+            Some(HandPlan::Jaw(j)) => match j.patches {
+                [Some(a), Some(b)] => {
+                    Some([a.radius, b.radius].map(|r| torsion_gamma(self.hand.mu, r)))
+                }
+                _ => None,
+            },
+            _ => None,
+        };
+        Judge {
+            pad_gammas,
+            ..*self
+        }
     }
 
     /// Checks `set` against every constraint, counting a rejection in `rejections`, and
@@ -75,12 +109,14 @@ impl Judge<'_> {
             }
             None
         };
+        let gammas: ArrayVec<Real, MAX_FINGERS> =
+            contacts.iter().map(|c| c.model.gamma()).collect();
         let mut s = scores(
             set,
             scratch,
             self.axis,
             self.hand.mu,
-            &self.hand.contact,
+            &gammas,
             self.stability,
         );
         if !closure && balances_only(&self.hand.contact, s.com_above_contact_line) {

@@ -140,6 +140,7 @@ pub fn run_chunk(
             strategy,
             refined: false,
             plan: None,
+            robustness: None,
         });
     }
     stats

@@ -53,6 +53,9 @@ pub enum Rejection {
     ApproachBlocked,
     /// The retreat with the object held of every pose tried runs into an obstacle.
     RetreatBlocked,
+    /// Where the jaw closes, a pad has less than `hand.min_pad_overlap` of itself over
+    /// the object: it sits on an edge.
+    EdgeContact,
 }
 
 /// A refusal of the pose stage: the reason and, for the scene's reasons, the obstacle
@@ -76,7 +79,7 @@ impl From<Rejection> for Refusal {
 
 impl Rejection {
     /// Every reason, in the order a candidate is checked.
-    pub const ALL: [Rejection; 19] = [
+    pub const ALL: [Rejection; 20] = [
         Rejection::KeepOut,
         Rejection::TooClose,
         Rejection::TooWide,
@@ -96,6 +99,7 @@ impl Rejection {
         Rejection::SceneCollision,
         Rejection::ApproachBlocked,
         Rejection::RetreatBlocked,
+        Rejection::EdgeContact,
     ];
 
     /// The wire name, a key of `stats.rejected`.
@@ -120,6 +124,7 @@ impl Rejection {
             Rejection::SceneCollision => "scene_collision",
             Rejection::ApproachBlocked => "approach_blocked",
             Rejection::RetreatBlocked => "retreat_blocked",
+            Rejection::EdgeContact => "edge_contact",
         }
     }
 

@@ -17,9 +17,11 @@ use super::posing::{self, ChunkPool};
 use super::problem::{Problem, SearchError};
 use super::rank::{Ranked, TopList};
 use super::refine::refine;
+use super::robustness;
 use crate::force::Vec3;
 use crate::force::optimal;
 use crate::force::{Evaluation, Interaction, Method, Options, Real, WrenchAxis};
+use crate::hand::HandKind;
 use crate::hand::suppress::pose_distance;
 use crate::quality;
 use rand::SeedableRng;
@@ -52,6 +54,7 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         },
         objective: settings.objective,
         quality: problem.quality,
+        pad_gammas: None,
     };
     let spread = diversity(settings, geometry.radius);
     let centre = problem.object.com.unwrap_or_else(|| {
@@ -154,11 +157,31 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         }
         stats.refined = finalists.iter().filter(|c| c.refined).count() as u64;
     }
-    if settings.objective == Objective::Both && problem.quality.is_some() {
-        // ε joins the ranking here: a hull for each finalist, not for every candidate.
+    let with_epsilon = settings.objective == Objective::Both && problem.quality.is_some();
+    let check = match (settings.robustness, problem.gripper) {
+        (Some(noise), Some(g)) if g.description.kind == HandKind::ParallelJaw => {
+            Some((noise, g, robustness::pose_check(problem, g, judge.options)))
+        }
+        _ => None,
+    };
+    if with_epsilon || check.is_some() {
+        // ε and the robustness join the ranking here: a hull and a few dozen pose
+        // checks for each finalist, not for every candidate.
         finalists.par_iter_mut().for_each(|cand| {
-            if let Some(a) = judge.assess(&cand.contacts, &mut Rejections::default()) {
-                cand.score = a.score;
+            if let (Some((noise, g, check)), Some(HandPlan::Jaw(jaw))) = (&check, &cand.plan) {
+                let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(settings.seed, 0, cand.key, 2));
+                cand.robustness = Some(robustness::share_that_holds(
+                    check,
+                    &jaw.pose,
+                    &g.object_pose,
+                    noise,
+                    &mut rng,
+                ));
+            }
+            let judge = judge.for_plan(cand.plan.as_ref());
+            if let Some(mut a) = judge.assess(&cand.contacts, &mut Rejections::default()) {
+                a.scores.robustness = cand.robustness;
+                cand.score = judge.combined(&a.scores);
             }
         });
         if let Some(min) = settings.min_score {
@@ -251,6 +274,7 @@ fn settle(problem: &Problem<'_>, judge: &Judge<'_>, mut cand: Ranked) -> Result<
     };
     let mut rejected = Rejections::default();
     let score = judge
+        .for_plan(Some(&plan))
         .score(&contacts, &mut Evaluation::default(), &mut rejected, &mut 0)
         .ok_or_else(|| {
             Rejection::ALL
@@ -269,7 +293,10 @@ fn settle(problem: &Problem<'_>, judge: &Judge<'_>, mut cand: Ranked) -> Result<
 
 /// Re-assesses a ranked candidate for its full result and solves its optimum.
 fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> Option<Grasp> {
-    let assessed = judge.assess(&r.contacts, &mut Rejections::default())?;
+    let judge = &judge.for_plan(r.plan.as_ref());
+    let mut assessed = judge.assess(&r.contacts, &mut Rejections::default())?;
+    assessed.scores.robustness = r.robustness;
+    assessed.score = judge.combined(&assessed.scores);
     let contacts = judge.contacts(&r.contacts);
     let optimal = problem.settings.optimal.then(|| {
         optimal::solve(
@@ -303,5 +330,6 @@ fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> O
         plan: r.plan,
         measures,
         scene,
+        gammas: contacts.iter().map(|c| c.model.gamma()).collect(),
     })
 }

@@ -11,7 +11,7 @@
 use super::candidates::ContactSet;
 use super::constraints::{Refusal, Rejection};
 use crate::force::{Real, Vec3};
-use crate::hand::close::{CloseFailure, close_jaw};
+use crate::hand::close::{CloseFailure, PadRules, close_jaw};
 use crate::hand::collision::Rejection as PoseRejection;
 use crate::hand::collision::finger_boxes;
 use crate::hand::collision::{HandBox, jaw_boxes_swept, palm_box};
@@ -192,7 +192,10 @@ impl Gripper {
                 object,
                 &pose.as_read_back(&self.object_pose),
                 self.jaw.open_clearance.unwrap_or(JAW_CLEARANCE),
-                self.jaw.pad_gap,
+                &PadRules {
+                    compliance: self.jaw.pad_gap,
+                    min_overlap: self.jaw.min_pad_overlap,
+                },
                 world,
             )
             .map_err(|f| match f {
@@ -201,6 +204,7 @@ impl Gripper {
                 CloseFailure::NoContact(_) | CloseFailure::OnCrease(_) => {
                     Rejection::Collision.into()
                 }
+                CloseFailure::EdgeContact { .. } => Rejection::EdgeContact.into(),
             })
         };
         let mut closed = close(&jaw.pose)?;
@@ -219,6 +223,7 @@ impl Gripper {
         }
         jaw.width = closed.width;
         jaw.open_width = closed.open_width;
+        jaw.patches = closed.patches;
         Ok(Some((
             HandPlan::Jaw(jaw),
             closed.contacts.into_iter().collect(),

@@ -101,6 +101,12 @@ fn advice(
                 .into()
         }
         Rejection::KeepOut => "contacts fell in a keep-out half-space; check hand.keep_out".into(),
+        Rejection::EdgeContact => {
+            "where the jaw closed, a pad hung over an edge of the object (less than \
+             hand.min_pad_overlap of it over the object); lower hand.min_pad_overlap, or use \
+             a hand with smaller pads"
+                .into()
+        }
         Rejection::SceneCollision => format!(
             "the hand at its pre-grasp opening came within scene.clearance ({clearance:.4} m) \
              of an obstacle; {blocker}: check the scene's poses, lower scene.clearance, or \

@@ -31,6 +31,7 @@ pub mod posing;
 pub mod problem;
 pub mod rank;
 pub mod refine;
+pub mod robustness;
 pub mod score;
 pub mod verify;
 
@@ -39,6 +40,6 @@ pub use engine::run;
 pub use gripper::{Gripper, HandPlan};
 pub use load::TaskLoad;
 pub use outcome::{Grasp, Outcome, SceneClearance, Stats};
-pub use params::{HalfSpace, Hand, PoseNms, Settings, Strategy, Weights};
+pub use params::{HalfSpace, Hand, PoseNms, PoseNoise, Settings, Strategy, Weights};
 pub use problem::{Problem, SearchError};
 pub use score::Scores;

@@ -4,10 +4,11 @@ use super::assess::Assessed;
 use super::candidates::ContactSet;
 use super::constraints::Rejections;
 use super::gripper::HandPlan;
-use super::params::Strategy;
-use crate::force::WrenchAxis;
+use super::params::{MAX_FINGERS, Strategy};
 use crate::force::optimal::Optimal;
+use crate::force::{Real, WrenchAxis};
 use crate::quality::Measures;
+use arrayvec::ArrayVec;
 use serde::Serialize;
 use std::time::Duration;
 
@@ -30,6 +31,9 @@ pub struct Grasp {
     /// How far the hand at its pre-grasp opening stays from the scene, when the
     /// problem has a scene and a hand model.
     pub scene: Option<SceneClearance>,
+    /// Each contact's torsion length as the force core took it (m; 0 for a point): a
+    /// closed jaw's soft pads twist with their patches'.
+    pub gammas: ArrayVec<Real, MAX_FINGERS>,
 }
 
 /// The hand's distance to the scene (`results[i].scene`).

@@ -21,6 +21,10 @@ pub struct Hand {
     pub mu: Real,
     /// How every finger touches: point, or soft with a torsional friction length.
     pub contact: ContactModel,
+    /// Whether a soft jaw pad's torsion comes from the patch it touches once the jaw is
+    /// closed (`(2/3)·mu·radius`), rather than staying `contact`'s (a length the caller
+    /// gave). Before the pose stage every candidate is ranked with `contact`.
+    pub patch_torsion: bool,
     /// The forces are built for the design mu `mu / safety` (>= 1 leaves a margin).
     pub safety: Real,
     /// Largest force one finger may push, newtons.
@@ -65,6 +69,8 @@ pub struct Weights {
     /// Two-contact grasps under gravity: hanging below the pads' line beats balancing
     /// above it.
     pub stability: Real,
+    /// The share of perturbed hand poses that still hold (a jaw's finalists).
+    pub robustness: Real,
 }
 
 impl Default for Weights {
@@ -76,6 +82,7 @@ impl Default for Weights {
             alignment: 1.0,
             quality: 1.0,
             stability: 1.0,
+            robustness: 1.0,
         }
     }
 }
@@ -117,6 +124,33 @@ pub struct Settings {
     pub min_score: Option<Real>,
     /// Pose-level non-maximum suppression of the results (with a hand model).
     pub pose_nms: Option<PoseNms>,
+    /// How a jaw's finalists are re-checked under hand-pose error; `None`: not.
+    pub robustness: Option<PoseNoise>,
+}
+
+/// Hand-pose error for the robustness of a grasp (`search.pose_noise`): each sample
+/// moves the hand by a normal offset of `position` (m, per axis) and turns it about
+/// its TCP by a rotation vector normal with `rotation_deg` per axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseNoise {
+    /// Standard deviation of the position error per axis (m).
+    pub position: Real,
+    /// Standard deviation of the rotation error per axis (degrees).
+    pub rotation_deg: Real,
+    /// Perturbed poses per grasp.
+    pub samples: usize,
+}
+
+impl Default for PoseNoise {
+    /// 2 mm, 2°, 32 samples: an arm's placement error, as Dex-Net's robust metrics
+    /// model it.
+    fn default() -> Self {
+        PoseNoise {
+            position: 0.002,
+            rotation_deg: 2.0,
+            samples: 32,
+        }
+    }
 }
 
 /// Of two results whose hand poses are within both thresholds, only the better is kept.
@@ -142,6 +176,7 @@ impl Default for Settings {
             optimal: true,
             min_score: None,
             pose_nms: None,
+            robustness: Some(PoseNoise::default()),
         }
     }
 }

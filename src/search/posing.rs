@@ -155,6 +155,7 @@ mod tests {
                     strategy: Strategy::Uniform,
                     refined: false,
                     plan: None,
+                    robustness: None,
                 }
             })
             .collect();

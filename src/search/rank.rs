@@ -24,6 +24,8 @@ pub struct Ranked {
     pub refined: bool,
     /// Its hand pose, when the search has a hand model.
     pub plan: Option<HandPlan>,
+    /// The share of perturbed hand poses that hold, once computed (finalists).
+    pub robustness: Option<Real>,
 }
 
 impl Ranked {
@@ -152,6 +154,7 @@ mod tests {
             strategy: Strategy::Uniform,
             refined: false,
             plan: None,
+            robustness: None,
         }
     }
 

@@ -20,7 +20,7 @@
 use super::candidates::ContactSet;
 use super::load::Stability;
 use super::params::Weights;
-use crate::force::{ContactModel, Evaluation, Real, Vec3, WrenchAxis, friction};
+use crate::force::{Evaluation, Real, Vec3, WrenchAxis, friction};
 
 /// The separate scores of one grasp.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,6 +47,9 @@ pub struct Scores {
     pub stability: Option<Real>,
     /// Ferrari-Canny ε, once computed (the finalists of objective `both`).
     pub epsilon: Option<Real>,
+    /// The share of perturbed hand poses that still hold, once computed (a jaw's
+    /// finalists, `search.robustness`).
+    pub robustness: Option<Real>,
 }
 
 /// The height of `stability.com` above the line through two contacts, along −gravity
@@ -58,14 +61,15 @@ pub fn com_above_line(a: &Vec3, b: &Vec3, stability: &Stability) -> Option<Real>
     Some(-perpendicular.dot(&stability.down))
 }
 
-/// Computes the scores of a feasible candidate: `mu` and `contact` are the hand's,
-/// `stability` the gravity inputs (none without gravity).
+/// Computes the scores of a feasible candidate: `mu` is the hand's, `gammas` each
+/// contact's torsion length (0 for a point), `stability` the gravity inputs (none
+/// without gravity).
 pub fn scores(
     set: &ContactSet,
     evaluation: &Evaluation,
     axis: &WrenchAxis,
     mu: Real,
-    contact: &ContactModel,
+    gammas: &[Real],
     stability: Option<&Stability>,
 ) -> Scores {
     let n = set.len() as Real;
@@ -89,11 +93,11 @@ pub fn scores(
     }
     // `min_i (mu − tan φ_i)` equals `mu − max_i tan φ_i` exactly (subtraction rounds
     // monotonically), so point-contact margins are what they always were.
-    let gamma = contact.gamma();
     let friction_margin = evaluation
         .fingers()
         .iter()
-        .map(|f| {
+        .zip(gammas)
+        .map(|(f, &gamma)| {
             friction::grip(f.tan_phi_actual, f.normal_force, f.torsion, mu, gamma)
                 .margin
                 .unwrap_or(-Real::MAX)
@@ -115,6 +119,7 @@ pub fn scores(
         // half the contacts' distance (`radius` for two contacts).
         stability: com_above_contact_line.map(|h| 0.5 * (1.0 - (h / radius).tanh())),
         epsilon: None,
+        robustness: None,
     }
 }
 
@@ -133,6 +138,7 @@ pub fn combined(s: &Scores, weights: &Weights, mu: Real) -> Real {
         ),
         (weights.stability, s.stability),
         (weights.quality, s.epsilon.map(|e| e.min(1.0))),
+        (weights.robustness, s.robustness),
     ];
     let (mut total, mut sum) = (0.0, 0.0);
     for (w, term) in terms {

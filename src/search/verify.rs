@@ -9,11 +9,13 @@ use crate::force::friction;
 use crate::force::{
     self, Contact, ContactModel, Evaluation, Load, Options, Real, Status, Vec3, array,
 };
-use crate::hand::close::{CloseFailure, close_jaw};
+use crate::hand::close::{CloseFailure, PadRules, close_jaw};
 use crate::hand::collision::finger_boxes;
 use crate::hand::collision::{HandBox, PAD_COMPLIANCE, Part, Rejection, jaw_boxes_swept, palm_box};
+use crate::hand::description::torsion_gamma;
 use crate::hand::effort::contact_efforts;
 use crate::hand::palm::palm_at;
+use crate::hand::patch::Patch;
 use crate::hand::surroundings::Surroundings;
 use crate::hand::{HandDescription, HandKind, Motions, Pose};
 use crate::object::{HalfSpace, PreparedObject, SurfacePoint};
@@ -39,6 +41,9 @@ pub enum PoseStatus {
     ApproachBlocked,
     /// The hand meets the object or enters a keep-out.
     Collision,
+    /// A pad has less than `min_pad_overlap` of itself over the object: it sits on an
+    /// edge.
+    EdgeContact,
     /// A finger needs more than the hand's `max_force`.
     ForceLimit,
     /// The pose defines no grasp, or its contacts cannot supply the load.
@@ -69,6 +74,11 @@ pub struct PoseCheck<'a> {
     pub mu: Real,
     /// Point or soft contacts.
     pub contact: ContactModel,
+    /// Whether a soft pad's torsion comes from the patch it touches (`(2/3)·mu·radius`)
+    /// rather than from `contact` (a torsion length the caller gave).
+    pub patch_torsion: bool,
+    /// The least share of a pad over the object.
+    pub min_pad_overlap: Real,
     /// Gravity's direction and the centre of mass, when the load has a mass.
     pub stability: Option<Stability>,
     /// The force core's options.
@@ -130,15 +140,62 @@ pub struct PoseContact {
     pub torsion: Option<Real>,
     /// The share of the friction limit used (1 at the limit), when the force core ran.
     pub friction_use: Option<Real>,
+    /// A jaw pad's contact patch, when it has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub patch: Option<PatchOut>,
 }
 
-/// Contacts, width and each contact's finger; or a status and reason.
-type Found = Result<(Vec<SurfacePoint>, Real, Vec<usize>, Vec<HandBox>), (PoseStatus, String)>;
+/// A pad's contact patch as an answer gives it (docs/contact-models.md).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PatchOut {
+    /// Area in contact (m²).
+    pub area: Real,
+    /// The largest disc about the contact inside the patch (m): the torsion length is
+    /// `(2/3)·mu·radius`.
+    pub radius: Real,
+    /// The share of the pad face over the object.
+    pub overlap: Real,
+}
+
+impl From<&Patch> for PatchOut {
+    fn from(p: &Patch) -> PatchOut {
+        PatchOut {
+            area: p.area,
+            radius: p.radius,
+            overlap: p.overlap,
+        }
+    }
+}
+
+/// What a pose's hand found: its contacts, the opening, each contact's finger, the
+/// hand's boxes at the pre-grasp opening and each contact's pad patch.
+struct Reached {
+    contacts: Vec<SurfacePoint>,
+    width: Real,
+    fingers: Vec<usize>,
+    open: Vec<HandBox>,
+    patches: Vec<Option<Patch>>,
+}
+
+/// What the hand found, or a status and reason.
+type Found = Result<Reached, (PoseStatus, String)>;
 
 impl PoseCheck<'_> {
     /// A parallel jaw closed at `pose`: its pads meet the object where they meet it.
     pub fn jaw(&self, pose: &Pose) -> Verdict {
         self.verdict(self.close(pose))
+    }
+
+    /// What becomes of a parallel jaw closed at `pose`, without the verdict's
+    /// distance to the scene (the robustness re-check asks only this).
+    pub fn jaw_status(&self, pose: &Pose) -> PoseStatus {
+        match self.close(pose) {
+            Ok(r) => {
+                self.forces(&r.contacts, r.width, &r.fingers, &r.patches)
+                    .status
+            }
+            Err((status, _)) => status,
+        }
     }
 
     /// A multi-finger hand at `pose` reaching `points` (object frame), each projected
@@ -149,9 +206,9 @@ impl PoseCheck<'_> {
 
     fn verdict(&self, found: Found) -> Verdict {
         match found {
-            Ok((contacts, width, fingers, open)) => {
-                let mut v = self.forces(&contacts, width, &fingers);
-                v.scene = self.nearest(&open);
+            Ok(r) => {
+                let mut v = self.forces(&r.contacts, r.width, &r.fingers, &r.patches);
+                v.scene = self.nearest(&r.open);
                 v
             }
             Err((status, reason)) => Verdict {
@@ -194,13 +251,30 @@ impl PoseCheck<'_> {
             self.object,
             pose,
             self.clearance,
-            PAD_COMPLIANCE,
+            &PadRules {
+                compliance: PAD_COMPLIANCE,
+                min_overlap: self.min_pad_overlap,
+            },
             &self.world(),
         ) {
             Ok(c) => {
                 let open = jaw_boxes_swept(self.hand, pose, c.width, c.open_width, PAD_COMPLIANCE);
-                Ok((c.contacts.to_vec(), c.width, vec![0, 1], open.to_vec()))
+                Ok(Reached {
+                    contacts: c.contacts.to_vec(),
+                    width: c.width,
+                    fingers: vec![0, 1],
+                    open: open.to_vec(),
+                    patches: c.patches.to_vec(),
+                })
             }
+            Err(CloseFailure::EdgeContact { finger, overlap }) => Err((
+                PoseStatus::EdgeContact,
+                format!(
+                    "finger {finger} has {:.0}% of its pad over the object, less than min_pad_overlap {:.0}%: it sits on an edge",
+                    overlap * 100.0,
+                    self.min_pad_overlap * 100.0
+                ),
+            )),
             Err(CloseFailure::NoContact(f)) => Err((
                 PoseStatus::Infeasible,
                 format!("finger {f} closes on nothing: the object is not between the pads"),
@@ -236,7 +310,14 @@ impl PoseCheck<'_> {
                     crate::hand::palm::tips(&g.targets),
                     self.hand.finger_width,
                 );
-                Ok((contacts, g.span, fingers, open))
+                let patches = vec![None; contacts.len()];
+                Ok(Reached {
+                    contacts,
+                    width: g.span,
+                    fingers,
+                    open,
+                    patches,
+                })
             }
             Err(r) => Err(self.refusal(&r)),
         }
@@ -332,11 +413,29 @@ impl PoseCheck<'_> {
         )
     }
 
+    /// The contact model of a pad touching `patch`: a soft pad's torsion from the patch
+    /// when [`PoseCheck::patch_torsion`], else the check's own model.
+    fn model_on(&self, patch: Option<&Patch>) -> ContactModel {
+        match (self.contact, patch) {
+            (ContactModel::Soft { .. }, Some(p)) if self.patch_torsion => ContactModel::Soft {
+                gamma: torsion_gamma(self.mu, p.radius),
+            },
+            (model, _) => model,
+        }
+    }
+
     /// Runs the force core on the contacts and gives the verdict.
-    fn forces(&self, contacts: &[SurfacePoint], width: Real, fingers: &[usize]) -> Verdict {
+    fn forces(
+        &self,
+        contacts: &[SurfacePoint],
+        width: Real,
+        fingers: &[usize],
+        patches: &[Option<Patch>],
+    ) -> Verdict {
         let input: Vec<Contact> = contacts
             .iter()
-            .map(|c| c.contact(self.mu, self.contact))
+            .zip(patches)
+            .map(|(c, p)| c.contact(self.mu, self.model_on(p.as_ref())))
             .collect();
         let com_above = match (contacts, &self.stability) {
             ([a, b], Some(s)) => com_above_line(&a.position, &b.position, s),
@@ -376,10 +475,16 @@ impl PoseCheck<'_> {
                             f.normal_force,
                             f.torsion,
                             self.mu,
-                            self.contact.gamma(),
+                            input[k].model.gamma(),
                         )
                         .usage
                     }),
+                    patch: patches
+                        .get(k)
+                        .copied()
+                        .flatten()
+                        .as_ref()
+                        .map(PatchOut::from),
                 }
             })
             .collect();

@@ -51,6 +51,8 @@ pub fn run_as<C: Catalog + ?Sized>(
         load,
         mu: settings.mu,
         contact: settings.contact,
+        patch_torsion: settings.patch_torsion,
+        min_pad_overlap: settings.min_pad_overlap,
         stability: task.stability(),
         options: Options {
             method: Method::I,

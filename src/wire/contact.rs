@@ -50,3 +50,16 @@ pub fn resolve_model(
         },
     }
 }
+
+/// A `min_pad_overlap` at `pointer`, checked: a share from 0 to 1; absent, the default
+/// ([`MIN_PAD_OVERLAP`](crate::hand::close::MIN_PAD_OVERLAP)).
+pub fn min_pad_overlap(pointer: &str, value: Option<Real>) -> Result<Real, WireError> {
+    match value {
+        None => Ok(crate::hand::close::MIN_PAD_OVERLAP),
+        Some(v) if (0.0..=1.0).contains(&v) => Ok(v),
+        Some(v) => Err(WireError::invalid(
+            pointer,
+            format!("must be a share of the pad face from 0 to 1, got {v}"),
+        )),
+    }
+}

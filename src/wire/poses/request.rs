@@ -41,6 +41,9 @@ pub struct PoseEvaluateRequest {
     pub quality: QualitySpec,
     /// The obstacles around the object, as `/v1/search`'s `scene`.
     pub scene: Option<SceneField>,
+    /// The least share of each jaw pad over the object, as `/v1/search`'s
+    /// `hand.min_pad_overlap` (default 0.5).
+    pub min_pad_overlap: Option<Real>,
 }
 
 /// One pose to check.

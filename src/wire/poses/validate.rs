@@ -67,6 +67,10 @@ pub struct Settings {
     pub keep_out: Vec<HalfSpace>,
     /// How the quality measures are taken.
     pub quality: QualityPlan,
+    /// The least share of each jaw pad over the object.
+    pub min_pad_overlap: Real,
+    /// Whether a soft pad's torsion comes from its patch (no `torsion_gamma` given).
+    pub patch_torsion: bool,
 }
 
 /// Validates the shared settings of `req` for `hand` on `object` under `task`, in the
@@ -96,6 +100,8 @@ pub fn settings(
     }
     let keep_out = keep_out(&req.keep_out, "/keep_out")?;
     let quality = req.quality.plan_on(object, task)?;
+    let min_pad_overlap =
+        crate::wire::contact::min_pad_overlap("/min_pad_overlap", req.min_pad_overlap)?;
     Ok(Settings {
         mu,
         safety,
@@ -103,6 +109,8 @@ pub fn settings(
         clearance,
         keep_out,
         quality,
+        min_pad_overlap,
+        patch_torsion: req.torsion_gamma.is_none(),
     })
 }
 

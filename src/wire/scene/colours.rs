@@ -78,6 +78,7 @@ pub fn pose_status(status: PoseStatus) -> (&'static str, [f32; 4]) {
     match status {
         PoseStatus::Ok => ("status_ok", OK),
         PoseStatus::Collision => ("status_collision", REFUSED),
+        PoseStatus::EdgeContact => ("status_edge_contact", REFUSED),
         PoseStatus::Aperture => ("status_aperture", REFUSED),
         PoseStatus::Reach => ("status_reach", REFUSED),
         PoseStatus::SceneCollision => ("status_scene_collision", REFUSED),

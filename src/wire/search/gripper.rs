@@ -125,9 +125,16 @@ pub fn gripper(
     } else {
         -Vec3::z()
     };
+    let min_pad_overlap = crate::wire::contact::min_pad_overlap(
+        "/hand/min_pad_overlap",
+        request.hand.min_pad_overlap,
+    )?;
     Ok(Some(search::Gripper {
         description,
-        jaw: JawOptions::default(),
+        jaw: JawOptions {
+            min_pad_overlap,
+            ..JawOptions::default()
+        },
         palm: PalmOptions::default(),
         object_pose: frame.object_pose,
         hint,

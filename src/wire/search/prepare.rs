@@ -171,6 +171,7 @@ impl SearchRequest {
             fingers_max,
             mu,
             contact,
+            patch_torsion: h.torsion_gamma.is_none(),
             safety,
             max_finger_force,
             min_spacing,
@@ -211,6 +212,7 @@ impl SearchRequest {
             ("alignment", w.alignment),
             ("quality", w.quality),
             ("stability", w.stability),
+            ("robustness", w.robustness),
         ] {
             if finite(&format!("/search/weights/{name}"), v)? < 0.0 {
                 return Err(WireError::invalid(
@@ -229,6 +231,30 @@ impl SearchRequest {
             .diversity
             .map(|d| positive("/search/diversity", d))
             .transpose()?;
+        let noise = &s.pose_noise;
+        let at = |f: &str| format!("/search/pose_noise/{f}");
+        for (field, v) in [
+            ("position", noise.position),
+            ("rotation_deg", noise.rotation_deg),
+        ] {
+            if finite(&at(field), v)? < 0.0 {
+                return Err(WireError::invalid(at(field), "must be 0 or more"));
+            }
+        }
+        if !(1..=MAX_POSE_SAMPLES).contains(&noise.samples) {
+            return Err(WireError::invalid(
+                at("samples"),
+                format!(
+                    "must be within 1..={MAX_POSE_SAMPLES}, got {}",
+                    noise.samples
+                ),
+            ));
+        }
+        let robustness = s.robustness.then_some(search::PoseNoise {
+            position: noise.position,
+            rotation_deg: noise.rotation_deg,
+            samples: noise.samples as usize,
+        });
         Ok(Settings {
             candidates: s.candidates as usize,
             seed: s.seed,
@@ -241,9 +267,14 @@ impl SearchRequest {
             optimal: s.optimal,
             min_score: None,
             pose_nms: None,
+            robustness,
         })
     }
 }
+
+/// The most perturbed poses `search.pose_noise.samples` may ask for a grasp: each is a
+/// pose check.
+pub const MAX_POSE_SAMPLES: i64 = 256;
 
 /// The load of `l` on `object`: gravity on its mass at its centre of mass (either may
 /// be overridden) plus the task wrench; every error names its field under `/load`.

@@ -207,10 +207,14 @@ pub struct HandSpec {
     /// are soft), else point.
     pub contact_model: Option<ContactKind>,
     /// A soft pad's torsional friction length, metres (implies `"soft"`); default the
-    /// hand model's `(2/3)·mu·patch_radius`.
+    /// hand model's `(2/3)·mu·patch_radius` for ranking, and each pad's own patch
+    /// once the jaw has closed (docs/contact-models.md).
     pub torsion_gamma: Option<Real>,
     #[serde(default)]
     pub keep_out: Vec<HalfSpaceSpec>,
+    /// The least share of each jaw pad over the object (0 to 1; default 0.5): below it
+    /// the pad sits on an edge and the grasp is refused as `edge_contact`.
+    pub min_pad_overlap: Option<Real>,
 }
 
 /// The finger count without a hand model.
@@ -245,6 +249,7 @@ impl Default for HandSpec {
             contact_model: None,
             torsion_gamma: None,
             keep_out: Vec::new(),
+            min_pad_overlap: None,
         }
     }
 }
@@ -270,6 +275,35 @@ pub struct SearchSpec {
     pub refine: bool,
     /// Solve the SOCP optimum for the returned grasps (default true).
     pub optimal: bool,
+    /// Re-check a jaw's finalists under hand-pose error and rank by the share that
+    /// holds (default true).
+    pub robustness: bool,
+    /// The hand-pose error of that re-check.
+    pub pose_noise: PoseNoiseSpec,
+}
+
+/// `search.pose_noise`: `{position, rotation_deg, samples}`, each optional.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct PoseNoiseSpec {
+    /// Standard deviation of the position error per axis (m; default 0.002).
+    pub position: Real,
+    /// Standard deviation of the rotation error per axis (degrees; default 2).
+    pub rotation_deg: Real,
+    /// Perturbed poses per grasp (default 32).
+    #[serde(deserialize_with = "crate::wire::whole::int")]
+    pub samples: i64,
+}
+
+impl Default for PoseNoiseSpec {
+    fn default() -> Self {
+        let d = search::PoseNoise::default();
+        PoseNoiseSpec {
+            position: d.position,
+            rotation_deg: d.rotation_deg,
+            samples: d.samples as i64,
+        }
+    }
 }
 
 impl Default for SearchSpec {
@@ -285,6 +319,8 @@ impl Default for SearchSpec {
             diversity: d.diversity,
             refine: d.refine,
             optimal: d.optimal,
+            robustness: d.robustness.is_some(),
+            pose_noise: PoseNoiseSpec::default(),
         }
     }
 }

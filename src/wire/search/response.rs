@@ -7,7 +7,9 @@ use crate::force::optimal::OptimalStatus;
 use crate::force::{ContactModel, Real, Status, Vec3, friction};
 use crate::hand::ContactKind;
 use crate::object::PreparedObject;
+use crate::search::gripper::HandPlan;
 use crate::search::params::Objective;
+use crate::search::verify::PatchOut;
 use crate::search::{Grasp, Outcome, Stats};
 use crate::search::{Hand, Strategy};
 use crate::wire::check::array;
@@ -144,6 +146,9 @@ pub struct GraspOut {
     pub rank: usize,
     /// Combined ranking score in [0, 1].
     pub score: Real,
+    /// The share of perturbed hand poses (`search.pose_noise`) that still hold, a term
+    /// of `score`; `null` without a parallel jaw or with `search.robustness: false`.
+    pub robustness: Option<Real>,
     pub scores: ScoresOut,
     /// Status of the force solution (`ok` for every returned grasp).
     pub status: Status,
@@ -208,6 +213,9 @@ pub struct ContactOut {
     /// The share of the friction limit the finger uses (1 at the limit): `tan_phi_actual / mu`
     /// for a point contact.
     pub friction_use: Real,
+    /// A jaw pad's contact patch (area, radius, overlap), once the jaw has closed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub patch: Option<PatchOut>,
 }
 
 /// Equilibrium residual of a grasp's forces.
@@ -322,7 +330,7 @@ fn grasp_out(g: &Grasp, hand: &Hand, prepared: &Prepared, object_id: &str) -> Gr
                 f.normal_force,
                 f.torsion,
                 hand.mu,
-                hand.contact.gamma(),
+                g.gammas.get(i).copied().unwrap_or(hand.contact.gamma()),
             );
             ContactOut {
                 position: array(&c.position),
@@ -336,12 +344,23 @@ fn grasp_out(g: &Grasp, hand: &Hand, prepared: &Prepared, object_id: &str) -> Gr
                 normal_force: f.normal_force,
                 torsion: f.torsion,
                 friction_use: grip.usage.unwrap_or(0.0),
+                patch: match &g.plan {
+                    Some(HandPlan::Jaw(j)) => j
+                        .patches
+                        .get(i)
+                        .copied()
+                        .flatten()
+                        .as_ref()
+                        .map(PatchOut::from),
+                    _ => None,
+                },
             }
         })
         .collect();
     GraspOut {
         rank: g.rank,
         score: g.assessed.score,
+        robustness: s.robustness,
         scores: ScoresOut {
             friction_margin: s.friction_margin,
             axis_offset: s.axis_offset,
