@@ -1162,8 +1162,9 @@ components:
               oneOf:
                 - { $ref: '#/components/schemas/ContactModel' }
                 - { type: 'null' }
-            torsion_gamma: { type: [number, 'null'], minimum: 0, description: 'A soft pad''s torsional friction length, m; default the hand model''s (2/3) mu patch_radius.' }
+            torsion_gamma: { type: [number, 'null'], minimum: 0, description: 'A soft pad''s torsional friction length, m; default the hand model''s (2/3) mu patch_radius for ranking, and each jaw pad''s own (2/3) mu patch.radius once the jaw has closed (docs/contact-models.md).' }
             keep_out: { $ref: '#/components/schemas/KeepOut' }
+            min_pad_overlap: { type: [number, 'null'], minimum: 0, maximum: 1, description: 'The least share of each jaw pad over the object where the jaw closes (default 0.5); below it the grasp is refused as edge_contact.' }
         search:
           type: object
           additionalProperties: false
@@ -1188,9 +1189,19 @@ components:
                 alignment: { type: number, minimum: 0 }
                 quality: { type: number, minimum: 0, description: Ferrari-Canny epsilon (objective both). }
                 stability: { type: number, minimum: 0, description: 'Two-contact grasps under gravity: hanging below the pads'' line beats balancing above it.' }
+                robustness: { type: number, minimum: 0, description: 'The share of perturbed hand poses that still hold (a parallel jaw''s finalists).' }
             diversity: { type: [number, 'null'], exclusiveMinimum: 0, description: 'Near-duplicate distance, m (default 10% of the bounding radius).' }
             refine: { type: boolean, default: true }
             optimal: { type: boolean, default: true, description: Solve the SOCP optimum for the returned grasps. }
+            robustness: { type: boolean, default: true, description: 'Re-check a parallel jaw''s finalists at pose_noise.samples perturbed hand poses with the pose check''s code, and rank by the share that holds (docs/search.md, "Robustness").' }
+            pose_noise:
+              type: object
+              additionalProperties: false
+              description: The hand-pose error of the robustness re-check, drawn along the TCP's axes.
+              properties:
+                position: { type: number, minimum: 0, default: 0.002, description: 'Standard deviation of the TCP''s position error per axis, m.' }
+                rotation_deg: { type: number, minimum: 0, default: 2, description: Standard deviation of the rotation vector about the TCP per axis, degrees. }
+                samples: { type: integer, minimum: 1, maximum: 256, default: 32, description: Perturbed poses per grasp. }
     TaskLoad:
       type: object
       additionalProperties: false
@@ -1228,7 +1239,18 @@ components:
         margin: { type: number, description: 'Friction to spare, mu (1 - friction_use): real mu minus the actual tan phi for a point contact.' }
         normal_force: { type: number }
         torsion: { type: number, description: Torsion about the true normal (N m); 0 for a point contact. }
+        gamma: { type: number, minimum: 0, description: 'The torsion length the force core took for this contact, m (0 for a point): a closed jaw''s soft pad has (2/3) mu patch.radius unless the request gave hand.torsion_gamma.' }
         friction_use: { type: number, minimum: 0, description: 'Share of the friction limit used, 1 at the limit; tan_phi_actual / mu for a point contact.' }
+        patch: { $ref: '#/components/schemas/Patch' }
+    Patch:
+      type: object
+      additionalProperties: false
+      required: [area, radius, overlap]
+      description: 'A parallel-jaw pad''s contact patch where the jaw closes (docs/contact-models.md): the part of the pad within its 2 mm compliance of the surface. The contact is its centroid.'
+      properties:
+        area: { type: number, minimum: 0, description: Area in contact, m^2. }
+        radius: { type: number, minimum: 0, description: 'Radius of the largest disc about the contact inside the patch, m: a soft pad''s torsion length is (2/3) mu radius.' }
+        overlap: { type: number, minimum: 0, maximum: 1, description: 'Share of the pad face over the object; below min_pad_overlap the grasp is refused (edge_contact).' }
     Scores:
       type: object
       required: [friction_margin, axis_offset, force_ratio, normal_misalignment_deg]
@@ -1249,6 +1271,7 @@ components:
       properties:
         rank: { type: integer, minimum: 1 }
         score: { type: number }
+        robustness: { type: [number, 'null'], minimum: 0, maximum: 1, description: 'The share of search.pose_noise.samples perturbed hand poses the pose check finds holding, a term of score; null without a parallel jaw or with search.robustness false.' }
         scores: { $ref: '#/components/schemas/Scores' }
         status: { type: string, enum: [ok] }
         fingers: { type: integer, minimum: 2 }
@@ -1483,6 +1506,7 @@ components:
         quality: { $ref: '#/components/schemas/QualitySpec' }
         keep_out: { $ref: '#/components/schemas/KeepOut' }
         scene: { $ref: '#/components/schemas/SceneRef' }
+        min_pad_overlap: { type: [number, 'null'], minimum: 0, maximum: 1, description: 'As /v1/search''s hand.min_pad_overlap (default 0.5): a jaw pad with less of itself over the object is edge_contact.' }
     PoseEvaluateResponse:
       type: object
       required: [object, hand, pose_frame, wrench, results, counts]
@@ -1504,7 +1528,7 @@ components:
             required: [index, status, reason, width, contacts, efforts, max_finger_force]
             properties:
               index: { type: integer, minimum: 0 }
-              status: { type: string, enum: [ok, collision, scene_collision, approach_blocked, retreat_blocked, aperture, force_limit, slips, unstable, infeasible, reach] }
+              status: { type: string, enum: [ok, collision, edge_contact, scene_collision, approach_blocked, retreat_blocked, aperture, force_limit, slips, unstable, infeasible, reach] }
               reason: { type: [string, 'null'] }
               width: { $ref: '#/components/schemas/NullableNumber' }
               contacts:
@@ -1520,6 +1544,7 @@ components:
                     tan_phi_actual: { $ref: '#/components/schemas/NullableNumber' }
                     torsion: { $ref: '#/components/schemas/NullableNumber' }
                     friction_use: { $ref: '#/components/schemas/NullableNumber' }
+                    patch: { $ref: '#/components/schemas/Patch' }
               efforts: { type: array, items: { type: number, minimum: 0 } }
               max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
               com_above_contact_line: { $ref: '#/components/schemas/NullableNumber' }
@@ -1530,7 +1555,7 @@ components:
               scene: { $ref: '#/components/schemas/SceneClearance' }
         counts:
           type: object
-          propertyNames: { enum: [aperture, approach_blocked, collision, force_limit, infeasible, ok, reach, retreat_blocked, scene_collision, slips, unstable] }
+          propertyNames: { enum: [aperture, approach_blocked, collision, edge_contact, force_limit, infeasible, ok, reach, retreat_blocked, scene_collision, slips, unstable] }
           additionalProperties: { type: integer, minimum: 1 }
     SearchResponse:
       type: object

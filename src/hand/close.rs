@@ -45,6 +45,17 @@ pub struct PadRules {
     pub min_overlap: f64,
 }
 
+impl Default for PadRules {
+    /// The pads' compliance and the least overlap the search and the pose check take
+    /// unless told otherwise.
+    fn default() -> Self {
+        PadRules {
+            compliance: super::collision::PAD_COMPLIANCE,
+            min_overlap: MIN_PAD_OVERLAP,
+        }
+    }
+}
+
 /// The share of a pad that must lie over the object by default: a pad centred on a
 /// face's edge has half of itself over the face.
 pub const MIN_PAD_OVERLAP: f64 = 0.5;
@@ -127,10 +138,6 @@ pub fn close_jaw(
         if object.on_crease(&hit) {
             return Err(CloseFailure::OnCrease(finger));
         }
-        let overlap = patch.map_or(0.0, |p| p.overlap);
-        if overlap < pads.min_overlap {
-            return Err(CloseFailure::EdgeContact { finger, overlap });
-        }
         hits[finger] = Some(hit);
         patches[finger] = patch;
     }
@@ -156,6 +163,14 @@ pub fn close_jaw(
     world
         .clear(object, &open, &[c0, c1, cp])
         .map_err(CloseFailure::Pose)?;
+    // A pad over an edge, once the pose is otherwise clear: a hand in the object or a
+    // scene is told first.
+    for (finger, patch) in patches.iter().enumerate() {
+        let overlap = patch.map_or(0.0, |p| p.overlap);
+        if overlap < pads.min_overlap {
+            return Err(CloseFailure::EdgeContact { finger, overlap });
+        }
+    }
     Ok(ClosedJaw {
         contacts: [a, b],
         width,

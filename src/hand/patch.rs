@@ -2,8 +2,8 @@
 //! within the pad's compliance of its first touch (docs/contact-models.md, "The contact
 //! patch").
 //!
-//! The pad face is a grid of [`GRID`] x [`GRID`] cells. The mesh's triangles that face
-//! the pad are drawn into a depth buffer over that grid (the depth along the closing
+//! The pad face is a grid of [`GRID`] x [`GRID`] cells. The mesh's triangles are drawn
+//! into a depth buffer over that grid (the depth along the closing
 //! direction of the first surface under each cell's centre), as a renderer would. From
 //! the buffer:
 //! - the **patch** is the cells whose surface lies within the compliance of the first
@@ -64,12 +64,9 @@ pub fn pad_patch(face: &PadFace, mesh: &TriMesh, stop: f64, compliance: f64) -> 
         (0..3).all(|k| centre[k].abs() <= half[k] + axes[k].abs().dot(&h))
     };
     for leaf in mesh.bvh().leaves(|n| node_meets(n.mins(), n.maxs())) {
+        // Every triangle, whichever way it winds: the first surface under a cell of a
+        // closed mesh faces the pad, and a scan's flipped patches must not leave holes.
         let t = mesh.triangle(leaf);
-        // Only the side facing the pad (the mesh winds counter-clockwise outward).
-        let outward = (t.b - t.a).cross(t.c - t.a);
-        if Vec3::new(outward.x, outward.y, outward.z).dot(&face.inward) >= 0.0 {
-            continue;
-        }
         let [a, b, c] = [t.a, t.b, t.c].map(|p| local(&p));
         // Twice the triangle's signed area seen from the pad (its sign cancels in the
         // barycentric weights); one seen edge-on covers nothing.

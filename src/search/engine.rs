@@ -160,7 +160,7 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
     let with_epsilon = settings.objective == Objective::Both && problem.quality.is_some();
     let check = match (settings.robustness, problem.gripper) {
         (Some(noise), Some(g)) if g.description.kind == HandKind::ParallelJaw => {
-            Some((noise, g, robustness::pose_check(problem, g, judge.options)))
+            Some((noise, robustness::pose_check(problem, g, judge.options)))
         }
         _ => None,
     };
@@ -168,14 +168,10 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         // ε and the robustness join the ranking here: a hull and a few dozen pose
         // checks for each finalist, not for every candidate.
         finalists.par_iter_mut().for_each(|cand| {
-            if let (Some((noise, g, check)), Some(HandPlan::Jaw(jaw))) = (&check, &cand.plan) {
+            if let (Some((noise, check)), Some(HandPlan::Jaw(jaw))) = (&check, &cand.plan) {
                 let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(settings.seed, 0, cand.key, 2));
                 cand.robustness = Some(robustness::share_that_holds(
-                    check,
-                    &jaw.pose,
-                    &g.object_pose,
-                    noise,
-                    &mut rng,
+                    check, &jaw.pose, noise, &mut rng,
                 ));
             }
             let judge = judge.for_plan(cand.plan.as_ref());

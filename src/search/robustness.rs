@@ -4,11 +4,11 @@
 //! patches, run the force core, apply the limits). The robustness is the share of
 //! samples that still hold.
 //!
-//! The error is drawn in the planning frame: the TCP moves by a normal offset of
+//! The error is drawn along the TCP's axes: the TCP moves by a normal offset of
 //! `position` per axis and turns about itself by a rotation vector normal with
 //! `rotation_deg` per axis, as Dex-Net's robust metrics perturb a gripper pose. Each
 //! grasp draws from its own seeded stream, so the share is the same whatever the
-//! thread count.
+//! thread count and whatever the planning frame.
 
 use super::gripper::{Gripper, JAW_CLEARANCE};
 use super::params::PoseNoise;
@@ -45,24 +45,19 @@ pub fn pose_check<'a>(
     }
 }
 
-/// `tcp` (`T_obj_tcp`) moved by one draw of `noise`, with the object at `object_pose`
-/// in the planning frame where the error is drawn.
-pub fn perturbed<R: Rng>(
-    tcp: &Pose,
-    object_pose: &Isometry3<Real>,
-    noise: &PoseNoise,
-    rng: &mut R,
-) -> Pose {
+/// `tcp` (`T_obj_tcp`) moved by one draw of `noise`, drawn along the TCP's own axes
+/// (the noise is isotropic, so this is the same distribution as along the planning
+/// frame's, and the draws move with the grasp when the planning frame turns).
+pub fn perturbed<R: Rng>(tcp: &Pose, noise: &PoseNoise, rng: &mut R) -> Pose {
     let mut normal = || -> Real { StandardNormal.sample(rng) };
     let offset = Vec3::new(normal(), normal(), normal()) * noise.position;
     let turn = Vec3::new(normal(), normal(), normal()) * noise.rotation_deg.to_radians();
-    let world = object_pose * tcp.iso;
-    let moved = Isometry3::from_parts(
-        Translation3::from(world.translation.vector + offset),
-        UnitQuaternion::from_scaled_axis(turn) * world.rotation,
+    let error = Isometry3::from_parts(
+        Translation3::from(offset),
+        UnitQuaternion::from_scaled_axis(turn),
     );
     Pose {
-        iso: object_pose.inverse() * moved,
+        iso: tcp.iso * error,
     }
 }
 
@@ -71,13 +66,12 @@ pub fn perturbed<R: Rng>(
 pub fn share_that_holds<R: Rng>(
     check: &PoseCheck<'_>,
     tcp: &Pose,
-    object_pose: &Isometry3<Real>,
     noise: &PoseNoise,
     rng: &mut R,
 ) -> Real {
     let samples = noise.samples.max(1);
     let held = (0..samples)
-        .filter(|_| check.jaw_status(&perturbed(tcp, object_pose, noise, rng)) == PoseStatus::Ok)
+        .filter(|_| check.jaw_status(&perturbed(tcp, noise, rng)) == PoseStatus::Ok)
         .count();
     held as Real / samples as Real
 }

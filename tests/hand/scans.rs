@@ -138,7 +138,7 @@ fn a_known_free_and_a_known_colliding_pose_on_the_banana_scan() {
         &obj,
         &pose,
         0.01,
-        PAD_COMPLIANCE,
+        &graspd::hand::close::PadRules::default(),
         &graspd::hand::Surroundings::keep_out(&[]),
     )
     .unwrap();
@@ -178,7 +178,7 @@ fn a_known_free_and_a_known_colliding_pose_on_the_banana_scan() {
         &obj,
         &low,
         0.01,
-        PAD_COMPLIANCE,
+        &graspd::hand::close::PadRules::default(),
         &graspd::hand::Surroundings::keep_out(&[]),
     );
     let palm = &local[2];
@@ -354,7 +354,7 @@ fn a_closing_pad_stops_on_the_first_bump_it_meets() {
             &obj,
             &pose,
             0.01,
-            PAD_COMPLIANCE,
+            &graspd::hand::close::PadRules::default(),
             &graspd::hand::Surroundings::keep_out(&[]),
         )
         .unwrap();

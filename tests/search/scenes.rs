@@ -340,7 +340,17 @@ fn every_grasp_found_in_a_scene_passes_the_pose_check_in_it() {
         .zip(grasps(&answer))
     {
         assert_eq!(r["status"], "ok", "{r}");
-        assert_eq!(r["scene"], g["scene"], "the same distance to the scene");
+        // The same nearest obstacle at the same distance (the pose read back through
+        // its decimal form moves the hand by round-off, 1e-16 m).
+        assert_eq!(r["scene"]["nearest"], g["scene"]["nearest"]);
+        let (a, b) = (
+            r["scene"]["min_distance"].as_f64().unwrap(),
+            g["scene"]["min_distance"].as_f64().unwrap(),
+        );
+        assert!(
+            (a - b).abs() < 1e-12,
+            "the same distance to the scene: {a} vs {b}"
+        );
     }
     // And the same poses in a scene they do not fit: a board just above the bottle.
     let top = pose["position"][2].as_f64().unwrap() + bench().object(PART).aabb().1.z;

@@ -44,7 +44,8 @@ fn v3(v: &[f64; 3]) -> nalgebra::Vector3<f64> {
 
 /// Asserts every grasp of `r` is in equilibrium with the wrench (1e-9 relative), its
 /// finger forces and torsions summed here, and that every contact lies within its true
-/// friction limit at `mu` (the soft limit with the answer's `torsion_gamma`),
+/// friction limit at `mu` (the soft limit with each contact's `gamma`: its patch's, or the
+/// answer's `torsion_gamma`),
 /// recomputed from the JSON.
 pub fn assert_physically_valid(r: &SearchResponse, mu: f64) {
     assert_physically_valid_within(r, mu, 1e-9);
@@ -76,8 +77,19 @@ pub fn assert_physically_valid_within(r: &SearchResponse, mu: f64, tol: f64) {
                 g.rank,
                 -fn_
             );
+            // A closed jaw's soft pad twists with its patch's (2/3)·mu·radius, unless
+            // the request gave the torsion length (the answer's hand says it).
+            if let (Some(p), Some(nominal)) = (&c.patch, r.hand.torsion_gamma) {
+                let from_patch = 2.0 / 3.0 * mu * p.radius;
+                assert!(
+                    (c.gamma - from_patch).abs() <= 1e-12 || c.gamma == nominal,
+                    "grasp {}: gamma {} is neither the patch's {from_patch} nor the hand's {nominal}",
+                    g.rank,
+                    c.gamma
+                );
+            }
             let twist = match r.hand.torsion_gamma {
-                Some(gamma) if c.torsion != 0.0 => c.torsion / gamma,
+                Some(_) if c.torsion != 0.0 => c.torsion / c.gamma,
                 _ => {
                     assert_eq!(c.torsion, 0.0, "a point contact with torsion");
                     0.0

@@ -210,6 +210,10 @@ pub struct ContactOut {
     pub normal_force: Real,
     /// The torsion about the true normal, N·m (0 for a point contact).
     pub torsion: Real,
+    /// The torsion length the force core took for this contact (m; 0 for a point): a
+    /// closed jaw's soft pad has `(2/3)·mu·patch.radius` unless the request gave
+    /// `hand.torsion_gamma`.
+    pub gamma: Real,
     /// The share of the friction limit the finger uses (1 at the limit): `tan_phi_actual / mu`
     /// for a point contact.
     pub friction_use: Real,
@@ -343,6 +347,7 @@ fn grasp_out(g: &Grasp, hand: &Hand, prepared: &Prepared, object_id: &str) -> Gr
                 margin: grip.margin.unwrap_or(0.0),
                 normal_force: f.normal_force,
                 torsion: f.torsion,
+                gamma: g.gammas.get(i).copied().unwrap_or(hand.contact.gamma()),
                 friction_use: grip.usage.unwrap_or(0.0),
                 patch: match &g.plan {
                     Some(HandPlan::Jaw(j)) => j

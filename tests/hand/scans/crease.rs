@@ -220,7 +220,7 @@ fn the_pose_check_refuses_a_pad_on_a_crease_edge_and_the_search_never_returns_on
         &diamond,
         &pose,
         0.01,
-        PAD_COMPLIANCE,
+        &graspd::hand::close::PadRules::default(),
         &graspd::hand::Surroundings::keep_out(&[]),
     );
     assert!(matches!(got, Err(CloseFailure::OnCrease(_))), "{got:?}");
@@ -232,7 +232,7 @@ fn the_pose_check_refuses_a_pad_on_a_crease_edge_and_the_search_never_returns_on
             &cube,
             &pose,
             0.01,
-            PAD_COMPLIANCE,
+            &graspd::hand::close::PadRules::default(),
             &graspd::hand::Surroundings::keep_out(&[])
         )
         .is_ok()

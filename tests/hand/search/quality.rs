@@ -30,7 +30,8 @@ fn v3(v: &Value) -> Vec3 {
     Vec3::new(f(&v[0]), f(&v[1]), f(&v[2]))
 }
 
-/// The force core's contacts of a returned grasp, as the answer states them.
+/// The force core's contacts of a returned grasp, as the answer states them: each
+/// soft contact with its own `gamma` (a jaw pad's patch's), else `model`.
 fn contacts_of(g: &Value, mu: f64, model: ContactModel) -> Vec<Contact> {
     g["contacts"]
         .as_array()
@@ -40,7 +41,10 @@ fn contacts_of(g: &Value, mu: f64, model: ContactModel) -> Vec<Contact> {
             position: v3(&c["position"]),
             normal: Some(v3(&c["normal"])),
             mu,
-            model,
+            model: match (model, c["gamma"].as_f64()) {
+                (ContactModel::Soft { .. }, Some(gamma)) => ContactModel::Soft { gamma },
+                _ => model,
+            },
         })
         .collect()
 }
@@ -230,7 +234,9 @@ fn both_ranks_by_the_documented_mean_and_closure_by_epsilon() {
             0.5 * (1.0 - (f(&s["com_above_contact_line"]) / half).tanh()),
             f(&g["quality"]["epsilon"]).min(1.0),
         ];
-        let want = terms.iter().sum::<f64>() / terms.len() as f64;
+        // The share of perturbed poses that hold, a term with a parallel jaw.
+        let robustness = f(&g["robustness"]);
+        let want = (terms.iter().sum::<f64>() + robustness) / (terms.len() + 1) as f64;
         assert!(
             (f(&g["score"]) - want).abs() < 1e-12,
             "{} vs {want}",
