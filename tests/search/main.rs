@@ -5,5 +5,6 @@ use graspd_test_util as util;
 
 mod behaviour;
 mod candidates;
+mod pads;
 mod scene_check;
 mod scenes;

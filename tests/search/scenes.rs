@@ -19,7 +19,7 @@ use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use std::sync::{Arc, OnceLock};
 
-const SCANS: [&str; 4] = [
+pub const SCANS: [&str; 4] = [
     "banana_011",
     "mustard_bottle_006",
     "power_drill_035",
@@ -30,13 +30,15 @@ const ROBOTIQ: &str = "builtin:robotiq-2f-85";
 const CLEARANCE: f64 = 0.005;
 
 /// A service with the four scans uploaded, and the scans loaded independently.
-struct Bench {
-    state: AppState,
-    id: BTreeMap<&'static str, String>,
+pub struct Bench {
+    pub state: AppState,
+    /// Each scan's id in the service.
+    pub id: BTreeMap<&'static str, String>,
     objects: BTreeMap<String, Arc<PreparedObject>>,
 }
 
-fn bench() -> &'static Bench {
+/// The shared service of the scene and pad tests, built once.
+pub fn bench() -> &'static Bench {
     static BENCH: OnceLock<Bench> = OnceLock::new();
     BENCH.get_or_init(|| {
         let state = util::ready_state(Config::default());
@@ -66,12 +68,12 @@ fn bench() -> &'static Bench {
 }
 
 impl Bench {
-    fn object(&self, name: &str) -> &Arc<PreparedObject> {
+    pub fn object(&self, name: &str) -> &Arc<PreparedObject> {
         &self.objects[&self.id[name]]
     }
 
     /// The answer of `/v1/search`, as JSON, with `elapsed_ms` zeroed.
-    fn search(&self, request: &Value) -> Value {
+    pub fn search(&self, request: &Value) -> Value {
         let r = graspd::service::search::run(
             request.to_string().as_bytes(),
             &*self.state.service,
@@ -84,7 +86,7 @@ impl Bench {
     }
 
     /// The pose check of `/v1/evaluate` (hand and poses), as JSON.
-    fn check_poses(&self, request: &Value) -> Value {
+    pub fn check_poses(&self, request: &Value) -> Value {
         let r = graspd::service::poses::run(request.to_string().as_bytes(), &*self.state.service)
             .unwrap_or_else(|e| panic!("pose check refused: {e:?}"));
         serde_json::to_value(r).unwrap()
@@ -99,7 +101,7 @@ fn standing(name: &str, x: f64, y: f64, floor: f64) -> Value {
 
 /// A scan's centre of mass, taken as its vertices' mean (a scan is an open surface: it
 /// has no volume to take it from).
-fn com(name: &str) -> [f64; 3] {
+pub fn com(name: &str) -> [f64; 3] {
     let (verts, _) = bench().object(name).mesh();
     let sum = verts.iter().fold(Vec3::zeros(), |a, v| a + v) / verts.len() as f64;
     [sum.x, sum.y, sum.z]
