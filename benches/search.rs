@@ -207,8 +207,20 @@ fn bench_hand_search(c: &mut Criterion) {
         hand: &point_jaw,
         ..with_hand
     };
+    // The same search without the robustness re-check of the finalists (issue 24).
+    let unperturbed = Settings {
+        robustness: None,
+        ..settings.clone()
+    };
+    let without_robustness = Problem {
+        settings: &unperturbed,
+        ..with_hand
+    };
     let mut group = c.benchmark_group("hand_search");
     group.sample_size(20);
+    group.bench_function("same_without_robustness", |b| {
+        b.iter(|| black_box(search::run(black_box(&without_robustness)).unwrap()))
+    });
     group.bench_function("robotiq_10k_candidates_40k_tris_top10_collision", |b| {
         b.iter(|| black_box(search::run(black_box(&with_hand)).unwrap()))
     });

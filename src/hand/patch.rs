@@ -21,8 +21,13 @@ use crate::force::Vec3;
 use parry3d_f64::math::Vector as PVec;
 use parry3d_f64::shape::TriMesh;
 
-/// Cells across each side of the pad face.
+/// Cells across each side of the pad face, for the patch.
 pub const GRID: usize = 32;
+/// Cells across each side of the pad face, for the overlap (a share to 1/64 is ample,
+/// and a coarse cell's centre is found by one narrow walk of the mesh's BVH).
+pub const COARSE: usize = 8;
+// The coarse cells are one `u64` bitmap, and each holds whole fine cells.
+const _: () = assert!(COARSE * COARSE == 64 && GRID % COARSE == 0);
 
 /// The contact patch of one pad.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,46 +50,37 @@ pub struct Patch {
 /// was at the rim, between cell centres).
 pub fn pad_patch(face: &PadFace, mesh: &TriMesh, stop: f64, compliance: f64) -> Option<Patch> {
     let [hu, hv] = face.half;
-    let reach = hu.max(hv);
-    let (near, far) = (stop - compliance, stop + reach);
-    let (du, dv) = (2.0 * hu / GRID as f64, 2.0 * hv / GRID as f64);
+    let grid = Grid::new(face);
+    // The patch: the least depth under each cell, of the triangles within the
+    // compliance of the first touch (a thin slab, so few triangles).
+    let limit = stop + compliance;
     let mut depth = [f64::INFINITY; GRID * GRID];
-    let axes = [face.inward, face.across[0], face.across[1]];
-    let local = |p: &PVec| {
-        let d = Vec3::new(p.x, p.y, p.z) - face.centre;
-        [d.dot(&axes[0]), d.dot(&axes[1]), d.dot(&axes[2])]
-    };
-    // The region as a box in pad coordinates: depth in [near, far], the face's rectangle.
-    let (mid, half) = ((near + far) / 2.0, [(far - near) / 2.0, hu, hv]);
-    let node_meets = |mins: PVec, maxs: PVec| {
-        let c = Vec3::new(mins.x + maxs.x, mins.y + maxs.y, mins.z + maxs.z) / 2.0;
-        let h = Vec3::new(maxs.x - mins.x, maxs.y - mins.y, maxs.z - mins.z) / 2.0;
-        let lc = local(&PVec::new(c.x, c.y, c.z));
-        let centre = [lc[0] - mid, lc[1], lc[2]];
-        (0..3).all(|k| centre[k].abs() <= half[k] + axes[k].abs().dot(&h))
-    };
-    for leaf in mesh.bvh().leaves(|n| node_meets(n.mins(), n.maxs())) {
-        // Every triangle, whichever way it winds: the first surface under a cell of a
-        // closed mesh faces the pad, and a scan's flipped patches must not leave holes.
-        let t = mesh.triangle(leaf);
-        let [a, b, c] = [t.a, t.b, t.c].map(|p| local(&p));
-        // Twice the triangle's signed area seen from the pad (its sign cancels in the
-        // barycentric weights); one seen edge-on covers nothing.
-        let area2 = (b[1] - a[1]) * (c[2] - a[2]) - (c[1] - a[1]) * (b[2] - a[2]);
-        if !(area2.abs() > 1e-18) {
-            continue;
-        }
-        draw(&mut depth, [a, b, c], area2, [hu, hv], [du, dv]);
+    for tri in grid.triangles(mesh, stop - compliance, limit, None) {
+        let (a, b, c, area2) = tri;
+        draw(
+            &mut depth,
+            [a, b, c],
+            area2,
+            [hu, hv],
+            [grid.du, grid.dv],
+            &mut |slot, d| {
+                if d < *slot {
+                    *slot = d;
+                }
+            },
+        );
     }
-    let cell = |i: usize, j: usize| [-hu + (i as f64 + 0.5) * du, -hv + (j as f64 + 0.5) * dv];
-    let (mut count, mut over, mut sum) = (0usize, 0usize, [0.0, 0.0]);
+    let cell = |i: usize, j: usize| {
+        [
+            -hu + (i as f64 + 0.5) * grid.du,
+            -hv + (j as f64 + 0.5) * grid.dv,
+        ]
+    };
+    let in_patch = |i: usize, j: usize| depth[i * GRID + j] <= limit;
+    let (mut count, mut sum) = (0usize, [0.0, 0.0]);
     for i in 0..GRID {
         for j in 0..GRID {
-            let d = depth[i * GRID + j];
-            if d <= far {
-                over += 1;
-            }
-            if d <= stop + compliance {
+            if in_patch(i, j) {
                 count += 1;
                 let [u, v] = cell(i, j);
                 sum[0] += u;
@@ -99,53 +95,229 @@ pub fn pad_patch(face: &PadFace, mesh: &TriMesh, stop: f64, compliance: f64) -> 
     // The nearest cell outside the patch, less half a cell (the rim lies between it and
     // its neighbour inside), and the pad's own rim.
     let mut radius = (hu - centre[0].abs()).min(hv - centre[1].abs());
-    let pitch = du.min(dv) / 2.0;
+    let pitch = grid.du.min(grid.dv) / 2.0;
     for i in 0..GRID {
         for j in 0..GRID {
-            if depth[i * GRID + j] > stop + compliance {
+            if !in_patch(i, j) {
                 let [u, v] = cell(i, j);
                 let r = ((u - centre[0]).powi(2) + (v - centre[1]).powi(2)).sqrt() - pitch;
                 radius = radius.min(r);
             }
         }
     }
+    // The coarse cells over the patch are over the object; the others are looked for.
+    let step = GRID / COARSE;
+    let mut known = 0u64;
+    for i in 0..COARSE {
+        for j in 0..COARSE {
+            if in_patch(i * step + step / 2, j * step + step / 2) {
+                known |= 1 << (i * COARSE + j);
+            }
+        }
+    }
+    let over = grid.coverage(mesh, stop - compliance, stop + hu.max(hv), known);
     Some(Patch {
-        area: count as f64 * du * dv,
+        area: count as f64 * grid.du * grid.dv,
         radius: radius.max(0.0),
-        overlap: over as f64 / (GRID * GRID) as f64,
+        overlap: over as f64 / (COARSE * COARSE) as f64,
         centre,
     })
 }
 
+/// The pad face's cells, and how the mesh is brought into the face's coordinates.
+struct Grid<'a> {
+    face: &'a PadFace,
+    axes: [Vec3; 3],
+    du: f64,
+    dv: f64,
+}
+
+/// A triangle in pad coordinates `[depth, u, v]`, with twice its signed area in `(u, v)`.
+type PadTriangle = ([f64; 3], [f64; 3], [f64; 3], f64);
+
+impl<'a> Grid<'a> {
+    fn new(face: &'a PadFace) -> Grid<'a> {
+        let [hu, hv] = face.half;
+        Grid {
+            face,
+            axes: [face.inward, face.across[0], face.across[1]],
+            du: 2.0 * hu / GRID as f64,
+            dv: 2.0 * hv / GRID as f64,
+        }
+    }
+
+    fn local(&self, p: &PVec) -> [f64; 3] {
+        let d = Vec3::new(p.x, p.y, p.z) - self.face.centre;
+        [
+            d.dot(&self.axes[0]),
+            d.dot(&self.axes[1]),
+            d.dot(&self.axes[2]),
+        ]
+    }
+
+    /// The mesh's triangles with a part between depths `near` and `far` over the pad,
+    /// seen edge-on ones left out. A BVH node is passed over when `wanted` says nothing
+    /// in its shadow (`[u_lo, u_hi, v_lo, v_hi]` on the pad) is needed.
+    fn triangles<'m>(
+        &'m self,
+        mesh: &'m TriMesh,
+        near: f64,
+        far: f64,
+        wanted: Option<&'m dyn Fn([f64; 4]) -> bool>,
+    ) -> impl Iterator<Item = PadTriangle> + 'm {
+        let [hu, hv] = self.face.half;
+        let (mid, half) = ((near + far) / 2.0, [(far - near) / 2.0, hu, hv]);
+        let node_meets = move |mins: PVec, maxs: PVec| {
+            let c = Vec3::new(mins.x + maxs.x, mins.y + maxs.y, mins.z + maxs.z) / 2.0;
+            let h = Vec3::new(maxs.x - mins.x, maxs.y - mins.y, maxs.z - mins.z) / 2.0;
+            let lc = self.local(&PVec::new(c.x, c.y, c.z));
+            let reach = [0, 1, 2].map(|k| self.axes[k].abs().dot(&h));
+            let centre = [lc[0] - mid, lc[1], lc[2]];
+            if (0..3).any(|k| centre[k].abs() > half[k] + reach[k]) {
+                return false;
+            }
+            wanted.is_none_or(|w| {
+                w([
+                    lc[1] - reach[1],
+                    lc[1] + reach[1],
+                    lc[2] - reach[2],
+                    lc[2] + reach[2],
+                ])
+            })
+        };
+        mesh.bvh()
+            .leaves(move |n| node_meets(n.mins(), n.maxs()))
+            .filter_map(move |leaf| {
+                // Every triangle, whichever way it winds: the first surface under a cell
+                // of a closed mesh faces the pad, and a scan's flipped patches must not
+                // leave holes.
+                let t = mesh.triangle(leaf);
+                let [a, b, c] = [t.a, t.b, t.c].map(|p| self.local(&p));
+                let area2 = (b[1] - a[1]) * (c[2] - a[2]) - (c[1] - a[1]) * (b[2] - a[2]);
+                (area2.abs() > 1e-18).then_some((a, b, c, area2))
+            })
+    }
+
+    /// How many coarse cells lie over the object: a surface between depths `near` and
+    /// `far` under their centres. `known` holds those known to be (bit `i * COARSE + j`);
+    /// parts of the mesh whose shadow holds no other coarse centre are passed over, so
+    /// the walk narrows to the cells still open.
+    fn coverage(&self, mesh: &TriMesh, near: f64, far: f64, known: u64) -> u32 {
+        if known == u64::MAX {
+            return 64;
+        }
+        let [hu, hv] = self.face.half;
+        let (cu, cv) = (2.0 * hu / COARSE as f64, 2.0 * hv / COARSE as f64);
+        let centre =
+            |i: usize, j: usize| (-hu + (i as f64 + 0.5) * cu, -hv + (j as f64 + 0.5) * cv);
+        // The coarse index range whose centres lie in `[lo, hi]` along a side.
+        let span = |lo: f64, hi: f64, h: f64, size: f64| {
+            cell_range((lo + h) / size - 0.5, (hi + h) / size - 0.5, COARSE)
+        };
+        let found = std::cell::Cell::new(known);
+        let open_in = |[ul, uh, vl, vh]: [f64; 4]| {
+            let (Some((i0, i1)), Some((j0, j1))) = (span(ul, uh, hu, cu), span(vl, vh, hv, cv))
+            else {
+                return false;
+            };
+            let now = found.get();
+            (i0..=i1).any(|i| (j0..=j1).any(|j| now & (1 << (i * COARSE + j)) == 0))
+        };
+        let edge = |p: &[f64; 3], q: &[f64; 3], u: f64, v: f64| {
+            (q[1] - p[1]) * (v - p[2]) - (u - p[1]) * (q[2] - p[2])
+        };
+        for (a, b, c, area2) in self.triangles(mesh, near, far, Some(&open_in)) {
+            let lo = |k: usize| a[k].min(b[k]).min(c[k]);
+            let hi = |k: usize| a[k].max(b[k]).max(c[k]);
+            let (Some((i0, i1)), Some((j0, j1))) =
+                (span(lo(1), hi(1), hu, cu), span(lo(2), hi(2), hv, cv))
+            else {
+                continue;
+            };
+            let mut now = found.get();
+            for i in i0..=i1 {
+                for j in j0..=j1 {
+                    let bit = 1u64 << (i * COARSE + j);
+                    if now & bit != 0 {
+                        continue;
+                    }
+                    let (u, v) = centre(i, j);
+                    let w = [edge(&b, &c, u, v), edge(&c, &a, u, v), edge(&a, &b, u, v)]
+                        .map(|e| e / area2);
+                    if w.iter().all(|x| *x >= -1e-12) {
+                        let d = w[0] * a[0] + w[1] * b[0] + w[2] * c[0];
+                        if (near..=far).contains(&d) {
+                            now |= bit;
+                        }
+                    }
+                }
+            }
+            found.set(now);
+        }
+        found.get().count_ones()
+    }
+}
+
+/// The indices `k` in `0..n` with `lo <= k <= hi` (`lo`, `hi` in cell units), as
+/// `(first, last)`; `None` when there is none. By truncation rather than `floor` and
+/// `ceil`, which are library calls on the baseline x86-64 target and were a tenth of
+/// this module's time.
+fn cell_range(lo: f64, hi: f64, n: usize) -> Option<(usize, usize)> {
+    if !(hi >= 0.0 && lo <= (n - 1) as f64) {
+        return None;
+    }
+    // For x >= 0, `x as usize` is floor(x); ceil(x) = floor(x) + (fraction > 0).
+    let first = if lo <= 0.0 {
+        0
+    } else {
+        let t = lo as usize;
+        t + usize::from((t as f64) < lo)
+    };
+    let last = (hi as usize).min(n - 1);
+    (first <= last).then_some((first, last))
+}
+
 /// Draws triangle `tri` (pad coordinates `[depth, u, v]`, `area2` twice its signed area
-/// in `(u, v)`) into `depth`, keeping the least depth at each cell centre it covers.
-fn draw(depth: &mut [f64], tri: [[f64; 3]; 3], area2: f64, half: [f64; 2], pitch: [f64; 2]) {
+/// in `(u, v)`) into `depth` by `keep(slot, depth)` at each cell centre it covers.
+fn draw(
+    depth: &mut [f64],
+    tri: [[f64; 3]; 3],
+    area2: f64,
+    half: [f64; 2],
+    pitch: [f64; 2],
+    keep: &mut dyn FnMut(&mut f64, f64),
+) {
+    draw_with(tri, area2, half, pitch, &mut |slot, d| {
+        keep(&mut depth[slot], d)
+    });
+}
+
+/// Calls `at(cell, depth)` for each cell centre triangle `tri` covers (`cell` is
+/// `i * GRID + j`), with the triangle's depth there.
+fn draw_with(
+    tri: [[f64; 3]; 3],
+    area2: f64,
+    half: [f64; 2],
+    pitch: [f64; 2],
+    at: &mut dyn FnMut(usize, f64),
+) {
     let [a, b, c] = tri;
     let range = |k: usize| {
         let lo = a[k].min(b[k]).min(c[k]);
         let hi = a[k].max(b[k]).max(c[k]);
         let (h, p) = (half[k - 1], pitch[k - 1]);
-        let first = ((lo + h) / p - 0.5).ceil().max(0.0) as usize;
-        let last = ((hi + h) / p - 0.5).floor().min(GRID as f64 - 1.0);
-        (
-            first,
-            if last < 0.0 {
-                None
-            } else {
-                Some(last as usize)
-            },
-        )
+        cell_range((lo + h) / p - 0.5, (hi + h) / p - 0.5, GRID)
     };
-    let ((i0, Some(i1)), (j0, Some(j1))) = (range(1), range(2)) else {
+    let (Some((i0, i1)), Some((j0, j1))) = (range(1), range(2)) else {
         return;
     };
     // Barycentric weights from the edge functions, each divided by the whole area.
     let edge = |p: &[f64; 3], q: &[f64; 3], u: f64, v: f64| {
         (q[1] - p[1]) * (v - p[2]) - (u - p[1]) * (q[2] - p[2])
     };
-    for i in i0..=i1.min(GRID - 1) {
+    for i in i0..=i1 {
         let u = -half[0] + (i as f64 + 0.5) * pitch[0];
-        for j in j0..=j1.min(GRID - 1) {
+        for j in j0..=j1 {
             let v = -half[1] + (j as f64 + 0.5) * pitch[1];
             let (wa, wb, wc) = (
                 edge(&b, &c, u, v) / area2,
@@ -155,11 +327,7 @@ fn draw(depth: &mut [f64], tri: [[f64; 3]; 3], area2: f64, half: [f64; 2], pitch
             if wa < -1e-12 || wb < -1e-12 || wc < -1e-12 {
                 continue;
             }
-            let d = wa * a[0] + wb * b[0] + wc * c[0];
-            let slot = &mut depth[i * GRID + j];
-            if d < *slot {
-                *slot = d;
-            }
+            at(i * GRID + j, wa * a[0] + wb * b[0] + wc * c[0]);
         }
     }
 }
