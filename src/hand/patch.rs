@@ -167,7 +167,21 @@ impl<'a> Grid<'a> {
     ) -> impl Iterator<Item = PadTriangle> + 'm {
         let [hu, hv] = self.face.half;
         let (mid, half) = ((near + far) / 2.0, [(far - near) / 2.0, hu, hv]);
+        // The region's world bounds: most nodes are far from the pad, and an
+        // axis-aligned test passes them over for a few comparisons.
+        let centre = self.face.centre + self.axes[0] * mid;
+        let extent = Vec3::from_fn(|k, _| (0..3).map(|a| self.axes[a][k].abs() * half[a]).sum());
+        let (lo, hi) = (centre - extent, centre + extent);
         let node_meets = move |mins: PVec, maxs: PVec| {
+            if mins.x > hi.x
+                || mins.y > hi.y
+                || mins.z > hi.z
+                || maxs.x < lo.x
+                || maxs.y < lo.y
+                || maxs.z < lo.z
+            {
+                return false;
+            }
             let c = Vec3::new(mins.x + maxs.x, mins.y + maxs.y, mins.z + maxs.z) / 2.0;
             let h = Vec3::new(maxs.x - mins.x, maxs.y - mins.y, maxs.z - mins.z) / 2.0;
             let lc = self.local(&PVec::new(c.x, c.y, c.z));
