@@ -461,8 +461,9 @@ async fn saturation_answers_match_the_contract() {
     }
 }
 
-/// The schema and the server agree on `hand.fingers` as a range: `{min, max}` and
-/// nothing else (issue 25: the schema allowed other keys that the server refuses).
+/// The schema and the server agree on `hand.fingers`: a whole count, or a range
+/// `{min, max}` of whole numbers and nothing else (issue 25: the schema allowed other
+/// keys that the server refuses).
 #[tokio::test]
 async fn a_finger_range_takes_min_and_max_only_in_the_schema_and_the_server() {
     let contract = Contract::load();
@@ -477,6 +478,11 @@ async fn a_finger_range_takes_min_and_max_only_in_the_schema_and_the_server() {
     };
     for (fingers, ok) in [
         (serde_json::json!({"min": 2, "max": 3}), true),
+        // Whole numbers written as floats are integers to JSON Schema, and to the
+        // server (a random-seed schemathesis run found the server refusing them).
+        (serde_json::json!({"min": 2.0, "max": 3.0}), true),
+        (serde_json::json!(3.0), true),
+        (serde_json::json!({"min": 2.5, "max": 3}), false),
         (serde_json::json!({"min": 2, "max": 3, "extra": 1}), false),
         (serde_json::json!({"min": 2, "max": 3, "step": 1}), false),
     ] {

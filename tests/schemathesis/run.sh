@@ -91,6 +91,13 @@ if [ -z "${SCHEMATHESIS_SCHEMA:-}" ]; then
         || die "cannot fetch $base/openapi.yaml"
 fi
 start=$(date +%s)
+# SCHEMATHESIS_SEED=N (by hand, not in CI): random examples from that seed instead of the
+# deterministic ones, to look further than the fixed set reaches.
+if [ -n "${SCHEMATHESIS_SEED:-}" ]; then
+    generation=(--seed "$SCHEMATHESIS_SEED")
+else
+    generation=(--generation-deterministic)
+fi
 # st NAME ARGS...: one schemathesis run, its JUnit report in $tmp/junit-NAME.xml.
 st() {
     local name=$1; shift
@@ -101,7 +108,7 @@ st() {
             --checks all \
             --continue-on-failure \
             --max-examples "$examples" \
-            --generation-deterministic \
+            "${generation[@]}" \
             --workers 1 \
             --request-timeout 60 \
             --header "Authorization: Bearer $TOKEN" \

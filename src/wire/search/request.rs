@@ -150,7 +150,10 @@ impl TryFrom<serde_json::Value> for Fingers {
 
     fn try_from(value: serde_json::Value) -> Result<Self, String> {
         use serde_json::Value;
-        let count = |v: &Value| v.as_i64().ok_or_else(|| FINGERS_FORMS.to_owned());
+        // A whole number as JSON Schema counts it (`5.0` too), as every integer field.
+        let count = |v: &Value| {
+            crate::wire::whole::int::<_, i64>(v.clone()).map_err(|_| FINGERS_FORMS.to_owned())
+        };
         match &value {
             Value::Number(_) => count(&value).map(Fingers::Count),
             Value::Object(fields) => {
