@@ -154,7 +154,7 @@ fn run_contacts(service: &Service, request: EvaluateRequest, form: Form) -> Resu
 
 /// Parses and validates an evaluate request.
 pub fn evaluate_plan(service: &Arc<Service>, body: &[u8]) -> Result<EvalJob, Error> {
-    let peek: FormPeek = crate::wire::error::parse_json(body)?;
+    let peek: FormPeek = crate::wire::error::parse_object(body, "an evaluate request")?;
     let request = match peek.poses {
         Some(_) => EvalRequest::Poses(body.to_vec()),
         None => EvalRequest::Contacts(parse_request(body)?),

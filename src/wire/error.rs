@@ -94,6 +94,31 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(bytes: &[u8]) -> Result<T, Wir
     Ok(value)
 }
 
+/// [`parse_json`] for a request body that must be a JSON object (`what` names it in
+/// the message): serde reads a struct from an array of its fields as well, which the
+/// contract does not allow.
+pub fn parse_object<T: serde::de::DeserializeOwned>(
+    bytes: &[u8],
+    what: &str,
+) -> Result<T, WireError> {
+    let first = bytes.iter().find(|b| !b.is_ascii_whitespace());
+    let kind = match first {
+        Some(b'[') => Some("an array"),
+        Some(b'"') => Some("a string"),
+        Some(b't' | b'f') => Some("a boolean"),
+        Some(b'n') => Some("null"),
+        Some(b'-' | b'0'..=b'9') => Some("a number"),
+        _ => None,
+    };
+    match kind {
+        Some(kind) => Err(WireError::malformed(
+            "",
+            format!("{what} is a JSON object, got {kind}"),
+        )),
+        None => parse_json(bytes),
+    }
+}
+
 /// The JSON pointer (RFC 6901) of a serde_path_to_error path.
 pub fn pointer_of(path: &serde_path_to_error::Path) -> String {
     use serde_path_to_error::Segment;

@@ -512,3 +512,36 @@ async fn a_finger_range_takes_min_and_max_only_in_the_schema_and_the_server() {
         }
     }
 }
+
+/// A body that is a JSON array is refused at every JSON route, as the schema refuses
+/// it: serde would read a struct from an array of its fields (a random-seed
+/// schemathesis run had `POST /v1/scenes` store `[]` as the empty scene).
+#[tokio::test]
+async fn an_array_body_is_no_request_anywhere() {
+    let state = ready_state(Config::default());
+    for (route, what) in [
+        ("/v1/search", "a search request"),
+        ("/v1/evaluate", "an evaluate request"),
+        ("/v1/scenes", "a scene"),
+        ("/v1/hands", "a hand description"),
+        ("/v1/jobs", "a job manifest"),
+    ] {
+        // The empty scene's fields, positionally, were a stored scene.
+        for body in ["[]", "[[], [], 0.005]", "\"scene\"", "7"] {
+            let resp = oneshot(
+                &state,
+                "POST",
+                route,
+                &[("content-type", "application/json")],
+                body.as_bytes().to_vec(),
+            )
+            .await;
+            assert_eq!(resp.status, 400, "{route} {body}: {}", resp.text());
+            assert!(
+                resp.text().contains(what),
+                "{route} {body}: {}",
+                resp.text()
+            );
+        }
+    }
+}

@@ -86,7 +86,7 @@ pub fn expand(bytes: &[u8], yaml: bool, max_items: usize) -> Result<Vec<Item>, W
         serde_path_to_error::deserialize(de)
             .map_err(|e| WireError::malformed(pointer_of(e.path()), e.inner().to_string()))?
     } else {
-        crate::wire::error::parse_json(bytes)?
+        crate::wire::error::parse_object(bytes, "a job manifest")?
     };
     let items = match (manifest.items, manifest.objects) {
         (Some(_), Some(_)) => {

@@ -240,7 +240,7 @@ impl EvaluateRequest {
 /// malformed (invalid JSON, wrong type or length, missing field) or invalid
 /// (nonsensical values).
 pub fn parse_request(bytes: &[u8]) -> Result<EvaluateRequest, WireError> {
-    let req: EvaluateRequest = crate::wire::error::parse_json(bytes)?;
+    let req: EvaluateRequest = crate::wire::error::parse_object(bytes, "an evaluate request")?;
     req.validate()?;
     Ok(req)
 }

@@ -34,6 +34,14 @@ impl HandDescription {
     /// resolves its `urdf` block, if any, and validates it. Pointers are relative to
     /// `value`; prefix them with its own pointer ([`WireError::nested_in`]).
     pub fn from_value(mut value: Value) -> Result<Self, WireError> {
+        // serde reads a struct from an array of its fields too; a description is a
+        // mapping.
+        if !value.is_object() {
+            return Err(WireError::malformed(
+                "",
+                "a hand description is an object (name, type, min_aperture, ...)",
+            ));
+        }
         // JSON Schema's integer: a whole `count` written `4.0` is 4 (`super::whole`).
         if let Some(count) = value.pointer_mut("/fingertips/count") {
             super::whole::normalize(count);

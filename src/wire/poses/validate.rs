@@ -12,14 +12,14 @@ use crate::search::verify::DEFAULT_CLEARANCE;
 use crate::wire::check::isometry_at;
 use crate::wire::check::{finite, finite_vec3, positive};
 use crate::wire::contact::resolve_model;
-use crate::wire::error::{WireError, parse_json};
+use crate::wire::error::{WireError, parse_object};
 use crate::wire::quality::QualityPlan;
 use crate::wire::search::gripper::Frame;
 use crate::wire::search::{DEFAULT_SAFETY, keep_out};
 
 /// Parses a pose-check request and bounds its number of poses.
 pub fn parse(bytes: &[u8]) -> Result<PoseEvaluateRequest, WireError> {
-    let req: PoseEvaluateRequest = parse_json(bytes)?;
+    let req: PoseEvaluateRequest = parse_object(bytes, "a pose check")?;
     if req.poses.is_empty() {
         return Err(WireError::invalid("/poses", "give at least one pose"));
     }

@@ -9,12 +9,12 @@ use crate::object::PreparedObject;
 use crate::search::{self, HalfSpace, Hand, Settings, TaskLoad};
 use crate::wire::check::{finite, finite_vec3, positive};
 use crate::wire::contact::resolve_model;
-use crate::wire::error::{WireError, parse_json};
+use crate::wire::error::{WireError, parse_object};
 use crate::wire::quality::QualityPlan;
 
 /// Parses a search request; a JSON or type error names the field.
 pub fn parse_request(bytes: &[u8]) -> Result<SearchRequest, WireError> {
-    parse_json(bytes)
+    parse_object(bytes, "a search request")
 }
 
 /// The engine's inputs for one request on one object.
