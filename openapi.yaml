@@ -1630,7 +1630,7 @@ components:
                  watertight, boundary_edges, non_manifold_edges, orientation_conflicts, components,
                  degenerate_removed, duplicates_merged, unused_vertices_removed, flipped, units,
                  crease_angle_deg, warnings, closed_components, interior_faces_dropped, surface,
-                 scene_meshes, links, merged_links]
+                 surface_requested, surface_reason, scene_meshes, links, merged_links]
       properties:
         triangle_count: { type: integer, minimum: 0, description: Triangles after cleaning. }
         vertex_count: { type: integer, minimum: 0 }
@@ -1660,8 +1660,13 @@ components:
           description: Faces dropped (or cut back) because they lie inside another closed piece.
         surface:
           type: string
+          enum: [mesh, visual, collision, mixed]
+          description: 'The surface the object was built from: visual, collision, mixed (its links took different ones), or mesh for a mesh file.'
+        surface_requested:
+          type: string
           enum: [mesh, auto, visual, collision]
           description: The `surface` asked for; `mesh` for a mesh file.
+        surface_reason: { type: string, description: 'Why that surface: what was asked for, or under auto what each link''s geometry showed (links[i].reason).' }
         scene_meshes:
           type: array
           description: The scene's meshes (COLLADA geometries, glTF primitives), prefixed by their file inside a URDF bundle.

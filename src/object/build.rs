@@ -273,8 +273,15 @@ impl Parts {
         };
         report.closed_components = ustats.closed_components;
         report.interior_faces_dropped = ustats.interior_faces_dropped;
-        if !provenance.surface.is_empty() {
-            report.surface = provenance.surface;
+        // A loader that says nothing keeps the mesh file's defaults.
+        for (slot, given) in [
+            (&mut report.surface, provenance.surface),
+            (&mut report.surface_requested, provenance.surface_requested),
+            (&mut report.surface_reason, provenance.surface_reason),
+        ] {
+            if !given.is_empty() {
+                *slot = given;
+            }
         }
         report.scene_meshes = provenance.scene_meshes;
         report.links = provenance.links;

@@ -51,8 +51,14 @@ pub struct ValidationReport {
     pub closed_components: usize,
     /// Faces dropped (wholly or in part) because they lie inside another closed piece.
     pub interior_faces_dropped: usize,
-    /// The `surface` asked for (`auto`, `visual`, `collision`), or `mesh` for a mesh file.
+    /// The surface the object was built from: `visual`, `collision`, `mixed` (links
+    /// took different ones), or `mesh` for a mesh file.
     pub surface: String,
+    /// The `surface` asked for (`auto`, `visual`, `collision`), or `mesh` for a mesh file.
+    pub surface_requested: String,
+    /// Why that surface: what was asked for, or under `auto` what each link's geometry
+    /// showed.
+    pub surface_reason: String,
     /// Names of the scene meshes read (COLLADA geometries, glTF primitives), by file.
     pub scene_meshes: Vec<String>,
     /// What each URDF link contributed (empty for a mesh file).
@@ -83,6 +89,10 @@ pub struct LinkReport {
 pub struct Provenance {
     /// See [`ValidationReport::surface`].
     pub surface: String,
+    /// See [`ValidationReport::surface_requested`].
+    pub surface_requested: String,
+    /// See [`ValidationReport::surface_reason`].
+    pub surface_reason: String,
     /// See [`ValidationReport::scene_meshes`].
     pub scene_meshes: Vec<String>,
     /// See [`ValidationReport::links`].
@@ -190,6 +200,8 @@ impl ValidationReport {
             closed_components: 0,
             interior_faces_dropped: 0,
             surface: "mesh".into(),
+            surface_requested: "mesh".into(),
+            surface_reason: "a mesh file has one surface".into(),
             scene_meshes: Vec::new(),
             links: Vec::new(),
             merged_links: Vec::new(),

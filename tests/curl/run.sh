@@ -319,7 +319,7 @@ URDF
     duck=(-F "duck_vhacd.urdf=@$models/pybullet/duck_vhacd.urdf" -F "duck.obj=@$models/pybullet/duck.obj" -F "duck_vhacd.obj=@$models/pybullet/duck_vhacd.obj")
     req POST "/v1/objects?format=urdf&name=duck" "${AUTH[@]}" "${duck[@]}"
     expect "objects: a URDF with a VHACD collision takes its visual mesh (surface=auto)" 201 \
-        '.report.surface == "auto" and .report.links[0].geometry == "visual" and (.report.links[0].reason | test("decomposition")) and .mass == 0.1'
+        '.report.surface == "visual" and .report.surface_requested == "auto" and (.report.surface_reason | test("decomposition")) and .report.links[0].geometry == "visual" and (.report.links[0].reason | test("decomposition")) and .mass == 0.1'
     req POST "/v1/objects?format=urdf&name=duck&surface=collision" "${AUTH[@]}" "${duck[@]}"
     expect "objects: surface=collision drops the decomposition's buried faces" 201 \
         '.report.links[0].geometry == "collision" and .report.closed_components >= 2 and .report.interior_faces_dropped > 0'

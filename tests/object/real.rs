@@ -494,7 +494,14 @@ fn auto_takes_the_visual_mesh_of_a_vhacd_urdf_and_contacts_lie_on_it() {
     let link = &o.report.links[0];
     assert_eq!(link.geometry, "visual", "{link:?}");
     assert!(link.reason.contains("decomposition"), "{}", link.reason);
-    assert_eq!(o.report.surface, "auto");
+    // The report names the surface taken and why, not only the one asked for.
+    assert_eq!(o.report.surface, "visual");
+    assert_eq!(o.report.surface_requested, "auto");
+    assert!(
+        o.report.surface_reason.contains("decomposition"),
+        "{}",
+        o.report.surface_reason
+    );
     // Independent distance: parry's projection on the duck's visual mesh, read with tobj
     // and scaled by the URDF's 0.05.
     let visual = obj_trimesh("pybullet/duck.obj", 0.05);
@@ -750,7 +757,8 @@ fn uploads_of_the_new_formats_match_the_contract() {
     };
     let r = post("/v1/objects?format=urdf", MULTIPART, &duck(), 201);
     assert_eq!(r.json()["report"]["links"][0]["geometry"], "visual");
-    assert_eq!(r.json()["report"]["surface"], "auto");
+    assert_eq!(r.json()["report"]["surface"], "visual");
+    assert_eq!(r.json()["report"]["surface_requested"], "auto");
     let r = post(
         "/v1/objects?format=urdf&surface=collision",
         MULTIPART,

@@ -20,7 +20,7 @@ use crate::object::error::{LoadError, LoadErrorKind};
 use crate::object::load;
 use crate::object::mesh::RawMesh;
 use crate::object::prepared::PreparedObject;
-use crate::object::report::Provenance;
+use crate::object::report::{LinkReport, Provenance};
 use crate::object::surface::Surface;
 use crate::object::units::Units;
 use nalgebra::Point3;
@@ -137,7 +137,6 @@ fn load_robot(
     };
     let mut all = RawMesh::default();
     let mut provenance = Provenance {
-        surface: opts.surface.as_str().to_string(),
         overlaps: opts.limits.overlaps,
         ..Provenance::default()
     };
@@ -158,6 +157,10 @@ fn load_robot(
             "no link has a usable collision or visual geometry",
         ));
     }
+    let (used, why) = surface_taken(&provenance.links);
+    provenance.surface = used;
+    provenance.surface_requested = opts.surface.as_str().to_string();
+    provenance.surface_reason = why;
     if robot.links.len() > 1 {
         provenance.merged_links = robot.links.iter().map(|l| l.name.clone()).collect();
         warnings.push(format!(
@@ -167,4 +170,36 @@ fn load_robot(
         ));
     }
     load::prepare_from(all, opts.units, warnings, opts.name, mass, com, provenance)
+}
+
+/// The surface the links took together (`visual`, `collision` or `mixed`) and why, from
+/// each link's own choice (links without geometry left out).
+fn surface_taken(links: &[LinkReport]) -> (String, String) {
+    let taken: Vec<&LinkReport> = links.iter().filter(|l| l.geometry != "none").collect();
+    let Some(first) = taken.first() else {
+        return ("none".into(), "no link has geometry".into());
+    };
+    let same = |f: fn(&LinkReport) -> &str| taken.iter().all(|l| f(l) == f(first));
+    let used = if same(|l| &l.geometry) {
+        first.geometry.clone()
+    } else {
+        "mixed".into()
+    };
+    let why = if taken.len() == 1 {
+        format!("link {:?}: {}", first.name, first.reason)
+    } else if same(|l| &l.geometry) && same(|l| &l.reason) {
+        format!("every link: {}", first.reason)
+    } else {
+        taken
+            .iter()
+            .map(|l| {
+                format!(
+                    "link {:?} took its {} geometry: {}",
+                    l.name, l.geometry, l.reason
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    (used, why)
 }
