@@ -331,9 +331,7 @@ pub fn check_boxes(
         }
         let corner = b.corners()[0];
         let corner_in_box = (0..3).all(|k| corner[k] >= lo[k] && corner[k] <= hi[k]);
-        if box_hits_mesh(object.trimesh(), &b.pose.iso, &b.half)
-            || (corner_in_box && point_inside(object, &corner))
-        {
+        if box_meets_mesh(object, b) || (corner_in_box && point_inside(object, &corner)) {
             return Err(Rejection::Collision { part: b.part });
         }
     }

@@ -9,15 +9,17 @@
 //! - the **patch** is the cells whose surface lies within the compliance of the first
 //!   touch: its area, its centroid (the contact), and its radius, the distance from the
 //!   centroid to the nearest cell outside it (or to the pad's rim);
-//! - the **overlap** is the share of the pad's cells over the object at all (a surface
-//!   within [`PadFace::half`]'s larger half-size of the first touch): a pad half over an
-//!   edge has an overlap of about 0.5, one on a ball larger than the pad about 1.
+//! - the **overlap** is the share of a coarser [`COARSE`] x [`COARSE`] grid of points
+//!   over the object at all (a surface within the pad's larger half-side of the first
+//!   touch): a pad half over an edge has an overlap of about 0.5, one on a ball larger
+//!   than the pad about 1.
 //!
 //! A cell is [`GRID`]`⁻¹` of the pad across (0.7 x 0.9 mm on the Robotiq's 22 x 30 mm pad),
 //! so the radius is good to about half a cell.
 
+use super::description::torsion_gamma;
 use super::sweep::PadFace;
-use crate::force::Vec3;
+use crate::force::{ContactModel, Vec3};
 use parry3d_f64::math::Vector as PVec;
 use parry3d_f64::shape::TriMesh;
 
@@ -45,6 +47,19 @@ pub struct Patch {
     pub centre: [f64; 2],
 }
 
+impl Patch {
+    /// The contact model of a pad touching this patch: a soft pad twists with
+    /// `(2/3)·mu·radius` (docs/contact-models.md); a point contact stays one.
+    pub fn contact_model(&self, pad: ContactModel, mu: f64) -> ContactModel {
+        match pad {
+            ContactModel::Soft { .. } => ContactModel::Soft {
+                gamma: torsion_gamma(mu, self.radius),
+            },
+            point => point,
+        }
+    }
+}
+
 /// The patch of `face` (which first touches `mesh` after closing `stop` metres) within
 /// `compliance` of that touch; `None` when no cell of the pad lies over it (the touch
 /// was at the rim, between cell centres).
@@ -56,19 +71,10 @@ pub fn pad_patch(face: &PadFace, mesh: &TriMesh, stop: f64, compliance: f64) -> 
     let limit = stop + compliance;
     let mut depth = [f64::INFINITY; GRID * GRID];
     for tri in grid.triangles(mesh, stop - compliance, limit, None) {
-        let (a, b, c, area2) = tri;
-        draw(
-            &mut depth,
-            [a, b, c],
-            area2,
-            [hu, hv],
-            [grid.du, grid.dv],
-            &mut |slot, d| {
-                if d < *slot {
-                    *slot = d;
-                }
-            },
-        );
+        each_covered(&tri, face.half, [grid.du, grid.dv], GRID, &mut |i, j, d| {
+            let slot = &mut depth[i * GRID + j];
+            *slot = slot.min(d);
+        });
     }
     let cell = |i: usize, j: usize| {
         [
@@ -220,52 +226,26 @@ impl<'a> Grid<'a> {
         if known == u64::MAX {
             return 64;
         }
-        let [hu, hv] = self.face.half;
-        let (cu, cv) = (2.0 * hu / COARSE as f64, 2.0 * hv / COARSE as f64);
-        let centre =
-            |i: usize, j: usize| (-hu + (i as f64 + 0.5) * cu, -hv + (j as f64 + 0.5) * cv);
-        // The coarse index range whose centres lie in `[lo, hi]` along a side.
-        let span = |lo: f64, hi: f64, h: f64, size: f64| {
-            cell_range((lo + h) / size - 0.5, (hi + h) / size - 0.5, COARSE)
-        };
+        let half = self.face.half;
+        let pitch = [2.0 * half[0] / COARSE as f64, 2.0 * half[1] / COARSE as f64];
         let found = std::cell::Cell::new(known);
         let open_in = |[ul, uh, vl, vh]: [f64; 4]| {
-            let (Some((i0, i1)), Some((j0, j1))) = (span(ul, uh, hu, cu), span(vl, vh, hv, cv))
-            else {
+            let (Some((i0, i1)), Some((j0, j1))) = (
+                centres(ul, uh, half[0], pitch[0], COARSE),
+                centres(vl, vh, half[1], pitch[1], COARSE),
+            ) else {
                 return false;
             };
             let now = found.get();
             (i0..=i1).any(|i| (j0..=j1).any(|j| now & (1 << (i * COARSE + j)) == 0))
         };
-        let edge = |p: &[f64; 3], q: &[f64; 3], u: f64, v: f64| {
-            (q[1] - p[1]) * (v - p[2]) - (u - p[1]) * (q[2] - p[2])
-        };
-        for (a, b, c, area2) in self.triangles(mesh, near, far, Some(&open_in)) {
-            let lo = |k: usize| a[k].min(b[k]).min(c[k]);
-            let hi = |k: usize| a[k].max(b[k]).max(c[k]);
-            let (Some((i0, i1)), Some((j0, j1))) =
-                (span(lo(1), hi(1), hu, cu), span(lo(2), hi(2), hv, cv))
-            else {
-                continue;
-            };
+        for tri in self.triangles(mesh, near, far, Some(&open_in)) {
             let mut now = found.get();
-            for i in i0..=i1 {
-                for j in j0..=j1 {
-                    let bit = 1u64 << (i * COARSE + j);
-                    if now & bit != 0 {
-                        continue;
-                    }
-                    let (u, v) = centre(i, j);
-                    let w = [edge(&b, &c, u, v), edge(&c, &a, u, v), edge(&a, &b, u, v)]
-                        .map(|e| e / area2);
-                    if w.iter().all(|x| *x >= -1e-12) {
-                        let d = w[0] * a[0] + w[1] * b[0] + w[2] * c[0];
-                        if (near..=far).contains(&d) {
-                            now |= bit;
-                        }
-                    }
+            each_covered(&tri, half, pitch, COARSE, &mut |i, j, d| {
+                if (near..=far).contains(&d) {
+                    now |= 1 << (i * COARSE + j);
                 }
-            }
+            });
             found.set(now);
         }
         found.get().count_ones()
@@ -291,41 +271,31 @@ fn cell_range(lo: f64, hi: f64, n: usize) -> Option<(usize, usize)> {
     (first <= last).then_some((first, last))
 }
 
-/// Draws triangle `tri` (pad coordinates `[depth, u, v]`, `area2` twice its signed area
-/// in `(u, v)`) into `depth` by `keep(slot, depth)` at each cell centre it covers.
-fn draw(
-    depth: &mut [f64],
-    tri: [[f64; 3]; 3],
-    area2: f64,
-    half: [f64; 2],
-    pitch: [f64; 2],
-    keep: &mut dyn FnMut(&mut f64, f64),
-) {
-    draw_with(tri, area2, half, pitch, &mut |slot, d| {
-        keep(&mut depth[slot], d)
-    });
+/// The indices of the cell centres in `[lo, hi]` along one side of an `n`-cell grid of
+/// cells `pitch` wide, centred on the pad (`half` its half-side), as `(first, last)`.
+fn centres(lo: f64, hi: f64, half: f64, pitch: f64, n: usize) -> Option<(usize, usize)> {
+    cell_range((lo + half) / pitch - 0.5, (hi + half) / pitch - 0.5, n)
 }
 
-/// Calls `at(cell, depth)` for each cell centre triangle `tri` covers (`cell` is
-/// `i * GRID + j`), with the triangle's depth there.
-fn draw_with(
-    tri: [[f64; 3]; 3],
-    area2: f64,
+/// Calls `at(i, j, depth)` for each centre of an `n` x `n` grid of cells `pitch` wide
+/// over the pad (`half` its half-sides) that triangle `tri` covers, with the triangle's
+/// depth there (barycentric weights from the edge functions).
+fn each_covered(
+    tri: &PadTriangle,
     half: [f64; 2],
     pitch: [f64; 2],
-    at: &mut dyn FnMut(usize, f64),
+    n: usize,
+    at: &mut dyn FnMut(usize, usize, f64),
 ) {
-    let [a, b, c] = tri;
-    let range = |k: usize| {
+    let (a, b, c, area2) = tri;
+    let span = |k: usize| {
         let lo = a[k].min(b[k]).min(c[k]);
         let hi = a[k].max(b[k]).max(c[k]);
-        let (h, p) = (half[k - 1], pitch[k - 1]);
-        cell_range((lo + h) / p - 0.5, (hi + h) / p - 0.5, GRID)
+        centres(lo, hi, half[k - 1], pitch[k - 1], n)
     };
-    let (Some((i0, i1)), Some((j0, j1))) = (range(1), range(2)) else {
+    let (Some((i0, i1)), Some((j0, j1))) = (span(1), span(2)) else {
         return;
     };
-    // Barycentric weights from the edge functions, each divided by the whole area.
     let edge = |p: &[f64; 3], q: &[f64; 3], u: f64, v: f64| {
         (q[1] - p[1]) * (v - p[2]) - (u - p[1]) * (q[2] - p[2])
     };
@@ -333,15 +303,10 @@ fn draw_with(
         let u = -half[0] + (i as f64 + 0.5) * pitch[0];
         for j in j0..=j1 {
             let v = -half[1] + (j as f64 + 0.5) * pitch[1];
-            let (wa, wb, wc) = (
-                edge(&b, &c, u, v) / area2,
-                edge(&c, &a, u, v) / area2,
-                edge(&a, &b, u, v) / area2,
-            );
-            if wa < -1e-12 || wb < -1e-12 || wc < -1e-12 {
-                continue;
+            let w = [edge(b, c, u, v), edge(c, a, u, v), edge(a, b, u, v)].map(|e| e / area2);
+            if w.iter().all(|x| *x >= -1e-12) {
+                at(i, j, w[0] * a[0] + w[1] * b[0] + w[2] * c[0]);
             }
-            at(i * GRID + j, wa * a[0] + wb * b[0] + wc * c[0]);
         }
     }
 }

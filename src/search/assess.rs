@@ -7,7 +7,7 @@ use super::load::Stability;
 use super::params::{Hand, MAX_FINGERS, Objective, Weights};
 use super::score::{Scores, combined, scores};
 use crate::force::{self, Contact, ContactModel, Evaluation, Load, Options, Real, WrenchAxis};
-use crate::hand::description::torsion_gamma;
+use crate::hand::patch::Patch;
 use crate::quality::{self, QualityParams};
 use arrayvec::ArrayVec;
 
@@ -24,9 +24,9 @@ pub struct Judge<'a> {
     pub objective: Objective,
     /// How ε is computed; required by objective `closure`, used by `both`.
     pub quality: Option<&'a QualityParams>,
-    /// Each jaw pad's torsion length from the patch it touches, once the jaw has
-    /// closed ([`Judge::for_plan`]); `None`: the hand's own contact model.
-    pub pad_gammas: Option<[Real; 2]>,
+    /// The patches a closed jaw's pads touch ([`Judge::for_plan`]); `None`: the hand's
+    /// own contact model.
+    pub pad_patches: Option<[Patch; 2]>,
 }
 
 /// A candidate that passed every constraint.
@@ -48,28 +48,26 @@ impl<'a> Judge<'a> {
 
     /// Contact `i`'s model: a soft pad's torsion from its patch when known.
     fn model_of(&self, i: usize) -> ContactModel {
-        match (self.hand.contact, self.pad_gammas) {
-            (ContactModel::Soft { .. }, Some(g)) if self.hand.patch_torsion && i < 2 => {
-                ContactModel::Soft { gamma: g[i] }
+        match self.pad_patches {
+            Some(patches) if self.hand.patch_torsion && i < 2 => {
+                patches[i].contact_model(self.hand.contact, self.hand.mu)
             }
-            (model, _) => model,
+            _ => self.hand.contact,
         }
     }
 
     /// This judge for a candidate posed as `plan`: a closed jaw's pads twist with the
     /// torsion of the patches they touch (docs/contact-models.md).
     pub fn for_plan(&self, plan: Option<&HandPlan>) -> Judge<'a> {
-        let pad_gammas = match plan {
+        let pad_patches = match plan {
             Some(HandPlan::Jaw(j)) => match j.patches {
-                [Some(a), Some(b)] => {
-                    Some([a.radius, b.radius].map(|r| torsion_gamma(self.hand.mu, r)))
-                }
+                [Some(a), Some(b)] => Some([a, b]),
                 _ => None,
             },
             _ => None,
         };
         Judge {
-            pad_gammas,
+            pad_patches,
             ..*self
         }
     }

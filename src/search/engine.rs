@@ -54,7 +54,7 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         },
         objective: settings.objective,
         quality: problem.quality,
-        pad_gammas: None,
+        pad_patches: None,
     };
     let spread = diversity(settings, geometry.radius);
     let centre = problem.object.com.unwrap_or_else(|| {

@@ -12,7 +12,6 @@ use crate::force::{
 use crate::hand::close::{CloseFailure, PadRules, close_jaw};
 use crate::hand::collision::finger_boxes;
 use crate::hand::collision::{HandBox, PAD_COMPLIANCE, Part, Rejection, jaw_boxes_swept, palm_box};
-use crate::hand::description::torsion_gamma;
 use crate::hand::effort::contact_efforts;
 use crate::hand::palm::palm_at;
 use crate::hand::patch::Patch;
@@ -416,11 +415,9 @@ impl PoseCheck<'_> {
     /// The contact model of a pad touching `patch`: a soft pad's torsion from the patch
     /// when [`PoseCheck::patch_torsion`], else the check's own model.
     fn model_on(&self, patch: Option<&Patch>) -> ContactModel {
-        match (self.contact, patch) {
-            (ContactModel::Soft { .. }, Some(p)) if self.patch_torsion => ContactModel::Soft {
-                gamma: torsion_gamma(self.mu, p.radius),
-            },
-            (model, _) => model,
+        match patch {
+            Some(p) if self.patch_torsion => p.contact_model(self.contact, self.mu),
+            _ => self.contact,
         }
     }
 

@@ -16,7 +16,7 @@ use crate::wire::check::{finite, positive};
 use crate::wire::error::WireError;
 use serde_json::Value;
 use urdf::{apply, deserialize_at, store_tcp};
-use value::{json_value, yaml_value};
+use value::{json_value, require_object, yaml_value};
 
 impl HandDescription {
     /// Parses a JSON description and validates it; errors carry the JSON pointer.
@@ -34,14 +34,7 @@ impl HandDescription {
     /// resolves its `urdf` block, if any, and validates it. Pointers are relative to
     /// `value`; prefix them with its own pointer ([`WireError::nested_in`]).
     pub fn from_value(mut value: Value) -> Result<Self, WireError> {
-        // serde reads a struct from an array of its fields too; a description is a
-        // mapping.
-        if !value.is_object() {
-            return Err(WireError::malformed(
-                "",
-                "a hand description is an object (name, type, min_aperture, ...)",
-            ));
-        }
+        require_object(&value, "a hand description (name, type, min_aperture, ...)")?;
         // JSON Schema's integer: a whole `count` written `4.0` is 4 (`super::whole`).
         if let Some(count) = value.pointer_mut("/fingertips/count") {
             super::whole::normalize(count);

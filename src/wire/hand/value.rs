@@ -22,6 +22,24 @@ pub(crate) fn yaml_value(text: &str) -> Result<Value, WireError> {
     yaml_to_json(yaml, &mut String::new())
 }
 
+/// Refuses a document that is not a mapping: serde reads a struct from an array of its
+/// fields too, which neither format's contract allows. `what` names the document
+/// ("a scene", ...).
+pub(crate) fn require_object(value: &Value, what: &str) -> Result<(), WireError> {
+    let kind = match value {
+        Value::Object(_) => return Ok(()),
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+    };
+    Err(WireError::malformed(
+        "",
+        format!("{what} is an object, got {kind}"),
+    ))
+}
+
 /// A JSON value read with every object's keys checked to be unique.
 struct Unique(Value);
 

@@ -7,7 +7,7 @@ pub mod validate;
 use crate::force::Real;
 use crate::wire::WireError;
 use crate::wire::error::pointer_of;
-use crate::wire::hand::value::{json_value, yaml_value};
+use crate::wire::hand::value::{json_value, require_object, yaml_value};
 use serde::{Deserialize, Serialize};
 
 /// `scene` in a request: a stored scene's reference (`"scene:<id>"`) or the scene itself.
@@ -180,18 +180,6 @@ pub struct ClutterSpec {
     pub pose: Option<PlaceSpec>,
 }
 
-/// What a JSON value is, for a message.
-fn kind_of(value: &serde_json::Value) -> &'static str {
-    match value {
-        serde_json::Value::Null => "null",
-        serde_json::Value::Bool(_) => "a boolean",
-        serde_json::Value::Number(_) => "a number",
-        serde_json::Value::String(_) => "a string",
-        serde_json::Value::Array(_) => "an array",
-        serde_json::Value::Object(_) => "an object",
-    }
-}
-
 impl SceneSpec {
     /// Reads a scene posted as JSON or (`yaml`) YAML; duplicate keys and YAML's
     /// non-finite numbers are refused at their pointer, as for hand descriptions.
@@ -207,16 +195,7 @@ impl SceneSpec {
         } else {
             json_value(bytes)?
         };
-        // serde reads a struct from an array of its fields too; a scene is a mapping.
-        if !value.is_object() {
-            return Err(WireError::malformed(
-                "",
-                format!(
-                    "a scene is an object with `obstacles`, `objects` and `clearance`, got {}",
-                    kind_of(&value)
-                ),
-            ));
-        }
+        require_object(&value, "a scene (`obstacles`, `objects`, `clearance`)")?;
         serde_path_to_error::deserialize(value)
             .map_err(|e| WireError::malformed(pointer_of(e.path()), e.into_inner().to_string()))
     }
