@@ -8,7 +8,6 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use graspd::force::Vec3;
-use graspd::object::{MeshFormat, ObjectFormat, Units};
 use graspd::scene::Cloud;
 use graspd::service::{Limits, Service};
 use graspd::wire::search::SearchLimits;
@@ -68,20 +67,7 @@ fn bench_scene(c: &mut Criterion) {
     let mut id = std::collections::BTreeMap::new();
     let mut floor_of = std::collections::BTreeMap::new();
     for name in SCANS {
-        let path = format!(
-            "{}/tests/fixtures/scans/{name}.obj",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        let stored = service
-            .objects
-            .put_mesh(
-                &std::fs::read(path).unwrap(),
-                ObjectFormat::Mesh(MeshFormat::Obj),
-                Units::M,
-                Some(name),
-                None,
-            )
-            .unwrap();
+        let stored = graspd_test_util::object::put_scan(&service.objects, name);
         floor_of.insert(name, -stored.detail.report.bbox_min[2] + 0.0005);
         id.insert(name, stored.detail.summary.id);
     }

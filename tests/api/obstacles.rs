@@ -200,12 +200,7 @@ async fn stored_scenes_behave_like_hands_and_match_the_contract() {
         &search(format!("scene:{id}").into()),
     )
     .await;
-    assert_eq!(
-        (r.status, r.json()["pointer"].as_str()),
-        (404, Some("/scene")),
-        "{}",
-        r.text()
-    );
+    assert_problem(&r, 404, "/scene");
 }
 
 #[tokio::test]
@@ -365,22 +360,12 @@ async fn a_bad_scene_is_a_problem_naming_its_pointer() {
     let mut bare = search(scene());
     bare.as_object_mut().unwrap().remove("hand");
     let r = post(&state, "/v1/search", JSON, &bare).await;
-    assert_eq!(
-        (r.status, r.json()["pointer"].as_str()),
-        (422, Some("/scene")),
-        "{}",
-        r.text()
-    );
+    assert_problem(&r, 422, "/scene");
     // Stored: the same checks, pointers from the scene's root.
     let mut s = scene();
     s["obstacles"][1]["box"]["size"][0] = 0.into();
     let r = post(&state, "/v1/scenes", JSON, &s).await;
-    assert_eq!(
-        (r.status, r.json()["pointer"].as_str()),
-        (422, Some("/obstacles/1/box/size/0")),
-        "{}",
-        r.text()
-    );
+    assert_problem(&r, 422, "/obstacles/1/box/size/0");
     let r = oneshot(
         &state,
         "POST",
@@ -389,12 +374,7 @@ async fn a_bad_scene_is_a_problem_naming_its_pointer() {
         b"obstacles:\n  - sphere: {radius: .nan}\n".to_vec(),
     )
     .await;
-    assert_eq!(
-        (r.status, r.json()["pointer"].as_str()),
-        (422, Some("/obstacles/0/sphere/radius")),
-        "{}",
-        r.text()
-    );
+    assert_problem(&r, 422, "/obstacles/0/sphere/radius");
     let r = oneshot(&state, "POST", "/v1/scenes", NONE, b"{}".to_vec()).await;
     assert_eq!(r.status, 415);
     let r = oneshot(&state, "GET", "/v1/scenes/../../etc/passwd", NONE, vec![]).await;
@@ -445,9 +425,14 @@ async fn a_stored_scene_whose_object_was_deleted_says_which() {
         &search(format!("scene:{id}").into()),
     )
     .await;
+    assert_problem(&r, 404, "/scene/objects/0/object");
+}
+
+/// `r` is a problem of `status` naming `pointer`.
+fn assert_problem(r: &util::Resp, status: u16, pointer: &str) {
     assert_eq!(
         (r.status, r.json()["pointer"].as_str()),
-        (404, Some("/scene/objects/0/object")),
+        (status, Some(pointer)),
         "{}",
         r.text()
     );

@@ -1,5 +1,6 @@
 //! Finger efforts come from the force core and are checked against the hand's limit.
 
+use crate::util::hand::free_space;
 use graspd::force::{Contact, Load, Options, Vec3, evaluate};
 use graspd::hand::effort::{check_efforts, contact_efforts, finger_efforts};
 use graspd::hand::palm::{PalmOptions, plan_palm};
@@ -22,7 +23,7 @@ fn barrett_efforts_are_the_force_cores_finger_forces() {
         &contacts,
         &Vec3::zeros(),
         &-Vec3::z(),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
         &PalmOptions::default(),
     )
     .unwrap();

@@ -32,7 +32,7 @@ fn check_object(obj: &PreparedObject, seed: u64, pairs: usize) -> (usize, usize)
             &a.position,
             &b.position,
             &hint,
-            &graspd::hand::Surroundings::keep_out(&[]),
+            &free_space(),
             &opts,
         ) {
             Ok(g) => g,
@@ -116,7 +116,7 @@ fn a_box_120_mm_across_its_narrow_side_is_refused_with_aperture() {
         &a,
         &b,
         &Vec3::x(),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
         &JawOptions::default(),
     )
     .unwrap_err();
@@ -134,7 +134,7 @@ fn a_box_120_mm_across_its_narrow_side_is_refused_with_aperture() {
             &a,
             &b,
             &Vec3::x(),
-            &graspd::hand::Surroundings::keep_out(&[]),
+            &free_space(),
             &JawOptions::default()
         ),
         Err(Rejection::Aperture { .. })
@@ -148,7 +148,7 @@ fn a_box_120_mm_across_its_narrow_side_is_refused_with_aperture() {
         &a,
         &b,
         &Vec3::y(),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
         &JawOptions::default(),
     );
     assert!(
@@ -168,28 +168,10 @@ fn approaching_along_the_long_side_hits_the_palm() {
         approach_samples: 1,
         ..JawOptions::default()
     };
-    let r = plan_jaw(
-        &hand,
-        &obj,
-        &a,
-        &b,
-        &Vec3::x(),
-        &graspd::hand::Surroundings::keep_out(&[]),
-        &one,
-    )
-    .unwrap_err();
+    let r = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &free_space(), &one).unwrap_err();
     assert_eq!(r, Rejection::Collision { part: Part::Palm });
     // Approach along y (30 mm half-size < 35 mm) fits.
-    let g = plan_jaw(
-        &hand,
-        &obj,
-        &a,
-        &b,
-        &Vec3::y(),
-        &graspd::hand::Surroundings::keep_out(&[]),
-        &one,
-    )
-    .unwrap();
+    let g = plan_jaw(&hand, &obj, &a, &b, &Vec3::y(), &free_space(), &one).unwrap();
     assert!((g.pose.approach() - Vec3::y()).norm() < 1e-12);
     // With all 12 samples from the x hint, the planner finds the y approach (+-90 deg).
     let g = plan_jaw(
@@ -198,7 +180,7 @@ fn approaching_along_the_long_side_hits_the_palm() {
         &a,
         &b,
         &Vec3::x(),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
         &JawOptions::default(),
     )
     .unwrap();
@@ -290,16 +272,7 @@ fn approaches_outside_the_cone_are_never_taken() {
         ..JawOptions::default()
     };
     // Even with the hint sideways, the taken approach is inside the cone.
-    let g = plan_jaw(
-        &hand,
-        &obj,
-        &a,
-        &b,
-        &Vec3::x(),
-        &graspd::hand::Surroundings::keep_out(&[]),
-        &opts,
-    )
-    .unwrap();
+    let g = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &free_space(), &opts).unwrap();
     assert!(g.pose.approach().dot(&-Vec3::z()) >= 20f64.to_radians().cos() - 1e-12);
     // A cone around the closing axis holds no approach (all are perpendicular to it).
     let along = ApproachCone {
@@ -310,16 +283,7 @@ fn approaches_outside_the_cone_are_never_taken() {
         approach_cone: Some(along),
         ..JawOptions::default()
     };
-    let r = plan_jaw(
-        &hand,
-        &obj,
-        &a,
-        &b,
-        &Vec3::x(),
-        &graspd::hand::Surroundings::keep_out(&[]),
-        &opts,
-    )
-    .unwrap_err();
+    let r = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &free_space(), &opts).unwrap_err();
     assert_eq!(r.reason(), "approach");
     // A cone whose only approaches collide reports the collision: across the 40 mm
     // faces, approaching along the 100 mm side.
@@ -332,16 +296,7 @@ fn approaches_outside_the_cone_are_never_taken() {
         approach_cone: Some(side),
         ..JawOptions::default()
     };
-    let r = plan_jaw(
-        &hand,
-        &obj,
-        &a,
-        &b,
-        &Vec3::x(),
-        &graspd::hand::Surroundings::keep_out(&[]),
-        &opts,
-    )
-    .unwrap_err();
+    let r = plan_jaw(&hand, &obj, &a, &b, &Vec3::x(), &free_space(), &opts).unwrap_err();
     assert_eq!(r.reason(), "collision");
 }
 
@@ -378,16 +333,7 @@ fn the_closing_stroke_is_checked_too() {
         pad_gap: 1e-4,
         ..JawOptions::default()
     };
-    let g = plan_jaw(
-        &hand,
-        &obj,
-        &a,
-        &b,
-        &-Vec3::z(),
-        &graspd::hand::Surroundings::keep_out(&[]),
-        &one(None),
-    )
-    .unwrap();
+    let g = plan_jaw(&hand, &obj, &a, &b, &-Vec3::z(), &free_space(), &one(None)).unwrap();
     assert_eq!(g.open_width, g.width);
     let r = plan_jaw(
         &hand,
@@ -395,7 +341,7 @@ fn the_closing_stroke_is_checked_too() {
         &a,
         &b,
         &-Vec3::z(),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
         &one(Some(0.01)),
     )
     .unwrap_err();
@@ -412,7 +358,7 @@ fn the_closing_stroke_is_checked_too() {
         &a,
         &b,
         &-Vec3::z(),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
         &one(Some(0.001)),
     )
     .unwrap();

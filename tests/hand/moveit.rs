@@ -1,6 +1,7 @@
 //! The moveit_msgs/Grasp mirror: field names and nesting as in the message, the pose and
 //! frame carried through, efforts from the force core, never NaN in the JSON.
 
+use crate::util::hand::free_space;
 use graspd::force::Vec3;
 use graspd::hand::builtin;
 use graspd::hand::jaw::{JawOptions, plan_jaw};
@@ -33,7 +34,7 @@ fn a_planned_jaw_grasp_becomes_a_moveit_grasp() {
         &a,
         &b,
         &-Vec3::z(),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
         &JawOptions::default(),
     )
     .unwrap();
@@ -146,7 +147,7 @@ fn non_finite_numbers_never_reach_the_json() {
         &a,
         &b,
         &Vec3::y(),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
         &JawOptions::default(),
     )
     .unwrap();

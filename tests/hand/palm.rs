@@ -122,7 +122,7 @@ fn barrett_on_the_ball_and_the_can_reaches_every_contact() {
                 &contacts,
                 &Vec3::zeros(),
                 &Vec3::new(0.1, 0.0, -1.0),
-                &graspd::hand::Surroundings::keep_out(&[]),
+                &free_space(),
                 &PalmOptions::default(),
             )
             .unwrap_or_else(|e| panic!("{name} phase {phase}: {e:?}"));
@@ -147,7 +147,7 @@ fn allegro_on_the_can_reaches_every_contact() {
         &contacts,
         &Vec3::zeros(),
         &Vec3::new(0.0, 1.0, 0.0),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
         &PalmOptions::default(),
     )
     .unwrap();
@@ -170,7 +170,7 @@ fn allegro_on_the_ball_with_a_thumb_and_two_fingers() {
         &contacts,
         &Vec3::zeros(),
         &Vec3::new(0.0, 0.0, -1.0),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
         &PalmOptions::default(),
     )
     .unwrap();
@@ -192,7 +192,7 @@ fn impossible_contact_sets_are_refused_with_the_reason() {
             &four,
             &Vec3::zeros(),
             &hint,
-            &graspd::hand::Surroundings::keep_out(&[]),
+            &free_space(),
             &opts
         )
         .unwrap_err(),
@@ -207,7 +207,7 @@ fn impossible_contact_sets_are_refused_with_the_reason() {
         &wide,
         &Vec3::zeros(),
         &hint,
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
         &opts,
     )
     .unwrap_err();
@@ -224,7 +224,7 @@ fn impossible_contact_sets_are_refused_with_the_reason() {
         &line,
         &Vec3::zeros(),
         &hint,
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
         &opts,
     )
     .unwrap_err();
@@ -238,7 +238,7 @@ fn impossible_contact_sets_are_refused_with_the_reason() {
             &line,
             &Vec3::zeros(),
             &hint,
-            &graspd::hand::Surroundings::keep_out(&[]),
+            &free_space(),
             &opts
         ),
         Err(Rejection::Fingers { .. })

@@ -3,6 +3,7 @@
 //! approach samples, a planned parallel-jaw grasp and a planned Barrett grasp.
 
 use crate::util::hand as hand_common;
+use crate::util::hand::free_space;
 
 use graspd::force::Vec3;
 use graspd::hand::jaw::{JawOptions, jaw_poses, plan_jaw};
@@ -135,8 +136,8 @@ proptest! {
         let mut planned = 0;
         for (a, b) in hand_common::antipodal_pairs(&can, 6, seed, 5.0) {
             let (ma, mb) = (moved(&t, &a), moved(&t, &b));
-            let base = plan_jaw(&robotiq, &can, &a.position, &b.position, &hint, &graspd::hand::Surroundings::keep_out(&[]), &opts);
-            let after = plan_jaw(&robotiq, &moved_can, &ma.position, &mb.position, &th, &graspd::hand::Surroundings::keep_out(&[]), &opts);
+            let base = plan_jaw(&robotiq, &can, &a.position, &b.position, &hint, &free_space(), &opts);
+            let after = plan_jaw(&robotiq, &moved_can, &ma.position, &mb.position, &th, &free_space(), &opts);
             match (base, after) {
                 (Ok(p), Ok(q)) => {
                     planned += 1;
@@ -161,8 +162,8 @@ proptest! {
         let centre = Vec3::zeros();
         let tc = t.translation.vector;
         let phint = Vec3::new(0.0, 0.0, -1.0);
-        let base = plan_palm(&barrett, &can, &contacts, &centre, &phint, &graspd::hand::Surroundings::keep_out(&[]), &PalmOptions::default());
-        let after = plan_palm(&barrett, &moved_can, &mc, &tc, &(t.rotation * phint), &graspd::hand::Surroundings::keep_out(&[]), &PalmOptions::default());
+        let base = plan_palm(&barrett, &can, &contacts, &centre, &phint, &free_space(), &PalmOptions::default());
+        let after = plan_palm(&barrett, &moved_can, &mc, &tc, &(t.rotation * phint), &free_space(), &PalmOptions::default());
         let (p, q) = (base.unwrap(), after.unwrap());
         prop_assert!(gap(&p.pose.transformed(&t), &q.pose) < 1e-9);
         for (u, v) in p.targets.iter().zip(&q.targets) {

@@ -1,6 +1,7 @@
 //! No panics on any input: non-finite, coincident or absurd contacts, hints and
 //! (unvalidated) descriptions give a rejection or a finite pose, never a panic or NaN.
 
+use crate::util::hand::free_space;
 use graspd::force::Vec3;
 use graspd::hand::builtin;
 use graspd::hand::jaw::{JawOptions, plan_jaw};
@@ -31,7 +32,7 @@ proptest! {
         let mut hand = builtin::get("robotiq-2f-85").unwrap();
         hand.max_aperture = aperture.abs();
         let opts = JawOptions { approach_samples: k, ..JawOptions::default() };
-        if let Ok(g) = plan_jaw(&hand, &obj, &a, &b, &hint, &graspd::hand::Surroundings::keep_out(&[]), &opts) {
+        if let Ok(g) = plan_jaw(&hand, &obj, &a, &b, &hint, &free_space(), &opts) {
             prop_assert!(g.pose.is_finite() && g.width.is_finite() && g.open_width.is_finite());
         }
     }
@@ -54,7 +55,7 @@ proptest! {
             .map(|(p, n)| SurfacePoint { position: *p, normal: *n, face: 0 })
             .collect();
         let opts = PalmOptions { azimuth_samples: 6 };
-        if let Ok(g) = plan_palm(&hand, &obj, &contacts, &centre, &hint, &graspd::hand::Surroundings::keep_out(&[]), &opts) {
+        if let Ok(g) = plan_palm(&hand, &obj, &contacts, &centre, &hint, &free_space(), &opts) {
             prop_assert!(g.pose.is_finite());
             prop_assert!(g.targets.iter().all(|t| t.position.iter().all(|v| v.is_finite())));
         }

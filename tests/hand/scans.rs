@@ -10,6 +10,7 @@
 
 mod crease;
 use crate::util::hand as hand_common;
+use crate::util::hand::free_space;
 use crate::util::search as search_common;
 
 use graspd::force::Vec3;
@@ -25,18 +26,10 @@ use parry3d_f64::shape::Cuboid;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::{Value, json};
-use std::sync::Arc;
 
 const SCANS: [&str; 3] = ["banana_011", "mustard_bottle_006", "power_drill_035"];
 
-fn scan(name: &str) -> Arc<PreparedObject> {
-    let path = format!(
-        "{}/tests/fixtures/scans/{name}.obj",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let bytes = std::fs::read(&path).unwrap();
-    Arc::new(load_mesh(&bytes, MeshFormat::Obj, Units::M, &Limits::default(), name).unwrap())
-}
+use crate::util::object::scan;
 
 /// Parry's own answer for one box: its cuboid overlaps a triangle of the mesh, or the
 /// box's centre is inside the mesh (three-ray majority, `hand_common::inside`).
@@ -139,7 +132,7 @@ fn a_known_free_and_a_known_colliding_pose_on_the_banana_scan() {
         &pose,
         0.01,
         &graspd::hand::close::PadRules::default(),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
     )
     .unwrap();
     assert!(
@@ -179,7 +172,7 @@ fn a_known_free_and_a_known_colliding_pose_on_the_banana_scan() {
         &low,
         0.01,
         &graspd::hand::close::PadRules::default(),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
     );
     let palm = &local[2];
     assert!(deepest_vertex(&obj, &low, &palm.0, &palm.1) > 0.005);
@@ -355,7 +348,7 @@ fn a_closing_pad_stops_on_the_first_bump_it_meets() {
             &pose,
             0.01,
             &graspd::hand::close::PadRules::default(),
-            &graspd::hand::Surroundings::keep_out(&[]),
+            &free_space(),
         )
         .unwrap();
         let [a, b] = closed.contacts;

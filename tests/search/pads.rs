@@ -136,6 +136,23 @@ fn tcp_frame(x: Vector3<f64>, z: Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::from_rotation_matrix(&r)
 }
 
+/// The pose check of the jaw at the origin, closing along X and approaching along
+/// `approach`, finds each pad's patch radius within 10% of √(2Rδ): the disc (a sphere)
+/// or the band's half-width (a cylinder) a surface of radius `r` pressed to the
+/// compliance depth δ touches.
+fn assert_compliance_radius(object: &str, approach: Vector3<f64>, r: f64) {
+    let tcp = Isometry3::from_parts(Translation3::identity(), tcp_frame(Vector3::x(), approach));
+    let checked = check_one(object, &tcp);
+    let want = (2.0 * r * COMPLIANCE).sqrt();
+    for c in checked["contacts"].as_array().unwrap() {
+        let a = f(&c["patch"]["radius"]);
+        assert!(
+            (a - want).abs() <= 0.1 * want,
+            "{object}: radius {a} against {want}: {checked}"
+        );
+    }
+}
+
 /// The pose check at one TCP pose (object frame), with the Robotiq.
 fn check_one(object: &str, tcp: &Isometry3<f64>) -> Value {
     let answer = bench().check_poses(&json!({
@@ -150,19 +167,7 @@ fn the_patch_on_a_ball_and_a_rod_is_the_compliance_geometry() {
     // Closing along X through the centre, approaching down -Z: the pads meet the ball
     // at its ±X poles. Pressed to the compliance depth, a sphere of radius R touches a
     // disc of radius √(2Rδ).
-    let at_centre = Isometry3::from_parts(
-        Translation3::identity(),
-        tcp_frame(Vector3::x(), -Vector3::z()),
-    );
-    let ball = check_one("builtin:ball-40mm", &at_centre);
-    let want = (2.0 * 0.02 * COMPLIANCE).sqrt();
-    for c in ball["contacts"].as_array().unwrap() {
-        let a = f(&c["patch"]["radius"]);
-        assert!(
-            (a - want).abs() <= 0.1 * want,
-            "ball: radius {a} against {want}: {ball}"
-        );
-    }
+    assert_compliance_radius("builtin:ball-40mm", -Vector3::z(), 0.02);
     // A rod of radius 10 mm along Z, approached from the side (-Y): the pad's width lies
     // along the rod, its length across; the patch is a band of half-width √(2Rδ).
     let service = &bench().state.service;
@@ -179,19 +184,7 @@ fn the_patch_on_a_ball_and_a_rod_is_the_compliance_geometry() {
         .detail
         .summary
         .id;
-    let across = Isometry3::from_parts(
-        Translation3::identity(),
-        tcp_frame(Vector3::x(), -Vector3::y()),
-    );
-    let checked = check_one(&rod, &across);
-    let want = (2.0 * 0.01 * COMPLIANCE).sqrt();
-    for c in checked["contacts"].as_array().unwrap() {
-        let a = f(&c["patch"]["radius"]);
-        assert!(
-            (a - want).abs() <= 0.1 * want,
-            "rod: radius {a} against {want}: {checked}"
-        );
-    }
+    assert_compliance_radius(&rod, -Vector3::y(), 0.01);
 
     // Searches on both: every returned grasp holds within the torsion its patches give
     // (recomputed here from the patch radius, the forces and the torsions), and some

@@ -5,7 +5,7 @@
 
 use graspd::force::Vec3;
 use graspd::hand::{HandDescription, JawOptions};
-use graspd::object::{Limits, MeshFormat, PreparedObject, Units, load_mesh};
+use graspd::object::PreparedObject;
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion};
 use parry3d_f64::math::{Pose as PPose, Rotation as PRot, Vector as PVec};
 use parry3d_f64::query::{self, PointQuery, Ray, RayCast};
@@ -17,15 +17,7 @@ use std::sync::Arc;
 /// Motions are sampled this often (m).
 pub const STEP: f64 = 0.005;
 
-/// A YCB scan of `tests/fixtures/scans`, loaded as the service loads an upload.
-pub fn scan(name: &str) -> Arc<PreparedObject> {
-    let path = format!(
-        "{}/tests/fixtures/scans/{name}.obj",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let bytes = std::fs::read(&path).unwrap();
-    Arc::new(load_mesh(&bytes, MeshFormat::Obj, Units::M, &Limits::default(), name).unwrap())
-}
+pub use crate::util::object::scan;
 
 pub fn v3(v: &Value) -> Vec3 {
     Vec3::new(

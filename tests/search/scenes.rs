@@ -11,7 +11,7 @@ use base64::Engine;
 use graspd::api::AppState;
 use graspd::force::Vec3;
 use graspd::hand::builtin as hands;
-use graspd::object::{MeshFormat, ObjectFormat, PreparedObject, Units};
+use graspd::object::PreparedObject;
 use graspd::service::Config;
 use graspd::wire::search::SearchLimits;
 use nalgebra::{Isometry3, Point3};
@@ -44,21 +44,7 @@ pub fn bench() -> &'static Bench {
         let state = util::ready_state(Config::default());
         let (mut id, mut objects) = (BTreeMap::new(), BTreeMap::new());
         for name in SCANS {
-            let path = format!(
-                "{}/tests/fixtures/scans/{name}.obj",
-                env!("CARGO_MANIFEST_DIR")
-            );
-            let stored = state
-                .service
-                .objects
-                .put_mesh(
-                    &std::fs::read(path).unwrap(),
-                    ObjectFormat::Mesh(MeshFormat::Obj),
-                    Units::M,
-                    Some(name),
-                    None,
-                )
-                .unwrap();
+            let stored = util::object::put_scan(&state.service.objects, name);
             let key = stored.detail.summary.id.clone();
             objects.insert(key.clone(), scan(name));
             id.insert(name, key);

@@ -122,3 +122,8 @@ pub fn in_local_box(pose: &Pose, lo: &Vec3, hi: &Vec3, p: &Vec3, eps: f64) -> bo
     let q = pose.to_local(p);
     (0..3).all(|k| q[k] > lo[k] + eps && q[k] < hi[k] - eps)
 }
+
+/// Nothing around the hand: no keep-outs, no scene.
+pub fn free_space() -> graspd::hand::Surroundings<'static> {
+    graspd::hand::Surroundings::keep_out(&[])
+}

@@ -150,3 +150,35 @@ pub fn stl_ascii_tris(tris: &[[[f64; 3]; 3]]) -> Vec<u8> {
         .collect();
     stl_ascii(&v, &f)
 }
+
+/// The OBJ file of a YCB scan of `tests/fixtures/scans` (`banana_011`, ...).
+pub fn scan_bytes(name: &str) -> Vec<u8> {
+    let path = format!(
+        "{}/../fixtures/scans/{name}.obj",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// A YCB scan loaded as the service loads an upload (metres, default limits).
+pub fn scan(name: &str) -> std::sync::Arc<graspd::object::PreparedObject> {
+    use graspd::object::{Limits, MeshFormat, Units, load_mesh};
+    let bytes = scan_bytes(name);
+    std::sync::Arc::new(
+        load_mesh(&bytes, MeshFormat::Obj, Units::M, &Limits::default(), name).unwrap(),
+    )
+}
+
+/// A YCB scan uploaded to `objects` as `POST /v1/objects?format=obj&name=NAME` stores it.
+pub fn put_scan(objects: &graspd::service::Objects, name: &str) -> graspd::service::Stored {
+    use graspd::object::{MeshFormat, ObjectFormat, Units};
+    objects
+        .put_mesh(
+            &scan_bytes(name),
+            ObjectFormat::Mesh(MeshFormat::Obj),
+            Units::M,
+            Some(name),
+            None,
+        )
+        .unwrap()
+}

@@ -2,10 +2,10 @@
 //! box turned edge-on to a jaw, and on the built-ins.
 
 use super::{close_jaw, hands, search_common};
+use crate::util::hand::free_space;
 use graspd::force::Vec3;
 use graspd::hand::Pose;
 use graspd::hand::close::CloseFailure;
-use graspd::hand::collision::PAD_COMPLIANCE;
 use graspd::object::{Limits, PreparedObject, SurfacePoint, Units, builtin};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -221,7 +221,7 @@ fn the_pose_check_refuses_a_pad_on_a_crease_edge_and_the_search_never_returns_on
         &pose,
         0.01,
         &graspd::hand::close::PadRules::default(),
-        &graspd::hand::Surroundings::keep_out(&[]),
+        &free_space(),
     );
     assert!(matches!(got, Err(CloseFailure::OnCrease(_))), "{got:?}");
     // Square on, the same box is fine.
@@ -233,7 +233,7 @@ fn the_pose_check_refuses_a_pad_on_a_crease_edge_and_the_search_never_returns_on
             &pose,
             0.01,
             &graspd::hand::close::PadRules::default(),
-            &graspd::hand::Surroundings::keep_out(&[])
+            &free_space()
         )
         .is_ok()
     );
