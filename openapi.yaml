@@ -695,7 +695,8 @@ paths:
         `graspd_candidates_evaluated_total`, `graspd_objects_stored`,
         `graspd_object_store_bytes`, `graspd_hands_stored`, `graspd_cpu_jobs_running`, `graspd_cpu_jobs_waiting`,
         `graspd_cpu_rejected_busy_total`, `graspd_cpu_rejected_overloaded_total`,
-        `graspd_request_timeouts_total`, `graspd_uptime_seconds`.
+        `graspd_request_timeouts_total`, `graspd_cpu_jobs_cancelled_total`,
+        `graspd_requests_too_costly_total`, `graspd_uptime_seconds`.
       responses:
         '200':
           description: The metrics.
@@ -798,7 +799,12 @@ components:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
     Unprocessable:
-      description: Well-formed JSON (or a well-formed upload) whose values make no sense, e.g. mu <= 0, one contact, a path-traversal part name, a mesh with no usable triangle.
+      description: |
+        Well-formed JSON (or a well-formed upload) whose values make no sense, e.g. mu <= 0,
+        one contact, a path-traversal part name, a mesh with no usable triangle; or (type
+        `urn:graspd:problem:too-costly`) an evaluate, search or pose check whose estimated
+        cost is over the server's `--max-request-cost`: `pointer` names the field that
+        lowers it most and `detail` the product that dominates it (docs/limits.md).
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }

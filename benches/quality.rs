@@ -1,7 +1,9 @@
 //! Quality-measure benchmarks (src/quality): evaluate (epsilon + Qhull volume) and epsilon
 //! alone (the nearest-facet method) of 3 contacts x 8 edges (the grasp that
 //! `benches/quality_scipy.py` also scores, for the scipy baseline), force closure of two soft
-//! contacts (the exact pair test), and robust epsilon with 100 samples on a 2-thread pool.
+//! contacts (the exact pair test), robust epsilon with 100 samples on a 2-thread pool, and
+//! epsilon of the same grasp with 8, 16, 32 and 63 cone edges (the hull sizes the request
+//! cost prices, src/service/cost.rs).
 //!
 //!     cargo bench --bench quality
 
@@ -73,6 +75,22 @@ fn bench(c: &mut Criterion) {
         "quality/force_closure 3 contacts x 8 edges (nearest facets)",
         |b| b.iter(|| force_closure(black_box(&three), black_box(&params))),
     );
+    // The hull sizes `service::cost` prices (its HULL_TIMES): ε of the same grasp with
+    // 3 × e wrenches.
+    for edges in [8, 16, 32, 63] {
+        let p = QualityParams {
+            cone_edges: edges,
+            ..params
+        };
+        c.bench_function(
+            &format!("quality/epsilon 3 contacts x {edges} edges"),
+            |b| b.iter(|| epsilon(black_box(&three), black_box(&p))),
+        );
+        c.bench_function(
+            &format!("quality/evaluate 3 contacts x {edges} edges"),
+            |b| b.iter(|| evaluate(black_box(&three), black_box(&p))),
+        );
+    }
     let pair = soft_pair();
     assert!(force_closure(&pair, &params));
     c.bench_function("quality/force_closure 2 soft contacts", |b| {

@@ -2,7 +2,7 @@
 //! into the service's [`Config`] (the "high args").
 
 use clap::{Args, Parser, Subcommand};
-use graspd::service::{Config, Limits};
+use graspd::service::{Config, DEFAULT_MAX_REQUEST_COST, Limits};
 use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -101,6 +101,11 @@ pub struct ServeArgs {
     /// Largest number of candidates per search.
     #[arg(long, env = "GRASPD_MAX_CANDIDATES", default_value_t = Limits::default().max_candidates)]
     pub max_candidates: usize,
+    /// Largest estimated cost of one evaluate, search, pose check or job item, in work
+    /// units (about a microsecond of one core each); a request over it is refused with
+    /// 422 before it runs, naming what to lower. 0: no limit.
+    #[arg(long, env = "GRASPD_MAX_REQUEST_COST", default_value_t = DEFAULT_MAX_REQUEST_COST)]
+    pub max_request_cost: f64,
     /// Most cloud points one request's scene (or one stored scene) may hold.
     #[arg(long, env = "GRASPD_MAX_SCENE_POINTS", default_value_t = Limits::default().max_scene_points)]
     pub max_scene_points: usize,
@@ -207,6 +212,7 @@ impl ServeArgs {
                 upload_body_bytes: self.max_upload_bytes,
                 max_triangles: self.max_triangles,
                 max_candidates: self.max_candidates,
+                max_request_cost: (self.max_request_cost > 0.0).then_some(self.max_request_cost),
                 max_scene_points: self.max_scene_points,
                 request_timeout: Duration::from_millis(self.request_timeout_ms),
                 cpu_jobs,

@@ -14,10 +14,13 @@
 //! - ← `api` (HTTP) and the CLI (`main.rs`, `cli.rs`, `batch.rs`), which reach the
 //!   domain only through `service` (and read and write `wire`'s models).
 //!
+//! `cancel`, the flag a long computation polls, is a leaf every layer may use.
+//!
 //! Unit tests (`src/layers/`) check every `crate::` path against this order, that
 //! `wire` calls no pipeline, and that no two files import each other.
 
 pub mod api;
+pub mod cancel;
 pub mod force;
 pub mod hand;
 #[cfg(test)]

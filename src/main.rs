@@ -69,7 +69,17 @@ fn one_shot(args: &FileArgs, kind: Kind) -> ExitCode {
         Form::Json
     };
     let result = service::backend(args.store.as_deref(), args.data_dir.as_deref())
-        .and_then(|b| Service::open_in(b, Limits::default()))
+        // The command line spends the user's own CPU: no cost limit (`graspd serve`
+        // has --max-request-cost).
+        .and_then(|b| {
+            Service::open_in(
+                b,
+                Limits {
+                    max_request_cost: None,
+                    ..Limits::default()
+                },
+            )
+        })
         .and_then(|svc| match kind {
             Kind::Evaluate => service::evaluate_plan(&svc, &bytes)?.run(form),
             Kind::Search => service::search_run(&svc, &bytes, form).map(|o| o.answer),
@@ -104,6 +114,7 @@ fn exit_code(e: &service::Error) -> u8 {
         E::Request(_) | E::Load(_) | E::ObjectNotFound { .. } | E::HandNotFound { .. } => 2,
         E::SceneNotFound { .. } => 2,
         E::ReadOnly { .. } | E::JobNotFound { .. } | E::JobQueueFull { .. } => 2,
-        E::Corrupted { .. } | E::Unavailable { .. } | E::Internal(_) => 1,
+        E::TooCostly { .. } => 2,
+        E::Corrupted { .. } | E::Unavailable { .. } | E::Cancelled | E::Internal(_) => 1,
     }
 }

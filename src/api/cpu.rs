@@ -5,6 +5,7 @@
 
 use super::error::ApiError;
 use super::metrics::Metrics;
+use crate::cancel::Cancel;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -35,6 +36,22 @@ impl Drop for WaitGuard<'_> {
     }
 }
 
+/// Cancels a running job when the request that waits for it is dropped before the
+/// job answers (the client hung up, or the request timed out).
+struct CancelOnDrop<'a> {
+    cancel: Cancel,
+    metrics: &'a Metrics,
+    armed: bool,
+}
+impl Drop for CancelOnDrop<'_> {
+    fn drop(&mut self) {
+        if self.armed {
+            self.cancel.cancel();
+            self.metrics.cancelled();
+        }
+    }
+}
+
 impl CpuGate {
     /// A gate of `jobs` slots (at least 1) with a queue of `max_waiting`.
     pub fn new(jobs: usize, max_waiting: usize, wait: Duration, metrics: Arc<Metrics>) -> Self {
@@ -61,17 +78,28 @@ impl CpuGate {
         self.inner.waiting.load(Ordering::Acquire)
     }
 
-    /// Runs `job` on the rayon pool once a slot is free, and returns its result.
-    ///
-    /// Answers [`ApiError::Busy`] (429) when the queue is full and
-    /// [`ApiError::Overloaded`] (503) when no slot frees up within the wait. A panic
-    /// in `job` becomes [`ApiError::Internal`]. If the caller stops waiting (request
-    /// timeout), the job still finishes and only then frees its slot, so the gate
-    /// never admits more work than it has cores for.
+    /// Runs `job` on the rayon pool once a slot is free, and returns its result: see
+    /// [`CpuGate::run_until`]; `job` is not told when its caller stops waiting.
     pub async fn run<T, F>(&self, job: F) -> Result<T, ApiError>
     where
         T: Send + 'static,
         F: FnOnce() -> T + Send + 'static,
+    {
+        self.run_until(move |_| job()).await
+    }
+
+    /// Runs `job` on the rayon pool once a slot is free, and returns its result.
+    ///
+    /// Answers [`ApiError::Busy`] (429) when the queue is full and
+    /// [`ApiError::Overloaded`] (503) when no slot frees up within the wait. A panic
+    /// in `job` becomes [`ApiError::Internal`]. If the caller stops waiting (its
+    /// client hung up, or the request timed out), the flag `job` is given is set: a
+    /// job that polls it stops and frees its slot at once. The slot is freed only
+    /// when the job returns, so the gate never admits more work than it has cores for.
+    pub async fn run_until<T, F>(&self, job: F) -> Result<T, ApiError>
+    where
+        T: Send + 'static,
+        F: FnOnce(&Cancel) -> T + Send + 'static,
     {
         let inner = &self.inner;
         let permit = match inner.slots.clone().try_acquire_owned() {
@@ -101,12 +129,20 @@ impl CpuGate {
             }
         };
         let (tx, rx) = oneshot::channel();
+        let cancel = Cancel::new();
+        let mut on_drop = CancelOnDrop {
+            cancel: cancel.clone(),
+            metrics: &inner.metrics,
+            armed: true,
+        };
         rayon::spawn(move || {
-            let out = catch_unwind(AssertUnwindSafe(job));
+            let out = catch_unwind(AssertUnwindSafe(|| job(&cancel)));
             drop(permit);
             let _ = tx.send(out);
         });
-        match rx.await {
+        let answered = rx.await;
+        on_drop.armed = false;
+        match answered {
             Ok(Ok(v)) => Ok(v),
             Ok(Err(panic)) => {
                 let msg = panic

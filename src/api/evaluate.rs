@@ -1,6 +1,5 @@
 //! `POST /v1/evaluate`: one contact set, one load, every finger's force.
 
-use super::cpu::CpuGate;
 use super::error::ApiError;
 use super::extract::{JsonBody, prefers};
 use super::state::AppState;
@@ -72,13 +71,13 @@ pub async fn evaluate_run(
     let job = service::evaluate_plan(&state.service, &body)?;
     // Writing a scene copies the object's mesh: worth a CPU slot too.
     let out = if job.is_heavy() || form == Form::Glb {
-        run_heavy(&state.cpu, job, form).await?
+        state
+            .cpu
+            .run_until(move |cancel| job.run_until(form, cancel))
+            .await?
     } else {
-        job.run(form)?.body(form)
+        job.run(form)
     };
-    Ok(answer(form, out))
-}
-
-async fn run_heavy(cpu: &CpuGate, job: service::EvalJob, form: Form) -> Result<Vec<u8>, ApiError> {
-    Ok(cpu.run(move || job.run(form)).await??.body(form))
+    let out = out.inspect_err(|e| state.metrics.count_refusal(e))?;
+    Ok(answer(form, out.body(form)))
 }

@@ -33,6 +33,8 @@ pub struct Metrics {
     cpu_rejected_busy: AtomicU64,
     cpu_rejected_overloaded: AtomicU64,
     timeouts: AtomicU64,
+    cancelled: AtomicU64,
+    too_costly: AtomicU64,
 }
 
 impl Default for Metrics {
@@ -44,6 +46,8 @@ impl Default for Metrics {
             cpu_rejected_busy: AtomicU64::new(0),
             cpu_rejected_overloaded: AtomicU64::new(0),
             timeouts: AtomicU64::new(0),
+            cancelled: AtomicU64::new(0),
+            too_costly: AtomicU64::new(0),
         }
     }
 }
@@ -78,6 +82,21 @@ impl Metrics {
             &self.cpu_rejected_overloaded
         };
         c.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Counts a CPU job told to stop because its request was dropped (the client hung
+    /// up, or the request timed out) before it answered.
+    pub fn cancelled(&self) {
+        self.cancelled.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Counts a call that failed because its estimated cost was over
+    /// `--max-request-cost` (refused before it ran); other failures are counted by
+    /// status in the request counters.
+    pub fn count_refusal(&self, e: &crate::service::Error) {
+        if matches!(e, crate::service::Error::TooCostly { .. }) {
+            self.too_costly.fetch_add(1, Ordering::Relaxed);
+        }
     }
 
     /// Counts a request that ran past the request timeout.
@@ -149,6 +168,16 @@ impl Metrics {
                 "graspd_request_timeouts_total",
                 "Requests answered 503 after the request timeout.",
                 self.timeouts.load(Ordering::Relaxed),
+            ),
+            (
+                "graspd_cpu_jobs_cancelled_total",
+                "CPU-heavy requests stopped because their client hung up or their time ran out.",
+                self.cancelled.load(Ordering::Relaxed),
+            ),
+            (
+                "graspd_requests_too_costly_total",
+                "Requests answered 422 before running: estimated cost over --max-request-cost.",
+                self.too_costly.load(Ordering::Relaxed),
             ),
             (
                 "graspd_log_lines_dropped_total",

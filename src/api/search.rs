@@ -21,8 +21,9 @@ pub async fn search_run(
     let form = answer_form(&headers);
     let out = state
         .cpu
-        .run(move || service::search_run(&service, &body, form))
-        .await??;
+        .run_until(move |cancel| service::search_run_until(&service, &body, form, cancel))
+        .await?
+        .inspect_err(|e| state.metrics.count_refusal(e))?;
     state.metrics.add_candidates(out.evaluated);
     Ok(answer(form, out.answer.body(form)))
 }

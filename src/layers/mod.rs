@@ -7,28 +7,35 @@ mod files;
 use std::collections::BTreeSet;
 use std::path::Path;
 
-/// Each top-level module and the modules it may use: the domain chain force ← quality ←
+/// Each top-level module and the modules it may use: `cancel` (a leaf every layer may
+/// use), the domain chain force ← quality ←
 /// object ← scene ← hand ← search, then wire (the models) and service (which runs them); the
 /// front ends reach the domain only through the service.
 const ALLOWED: &[(&str, &[&str])] = &[
-    ("force", &[]),
-    ("quality", &["force"]),
-    ("object", &["force", "quality"]),
-    ("scene", &["force", "quality", "object"]),
-    ("hand", &["force", "quality", "object", "scene"]),
-    ("search", &["force", "quality", "object", "scene", "hand"]),
+    ("cancel", &[]),
+    ("force", &["cancel"]),
+    ("quality", &["cancel", "force"]),
+    ("object", &["cancel", "force", "quality"]),
+    ("scene", &["cancel", "force", "quality", "object"]),
+    ("hand", &["cancel", "force", "quality", "object", "scene"]),
+    (
+        "search",
+        &["cancel", "force", "quality", "object", "scene", "hand"],
+    ),
     (
         "wire",
-        &["force", "quality", "object", "scene", "hand", "search"],
+        &[
+            "cancel", "force", "quality", "object", "scene", "hand", "search",
+        ],
     ),
     (
         "service",
         &[
-            "force", "quality", "object", "scene", "hand", "search", "wire",
+            "cancel", "force", "quality", "object", "scene", "hand", "search", "wire",
         ],
     ),
-    ("api", &["wire", "service"]),
-    ("cli", &["service", "api"]),
+    ("api", &["cancel", "wire", "service"]),
+    ("cli", &["cancel", "service", "api"]),
 ];
 
 /// What runs a request: the force core, the optimum, the quality measures, the search

@@ -25,7 +25,7 @@ pub mod robust;
 pub mod wrench;
 
 pub use graspnet::{GRASPNET_MUS, graspnet_score};
-pub use measures::{Measures, measure};
+pub use measures::{Measures, measure, measure_until};
 pub use params::{DEFAULT_CONE_EDGES, QualityParams};
 pub use robust::{Robust, RobustParams, robust};
 pub use wrench::{SOFT_CONVENTION, TANGENT_CONVENTION, Wrench, contact_wrenches, tangents};

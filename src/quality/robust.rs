@@ -2,6 +2,7 @@
 //! (docs/quality.md, "Robust epsilon").
 
 use super::{QualityParams, evaluate_inner, graspnet::with_mu, tangents, wrench::inward_normal};
+use crate::cancel::Cancel;
 use crate::force::{Contact, Real, Vec3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -111,6 +112,18 @@ pub fn robust(
     robust: &RobustParams,
     project: &(dyn Fn(&Vec3) -> Option<(Vec3, Vec3)> + Sync),
 ) -> Robust {
+    robust_until(contacts, params, robust, project, &Cancel::never())
+}
+
+/// [`robust`](fn@robust), skipping the samples not yet taken once `cancel` is set (its
+/// answer is then meaningless: the caller drops it).
+pub fn robust_until(
+    contacts: &[Contact],
+    params: &QualityParams,
+    robust: &RobustParams,
+    project: &(dyn Fn(&Vec3) -> Option<(Vec3, Vec3)> + Sync),
+    cancel: &Cancel,
+) -> Robust {
     if robust.validate().is_err() || robust.samples == 0 {
         return Robust {
             samples: 0,
@@ -122,6 +135,9 @@ pub fn robust(
     let results: Vec<(bool, Real)> = (0..robust.samples)
         .into_par_iter()
         .map(|i| {
+            if cancel.is_cancelled() {
+                return (false, 0.0);
+            }
             let mut rng = stream(robust.seed, i);
             let perturbed: Option<Vec<Contact>> = contacts
                 .iter()

@@ -18,6 +18,7 @@ use super::problem::{Problem, SearchError};
 use super::rank::{Ranked, TopList};
 use super::refine::refine;
 use super::robustness;
+use crate::cancel::Cancel;
 use crate::force::Vec3;
 use crate::force::optimal;
 use crate::force::{Evaluation, Interaction, Method, Options, Real, WrenchAxis};
@@ -36,6 +37,12 @@ fn diversity(settings: &Settings, radius: Real) -> Real {
 
 /// Runs the search.
 pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
+    run_until(problem, &Cancel::never())
+}
+
+/// [`run`], stopping within a chunk, a batch of poses, a finalist or a robust sample
+/// once `cancel` is set, with [`SearchError::Cancelled`].
+pub fn run_until(problem: &Problem<'_>, cancel: &Cancel) -> Result<Outcome, SearchError> {
     let started = Instant::now();
     let axis = WrenchAxis::of_load(&problem.load).ok_or(SearchError::NoLoadForce)?;
     let hand = problem.hand;
@@ -78,6 +85,9 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
     // Every feasible candidate of chunk `job`, in generation order.
     let feasible = |job: usize| {
         let mut all = Vec::new();
+        if cancel.is_cancelled() {
+            return (Stats::default(), all);
+        }
         let stats = run_chunk(&jobs[job], problem, &geometry, &judge, |c| all.push(c));
         (stats, all)
     };
@@ -107,13 +117,24 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
                 },
             )
         };
-        posing::pose_in_rank_order(pools, 2 * settings.top_k, spread, &pose, &rerun, &mut stats)
+        posing::pose_in_rank_order(
+            pools,
+            2 * settings.top_k,
+            spread,
+            &pose,
+            &rerun,
+            &mut stats,
+            cancel,
+        )
     } else {
         let capacity = 4 * settings.top_k + 8;
         let results: Vec<(Stats, TopList)> = jobs
             .par_iter()
             .map(|job| {
                 let mut list = TopList::new(capacity, spread);
+                if cancel.is_cancelled() {
+                    return (Stats::default(), list);
+                }
                 let stats = run_chunk(job, problem, &geometry, &judge, |c| list.offer(c));
                 (stats, list)
             })
@@ -132,6 +153,9 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         // A refined jaw grasp is settled again; if it no longer closes, it stays as it was.
         let before = problem.gripper.map(|_| finalists.clone());
         finalists.par_iter_mut().for_each(|cand| {
+            if cancel.is_cancelled() {
+                return;
+            }
             let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(settings.seed, 0, cand.key, 1));
             refine(
                 cand,
@@ -168,6 +192,9 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
         // ε and the robustness join the ranking here: a hull and a few dozen pose
         // checks for each finalist, not for every candidate.
         finalists.par_iter_mut().for_each(|cand| {
+            if cancel.is_cancelled() {
+                return;
+            }
             if let (Some((noise, check)), Some(HandPlan::Jaw(jaw))) = (&check, &cand.plan) {
                 let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(settings.seed, 0, cand.key, 2));
                 cand.robustness = Some(robustness::share_that_holds(
@@ -192,8 +219,11 @@ pub fn run(problem: &Problem<'_>) -> Result<Outcome, SearchError> {
     let grasps: Vec<Grasp> = chosen
         .into_par_iter()
         .enumerate()
-        .filter_map(|(i, r)| finish(i + 1, r, problem, &judge))
+        .filter_map(|(i, r)| finish(i + 1, r, problem, &judge, cancel))
         .collect();
+    if cancel.is_cancelled() {
+        return Err(SearchError::Cancelled);
+    }
     let hint = grasps.is_empty().then(|| {
         explain(
             &stats.rejected,
@@ -288,7 +318,16 @@ fn settle(problem: &Problem<'_>, judge: &Judge<'_>, mut cand: Ranked) -> Result<
 }
 
 /// Re-assesses a ranked candidate for its full result and solves its optimum.
-fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> Option<Grasp> {
+fn finish(
+    rank: usize,
+    r: Ranked,
+    problem: &Problem<'_>,
+    judge: &Judge<'_>,
+    cancel: &Cancel,
+) -> Option<Grasp> {
+    if cancel.is_cancelled() {
+        return None;
+    }
     let judge = &judge.for_plan(r.plan.as_ref());
     let mut assessed = judge.assess(&r.contacts, &mut Rejections::default())?;
     assessed.scores.robustness = r.robustness;
@@ -305,7 +344,7 @@ fn finish(rank: usize, r: Ranked, problem: &Problem<'_>, judge: &Judge<'_>) -> O
     let project = |p: &Vec3| problem.object.surface_at(p);
     let measures = problem
         .quality
-        .map(|q| quality::measure(&contacts, q, problem.robust, &project));
+        .map(|q| quality::measure_until(&contacts, q, problem.robust, &project, cancel));
     let scene = match (problem.gripper, problem.scene, &r.plan) {
         (Some(g), Some(placed), Some(plan)) => g
             .surroundings(&problem.hand.keep_out, Some(placed))

@@ -36,7 +36,7 @@ pub mod score;
 pub mod verify;
 
 pub use constraints::{Rejection, Rejections};
-pub use engine::run;
+pub use engine::{run, run_until};
 pub use gripper::{Gripper, HandPlan};
 pub use load::TaskLoad;
 pub use outcome::{Grasp, Outcome, SceneClearance, Stats};

@@ -17,6 +17,7 @@
 use super::constraints::Refusal;
 use super::outcome::Stats;
 use super::rank::{Ranked, TopList};
+use crate::cancel::Cancel;
 use crate::force::Real;
 use rayon::prelude::*;
 use std::cmp::Ordering;
@@ -65,6 +66,7 @@ pub fn pose_in_rank_order(
     pose: &Posed<'_>,
     rerun: &(dyn Fn(usize) -> Vec<Ranked> + Sync),
     stats: &mut Stats,
+    cancel: &Cancel,
 ) -> TopList {
     // A cut chunk's left-out candidates all rank after its last kept one.
     let mut cuts: Vec<(usize, Ranked)> = Vec::new();
@@ -78,7 +80,7 @@ pub fn pose_in_rank_order(
     pool.sort_by(Ranked::rank_cmp);
     let mut best = TopList::new(capacity, spread);
     let mut next = 0;
-    while !best.is_full() {
+    while !best.is_full() && !cancel.is_cancelled() {
         // Past this candidate, a cut chunk may have left a better one out.
         let bound = cuts
             .iter()
@@ -196,9 +198,23 @@ mod tests {
             .collect();
         let (mut s1, mut s2) = (Stats::default(), Stats::default());
         let full = keys(pose_in_rank_order(
-            everything, 12, 0.1, &pose, &rerun, &mut s1,
+            everything,
+            12,
+            0.1,
+            &pose,
+            &rerun,
+            &mut s1,
+            &Cancel::never(),
         ));
-        let walked = keys(pose_in_rank_order(cut, 12, 0.1, &pose, &rerun, &mut s2));
+        let walked = keys(pose_in_rank_order(
+            cut,
+            12,
+            0.1,
+            &pose,
+            &rerun,
+            &mut s2,
+            &Cancel::never(),
+        ));
         assert_eq!(full.len(), 12);
         assert_eq!(walked, full);
         // The reference: every candidate that has a pose, best first.
@@ -238,6 +254,7 @@ mod tests {
             &pose,
             &|_| Vec::new(),
             &mut Stats::default(),
+            &Cancel::never(),
         ));
         assert_eq!(got, vec![a[0].key, a[2].key, a[3].key]);
     }

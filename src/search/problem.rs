@@ -40,4 +40,8 @@ pub enum SearchError {
         "the load has no force, so its wrench axis is undefined; give gravity with a mass or a task force"
     )]
     NoLoadForce,
+    /// The search was cancelled (its client hung up or its time ran out) before it
+    /// finished.
+    #[error("the search was cancelled before it finished")]
+    Cancelled,
 }

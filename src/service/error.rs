@@ -73,6 +73,19 @@ pub enum Error {
         /// For the log.
         cause: String,
     },
+    /// The request's estimated cost is over `--max-request-cost` ([`super::cost`]); it
+    /// was refused before it ran. `pointer` is the field to lower first.
+    #[error("{pointer}: {detail}")]
+    TooCostly {
+        /// JSON pointer of the field to lower first.
+        pointer: String,
+        /// What the estimate is, its largest product and the fields to lower.
+        detail: String,
+    },
+    /// The call was cancelled (its client hung up, or its time ran out) before it
+    /// finished; nobody reads its answer.
+    #[error("the request was cancelled before it finished")]
+    Cancelled,
     /// A bug or an I/O failure on our side. The string is logged, never sent.
     #[error("internal error: {0}")]
     Internal(String),

@@ -4,9 +4,11 @@
 
 use super::Service;
 use super::answer::{Answer, Form, to_json};
+use super::cost::{self, Budget};
 use super::error::Error;
 use super::lookup;
 use super::quality::measure;
+use crate::cancel::Cancel;
 use crate::force::{self, Vec3};
 use crate::object::PreparedObject;
 use crate::wire::WireError;
@@ -21,23 +23,36 @@ use std::sync::Arc;
 /// (which needs a store to look it up: see [`run_request`]).
 pub fn run(bytes: &[u8]) -> Result<EvaluateResponse, WireError> {
     let req = parse_request(bytes)?;
-    run_request(&req, None)
+    run_request(&req, None, Budget::UNLIMITED).map_err(|e| match e {
+        Error::Request(w) => w,
+        other => WireError::invalid("", other.to_string()),
+    })
 }
 
 /// Evaluates a parsed and validated request. With `object` (the one `req.object`
 /// names), each contact is first projected onto its surface and takes the true normal
-/// there. Errors only for a quality request that needs an object it does not have.
+/// there. Errors for a quality request that needs an object it does not have, for an
+/// estimated cost over `budget`'s, and once `budget` is cancelled.
 pub fn run_request(
     req: &EvaluateRequest,
     object: Option<&PreparedObject>,
-) -> Result<EvaluateResponse, WireError> {
+    budget: Budget<'_>,
+) -> Result<EvaluateResponse, Error> {
+    let cancel = budget.cancel;
     let mut req = req.clone();
     let projections = object.map(|obj| project(&mut req, obj));
     let (contacts, load, options, want_optimal) = req.to_problem();
-    let quality = quality_plan(&req, &contacts, &load, object)?.map(|plan| {
+    let plan = quality_plan(&req, &contacts, &load, object)?;
+    cost::evaluate(
+        contacts.len(),
+        want_optimal,
+        plan.as_ref().map(|p| (&p.params, p.robust.as_ref())),
+    )
+    .admit("this evaluation", budget.max_cost)?;
+    let quality = plan.map(|plan| {
         let measures = match object {
-            Some(o) => measure(&plan, &contacts, &|p: &Vec3| o.surface_at(p)),
-            None => measure(&plan, &contacts, &|_: &Vec3| None),
+            Some(o) => measure(&plan, &contacts, &|p: &Vec3| o.surface_at(p), cancel),
+            None => measure(&plan, &contacts, &|_: &Vec3| None, cancel),
         };
         EvaluateQualityOut {
             measures,
@@ -54,6 +69,7 @@ pub fn run_request(
         response.projections = Some(p);
     }
     response.quality = quality;
+    budget.check()?;
     Ok(response)
 }
 
@@ -113,12 +129,19 @@ impl EvalJob {
         }
     }
 
-    /// Evaluates the request: the JSON response, and its scene when `form` asks.
+    /// Evaluates the request under the service's cost limit: the JSON response, and
+    /// its scene when `form` asks.
     pub fn run(self, form: Form) -> Result<Answer, Error> {
+        self.run_until(form, &Cancel::never())
+    }
+
+    /// [`EvalJob::run`], stopped with [`Error::Cancelled`] once `cancel` is set.
+    pub fn run_until(self, form: Form, cancel: &Cancel) -> Result<Answer, Error> {
+        let budget = Budget::new(&self.service.limits, cancel);
         match self.request {
-            EvalRequest::Contacts(request) => run_contacts(&self.service, request, form),
+            EvalRequest::Contacts(request) => run_contacts(&self.service, request, form, budget),
             EvalRequest::Poses(body) => {
-                let (response, scene) = super::poses::run_as(&body, &*self.service, form)?;
+                let (response, scene) = super::poses::run_as(&body, &*self.service, form, budget)?;
                 Ok(Answer {
                     json: to_json(&response)?,
                     scene,
@@ -131,7 +154,12 @@ impl EvalJob {
 /// A contact set: with an object, each contact is first projected onto its surface
 /// and takes the true normal there; the response then says `"normals_source": "mesh"`
 /// and lists the projections.
-fn run_contacts(service: &Service, request: EvaluateRequest, form: Form) -> Result<Answer, Error> {
+fn run_contacts(
+    service: &Service,
+    request: EvaluateRequest,
+    form: Form,
+    budget: Budget<'_>,
+) -> Result<Answer, Error> {
     let object = match request.object_ref() {
         None => None,
         Some(r) => {
@@ -142,7 +170,7 @@ fn run_contacts(service: &Service, request: EvaluateRequest, form: Form) -> Resu
             Some(lookup::object(service, &id, "/object")?)
         }
     };
-    let response = run_request(&request, object.as_deref())?;
+    let response = run_request(&request, object.as_deref(), budget)?;
     let scene = form
         .scene(|| crate::wire::scene::contacts_scene(&request, &response, object.as_deref()))
         .map_err(Error::Internal)?;

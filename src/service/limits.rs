@@ -3,6 +3,11 @@
 
 use std::time::Duration;
 
+/// The default `--max-request-cost`, work units: 20 core-seconds, which admits every
+/// documented example, test and bench request (the largest the API tests send is
+/// estimated at 4.3e5) and refuses a robust search with 63 cone edges (4.8e7).
+pub const DEFAULT_MAX_REQUEST_COST: f64 = 2e7;
+
 /// The configurable limits. Every one of them turns an over-the-limit request into a
 /// 4xx/5xx problem response, never into unbounded work.
 #[derive(Clone, Debug)]
@@ -15,6 +20,10 @@ pub struct Limits {
     pub max_triangles: usize,
     /// Largest `search.candidates` a search may ask for.
     pub max_candidates: usize,
+    /// Largest estimated cost (work units, about a microsecond of one core each: see
+    /// `service::cost`) of one evaluate, search, pose check or job item; a request
+    /// over it is refused with 422 before it runs. `None`: no limit (the CLI).
+    pub max_request_cost: Option<f64>,
     /// Most cloud points one request's scene (or one stored scene) may hold.
     pub max_scene_points: usize,
     /// Longest time one request may take before it is answered with 503.
@@ -67,6 +76,7 @@ impl Default for Limits {
             upload_body_bytes: 64 << 20,
             max_triangles: 1_000_000,
             max_candidates: 200_000,
+            max_request_cost: Some(DEFAULT_MAX_REQUEST_COST),
             max_scene_points: crate::wire::obstacles::validate::DEFAULT_MAX_SCENE_POINTS,
             request_timeout: Duration::from_secs(30),
             cpu_jobs: cores,

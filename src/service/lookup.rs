@@ -30,6 +30,8 @@ pub enum Failure<E> {
     Lookup(E),
     /// Ours: writing the answer failed (a bug, never the request's fault).
     Internal(String),
+    /// Over its cost limit ([`Error::TooCostly`]) or cancelled ([`Error::Cancelled`]).
+    Budget(Error),
 }
 
 impl<E> From<WireError> for Failure<E> {
@@ -46,6 +48,7 @@ impl Failure<Infallible> {
             Failure::Request(e) => e,
             Failure::Lookup(never) => match never {},
             Failure::Internal(why) => WireError::invalid("", why),
+            Failure::Budget(e) => WireError::invalid("", e.to_string()),
         }
     }
 }
@@ -146,6 +149,7 @@ impl From<Failure<Error>> for Error {
             Failure::Request(e) => Error::Request(e),
             Failure::Lookup(e) => e,
             Failure::Internal(why) => Error::Internal(why),
+            Failure::Budget(e) => e,
         }
     }
 }

@@ -10,6 +10,7 @@
 
 mod answer;
 mod config;
+pub mod cost;
 mod error;
 pub mod evaluate;
 pub mod hands;
@@ -26,7 +27,7 @@ pub mod search;
 pub use config::{Config, default_replica};
 pub use error::Error;
 pub use hands::{BUILTIN_HAND_PREFIX, DocFormat, Hands};
-pub use limits::Limits;
+pub use limits::{DEFAULT_MAX_REQUEST_COST, Limits};
 pub use objects::{BUILTIN_PREFIX, BundlePart, MeshExport, Objects, Stored};
 
 /// Where stored objects, hands and job results live, with the store's latency
@@ -36,9 +37,10 @@ pub use crate::object::blobs::{Backend, LATENCY_BUCKETS};
 /// object layer defines them.
 pub use crate::object::{MeshFormat, ObjectFormat, Surface, Units};
 pub use answer::{Answer, Form};
+pub use cost::Budget;
 pub use evaluate::{EvalJob, evaluate_plan};
 pub use lookup::{Builtins, Catalog, Failure, Lookup};
-pub use search::{SearchOutput, search_run};
+pub use search::{SearchOutput, search_run, search_run_until};
 
 use crate::object::remote::Remote;
 use std::path::Path;

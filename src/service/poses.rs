@@ -4,6 +4,7 @@
 //! then each pose is validated and checked in turn ([`crate::search::verify`]).
 
 use super::answer::Form;
+use super::cost::{self, Budget};
 use super::lookup::{self, Catalog, Failure};
 use super::quality::measure;
 use super::scenes;
@@ -21,7 +22,7 @@ pub fn run<C: Catalog + ?Sized>(
     bytes: &[u8],
     catalog: &C,
 ) -> Result<PoseEvaluateResponse, Failure<C::Error>> {
-    run_as(bytes, catalog, Form::Json).map(|(response, _)| response)
+    run_as(bytes, catalog, Form::Json, Budget::UNLIMITED).map(|(response, _)| response)
 }
 
 /// [`run`], with the scene of the answer when `form` asks for it.
@@ -29,6 +30,7 @@ pub fn run_as<C: Catalog + ?Sized>(
     bytes: &[u8],
     catalog: &C,
     form: Form,
+    budget: Budget<'_>,
 ) -> Result<(PoseEvaluateResponse, Option<Vec<u8>>), Failure<C::Error>> {
     let req = poses::parse(bytes)?;
     let frame = frame(req.object_pose.as_ref())?;
@@ -42,6 +44,14 @@ pub fn run_as<C: Catalog + ?Sized>(
     let task = task_load(&req.load, &object)?;
     let load = task.supplied();
     let settings = poses::settings(&req, &hand, &object, &task)?;
+    cost::poses(
+        req.poses.len(),
+        hand.finger_count(),
+        &settings.quality.params,
+        settings.quality.robust.as_ref(),
+    )
+    .admit("this pose check", budget.max_cost)
+    .map_err(Failure::Budget)?;
     let scene = scenes::resolve(catalog, req.scene.as_ref())?;
     let stored = matches!(req.scene, Some(SceneField::Stored(_)));
     let placed = scenes::place(scene.as_deref(), &object, &frame.object_pose, stored)?;
@@ -67,15 +77,20 @@ pub fn run_as<C: Catalog + ?Sized>(
     };
     let mut results = Vec::with_capacity(req.poses.len());
     for (i, p) in req.poses.iter().enumerate() {
+        budget.check().map_err(Failure::Budget)?;
         let input = poses::pose(i, p, &hand, &frame)?;
         let verdict = match &input.contacts {
             None => check.jaw(&input.pose),
             Some(points) => check.fingertips(&input.pose, points),
         };
-        let quality = verdict
-            .input
-            .as_ref()
-            .map(|input| measure(&settings.quality, input, &|p: &Vec3| object.surface_at(p)));
+        let quality = verdict.input.as_ref().map(|input| {
+            measure(
+                &settings.quality,
+                input,
+                &|p: &Vec3| object.surface_at(p),
+                budget.cancel,
+            )
+        });
         results.push(PoseResult {
             index: i,
             verdict,

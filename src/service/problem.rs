@@ -70,6 +70,10 @@ pub fn of(e: &Error) -> Problem {
             problem.location = l.location.clone();
             problem.hint = Some(l.hint());
         }
+        Error::TooCostly { pointer, detail } => {
+            problem.pointer = pointer.clone();
+            problem.detail = detail.clone();
+        }
         Error::Internal(_) => problem.detail = INTERNAL_DETAIL.to_owned(),
         _ => {}
     }
@@ -108,6 +112,8 @@ pub fn classify(e: &Error) -> (u16, &'static str, &'static str) {
         E::JobNotFound { .. } => (404, "not-found", "Unknown job"),
         E::JobQueueFull { .. } => (429, "busy", "Job queue full"),
         E::Unavailable { .. } => (503, "unavailable", "Storage unavailable"),
+        E::TooCostly { .. } => (422, "too-costly", "Request would cost too much"),
+        E::Cancelled => (503, "cancelled", "Request cancelled"),
         E::Internal(_) => (500, "internal", "Internal error"),
     }
 }

@@ -3,9 +3,11 @@
 
 use super::Service;
 use super::answer::{Answer, Form, to_json};
+use super::cost::{self, Budget};
 use super::error::Error;
 use super::lookup::{self, Catalog, Failure};
 use super::scenes;
+use crate::cancel::Cancel;
 use crate::search;
 use crate::wire::WireError;
 use crate::wire::obstacles::SceneField;
@@ -18,7 +20,7 @@ pub fn run<C: Catalog + ?Sized>(
     catalog: &C,
     limits: &SearchLimits,
 ) -> Result<SearchResponse, Failure<C::Error>> {
-    run_as(bytes, catalog, limits, Form::Json).map(|(response, _)| response)
+    run_as(bytes, catalog, limits, Form::Json, Budget::UNLIMITED).map(|(response, _)| response)
 }
 
 /// [`run`], with the scene of the answer when `form` asks for it.
@@ -27,6 +29,7 @@ pub fn run_as<C: Catalog + ?Sized>(
     catalog: &C,
     limits: &SearchLimits,
     form: Form,
+    budget: Budget<'_>,
 ) -> Result<(SearchResponse, Option<Vec<u8>>), Failure<C::Error>> {
     let request = parse_request(bytes)?;
     let object = lookup::object(catalog, &request.object, "/object")?;
@@ -53,6 +56,20 @@ pub fn run_as<C: Catalog + ?Sized>(
         &prepared.frame.object_pose,
         stored,
     )?;
+    let jaw = prepared
+        .gripper
+        .as_ref()
+        .is_some_and(|g| g.description.kind == crate::hand::HandKind::ParallelJaw);
+    cost::search(
+        &prepared.settings,
+        prepared.hand.fingers_max,
+        prepared.gripper.is_some(),
+        jaw,
+        &prepared.quality.params,
+        prepared.quality.robust.as_ref(),
+    )
+    .admit("this search", budget.max_cost)
+    .map_err(Failure::Budget)?;
     let load = prepared.task.supplied();
     let problem = search::Problem {
         object: &object,
@@ -65,7 +82,10 @@ pub fn run_as<C: Catalog + ?Sized>(
         robust: prepared.quality.robust.as_ref(),
         scene: placed.as_ref(),
     };
-    let outcome = search::run(&problem).map_err(|e| WireError::invalid("/load", e.to_string()))?;
+    let outcome = search::run_until(&problem, budget.cancel).map_err(|e| match e {
+        search::SearchError::Cancelled => Failure::Budget(Error::Cancelled),
+        e => WireError::invalid("/load", e.to_string()).into(),
+    })?;
     let response = response::respond(&object, &prepared, &outcome);
     let glb = form
         .scene(|| {
@@ -89,13 +109,25 @@ pub struct SearchOutput {
     pub evaluated: u64,
 }
 
-/// Runs a search (CPU-heavy: call it through the CPU gate) and answers it in `form`.
+/// Runs a search (CPU-heavy: call it through the CPU gate) and answers it in `form`,
+/// under the service's cost limit.
 pub fn search_run(service: &Service, body: &[u8], form: Form) -> Result<SearchOutput, Error> {
+    search_run_until(service, body, form, &Cancel::never())
+}
+
+/// [`search_run`], stopped with [`Error::Cancelled`] once `cancel` is set.
+pub fn search_run_until(
+    service: &Service,
+    body: &[u8],
+    form: Form,
+    cancel: &Cancel,
+) -> Result<SearchOutput, Error> {
     let limits = SearchLimits {
         max_candidates: service.limits.max_candidates,
         ..Default::default()
     };
-    let (response, scene) = run_as(body, service, &limits, form)?;
+    let budget = Budget::new(&service.limits, cancel);
+    let (response, scene) = run_as(body, service, &limits, form, budget)?;
     Ok(SearchOutput {
         evaluated: response.stats.evaluated,
         answer: Answer {

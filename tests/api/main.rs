@@ -5,6 +5,7 @@ use graspd_test_util as util;
 
 mod cli;
 mod contract;
+mod cost;
 mod domain;
 mod fuzz;
 mod golden;
