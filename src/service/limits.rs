@@ -5,7 +5,7 @@ use std::time::Duration;
 
 /// The default `--max-request-cost`, work units: 20 core-seconds, which admits every
 /// documented example, test and bench request (the largest the API tests send is
-/// estimated at 4.3e5) and refuses a robust search with 63 cone edges (4.8e7).
+/// estimated at 4.3e5) and refuses a robust search with 63 cone edges (4.95e7).
 pub const DEFAULT_MAX_REQUEST_COST: f64 = 2e7;
 
 /// The configurable limits. Every one of them turns an over-the-limit request into a
