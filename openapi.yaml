@@ -248,6 +248,7 @@ paths:
         '429': { $ref: '#/components/responses/TooManyRequests' }
         '500': { $ref: '#/components/responses/Internal' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
     get:
       operationId: objects_index
       summary: List every object, built-ins (`builtin:NAME`) first.
@@ -375,6 +376,7 @@ paths:
         '429': { $ref: '#/components/responses/TooManyRequests' }
         '500': { $ref: '#/components/responses/Internal' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
     get:
       operationId: jobs_index
       summary: Every job, oldest first.
@@ -513,6 +515,7 @@ paths:
         '429': { $ref: '#/components/responses/TooManyRequests' }
         '500': { $ref: '#/components/responses/Internal' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
     get:
       operationId: scenes_index
       summary: List the stored scenes, sorted by id.
@@ -608,6 +611,7 @@ paths:
         '429': { $ref: '#/components/responses/TooManyRequests' }
         '500': { $ref: '#/components/responses/Internal' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
     get:
       operationId: hands_index
       summary: List every hand, built-ins (`builtin:NAME`) and stored ones, sorted by id.
@@ -825,6 +829,14 @@ components:
       headers:
         Retry-After:
           schema: { type: integer }
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    InsufficientStorage:
+      description: |
+        The disk under the server's data directory is full: nothing was stored (no
+        half-written record is left), and every record stored before is unchanged and
+        readable. Retry once space is freed.
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }

@@ -115,6 +115,10 @@ fn exit_code(e: &service::Error) -> u8 {
         E::SceneNotFound { .. } => 2,
         E::ReadOnly { .. } | E::JobNotFound { .. } | E::JobQueueFull { .. } => 2,
         E::TooCostly { .. } => 2,
-        E::Corrupted { .. } | E::Unavailable { .. } | E::Cancelled | E::Internal(_) => 1,
+        E::Corrupted { .. }
+        | E::Unavailable { .. }
+        | E::InsufficientStorage { .. }
+        | E::Cancelled
+        | E::Internal(_) => 1,
     }
 }

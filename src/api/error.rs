@@ -171,7 +171,8 @@ impl IntoResponse for ApiError {
             | ApiError::Service(
                 service::Error::Internal(cause)
                 | service::Error::Corrupted { cause, .. }
-                | service::Error::Unavailable { cause, .. },
+                | service::Error::Unavailable { cause, .. }
+                | service::Error::InsufficientStorage { cause, .. },
             ) => {
                 resp.extensions_mut().insert(InternalCause(cause));
             }

@@ -198,6 +198,11 @@ impl Metrics {
                 j.reused,
             ),
             (
+                "graspd_job_result_write_retries_total",
+                "Job result writes that failed (a full disk, a store down) and were tried again.",
+                j.write_retries,
+            ),
+            (
                 "graspd_jobs_rejected_items_total",
                 "Jobs refused for having more items than --max-job-items.",
                 j.rejected_items,

@@ -29,6 +29,15 @@ pub enum BlobError {
         /// The OS error.
         message: String,
     },
+    /// The disk (or the user's quota) is full: the write was not made, and what was
+    /// stored before is untouched.
+    #[error("store full on {path}: {message}")]
+    Full {
+        /// The file that could not be written.
+        path: String,
+        /// The OS error.
+        message: String,
+    },
     /// The remote store did not answer in time, or refused the call.
     #[error("the object store {store} is unavailable: {message}")]
     Unavailable {
@@ -186,10 +195,13 @@ impl Backend {
 /// Names of local writes in progress start with this; they are swept on open.
 const TMP_PREFIX: &str = ".tmp-";
 
-fn io(path: &Path, e: impl std::fmt::Display) -> BlobError {
-    BlobError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
+fn io(path: &Path, e: std::io::Error) -> BlobError {
+    let (path, message) = (path.display().to_string(), e.to_string());
+    match e.kind() {
+        std::io::ErrorKind::StorageFull | std::io::ErrorKind::QuotaExceeded => {
+            BlobError::Full { path, message }
+        }
+        _ => BlobError::Io { path, message },
     }
 }
 

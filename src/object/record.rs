@@ -79,6 +79,15 @@ pub enum StoreError {
         /// The OS error.
         message: String,
     },
+    /// The disk under the data directory is full: nothing was written, and every
+    /// earlier record is as it was.
+    #[error("store full on {path}: {message}")]
+    Full {
+        /// The file that could not be written.
+        path: String,
+        /// The OS error.
+        message: String,
+    },
     /// The object store (`--store`) did not answer or refused the call; nothing was
     /// written, and the call may be retried.
     #[error("{0}")]
@@ -89,6 +98,7 @@ impl From<BlobError> for StoreError {
     fn from(e: BlobError) -> Self {
         match e {
             BlobError::Io { path, message } => StoreError::Io { path, message },
+            BlobError::Full { path, message } => StoreError::Full { path, message },
             e @ BlobError::Unavailable { .. } => StoreError::Unavailable(e.to_string()),
         }
     }
@@ -107,6 +117,9 @@ impl StoreError {
                 kind.remedy()
             ),
             StoreError::Io { .. } => "the data directory could not be read or written".into(),
+            StoreError::Full { .. } => "the server's storage is full: nothing was stored, and \
+                 everything stored before is unchanged; retry once its operator has freed space"
+                .into(),
             StoreError::Unavailable(_) => {
                 "the object store is unavailable; nothing was changed, retry shortly".into()
             }

@@ -247,6 +247,7 @@ impl ObjectStore {
             }
             Err(
                 e @ (StoreError::Io { .. }
+                | StoreError::Full { .. }
                 | StoreError::Unavailable(_)
                 | StoreError::NotFound { .. }),
             ) => Err(e),

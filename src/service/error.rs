@@ -73,6 +73,15 @@ pub enum Error {
         /// For the log.
         cause: String,
     },
+    /// The store's disk is full: nothing was written (507). `detail` is what the client
+    /// is told, `cause` (with the file) is logged.
+    #[error("{detail}")]
+    InsufficientStorage {
+        /// For the client: that nothing was stored and earlier records are intact.
+        detail: String,
+        /// For the log.
+        cause: String,
+    },
     /// The request's estimated cost is over `--max-request-cost` ([`super::cost`]); it
     /// was refused before it ran. `pointer` is the field to lower first.
     #[error("{pointer}: {detail}")]
@@ -116,6 +125,10 @@ impl From<StoreError> for Error {
                 cause: e.to_string(),
             },
             StoreError::Unavailable(_) => Error::Unavailable {
+                detail: e.public_message(),
+                cause: e.to_string(),
+            },
+            StoreError::Full { .. } => Error::InsufficientStorage {
                 detail: e.public_message(),
                 cause: e.to_string(),
             },

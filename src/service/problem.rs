@@ -112,6 +112,7 @@ pub fn classify(e: &Error) -> (u16, &'static str, &'static str) {
         E::JobNotFound { .. } => (404, "not-found", "Unknown job"),
         E::JobQueueFull { .. } => (429, "busy", "Job queue full"),
         E::Unavailable { .. } => (503, "unavailable", "Storage unavailable"),
+        E::InsufficientStorage { .. } => (507, "insufficient-storage", "Insufficient storage"),
         E::TooCostly { .. } => (422, "too-costly", "Request would cost too much"),
         E::Cancelled => (503, "cancelled", "Request cancelled"),
         E::Internal(_) => (500, "internal", "Internal error"),

@@ -6,6 +6,7 @@ use graspd_test_util as util;
 mod cli;
 mod contract;
 mod cost;
+mod disk;
 mod domain;
 mod fuzz;
 mod golden;

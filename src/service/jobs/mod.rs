@@ -71,6 +71,8 @@ pub struct JobMetrics {
     pub max_items: u64,
     pub computed: u64,
     pub reused: u64,
+    /// Result writes that failed and were tried again.
+    pub write_retries: u64,
     pub rejected_items: u64,
     pub rejected_queue: u64,
     /// Items of active jobs not finished yet (all replicas).

@@ -19,7 +19,7 @@ use crate::service::{Error, Service};
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 mod job;
 use job::{Job, JobRecord};
@@ -43,6 +43,8 @@ struct Inner {
     state: Mutex<State>,
     wake: Condvar,
     computed: AtomicU64,
+    /// Result writes that failed and were tried again.
+    write_retries: AtomicU64,
     reused: AtomicU64,
     claimed: AtomicU64,
     rejected_items: AtomicU64,
@@ -106,6 +108,7 @@ impl Embedded {
             state: Mutex::new(state),
             wake: Condvar::new(),
             computed: AtomicU64::new(0),
+            write_retries: AtomicU64::new(0),
             reused: AtomicU64::new(0),
             claimed: AtomicU64::new(0),
             rejected_items: AtomicU64::new(0),
@@ -258,6 +261,7 @@ impl Queue for Embedded {
             max_active: inner.limits.max_active as u64,
             max_items: inner.limits.max_items as u64,
             computed: inner.computed.load(Ordering::Relaxed),
+            write_retries: inner.write_retries.load(Ordering::Relaxed),
             reused: inner.reused.load(Ordering::Relaxed),
             rejected_items: inner.rejected_items.load(Ordering::Relaxed),
             rejected_queue: inner.rejected_queue.load(Ordering::Relaxed),
@@ -362,11 +366,7 @@ impl Inner {
                     let mut o = self.pool.install(|| run_item(&self.service, &item));
                     o.replica = Some(self.replica.clone());
                     self.computed.fetch_add(1, Ordering::Relaxed);
-                    // A result lost to a crash is computed again; no sync for each.
-                    let written = self
-                        .results
-                        .create(&key, &[&o.to_bytes()], false)
-                        .map(|_| ());
+                    let written = self.write_result(&id, index, &key, &o.to_bytes());
                     (o, written)
                 }
             };
@@ -377,7 +377,12 @@ impl Inner {
             if let Err(e) = written {
                 tracing::error!(job = id, index, why = %e, "a job result cannot be stored");
                 job.status = JobStatus::Failed;
-                job.error = Some(Error::from(e).to_string());
+                job.error = Some(format!(
+                    "the result of item {index} could not be stored after \
+                     {RESULT_WRITE_ATTEMPTS} attempts (the results before it are kept; \
+                     submit the job again to finish it): {}",
+                    Error::from(e)
+                ));
                 job.finished_at = Some((Instant::now(), now()));
                 self.wake.notify_all();
                 continue;
@@ -397,4 +402,36 @@ impl Inner {
             self.wake.notify_all();
         }
     }
+
+    /// Stores an item's result, trying again after a failed write (a disk being freed,
+    /// a store coming back) with a growing pause; each retry is counted and logged. A
+    /// result lost to a crash is computed again, so no sync for each.
+    fn write_result(
+        &self,
+        id: &str,
+        index: usize,
+        key: &str,
+        bytes: &[u8],
+    ) -> Result<(), StoreError> {
+        let mut pause = RESULT_WRITE_PAUSE;
+        let mut attempt = 1;
+        loop {
+            match self.results.create(key, &[bytes], false) {
+                Ok(_) => return Ok(()),
+                Err(e) if attempt < RESULT_WRITE_ATTEMPTS => {
+                    self.write_retries.fetch_add(1, Ordering::Relaxed);
+                    tracing::warn!(job = id, index, attempt, why = %e, "a job result could not be stored; retrying");
+                    std::thread::sleep(pause);
+                    pause *= 4;
+                    attempt += 1;
+                }
+                Err(e) => return Err(e),
+            }
+        }
+    }
 }
+
+/// Tries of one result write before the job fails: 0.1 + 0.4 + 1.6 s of pauses.
+const RESULT_WRITE_ATTEMPTS: u32 = 4;
+/// The first pause between two tries of a result write.
+const RESULT_WRITE_PAUSE: Duration = Duration::from_millis(100);

@@ -278,6 +278,7 @@ impl Queue for Postgres {
             claimed: n(&i.claimed),
             expired: n(&i.expired),
             retried: n(&i.retried),
+            write_retries: 0,
         }
     }
 

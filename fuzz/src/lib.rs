@@ -1,0 +1,81 @@
+//! The property every fuzz target checks: any byte string gets an answer, an object
+//! (or a parsed document) or a refusal that HTTP sends as a 4xx problem saying what is
+//! wrong, never a panic, a 500, or a number JSON cannot carry. libFuzzer's `-timeout`
+//! and `-rss_limit_mb` (fuzz/run.sh) hold the time and memory half of it.
+
+use graspd::object::{Limits, LoadError, MeshFormat, PreparedObject, Units};
+use graspd::service::{Error, problem};
+
+/// The refusal `e` is a client's error: a 4xx with a detail.
+pub fn refused_with_a_4xx(e: impl Into<Error>) {
+    let e = e.into();
+    let p = problem::of(&e);
+    assert!(
+        (400..500).contains(&p.status),
+        "a {} for bytes a client sent: {e}",
+        p.status
+    );
+    assert!(!p.detail.is_empty(), "a refusal without a detail");
+}
+
+/// A loaded object is finite where the service reports it.
+pub fn loaded(result: Result<PreparedObject, LoadError>) {
+    match result {
+        Ok(object) => {
+            let (lo, hi) = object.aabb();
+            assert!(
+                lo.iter().chain(hi.iter()).all(|v| v.is_finite()),
+                "a non-finite bounding box"
+            );
+            assert!(object.surface_area().is_finite() && object.triangle_count() > 0);
+            assert!(object.mass.is_none_or(f64::is_finite), "a non-finite mass");
+            assert!(
+                object.com.is_none_or(|c| c.iter().all(|v| v.is_finite())),
+                "a non-finite centre of mass"
+            );
+        }
+        Err(e) => refused_with_a_4xx(e),
+    }
+}
+
+/// One mesh file as `POST /v1/objects?format=…` loads it, under the server's limits.
+pub fn mesh(bytes: &[u8], format: MeshFormat) {
+    loaded(graspd::object::load_mesh(
+        bytes,
+        format,
+        Units::M,
+        &Limits::default(),
+        "fuzz",
+    ));
+}
+
+/// The mesh files a fuzzed URDF may refer to, beside it in the bundle: a unit cube as
+/// OBJ under the names the seed URDFs use.
+fn urdf_neighbours() -> Vec<(String, Vec<u8>)> {
+    let cube = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n\
+f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\n\
+f 4 1 5\nf 4 5 8\n"
+        .to_vec();
+    ["m.obj", "meshes/m.obj", "cube.obj"]
+        .iter()
+        .map(|n| (n.to_string(), cube.clone()))
+        .collect()
+}
+
+/// A URDF uploaded as a bundle (`robot.urdf` and a mesh beside it), its collision
+/// geometry, else its visual one, under the server's limits.
+pub fn urdf(bytes: &[u8]) {
+    let mut files: std::collections::BTreeMap<String, Vec<u8>> =
+        urdf_neighbours().into_iter().collect();
+    files.insert("robot.urdf".into(), bytes.to_vec());
+    loaded(graspd::object::load_urdf_bundle_with(
+        &files,
+        Some("robot.urdf"),
+        &graspd::object::UrdfOptions {
+            units: Units::M,
+            limits: &Limits::default(),
+            name: "fuzz",
+            surface: graspd::object::Surface::Auto,
+        },
+    ));
+}
