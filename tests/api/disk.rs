@@ -93,6 +93,36 @@ fn metric(addr: SocketAddr, name: &str) -> f64 {
         .unwrap_or_else(|| panic!("no metric {name}"))
 }
 
+/// `n` Robotiq searches on the mug, a few hundred milliseconds each.
+fn mug_items(n: u64) -> Vec<Value> {
+    (0..n)
+        .map(|seed| {
+            json!({"search": {"object": "builtin:mug", "hand": {"gripper": "builtin:robotiq-2f-85"},
+                "load": {"mass": 0.2}, "search": {"candidates": 3000, "top_k": 3, "seed": seed}}})
+        })
+        .collect()
+}
+
+fn job(addr: SocketAddr, id: &str) -> Value {
+    http(addr, "GET", &format!("/v1/jobs/{id}"), &[], b"").json()
+}
+
+/// The job's status once it is neither queued nor running.
+fn finished(addr: SocketAddr, id: &str) -> Value {
+    let start = Instant::now();
+    loop {
+        let s = job(addr, id);
+        if s["status"] != "running" && s["status"] != "queued" {
+            return s;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "never finished: {s}"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
 #[test]
 fn an_upload_to_a_full_disk_is_a_507_and_everything_stored_before_stays() {
     let disk = Tmpfs::mount("upload", 1024);
@@ -191,12 +221,7 @@ fn a_job_whose_result_write_fails_retries_it_and_loses_nothing() {
     let disk = Tmpfs::mount("job", 4096);
     let data = disk.0.join("data");
     let (_server, addr) = serve(&data);
-    let items: Vec<Value> = (0..12)
-        .map(|seed| {
-            json!({"search": {"object": "builtin:mug", "hand": {"gripper": "builtin:robotiq-2f-85"},
-                "load": {"mass": 0.2}, "search": {"candidates": 3000, "top_k": 3, "seed": seed}}})
-        })
-        .collect();
+    let items = mug_items(12);
     let r = http(
         addr,
         "POST",
@@ -210,7 +235,7 @@ fn a_job_whose_result_write_fails_retries_it_and_loses_nothing() {
     let filler = fill(&disk.0);
     let start = Instant::now();
     while metric(addr, "graspd_job_result_write_retries_total") < 1.0 {
-        let status = http(addr, "GET", &format!("/v1/jobs/{id}"), &[], b"").json();
+        let status = job(addr, &id);
         assert!(
             status["status"] == "running" || status["status"] == "queued",
             "the job ended before the disk was full: {status}"
@@ -220,15 +245,7 @@ fn a_job_whose_result_write_fails_retries_it_and_loses_nothing() {
     }
     // Space comes back before the retries run out: the job finishes, every item once.
     std::fs::remove_file(filler).unwrap();
-    let start = Instant::now();
-    let status = loop {
-        let s = http(addr, "GET", &format!("/v1/jobs/{id}"), &[], b"").json();
-        if s["status"] != "running" && s["status"] != "queued" {
-            break s;
-        }
-        assert!(start.elapsed() < Duration::from_secs(120), "never finished");
-        std::thread::sleep(Duration::from_millis(50));
-    };
+    let status = finished(addr, &id);
     assert_eq!(status["status"], "done", "{status}");
     assert_eq!(status["done"], 12, "{status}");
     assert_eq!(status["failed"], 0, "{status}");
@@ -244,4 +261,68 @@ fn a_job_whose_result_write_fails_retries_it_and_loses_nothing() {
     assert_eq!(indices, (0..12).collect::<Vec<_>>());
     let retries = metric(addr, "graspd_job_result_write_retries_total");
     eprintln!("the job finished after {retries} result-write retries");
+}
+
+#[test]
+fn a_job_whose_result_writes_keep_failing_fails_and_keeps_what_it_stored() {
+    let disk = Tmpfs::mount("job-full", 4096);
+    let data = disk.0.join("data");
+    let (server, addr) = serve(&data);
+    let manifest = json!({ "items": mug_items(12) }).to_string();
+    let submit = |addr| {
+        http(
+            addr,
+            "POST",
+            "/v1/jobs",
+            &[("content-type", "application/json")],
+            manifest.as_bytes(),
+        )
+    };
+    let r = submit(addr);
+    assert_eq!(r.status, 202, "{}", r.text());
+    let id = r.json()["id"].as_str().unwrap().to_owned();
+    // Let a few results land, then fill the disk for good.
+    let start = Instant::now();
+    while job(addr, &id)["done"].as_u64().unwrap() < 2 {
+        assert!(start.elapsed() < Duration::from_secs(60), "no progress");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let filler = fill(&disk.0);
+    let status = finished(addr, &id);
+    assert_eq!(status["status"], "failed", "{status}");
+    let error = status["error"].as_str().unwrap();
+    assert!(
+        error.contains("could not be stored after 4 attempts"),
+        "{error}"
+    );
+    assert!(error.contains("storage is full"), "{error}");
+    assert!(
+        !error.contains(disk.0.to_str().unwrap()),
+        "a path in {error}"
+    );
+    assert!(metric(addr, "graspd_job_result_write_retries_total") >= 3.0);
+    let kept = status["done"].as_u64().unwrap();
+    assert!((2..12).contains(&kept), "{status}");
+    // What was acknowledged is there: the results stream serves every finished item.
+    let lines = http(addr, "GET", &format!("/v1/jobs/{id}/results"), &[], b"").text();
+    assert_eq!(lines.lines().count() as u64, kept, "{lines}");
+    // Space freed, the same job submitted again goes on where it stopped.
+    std::fs::remove_file(filler).unwrap();
+    let r = submit(addr);
+    assert_eq!(r.status, 200, "{}", r.text());
+    let again = finished(addr, &id);
+    assert_eq!(again["status"], "done", "{again}");
+    assert_eq!(again["done"], 12, "{again}");
+    assert!(again["error"].is_null(), "{again}");
+    // Each item was computed once, but the one whose write failed (and those that
+    // were running beside it), which were computed again.
+    let computed = metric(addr, "graspd_job_items_computed_total");
+    assert!((12.0..=14.0).contains(&computed), "{computed} computations");
+    // And after a restart, all of it is read back.
+    drop(server);
+    let (_server, addr) = serve(&data);
+    let back = finished(addr, &id);
+    assert_eq!(back["done"], 12, "{back}");
+    let lines = http(addr, "GET", &format!("/v1/jobs/{id}/results"), &[], b"").text();
+    assert_eq!(lines.lines().count(), 12);
 }

@@ -146,10 +146,14 @@ impl Queue for Embedded {
         let id = job_id(&items);
         let mut state = lock(&inner.state);
         if let Some(job) = state.jobs.get_mut(&id) {
-            if job.status == JobStatus::Cancelled {
+            // Submitted again, a cancelled job, or one that failed (its results could
+            // not be stored), goes on where it stopped: its stored items are skipped.
+            if matches!(job.status, JobStatus::Cancelled | JobStatus::Failed) {
                 job.record.cancelled = false;
                 inner.persist(&job.record)?;
                 job.status = JobStatus::Queued;
+                job.error = None;
+                job.finished_at = None;
                 job.next = 0;
                 inner.wake.notify_all();
             }
