@@ -2,7 +2,7 @@
 # Every test of graspd: `cargo test` (unit, integration, contract, CLI), then the
 # curl suite, the scene checks, the viewer's browser suite, the schemathesis suite and
 # the replicas suite (two replicas on PostgreSQL and S3) against the binary those tests
-# built.
+# built, and a fuzz smoke run of every parser.
 #
 #   bash tests/run-all.sh             # release build (what CI runs)
 #   GRASPD_PROFILE=debug bash tests/run-all.sh   # quicker to compile while developing
@@ -43,3 +43,8 @@ GRASPD_BIN="$bin" bash tests/schemathesis/run.sh
 
 echo "== replicas suite (PostgreSQL and an S3-compatible server on loopback)"
 GRASPD_BIN="$bin" bash tests/replicas/run.sh
+
+# Every parser a user's bytes reach, 20 s each under libFuzzer (a crash fails the run);
+# the first run builds the instrumented targets (about 15 minutes on 2 cores).
+echo "== fuzz smoke run"
+bash fuzz/run.sh 20

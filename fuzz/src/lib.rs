@@ -5,6 +5,19 @@
 
 use graspd::object::{Limits, LoadError, MeshFormat, PreparedObject, Units};
 use graspd::service::{Error, problem};
+use std::sync::Once;
+
+/// The mesh loaders guard the third-party parsers they call (mesh-loader's COLLADA,
+/// the gltf crate) with `catch_unwind` and answer a panic inside them as a 422
+/// `syntax` error, which is what the server sends. libFuzzer's harness makes every
+/// panic abort, caught or not; this sets a hook that only prints, so a caught panic is
+/// an answer here as in the server, and an uncaught one still aborts (the harness
+/// catches it at the target's edge) and fails the run.
+fn panics_as_served() {
+    static ONCE: Once = Once::new();
+    // The message only: a backtrace for each caught panic would slow the run down.
+    ONCE.call_once(|| std::panic::set_hook(Box::new(|info| eprintln!("{info}"))));
+}
 
 /// The refusal `e` is a client's error: a 4xx with a detail.
 pub fn refused_with_a_4xx(e: impl Into<Error>) {
@@ -40,6 +53,7 @@ pub fn loaded(result: Result<PreparedObject, LoadError>) {
 
 /// One mesh file as `POST /v1/objects?format=…` loads it, under the server's limits.
 pub fn mesh(bytes: &[u8], format: MeshFormat) {
+    panics_as_served();
     loaded(graspd::object::load_mesh(
         bytes,
         format,
@@ -65,6 +79,7 @@ f 4 1 5\nf 4 5 8\n"
 /// A URDF uploaded as a bundle (`robot.urdf` and a mesh beside it), its collision
 /// geometry, else its visual one, under the server's limits.
 pub fn urdf(bytes: &[u8]) {
+    panics_as_served();
     let mut files: std::collections::BTreeMap<String, Vec<u8>> =
         urdf_neighbours().into_iter().collect();
     files.insert("robot.urdf".into(), bytes.to_vec());

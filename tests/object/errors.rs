@@ -306,3 +306,27 @@ proptest! {
         }
     }
 }
+
+/// Files the fuzzer (`bash fuzz/run.sh`) built that make a third-party parser panic:
+/// mesh-loader's COLLADA reader indexing past a source, the gltf crate indexing past
+/// its accessors and subtracting past zero on a GLB header's length. Each is a clean
+/// error the server answers 422, not a panic (`tests/fixtures/fuzz/`).
+#[test]
+fn files_that_broke_a_third_party_parser_are_clean_errors() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/fuzz");
+    for (name, f) in [
+        ("dae-c5638a9a99584c5331600fa06aafbc80662cbb54", F::Dae),
+        ("gltf-0fca6572815fa8ddece311790f0b56b67e289d88", F::Gltf),
+        ("glb-b3735751549893361d69b0fcf449cd4ac9e8b1fb", F::Glb),
+    ] {
+        let bytes = std::fs::read(dir.join(name)).unwrap();
+        let e = err_m(&bytes, f);
+        // Syntax where the parser panicked; the GLB's underflow wraps without
+        // overflow checks (a release build) and is then a length error.
+        assert!(
+            matches!(e.kind, K::Syntax | K::Truncated),
+            "{name}: {:?} {e}",
+            e.kind
+        );
+    }
+}
