@@ -107,7 +107,7 @@ echo "== cargo fuzz build"
 cargo fuzz build --fuzz-dir fuzz --target-dir "$work/build"
 
 summary=$work/summary.tsv
-printf 'target\tseconds\texecutions\texec_per_s\tcorpus\tpeak_rss_mb\tresult\n' > "$summary"
+printf 'target\tseconds\texecutions\texec_per_s\tcorpus\tpeak_rss_mb\tslowest_s\tcaught_panics\tresult\n' > "$summary"
 failed=0
 for t in "${targets[@]}"; do
     echo "== fuzz $t (${seconds} s)"
@@ -124,6 +124,9 @@ for t in "${targets[@]}"; do
     stat() { grep -m1 "^stat::$1:" "$log" | awk '{print $2}'; }
     runs=$(stat number_of_executed_units)
     rss=$(stat peak_rss_mb)
+    slowest=$(stat slowest_unit_time_sec)
+    # Panics inside a guarded third-party parser, answered 422 (fuzz/src/lib.rs).
+    caught=$(grep -c 'panicked at' "$log" || true)
     corpus=$(find "$work/corpus/$t" -type f | wc -l)
     result=ok
     if [ $status -ne 0 ]; then
@@ -131,10 +134,10 @@ for t in "${targets[@]}"; do
         failed=1
         tail -40 "$log"
     fi
-    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "$seconds" "${runs:-?}" \
-        "$(( ${runs:-0} / (seconds > 0 ? seconds : 1) ))" "$corpus" "${rss:-?}" "$result" \
-        >> "$summary"
-    echo "   $t: ${runs:-?} executions, corpus $corpus, peak RSS ${rss:-?} MB: $result"
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "$seconds" "${runs:-?}" \
+        "$(( ${runs:-0} / (seconds > 0 ? seconds : 1) ))" "$corpus" "${rss:-?}" \
+        "${slowest:-?}" "$caught" "$result" >> "$summary"
+    echo "   $t: ${runs:-?} executions, corpus $corpus, peak RSS ${rss:-?} MB, slowest input ${slowest:-?} s, $caught caught panics: $result"
 done
 column -t -s $'\t' "$summary"
 exit $failed

@@ -3,44 +3,15 @@
 //! it runs, naming the product and the field to lower; a search whose client hangs up
 //! stops and frees its CPU slot.
 
-use crate::util::{Killed, http, http_within};
+use crate::util::{Killed, http, metric};
 use serde_json::{Value, json};
 use std::io::Write;
 use std::net::{SocketAddr, TcpStream};
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// `graspd serve` on a free port with `args`, once it is ready.
 fn serve(args: &[&str]) -> (Killed, SocketAddr) {
-    let addr = crate::util::free_addr();
-    let server = Killed(
-        Command::new(env!("CARGO_BIN_EXE_graspd"))
-            .args(["serve", "--addr", &addr.to_string()])
-            .args(args)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap(),
-    );
-    let start = Instant::now();
-    while http_within(addr, "GET", "/readyz", Duration::from_secs(1))
-        .is_none_or(|r| r.status != 200)
-    {
-        assert!(
-            start.elapsed() < Duration::from_secs(20),
-            "never became ready"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    (server, addr)
-}
-
-/// The value of the metric `name` (no labels).
-fn metric(addr: SocketAddr, name: &str) -> f64 {
-    let text = http(addr, "GET", "/metrics", &[], b"").text();
-    text.lines()
-        .find_map(|l| l.strip_prefix(name)?.strip_prefix(' ')?.parse().ok())
-        .unwrap_or_else(|| panic!("no metric {name}"))
+    crate::util::serve_ready(env!("CARGO_BIN_EXE_graspd"), args)
 }
 
 /// The search of the issue: a robust ε with 63 cone edges on the can (37 s in the CLI).

@@ -7,11 +7,11 @@
 //! Mounting needs root, which the CI machine (and `tests/run-all.sh`'s package installs)
 //! has.
 
-use crate::util::{Killed, http, http_within};
+use crate::util::{Killed, http, metric};
 use serde_json::{Value, json};
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
 /// A tmpfs of `kib` KiB mounted on a fresh directory, unmounted on drop.
@@ -42,24 +42,8 @@ impl Drop for Tmpfs {
 }
 
 fn serve(data: &Path) -> (Killed, SocketAddr) {
-    let addr = crate::util::free_addr();
-    let server = Killed(
-        Command::new(env!("CARGO_BIN_EXE_graspd"))
-            .args(["serve", "--addr", &addr.to_string(), "--data-dir"])
-            .arg(data)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap(),
-    );
-    let start = Instant::now();
-    while http_within(addr, "GET", "/readyz", Duration::from_secs(1))
-        .is_none_or(|r| r.status != 200)
-    {
-        assert!(start.elapsed() < Duration::from_secs(20), "never ready");
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    (server, addr)
+    let args = [std::ffi::OsStr::new("--data-dir"), data.as_os_str()];
+    crate::util::serve_ready(env!("CARGO_BIN_EXE_graspd"), &args)
 }
 
 /// Fills what is left of the file system under `dir` with one file.
@@ -84,13 +68,6 @@ fn files(dir: &Path) -> Vec<PathBuf> {
         }
     }
     out
-}
-
-fn metric(addr: SocketAddr, name: &str) -> f64 {
-    let text = http(addr, "GET", "/metrics", &[], b"").text();
-    text.lines()
-        .find_map(|l| l.strip_prefix(name)?.strip_prefix(' ')?.parse().ok())
-        .unwrap_or_else(|| panic!("no metric {name}"))
 }
 
 /// `n` Robotiq searches on the mug, a few hundred milliseconds each.

@@ -328,3 +328,38 @@ impl Drop for Killed {
         let _ = self.0.wait();
     }
 }
+
+/// `bin serve --addr <a free port> args…` (the test binary's `CARGO_BIN_EXE_graspd`),
+/// output discarded, once `/readyz` answers 200 (at most 20 s).
+pub fn serve_ready<S: AsRef<std::ffi::OsStr>>(bin: &str, args: &[S]) -> (Killed, SocketAddr) {
+    use std::process::{Command, Stdio};
+    let addr = free_addr();
+    let server = Killed(
+        Command::new(bin)
+            .args(["serve", "--addr", &addr.to_string()])
+            .args(args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("the graspd binary starts"),
+    );
+    let start = std::time::Instant::now();
+    while http_within(addr, "GET", "/readyz", Duration::from_secs(1))
+        .is_none_or(|r| r.status != 200)
+    {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "never became ready"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    (server, addr)
+}
+
+/// The value of the unlabelled metric `name` on the server's `/metrics`.
+pub fn metric(addr: SocketAddr, name: &str) -> f64 {
+    let text = http(addr, "GET", "/metrics", &[], b"").text();
+    text.lines()
+        .find_map(|l| l.strip_prefix(name)?.strip_prefix(' ')?.parse().ok())
+        .unwrap_or_else(|| panic!("no metric {name}"))
+}
