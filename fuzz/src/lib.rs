@@ -1,7 +1,8 @@
 //! The property every fuzz target checks: any byte string gets an answer, an object
 //! (or a parsed document) or a refusal that HTTP sends as a 4xx problem saying what is
-//! wrong, never a panic, a 500, or a number JSON cannot carry. libFuzzer's `-timeout`
-//! and `-rss_limit_mb` (fuzz/run.sh) hold the time and memory half of it.
+//! wrong; never an uncaught panic, a 500, or a non-finite size, area, mass or centre of
+//! mass. libFuzzer's `-timeout` and `-rss_limit_mb` (fuzz/run.sh) hold the time and
+//! memory half of it.
 
 use graspd::object::{Limits, LoadError, MeshFormat, PreparedObject, Units};
 use graspd::service::{Error, problem};

@@ -52,7 +52,28 @@ pub fn init(json: bool, filter: &str) -> Logs {
         builder.init();
     }
     watch_drains();
+    panics_through_the_log();
     Logs { _guard: guard }
+}
+
+/// Panic messages go through the same lossy queue. The standard hook writes them to
+/// stderr itself and waits for the sink, so a caught panic (the mesh loaders catch
+/// their third-party parsers' panics and answer 422) would hang its CPU slot for as
+/// long as the log sink does not read.
+fn panics_through_the_log() {
+    std::panic::set_hook(Box::new(|info| {
+        let at = info
+            .location()
+            .map(|l| format!("{}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        let message = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        tracing::error!(at, message, "panic");
+    }));
 }
 
 /// Says, once a second at most and only after the drops stop, how many lines were lost

@@ -72,6 +72,30 @@ fn a_stalled_log_sink_drops_lines_and_never_stops_the_server() {
         .parse()
         .unwrap();
     assert!(dropped > 1000, "{dropped} lines dropped");
+    // A COLLADA file that makes the third-party parser panic: the loader catches it and
+    // answers 422, and the panic's message goes through the lossy queue too (the
+    // standard panic hook would wait for the stalled sink, holding the CPU slot).
+    let dae = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/fuzz/dae-c5638a9a99584c5331600fa06aafbc80662cbb54"
+    ))
+    .unwrap();
+    for i in 0..4 {
+        let t = Instant::now();
+        let r = crate::util::http(
+            addr,
+            "POST",
+            "/v1/objects?format=dae",
+            &[("content-type", "application/octet-stream")],
+            &dae,
+        );
+        assert_eq!(r.status, 422, "upload {i}: {}", r.text());
+        assert!(
+            t.elapsed() < Duration::from_secs(5),
+            "upload {i} took {:?}",
+            t.elapsed()
+        );
+    }
     // The sink reads again: one line says how many were lost.
     let mut stderr = child.stderr.take().unwrap();
     let reader = std::thread::spawn(move || {
