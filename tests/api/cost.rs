@@ -3,7 +3,7 @@
 //! it runs, naming the product and the field to lower; a search whose client hangs up
 //! stops and frees its CPU slot.
 
-use crate::util::{Killed, http, metric};
+use crate::util::{Killed, metric, post_json};
 use serde_json::{Value, json};
 use std::io::Write;
 use std::net::{SocketAddr, TcpStream};
@@ -23,21 +23,11 @@ fn robust_can(cone_edges: u32, samples: u32) -> Value {
     })
 }
 
-fn post(addr: SocketAddr, path: &str, body: &Value) -> crate::util::Resp {
-    http(
-        addr,
-        "POST",
-        path,
-        &[("content-type", "application/json")],
-        body.to_string().as_bytes(),
-    )
-}
-
 #[test]
 fn a_request_over_the_cost_limit_is_refused_before_it_runs_naming_what_to_lower() {
     let (_server, addr) = serve(&[]);
     let start = Instant::now();
-    let r = post(addr, "/v1/search", &robust_can(63, 100));
+    let r = post_json(addr, "/v1/search", &robust_can(63, 100));
     let took = start.elapsed();
     eprintln!("the 63-edge robust search refused in {took:?}");
     assert_eq!(r.status, 422, "{}", r.text());
@@ -70,7 +60,7 @@ fn a_request_over_the_cost_limit_is_refused_before_it_runs_naming_what_to_lower(
         "load": {"force": [0, 0, 10], "point": [0, 0, 0]},
         "quality": {"cone_edges": 64, "robust": {"samples": 10000}}
     });
-    let r = post(addr, "/v1/evaluate", &evaluate);
+    let r = post_json(addr, "/v1/evaluate", &evaluate);
     assert_eq!(r.status, 422, "{}", r.text());
     assert_eq!(r.json()["type"], "urn:graspd:problem:too-costly");
     // 19 poses × 1000 samples is inside the pose check's own cap of 20,000 ε
@@ -83,12 +73,12 @@ fn a_request_over_the_cost_limit_is_refused_before_it_runs_naming_what_to_lower(
         "load": {"gravity": [0, 0, -9.81], "mass": 0.3},
         "quality": {"cone_edges": 63, "robust": {"samples": 1000}}
     });
-    let r = post(addr, "/v1/evaluate", &check);
+    let r = post_json(addr, "/v1/evaluate", &check);
     assert_eq!(r.status, 422, "{}", r.text());
     assert_eq!(r.json()["pointer"], "/quality/robust/samples");
 
     // A cheaper form of the same search is admitted and answered.
-    let r = post(addr, "/v1/search", &robust_can(8, 20));
+    let r = post_json(addr, "/v1/search", &robust_can(8, 20));
     assert_eq!(r.status, 200, "{}", r.text());
     assert_eq!(r.json()["grasps"].as_array().map(Vec::len), Some(10));
 }
@@ -140,7 +130,7 @@ fn a_search_whose_client_hangs_up_stops_and_frees_its_slot() {
     assert_eq!(metric(addr, "graspd_cpu_jobs_cancelled_total"), 1.0);
     // The next search finds the slot free: it is answered, not queued behind the
     // abandoned one (the queue wait is 2 s; the abandoned search had seconds to go).
-    let r = post(addr, "/v1/search", &robust_can(8, 1));
+    let r = post_json(addr, "/v1/search", &robust_can(8, 1));
     assert_eq!(r.status, 200, "{}", r.text());
     assert_eq!(metric(addr, "graspd_cpu_rejected_overloaded_total"), 0.0);
 }
@@ -148,7 +138,7 @@ fn a_search_whose_client_hangs_up_stops_and_frees_its_slot() {
 #[test]
 fn a_search_past_the_request_timeout_stops_and_frees_its_slot() {
     let (_server, addr) = serve(&["--cpu-jobs", "1", "--request-timeout-ms", "400"]);
-    let r = post(addr, "/v1/search", &robust_can(32, 500));
+    let r = post_json(addr, "/v1/search", &robust_can(32, 500));
     assert_eq!(r.status, 503, "{}", r.text());
     assert_eq!(r.json()["type"], "urn:graspd:problem:timeout");
     let answered = Instant::now();
@@ -161,6 +151,6 @@ fn a_search_past_the_request_timeout_stops_and_frees_its_slot() {
         std::thread::sleep(Duration::from_millis(2));
     }
     assert_eq!(metric(addr, "graspd_cpu_jobs_cancelled_total"), 1.0);
-    let r = post(addr, "/v1/search", &robust_can(8, 1));
+    let r = post_json(addr, "/v1/search", &robust_can(8, 1));
     assert_eq!(r.status, 200, "{}", r.text());
 }

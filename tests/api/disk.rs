@@ -7,7 +7,7 @@
 //! Mounting needs root, which the CI machine (and `tests/run-all.sh`'s package installs)
 //! has.
 
-use crate::util::{Killed, http, metric};
+use crate::util::{Killed, files_under, http, metric, post_json};
 use serde_json::{Value, json};
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
@@ -54,20 +54,6 @@ fn fill(dir: &Path) -> PathBuf {
     let block = vec![0u8; 4096];
     while f.write_all(&block).is_ok() {}
     path
-}
-
-/// Every file under `dir`, recursively.
-fn files(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    for e in std::fs::read_dir(dir).unwrap().flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            out.extend(files(&p));
-        } else {
-            out.push(p);
-        }
-    }
-    out
 }
 
 /// `n` Robotiq searches on the mug, a few hundred milliseconds each.
@@ -137,7 +123,7 @@ fn an_upload_to_a_full_disk_is_a_507_and_everything_stored_before_stays() {
         "a server path in {detail}"
     );
     // No half-written record, no temp file left behind.
-    let left: Vec<_> = files(&data)
+    let left: Vec<_> = files_under(&data)
         .into_iter()
         .filter(|p| {
             p.file_name()
@@ -152,13 +138,7 @@ fn an_upload_to_a_full_disk_is_a_507_and_everything_stored_before_stays() {
         serde_json::from_str(include_str!("../../fuzz/seeds/hand/robotiq-2f-85.json")).unwrap();
     hand["name"] = json!("full");
     let filler = fill(&disk.0);
-    let h = http(
-        addr,
-        "POST",
-        "/v1/hands",
-        &[("content-type", "application/json")],
-        hand.to_string().as_bytes(),
-    );
+    let h = post_json(addr, "/v1/hands", &hand);
     assert_eq!(h.status, 507, "{}", h.text());
     // Everything stored before is listed and readable, and searchable.
     let check = |addr: SocketAddr| {
@@ -176,13 +156,7 @@ fn an_upload_to_a_full_disk_is_a_507_and_everything_stored_before_stays() {
         }
         let body = json!({"object": stored[0], "load": {"mass": 0.2},
             "search": {"candidates": 500, "top_k": 2}});
-        let r = http(
-            addr,
-            "POST",
-            "/v1/search",
-            &[("content-type", "application/json")],
-            body.to_string().as_bytes(),
-        );
+        let r = post_json(addr, "/v1/search", &body);
         assert_eq!(r.status, 200, "{}", r.text());
     };
     check(addr);
@@ -199,13 +173,7 @@ fn a_job_whose_result_write_fails_retries_it_and_loses_nothing() {
     let data = disk.0.join("data");
     let (_server, addr) = serve(&data);
     let items = mug_items(12);
-    let r = http(
-        addr,
-        "POST",
-        "/v1/jobs",
-        &[("content-type", "application/json")],
-        json!({ "items": items }).to_string().as_bytes(),
-    );
+    let r = post_json(addr, "/v1/jobs", &json!({ "items": items }));
     assert_eq!(r.status, 202, "{}", r.text());
     let id = r.json()["id"].as_str().unwrap().to_owned();
     // The disk fills while the job runs: its next result write fails and is retried.
@@ -245,16 +213,8 @@ fn a_job_whose_result_writes_keep_failing_fails_and_keeps_what_it_stored() {
     let disk = Tmpfs::mount("job-full", 4096);
     let data = disk.0.join("data");
     let (server, addr) = serve(&data);
-    let manifest = json!({ "items": mug_items(12) }).to_string();
-    let submit = |addr| {
-        http(
-            addr,
-            "POST",
-            "/v1/jobs",
-            &[("content-type", "application/json")],
-            manifest.as_bytes(),
-        )
-    };
+    let manifest = json!({ "items": mug_items(12) });
+    let submit = |addr| post_json(addr, "/v1/jobs", &manifest);
     let r = submit(addr);
     assert_eq!(r.status, 202, "{}", r.text());
     let id = r.json()["id"].as_str().unwrap().to_owned();

@@ -508,7 +508,7 @@ fn a_corrupted_stored_object_is_reported_never_served() {
     let id = r.json()["id"].as_str().unwrap().to_owned();
     s.stop();
     // Flip one byte of the stored record's payload.
-    let record = walk(dir.path())
+    let record = crate::util::files_under(dir.path())
         .into_iter()
         .find(|p| p.to_string_lossy().contains(&id))
         .expect("record file");
@@ -551,19 +551,6 @@ fn a_corrupted_stored_object_is_reported_never_served() {
         200
     );
     assert_eq!(s.get(&format!("/v1/objects/{id}")).status, 404);
-}
-
-fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
-    let mut out = Vec::new();
-    for e in std::fs::read_dir(dir).unwrap().flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            out.extend(walk(&p));
-        } else {
-            out.push(p);
-        }
-    }
-    out
 }
 
 /// Every JSON route refuses an unknown field, at any depth, with a 400 whose pointer
@@ -652,7 +639,7 @@ fn a_record_found_corrupted_on_first_load_answers_without_server_paths() {
     let (a, b) = (up(20.0), up(30.0));
     s.stop();
     // Record b's bytes under a's id: a consistent record, of the wrong object.
-    let records = walk(dir.path());
+    let records = crate::util::files_under(dir.path());
     let path_of = |id: &str| {
         records
             .iter()
