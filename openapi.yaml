@@ -1182,7 +1182,7 @@ components:
                 - { type: 'null' }
             torsion_gamma: { type: [number, 'null'], minimum: 0, description: 'A soft pad''s torsional friction length, m; default the hand model''s (2/3) mu patch_radius for ranking, and each jaw pad''s own (2/3) mu patch.radius once the jaw has closed (docs/contact-models.md).' }
             keep_out: { $ref: '#/components/schemas/KeepOut' }
-            min_pad_overlap: { type: [number, 'null'], minimum: 0, maximum: 1, description: 'The least share of each jaw pad over the object where the jaw closes (default 0.5); below it the grasp is refused as edge_contact.' }
+            min_pad_overlap: { type: [number, 'null'], minimum: 0, maximum: 1, description: 'The least share of each jaw pad (or rounded fingertip''s footprint) over the object where the hand closes (default 0.5); below it the grasp is refused as edge_contact.' }
         search:
           type: object
           additionalProperties: false
@@ -1264,11 +1264,11 @@ components:
       type: object
       additionalProperties: false
       required: [area, radius, overlap]
-      description: 'A parallel-jaw pad''s contact patch where the jaw closes (docs/contact-models.md): the part of the pad within its 2 mm compliance of the surface. The contact is its centroid.'
+      description: 'A parallel-jaw pad''s contact patch where the jaw closes, or a rounded fingertip''s where it rests (docs/contact-models.md): the part of the pad or tip within its 2 mm compliance of the surface. A pad''s contact is its centroid; a fingertip''s stays where it was placed.'
       properties:
         area: { type: number, minimum: 0, description: Area in contact, m^2. }
         radius: { type: number, minimum: 0, description: 'Radius of the largest disc about the contact inside the patch, m: a soft pad''s torsion length is (2/3) mu radius.' }
-        overlap: { type: number, minimum: 0, maximum: 1, description: 'Share of the pad face over the object; below min_pad_overlap the grasp is refused (edge_contact).' }
+        overlap: { type: number, minimum: 0, maximum: 1, description: 'Share of the pad face (or the fingertip''s footprint) over the object; below min_pad_overlap the grasp is refused (edge_contact).' }
     Scores:
       type: object
       required: [friction_margin, axis_offset, force_ratio, normal_misalignment_deg]
@@ -1524,7 +1524,7 @@ components:
         quality: { $ref: '#/components/schemas/QualitySpec' }
         keep_out: { $ref: '#/components/schemas/KeepOut' }
         scene: { $ref: '#/components/schemas/SceneRef' }
-        min_pad_overlap: { type: [number, 'null'], minimum: 0, maximum: 1, description: 'As /v1/search''s hand.min_pad_overlap (default 0.5): a jaw pad with less of itself over the object is edge_contact.' }
+        min_pad_overlap: { type: [number, 'null'], minimum: 0, maximum: 1, description: 'As /v1/search''s hand.min_pad_overlap (default 0.5): a jaw pad or fingertip with less of itself over the object is edge_contact.' }
     PoseEvaluateResponse:
       type: object
       required: [object, hand, pose_frame, wrench, results, counts]
@@ -1986,6 +1986,7 @@ components:
           properties:
             count: { type: integer, minimum: 1, maximum: 10 }
             pad_cone_deg: { type: number, exclusiveMinimum: 0, maximum: 180, default: 90 }
+            tip_radius: { type: number, exclusiveMinimum: 0, maximum: 0.1, description: 'Radius of the rounded fingertips, m. Given, each contact carries the patch a sphere of this radius pressed in by the 2 mm compliance touches, and a tip with less than min_pad_overlap of its footprint over the object is refused as edge_contact (docs/contact-models.md, Fingertips). Absent: point fingertips, no patch.' }
             fingers:
               type: array
               description: Exactly `count` fingers.

@@ -151,6 +151,8 @@ fn barrett_bh8() -> HandDescription {
         fingertips: Some(Fingertips {
             count: 3,
             pad_cone_deg: 90.0,
+            // Assumed: half the 25 mm finger width; the distal pads are rounded.
+            tip_radius: Some(0.0125),
             // Data sheet: spread 180 degrees for fingers 1 and 2 together; finger 3 fixed.
             // Assumed sectors: finger 3 closes from -X (azimuth 180 +- 35), fingers 1 and
             // 2 each sweep 0..+-110 degrees (each finger bends about 20 degrees beyond its
@@ -222,6 +224,8 @@ fn allegro() -> HandDescription {
         fingertips: Some(Fingertips {
             count: 4,
             pad_cone_deg: 90.0,
+            // allegro_hand_description: 12 mm radius fingertips (24 mm diameter).
+            tip_radius: Some(0.012),
             fingers: vec![
                 finger("index", 0.02, 0.075),
                 finger("middle", -0.025, 0.025),

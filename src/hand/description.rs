@@ -229,6 +229,13 @@ pub struct Fingertips {
     /// that the pad push into the surface rather than pull.
     #[serde(default = "default_pad_cone")]
     pub pad_cone_deg: f64,
+    /// Radius of the fingertips' rounded tips (m). Given, each contact's patch is
+    /// computed from the mesh as a sphere of this radius pressed in by the pad
+    /// compliance (docs/contact-models.md, "Fingertips"), and a tip with less than
+    /// `min_pad_overlap` of its footprint over the object is refused as on an edge.
+    /// Absent: point fingertips, no patch.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_radius: Option<f64>,
     /// One entry per finger.
     pub fingers: Vec<Finger>,
 }

@@ -16,6 +16,7 @@
 //! - [`effort`]: finger efforts from the force core, checked against `max_force`.
 //! - [`suppress`]: pose-level non-maximum suppression.
 //! - [`sweep`]: where a closing pad first meets the mesh.
+//! - [`tip`]: the patch a multi-finger hand's rounded fingertip touches.
 //! - [`moveit`]: a `moveit_msgs/Grasp`-shaped message.
 //! - [`urdf`]: a hand's TCP offset and fingertip workspaces from its URDF.
 //!
@@ -47,6 +48,7 @@ pub mod pose;
 pub mod suppress;
 pub mod surroundings;
 pub mod sweep;
+pub mod tip;
 pub mod urdf;
 mod urdf_error;
 

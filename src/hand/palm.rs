@@ -16,6 +16,7 @@
 
 use super::collision::{Rejection, check_boxes, finger_boxes, palm_box};
 use super::description::{Finger, Fingertips, HandDescription, HandKind, PadNormal, Workspace};
+use super::patch::Patch;
 use super::pose::Pose;
 use super::surroundings::Surroundings;
 use crate::force::Vec3;
@@ -60,6 +61,10 @@ pub struct PalmGrasp {
     pub targets: Vec<FingertipTarget>,
     /// Largest distance between two contacts (m).
     pub span: f64,
+    /// Each contact's fingertip patch, in contact order, for a hand whose fingertips
+    /// have a `tip_radius` ([`super::tip::tip_patches`], filled by the caller that
+    /// holds the overlap rule); empty otherwise.
+    pub patches: Vec<Option<Patch>>,
 }
 
 /// Whether palm-frame point `p` lies in workspace `w`.
@@ -196,6 +201,7 @@ pub fn plan_palm(
                             pose,
                             targets,
                             span,
+                            patches: Vec::new(),
                         });
                     }
                     // A scene's refusal tells more than a collision with the
@@ -370,6 +376,7 @@ pub fn palm_at(
         pose: *pose,
         targets,
         span,
+        patches: Vec::new(),
     })
 }
 

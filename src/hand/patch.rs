@@ -131,18 +131,18 @@ pub fn pad_patch(face: &PadFace, mesh: &TriMesh, stop: f64, compliance: f64) -> 
 }
 
 /// The pad face's cells, and how the mesh is brought into the face's coordinates.
-struct Grid<'a> {
+pub(super) struct Grid<'a> {
     face: &'a PadFace,
     axes: [Vec3; 3],
-    du: f64,
-    dv: f64,
+    pub(super) du: f64,
+    pub(super) dv: f64,
 }
 
 /// A triangle in pad coordinates `[depth, u, v]`, with twice its signed area in `(u, v)`.
-type PadTriangle = ([f64; 3], [f64; 3], [f64; 3], f64);
+pub(super) type PadTriangle = ([f64; 3], [f64; 3], [f64; 3], f64);
 
 impl<'a> Grid<'a> {
-    fn new(face: &'a PadFace) -> Grid<'a> {
+    pub(super) fn new(face: &'a PadFace) -> Grid<'a> {
         let [hu, hv] = face.half;
         Grid {
             face,
@@ -164,7 +164,7 @@ impl<'a> Grid<'a> {
     /// The mesh's triangles with a part between depths `near` and `far` over the pad,
     /// seen edge-on ones left out. A BVH node is passed over when `wanted` says nothing
     /// in its shadow (`[u_lo, u_hi, v_lo, v_hi]` on the pad) is needed.
-    fn triangles<'m>(
+    pub(super) fn triangles<'m>(
         &'m self,
         mesh: &'m TriMesh,
         near: f64,
@@ -280,7 +280,7 @@ fn centres(lo: f64, hi: f64, half: f64, pitch: f64, n: usize) -> Option<(usize, 
 /// Calls `at(i, j, depth)` for each centre of an `n` x `n` grid of cells `pitch` wide
 /// over the pad (`half` its half-sides) that triangle `tri` covers, with the triangle's
 /// depth there (barycentric weights from the edge functions).
-fn each_covered(
+pub(super) fn each_covered(
     tri: &PadTriangle,
     half: [f64; 2],
     pitch: [f64; 2],

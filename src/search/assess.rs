@@ -24,9 +24,9 @@ pub struct Judge<'a> {
     pub objective: Objective,
     /// How ε is computed; required by objective `closure`, used by `both`.
     pub quality: Option<&'a QualityParams>,
-    /// The patches a closed jaw's pads touch ([`Judge::for_plan`]); `None`: the hand's
-    /// own contact model.
-    pub pad_patches: Option<[Patch; 2]>,
+    /// The patch each contact's pad or fingertip touches ([`Judge::for_plan`]);
+    /// `None`: the hand's own contact model.
+    pub patches: [Option<Patch>; MAX_FINGERS],
 }
 
 /// A candidate that passed every constraint.
@@ -48,28 +48,31 @@ impl<'a> Judge<'a> {
 
     /// Contact `i`'s model: a soft pad's torsion from its patch when known.
     fn model_of(&self, i: usize) -> ContactModel {
-        match self.pad_patches {
-            Some(patches) if self.hand.patch_torsion && i < 2 => {
-                patches[i].contact_model(self.hand.contact, self.hand.mu)
+        match self.patches.get(i).copied().flatten() {
+            Some(patch) if self.hand.patch_torsion => {
+                patch.contact_model(self.hand.contact, self.hand.mu)
             }
             _ => self.hand.contact,
         }
     }
 
-    /// This judge for a candidate posed as `plan`: a closed jaw's pads twist with the
-    /// torsion of the patches they touch (docs/contact-models.md).
+    /// This judge for a candidate posed as `plan`: soft pads and fingertips twist with
+    /// the torsion of the patches they touch (docs/contact-models.md); a jaw only when
+    /// both its pads have one.
     pub fn for_plan(&self, plan: Option<&HandPlan>) -> Judge<'a> {
-        let pad_patches = match plan {
-            Some(HandPlan::Jaw(j)) => match j.patches {
-                [Some(a), Some(b)] => Some([a, b]),
-                _ => None,
-            },
-            _ => None,
-        };
-        Judge {
-            pad_patches,
-            ..*self
+        let mut patches = [None; MAX_FINGERS];
+        match plan {
+            Some(HandPlan::Jaw(j)) if j.patches.iter().all(Option::is_some) => {
+                patches[..2].copy_from_slice(&j.patches);
+            }
+            Some(HandPlan::Palm(p)) => {
+                for (slot, patch) in patches.iter_mut().zip(&p.patches) {
+                    *slot = *patch;
+                }
+            }
+            _ => {}
         }
+        Judge { patches, ..*self }
     }
 
     /// Checks `set` against every constraint, counting a rejection in `rejections`, and

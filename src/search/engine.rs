@@ -61,7 +61,7 @@ pub fn run_until(problem: &Problem<'_>, cancel: &Cancel) -> Result<Outcome, Sear
         },
         objective: settings.objective,
         quality: problem.quality,
-        pad_patches: None,
+        patches: [None; super::params::MAX_FINGERS],
     };
     let spread = diversity(settings, geometry.radius);
     let centre = problem.object.com.unwrap_or_else(|| {

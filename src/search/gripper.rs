@@ -17,7 +17,9 @@ use crate::hand::collision::finger_boxes;
 use crate::hand::collision::{HandBox, jaw_boxes_swept, palm_box};
 use crate::hand::jaw::ApproachCone;
 use crate::hand::jaw::plan_jaw_closing;
+use crate::hand::patch::Patch;
 use crate::hand::surroundings::Surroundings;
+use crate::hand::tip::tip_patches;
 use crate::hand::{
     HandDescription, HandKind, JawGrasp, JawOptions, PalmGrasp, PalmOptions, Pose, plan_palm,
 };
@@ -114,6 +116,7 @@ impl Gripper {
                     &options,
                 )
                 .map(HandPlan::Jaw)
+                .map_err(search_reason)
             }
             HandKind::MultiFinger => {
                 let hint = cone.map_or(self.hint, |c| c.axis);
@@ -128,15 +131,45 @@ impl Gripper {
                 )
                 .and_then(|p| match cone {
                     Some(c) if !c.contains(&p.pose.approach()) => Err(PoseRejection::Approach),
-                    _ => Ok(HandPlan::Palm(p)),
+                    _ => Ok(p),
+                })
+                .map_err(search_reason)
+                .and_then(|mut p| {
+                    p.patches = self.tip_patches(object, set.as_slice())?;
+                    Ok(HandPlan::Palm(p))
                 })
             }
-        }
-        .map_err(search_reason)?;
+        }?;
         if !self.in_workspace(&plan.pose().position()) {
             return Err(Rejection::Workspace.into());
         }
         Ok(plan)
+    }
+
+    /// The fingertip patches of a multi-finger hand at `contacts` (none when its tips
+    /// have no radius), or `edge_contact` when a tip has less than `min_pad_overlap` of
+    /// its footprint over the object.
+    fn tip_patches(
+        &self,
+        object: &PreparedObject,
+        contacts: &[SurfacePoint],
+    ) -> Result<Vec<Option<Patch>>, Refusal> {
+        let Some(r) = self
+            .description
+            .fingertips
+            .as_ref()
+            .and_then(|t| t.tip_radius)
+        else {
+            return Ok(Vec::new());
+        };
+        tip_patches(
+            contacts,
+            object.trimesh(),
+            r,
+            self.jaw.pad_gap,
+            self.jaw.min_pad_overlap,
+        )
+        .map_err(|_| Rejection::EdgeContact.into())
     }
 
     /// The world this hand moves in: the keep-outs, the placed scene, and this hand's

@@ -102,9 +102,9 @@ fn advice(
         }
         Rejection::KeepOut => "contacts fell in a keep-out half-space; check hand.keep_out".into(),
         Rejection::EdgeContact => {
-            "where the jaw closed, a pad hung over an edge of the object (less than \
-             hand.min_pad_overlap of it over the object); lower hand.min_pad_overlap, or use \
-             a hand with smaller pads"
+            "where the hand closed, a pad or fingertip hung over an edge of the object (less \
+             than hand.min_pad_overlap of it over the object); lower hand.min_pad_overlap, or \
+             use a hand with smaller pads or tips"
                 .into()
         }
         Rejection::SceneCollision => format!(

@@ -8,3 +8,4 @@ mod candidates;
 mod pads;
 mod scene_check;
 mod scenes;
+mod tips;

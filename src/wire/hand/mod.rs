@@ -183,6 +183,14 @@ impl Fingertips {
                 "must be in (0, 180] degrees",
             ));
         }
+        if let Some(r) = self.tip_radius {
+            if !r.is_finite() || r <= 0.0 || r > 0.1 {
+                return Err(WireError::invalid(
+                    "/fingertips/tip_radius",
+                    "must be a radius in metres, in (0, 0.1]",
+                ));
+            }
+        }
         for (i, f) in self.fingers.iter().enumerate() {
             let at = format!("/fingertips/fingers/{i}");
             if f.name.trim().is_empty() {

@@ -350,15 +350,12 @@ fn grasp_out(g: &Grasp, hand: &Hand, prepared: &Prepared, object_id: &str) -> Gr
                 gamma: g.gammas.get(i).copied().unwrap_or(hand.contact.gamma()),
                 friction_use: grip.usage.unwrap_or(0.0),
                 patch: match &g.plan {
-                    Some(HandPlan::Jaw(j)) => j
-                        .patches
-                        .get(i)
-                        .copied()
-                        .flatten()
-                        .as_ref()
-                        .map(PatchOut::from),
-                    _ => None,
-                },
+                    Some(HandPlan::Jaw(j)) => j.patches.get(i).copied().flatten(),
+                    Some(HandPlan::Palm(p)) => p.patches.get(i).copied().flatten(),
+                    None => None,
+                }
+                .as_ref()
+                .map(PatchOut::from),
             }
         })
         .collect();
