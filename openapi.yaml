@@ -167,7 +167,14 @@ paths:
       parameters:
         - name: format
           in: query
-          required: true
+          required: false
+          description: |
+            The file's format. A single mesh file may leave it out: the format is then
+            detected from the bytes (the GLB magic, a PLY header, a binary STL's size, an
+            ASCII STL's `solid`, COLLADA XML, glTF JSON, OBJ statements) and the answer's
+            `detected_format` says which. A multipart bundle needs it (`urdf` or `gltf`).
+            A file whose bytes are recognisably another format than the one given is a 422
+            `wrong_format` naming both ("this looks like an OBJ file, not stl").
           schema: { type: string, enum: [stl, obj, ply, dae, gltf, glb, urdf] }
         - name: surface
           in: query
@@ -1834,9 +1841,12 @@ components:
           properties:
             report: { $ref: '#/components/schemas/ObjectReport' }
     UploadResponse:
-      description: The same document as GET /v1/objects/{id}.
+      description: The same document as GET /v1/objects/{id}, with detected_format when the upload gave no format.
       allOf:
         - { $ref: '#/components/schemas/ObjectDetail' }
+        - type: object
+          properties:
+            detected_format: { type: string, enum: [stl, obj, ply, dae, gltf, glb], description: 'The format the bytes were recognised as, when the upload gave no format.' }
     Deleted:
       type: object
       required: [id, deleted]

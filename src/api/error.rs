@@ -28,7 +28,7 @@ pub enum ApiError {
     #[error("query parameter {parameter}: {message}")]
     BadQuery { parameter: String, message: String },
     /// The body's `Content-Type` is not one the route accepts.
-    #[error("unsupported media type {got:?}; expected {expected}")]
+    #[error("unsupported media type {}; expected {expected}", .got.as_deref().map_or("(none given)".to_owned(), |m| format!("{m:?}")))]
     UnsupportedMediaType {
         expected: &'static str,
         got: Option<String>,

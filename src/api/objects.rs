@@ -69,6 +69,8 @@ pub fn check_part_path(path: &str) -> Result<(), String> {
 }
 
 /// `POST /v1/objects?format=stl|obj|ply|dae|gltf|glb|urdf&units=m|cm|mm|in&surface=auto|visual|collision&name=...&crease_angle_deg=...`.
+/// A single mesh file may leave `format` out: it is detected from the bytes, and the
+/// answer's `detected_format` says what was found.
 pub async fn objects_create(
     State(state): State<AppState>,
     req: Request,
@@ -87,19 +89,14 @@ pub async fn objects_create(
             ));
         }
     }
-    let format = match query.get("format") {
-        None => {
-            return Err(bad_query(
-                "format",
-                format!("missing; one of {}", ObjectFormat::ACCEPTED),
-            ));
-        }
-        Some(f) => named::<ObjectFormat>(f).ok_or_else(|| {
+    let declared = match query.get("format") {
+        None => None,
+        Some(f) => Some(named::<ObjectFormat>(f).ok_or_else(|| {
             bad_query(
                 "format",
                 format!("{f:?} is not supported; one of {}", ObjectFormat::ACCEPTED),
             )
-        })?,
+        })?),
     };
     let units = match query.get("units") {
         None => Units::M,
@@ -114,7 +111,7 @@ pub async fn objects_create(
         None => Surface::Auto,
         Some(v) => v.parse::<Surface>().map_err(|m| bad_query("surface", m))?,
     };
-    if format != ObjectFormat::Urdf && surface != Surface::Auto {
+    if declared != Some(ObjectFormat::Urdf) && surface != Surface::Auto {
         return Err(bad_query(
             "surface",
             "chooses between a URDF link's visual and collision geometry; a mesh file has \
@@ -147,7 +144,8 @@ pub async fn objects_create(
     let limit = state.config.limits.upload_body_bytes;
     let service = state.service.clone();
     let multipart = media_type(req.headers()).as_deref() == Some("multipart/form-data");
-    let stored: Stored = if format == ObjectFormat::Urdf {
+    let mut detected = None;
+    let stored: Stored = if declared == Some(ObjectFormat::Urdf) {
         let parts = read_bundle(&state, req, ".urdf").await?;
         state
             .cpu
@@ -157,7 +155,14 @@ pub async fn objects_create(
                     .put_urdf(parts, units, surface, name.as_deref(), crease)
             })
             .await??
-    } else if format == ObjectFormat::Mesh(MeshFormat::Gltf) && multipart {
+    } else if multipart && declared.is_none() {
+        return Err(bad_query(
+            "format",
+            "missing: a multipart bundle needs it, format=urdf (a URDF and its meshes) or \
+             format=gltf (a .gltf and its buffers)",
+        ));
+    } else if declared == Some(ObjectFormat::Mesh(MeshFormat::Gltf)) && multipart {
+        let format = ObjectFormat::Mesh(MeshFormat::Gltf);
         // A .gltf with its .bin buffers: a bundle, like a URDF's.
         let parts = read_bundle(&state, req, ".gltf").await?;
         state
@@ -173,7 +178,8 @@ pub async fn objects_create(
         if let Some(m) = &got
             && !MESH_MEDIA.contains(&m.as_str())
             && !m.starts_with("model/")
-            && !(format == ObjectFormat::Mesh(MeshFormat::Gltf) && m == "application/json")
+            && !(declared.is_none_or(|f| f == ObjectFormat::Mesh(MeshFormat::Gltf))
+                && m == "application/json")
         {
             return Err(ApiError::UnsupportedMediaType {
                 expected: "application/octet-stream (or model/*, text/plain) with the raw mesh file",
@@ -182,6 +188,15 @@ pub async fn objects_create(
         }
         let (parts, body) = req.into_parts();
         let bytes = read_body(&parts.headers, body, limit).await?;
+        let format = match declared {
+            Some(f) => f,
+            None => {
+                let found =
+                    crate::service::detect_format(&bytes).map_err(|m| bad_query("format", m))?;
+                detected = Some(found);
+                ObjectFormat::Mesh(found)
+            }
+        };
         state
             .cpu
             .run(move || {
@@ -191,7 +206,8 @@ pub async fn objects_create(
             })
             .await??
     };
-    let body: UploadResponse = stored.detail;
+    let mut body: UploadResponse = stored.detail;
+    body.detected_format = detected;
     let location = format!("/v1/objects/{}", body.summary.id);
     stored_response(stored.created, &body, &location)
 }

@@ -14,6 +14,8 @@ pub enum LoadErrorKind {
     TooLarge,
     /// The format (or file extension) is not one graspd reads.
     UnsupportedFormat,
+    /// The bytes are recognisably another format than the one declared.
+    WrongFormat,
     /// Binary data ends before what its header announces (e.g. a binary STL
     /// whose triangle count is larger than the data).
     Truncated,
@@ -68,6 +70,7 @@ impl LoadErrorKind {
             Empty => "empty",
             TooLarge => "too_large",
             UnsupportedFormat => "unsupported_format",
+            WrongFormat => "wrong_format",
             Truncated => "truncated",
             Syntax => "syntax",
             NonFinite => "non_finite",
@@ -99,6 +102,7 @@ impl LoadErrorKind {
             Empty => "empty file",
             TooLarge => "upload too large",
             UnsupportedFormat => "unsupported format",
+            WrongFormat => "content of another format",
             Truncated => "truncated file",
             Syntax => "malformed file",
             NonFinite => "non-finite coordinate",
@@ -133,6 +137,9 @@ impl LoadErrorKind {
                 "export as STL, OBJ, PLY, COLLADA (.dae) or glTF (.gltf, .glb), or upload a URDF bundle"
             }
             Truncated => "the file was cut short: export or copy it again",
+            WrongFormat => {
+                "send the format the content is in, or leave format out to have it detected"
+            }
             Syntax => "re-export the file; check the line named above",
             NonFinite => "fix or remove the vertex named above in your CAD tool",
             BadIndex => "faces must refer to existing vertices (OBJ counts from 1)",

@@ -28,7 +28,7 @@ pub use config::{Config, default_replica};
 pub use error::Error;
 pub use hands::{BUILTIN_HAND_PREFIX, DocFormat, Hands};
 pub use limits::{DEFAULT_MAX_REQUEST_COST, Limits};
-pub use objects::{BUILTIN_PREFIX, BundlePart, MeshExport, Objects, Stored};
+pub use objects::{BUILTIN_PREFIX, BundlePart, MeshExport, Objects, Stored, detect_format};
 
 /// Where stored objects, hands and job results live, with the store's latency
 /// histogram bounds (s) that the metrics report.

@@ -152,6 +152,7 @@ impl Objects {
         Ok(ObjectDetail {
             summary,
             report: obj.report.clone(),
+            detected_format: None,
         })
     }
 
@@ -179,6 +180,7 @@ impl Objects {
             detail: ObjectDetail {
                 summary: Self::stored_summary(&put.meta, Some(&put.object)),
                 report: put.object.report.clone(),
+                detected_format: None,
             },
         })
     }
@@ -297,5 +299,29 @@ fn object_limits(limits: &Limits) -> crate::object::Limits {
         max_triangles: limits.max_triangles,
         max_bytes: limits.upload_body_bytes,
         ..Default::default()
+    }
+}
+
+/// The mesh format of an upload sent without `format`, from its bytes
+/// (`object::formats::sniff`); the message says what the bytes look like, or that
+/// nothing recognises them, and what to send.
+pub fn detect_format(bytes: &[u8]) -> Result<MeshFormat, String> {
+    use crate::object::formats::sniff::{Sniffed, sniff};
+    if bytes.is_empty() {
+        return Err(
+            "no format given, and the body is empty: upload the file's contents".to_owned(),
+        );
+    }
+    match sniff(bytes) {
+        Some(Sniffed::Mesh(f)) => Ok(f),
+        Some(other) => Err(format!(
+            "no format given, and the body looks like {}: {}",
+            other.describe(),
+            other.fix()
+        )),
+        None => Err(format!(
+            "no format given, and the body is not recognisably any format graspd reads; name it with format=, one of {}",
+            ObjectFormat::ACCEPTED
+        )),
     }
 }

@@ -86,10 +86,12 @@ fn load_status(kind: LoadErrorKind) -> (u16, &'static str, &'static str) {
     use LoadErrorKind::*;
     match kind {
         TooLarge | TooManyTriangles => (413, "too-large", "Object over a limit"),
-        Empty | UnsupportedFormat | Truncated | Syntax | NonFinite | BadIndex | AllDegenerate
-        | TooSmall | TooBig | BadUnits | UnitsConflict | Xml | NoLinks | NoGeometry
-        | MissingFile | PathEscape | BadMass | BadInertia | BadCom | BadCreaseAngle
-        | MovingJoint | Disconnected => (422, "unusable-object", "Object cannot be used"),
+        Empty | UnsupportedFormat | WrongFormat | Truncated | Syntax | NonFinite | BadIndex
+        | AllDegenerate | TooSmall | TooBig | BadUnits | UnitsConflict | Xml | NoLinks
+        | NoGeometry | MissingFile | PathEscape | BadMass | BadInertia | BadCom
+        | BadCreaseAngle | MovingJoint | Disconnected => {
+            (422, "unusable-object", "Object cannot be used")
+        }
     }
 }
 

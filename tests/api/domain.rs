@@ -238,7 +238,7 @@ fn search_errors_name_the_field() {
 }
 
 /// A binary STL of an axis-aligned cube of side `side` (in the file's units).
-fn cube_stl(side: f32) -> Vec<u8> {
+pub(crate) fn cube_stl(side: f32) -> Vec<u8> {
     let v = |x: f32, y: f32, z: f32| [x * side, y * side, z * side];
     let faces: [[[f32; 3]; 3]; 12] = [
         [v(0., 0., 0.), v(0., 1., 0.), v(1., 1., 0.)],

@@ -17,3 +17,4 @@ mod obstacles;
 mod scene;
 mod server;
 mod slow;
+mod sniff;

@@ -6,6 +6,7 @@ pub mod gltf;
 pub mod obj;
 pub mod ply;
 mod scene;
+pub mod sniff;
 pub mod stl;
 
 pub use scene::Scene;
@@ -81,6 +82,19 @@ impl MeshFormat {
                     "{} bytes, above the limit of {}",
                     bytes.len(),
                     limits.max_bytes
+                ),
+            ));
+        }
+        if let Some(seen) = sniff::sniff(bytes)
+            && seen != sniff::Sniffed::Mesh(self)
+        {
+            return Err(LoadError::new(
+                LoadErrorKind::WrongFormat,
+                format!(
+                    "this looks like {}, not {}: {}",
+                    seen.describe(),
+                    self.as_str(),
+                    seen.fix()
                 ),
             ));
         }
