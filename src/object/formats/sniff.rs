@@ -13,7 +13,7 @@
 //! - OBJ: text whose first line that is not blank or a `#` comment opens with an OBJ
 //!   statement (`v`, `vt`, `vn`, `f`, `o`, `g`, `s`, `l`, `p`, `mtllib`, `usemtl`).
 
-use super::MeshFormat;
+use super::name::MeshFormat;
 
 /// What the bytes look like.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
