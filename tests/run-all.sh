@@ -18,7 +18,11 @@ flags=()
 source scripts/build-deps.sh
 
 echo "== cargo test ${flags[*]:-}"
+rm -rf "$target/problems"
 cargo test --locked "${flags[@]}"
+
+echo "== problem details in plain words"
+bash tests/plain-words.sh "$target/problems"
 
 # The binary the integration tests ran (cargo test builds it for them) is the one the
 # curl suite drives. A separate `cargo build --bin graspd` would compile the dependencies

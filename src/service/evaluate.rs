@@ -112,6 +112,10 @@ enum EvalRequest {
 struct FormPeek {
     #[serde(default)]
     poses: Option<serde::de::IgnoredAny>,
+    #[serde(default)]
+    hand: Option<serde::de::IgnoredAny>,
+    #[serde(default)]
+    pose: Option<serde::de::IgnoredAny>,
 }
 
 impl EvalJob {
@@ -183,9 +187,22 @@ fn run_contacts(
 /// Parses and validates an evaluate request.
 pub fn evaluate_plan(service: &Arc<Service>, body: &[u8]) -> Result<EvalJob, Error> {
     let peek: FormPeek = crate::wire::error::parse_object(body, "an evaluate request")?;
-    let request = match peek.poses {
-        Some(_) => EvalRequest::Poses(body.to_vec()),
-        None => EvalRequest::Contacts(parse_request(body)?),
+    let request = match (peek.poses, peek.hand) {
+        (Some(_), _) => EvalRequest::Poses(body.to_vec()),
+        // A hand without poses is a pose check missing its poses, not a contact set
+        // with a stray `hand`: say that, naming the misspelt `pose` when it is there.
+        (None, Some(_)) => {
+            return Err(WireError::invalid(
+                "/poses",
+                if peek.pose.is_some() {
+                    "missing: a request with a hand is a pose check, whose poses are the list `poses` (this one has `pose`)"
+                } else {
+                    "missing: a request with a hand is a pose check, which needs `poses`, a list of hand poses"
+                },
+            )
+            .into());
+        }
+        (None, None) => EvalRequest::Contacts(parse_request(body)?),
     };
     Ok(EvalJob {
         service: service.clone(),

@@ -28,11 +28,12 @@ pub struct WireError {
 
 impl WireError {
     /// A malformed-request error at `pointer`.
+    /// The message is put in plain words ([`super::plain`]): serde's are Rust.
     pub fn malformed(pointer: impl Into<String>, message: impl Into<String>) -> Self {
         WireError {
             kind: WireErrorKind::Malformed,
             pointer: pointer.into(),
-            message: message.into(),
+            message: super::plain::plain(&message.into()),
         }
     }
     /// An invalid-value error at `pointer`.

@@ -8,6 +8,7 @@ pub mod evaluate;
 pub mod hand;
 pub mod listing;
 pub mod obstacles;
+pub mod plain;
 pub mod poses;
 pub mod quality;
 pub mod scene;

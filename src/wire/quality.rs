@@ -28,6 +28,32 @@ pub struct QualitySpec {
     pub robust: Option<RobustSpec>,
 }
 
+/// `quality` where the measures are part of every answer (a search, a pose check):
+/// `true` (the defaults) or an object of settings. `false` is refused with the reason,
+/// rather than ignored.
+pub fn always_taken<'de, D: serde::Deserializer<'de>>(d: D) -> Result<QualitySpec, D::Error> {
+    struct Form;
+    impl<'de> serde::de::Visitor<'de> for Form {
+        type Value = QualitySpec;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("true or an object of quality settings")
+        }
+        fn visit_bool<E: serde::de::Error>(self, on: bool) -> Result<QualitySpec, E> {
+            if on {
+                Ok(QualitySpec::default())
+            } else {
+                Err(E::custom(
+                    "the quality measures are part of every grasp this route answers; send true or an object of settings (or leave quality out)",
+                ))
+            }
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<QualitySpec, A::Error> {
+            QualitySpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+        }
+    }
+    d.deserialize_any(Form)
+}
+
 /// `quality.robust`.
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]

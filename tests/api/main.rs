@@ -8,6 +8,7 @@ mod contract;
 mod cost;
 mod disk;
 mod domain;
+mod forms;
 mod fuzz;
 mod golden;
 mod hands;

@@ -202,10 +202,39 @@ pub fn parse_response(raw: &[u8]) -> Resp {
     } else {
         rest.to_vec()
     };
-    Resp {
+    let resp = Resp {
         status,
         headers,
         body,
+    };
+    record_problem(&resp);
+    resp
+}
+
+/// Appends a problem+json body to `target/problems/<pid>.jsonl`, one a line, which
+/// `tests/plain-words.sh` scans for Rust type names and parser jargon after the suites
+/// (every answer a client reads is in plain words).
+pub fn record_problem(resp: &Resp) {
+    use std::io::Write as _;
+    if !resp
+        .header("content-type")
+        .is_some_and(|t| t.starts_with("application/problem+json"))
+    {
+        return;
+    }
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target"));
+    let dir = target.join("problems");
+    let _ = std::fs::create_dir_all(&dir);
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(dir.join(format!("{}.jsonl", std::process::id())));
+    if let Ok(mut f) = file {
+        let mut line: Vec<u8> = resp.body.iter().copied().filter(|b| *b != b'\n').collect();
+        line.push(b'\n');
+        let _ = f.write_all(&line);
     }
 }
 
@@ -252,11 +281,13 @@ pub async fn oneshot(
         .await
         .expect("body")
         .to_vec();
-    Resp {
+    let resp = Resp {
         status,
         headers,
         body,
-    }
+    };
+    record_problem(&resp);
+    resp
 }
 
 /// A ready state with default limits and no data dir.

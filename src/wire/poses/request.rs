@@ -36,8 +36,9 @@ pub struct PoseEvaluateRequest {
     pub keep_out: Vec<HalfSpaceSpec>,
     /// Pre-grasp clearance a side (m) the jaw opens by before closing; default 0.01.
     pub clearance: Option<Real>,
-    /// How the quality measures of each pose's contacts are taken (as `/v1/search`'s).
-    #[serde(default)]
+    /// How the quality measures of each pose's contacts are taken (as `/v1/search`'s;
+    /// `true` is the defaults).
+    #[serde(default, deserialize_with = "crate::wire::quality::always_taken")]
     pub quality: QualitySpec,
     /// The obstacles around the object, as `/v1/search`'s `scene`.
     pub scene: Option<SceneField>,

@@ -21,14 +21,16 @@ pub struct SearchRequest {
     pub object_pose: Option<ObjectPoseSpec>,
     #[serde(default)]
     pub load: LoadSpec,
-    #[serde(default)]
+    /// A string is the same as `{"gripper": <string>}`.
+    #[serde(default, deserialize_with = "hand_spec")]
     pub hand: HandSpec,
     #[serde(default)]
     pub search: SearchSpec,
     #[serde(default)]
     pub filters: FiltersSpec,
-    /// How the quality measures of every returned grasp are taken.
-    #[serde(default)]
+    /// How the quality measures of every returned grasp are taken; `true` is the
+    /// defaults.
+    #[serde(default, deserialize_with = "crate::wire::quality::always_taken")]
     pub quality: QualitySpec,
     /// The obstacles around the object (planning frame), or `"scene:<id>"`: with a hand
     /// model, poses that come within its clearance of one are refused.
@@ -218,6 +220,29 @@ pub struct HandSpec {
     /// The least share of each jaw pad over the object (0 to 1; default 0.5): below it
     /// the pad sits on an edge and the grasp is refused as `edge_contact`.
     pub min_pad_overlap: Option<Real>,
+}
+
+/// `hand` as a string (a hand's id, the same as `{"gripper": id}`) or an object; read
+/// by hand, not as an untagged enum, so a mistake inside the object is reported where
+/// it is.
+fn hand_spec<'de, D: serde::Deserializer<'de>>(d: D) -> Result<HandSpec, D::Error> {
+    struct Form;
+    impl<'de> serde::de::Visitor<'de> for Form {
+        type Value = HandSpec;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a hand: a string id, {\"gripper\": id} or an object")
+        }
+        fn visit_str<E: serde::de::Error>(self, id: &str) -> Result<HandSpec, E> {
+            Ok(HandSpec {
+                gripper: Some(serde_json::Value::String(id.to_owned())),
+                ..HandSpec::default()
+            })
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<HandSpec, A::Error> {
+            HandSpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+        }
+    }
+    d.deserialize_any(Form)
 }
 
 /// The finger count without a hand model.

@@ -1,0 +1,177 @@
+//! One syntax for one thing, and errors in plain words (issue 27): a hand is a string
+//! id, `{"gripper": id}` or a description on every route; `quality: true` is the
+//! defaults wherever quality is taken; a pose check missing its `poses` is told so, not
+//! blamed for its `hand`; serde's Rust words never reach a client.
+
+use crate::util;
+use graspd::service::Config;
+use serde_json::{Value, json};
+use util::TestServer;
+use util::contract::Contract;
+
+const ROBOTIQ: &str = "builtin:robotiq-2f-85";
+
+fn post(s: &TestServer, c: &Contract, path: &str, body: &Value) -> (u16, Value) {
+    let r = s.post_json(path, &body.to_string());
+    c.check("POST", path, &r);
+    (r.status, r.json())
+}
+
+fn box_search(hand: Value, quality: Option<Value>) -> Value {
+    let mut r = json!({
+        "object": "builtin:box",
+        "hand": hand,
+        "load": {"mass": 0.2},
+        "search": {"candidates": 600, "seed": 3, "top_k": 2}
+    });
+    if let Some(q) = quality {
+        r["quality"] = q;
+    }
+    r
+}
+
+/// The answer without its timing, which alone differs between two runs.
+fn untimed(mut v: Value) -> Value {
+    v["stats"]["elapsed_ms"] = 0.into();
+    v
+}
+
+#[test]
+fn a_hand_and_quality_take_the_same_forms_on_every_route() {
+    let s = TestServer::start(Config::default());
+    let c = Contract::load();
+    let (status, by_spec) = post(
+        &s,
+        &c,
+        "/v1/search",
+        &box_search(json!({"gripper": ROBOTIQ}), None),
+    );
+    assert_eq!(status, 200, "{by_spec}");
+    let (status, by_id) = post(&s, &c, "/v1/search", &box_search(json!(ROBOTIQ), None));
+    assert_eq!(status, 200, "{by_id}");
+    assert_eq!(
+        untimed(by_id),
+        untimed(by_spec.clone()),
+        "a string hand is {{gripper: id}}"
+    );
+    let (status, quality_on) = post(
+        &s,
+        &c,
+        "/v1/search",
+        &box_search(json!(ROBOTIQ), Some(json!(true))),
+    );
+    assert_eq!(status, 200, "{quality_on}");
+    assert_eq!(
+        untimed(quality_on),
+        untimed(by_spec.clone()),
+        "quality: true is the defaults"
+    );
+    let (status, off) = post(
+        &s,
+        &c,
+        "/v1/search",
+        &box_search(json!(ROBOTIQ), Some(json!(false))),
+    );
+    assert_eq!(status, 400, "{off}");
+    assert_eq!(off["pointer"], "/quality", "{off}");
+    assert!(
+        off["detail"]
+            .as_str()
+            .unwrap()
+            .contains("send true or an object"),
+        "{off}"
+    );
+
+    // The pose check of the search's first grasp: the id, {gripper: id} and quality true.
+    let pose = &by_spec["grasps"][0]["pose"];
+    let check = |hand: Value, quality: Value| {
+        json!({
+            "object": "builtin:box", "hand": hand, "load": {"mass": 0.2}, "quality": quality,
+            "poses": [{"position": pose["position"], "quaternion": pose["quaternion"]}]
+        })
+    };
+    let (status, a) = post(&s, &c, "/v1/evaluate", &check(json!(ROBOTIQ), json!({})));
+    assert_eq!(status, 200, "{a}");
+    assert_eq!(a["results"][0]["status"], "ok", "{a}");
+    let (_, b) = post(
+        &s,
+        &c,
+        "/v1/evaluate",
+        &check(json!({"gripper": ROBOTIQ}), json!(true)),
+    );
+    assert_eq!(a, b, "a pose check takes {{gripper: id}} and quality: true");
+}
+
+#[test]
+fn a_pose_check_without_poses_is_told_so() {
+    let s = TestServer::start(Config::default());
+    let c = Contract::load();
+    let pose = json!({"position": [0, 0, 0], "quaternion": [0, 0, 0, 1]});
+    for (body, says) in [
+        (
+            json!({"object": "builtin:box", "hand": ROBOTIQ, "pose": [pose]}),
+            "(this one has `pose`)",
+        ),
+        (
+            json!({"object": "builtin:box", "hand": ROBOTIQ}),
+            "needs `poses`",
+        ),
+    ] {
+        let (status, p) = post(&s, &c, "/v1/evaluate", &body);
+        assert_eq!(status, 422, "{p}");
+        assert_eq!(p["pointer"], "/poses", "{p}");
+        assert!(p["detail"].as_str().unwrap().contains(says), "{p}");
+    }
+}
+
+#[test]
+fn errors_are_in_plain_words() {
+    let s = TestServer::start(Config::default());
+    let c = Contract::load();
+    let json_type = [("content-type", "application/json")];
+    for (route, body, pointer, says) in [
+        ("/v1/search", "", "", "the body is empty"),
+        ("/v1/evaluate", "", "", "the body is empty"),
+        (
+            "/v1/search",
+            r#"{"object": "builtin:box", "hand": {"mu": "high"}}"#,
+            "/hand/mu",
+            "expected a number, got the string \"high\"",
+        ),
+        (
+            "/v1/search",
+            r#"{"object": "builtin:box", "hand": 3}"#,
+            "/hand",
+            "expected a hand: a string id",
+        ),
+        (
+            "/v1/search",
+            r#"{"object": "builtin:box", "search": {"candidates": -4}}"#,
+            "/search/candidates",
+            "got the number -4",
+        ),
+        (
+            "/v1/search",
+            r#"{"object": "builtin:box", "hand": {"mu": 0.5"#,
+            "",
+            "ends too early",
+        ),
+        (
+            "/v1/evaluate",
+            r#"{"contacts": {}}"#,
+            "/contacts",
+            "expected an array, got an object",
+        ),
+    ] {
+        let r = s.call("POST", route, &json_type, body.as_bytes());
+        c.check("POST", route, &r);
+        let p = r.json();
+        assert!(matches!(r.status, 400 | 422), "{route} {body}: {p}");
+        assert_eq!(p["pointer"].as_str().unwrap_or(""), pointer, "{body}: {p}");
+        let detail = p["detail"].as_str().unwrap();
+        assert!(detail.contains(says), "{body}: {detail}");
+        for token in ["EOF", "f64", "usize", "u64", "struct ", "Some(", "sequence"] {
+            assert!(!detail.contains(token), "{body}: {detail}");
+        }
+    }
+}
