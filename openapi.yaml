@@ -1126,7 +1126,11 @@ components:
           oneOf:
             - { $ref: '#/components/schemas/ObjectPose' }
             - { type: 'null' }
-        quality: { $ref: '#/components/schemas/QualitySpec' }
+        quality:
+          description: '`true` (the defaults) or the settings; the measures are part of every answer, so `false` is refused (400).'
+          oneOf:
+            - { type: boolean, const: true }
+            - { $ref: '#/components/schemas/QualitySpec' }
         filters:
           type: object
           additionalProperties: false
@@ -1158,38 +1162,41 @@ components:
         load: { $ref: '#/components/schemas/TaskLoad' }
         scene: { $ref: '#/components/schemas/SceneRef' }
         hand:
-          type: object
-          additionalProperties: false
-          properties:
-            gripper:
-              description: A hand model; `null` is none.
-              oneOf:
-                - { $ref: '#/components/schemas/HandRef' }
-                - { type: 'null' }
-            fingers:
-              description: Default 3, or the hand model's finger count; a range needs min <= max (else 422).
-              oneOf:
-                - { type: integer, minimum: 2, maximum: 10 }
-                - type: object
-                  required: [min, max]
-                  additionalProperties: false
-                  properties:
-                    min: { type: integer, minimum: 2, maximum: 10 }
-                    max: { type: integer, minimum: 2, maximum: 10 }
-                - { type: 'null' }
-            mu: { type: [number, 'null'], exclusiveMinimum: 0 }
-            safety: { type: [number, 'null'], exclusiveMinimum: 0, description: The forces are built for mu / safety (default 1.5). Not with design_mu (422). }
-            design_mu: { type: [number, 'null'], exclusiveMinimum: 0, description: 'Alternative to safety: the friction the forces are built for (at most mu).' }
-            max_finger_force: { type: [number, 'null'], exclusiveMinimum: 0, description: 'N; default the hand model''s max_force, or 100 N for a bare finger count.' }
-            min_spacing: { type: [number, 'null'], minimum: 0, description: 'm; default the hand model''s finger_width (0 for a parallel jaw), or 0.01 for a bare finger count.' }
-            max_span: { type: [number, 'null'], exclusiveMinimum: 0 }
-            contact_model:
-              oneOf:
-                - { $ref: '#/components/schemas/ContactModel' }
-                - { type: 'null' }
-            torsion_gamma: { type: [number, 'null'], minimum: 0, description: 'A soft pad''s torsional friction length, m; default the hand model''s (2/3) mu patch_radius for ranking, and each jaw pad''s own (2/3) mu patch.radius once the jaw has closed (docs/contact-models.md).' }
-            keep_out: { $ref: '#/components/schemas/KeepOut' }
-            min_pad_overlap: { type: [number, 'null'], minimum: 0, maximum: 1, description: 'The least share of each jaw pad (or rounded fingertip''s footprint) over the object where the hand closes (default 0.5); below it the grasp is refused as edge_contact.' }
+          description: 'A hand id (the same as `{gripper: id}`) or the hand settings.'
+          oneOf:
+            - { type: string, minLength: 1, description: '`builtin:NAME` or a stored hand''s id: the same as `{gripper: id}`.' }
+            - type: object
+              additionalProperties: false
+              properties:
+                gripper:
+                  description: A hand model; `null` is none.
+                  oneOf:
+                    - { $ref: '#/components/schemas/HandRef' }
+                    - { type: 'null' }
+                fingers:
+                  description: Default 3, or the hand model's finger count; a range needs min <= max (else 422).
+                  oneOf:
+                    - { type: integer, minimum: 2, maximum: 10 }
+                    - type: object
+                      required: [min, max]
+                      additionalProperties: false
+                      properties:
+                        min: { type: integer, minimum: 2, maximum: 10 }
+                        max: { type: integer, minimum: 2, maximum: 10 }
+                    - { type: 'null' }
+                mu: { type: [number, 'null'], exclusiveMinimum: 0 }
+                safety: { type: [number, 'null'], exclusiveMinimum: 0, description: The forces are built for mu / safety (default 1.5). Not with design_mu (422). }
+                design_mu: { type: [number, 'null'], exclusiveMinimum: 0, description: 'Alternative to safety: the friction the forces are built for (at most mu).' }
+                max_finger_force: { type: [number, 'null'], exclusiveMinimum: 0, description: 'N; default the hand model''s max_force, or 100 N for a bare finger count.' }
+                min_spacing: { type: [number, 'null'], minimum: 0, description: 'm; default the hand model''s finger_width (0 for a parallel jaw), or 0.01 for a bare finger count.' }
+                max_span: { type: [number, 'null'], exclusiveMinimum: 0 }
+                contact_model:
+                  oneOf:
+                    - { $ref: '#/components/schemas/ContactModel' }
+                    - { type: 'null' }
+                torsion_gamma: { type: [number, 'null'], minimum: 0, description: 'A soft pad''s torsional friction length, m; default the hand model''s (2/3) mu patch_radius for ranking, and each jaw pad''s own (2/3) mu patch.radius once the jaw has closed (docs/contact-models.md).' }
+                keep_out: { $ref: '#/components/schemas/KeepOut' }
+                min_pad_overlap: { type: [number, 'null'], minimum: 0, maximum: 1, description: 'The least share of each jaw pad (or rounded fingertip''s footprint) over the object where the hand closes (default 0.5); below it the grasp is refused as edge_contact.' }
         search:
           type: object
           additionalProperties: false
@@ -1498,7 +1505,15 @@ components:
       description: Unknown fields are refused (400). An optional field given as `null` is the same as leaving it out, where its schema allows `null`.
       properties:
         object: { type: string }
-        hand: { $ref: '#/components/schemas/HandRef' }
+        hand:
+          description: 'A hand id, `{gripper: id}` (as /v1/search takes it) or a hand description.'
+          oneOf:
+            - { $ref: '#/components/schemas/HandRef' }
+            - type: object
+              required: [gripper]
+              additionalProperties: false
+              properties:
+                gripper: { type: string, minLength: 1 }
         poses:
           type: array
           minItems: 1
@@ -1528,7 +1543,11 @@ components:
             - { type: 'null' }
         torsion_gamma: { type: [number, 'null'], minimum: 0 }
         clearance: { type: [number, 'null'], minimum: 0 }
-        quality: { $ref: '#/components/schemas/QualitySpec' }
+        quality:
+          description: '`true` (the defaults) or the settings; the measures are part of every answer, so `false` is refused (400).'
+          oneOf:
+            - { type: boolean, const: true }
+            - { $ref: '#/components/schemas/QualitySpec' }
         keep_out: { $ref: '#/components/schemas/KeepOut' }
         scene: { $ref: '#/components/schemas/SceneRef' }
         min_pad_overlap: { type: [number, 'null'], minimum: 0, maximum: 1, description: 'As /v1/search''s hand.min_pad_overlap (default 0.5): a jaw pad or fingertip with less of itself over the object is edge_contact.' }

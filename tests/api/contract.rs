@@ -153,7 +153,10 @@ fn infrastructure_cases() -> Vec<Case> {
         case("GET", "/v1/objects/{id}", "/v1/objects/builtin:no-such", NONE, b"", 404),
         case("DELETE", "/v1/objects/{id}", "/v1/objects/builtin:box", NONE, b"", 403),
         case("DELETE", "/v1/objects/{id}", "/v1/objects/no-such-object", NONE, b"", 404),
-        case("POST", "/v1/objects", "/v1/objects", OCTET, b"solid x\nendsolid x\n", 400),
+        // No format: an ASCII STL is read as one (and has no facets); text that is no
+        // format at all is asked to name its format.
+        case("POST", "/v1/objects", "/v1/objects", OCTET, b"solid x\nendsolid x\n", 422),
+        case("POST", "/v1/objects", "/v1/objects", OCTET, b"not a mesh", 400),
         case("POST", "/v1/objects", "/v1/objects?format=3mf", OCTET, b"x", 400),
         case("POST", "/v1/objects", "/v1/objects?format=stl&surface=visual", OCTET, b"x", 400),
         case("POST", "/v1/objects", "/v1/objects?format=urdf&surface=best", OCTET, b"x", 400),

@@ -148,12 +148,18 @@ fn errors_are_in_plain_words() {
             "/v1/search",
             r#"{"object": "builtin:box", "search": {"candidates": -4}}"#,
             "/search/candidates",
-            "got the number -4",
+            "got -4",
+        ),
+        (
+            "/v1/search",
+            r#"{"object": "builtin:box", "search": {"top_k": "many"}}"#,
+            "/search/top_k",
+            "got the string \"many\"",
         ),
         (
             "/v1/search",
             r#"{"object": "builtin:box", "hand": {"mu": 0.5"#,
-            "",
+            "/hand",
             "ends too early",
         ),
         (
