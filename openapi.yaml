@@ -1066,10 +1066,21 @@ components:
           oneOf:
             - { type: array, items: { type: number } }
             - { type: 'null' }
+    Warnings:
+      description: 'Values that parse but look like a mistake of units or frames (docs/limits.md, "Plausibility"), each with the field and the likely fix; left out when there is none.'
+      type: array
+      items:
+        type: object
+        required: [pointer, detail]
+        additionalProperties: false
+        properties:
+          pointer: { type: string, description: JSON pointer of the field in the request. }
+          detail: { type: string }
     EvaluateResponse:
       type: object
       required: [status, reason, fingers, max_finger_force, max_interaction, residual]
       properties:
+        warnings: { $ref: '#/components/schemas/Warnings' }
         status: { type: string, enum: [ok, infeasible, ill_posed, interaction_failed] }
         reason: { type: [string, 'null'] }
         wrench_axis:
@@ -1555,6 +1566,7 @@ components:
       type: object
       required: [object, hand, pose_frame, wrench, results, counts]
       properties:
+        warnings: { $ref: '#/components/schemas/Warnings' }
         object: { type: string }
         hand: { type: string }
         pose_frame: { $ref: '#/components/schemas/PoseFrame' }
@@ -1605,6 +1617,7 @@ components:
       type: object
       required: [object, wrench, objective, quality, grasps, stats, hint]
       properties:
+        warnings: { $ref: '#/components/schemas/Warnings' }
         object:
           type: object
           required: [id]
@@ -2164,6 +2177,7 @@ components:
       type: object
       required: [id, name, type, fingers, description]
       properties:
+        warnings: { $ref: '#/components/schemas/Warnings' }
         id: { type: string }
         name: { type: string }
         type: { $ref: '#/components/schemas/HandKind' }

@@ -65,6 +65,7 @@ pub async fn hands_create(
         kind: d.kind,
         fingers: d.finger_count(),
         description: (**d).clone(),
+        warnings: crate::wire::plausible::hand_lengths(d, ""),
     };
     stored_response(put.created, &body, &format!("/v1/hands/{}", put.id))
 }

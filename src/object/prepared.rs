@@ -204,6 +204,11 @@ impl PreparedObject {
         self.aabb
     }
 
+    /// The object's size: the diagonal of its bounding box (m).
+    pub fn size(&self) -> f64 {
+        (self.aabb.1 - self.aabb.0).norm()
+    }
+
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.triangles.len()

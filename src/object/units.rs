@@ -174,14 +174,14 @@ fn guess_units(extent_m: f64, declared: Units) -> Option<Units> {
     if !extent_m.is_finite() || extent_m <= 0.0 || plausible(extent_m) {
         return None;
     }
-    // Prefer the unit that puts the object closest to 10 cm, the typical hand-held size.
-    ALL_UNITS
+    // The first unit, in the order mesh files are written in (CAD exports are in
+    // millimetres, scans and simulators in metres, inches and centimetres are rarer),
+    // that makes the object plausible: a 10 mm cube written in mm and declared m is
+    // 10 m, and millimetres, not centimetres (10 cm, nearer a hand-held size), is what
+    // its author meant.
+    [Units::Mm, Units::M, Units::In, Units::Cm]
         .into_iter()
-        .filter(|&u| u != declared && plausible(rescale(extent_m, declared, u)))
-        .min_by(|&a, &b| {
-            let d = |u| (rescale(extent_m, declared, u) / 0.1).ln().abs();
-            d(a).total_cmp(&d(b))
-        })
+        .find(|&u| u != declared && plausible(rescale(extent_m, declared, u)))
 }
 
 fn rescale(extent_m: f64, from: Units, to: Units) -> f64 {
@@ -209,6 +209,15 @@ mod tests {
         let w = units_warning(Units::Mm.to_metres(0.1), Units::Mm).expect("warning");
         assert!(w.contains("in m it would be 100.000 mm"), "{w}");
         assert_eq!(units_warning(0.1, Units::M), None);
+    }
+
+    #[test]
+    fn a_millimetre_cube_declared_in_metres_is_told_millimetres() {
+        // A 10 mm cube written in mm and declared m is 10 m across.
+        let w = units_warning(10.0, Units::M).expect("warning");
+        assert!(w.contains("in mm it would be 10.000 mm"), "{w}");
+        // Declared cm, the same cube is 100 mm across: plausible, no warning.
+        assert_eq!(units_warning(0.1, Units::Cm), None);
     }
 
     #[test]

@@ -41,6 +41,15 @@ pub fn run_request(
     let cancel = budget.cancel;
     let mut req = req.clone();
     let projections = object.map(|obj| project(&mut req, obj));
+    let warnings = match (object, &projections) {
+        (Some(obj), Some(p)) => {
+            let distances: Vec<Option<f64>> = p.iter().map(|p| p.distance).collect();
+            crate::wire::plausible::contact_distances(&distances, obj.size(), |i| {
+                format!("/contacts/{i}/position")
+            })?
+        }
+        _ => Vec::new(),
+    };
     let (contacts, load, options, want_optimal) = req.to_problem();
     let plan = quality_plan(&req, &contacts, &load, object)?;
     cost::evaluate(
@@ -69,6 +78,7 @@ pub fn run_request(
         response.projections = Some(p);
     }
     response.quality = quality;
+    response.warnings = warnings;
     budget.check()?;
     Ok(response)
 }

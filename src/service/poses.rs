@@ -13,6 +13,7 @@ use crate::hand::Motions;
 use crate::search::verify::PoseCheck;
 use crate::wire::WireError;
 use crate::wire::obstacles::SceneField;
+use crate::wire::plausible;
 use crate::wire::poses::{self, PoseEvaluateResponse, PoseResult};
 use crate::wire::search::gripper::{frame, resolve};
 use crate::wire::search::task_load;
@@ -76,9 +77,31 @@ pub fn run_as<C: Catalog + ?Sized>(
         frame: frame.object_pose,
     };
     let mut results = Vec::with_capacity(req.poses.len());
+    let mut warnings = plausible::hand_lengths(&hand, "/hand");
+    if let Some(mass) = req.load.mass {
+        let g = nalgebra::Vector3::from(req.load.gravity).norm();
+        warnings.extend(plausible::load_mass(
+            mass,
+            g,
+            hand.finger_count(),
+            settings.mu,
+            hand.max_force,
+            "/load/mass",
+        ));
+    }
+    let reach = hand.finger_depth + hand.max_aperture;
     for (i, p) in req.poses.iter().enumerate() {
         budget.check().map_err(Failure::Budget)?;
         let input = poses::pose(i, p, &hand, &frame)?;
+        let at = input.pose.position();
+        let distance = (object.project(&at).position - at).norm();
+        warnings.extend(plausible::pose_distance(
+            distance,
+            object.size(),
+            reach,
+            i,
+            format!("/poses/{i}/position"),
+        ));
         let verdict = match &input.contacts {
             None => check.jaw(&input.pose),
             Some(points) => check.fingertips(&input.pose, points),
@@ -97,7 +120,7 @@ pub fn run_as<C: Catalog + ?Sized>(
             quality,
         });
     }
-    let response = poses::respond(
+    let mut response = poses::respond(
         &object.id,
         &hand.name,
         &frame,
@@ -105,6 +128,7 @@ pub fn run_as<C: Catalog + ?Sized>(
         settings.quality.conventions(),
         results,
     );
+    response.warnings = warnings;
     let scene = form
         .scene(|| {
             crate::wire::scene::poses_scene(

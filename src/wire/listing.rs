@@ -117,6 +117,10 @@ pub struct HandCreated {
     pub fingers: usize,
     /// The validated description as stored (URDF-derived fields filled in).
     pub description: crate::hand::HandDescription,
+    /// Lengths that look like millimetres (`crate::wire::plausible`); left out when
+    /// there is none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<crate::wire::plausible::Warning>,
 }
 
 /// One line of `GET /v1/scenes`, and the answer of `POST /v1/scenes` (201 when new,

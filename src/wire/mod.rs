@@ -9,6 +9,7 @@ pub mod hand;
 pub mod listing;
 pub mod obstacles;
 pub mod plain;
+pub mod plausible;
 pub mod poses;
 pub mod quality;
 pub mod scene;

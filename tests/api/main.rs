@@ -15,6 +15,7 @@ mod hands;
 mod jobs;
 mod logs;
 mod obstacles;
+mod plausible;
 mod scene;
 mod server;
 mod slow;

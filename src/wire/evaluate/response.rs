@@ -154,6 +154,10 @@ pub struct EvaluateResponse {
     /// The quality measures and their conventions (requests with `quality`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub quality: Option<EvaluateQualityOut>,
+    /// Contacts that were moved far onto the object (`crate::wire::plausible`), each
+    /// with its field and the likely fix; left out when there is none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<crate::wire::plausible::Warning>,
 }
 
 /// Where one given contact landed on the object.
@@ -268,5 +272,6 @@ pub fn respond(
         object: None,
         projections: None,
         quality: None,
+        warnings: Vec::new(),
     }
 }

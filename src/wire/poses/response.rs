@@ -25,6 +25,10 @@ pub struct PoseEvaluateResponse {
     pub results: Vec<PoseResult>,
     /// How many poses got each status.
     pub counts: BTreeMap<PoseStatus, u64>,
+    /// What looks like a mistake of units or frames (`crate::wire::plausible`), each
+    /// with its field and the likely fix; left out when there is none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<crate::wire::plausible::Warning>,
 }
 
 /// The supplied wrench.
@@ -70,5 +74,6 @@ pub fn respond(
         },
         results,
         counts,
+        warnings: Vec::new(),
     }
 }

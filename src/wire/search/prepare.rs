@@ -10,6 +10,7 @@ use crate::search::{self, HalfSpace, Hand, Settings, TaskLoad};
 use crate::wire::check::{finite, finite_vec3, positive};
 use crate::wire::contact::resolve_model;
 use crate::wire::error::{WireError, parse_object};
+use crate::wire::plausible;
 use crate::wire::quality::QualityPlan;
 
 /// Parses a search request; a JSON or type error names the field.
@@ -29,6 +30,8 @@ pub struct Prepared {
     pub frame: super::gripper::Frame,
     /// How the quality measures are taken.
     pub quality: QualityPlan,
+    /// What looks like a mistake of units (`crate::wire::plausible`).
+    pub warnings: Vec<crate::wire::plausible::Warning>,
 }
 
 impl SearchRequest {
@@ -45,6 +48,7 @@ impl SearchRequest {
             super::gripper::resolve(self.hand.gripper.as_ref(), named_hand, "/hand/gripper")?;
         let task = self.task_load(object)?;
         let hand = self.hand(model.as_ref())?;
+        let warnings = self.warnings(model.as_ref(), &hand);
         let mut settings = self.settings(limits)?;
         let gripper = super::gripper::gripper(self, model, &frame, &task)?;
         settings.min_score = super::gripper::min_score(&self.filters)?;
@@ -57,7 +61,25 @@ impl SearchRequest {
             gripper,
             frame,
             quality,
+            warnings,
         })
+    }
+
+    /// The doubts about the hand model's lengths and a given mass against its forces.
+    fn warnings(&self, model: Option<&HandDescription>, hand: &Hand) -> Vec<plausible::Warning> {
+        let mut out = model.map_or_else(Vec::new, |m| plausible::hand_lengths(m, "/hand/gripper"));
+        if let (Some(mass), Some(max)) = (self.load.mass, hand.max_finger_force) {
+            let g = nalgebra::Vector3::from(self.load.gravity).norm();
+            out.extend(plausible::load_mass(
+                mass,
+                g,
+                hand.fingers_max,
+                hand.mu,
+                max,
+                "/load/mass",
+            ));
+        }
+        out
     }
 
     fn task_load(&self, object: &PreparedObject) -> Result<TaskLoad, WireError> {

@@ -38,6 +38,10 @@ pub struct SearchResponse {
     pub stats: Stats,
     /// What to relax when no grasp survived; `null` otherwise.
     pub hint: Option<String>,
+    /// Values that look like a mistake of units (a hand in millimetres, a mass in
+    /// grams), each with its field and the likely fix; left out when there is none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<crate::wire::plausible::Warning>,
 }
 
 /// The frame hand poses are given in, and what their axes mean.
@@ -289,6 +293,7 @@ pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) 
             .collect(),
         stats: outcome.stats.clone(),
         hint: outcome.hint.clone(),
+        warnings: prepared.warnings.clone(),
     }
 }
 
