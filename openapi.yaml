@@ -1388,8 +1388,10 @@ components:
       maxItems: 4
     Pose:
       type: object
-      required: [position, quaternion, matrix]
+      required: [frame_id, position, quaternion, matrix]
+      description: A pose in the planning frame it names; the pose check takes it back as it is.
       properties:
+        frame_id: { type: string, description: 'The planning frame: the request''s object_pose.frame_id, or "object".' }
         position: { $ref: '#/components/schemas/Vec3' }
         quaternion: { $ref: '#/components/schemas/Quaternion' }
         matrix:
@@ -1541,6 +1543,19 @@ components:
                 type: [array, 'null']
                 description: Multi-finger hands only, planning frame.
                 items: { $ref: '#/components/schemas/Vec3' }
+              frame_id:
+                type: [string, 'null']
+                description: 'The frame the pose is in (a search''s poses carry it): another than this check''s (object_pose.frame_id, or "object") is a 422 that says to send the search''s object_pose.'
+              matrix:
+                type: [array, 'null']
+                description: The pose as a row-major 4x4 matrix (a search's poses carry it); one that disagrees with position and quaternion is a 422.
+                items:
+                  type: array
+                  items: { type: number }
+                  minItems: 4
+                  maxItems: 4
+                minItems: 4
+                maxItems: 4
         object_pose:
           oneOf:
             - { $ref: '#/components/schemas/ObjectPose' }

@@ -181,3 +181,58 @@ fn errors_are_in_plain_words() {
         }
     }
 }
+
+#[test]
+fn a_search_pose_goes_back_to_the_pose_check_as_it_is_in_its_frame() {
+    let s = TestServer::start(Config::default());
+    let c = Contract::load();
+    let object_pose =
+        json!({"frame_id": "world", "position": [0.5, 0.0, 0.72], "quaternion": [0, 0, 0, 1]});
+    let (status, a) = post(
+        &s,
+        &c,
+        "/v1/search",
+        &json!({
+            "object": "builtin:box", "object_pose": object_pose, "hand": ROBOTIQ,
+            "load": {"mass": 0.2}, "search": {"candidates": 600, "seed": 3, "top_k": 1}
+        }),
+    );
+    assert_eq!(status, 200, "{a}");
+    let g = &a["grasps"][0];
+    // Every pose of the answer names its frame.
+    assert_eq!(g["pose"]["frame_id"], "world", "{g}");
+    assert_eq!(a["pose_frame"]["object_pose"]["frame_id"], "world");
+    let pose = g["pose"].clone();
+    let check = |object_pose: Option<&Value>, pose: &Value| {
+        let mut r = json!({"object": "builtin:box", "hand": ROBOTIQ, "load": {"mass": 0.2}, "poses": [pose]});
+        if let Some(p) = object_pose {
+            r["object_pose"] = p.clone();
+        }
+        r
+    };
+    // The pose object as the search gave it, with the search's object_pose: holds.
+    let (status, ok) = post(&s, &c, "/v1/evaluate", &check(Some(&object_pose), &pose));
+    assert_eq!(status, 200, "{ok}");
+    assert_eq!(ok["results"][0]["status"], "ok", "{ok}");
+    // Without the object_pose it is in another frame than the check's: told so.
+    let (status, p) = post(&s, &c, "/v1/evaluate", &check(None, &pose));
+    assert_eq!(status, 422, "{p}");
+    assert_eq!(p["pointer"], "/poses/0/frame_id", "{p}");
+    assert!(
+        p["detail"]
+            .as_str()
+            .unwrap()
+            .contains("send the object_pose the search had"),
+        "{p}"
+    );
+    // A matrix that disagrees with the position is refused, naming it.
+    let mut moved = pose.clone();
+    moved["position"][0] = json!(f(&pose["position"][0]) + 0.01);
+    let (status, p) = post(&s, &c, "/v1/evaluate", &check(Some(&object_pose), &moved));
+    assert_eq!(status, 422, "{p}");
+    assert_eq!(p["pointer"], "/poses/0/matrix", "{p}");
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap()
+}

@@ -58,4 +58,10 @@ pub struct PoseCandidate {
     /// Multi-finger hands: the fingertip contacts, planning frame (projected onto the
     /// mesh). Not given for a parallel jaw, whose contacts are where its pads close.
     pub contacts: Option<Vec<[Real; 3]>>,
+    /// The frame the pose is in, as a search's poses carry it: it must be this check's
+    /// (`object_pose.frame_id`, or `"object"` without one).
+    pub frame_id: Option<String>,
+    /// The pose as a 4x4 matrix, as a search's poses carry it: it must agree with
+    /// `position` and `quaternion` (so a search's pose object can be sent back as is).
+    pub matrix: Option<[[Real; 4]; 4]>,
 }

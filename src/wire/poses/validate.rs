@@ -138,7 +138,36 @@ pub fn pose(
     frame: &Frame,
 ) -> Result<PoseInput, WireError> {
     let at = format!("/poses/{i}");
+    if let Some(id) = &p.frame_id
+        && *id != frame.frame_id
+    {
+        return Err(WireError::invalid(
+            format!("{at}/frame_id"),
+            if frame.frame_id == crate::wire::search::gripper::OBJECT_FRAME {
+                format!(
+                    "pose {i} is in frame {id:?} but this check has no object_pose, so its poses are in the object's frame: send the object_pose the search had (frame_id {id:?}) with them"
+                )
+            } else {
+                format!(
+                    "pose {i} is in frame {id:?} but this check's object_pose is in {:?}: send the object_pose the search had, or poses in {:?}",
+                    frame.frame_id, frame.frame_id
+                )
+            },
+        ));
+    }
     let in_frame = isometry_at(&at, &p.position, &p.quaternion)?;
+    if let Some(m) = &p.matrix {
+        let given = nalgebra::Matrix4::from_fn(|r, c| m[r][c]);
+        let gap = (given - in_frame.to_homogeneous()).abs().max();
+        if !(gap <= 1e-6) {
+            return Err(WireError::invalid(
+                format!("{at}/matrix"),
+                format!(
+                    "disagrees with position and quaternion (by {gap:.3e}): send one pose, or leave matrix out"
+                ),
+            ));
+        }
+    }
     let to_object = frame.object_pose.inverse();
     let pose = Pose {
         iso: to_object * in_frame,

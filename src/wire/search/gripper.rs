@@ -10,6 +10,9 @@ use crate::wire::check::{finite, finite_vec3, isometry_at, positive};
 use crate::wire::error::WireError;
 use nalgebra::Isometry3;
 
+/// The frame of poses when a request has no `object_pose`: the object's own.
+pub const OBJECT_FRAME: &str = "object";
+
 /// The frame hand poses are answered in.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
@@ -23,7 +26,7 @@ pub struct Frame {
 pub fn frame(pose: Option<&ObjectPoseSpec>) -> Result<Frame, WireError> {
     let Some(p) = pose else {
         return Ok(Frame {
-            frame_id: "object".into(),
+            frame_id: OBJECT_FRAME.into(),
             object_pose: Isometry3::identity(),
         });
     };

@@ -13,18 +13,23 @@ use crate::search::HandPlan;
 use crate::wire::check::array;
 use serde::Serialize;
 
-/// A pose: position, unit quaternion `[x, y, z, w]` and the 4x4 homogeneous matrix
-/// (row-major, last row `[0, 0, 0, 1]`).
+/// A pose: the frame it is in, position, unit quaternion `[x, y, z, w]` and the 4x4
+/// homogeneous matrix (row-major, last row `[0, 0, 0, 1]`). The pose check takes it
+/// back as it is.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct PoseOut {
+    /// The planning frame (`pose_frame.frame_id`).
+    pub frame_id: String,
     pub position: [Real; 3],
     pub quaternion: [Real; 4],
     pub matrix: [[Real; 4]; 4],
 }
 
-impl From<&Pose> for PoseOut {
-    fn from(p: &Pose) -> Self {
+impl PoseOut {
+    /// `p`, a pose in frame `frame_id`.
+    pub fn in_frame(p: &Pose, frame_id: &str) -> Self {
         PoseOut {
+            frame_id: frame_id.to_owned(),
             position: array(&p.position()),
             quaternion: p.quaternion_xyzw(),
             matrix: p.matrix(),
@@ -177,12 +182,15 @@ pub fn pose_out(input: PoseInput<'_>) -> HandPoseOut {
         .zip(hand.urdf.as_ref())
         .map(|(t, u)| BasePoseOut {
             link: u.base_link.clone(),
-            pose: PoseOut::from(&Pose {
-                iso: pose.iso * t.iso.inverse(),
-            }),
+            pose: PoseOut::in_frame(
+                &Pose {
+                    iso: pose.iso * t.iso.inverse(),
+                },
+                &frame.frame_id,
+            ),
         });
     HandPoseOut {
-        pose: PoseOut::from(&pose),
+        pose: PoseOut::in_frame(&pose, &frame.frame_id),
         base_pose,
         approach: array(&pose.approach()),
         closing: array(&pose.closing()),

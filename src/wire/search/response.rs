@@ -63,9 +63,12 @@ pub struct PoseFrameOut {
 pub fn pose_frame_out(frame: &super::gripper::Frame) -> PoseFrameOut {
     PoseFrameOut {
         frame_id: frame.frame_id.clone(),
-        object_pose: PoseOut::from(&crate::hand::Pose {
-            iso: frame.object_pose,
-        }),
+        object_pose: PoseOut::in_frame(
+            &crate::hand::Pose {
+                iso: frame.object_pose,
+            },
+            &frame.frame_id,
+        ),
         axes: AxesOut {
             approach: "+z",
             closing: "+x",
