@@ -231,7 +231,7 @@ fn cloud(
                 return Err(WireError::invalid(
                     &field,
                     format!(
-                        "holds {} bytes, not a whole number of little-endian f32 triples (12 bytes each)",
+                        "holds {} bytes, not a whole number of (x, y, z) triples of 32-bit little-endian floats (12 bytes each)",
                         bytes.len()
                     ),
                 ));
@@ -260,7 +260,7 @@ fn cloud(
         (None, None) => {
             return Err(WireError::invalid(
                 at,
-                "needs points ([[x, y, z], ...]) or points_f32 (base64 of little-endian f32 triples)",
+                "needs points ([[x, y, z], ...]) or points_f32 (base64 of (x, y, z) triples of 32-bit little-endian floats)",
             ));
         }
     };
