@@ -79,7 +79,14 @@ pub fn parse(bytes: &[u8], limits: &Limits) -> Result<(RawMesh, Vec<String>), Lo
             } else {
                 ""
             };
-            LoadError::new(kind, format!("{e} (after {i} good facets){also}")).at(format!("facet {}", i + 1))
+            // The parser says "expected finite f32, got NaN which is Nan": say it plainly.
+            let said = e.to_string();
+            let said = if said.contains("finite f32") {
+                "a coordinate is not a finite number (NaN or infinity)".to_owned()
+            } else {
+                said.replace("f32", "number")
+            };
+            LoadError::new(kind, format!("{said} (after {i} good facets){also}")).at(format!("facet {}", i + 1))
         })?;
         if mesh.triangles.len() >= limits.max_triangles {
             limits.check_triangles(i + 1)?;
