@@ -204,9 +204,14 @@ impl LoadError {
         self
     }
 
-    /// The "how to fix" hint of the kind.
+    /// The "how to fix" hint of the kind; one that points at "the line named above"
+    /// loses that clause when the error names no place.
     pub fn hint(&self) -> &'static str {
-        self.kind.hint()
+        match (self.kind, &self.location) {
+            (LoadErrorKind::Syntax, None) => "re-export the file",
+            (LoadErrorKind::Xml, None) => "fix the XML",
+            _ => self.kind.hint(),
+        }
     }
 }
 
@@ -219,8 +224,24 @@ impl fmt::Display for LoadError {
         if let Some(l) = &self.location {
             write!(f, " at {l}")?;
         }
-        write!(f, ": {}; how to fix: {}", self.detail, self.kind.hint())
+        write!(f, ": {}; how to fix: {}", self.detail, self.hint())
     }
 }
 
 impl std::error::Error for LoadError {}
+
+#[cfg(test)]
+mod hint_tests {
+    use super::*;
+
+    #[test]
+    fn a_hint_points_at_a_line_only_when_one_is_named() {
+        let unplaced = LoadError::new(LoadErrorKind::Syntax, "not a readable STL");
+        assert!(!unplaced.to_string().contains("named above"), "{unplaced}");
+        let placed = unplaced.clone().at("line 3");
+        assert!(
+            placed.to_string().contains("check the line named above"),
+            "{placed}"
+        );
+    }
+}

@@ -2,7 +2,8 @@
 # The curl suite: starts the graspd release binary on a free port with a temporary
 # data dir and a token, then drives every route with curl and checks answers with
 # jq: good requests, the bad inputs of every route, the paper's Example (a)
-# through /v1/evaluate, and a graceful stop on SIGTERM.
+# through /v1/evaluate, a graceful stop on SIGTERM, and then every example of the
+# README run as printed (tests/readme/run.sh).
 #
 #   bash tests/curl/run.sh            # uses $GRASPD_BIN or <target>/release/graspd
 #
@@ -337,7 +338,15 @@ done
 req POST "/v1/objects?format=urdf" "${AUTH[@]}" -F "meshes/tet.stl=@$tmp/tet.stl"
 problem "objects: a bundle without a .urdf part is 422" 422 invalid /parts
 req POST "/v1/objects?format=3mf" "${OCT[@]}" --data-binary @"$tmp/tet.stl";     problem "objects: format=3mf is 400" 400 bad-query
-req POST "/v1/objects" "${OCT[@]}" --data-binary @"$tmp/tet.stl";               problem "objects: no format is 400" 400 bad-query
+req POST "/v1/objects" "${OCT[@]}" --data-binary @"$tmp/tet.stl"
+expect "objects: no format, an STL's bytes: read as STL and said so" 201 '.detected_format == "stl" and .format == "stl"'
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' > "$tmp/tri.obj"
+req POST "/v1/objects?format=stl" "${OCT[@]}" --data-binary @"$tmp/tri.obj"
+problem "objects: an OBJ sent as format=stl is 422 naming both" 422 unusable-object
+jq -e '.code == "wrong_format" and (.detail | contains("looks like an OBJ file, not stl"))' "$tmp/body" >/dev/null \
+    && pass "objects: the wrong format's detail names both" || fail "objects: the wrong format's detail names both" "$(body)"
+printf 'hello' > "$tmp/hello.txt"
+req POST "/v1/objects" "${OCT[@]}" --data-binary @"$tmp/hello.txt";             problem "objects: no format and no recognisable bytes is 400" 400 bad-query
 req POST "/v1/objects?format=stl&units=furlong" "${OCT[@]}" --data-binary @"$tmp/tet.stl"; problem "objects: units=furlong is 400" 400 bad-query
 req POST "/v1/objects?format=stl&units=mm&crease_angle_deg=200" "${OCT[@]}" --data-binary @"$tmp/tet.stl"; problem "objects: crease_angle_deg=200 is 400" 400 bad-query
 req POST "/v1/objects?format=stl" "${J[@]}" --data-binary '{}';                 problem "objects: a JSON body for an STL is 415" 415 media-type
@@ -478,6 +487,16 @@ code=0; wait "$pid" || code=$?
 pid=""
 [ "$code" = 0 ] && pass "SIGTERM stops graspd with status 0" || fail "SIGTERM stops graspd with status 0" "exit $code"
 grep -q '"graspd stopped"' "$tmp/log" && pass "shutdown is logged" || fail "shutdown is logged"
+
+# --- the README's examples, run as printed, on a service of their own -----------------
+readme_out=$(GRASPD_BIN="$bin" bash "$root/tests/readme/run.sh" 2>&1)
+echo "$readme_out" | grep -E '^(ok|FAIL) '
+readme_tally=$(echo "$readme_out" | tail -1)
+if [[ $readme_tally =~ ^([0-9]+)\ passed,\ ([0-9]+)\ failed$ ]]; then
+    passed=$((passed + BASH_REMATCH[1])); failed=$((failed + BASH_REMATCH[2]))
+else
+    fail "the README's examples ran" "$readme_out"
+fi
 
 echo
 echo "$passed passed, $failed failed"

@@ -4,7 +4,8 @@
 An example is a ```sh block after a marker line `<!-- example: NAME -->` (optionally
 `<!-- example: NAME rtol=1e-3 -->`); the ```json block right after it, if any, is its
 printed output. Each is run with bash (pipefail) from the repository's root, against
-the service at --base (every `localhost:8080` of the script is replaced by it), and:
+the service at --base (every `localhost:8080` and `127.0.0.1:8080` of the script is
+replaced by it), and:
 
 - its exit status must be 0;
 - its output, read as a stream of JSON values, must equal the printed one: strings,
@@ -67,6 +68,23 @@ def values(text):
     return out
 
 
+def wrapped(value, width=100):
+    """`value` as compact JSON, one line when it fits in `width`, else one top-level
+    key (or item) a line, as the README prints its answers."""
+    line = json.dumps(value, separators=(",", ":"), ensure_ascii=False)
+    if len(line) <= width or not isinstance(value, (dict, list)):
+        return [line]
+    if isinstance(value, dict):
+        parts = [json.dumps(k) + ":" + json.dumps(v, separators=(",", ":"), ensure_ascii=False)
+                 for k, v in value.items()]
+        opening, closing = "{", "}"
+    else:
+        parts = [json.dumps(v, separators=(",", ":"), ensure_ascii=False) for v in value]
+        opening, closing = "[", "]"
+    return [(opening if i == 0 else " ") + p + ("," if i < len(parts) - 1 else closing)
+            for i, p in enumerate(parts)]
+
+
 def differ(got, want, rtol, atol, at="$"):
     """Where `got` first differs from `want`, or None."""
     num = (int, float)
@@ -108,7 +126,8 @@ def main():
     host = args.base.removeprefix("http://")
     for name, opts, script, out, _ in examples(lines):
         run = subprocess.run(
-            ["bash", "-o", "pipefail", "-c", script.replace("localhost:8080", host)],
+            ["bash", "-o", "pipefail", "-c",
+             script.replace("localhost:8080", host).replace("127.0.0.1:8080", host)],
             cwd=root, capture_output=True, text=True, timeout=300,
         )
         problem = None
@@ -123,7 +142,7 @@ def main():
             if problem is None:
                 if args.write:
                     if got != want:
-                        rewrites.append((out, run.stdout.strip().split("\n")))
+                        rewrites.append((out, [l for v in got for l in wrapped(v)]))
                 else:
                     rtol = float(opts.get("rtol", "1e-6"))
                     d = differ(got, want, rtol, 1e-9) if len(got) == len(want) else \
