@@ -1173,9 +1173,10 @@ components:
         load: { $ref: '#/components/schemas/TaskLoad' }
         scene: { $ref: '#/components/schemas/SceneRef' }
         hand:
-          description: 'A hand id (the same as `{gripper: id}`) or the hand settings.'
+          description: 'A hand id (the same as `{gripper: id}`), a hand description (the same as `{gripper: description}`) or the hand settings.'
           oneOf:
             - { type: string, minLength: 1, description: '`builtin:NAME` or a stored hand''s id: the same as `{gripper: id}`.' }
+            - { $ref: '#/components/schemas/HandDescription' }
             - type: object
               additionalProperties: false
               properties:
@@ -1526,7 +1527,7 @@ components:
               required: [gripper]
               additionalProperties: false
               properties:
-                gripper: { type: string, minLength: 1 }
+                gripper: { $ref: '#/components/schemas/HandRef' }
         poses:
           type: array
           minItems: 1
@@ -1704,6 +1705,7 @@ components:
                  crease_angle_deg, warnings, closed_components, interior_faces_dropped, surface,
                  surface_requested, surface_reason, scene_meshes, links, merged_links]
       properties:
+        detected_format: { type: string, enum: [stl, obj, ply, dae, gltf, glb], description: 'An upload sent without format (its answer only): the format its bytes were recognised as.' }
         triangle_count: { type: integer, minimum: 0, description: Triangles after cleaning. }
         vertex_count: { type: integer, minimum: 0 }
         bbox_min: { $ref: '#/components/schemas/Vec3' }
@@ -1888,12 +1890,9 @@ components:
           properties:
             report: { $ref: '#/components/schemas/ObjectReport' }
     UploadResponse:
-      description: The same document as GET /v1/objects/{id}, with detected_format when the upload gave no format.
+      description: The same document as GET /v1/objects/{id}; its report has detected_format when the upload gave no format.
       allOf:
         - { $ref: '#/components/schemas/ObjectDetail' }
-        - type: object
-          properties:
-            detected_format: { type: string, enum: [stl, obj, ply, dae, gltf, glb], description: 'The format the bytes were recognised as, when the upload gave no format.' }
     Deleted:
       type: object
       required: [id, deleted]

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Every problem+json the Rust suites received (recorded by tests/util's HTTP helpers in
-# target/problems/) is in plain words: no Rust type names (f64, usize, struct HandSpec,
-# Some(..)) and no parser jargon ("EOF while parsing"). Run by tests/run-all.sh after
-# `cargo test`.
+# Every problem+json the Rust suites and the curl suite received (recorded in
+# target/problems/ by tests/util's HTTP helpers and the curl suite's `req`) is in plain
+# words: no Rust type names (f64, usize, struct HandSpec, Some(..)) and no parser jargon
+# ("EOF while parsing"). Run by tests/run-all.sh after both.
 set -euo pipefail
 dir=${1:?usage: plain-words.sh TARGET/problems}
 shopt -s nullglob

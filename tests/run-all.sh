@@ -21,9 +21,6 @@ echo "== cargo test ${flags[*]:-}"
 rm -rf "$target/problems"
 cargo test --locked "${flags[@]}"
 
-echo "== problem details in plain words"
-bash tests/plain-words.sh "$target/problems"
-
 # The binary the integration tests ran (cargo test builds it for them) is the one the
 # curl suite drives. A separate `cargo build --bin graspd` would compile the dependencies
 # again without the dev-dependencies' features: three minutes on a 2-core machine.
@@ -35,6 +32,10 @@ fi
 
 echo "== curl suite"
 GRASPD_BIN="$bin" bash tests/curl/run.sh
+
+# Every problem+json the Rust suites and the curl suite received.
+echo "== problem details in plain words"
+bash tests/plain-words.sh "$target/problems"
 
 echo "== scenes: Khronos glTF validator, trimesh and Blender"
 GRASPD_BIN="$bin" bash tests/scenes/run.sh

@@ -70,7 +70,7 @@ pub fn check_part_path(path: &str) -> Result<(), String> {
 
 /// `POST /v1/objects?format=stl|obj|ply|dae|gltf|glb|urdf&units=m|cm|mm|in&surface=auto|visual|collision&name=...&crease_angle_deg=...`.
 /// A single mesh file may leave `format` out: it is detected from the bytes, and the
-/// answer's `detected_format` says what was found.
+/// report's `detected_format` says what was found.
 pub async fn objects_create(
     State(state): State<AppState>,
     req: Request,
@@ -207,7 +207,7 @@ pub async fn objects_create(
             .await??
     };
     let mut body: UploadResponse = stored.detail;
-    body.detected_format = detected;
+    body.report.detected_format = detected;
     let location = format!("/v1/objects/{}", body.summary.id);
     stored_response(stored.created, &body, &location)
 }

@@ -169,14 +169,30 @@ impl PreparedObject {
         Ok(())
     }
 
-    /// The content address: SHA-256 over the name, the canonical mesh's digest
-    /// (vertex bits and oriented indices after cleaning, in metres), the mass, the COM
-    /// and a non-default crease angle.
+    /// The content address: SHA-256 over the canonical mesh's digest (vertex bits and
+    /// oriented indices after cleaning, in metres), the mass, the COM and a non-default
+    /// crease angle. The name is metadata, not content: the same geometry under another
+    /// name is the same object.
     pub fn content_id(&self) -> String {
+        self.content_hash(None)
+    }
+
+    /// The address objects were stored under before the name left the id (it hashed
+    /// the name first): a record under it is still this object.
+    pub fn content_id_with_name(&self) -> String {
+        self.content_hash(Some(&self.name))
+    }
+
+    fn content_hash(&self, name: Option<&str>) -> String {
         let mut h = Sha256::new();
-        h.update(b"graspd-object-v2\0");
-        h.update((self.name.len() as u64).to_le_bytes());
-        h.update(self.name.as_bytes());
+        match name {
+            Some(name) => {
+                h.update(b"graspd-object-v2\0");
+                h.update((name.len() as u64).to_le_bytes());
+                h.update(name.as_bytes());
+            }
+            None => h.update(b"graspd-object-v3\0"),
+        }
         h.update(self.mesh_digest);
         for x in self
             .mass

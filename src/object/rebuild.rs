@@ -48,8 +48,13 @@ impl ObjectStore {
                 .map_err(|e| corrupt(e.to_string()))?;
             Ok(obj)
         };
-        let obj = build(&self.limits)?;
+        let mut obj = build(&self.limits)?;
         if obj.id == meta.id {
+            return Ok(obj);
+        }
+        // Stored when the name was part of the id: the same object, under that id.
+        if obj.content_id_with_name() == meta.id {
+            obj.id = meta.id.clone();
             return Ok(obj);
         }
         // Stored before overlapping closed pieces were united: its id is the hash of
@@ -59,8 +64,9 @@ impl ObjectStore {
             ..self.limits
         };
         if let Ok(mut old) = build(&keep)
-            && old.id == meta.id
+            && (old.id == meta.id || old.content_id_with_name() == meta.id)
         {
+            old.id = meta.id.clone();
             old.report.warnings.push(format!(
                 "stored before overlapping closed pieces were united, so it is served as \
                  stored, with the faces buried inside other pieces; upload the same files \

@@ -65,6 +65,10 @@ pub struct ValidationReport {
     pub links: Vec<LinkReport>,
     /// The links merged into one rigid body through fixed joints (empty for one link).
     pub merged_links: Vec<String>,
+    /// An upload sent without `format`: the format its bytes were recognised as (only
+    /// in the upload's answer).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub detected_format: Option<super::formats::MeshFormat>,
 }
 
 /// What one URDF link contributed to the object's surface.
@@ -205,6 +209,7 @@ impl ValidationReport {
             scene_meshes: Vec::new(),
             links: Vec::new(),
             merged_links: Vec::new(),
+            detected_format: None,
         }
     }
 }

@@ -113,10 +113,13 @@ impl ObjectStore {
     pub fn put(&self, upload: &Upload) -> Result<Put, StoreError> {
         let mut obj = prepare(upload, &self.limits)?;
         obj.set_mass_properties(upload.mass, upload.com)?;
-        let obj = Arc::new(obj);
         let id = obj.id.clone();
         let _writing = lock(&self.write_lock);
         if let Some(meta) = read(&self.index).get(&id).cloned() {
+            // The same geometry stored before, perhaps under another name: the name is
+            // metadata, not content, and the stored record's stays.
+            obj.name = meta.name.clone();
+            let obj = Arc::new(obj);
             lock(&self.seen).insert(id.clone(), Instant::now());
             lock(&self.cache).insert(obj.clone());
             return Ok(Put {
@@ -183,6 +186,7 @@ impl ObjectStore {
                 .map(|d| d.as_secs())
                 .unwrap_or(0),
         };
+        let obj = Arc::new(obj);
         let written = gobj::write_record(&self.records, &meta, &body)?;
         // Another replica stored it first: serve its header, as a later upload would.
         let meta = match written {

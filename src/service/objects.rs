@@ -152,7 +152,6 @@ impl Objects {
         Ok(ObjectDetail {
             summary,
             report: obj.report.clone(),
-            detected_format: None,
         })
     }
 
@@ -180,7 +179,6 @@ impl Objects {
             detail: ObjectDetail {
                 summary: Self::stored_summary(&put.meta, Some(&put.object)),
                 report: put.object.report.clone(),
-                detected_format: None,
             },
         })
     }

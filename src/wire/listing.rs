@@ -55,9 +55,6 @@ pub struct ObjectDetail {
     #[serde(flatten)]
     pub summary: ObjectSummary,
     pub report: ValidationReport,
-    /// An upload sent without `format`: the format its bytes were recognised as.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub detected_format: Option<crate::object::MeshFormat>,
 }
 
 /// `POST /v1/objects` answer (201 when new, 200 when already stored): the same

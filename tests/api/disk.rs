@@ -98,7 +98,11 @@ fn an_upload_to_a_full_disk_is_a_507_and_everything_stored_before_stays() {
         let r = http(
             addr,
             "POST",
-            &format!("/v1/objects?format=obj&name=part-{i}"),
+            // Another crease angle is another object (a name would not be: it is metadata).
+            &format!(
+                "/v1/objects?format=obj&name=part-{i}&crease_angle_deg={}",
+                1.0 + i as f64 * 0.4
+            ),
             &[("content-type", "application/octet-stream")],
             &can,
         );

@@ -54,6 +54,17 @@ fn a_hand_and_quality_take_the_same_forms_on_every_route() {
         untimed(by_spec.clone()),
         "a string hand is {{gripper: id}}"
     );
+    // A description as the hand itself, as the pose check takes it.
+    let description =
+        serde_json::to_value(graspd::hand::builtin::get("robotiq-2f-85").unwrap()).unwrap();
+    let (status, by_description) =
+        post(&s, &c, "/v1/search", &box_search(description.clone(), None));
+    assert_eq!(status, 200, "{by_description}");
+    assert_eq!(
+        untimed(by_description)["grasps"],
+        untimed(by_spec.clone())["grasps"],
+        "a description as the hand is {{gripper: description}}"
+    );
     let (status, quality_on) = post(
         &s,
         &c,
@@ -100,6 +111,16 @@ fn a_hand_and_quality_take_the_same_forms_on_every_route() {
         &check(json!({"gripper": ROBOTIQ}), json!(true)),
     );
     assert_eq!(a, b, "a pose check takes {{gripper: id}} and quality: true");
+    let (_, d) = post(
+        &s,
+        &c,
+        "/v1/evaluate",
+        &check(json!({"gripper": description}), json!({})),
+    );
+    assert_eq!(
+        a["results"], d["results"],
+        "a pose check takes {{gripper: description}}"
+    );
 }
 
 #[test]

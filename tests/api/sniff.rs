@@ -71,7 +71,7 @@ fn format_may_be_left_out_when_the_bytes_say_it() {
         assert!(r.status == 201 || r.status == 200, "{format}: {}", r.text());
         c.check("POST", "/v1/objects", &r);
         let answer = r.json();
-        assert_eq!(answer["detected_format"], format, "{answer}");
+        assert_eq!(answer["report"]["detected_format"], format, "{answer}");
         assert_eq!(answer["format"], format, "{answer}");
         // The same bytes declared get the same object, without the detection note.
         let declared = s.call(
@@ -82,7 +82,7 @@ fn format_may_be_left_out_when_the_bytes_say_it() {
         );
         assert_eq!(declared.status, 200, "{}", declared.text());
         assert_eq!(declared.json()["id"], answer["id"]);
-        assert!(declared.json().get("detected_format").is_none());
+        assert!(declared.json()["report"].get("detected_format").is_none());
     }
     for (body, says) in [
         (

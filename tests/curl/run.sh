@@ -52,6 +52,10 @@ req() {
         -X "$method" "$@" "$base$path" 2>"$tmp/curl_err") || true
     status=${out%% *}
     ctype=${out#* }
+    # Every problem answered is kept for tests/plain-words.sh (run by run-all after this).
+    if [ "$ctype" = "application/problem+json" ]; then
+        mkdir -p "$target/problems" && { tr -d '\n' < "$tmp/body"; echo; } >> "$target/problems/curl.jsonl"
+    fi
 }
 body() { cat "$tmp/body"; }
 header() { grep -i "^$1:" "$tmp/headers" | head -1 | cut -d' ' -f2- | tr -d '\r'; }
@@ -339,7 +343,7 @@ req POST "/v1/objects?format=urdf" "${AUTH[@]}" -F "meshes/tet.stl=@$tmp/tet.stl
 problem "objects: a bundle without a .urdf part is 422" 422 invalid /parts
 req POST "/v1/objects?format=3mf" "${OCT[@]}" --data-binary @"$tmp/tet.stl";     problem "objects: format=3mf is 400" 400 bad-query
 req POST "/v1/objects" "${OCT[@]}" --data-binary @"$tmp/tet.stl"
-expect "objects: no format, an STL's bytes: read as STL and said so" 201 '.detected_format == "stl" and .format == "stl"'
+expect "objects: no format, an STL's bytes: read as STL and said so" 201 '.report.detected_format == "stl" and .format == "stl"'
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' > "$tmp/tri.obj"
 req POST "/v1/objects?format=stl" "${OCT[@]}" --data-binary @"$tmp/tri.obj"
 problem "objects: an OBJ sent as format=stl is 422 naming both" 422 unusable-object

@@ -729,6 +729,7 @@ fn uploads_of_the_new_formats_match_the_contract() {
         201,
     );
     assert_eq!(r.json()["format"], "glb");
+    let glb_id = r.json()["id"].clone();
     assert_eq!(r.json()["report"]["scene_meshes"][0], "Mesh");
     let r = post(
         "/v1/objects?format=dae&name=knuckle",
@@ -742,7 +743,10 @@ fn uploads_of_the_new_formats_match_the_contract() {
         ("Box.gltf", read("gltf_box/Box.gltf")),
         ("Box0.bin", read("gltf_box/Box0.bin")),
     ]);
-    let r = post("/v1/objects?format=gltf", MULTIPART, &body, 201);
+    // The same box as the .glb above: the same geometry is the same object, whatever
+    // its file and name (200, the stored record's id).
+    let r = post("/v1/objects?format=gltf", MULTIPART, &body, 200);
+    assert_eq!(r.json()["id"], glb_id);
     assert_eq!(r.json()["report"]["triangle_count"], 12);
     let id = r.json()["id"].as_str().unwrap().to_owned();
     let shown = s.get(&format!("/v1/objects/{id}"));

@@ -244,9 +244,14 @@ fn cache_stays_under_its_byte_budget() {
         .object
         .memory_bytes();
     let s = ObjectStore::open(dir.path(), Limits::default(), 2 * one + one / 2).unwrap();
-    let ids: Vec<String> = ["a", "b", "c", "d"]
+    // Four objects: the masses differ (the name is not part of the id).
+    let ids: Vec<String> = [0.1, 0.2, 0.3, 0.4]
         .iter()
-        .map(|n| s.put(&upload(n)).unwrap().object.id.clone())
+        .map(|&m| {
+            let mut u = upload("part");
+            u.mass = Some(m);
+            s.put(&u).unwrap().object.id.clone()
+        })
         .collect();
     assert!(s.cached_bytes() <= 2 * one + one / 2);
     assert_eq!(s.cached_ids().len(), 2);
@@ -395,4 +400,48 @@ fn racing_uploads_through_two_replicas_store_one_record() {
     );
     assert_eq!(record_files(dir.path()).len(), 1);
     assert_eq!(ra.meta, rb.meta, "both answer the stored header");
+}
+
+/// The name is metadata, not content (issue 27): the same geometry under another name is
+/// the same object, answered with the name it was stored under; a record stored when
+/// the name was part of the id still loads under that id.
+#[test]
+fn the_name_is_not_part_of_the_id_and_old_ids_still_load() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = open(dir.path());
+    let first = s.put(&upload("left block")).unwrap();
+    let again = s.put(&upload("right block")).unwrap();
+    assert!(first.created && !again.created);
+    assert_eq!(again.object.id, first.object.id);
+    assert_eq!(again.object.name, "left block", "the stored name stays");
+    assert_eq!(s.get(&first.object.id).unwrap().name, "left block");
+    assert_eq!(record_files(dir.path()).len(), 1);
+
+    // The record as a store from before wrote it: under the id that hashed the name.
+    let old_id = first.object.content_id_with_name();
+    assert_ne!(old_id, first.object.id);
+    drop(s);
+    let objects = dir.path().join("objects");
+    let record = std::fs::read(objects.join(format!("{}.gobj", first.object.id))).unwrap();
+    let text = record
+        .windows(first.object.id.len())
+        .position(|w| w == first.object.id.as_bytes());
+    let at = text.expect("the header holds the id");
+    let mut old = record.clone();
+    old[at..at + old_id.len()].copy_from_slice(old_id.as_bytes());
+    std::fs::remove_file(objects.join(format!("{}.gobj", first.object.id))).unwrap();
+    std::fs::write(objects.join(format!("{old_id}.gobj")), old).unwrap();
+    for stale in std::fs::read_dir(dir.path()).unwrap() {
+        let p = stale.unwrap().path();
+        if p.is_file() {
+            std::fs::remove_file(p).unwrap();
+        }
+    }
+    let s = open(dir.path());
+    let o = s.get(&old_id).unwrap_or_else(|e| panic!("{e:?}"));
+    assert_eq!(
+        (o.id.as_str(), o.name.as_str()),
+        (old_id.as_str(), "left block")
+    );
+    assert!(s.corrupted().is_empty(), "{:?}", s.corrupted());
 }

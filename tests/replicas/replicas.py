@@ -350,7 +350,7 @@ def main():
         check("store down: /readyz 503", wait_for(lambda: a.ready() == 503, 15))
         other = scan.replace(b"v ", b"v  ", 1)
         t0 = time.monotonic()
-        s, h, body = a.post("/v1/objects?format=obj&name=mustard-2", other,
+        s, h, body = a.post("/v1/objects?format=obj&name=mustard-2&crease_angle_deg=20", other,
                             headers={"Content-Type": "application/octet-stream"})
         took = time.monotonic() - t0
         check("store down: an upload is 503 with Retry-After, not 500",
@@ -371,7 +371,7 @@ def main():
               f"{s} {body[:300]}")
         _, raw, lines = results(b, jid)
         check("the first job's results are still all there", whole(lines, 200) and raw == raw_a)
-        s, _, body = a.post("/v1/objects?format=obj&name=mustard-2", other,
+        s, _, body = a.post("/v1/objects?format=obj&name=mustard-2&crease_angle_deg=20", other,
                             headers={"Content-Type": "application/octet-stream"})
         check("the upload retried after the outage is stored", s == 201, f"{s} {body[:200]}")
 

@@ -20,12 +20,13 @@ use crate::wire::search::{DEFAULT_SAFETY, keep_out};
 /// Parses a pose-check request and bounds its number of poses.
 pub fn parse(bytes: &[u8]) -> Result<PoseEvaluateRequest, WireError> {
     let mut req: PoseEvaluateRequest = parse_object(bytes, "a pose check")?;
-    // `{"gripper": id}`, the search's form, names the hand as the id alone does.
+    // `{"gripper": <id or description>}`, the search's form, names the hand as the id
+    // or the description alone does.
     if let serde_json::Value::Object(fields) = &req.hand
         && fields.len() == 1
-        && let Some(id @ serde_json::Value::String(_)) = fields.get("gripper")
+        && let Some(hand) = fields.get("gripper")
     {
-        req.hand = id.clone();
+        req.hand = hand.clone();
     }
     if req.poses.is_empty() {
         return Err(WireError::invalid("/poses", "give at least one pose"));

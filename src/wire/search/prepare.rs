@@ -13,9 +13,33 @@ use crate::wire::error::{WireError, parse_object};
 use crate::wire::plausible;
 use crate::wire::quality::QualityPlan;
 
-/// Parses a search request; a JSON or type error names the field.
+/// Parses a search request; a JSON or type error names the field. A `hand` that is a
+/// hand description itself (it has a `type` and no `gripper`) is read as
+/// `{"gripper": <description>}`, so every form a pose check takes works here too.
 pub fn parse_request(bytes: &[u8]) -> Result<SearchRequest, WireError> {
-    parse_object(bytes, "a search request")
+    #[derive(serde::Deserialize)]
+    struct HandPeek {
+        #[serde(default)]
+        hand: Option<serde_json::Value>,
+    }
+    // A description always has a "type": without one anywhere, nothing to peek at.
+    let described = bytes.windows(6).any(|w| w == b"\"type\"")
+        && parse_object::<HandPeek>(bytes, "a search request")
+            .ok()
+            .and_then(|p| p.hand)
+            .is_some_and(|h| h.get("type").is_some() && h.get("gripper").is_none());
+    if !described {
+        return parse_object(bytes, "a search request");
+    }
+    let mut value: serde_json::Value = parse_object(bytes, "a search request")?;
+    let hand = value["hand"].take();
+    value["hand"] = serde_json::json!({ "gripper": hand });
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        WireError::malformed(
+            crate::wire::error::pointer_of(e.path()),
+            e.into_inner().to_string(),
+        )
+    })
 }
 
 /// The engine's inputs for one request on one object.
