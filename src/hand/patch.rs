@@ -83,34 +83,13 @@ pub fn pad_patch(face: &PadFace, mesh: &TriMesh, stop: f64, compliance: f64) -> 
         ]
     };
     let in_patch = |i: usize, j: usize| depth[i * GRID + j] <= limit;
-    let (mut count, mut sum) = (0usize, [0.0, 0.0]);
-    for i in 0..GRID {
-        for j in 0..GRID {
-            if in_patch(i, j) {
-                count += 1;
-                let [u, v] = cell(i, j);
-                sum[0] += u;
-                sum[1] += v;
-            }
-        }
-    }
-    if count == 0 {
-        return None;
-    }
-    let centre = [sum[0] / count as f64, sum[1] / count as f64];
-    // The nearest cell outside the patch, less half a cell (the rim lies between it and
-    // its neighbour inside), and the pad's own rim.
-    let mut radius = (hu - centre[0].abs()).min(hv - centre[1].abs());
-    let pitch = grid.du.min(grid.dv) / 2.0;
-    for i in 0..GRID {
-        for j in 0..GRID {
-            if !in_patch(i, j) {
-                let [u, v] = cell(i, j);
-                let r = ((u - centre[0]).powi(2) + (v - centre[1]).powi(2)).sqrt() - pitch;
-                radius = radius.min(r);
-            }
-        }
-    }
+    let (centre, count, radius) = inscribed(
+        in_patch,
+        |_, _| true,
+        cell,
+        grid.du.min(grid.dv) / 2.0,
+        |c| (hu - c[0].abs()).min(hv - c[1].abs()),
+    )?;
     // The coarse cells over the patch are over the object; the others are looked for.
     let step = GRID / COARSE;
     let mut known = 0u64;
@@ -128,6 +107,49 @@ pub fn pad_patch(face: &PadFace, mesh: &TriMesh, stop: f64, compliance: f64) -> 
         overlap: over as f64 / (COARSE * COARSE) as f64,
         centre,
     })
+}
+
+/// The centroid of the cells of a [`GRID`] x [`GRID`] grid that `in_patch` holds (cell
+/// `(i, j)` centred at `cell(i, j)`), their count, and the radius of the largest disc
+/// about the centroid inside the patch: the distance to the nearest cell of the face
+/// (`on_face`) outside it, less `half_cell` (the patch's edge lies between it and its
+/// neighbour inside), or to the face's rim (`rim(centroid)`). `None` for an empty patch.
+///
+/// Generic rather than `dyn`: the pad's patch is on the search's hot path, and these
+/// are called for every cell.
+pub(super) fn inscribed(
+    in_patch: impl Fn(usize, usize) -> bool,
+    on_face: impl Fn(usize, usize) -> bool,
+    cell: impl Fn(usize, usize) -> [f64; 2],
+    half_cell: f64,
+    rim: impl Fn([f64; 2]) -> f64,
+) -> Option<([f64; 2], usize, f64)> {
+    let (mut count, mut sum) = (0usize, [0.0, 0.0]);
+    for i in 0..GRID {
+        for j in 0..GRID {
+            if in_patch(i, j) {
+                count += 1;
+                let [u, v] = cell(i, j);
+                sum[0] += u;
+                sum[1] += v;
+            }
+        }
+    }
+    if count == 0 {
+        return None;
+    }
+    let centre = [sum[0] / count as f64, sum[1] / count as f64];
+    let mut radius = rim(centre);
+    for i in 0..GRID {
+        for j in 0..GRID {
+            if on_face(i, j) && !in_patch(i, j) {
+                let [u, v] = cell(i, j);
+                let r = ((u - centre[0]).powi(2) + (v - centre[1]).powi(2)).sqrt() - half_cell;
+                radius = radius.min(r);
+            }
+        }
+    }
+    Some((centre, count, radius))
 }
 
 /// The pad face's cells, and how the mesh is brought into the face's coordinates.

@@ -14,7 +14,7 @@
 //!   the **overlap** is the share of the footprint's cells that are: about 1 on a face
 //!   or a smooth curve, about 0.5 astride a right-angled edge.
 
-use super::patch::{GRID, Grid, Patch, each_covered};
+use super::patch::{GRID, Grid, Patch, each_covered, inscribed};
 use super::sweep::PadFace;
 use crate::force::Vec3;
 use crate::object::SurfacePoint;
@@ -77,40 +77,23 @@ pub fn tip_patch(
     }
     let in_patch =
         |i: usize, j: usize| lift(i, j).is_some_and(|l| depth[i * GRID + j] + l <= touch + delta);
-    let (mut footprint, mut over, mut count, mut sum) = (0usize, 0usize, 0usize, [0.0, 0.0]);
+    let (mut footprint, mut over) = (0usize, 0usize);
     for i in 0..GRID {
         for j in 0..GRID {
-            if lift(i, j).is_none() {
-                continue;
-            }
-            footprint += 1;
-            if depth[i * GRID + j] <= touch + r {
-                over += 1;
-            }
-            if in_patch(i, j) {
-                count += 1;
-                let [u, v] = cell(i, j);
-                sum[0] += u;
-                sum[1] += v;
+            if lift(i, j).is_some() {
+                footprint += 1;
+                over += usize::from(depth[i * GRID + j] <= touch + r);
             }
         }
     }
-    if count == 0 {
-        return None;
-    }
-    let centre = [sum[0] / count as f64, sum[1] / count as f64];
-    // As a pad's: the nearest cell outside the patch, less half a cell, or the rim.
-    let pitch = grid.du.min(grid.dv) / 2.0;
-    let mut radius = foot - (centre[0] * centre[0] + centre[1] * centre[1]).sqrt();
-    for i in 0..GRID {
-        for j in 0..GRID {
-            if lift(i, j).is_some() && !in_patch(i, j) {
-                let [u, v] = cell(i, j);
-                let d = ((u - centre[0]).powi(2) + (v - centre[1]).powi(2)).sqrt() - pitch;
-                radius = radius.min(d);
-            }
-        }
-    }
+    // As a pad's, with the footprint's circle as the rim.
+    let (centre, count, radius) = inscribed(
+        in_patch,
+        |i, j| lift(i, j).is_some(),
+        cell,
+        grid.du.min(grid.dv) / 2.0,
+        |c| foot - (c[0] * c[0] + c[1] * c[1]).sqrt(),
+    )?;
     Some(Patch {
         area: count as f64 * grid.du * grid.dv,
         radius: radius.max(0.0),

@@ -28,30 +28,62 @@ pub struct QualitySpec {
     pub robust: Option<RobustSpec>,
 }
 
+/// `"quality": true | false | {...}`. Read by hand rather than as an untagged enum, so
+/// that a mistake inside the object (an unknown field, a wrong type) is reported where it
+/// is, not as "no variant matched".
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum QualityRequest {
+    /// `true`: the defaults; `false`: no quality.
+    On(bool),
+    /// The measures with these settings.
+    With(QualitySpec),
+}
+
+impl<'de> Deserialize<'de> for QualityRequest {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = QualityRequest;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("true, false or an object of quality settings")
+            }
+            fn visit_bool<E: serde::de::Error>(self, on: bool) -> Result<QualityRequest, E> {
+                Ok(QualityRequest::On(on))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<QualityRequest, A::Error> {
+                QualitySpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(QualityRequest::With)
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+impl QualityRequest {
+    /// The settings asked for, if quality was asked for at all.
+    pub fn spec(&self) -> Option<QualitySpec> {
+        match self {
+            QualityRequest::On(true) => Some(QualitySpec::default()),
+            QualityRequest::On(false) => None,
+            QualityRequest::With(s) => Some(s.clone()),
+        }
+    }
+}
+
 /// `quality` where the measures are part of every answer (a search, a pose check):
 /// `true` (the defaults) or an object of settings. `false` is refused with the reason,
 /// rather than ignored.
 pub fn always_taken<'de, D: serde::Deserializer<'de>>(d: D) -> Result<QualitySpec, D::Error> {
-    struct Form;
-    impl<'de> serde::de::Visitor<'de> for Form {
-        type Value = QualitySpec;
-        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-            f.write_str("true or an object of quality settings")
-        }
-        fn visit_bool<E: serde::de::Error>(self, on: bool) -> Result<QualitySpec, E> {
-            if on {
-                Ok(QualitySpec::default())
-            } else {
-                Err(E::custom(
-                    "the quality measures are part of every grasp this route answers; send true or an object of settings (or leave quality out)",
-                ))
-            }
-        }
-        fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<QualitySpec, A::Error> {
-            QualitySpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
-        }
+    match QualityRequest::deserialize(d)? {
+        QualityRequest::On(false) => Err(serde::de::Error::custom(
+            "the quality measures are part of every grasp this route answers; send true or an object of settings (or leave quality out)",
+        )),
+        other => Ok(other.spec().unwrap_or_default()),
     }
-    d.deserialize_any(Form)
 }
 
 /// `quality.robust`.

@@ -246,6 +246,22 @@ fn a_search_pose_goes_back_to_the_pose_check_as_it_is_in_its_frame() {
             .contains("send the object_pose the search had"),
         "{p}"
     );
+    // Its position and quaternion alone, without the object_pose: checked in the
+    // object's frame, where the hand meets nothing, and the warning points at the pose.
+    let bare = json!({"position": pose["position"], "quaternion": pose["quaternion"]});
+    let (status, lost) = post(&s, &c, "/v1/evaluate", &check(None, &bare));
+    assert_eq!(status, 200, "{lost}");
+    assert_ne!(lost["results"][0]["status"], "ok", "{lost}");
+    let w = &lost["warnings"][0];
+    assert_eq!(w["pointer"], "/poses/0/position", "{lost}");
+    assert!(
+        w["detail"]
+            .as_str()
+            .unwrap()
+            .contains("send the same object_pose"),
+        "{w}"
+    );
+    assert!(ok.get("warnings").is_none(), "{ok}");
     // A matrix that disagrees with the position is refused, naming it.
     let mut moved = pose.clone();
     moved["position"][0] = json!(f(&pose["position"][0]) + 0.01);

@@ -1,7 +1,7 @@
 //! Plausibility said out loud (issue 27): contacts in millimetres on an object in
 //! metres are refused, near misses warned of; a 350 kg load (grams meant) and a hand
-//! that opens 100 m (millimetres meant) carry a warning naming the field and the fix;
-//! world-frame poses sent to the pose check without their object_pose are pointed at.
+//! that opens 100 m (millimetres meant) carry a warning naming the field and the fix.
+//! World-frame poses sent to the pose check without their object_pose: `forms.rs`.
 
 use crate::util;
 use graspd::hand::builtin;
@@ -98,47 +98,4 @@ fn a_mass_in_grams_and_a_hand_in_millimetres_are_named() {
         a["warnings"][0]["pointer"], "/hand/gripper/max_aperture",
         "{a}"
     );
-}
-
-#[test]
-fn world_poses_sent_without_their_object_pose_are_pointed_at() {
-    let s = TestServer::start(Config::default());
-    let c = Contract::load();
-    let object_pose =
-        json!({"frame_id": "world", "position": [0.5, 0.0, 0.72], "quaternion": [0, 0, 0, 1]});
-    let (status, a) = post(
-        &s,
-        &c,
-        "/v1/search",
-        &json!({
-            "object": "builtin:box", "object_pose": object_pose, "hand": "builtin:robotiq-2f-85",
-            "load": {"mass": 0.2}, "search": {"candidates": 600, "seed": 3, "top_k": 1}
-        }),
-    );
-    assert_eq!(status, 200, "{a}");
-    let pose = &a["grasps"][0]["pose"];
-    let check = |with_frame: bool| {
-        let mut r = json!({
-            "object": "builtin:box", "hand": "builtin:robotiq-2f-85", "load": {"mass": 0.2},
-            "poses": [{"position": pose["position"], "quaternion": pose["quaternion"]}]
-        });
-        if with_frame {
-            r["object_pose"] = object_pose.clone();
-        }
-        r
-    };
-    let (_, lost) = post(&s, &c, "/v1/evaluate", &check(false));
-    assert_ne!(lost["results"][0]["status"], "ok", "{lost}");
-    let w = &lost["warnings"][0];
-    assert_eq!(w["pointer"], "/poses/0/position", "{lost}");
-    assert!(
-        w["detail"]
-            .as_str()
-            .unwrap()
-            .contains("send the same object_pose"),
-        "{w}"
-    );
-    let (_, found) = post(&s, &c, "/v1/evaluate", &check(true));
-    assert_eq!(found["results"][0]["status"], "ok", "{found}");
-    assert!(found.get("warnings").is_none(), "{found}");
 }

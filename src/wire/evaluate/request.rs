@@ -10,7 +10,7 @@ use crate::force::{
 use crate::wire::WireError;
 use crate::wire::check::finite_vec3;
 use crate::wire::contact::{ContactKind, resolve_model};
-use crate::wire::quality::QualitySpec;
+pub use crate::wire::quality::QualityRequest;
 use serde::{Deserialize, Serialize};
 
 /// One contact of a request.
@@ -85,52 +85,6 @@ pub struct EvaluateRequest {
     /// GraspNet score and (on request) the robust ε.
     #[serde(default)]
     pub quality: Option<QualityRequest>,
-}
-
-/// `"quality": true | false | {...}`. Read by hand rather than as an untagged enum, so
-/// that a mistake inside the object (an unknown field, a wrong type) is reported where it
-/// is, not as "no variant matched".
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(untagged)]
-pub enum QualityRequest {
-    /// `true`: the defaults; `false`: no quality.
-    On(bool),
-    /// The measures with these settings.
-    With(QualitySpec),
-}
-
-impl<'de> Deserialize<'de> for QualityRequest {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct Visitor;
-        impl<'de> serde::de::Visitor<'de> for Visitor {
-            type Value = QualityRequest;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("true, false or an object of quality settings")
-            }
-            fn visit_bool<E: serde::de::Error>(self, on: bool) -> Result<QualityRequest, E> {
-                Ok(QualityRequest::On(on))
-            }
-            fn visit_map<A: serde::de::MapAccess<'de>>(
-                self,
-                map: A,
-            ) -> Result<QualityRequest, A::Error> {
-                QualitySpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
-                    .map(QualityRequest::With)
-            }
-        }
-        d.deserialize_any(Visitor)
-    }
-}
-
-impl QualityRequest {
-    /// The settings asked for, if quality was asked for at all.
-    pub fn spec(&self) -> Option<QualitySpec> {
-        match self {
-            QualityRequest::On(true) => Some(QualitySpec::default()),
-            QualityRequest::On(false) => None,
-            QualityRequest::With(s) => Some(s.clone()),
-        }
-    }
 }
 
 /// What a request's `object` field names.
