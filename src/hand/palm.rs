@@ -61,9 +61,9 @@ pub struct PalmGrasp {
     pub targets: Vec<FingertipTarget>,
     /// Largest distance between two contacts (m).
     pub span: f64,
-    /// Each contact's fingertip patch, in contact order, for a hand whose fingertips
-    /// have a `tip_radius` ([`super::tip::tip_patches`], filled by the caller that
-    /// holds the overlap rule); empty otherwise.
+    /// Each contact's fingertip patch, in contact order ([`super::tip::tip_patches`]:
+    /// `None` for tips without a `tip_radius`), filled by the caller that holds the
+    /// overlap rule; empty until then.
     pub patches: Vec<Option<Patch>>,
 }
 

@@ -14,6 +14,7 @@
 //!   the **overlap** is the share of the footprint's cells that are: about 1 on a face
 //!   or a smooth curve, about 0.5 astride a right-angled edge.
 
+use super::description::HandDescription;
 use super::patch::{GRID, Grid, Patch, each_covered, inscribed};
 use super::sweep::PadFace;
 use crate::force::Vec3;
@@ -58,42 +59,38 @@ pub fn tip_patch(
             -foot + (j as f64 + 0.5) * grid.dv,
         ]
     };
-    // The sphere's lift over its lowest point at each cell; `None` outside the footprint.
-    let lift = |i: usize, j: usize| {
-        let [u, v] = cell(i, j);
-        let rho2 = u * u + v * v;
-        (rho2 <= foot * foot).then(|| r - (r * r - rho2).sqrt())
-    };
-    let mut touch = f64::INFINITY;
+    // The sphere's lift over its lowest point at each cell, once: infinite outside the
+    // footprint.
+    let mut lift = [f64::INFINITY; GRID * GRID];
     for i in 0..GRID {
         for j in 0..GRID {
-            if let Some(l) = lift(i, j) {
-                touch = touch.min(depth[i * GRID + j] + l);
+            let [u, v] = cell(i, j);
+            let rho2 = u * u + v * v;
+            if rho2 <= foot * foot {
+                lift[i * GRID + j] = r - (r * r - rho2).sqrt();
             }
         }
     }
+    let on_foot = |i: usize, j: usize| lift[i * GRID + j].is_finite();
+    let touch = (0..GRID * GRID)
+        .map(|k| depth[k] + lift[k])
+        .fold(f64::INFINITY, f64::min);
     if !touch.is_finite() {
         return None;
     }
-    let in_patch =
-        |i: usize, j: usize| lift(i, j).is_some_and(|l| depth[i * GRID + j] + l <= touch + delta);
-    let (mut footprint, mut over) = (0usize, 0usize);
-    for i in 0..GRID {
-        for j in 0..GRID {
-            if lift(i, j).is_some() {
-                footprint += 1;
-                over += usize::from(depth[i * GRID + j] <= touch + r);
-            }
-        }
-    }
+    let in_patch = |i: usize, j: usize| {
+        let k = i * GRID + j;
+        lift[k].is_finite() && depth[k] + lift[k] <= touch + delta
+    };
+    let footprint = lift.iter().filter(|l| l.is_finite()).count();
+    let over = (0..GRID * GRID)
+        .filter(|&k| lift[k].is_finite() && depth[k] <= touch + r)
+        .count();
     // As a pad's, with the footprint's circle as the rim.
-    let (centre, count, radius) = inscribed(
-        in_patch,
-        |i, j| lift(i, j).is_some(),
-        cell,
-        grid.du.min(grid.dv) / 2.0,
-        |c| foot - (c[0] * c[0] + c[1] * c[1]).sqrt(),
-    )?;
+    let (centre, count, radius) =
+        inscribed(in_patch, on_foot, cell, grid.du.min(grid.dv) / 2.0, |c| {
+            foot - (c[0] * c[0] + c[1] * c[1]).sqrt()
+        })?;
     Some(Patch {
         area: count as f64 * grid.du * grid.dv,
         radius: radius.max(0.0),
@@ -102,15 +99,19 @@ pub fn tip_patch(
     })
 }
 
-/// The patches of `contacts` for fingertips of radius `tip_radius`, in contact order;
-/// `Err((contact, overlap))` for the first whose overlap is below `min_overlap`.
+/// The patches of `contacts` under the fingertips of `hand`, in contact order: none
+/// (one `None` a contact) when its tips have no `tip_radius`; `Err((contact, overlap))`
+/// for the first whose overlap is below `min_overlap`.
 pub fn tip_patches(
+    hand: &HandDescription,
     contacts: &[SurfacePoint],
     mesh: &TriMesh,
-    tip_radius: f64,
     compliance: f64,
     min_overlap: f64,
 ) -> Result<Vec<Option<Patch>>, (usize, f64)> {
+    let Some(tip_radius) = hand.fingertips.as_ref().and_then(|t| t.tip_radius) else {
+        return Ok(vec![None; contacts.len()]);
+    };
     contacts
         .iter()
         .enumerate()
@@ -173,7 +174,8 @@ mod tests {
         let p = tip_patch(&on_edge, &mesh, 0.012, 0.002).unwrap();
         assert!((p.overlap - 0.5).abs() < 0.06, "{p:?}");
         let on_face = point([0.0, 0.0, 0.02], [0.0, 0.0, 1.0]);
-        let refused = tip_patches(&[on_face, on_edge], &mesh, 0.012, 0.002, 0.6);
+        let allegro = crate::hand::builtin::get("allegro").unwrap();
+        let refused = tip_patches(&allegro, &[on_face, on_edge], &mesh, 0.002, 0.6);
         assert_eq!(refused.map(|_| ()).unwrap_err().0, 1);
     }
 

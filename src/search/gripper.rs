@@ -146,26 +146,17 @@ impl Gripper {
         Ok(plan)
     }
 
-    /// The fingertip patches of a multi-finger hand at `contacts` (none when its tips
-    /// have no radius), or `edge_contact` when a tip has less than `min_pad_overlap` of
-    /// its footprint over the object.
+    /// The fingertip patches of a multi-finger hand at `contacts`, or `edge_contact`
+    /// when a tip has less than `min_pad_overlap` of its footprint over the object.
     fn tip_patches(
         &self,
         object: &PreparedObject,
         contacts: &[SurfacePoint],
     ) -> Result<Vec<Option<Patch>>, Refusal> {
-        let Some(r) = self
-            .description
-            .fingertips
-            .as_ref()
-            .and_then(|t| t.tip_radius)
-        else {
-            return Ok(Vec::new());
-        };
         tip_patches(
+            &self.description,
             contacts,
             object.trimesh(),
-            r,
             self.jaw.pad_gap,
             self.jaw.min_pad_overlap,
         )

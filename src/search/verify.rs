@@ -310,27 +310,24 @@ impl PoseCheck<'_> {
                     crate::hand::palm::tips(&g.targets),
                     self.hand.finger_width,
                 );
-                let patches = match self.hand.fingertips.as_ref().and_then(|t| t.tip_radius) {
-                    None => vec![None; contacts.len()],
-                    Some(r) => tip_patches(
-                        &contacts,
-                        self.object.trimesh(),
-                        r,
-                        PAD_COMPLIANCE,
-                        self.min_pad_overlap,
+                let patches = tip_patches(
+                    self.hand,
+                    &contacts,
+                    self.object.trimesh(),
+                    PAD_COMPLIANCE,
+                    self.min_pad_overlap,
+                )
+                .map_err(|(k, overlap)| {
+                    (
+                        PoseStatus::EdgeContact,
+                        format!(
+                            "finger {}'s tip has {:.0}% of its footprint over the object at contact {k}, less than min_pad_overlap {:.0}%: it sits on an edge",
+                            fingers[k],
+                            overlap * 100.0,
+                            self.min_pad_overlap * 100.0
+                        ),
                     )
-                    .map_err(|(k, overlap)| {
-                        (
-                            PoseStatus::EdgeContact,
-                            format!(
-                                "finger {}'s tip has {:.0}% of its footprint over the object at contact {k}, less than min_pad_overlap {:.0}%: it sits on an edge",
-                                fingers[k],
-                                overlap * 100.0,
-                                self.min_pad_overlap * 100.0
-                            ),
-                        )
-                    })?,
-                };
+                })?;
                 Ok(Reached {
                     contacts,
                     width: g.span,

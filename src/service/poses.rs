@@ -78,17 +78,12 @@ pub fn run_as<C: Catalog + ?Sized>(
     };
     let mut results = Vec::with_capacity(req.poses.len());
     let mut warnings = plausible::hand_lengths(&hand, "/hand");
-    if let Some(mass) = req.load.mass {
-        let g = nalgebra::Vector3::from(req.load.gravity).norm();
-        warnings.extend(plausible::load_mass(
-            mass,
-            g,
-            hand.finger_count(),
-            settings.mu,
-            hand.max_force,
-            "/load/mass",
-        ));
-    }
+    warnings.extend(plausible::load_mass(
+        &req.load,
+        hand.finger_count(),
+        settings.mu,
+        hand.max_force,
+    ));
     let reach = hand.finger_depth + hand.max_aperture;
     for (i, p) in req.poses.iter().enumerate() {
         budget.check().map_err(Failure::Budget)?;

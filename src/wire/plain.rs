@@ -17,12 +17,10 @@ pub fn plain(message: &str) -> String {
     } else if body == "expected value" {
         "not JSON here: expected a value (a number, a string, an object, an array, true, false or null)"
             .to_owned()
-    } else if let Some(rest) = body.strip_prefix("invalid type: ") {
-        match rest.rsplit_once(", expected ") {
-            Some((got, want)) => format!("expected {}, got {}", expected(want), found(got)),
-            None => body.to_owned(),
-        }
-    } else if let Some(rest) = body.strip_prefix("invalid value: ") {
+    } else if let Some(rest) = body
+        .strip_prefix("invalid type: ")
+        .or_else(|| body.strip_prefix("invalid value: "))
+    {
         match rest.rsplit_once(", expected ") {
             Some((got, want)) => format!("expected {}, got {}", expected(want), found(got)),
             None => body.to_owned(),
@@ -73,12 +71,10 @@ fn expected(want: &str) -> String {
         _ => {
             if let Some(rest) = want.strip_prefix("a tuple of size ") {
                 format!("an array of {rest}")
-            } else if want.starts_with("struct ") || want.starts_with("tuple struct ") {
-                if want.starts_with("tuple") {
-                    "an array".to_owned()
-                } else {
-                    "an object".to_owned()
-                }
+            } else if want.starts_with("tuple struct ") {
+                "an array".to_owned()
+            } else if want.starts_with("struct ") {
+                "an object".to_owned()
             } else if want.starts_with("enum ") || want == "variant identifier" {
                 "one of the names the field accepts".to_owned()
             } else {

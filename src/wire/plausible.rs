@@ -12,6 +12,7 @@
 
 use crate::hand::HandDescription;
 use crate::wire::WireError;
+use crate::wire::search::LoadSpec;
 use serde::{Deserialize, Serialize};
 
 /// A doubt about a request that was answered anyway.
@@ -97,23 +98,17 @@ pub fn hand_lengths(hand: &HandDescription, at: &str) -> Vec<Warning> {
         .collect()
 }
 
-/// The doubt about a load of `mass` kg under `gravity` (m/s²) held by friction `mu`
-/// at `fingers` fingers of at most `max_force` N each (`pointer`: the mass's field).
-pub fn load_mass(
-    mass: f64,
-    gravity: f64,
-    fingers: usize,
-    mu: f64,
-    max_force: f64,
-    pointer: &str,
-) -> Option<Warning> {
-    let weight = mass * gravity;
+/// The doubt about `load.mass` (when given) under the load's gravity, held by friction
+/// `mu` at `fingers` fingers of at most `max_force` N each.
+pub fn load_mass(load: &LoadSpec, fingers: usize, mu: f64, max_force: f64) -> Option<Warning> {
+    let mass = load.mass?;
+    let weight = mass * nalgebra::Vector3::from(load.gravity).norm();
     let per_finger = weight / (fingers.max(1) as f64 * mu);
     if !(per_finger.is_finite() && max_force > 0.0 && per_finger > FORCE_SHARE * max_force) {
         return None;
     }
     Some(Warning {
-        pointer: pointer.to_owned(),
+        pointer: "/load/mass".to_owned(),
         detail: format!(
             "a {mass} kg load weighs {weight:.0} N: held by friction (mu {mu}) at {fingers} fingers that is \
              at least {per_finger:.0} N a finger, {:.0}x the hand's {max_force} N limit: masses are in \
@@ -165,8 +160,14 @@ mod tests {
 
     #[test]
     fn a_350_kg_load_on_a_110_n_jaw_asks_for_grams() {
-        let w = load_mass(350.0, 9.81, 2, 0.5, 110.0, "/load/mass").unwrap();
+        let load = |mass: f64| LoadSpec {
+            mass: Some(mass),
+            ..LoadSpec::default()
+        };
+        let w = load_mass(&load(350.0), 2, 0.5, 110.0).unwrap();
+        assert_eq!(w.pointer, "/load/mass");
         assert!(w.detail.contains("did you mean 0.35?"), "{}", w.detail);
-        assert!(load_mass(0.35, 9.81, 2, 0.5, 110.0, "/load/mass").is_none());
+        assert!(load_mass(&load(0.35), 2, 0.5, 110.0).is_none());
+        assert!(load_mass(&LoadSpec::default(), 2, 0.5, 110.0).is_none());
     }
 }

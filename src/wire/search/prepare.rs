@@ -17,21 +17,20 @@ use crate::wire::quality::QualityPlan;
 /// hand description itself (it has a `type` and no `gripper`) is read as
 /// `{"gripper": <description>}`, so every form a pose check takes works here too.
 pub fn parse_request(bytes: &[u8]) -> Result<SearchRequest, WireError> {
-    #[derive(serde::Deserialize)]
-    struct HandPeek {
-        #[serde(default)]
-        hand: Option<serde_json::Value>,
-    }
-    // A description always has a "type": without one anywhere, nothing to peek at.
-    let described = bytes.windows(6).any(|w| w == b"\"type\"")
-        && parse_object::<HandPeek>(bytes, "a search request")
-            .ok()
-            .and_then(|p| p.hand)
-            .is_some_and(|h| h.get("type").is_some() && h.get("gripper").is_none());
-    if !described {
+    // A description always has a "type": without one anywhere, nothing to look at. A
+    // body that is not JSON is left to the typed read, whose error names the place.
+    let described = bytes
+        .windows(6)
+        .any(|w| w == b"\"type\"")
+        .then(|| parse_object::<serde_json::Value>(bytes, "a search request").ok())
+        .flatten()
+        .filter(|v| {
+            v.get("hand")
+                .is_some_and(|h| h.get("type").is_some() && h.get("gripper").is_none())
+        });
+    let Some(mut value) = described else {
         return parse_object(bytes, "a search request");
-    }
-    let mut value: serde_json::Value = parse_object(bytes, "a search request")?;
+    };
     let hand = value["hand"].take();
     value["hand"] = serde_json::json!({ "gripper": hand });
     serde_path_to_error::deserialize(value).map_err(|e| {
@@ -92,15 +91,12 @@ impl SearchRequest {
     /// The doubts about the hand model's lengths and a given mass against its forces.
     fn warnings(&self, model: Option<&HandDescription>, hand: &Hand) -> Vec<plausible::Warning> {
         let mut out = model.map_or_else(Vec::new, |m| plausible::hand_lengths(m, "/hand/gripper"));
-        if let (Some(mass), Some(max)) = (self.load.mass, hand.max_finger_force) {
-            let g = nalgebra::Vector3::from(self.load.gravity).norm();
+        if let Some(max) = hand.max_finger_force {
             out.extend(plausible::load_mass(
-                mass,
-                g,
+                &self.load,
                 hand.fingers_max,
                 hand.mu,
                 max,
-                "/load/mass",
             ));
         }
         out
