@@ -1,10 +1,7 @@
 # graspd: build with cargo, run as a non-root user on a slim base.
 # (Not built on the development machine, which reaches no image registry.)
 FROM rust:1.95-slim-bookworm AS build
-# libclang: qhull-sys runs bindgen at build time.
-RUN apt-get update \
- && apt-get install -y --no-install-recommends libclang-dev \
- && rm -rf /var/lib/apt/lists/*
+# Nothing but the toolchain (and its C compiler): graspd's build runs no bindgen.
 WORKDIR /src
 COPY . .
 RUN cargo build --release --locked --bin graspd

@@ -1365,8 +1365,31 @@ components:
               position: { $ref: '#/components/schemas/Vec3' }
               position_in_palm: { $ref: '#/components/schemas/Vec3' }
               effort: { type: number, minimum: 0 }
+              joints: { $ref: '#/components/schemas/FingerJoints' }
         moveit: { $ref: '#/components/schemas/MoveItGrasp' }
         scene: { $ref: '#/components/schemas/SceneClearance' }
+    FingerJoints:
+      type: object
+      additionalProperties: false
+      description: >-
+        With a hand URDF naming fingertip_links: a finger's joint values that put its
+        fingertip link's origin tip_radius out from its contact (inverse kinematics, within
+        the joint limits), and those of the pre-grasp opening (the fingertip backed off
+        10 mm along the normal, as far as the joints allow).
+      required: [names, grasp, open]
+      properties:
+        names:
+          type: array
+          description: URDF joint names, the finger's independent joints from the palm out.
+          items: { type: string }
+        grasp:
+          type: array
+          description: Joint values at the grasp (rad, or m for a prismatic joint), in names order.
+          items: { type: number }
+        open:
+          type: array
+          description: Joint values at the pre-grasp opening, in names order.
+          items: { type: number }
     HandRef:
       description: A hand model - `builtin:NAME`, a stored hand's id (POST /v1/hands), or a hand description inline.
       oneOf:
@@ -1617,6 +1640,7 @@ components:
                     torsion: { $ref: '#/components/schemas/NullableNumber' }
                     friction_use: { $ref: '#/components/schemas/NullableNumber' }
                     patch: { $ref: '#/components/schemas/Patch' }
+                    joints: { $ref: '#/components/schemas/FingerJoints' }
               efforts: { type: array, items: { type: number, minimum: 0 } }
               max_finger_force: { $ref: '#/components/schemas/NullableNumber' }
               com_above_contact_line: { $ref: '#/components/schemas/NullableNumber' }

@@ -2,7 +2,9 @@
 //! in a tote, with a table plane, the tote's five boxes, four neighbouring YCB parts and
 //! a 100,000-point cloud of the tote (a stored scene, so resolved once, as a planner
 //! that searches one bin many times uses it), against the same search without a scene;
-//! and voxelising 100,000 points.
+//! and voxelising 100,000 points. And what a multi-finger hand's URDF links cost: the
+//! Allegro as Drake ships it (`tests/fixtures/models/allegro_drake`), checked with its
+//! links against the same description's box model (same workspaces), on the built-in can.
 //!
 //! Run with `cargo bench --bench scene`.
 
@@ -140,5 +142,62 @@ fn bench_scene(c: &mut Criterion) {
     voxels.finish();
 }
 
-criterion_group!(benches, bench_scene);
+/// The Allegro from Drake's URDF, with graspd's palm frame on its palm link (as
+/// `tests/search/links.rs` gives it), as a JSON description.
+fn allegro_urdf() -> Value {
+    let urdf =
+        include_str!("../tests/fixtures/models/allegro_drake/allegro_hand_description_right.urdf")
+            .replace(
+                "</robot>",
+                r#"<link name="graspd_palm"/><joint name="graspd_palm_joint" type="fixed">
+  <parent link="palm_link"/><child link="graspd_palm"/>
+  <origin xyz="0.0111 0 -0.0475" rpy="3.141592653589793 -1.5707963267948966 0"/></joint></robot>"#,
+            );
+    let finger = |name: &str, n: [f64; 3]| json!({"name": name, "pad_normal": n});
+    json!({
+        "name": "allegro-urdf", "type": "multi_finger", "min_aperture": 0.0, "max_aperture": 0.2,
+        "finger_width": 0.0275, "finger_depth": 0.13, "finger_thickness": 0.0196,
+        "pad_length": 0.03, "palm": {"x": 0.095, "y": 0.113, "z": 0.0408},
+        "max_force": 10.0, "mu": 0.8,
+        "fingertips": {"count": 4, "tip_radius": 0.012, "fingers": [
+            finger("index", [-1.0, 0.0, -1.0]), finger("middle", [-1.0, 0.0, -1.0]),
+            finger("ring", [-1.0, 0.0, -1.0]), finger("thumb", [1.0, 0.0, -1.0])]},
+        "urdf": {"xml": urdf, "base_link": "hand_root", "tcp_link": "graspd_palm",
+                 "fingertip_links": ["link_3_tip", "link_7_tip", "link_11_tip", "link_15_tip"]}
+    })
+}
+
+fn bench_finger_links(c: &mut Criterion) {
+    let service = Service::open(None, Limits::default()).unwrap();
+    let links = allegro_urdf();
+    // The same hand as the box model: the workspaces the URDF gave, no urdf block.
+    let mut boxes = serde_json::to_value(
+        graspd::hand::HandDescription::from_json(links.to_string().as_bytes()).unwrap(),
+    )
+    .unwrap();
+    boxes.as_object_mut().unwrap().remove("urdf");
+    let request = |hand: &Value| {
+        json!({
+            "object": "builtin:can", "load": {"mass": 0.05},
+            "hand": {"gripper": hand, "mu": 0.8, "fingers": 3},
+            "search": {"candidates": 3000, "seed": 5, "top_k": 5}
+        })
+        .to_string()
+        .into_bytes()
+    };
+    let (with_links, with_boxes) = (request(&links), request(&boxes));
+    let limits = SearchLimits::default();
+    let run = |body: &[u8]| graspd::service::search::run(body, &*service, &limits).unwrap();
+    let mut group = c.benchmark_group("finger_links");
+    group.sample_size(20);
+    group.bench_function("allegro_urdf_can_3k_box_model", |bench| {
+        bench.iter(|| black_box(run(black_box(&with_boxes))))
+    });
+    group.bench_function("allegro_urdf_can_3k_links", |bench| {
+        bench.iter(|| black_box(run(black_box(&with_links))))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_scene, bench_finger_links);
 criterion_main!(benches);

@@ -147,6 +147,7 @@ fn bench_hand_search(c: &mut Criterion) {
         description,
         jaw: graspd::hand::JawOptions::default(),
         palm: graspd::hand::PalmOptions::default(),
+        links: None,
         object_pose: nalgebra::Isometry3::identity(),
         hint: -Vec3::z(),
         approach_cone: None,

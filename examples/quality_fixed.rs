@@ -8,8 +8,10 @@
 
 use graspd::force::{Contact, Vec3};
 use graspd::quality::{
-    QualityParams, TANGENT_CONVENTION, contact_wrenches, epsilon, evaluate, force_closure, hull,
+    QualityParams, TANGENT_CONVENTION, contact_wrenches, epsilon, evaluate, force_closure,
 };
+// Qhull, the tests' oracle (graspd itself does not link it).
+use graspd_test_util::qhull::hull_facts;
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -40,7 +42,7 @@ fn main() {
         ("evaluate (epsilon + volume)", 0),
         ("epsilon (no volume)", 1),
         ("force_closure", 2),
-        ("Qhull epsilon (the old path and the fallback)", 3),
+        ("Qhull epsilon (the old path; the tests' oracle)", 3),
     ] {
         let mut best = f64::INFINITY;
         for _ in 0..5 {
@@ -58,7 +60,7 @@ fn main() {
                     }
                     _ => {
                         let w = contact_wrenches(black_box(&contacts), &params);
-                        black_box(w.map(|w| hull::hull_facts(&w, false)).ok());
+                        black_box(w.map(|w| hull_facts(&w, false)).ok());
                     }
                 }
             }

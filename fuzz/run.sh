@@ -26,8 +26,6 @@ work=$target/fuzz
 tools=$target/tools
 mkdir -p "$work"
 
-# qhull-sys's bindings need libclang, as for the main build.
-source scripts/build-deps.sh
 if ! [ -x "$tools/bin/cargo-fuzz" ]; then
     echo "== cargo install cargo-fuzz"
     cargo install cargo-fuzz --locked --version 0.13.2 --root "$tools"

@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
-# Starts the service on its built-ins from a fresh clone: the build's system library
-# (scripts/build-deps.sh), then `cargo run --release -- serve` with any arguments given.
+# Starts the service on its built-ins from a fresh clone: `cargo run --release -- serve`
+# with any arguments given. The build needs a Rust toolchain and a C compiler, nothing else.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-source scripts/build-deps.sh
 exec cargo run --release --locked -- serve "$@"

@@ -14,8 +14,17 @@ target=${CARGO_TARGET_DIR:-$PWD/target}
 flags=()
 [ "$profile" = release ] && flags+=(--release)
 
-# The build's system library (libclang for qhull-sys's bindings), installed when missing.
-source scripts/build-deps.sh
+# graspd's own build needs no system library: no bindgen (so no libclang) may appear among
+# its normal and build dependencies, on any target.
+echo "== the build needs no libclang"
+if cargo tree --locked -e normal,build --target all --prefix none | grep -q '^bindgen '; then
+    echo "bindgen is a build dependency of graspd (cargo tree -e normal,build -i bindgen):" >&2
+    cargo tree --locked -e normal,build --target all -i bindgen >&2
+    exit 1
+fi
+
+# The tests' system library (libclang for the Qhull oracle's bindings), installed when missing.
+source scripts/test-deps.sh
 
 echo "== cargo test ${flags[*]:-}"
 rm -rf "$target/problems"

@@ -8,6 +8,7 @@
 use super::urdf_error::{UrdfError, UrdfField, err};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::collections::HashMap;
+use std::f64::consts::PI;
 
 /// Most joints between the palm and one fingertip.
 pub const MAX_CHAIN: usize = 64;
@@ -202,6 +203,46 @@ impl<'a> Tree<'a> {
             ));
         }
         Ok(chain)
+    }
+
+    /// Joint `j`'s `<origin>`, `T_parent_joint`.
+    pub(super) fn origin(&self, j: usize) -> Isometry3<f64> {
+        self.origins[j]
+    }
+
+    /// Joint `j`'s unit axis (x for a fixed joint, whose axis is unused).
+    pub(super) fn axis(&self, j: usize) -> Unit<Vector3<f64>> {
+        self.axes[j]
+    }
+
+    /// The link that is joint `j`'s child.
+    pub(super) fn child(&self, j: usize) -> Result<usize, UrdfError> {
+        self.link(&self.robot.joints[j].child.link, UrdfField::Xml)
+    }
+
+    /// The range joint `j` moves over: its limits, a full turn for a continuous joint
+    /// or an unlimited revolute one; unusable limits are an error at `field`.
+    pub(super) fn limits(&self, j: usize, field: UrdfField) -> Result<(f64, f64), UrdfError> {
+        let joint = &self.robot.joints[j];
+        let (lower, upper) = (joint.limit.lower, joint.limit.upper);
+        let turn = !(lower.is_finite() && upper.is_finite()) || upper - lower >= 2.0 * PI;
+        let (lo, hi) = match joint.joint_type {
+            urdf_rs::JointType::Continuous => (-PI, PI),
+            // URDF 1.2 spells "no limit" as an infinite one; a full turn reaches every
+            // angle, so more than one is sampled as one.
+            urdf_rs::JointType::Revolute if turn && !lower.is_nan() && !upper.is_nan() => (-PI, PI),
+            _ => (lower, upper),
+        };
+        if !(lo.is_finite() && hi.is_finite()) || lo > hi {
+            return Err(err(
+                field,
+                format!(
+                    "joint {:?} has no usable limits (lower {}, upper {}); give finite limits with lower <= upper",
+                    joint.name, joint.limit.lower, joint.limit.upper
+                ),
+            ));
+        }
+        Ok((lo, hi))
     }
 
     /// `T_parent_child` of joint `j` at value `q`.

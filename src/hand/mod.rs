@@ -9,6 +9,7 @@
 //! - [`jaw`]: an antipodal pair -> TCP pose, width, approach and retreat (parallel jaw).
 //! - [`close`]: a caller's jaw pose -> where its pads meet the object.
 //! - [`palm`]: a contact set -> palm pose and fingertip targets (multi-finger).
+//! - [`fingers`]: a multi-finger grasp's fingers posed (IK on its URDF links) and checked.
 //! - [`collision`]: finger and palm boxes against the mesh and keep-out half-spaces;
 //!   [`Rejection`] says why a pose was refused.
 //! - [`surroundings`]: the keep-outs and the scene, and the scene's checks of a pose
@@ -19,6 +20,8 @@
 //! - [`tip`]: the patch a multi-finger hand's rounded fingertip touches.
 //! - [`moveit`]: a `moveit_msgs/Grasp`-shaped message.
 //! - [`urdf`]: a hand's TCP offset and fingertip workspaces from its URDF.
+//! - [`links`]: a multi-finger hand's finger chains and link boxes from its URDF;
+//!   [`ik`]: the joint values that put a fingertip on its contact.
 //!
 //! # What `T_obj_tcp` means, by example
 //!
@@ -39,8 +42,11 @@ pub mod close;
 pub mod collision;
 pub mod description;
 pub mod effort;
+pub mod fingers;
+pub mod ik;
 pub mod jaw;
 mod kinematics;
+pub mod links;
 pub mod moveit;
 pub mod palm;
 pub mod patch;
@@ -54,8 +60,9 @@ mod urdf_error;
 
 pub use collision::{HandBox, Part, Rejection};
 pub use description::{ContactKind, HandDescription, HandKind, PadContact};
+pub use fingers::FingertipTarget;
 pub use jaw::{JawGrasp, JawOptions, plan_jaw};
-pub use palm::{FingertipTarget, PalmGrasp, PalmOptions, plan_palm};
+pub use palm::{PalmGrasp, PalmOptions, plan_palm};
 pub use pose::{GripperTranslation, Motions, Pose};
 pub use surroundings::Surroundings;
 

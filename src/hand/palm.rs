@@ -14,8 +14,10 @@
 //!    the offset is the middle of their intersection (in-plane: the point nearest the
 //!    axis through the centroid when an annulus is involved).
 
-use super::collision::{Rejection, check_boxes, finger_boxes, palm_box};
+use super::collision::{Rejection, check_boxes, palm_box};
 use super::description::{Finger, Fingertips, HandDescription, HandKind, PadNormal, Workspace};
+use super::fingers::{FingerJoints, FingertipTarget, pose_fingers};
+use super::links::FingerLinks;
 use super::patch::Patch;
 use super::pose::Pose;
 use super::surroundings::Surroundings;
@@ -25,31 +27,22 @@ use nalgebra::{Matrix3, SymmetricEigen, Unit, UnitQuaternion};
 
 /// Options of [`plan_palm`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PalmOptions {
+pub struct PalmOptions<'a> {
     /// Turns about each palm-axis candidate (`>= 1`).
     pub azimuth_samples: usize,
+    /// The fingers' links from the hand's URDF ([`FingerLinks::of`]); `None`: each
+    /// finger is a box from the palm to its tip ([`super::fingers`]).
+    pub links: Option<&'a FingerLinks>,
 }
 
-impl Default for PalmOptions {
+impl Default for PalmOptions<'_> {
     fn default() -> Self {
         // 10 degree steps.
         PalmOptions {
             azimuth_samples: 36,
+            links: None,
         }
     }
-}
-
-/// Where one finger must go.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FingertipTarget {
-    /// Index of the finger in the description.
-    pub finger: usize,
-    /// Index of the contact in the input set.
-    pub contact: usize,
-    /// The contact point in the palm frame (m).
-    pub position: Vec3,
-    /// The object's outward normal there, in the palm frame.
-    pub normal: Vec3,
 }
 
 /// A planned multi-finger grasp.
@@ -65,6 +58,9 @@ pub struct PalmGrasp {
     /// `None` for tips without a `tip_radius`), filled by the caller that holds the
     /// overlap rule; empty until then.
     pub patches: Vec<Option<Patch>>,
+    /// Each target's joint values, in target order, when the hand has finger links
+    /// (empty without).
+    pub joints: Vec<FingerJoints>,
 }
 
 /// Whether palm-frame point `p` lies in workspace `w`.
@@ -193,15 +189,16 @@ pub fn plan_palm(
                 }
                 let pose = Pose::from_xz(frame.to_parent(&t), x, z);
                 let targets = targets(assign, &in_frame(&pose, contacts));
-                match check_boxes(object, &[palm_box(desc, &pose)], world.keep_out)
-                    .and_then(|()| scene_clear(desc, object, &pose, &targets, world))
-                {
-                    Ok(()) => {
+                match check_boxes(object, &[palm_box(desc, &pose)], world.keep_out).and_then(|()| {
+                    pose_fingers(desc, options.links, object, &pose, &targets, world)
+                }) {
+                    Ok(joints) => {
                         return Ok(PalmGrasp {
                             pose,
                             targets,
                             span,
                             patches: Vec::new(),
+                            joints,
                         });
                     }
                     // A scene's refusal tells more than a collision with the
@@ -343,9 +340,12 @@ fn solve_offset(fingers: &[Finger], assign: &[usize], q: &[Vec3]) -> Option<Vec3
 /// Checks a caller's palm pose `pose` (`T_obj_palm`) for `contacts` (object frame):
 /// some assignment of contacts to fingers (as [`plan_palm`] tries them) puts each
 /// contact in its finger's workspace with its pad pushing, the span fits the aperture
-/// and the palm clears the object and the keep-outs.
+/// and the palm clears the object and the keep-outs; with finger `links`, each finger
+/// reaches its contact and its links clear ([`pose_fingers`]). Assignments are tried in
+/// [`plan_palm`]'s order; a refusal is the last assignment's.
 pub fn palm_at(
     desc: &HandDescription,
+    links: Option<&FingerLinks>,
     object: &PreparedObject,
     contacts: &[SurfacePoint],
     pose: &Pose,
@@ -365,40 +365,26 @@ pub fn palm_at(
                 && pad_pushes(finger, &local[i].0, &local[i].1, tips.pad_cone_deg)
         })
     };
-    let assign = assignments(tips.count, n)
-        .into_iter()
-        .find(fits)
-        .ok_or(Rejection::Workspace)?;
     check_boxes(object, &[palm_box(desc, pose)], world.keep_out)?;
-    let targets = targets(&assign, &local);
-    scene_clear(desc, object, pose, &targets, world)?;
-    Ok(PalmGrasp {
-        pose: *pose,
-        targets,
-        span,
-        patches: Vec::new(),
-    })
-}
-
-/// The scene's checks of a multi-finger pose: its palm and finger boxes (the fingers
-/// at the grasp, the same boxes closed) over the approach and the retreat.
-fn scene_clear(
-    desc: &HandDescription,
-    object: &PreparedObject,
-    pose: &Pose,
-    targets: &[FingertipTarget],
-    world: &Surroundings<'_>,
-) -> Result<(), Rejection> {
-    if world.scene.is_none() {
-        return Ok(());
+    // The assignments in the planner's order: the first whose fingers reach and clear is
+    // the one the search took for these contacts.
+    let mut refused = Rejection::Workspace;
+    for assign in assignments(tips.count, n).into_iter().filter(fits) {
+        let targets = targets(&assign, &local);
+        match pose_fingers(desc, links, object, pose, &targets, world) {
+            Ok(joints) => {
+                return Ok(PalmGrasp {
+                    pose: *pose,
+                    targets,
+                    span,
+                    patches: Vec::new(),
+                    joints,
+                });
+            }
+            Err(r) => refused = r,
+        }
     }
-    let boxes = finger_boxes(pose, palm_box(desc, pose), tips(targets), desc.finger_width);
-    world.clear(object, &boxes, &boxes)
-}
-
-/// Each target's finger and position, as [`finger_boxes`] takes them.
-pub fn tips(targets: &[FingertipTarget]) -> impl ExactSizeIterator<Item = (usize, Vec3)> + '_ {
-    targets.iter().map(|t| (t.finger, t.position))
+    Err(refused)
 }
 
 /// Each contact's position and normal in the frame `frame` (`T_obj_frame`).

@@ -10,14 +10,17 @@
 //! 3. `retreat_blocked`: the hand closed on the object, swept along the retreat over
 //!    `post_grasp_retreat.desired_distance`, and the object it holds, moved as far.
 //!
-//! Every piece is a box aligned with the hand's frame, so a piece swept along its own
-//! Z axis is again a box: the sweeps are exact, not sampled.
+//! A jaw's pieces and a palm are boxes aligned with the hand's frame, so a piece swept
+//! along the approach axis is again a box: those sweeps are exact, not sampled. A
+//! finger link turned in the hand's frame ([`super::links`]) is swept as the box of the
+//! hand's axes that holds it: a bound, never a miss.
 
 use super::collision::{HandBox, Rejection};
 use super::pose::Motions;
 use crate::force::Vec3;
 use crate::object::{HalfSpace, PreparedObject};
 use crate::scene::{Piece, Placed};
+use nalgebra::UnitQuaternion;
 
 /// The world the hand moves in.
 #[derive(Clone, Copy)]
@@ -41,8 +44,8 @@ impl<'a> Surroundings<'a> {
     }
 
     /// The scene's checks of a pose whose pieces at the pre-grasp opening are `open`
-    /// and, closed on the object, `closed` (all aligned with the hand's frame, whose +Z
-    /// is the approach).
+    /// and, closed on the object, `closed` (the first of each aligned with the hand's
+    /// frame, whose +Z is the approach).
     pub fn clear(
         &self,
         object: &PreparedObject,
@@ -65,8 +68,9 @@ impl<'a> Surroundings<'a> {
                 obstacle,
             });
         }
+        let hand = open.first().map(|b| b.pose.iso.rotation);
         let approach = self.motions.pre_grasp_approach().desired_distance;
-        let swept: Vec<Piece> = open.iter().map(|b| piece(b, approach)).collect();
+        let swept: Vec<Piece> = open.iter().map(|b| swept_back(b, hand, approach)).collect();
         if let Some((k, obstacle)) = scene.blocked(&swept) {
             return Err(Rejection::ApproachBlocked {
                 part: open[k].part,
@@ -74,7 +78,10 @@ impl<'a> Surroundings<'a> {
             });
         }
         let retreat = self.motions.post_grasp_retreat().desired_distance;
-        let swept: Vec<Piece> = closed.iter().map(|b| piece(b, retreat)).collect();
+        let swept: Vec<Piece> = closed
+            .iter()
+            .map(|b| swept_back(b, hand, retreat))
+            .collect();
         if let Some((k, obstacle)) = scene.blocked(&swept) {
             return Err(Rejection::RetreatBlocked {
                 part: Some(closed[k].part),
@@ -107,6 +114,26 @@ impl<'a> Surroundings<'a> {
     pub fn nearest(&self, open: &[HandBox]) -> Option<(f64, usize)> {
         let pieces: Vec<Piece> = open.iter().map(|b| piece(b, 0.0)).collect();
         self.scene?.nearest(&pieces)
+    }
+}
+
+/// Box `b` swept back along the hand's -Z (`hand`, the rotation of its first piece) by
+/// `back` metres: `b` itself when aligned with the hand, else the box of the hand's
+/// axes around it.
+fn swept_back(b: &HandBox, hand: Option<UnitQuaternion<f64>>, back: f64) -> Piece {
+    match hand {
+        Some(r) if r != b.pose.iso.rotation => {
+            let within = (r.inverse() * b.pose.iso.rotation).to_rotation_matrix();
+            let aligned = HandBox {
+                part: b.part,
+                pose: super::pose::Pose {
+                    iso: nalgebra::Isometry3::from_parts(b.pose.iso.translation, r),
+                },
+                half: within.matrix().abs() * b.half,
+            };
+            piece(&aligned, back)
+        }
+        _ => piece(b, back),
     }
 }
 

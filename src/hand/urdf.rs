@@ -25,7 +25,6 @@ use super::pose::Pose;
 use super::urdf_error::err;
 pub use super::urdf_error::{UrdfError, UrdfField};
 use std::collections::HashMap;
-use std::f64::consts::PI;
 
 /// Grid values per moving joint when sampling a fingertip's reach.
 pub const GRID_PER_JOINT: usize = 5;
@@ -155,25 +154,7 @@ fn reach(tree: &Tree, chain: &Chain, field: UrdfField) -> Result<Workspace, Urdf
 
 /// `per` evenly spaced values over joint `j`'s limits, plus 0 when within them.
 fn grid(tree: &Tree, j: usize, per: usize, field: UrdfField) -> Result<Vec<f64>, UrdfError> {
-    let joint = &tree.robot.joints[j];
-    let (lower, upper) = (joint.limit.lower, joint.limit.upper);
-    let turn = !(lower.is_finite() && upper.is_finite()) || upper - lower >= 2.0 * PI;
-    let (lo, hi) = match joint.joint_type {
-        urdf_rs::JointType::Continuous => (-PI, PI),
-        // URDF 1.2 spells "no limit" as an infinite one; a full turn reaches every
-        // angle, so more than one is sampled as one.
-        urdf_rs::JointType::Revolute if turn && !lower.is_nan() && !upper.is_nan() => (-PI, PI),
-        _ => (lower, upper),
-    };
-    if !(lo.is_finite() && hi.is_finite()) || lo > hi {
-        return Err(err(
-            field,
-            format!(
-                "joint {:?} has no usable limits (lower {}, upper {}); give finite limits with lower <= upper",
-                joint.name, joint.limit.lower, joint.limit.upper
-            ),
-        ));
-    }
+    let (lo, hi) = tree.limits(j, field)?;
     let mut values: Vec<f64> = (0..per)
         .map(|i| lo + (hi - lo) * i as f64 / (per - 1) as f64)
         .collect();

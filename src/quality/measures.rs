@@ -34,8 +34,8 @@ pub fn measure_until(
     project: &(dyn Fn(&Vec3) -> Option<(Vec3, Vec3)> + Sync),
     cancel: &Cancel,
 ) -> Measures {
-    // Each step is one or more hulls that cannot be stopped half-way (Qhull's volume
-    // above all): the flag is read between them.
+    // Each step is one or more hulls that cannot be stopped half-way (the volume's whole
+    // hull above all): the flag is read between them.
     let quality = evaluate(contacts, params);
     if cancel.is_cancelled() {
         return Measures {

@@ -3,8 +3,10 @@
 //! how they compare with GraspIt!, Dex-Net and GraspNet: docs/quality.md.
 //!
 //! Depends only on [`crate::force`] (the contact types). Pure maths; epsilon and force
-//! closure come from the hull's facets nearest the origin ([`nearest`]), the volume (and the
-//! rare fallback) from Qhull (reentrant, so callers may run many at once on rayon threads).
+//! closure come from the hull's facets nearest the origin ([`nearest`]), the volume from the
+//! whole hull by the same steps, and the rare set those steps cannot vouch for is joggled
+//! ([`joggle`]). Pure Rust, so the build needs no system library; per-thread scratch, so
+//! callers may run many at once on rayon threads.
 //!
 //! The API `search` and `wire` build on (new items are added beside these, so callers
 //! keep compiling):
@@ -17,6 +19,7 @@
 mod degenerate;
 pub mod graspnet;
 pub mod hull;
+pub mod joggle;
 mod measures;
 pub mod nearest;
 mod pair;
@@ -97,42 +100,20 @@ pub(crate) fn evaluate_inner(
         let reason = degenerate::reason(contacts, &normals, rank);
         return Quality::zero(reason, points.len());
     }
-    // The volume needs the whole hull (nearest::hull_volume); epsilon and force closure
-    // come from the nearest facets alone (nearest/). Qhull is the fallback of both, when
-    // the faster method cannot vouch for its answer.
-    let mut facts = None;
+    // The volume needs the whole hull; epsilon and force closure come from the nearest
+    // facets alone (nearest/). Points the method cannot vouch for are joggled (joggle.rs).
     let mut volume = 0.0;
     if want_volume {
-        match nearest::hull_volume(&points) {
+        match joggle::volume(&points) {
             Ok(v) => volume = v,
-            Err(_) => match hull::hull_facts(&points, true) {
-                Ok(f) => {
-                    volume = f.volume;
-                    facts = Some(f);
-                }
-                Err(reason) => return Quality::zero(reason, points.len()),
-            },
+            Err(reason) => return Quality::zero(reason, points.len()),
         }
     }
-    let verdict = match nearest::origin_to_boundary(&points) {
+    let verdict = match joggle::origin(&points) {
         Ok(nearest::Nearest::Inside { epsilon }) => Ok(epsilon),
         Ok(nearest::Nearest::Outside) => Err("the origin is outside the hull"),
-        Err(_) => {
-            let f = match facts {
-                Some(f) => f,
-                None => match hull::hull_facts(&points, false) {
-                    Ok(f) => f,
-                    Err(reason) => return Quality::zero(reason, points.len()),
-                },
-            };
-            if f.origin_inside() {
-                Ok(f.min_distance)
-            } else if f.min_distance < -hull::INSIDE_TOL * f.scale {
-                Err("the origin is outside the hull")
-            } else {
-                Err("the origin is on the hull's boundary")
-            }
-        }
+        Err(joggle::ON_BOUNDARY) => Err(joggle::ON_BOUNDARY),
+        Err(reason) => return Quality::zero(reason, points.len()),
     };
     Quality {
         force_closure: verdict.is_ok(),
@@ -157,7 +138,7 @@ pub fn epsilon(contacts: &[Contact], params: &QualityParams) -> Quality {
 
 /// Force closure alone; agrees with [`evaluate`]`.force_closure`. Two contacts are decided
 /// exactly without a hull (well under a microsecond); other sets refine only the hull's
-/// facets nearest the origin (Qhull when that cannot decide).
+/// facets nearest the origin (joggled when that cannot decide).
 pub fn force_closure(contacts: &[Contact], params: &QualityParams) -> bool {
     if contacts.len() == 2
         && contacts.iter().all(|c| c.mu > 0.0)

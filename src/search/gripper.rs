@@ -13,10 +13,11 @@ use super::constraints::{Refusal, Rejection};
 use crate::force::{Real, Vec3};
 use crate::hand::close::{CloseFailure, PadRules, close_jaw};
 use crate::hand::collision::Rejection as PoseRejection;
-use crate::hand::collision::finger_boxes;
-use crate::hand::collision::{HandBox, jaw_boxes_swept, palm_box};
+use crate::hand::collision::{HandBox, jaw_boxes_swept};
+use crate::hand::fingers::open_boxes;
 use crate::hand::jaw::ApproachCone;
 use crate::hand::jaw::plan_jaw_closing;
+use crate::hand::links::FingerLinks;
 use crate::hand::patch::Patch;
 use crate::hand::surroundings::Surroundings;
 use crate::hand::tip::tip_patches;
@@ -26,6 +27,7 @@ use crate::hand::{
 use crate::object::{HalfSpace, PreparedObject, SurfacePoint};
 use crate::scene::Placed;
 use nalgebra::Isometry3;
+use std::sync::Arc;
 
 /// A hand model and how its poses are chosen and filtered.
 #[derive(Clone, Debug)]
@@ -35,8 +37,10 @@ pub struct Gripper {
     /// Parallel-jaw planning (approach samples, clearance, motions); its
     /// `approach_cone` is ignored in favour of [`Gripper::approach_cone`].
     pub jaw: JawOptions,
-    /// Multi-finger planning.
-    pub palm: PalmOptions,
+    /// Multi-finger planning; its `links` are ignored in favour of [`Gripper::links`].
+    pub palm: PalmOptions<'static>,
+    /// The fingers' links from the hand's URDF (`FingerLinks::of`), when it has them.
+    pub links: Option<Arc<FingerLinks>>,
     /// The object's pose in the planning frame (`T_world_obj`).
     pub object_pose: Isometry3<Real>,
     /// Preferred approach direction, unit, in the object frame: the directions nearest
@@ -127,7 +131,10 @@ impl Gripper {
                     centre,
                     &hint,
                     world,
-                    &self.palm,
+                    &PalmOptions {
+                        links: self.links.as_deref(),
+                        ..self.palm
+                    },
                 )
                 .and_then(|p| match cone {
                     Some(c) if !c.contains(&p.pose.approach()) => Err(PoseRejection::Approach),
@@ -185,12 +192,9 @@ impl Gripper {
             HandPlan::Jaw(j) => {
                 jaw_boxes_swept(d, &j.pose, j.width, j.open_width, self.jaw.pad_gap).to_vec()
             }
-            HandPlan::Palm(p) => finger_boxes(
-                &p.pose,
-                palm_box(d, &p.pose),
-                crate::hand::palm::tips(&p.targets),
-                d.finger_width,
-            ),
+            HandPlan::Palm(p) => {
+                open_boxes(d, self.links.as_deref(), &p.pose, &p.targets, &p.joints)
+            }
         }
     }
 

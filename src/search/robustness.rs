@@ -31,6 +31,7 @@ pub fn pose_check<'a>(
     PoseCheck {
         object: problem.object,
         hand: &gripper.description,
+        links: gripper.links.as_deref(),
         load: problem.load,
         mu: problem.hand.mu,
         contact: problem.hand.contact,

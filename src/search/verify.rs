@@ -10,9 +10,10 @@ use crate::force::{
     self, Contact, ContactModel, Evaluation, Load, Options, Real, Status, Vec3, array,
 };
 use crate::hand::close::{CloseFailure, PadRules, close_jaw};
-use crate::hand::collision::finger_boxes;
-use crate::hand::collision::{HandBox, PAD_COMPLIANCE, Part, Rejection, jaw_boxes_swept, palm_box};
+use crate::hand::collision::{HandBox, PAD_COMPLIANCE, Part, Rejection, jaw_boxes_swept};
 use crate::hand::effort::contact_efforts;
+use crate::hand::fingers::{Joints, open_boxes};
+use crate::hand::links::FingerLinks;
 use crate::hand::palm::palm_at;
 use crate::hand::patch::Patch;
 use crate::hand::surroundings::Surroundings;
@@ -68,6 +69,8 @@ pub struct PoseCheck<'a> {
     pub object: &'a PreparedObject,
     /// The hand.
     pub hand: &'a HandDescription,
+    /// Its fingers' links, when its URDF gives them (`FingerLinks::of`).
+    pub links: Option<&'a FingerLinks>,
     /// The wrench the fingers must supply.
     pub load: Load,
     /// Friction coefficient of every contact.
@@ -143,6 +146,9 @@ pub struct PoseContact {
     /// A jaw pad's contact patch, when it has one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub patch: Option<PatchOut>,
+    /// With the hand URDF's finger links: the joint values of the finger that makes it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joints: Option<Joints>,
 }
 
 /// A pad's contact patch as an answer gives it (docs/contact-models.md).
@@ -175,6 +181,8 @@ struct Reached {
     fingers: Vec<usize>,
     open: Vec<HandBox>,
     patches: Vec<Option<Patch>>,
+    /// Each contact's finger's joint values (multi-finger hands with finger links).
+    joints: Vec<Option<Joints>>,
 }
 
 /// What the hand found, or a status and reason.
@@ -209,6 +217,9 @@ impl PoseCheck<'_> {
             Ok(r) => {
                 let mut v = self.forces(&r.contacts, r.width, &r.fingers, &r.patches);
                 v.scene = self.nearest(&r.open);
+                for (c, j) in v.contacts.iter_mut().zip(r.joints) {
+                    c.joints = j;
+                }
                 v
             }
             Err((status, reason)) => Verdict {
@@ -265,6 +276,7 @@ impl PoseCheck<'_> {
                     fingers: vec![0, 1],
                     open: open.to_vec(),
                     patches: c.patches.to_vec(),
+                    joints: Vec::new(),
                 })
             }
             Err(CloseFailure::EdgeContact { finger, overlap }) => Err((
@@ -298,18 +310,20 @@ impl PoseCheck<'_> {
                 ),
             ));
         }
-        match palm_at(self.hand, self.object, &contacts, pose, &self.world()) {
+        match palm_at(
+            self.hand,
+            self.links,
+            self.object,
+            &contacts,
+            pose,
+            &self.world(),
+        ) {
             Ok(g) => {
                 let mut fingers = vec![0; contacts.len()];
                 for t in &g.targets {
                     fingers[t.contact] = t.finger;
                 }
-                let open = finger_boxes(
-                    &g.pose,
-                    palm_box(self.hand, &g.pose),
-                    crate::hand::palm::tips(&g.targets),
-                    self.hand.finger_width,
-                );
+                let open = open_boxes(self.hand, self.links, &g.pose, &g.targets, &g.joints);
                 let patches = tip_patches(
                     self.hand,
                     &contacts,
@@ -328,12 +342,22 @@ impl PoseCheck<'_> {
                         ),
                     )
                 })?;
+                let joints = fingers
+                    .iter()
+                    .map(|f| {
+                        g.joints
+                            .iter()
+                            .find(|j| j.finger == *f)
+                            .map(|j| j.joints.clone())
+                    })
+                    .collect();
                 Ok(Reached {
                     contacts,
                     width: g.span,
                     fingers,
                     open,
                     patches,
+                    joints,
                 })
             }
             Err(r) => Err(self.refusal(&r)),
@@ -500,6 +524,7 @@ impl PoseCheck<'_> {
                         .flatten()
                         .as_ref()
                         .map(PatchOut::from),
+                    joints: None,
                 }
             })
             .collect();

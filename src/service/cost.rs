@@ -60,7 +60,7 @@ const PER_POSE_CHECK: f64 = 600.0;
 /// Work units of the optimal baseline (an SOCP) of one grasp.
 const PER_OPTIMUM: f64 = 300.0;
 /// Work units of one 6-D wrench hull of `points` wrenches for ε and force closure (the
-/// nearest facets, falling back on Qhull), read off [`HULL_TIMES`].
+/// nearest facets), read off [`HULL_TIMES`].
 fn per_hull(points: f64) -> f64 {
     log_log(&HULL_TIMES, points)
 }
@@ -68,14 +68,14 @@ fn per_hull(points: f64) -> f64 {
 /// `builtin:can` with 3 fingers and 8, 16, 32 and 63 cone edges (BENCHMARKS.md,
 /// "Request cost"); the first row stands for the fixed cost of a small hull.
 const HULL_TIMES: [(f64, f64); 5] = [
-    (1.0, 50.0),
-    (24.0, 100.0),
-    (48.0, 450.0),
-    (96.0, 2250.0),
-    (189.0, 44000.0),
+    (1.0, 5.0),
+    (24.0, 14.5),
+    (48.0, 21.0),
+    (96.0, 31.0),
+    (189.0, 46.5),
 ];
 /// Work units of the whole hull of `points` wrenches that the reported volume needs
-/// (Qhull, every facet), read off [`VOLUME_TIMES`].
+/// (every facet), read off [`VOLUME_TIMES`].
 fn per_volume(points: f64) -> f64 {
     log_log(&VOLUME_TIMES, points)
 }
@@ -83,10 +83,10 @@ fn per_volume(points: f64) -> f64 {
 /// contacts x e edges" less its ε, e = 8, 16, 32, 63 (BENCHMARKS.md, "Request cost").
 const VOLUME_TIMES: [(f64, f64); 5] = [
     (1.0, 50.0),
-    (24.0, 180.0),
-    (48.0, 1700.0),
-    (96.0, 14800.0),
-    (189.0, 152000.0),
+    (24.0, 140.0),
+    (48.0, 1300.0),
+    (96.0, 10300.0),
+    (189.0, 110000.0),
 ];
 /// `table` read at `x` on a log-log line between its rows, and past its end along its
 /// last slope: the facets of a hull multiply fast with its wrenches.
@@ -368,7 +368,7 @@ mod tests {
     #[test]
     fn the_largest_product_is_named_with_the_field_to_lower() {
         let robust = RobustParams {
-            samples: 100,
+            samples: 10_000,
             position_sigma: 0.002,
             normal_sigma_deg: 2.0,
             mu_sigma: 0.0,
@@ -382,7 +382,7 @@ mod tests {
             panic!("an estimate over the limit is refused");
         };
         assert_eq!(pointer, "/quality/robust/samples");
-        assert!(detail.contains("107 hulls"), "{detail}");
+        assert!(detail.contains("10007 hulls"), "{detail}");
         assert!(detail.contains("63 cone edges"), "{detail}");
         assert!(
             detail.contains("quality.robust.samples, quality.cone_edges"),
@@ -399,7 +399,7 @@ mod tests {
                 "{points}"
             );
         }
-        assert!((per_hull(36.0) - 241.0).abs() < 1.0, "{}", per_hull(36.0));
+        assert!((per_hull(36.0) - 18.0).abs() < 0.1, "{}", per_hull(36.0));
         let mut last = 0.0;
         for points in [2.0, 16.0, 30.0, 100.0, 189.0, 252.0, 640.0] {
             let now = per_hull(points);
@@ -407,7 +407,7 @@ mod tests {
             last = now;
         }
         // Past the table, along its last slope: 252 wrenches (4 fingers × 63 edges).
-        assert!(per_hull(252.0) > 3.0 * per_hull(189.0));
+        assert!(per_hull(252.0) > 1.1 * per_hull(189.0));
         for (points, micros) in VOLUME_TIMES {
             assert!((per_volume(points) - micros).abs() < 1e-6 * micros);
         }

@@ -56,9 +56,11 @@ pub fn run_as<C: Catalog + ?Sized>(
     let scene = scenes::resolve(catalog, req.scene.as_ref())?;
     let stored = matches!(req.scene, Some(SceneField::Stored(_)));
     let placed = scenes::place(scene.as_deref(), &object, &frame.object_pose, stored)?;
+    let links = crate::wire::hand::finger_links(&hand, "/hand")?;
     let check = PoseCheck {
         object: &object,
         hand: &hand,
+        links: links.as_ref(),
         load,
         mu: settings.mu,
         contact: settings.contact,

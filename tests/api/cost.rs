@@ -14,7 +14,8 @@ fn serve(args: &[&str]) -> (Killed, SocketAddr) {
     crate::util::serve_ready(env!("CARGO_BIN_EXE_graspd"), args)
 }
 
-/// The search of the issue: a robust ε with 63 cone edges on the can (37 s in the CLI).
+/// A robust ε search on the can: with 63 cone edges and 10,000 samples, about 3 s on two
+/// cores (BENCHMARKS.md, "Request cost").
 fn robust_can(cone_edges: u32, samples: u32) -> Value {
     json!({
         "object": "builtin:can",
@@ -27,7 +28,9 @@ fn robust_can(cone_edges: u32, samples: u32) -> Value {
 fn a_request_over_the_cost_limit_is_refused_before_it_runs_naming_what_to_lower() {
     let (_server, addr) = serve(&[]);
     let start = Instant::now();
-    let r = post_json(addr, "/v1/search", &robust_can(63, 100));
+    let mut costly = robust_can(63, 10_000);
+    costly["search"] = json!({"top_k": 100});
+    let r = post_json(addr, "/v1/search", &costly);
     let took = start.elapsed();
     eprintln!("the 63-edge robust search refused in {took:?}");
     assert_eq!(r.status, 422, "{}", r.text());
@@ -37,18 +40,21 @@ fn a_request_over_the_cost_limit_is_refused_before_it_runs_naming_what_to_lower(
     let detail = p["detail"].as_str().unwrap();
     for part in [
         "--max-request-cost of 2.00e7",
-        "100 robust samples",
+        "10000 robust samples",
         "63 cone edges",
         "Lower quality.robust.samples, quality.cone_edges, search.top_k",
     ] {
         assert!(detail.contains(part), "{part:?} not in {detail}");
     }
-    // Ran, it takes tens of seconds; refused, it never reaches a CPU slot.
+    // Ran, it takes seconds; refused, it never reaches a CPU slot.
     assert!(took < Duration::from_millis(100), "refused after {took:?}");
     assert_eq!(metric(addr, "graspd_requests_too_costly_total"), 1.0);
     assert_eq!(metric(addr, "graspd_candidates_evaluated_total"), 0.0);
 
-    // The same check guards the pose check and the contact-set evaluation.
+    // The same check guards the pose check and the contact-set evaluation (whose largest
+    // requests, tens of thousands of hulls of a few tens of microseconds, a lower limit
+    // shows).
+    let (_low, low) = serve(&["--max-request-cost", "1e5"]);
     let contacts: Vec<Value> = (0..4)
         .map(|i| {
             let a = std::f64::consts::FRAC_PI_2 * i as f64;
@@ -60,7 +66,7 @@ fn a_request_over_the_cost_limit_is_refused_before_it_runs_naming_what_to_lower(
         "load": {"force": [0, 0, 10], "point": [0, 0, 0]},
         "quality": {"cone_edges": 64, "robust": {"samples": 10000}}
     });
-    let r = post_json(addr, "/v1/evaluate", &evaluate);
+    let r = post_json(low, "/v1/evaluate", &evaluate);
     assert_eq!(r.status, 422, "{}", r.text());
     assert_eq!(r.json()["type"], "urn:graspd:problem:too-costly");
     // 19 poses × 1000 samples is inside the pose check's own cap of 20,000 ε
@@ -73,7 +79,7 @@ fn a_request_over_the_cost_limit_is_refused_before_it_runs_naming_what_to_lower(
         "load": {"gravity": [0, 0, -9.81], "mass": 0.3},
         "quality": {"cone_edges": 63, "robust": {"samples": 1000}}
     });
-    let r = post_json(addr, "/v1/evaluate", &check);
+    let r = post_json(low, "/v1/evaluate", &check);
     assert_eq!(r.status, 422, "{}", r.text());
     assert_eq!(r.json()["pointer"], "/quality/robust/samples");
 
@@ -86,9 +92,9 @@ fn a_request_over_the_cost_limit_is_refused_before_it_runs_naming_what_to_lower(
 #[test]
 fn a_search_whose_client_hangs_up_stops_and_frees_its_slot() {
     // One CPU slot: while the slot is held, a second search would wait.
-    let (_server, addr) = serve(&["--cpu-jobs", "1"]);
-    // Admitted (about 1.2e7 units), and seconds of work on two cores.
-    let long = robust_can(32, 500).to_string();
+    let (_server, addr) = serve(&["--cpu-jobs", "1", "--max-request-cost", "1e9"]);
+    // Admitted under this limit (about 4.7e7 units), and seconds of work on two cores.
+    let long = robust_can(63, 10_000).to_string();
     let mut client = TcpStream::connect(addr).unwrap();
     write!(
         client,
@@ -137,8 +143,15 @@ fn a_search_whose_client_hangs_up_stops_and_frees_its_slot() {
 
 #[test]
 fn a_search_past_the_request_timeout_stops_and_frees_its_slot() {
-    let (_server, addr) = serve(&["--cpu-jobs", "1", "--request-timeout-ms", "400"]);
-    let r = post_json(addr, "/v1/search", &robust_can(32, 500));
+    let (_server, addr) = serve(&[
+        "--cpu-jobs",
+        "1",
+        "--request-timeout-ms",
+        "400",
+        "--max-request-cost",
+        "1e9",
+    ]);
+    let r = post_json(addr, "/v1/search", &robust_can(63, 10_000));
     assert_eq!(r.status, 503, "{}", r.text());
     assert_eq!(r.json()["type"], "urn:graspd:problem:timeout");
     let answered = Instant::now();

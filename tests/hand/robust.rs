@@ -54,7 +54,7 @@ proptest! {
             .iter()
             .map(|(p, n)| SurfacePoint { position: *p, normal: *n, face: 0 })
             .collect();
-        let opts = PalmOptions { azimuth_samples: 6 };
+        let opts = PalmOptions { azimuth_samples: 6, ..PalmOptions::default() };
         if let Ok(g) = plan_palm(&hand, &obj, &contacts, &centre, &hint, &free_space(), &opts) {
             prop_assert!(g.pose.is_finite());
             prop_assert!(g.targets.iter().all(|t| t.position.iter().all(|v| v.is_finite())));

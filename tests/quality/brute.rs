@@ -130,7 +130,7 @@ fn compare(m: usize, contacts: usize, soft_share: Real, seed: u64, cases: usize)
 }
 
 #[test]
-fn qhull_matches_brute_force_point_contacts_three_edges() {
+fn the_hull_matches_brute_force_point_contacts_three_edges() {
     // Pyramids of 3 edges in general position: every facet is a simplex, so the volume
     // compares too.
     let (closed, volumes) = compare(3, 4, 0.0, 21, 40);
@@ -139,13 +139,13 @@ fn qhull_matches_brute_force_point_contacts_three_edges() {
 }
 
 #[test]
-fn qhull_matches_brute_force_point_contacts_four_edges() {
+fn the_hull_matches_brute_force_point_contacts_four_edges() {
     let (closed, _) = compare(4, 3, 0.0, 22, 40);
     assert!(closed > 5, "closed {closed}");
 }
 
 #[test]
-fn qhull_matches_brute_force_soft_contacts() {
+fn the_hull_matches_brute_force_soft_contacts() {
     // 2 soft contacts x (4 edges + 2 torsion wrenches) = 12 points.
     let (closed, _) = compare(4, 2, 1.0, 23, 60);
     assert!(closed > 3, "closed {closed}");

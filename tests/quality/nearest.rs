@@ -1,12 +1,15 @@
-//! The nearest-facet method (src/quality/nearest/) against Qhull: the same epsilon to 1e-9
-//! relative and the same force closure on many random grasps, the same hull volume from
-//! the whole beneath-beyond hull, and rare fallbacks.
+//! The nearest-facet method (src/quality/nearest/) against Qhull (the tests' oracle,
+//! `util::qhull`): the same epsilon to 1e-9 relative and the same force closure on many
+//! random grasps, the same hull volume from the whole beneath-beyond hull, rare fallbacks,
+//! and the joggled method (the fallback) within its joggle of Qhull on every case.
 
 use super::common::*;
 use graspd::force::{Contact, Real, Vec3};
-use graspd::quality::hull::{INSIDE_TOL, affine_rank, hull_facts};
+use graspd::quality::hull::{INSIDE_TOL, affine_rank};
+use graspd::quality::joggle::{JOGGLES, ON_BOUNDARY, origin_joggled, volume_joggled};
 use graspd::quality::nearest::{Nearest, hull_volume, origin_to_boundary};
 use graspd::quality::{QualityParams, contact_wrenches, epsilon, evaluate, force_closure};
+use graspd_test_util::qhull::hull_facts;
 use rand::RngExt;
 
 #[derive(Default, Debug)]
@@ -15,8 +18,14 @@ struct Tally {
     inside: usize,
     outside: usize,
     fallbacks: usize,
-    /// Volumes the beneath-beyond hull could not vouch for (Qhull answers them).
+    /// Volumes the beneath-beyond hull could not vouch for (then joggled).
     volume_fallbacks: usize,
+    /// Joggled answers (epsilon or volume) the method could not give at any joggle.
+    joggle_failures: usize,
+    /// The largest joggle an epsilon needed.
+    joggle: Real,
+    /// The largest relative change of a joggled volume from Qhull's.
+    joggled_volume_off: Real,
 }
 
 /// Compares one grasp; degenerate (rank < 6) sets are skipped, as Qhull never sees them.
@@ -53,7 +62,51 @@ fn check(cs: &[Contact], p: &QualityParams, t: &mut Tally) {
         }
         Err(_) => t.fallbacks += 1,
     }
-    // The public paths answer what Qhull answers (the fallback included).
+    // The joggled method (the fallback when the method cannot vouch for an answer), run
+    // on every case as the fallback runs it (the smallest joggle that gives an answer):
+    // Qhull's answer, moved by no more than the joggle.
+    let found = JOGGLES.iter().find_map(|&j| match origin_joggled(&w, j) {
+        Err(e) if e != ON_BOUNDARY => None,
+        answer => Some((j, answer)),
+    });
+    match found {
+        Some((j, Ok(Nearest::Inside { epsilon }))) => {
+            assert!(q.origin_inside() || band(q.min_distance), "{cs:?} {q:?}");
+            let off = (epsilon - q.min_distance).abs();
+            assert!(
+                off <= 4.0 * j * q.scale,
+                "joggled ({j}) {epsilon} qhull {}",
+                q.min_distance
+            );
+            t.joggle = t.joggle.max(j);
+        }
+        Some((j, Ok(Nearest::Outside))) => {
+            assert!(
+                !q.origin_inside() || q.min_distance <= 4.0 * j * q.scale,
+                "{cs:?} {q:?}"
+            )
+        }
+        Some((j, Err(_))) => assert!(
+            q.min_distance.abs() <= (3.0 * INSIDE_TOL + 4.0 * j) * q.scale,
+            "on the boundary by the joggle ({j}), {} from it by qhull",
+            q.min_distance
+        ),
+        None => t.joggle_failures += 1,
+    }
+    let found = JOGGLES
+        .iter()
+        .find_map(|&j| volume_joggled(&w, j).ok().map(|v| (j, v)));
+    match found {
+        // A thin hull's volume moves by the joggle over its thickness, not over the
+        // largest wrench: the relative bound is loose, the observed change is reported.
+        Some((j, v)) => {
+            let off = (v / qhull_volume - 1.0).abs();
+            assert!(off <= 1e-3, "joggled ({j}) volume {v} qhull {qhull_volume}");
+            t.joggled_volume_off = t.joggled_volume_off.max(off);
+        }
+        None => t.joggle_failures += 1,
+    }
+    // The public paths answer what Qhull answers.
     let e = epsilon(cs, p);
     let full = evaluate(cs, p);
     assert_eq!(e.force_closure, full.force_closure);
@@ -105,6 +158,7 @@ fn run(seed: u64, cases: usize, inward: bool) -> Tally {
 }
 
 fn assert_rare_fallbacks(t: &Tally) {
+    assert_eq!(t.joggle_failures, 0, "{t:?}");
     assert!(
         t.fallbacks * 20 < t.cases,
         "fallback in {} of {} cases: {t:?}",
@@ -183,4 +237,76 @@ fn symmetric_grasps_with_exact_ties_still_agree() {
     }
     eprintln!("symmetric grasps: {t:?}");
     assert!(t.cases > 50, "{t:?}");
+    assert_eq!(t.joggle_failures, 0, "{t:?}");
+}
+
+#[test]
+fn at_32_and_63_edges_epsilon_is_qhulls() {
+    // A search's best grasp on the built-in can (two side contacts and one under it, mu
+    // 0.5), perturbed as the robust ε perturbs it (2 mm, 5 degrees), at many edges per
+    // cone (96 and 189 wrenches, each contact's edges on one plane): the public ε is
+    // Qhull's, within 4 j s had any hull needed the joggle (none did here; the method's
+    // refusals are counted and printed).
+    let base = [
+        (
+            Vec3::new(-0.01023, 0.03135, -0.03044),
+            Vec3::new(-0.3181, 0.9481, 0.0),
+        ),
+        (
+            Vec3::new(0.01196, -0.03073, -0.03148),
+            Vec3::new(0.3707, -0.9288, 0.0),
+        ),
+        (
+            Vec3::new(-0.0016, 0.00033, -0.061),
+            Vec3::new(0.0, 0.0, -1.0),
+        ),
+    ];
+    let bound = 4.0 * JOGGLES[JOGGLES.len() - 1];
+    let mut rng = rng(404);
+    for edges in [32, 63] {
+        let (mut closed, mut refused, mut worst) = (0, 0, 0.0 as Real);
+        for _ in 0..12 {
+            let cs: Vec<Contact> = base
+                .iter()
+                .map(|(p, n)| {
+                    let tilt = unit_vector(&mut rng) * rng.random_range(0.0..0.087);
+                    Contact::point(
+                        p + unit_vector(&mut rng) * 0.002,
+                        Some((n + tilt).normalize()),
+                        0.5,
+                    )
+                })
+                .collect();
+            let p = QualityParams {
+                cone_edges: edges,
+                torque_scale: 0.0694,
+                reference: Vec3::zeros(),
+            };
+            let w = contact_wrenches(&cs, &p).unwrap();
+            let q = hull_facts(&w, false).unwrap();
+            if origin_to_boundary(&w).is_err() {
+                refused += 1;
+            }
+            let e = epsilon(&cs, &p);
+            if q.min_distance.abs() > bound * q.scale {
+                assert_eq!(e.force_closure, q.origin_inside(), "{edges} edges: {cs:?}");
+            }
+            if e.force_closure {
+                let off = (e.epsilon - q.min_distance).abs() / q.scale;
+                assert!(
+                    off <= bound,
+                    "{edges} edges: {} vs qhull {}",
+                    e.epsilon,
+                    q.min_distance
+                );
+                worst = worst.max(off);
+                closed += 1;
+            }
+        }
+        eprintln!(
+            "{edges} edges: {closed} of 12 in force closure, {refused} refused by the method \
+             (joggled), worst |ε - qhull| / s = {worst:e}"
+        );
+        assert!(closed > 6, "{closed}");
+    }
 }

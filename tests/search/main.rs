@@ -5,6 +5,7 @@ use graspd_test_util as util;
 
 mod behaviour;
 mod candidates;
+mod links;
 mod pads;
 mod scene_check;
 mod scenes;

@@ -8,6 +8,7 @@ pub mod contract;
 pub mod force;
 pub mod hand;
 pub mod object;
+pub mod qhull;
 pub mod quality;
 pub mod search;
 

@@ -1,7 +1,8 @@
 // The viewer in a real browser: headless Chromium (SwiftShader WebGL) opens /viewer on a
 // running graspd, gives it the token it asks for, runs a search and checks the grasp
 // list, the picture, selection, the numbers, the download link, a search without
-// grasps, a third-party GLB, and that the page logged no error. Run by run.sh, which
+// grasps, a third-party GLB, a shared link (the URL holds the view), and that the page
+// logged no error. Run by run.sh, which
 // starts the service and sets GRASPD_URL, GRASPD_TOKEN, VIEWER_LOGS (and VIEWER_DOC_PNG).
 //
 // Last line: "N passed, N failed"; exit code 1 on any failure.
@@ -223,6 +224,39 @@ async function main() {
     const two = await page.evaluate(readCanvas);
     check('in a GLB of two grasps, selecting grasp_1 shows its (red) marker only', info.grasps === 2 && one.red > 0.002 && one.green === 0, JSON.stringify({ info, one }));
     check('selecting grasp_2 shows its (green) marker only', two.green > 0.002 && two.red === 0, JSON.stringify(two));
+
+    // A shared link: the URL names the object, hand, load, search and grasp; opening it
+    // shows that view and runs that search; changes go back into the URL.
+    phase = 'link';
+    const LINK = { object: 'builtin:box', hand: 'builtin:franka-hand', candidates: '600', seed: '4', mass: '0.3', grasp: '2' };
+    const LINKED = { object: 'builtin:box', load: { mass: 0.3 }, hand: { gripper: 'builtin:franka-hand' }, search: { candidates: 600, seed: 4 } };
+    const linked = await (await direct(LINKED)).json();
+    check('a direct search of the link\'s request answers at least 2 grasps', linked.grasps?.length >= 2, JSON.stringify(linked).slice(0, 300));
+    await page.goto(`${base}/viewer?${new URLSearchParams(LINK)}`, { waitUntil: 'load' });
+    check('opening a link runs its search to the end', (await waitState(page, ['done', 'error', 'token'])) === 'done', await text(page, '#status'));
+    const form = await page.evaluate(() => Object.fromEntries(['object', 'hand', 'candidates', 'seed', 'mass'].map((k) => [k, document.getElementById(k).value])));
+    check('the link sets the object, hand, load and search', ['object', 'hand', 'candidates', 'seed', 'mass'].every((k) => form[k] === LINK[k]), JSON.stringify(form));
+    const sentLink = JSON.parse(await text(page, '#request'));
+    check("the page sends the link's request", JSON.stringify(sentLink) === JSON.stringify(LINKED), JSON.stringify(sentLink));
+    const rankOf = () => page.$eval('#grasps li[aria-selected=true]', (l) => l.dataset.rank).catch(() => null);
+    check("the link's grasp is selected", (await rankOf()) === '2' && (await text(page, '#detail')).includes('Grasp #2'), await rankOf());
+    // Another seed, run, another grasp: the URL follows.
+    await page.$eval('#seed', (e) => { e.value = '5'; e.dispatchEvent(new Event('input', { bubbles: true })); });
+    await page.click('#run');
+    check('the search with seed 5 runs', (await waitState(page, ['done', 'error'])) === 'done', await text(page, '#status'));
+    await page.click('#grasps li:nth-child(2)');
+    const url = new URL(page.url());
+    check('the URL follows the form and the selection', url.searchParams.get('seed') === '5' && url.searchParams.get('grasp') === '2' && url.searchParams.get('object') === 'builtin:box', page.url());
+    await page.click('#copy-link');
+    const copied = await page.$eval('#copy-link', (b) => b.dataset.copied);
+    check('"copy link" copies the page\'s URL', copied === page.url(), `${copied} vs ${page.url()}`);
+    const seen = await text(page, '#detail');
+    await page.goto(copied, { waitUntil: 'load' });
+    check('the copied link runs its search', (await waitState(page, ['done', 'error', 'token'])) === 'done', await text(page, '#status'));
+    const reopened = await page.evaluate(() => ({ object: document.getElementById('object').value, hand: document.getElementById('hand').value }));
+    check('the copied link shows the same object, hand and grasp, with the same numbers',
+      reopened.object === 'builtin:box' && reopened.hand === 'builtin:franka-hand' && (await rankOf()) === '2' && (await text(page, '#detail')) === seen,
+      JSON.stringify(reopened));
 
     check('the page asked nothing of any other origin', foreign.length === 0, foreign.join(' '));
     const after = errors.filter((e) => e.phase !== 'token');

@@ -516,7 +516,7 @@
   }
 
   // ---------------------------------------------------------------- the page
-  const page = { renderer: null, answer: null, selected: null, glbUrl: null, busy: false };
+  const page = { renderer: null, answer: null, selected: null, glbUrl: null, busy: false, urlApplied: false, wantGrasp: null };
 
   class ApiError extends Error {
     constructor(message, status) { super(message); this.status = status; }
@@ -582,6 +582,51 @@
     return t;
   }
 
+  // The page's state lives in its URL, so a link shows what its sender saw. The names are
+  // a contract: object, hand (empty: no hand model), candidates, seed, grasp (the selected
+  // rank), mass, gravity (off), force and couple (x,y,z), scene (a stored scene's id or a
+  // scene as JSON).
+  function urlOfState() {
+    const p = new URLSearchParams();
+    p.set('object', $('object').value);
+    p.set('hand', $('hand').value);
+    for (const k of ['candidates', 'seed', 'mass']) { const v = $(k).value.trim(); if (v !== '') p.set(k, v); }
+    if (!$('gravity').checked) p.set('gravity', 'off');
+    for (const name of ['force', 'couple']) {
+      const v = [...document.querySelectorAll(`.vec[data-name=${name}] input`)].map((i) => Number(i.value) || 0);
+      if (v.some((x) => x !== 0)) p.set(name, v.join(','));
+    }
+    const scene = $('scene-ref').value.trim();
+    if (scene) p.set('scene', scene);
+    if (page.selected !== null && page.selected !== undefined) p.set('grasp', String(page.selected));
+    return `${location.pathname}?${p}`;
+  }
+
+  function updateUrl() {
+    if (page.urlApplied) history.replaceState(null, '', urlOfState());
+  }
+
+  // Sets the form from the URL; true when it names an object (then the search runs).
+  function applyUrl() {
+    const p = new URLSearchParams(location.search);
+    const choose = (select, id) => {
+      if (![...select.options].some((o) => o.value === id)) select.append(el('option', { value: id }, `${id} (not listed)`));
+      select.value = id;
+    };
+    if (p.has('object')) choose($('object'), p.get('object'));
+    if (p.has('hand')) choose($('hand'), p.get('hand'));
+    for (const k of ['candidates', 'seed', 'mass']) if (p.has(k)) $(k).value = p.get(k);
+    if (p.has('gravity')) $('gravity').checked = p.get('gravity') !== 'off';
+    for (const name of ['force', 'couple']) {
+      if (!p.has(name)) continue;
+      const v = p.get(name).split(',').map(Number);
+      document.querySelectorAll(`.vec[data-name=${name}] input`).forEach((input, i) => { input.value = String(v[i] || 0); });
+    }
+    if (p.has('scene')) $('scene-ref').value = p.get('scene');
+    page.wantGrasp = p.has('grasp') ? Number(p.get('grasp')) : null;
+    return p.has('object');
+  }
+
   async function loadLists() {
     setState('loading');
     try {
@@ -595,6 +640,12 @@
       fillSelect($('hand'), [['', 'no hand model (3 fingers)'], ...hands.hands.map((h) => [h.id, `${label(h)} · ${h.fingers} fingers`])], 'builtin:robotiq-2f-85');
       status(`${objects.objects.length} objects, ${hands.hands.length} hands`);
       setState('ready');
+      if (!page.urlApplied) {
+        const run = applyUrl();
+        page.urlApplied = true;
+        if (run) await runSearch();
+        else updateUrl();
+      }
     } catch (e) {
       status(e.message, true);
       setState(e.status === 401 ? 'token' : 'error');
@@ -634,7 +685,7 @@
   }
 
   async function runSearch(ev) {
-    ev.preventDefault();
+    ev?.preventDefault();
     if (page.busy) return;
     page.busy = true; $('run').disabled = true;
     setState('searching');
@@ -716,7 +767,10 @@
     const obstacles = st.by_obstacle || [];
     $('obstacles').replaceChildren(...table(obstacles.map((o) => [o.obstacle, String(o.refused)]), ['obstacle', 'poses refused']).childNodes);
     $('obstacles-box').hidden = obstacles.length === 0;
-    select(answer.grasps.length ? answer.grasps[0].rank : null);
+    // A link's grasp when the answer has it, else the best.
+    const wanted = answer.grasps.find((g) => g.rank === page.wantGrasp);
+    page.wantGrasp = null;
+    select(wanted ? wanted.rank : answer.grasps.length ? answer.grasps[0].rank : null);
   }
 
   function select(rank) {
@@ -725,6 +779,7 @@
     page.renderer?.select(rank);
     const g = page.answer?.grasps.find((x) => x.rank === rank);
     $('detail').replaceChildren(...(g ? detail(g) : []));
+    updateUrl();
   }
 
   // Every number of one grasp.
@@ -760,6 +815,7 @@
   }
 
   async function copyText(textarea, button) {
+    const label = button.textContent;
     try {
       await navigator.clipboard.writeText(textarea.value);
     } catch {
@@ -767,7 +823,17 @@
       document.execCommand('copy'); // older browsers and insecure origins
     }
     button.textContent = 'copied';
-    setTimeout(() => { button.textContent = 'copy'; }, 1500);
+    setTimeout(() => { button.textContent = label; }, 1500);
+  }
+
+  // The page's URL, absolute, to the clipboard (kept on the button for tests).
+  function copyLink() {
+    updateUrl();
+    const button = $('copy-link');
+    button.dataset.copied = location.href;
+    const text = el('textarea', { readOnly: true, className: 'offscreen' }, location.href);
+    document.body.append(text);
+    copyText(text, button).finally(() => text.remove());
   }
 
   function start() {
@@ -779,6 +845,9 @@
     }
     $('search-form').addEventListener('submit', runSearch);
     $('reframe').addEventListener('click', () => page.renderer?.frame());
+    $('copy-link').addEventListener('click', copyLink);
+    $('search-form').addEventListener('input', updateUrl);
+    $('search-form').addEventListener('change', updateUrl);
     $('show-all').addEventListener('change', (e) => { if (page.renderer) { page.renderer.dimOthers = e.target.checked; page.renderer.draw(); } });
     $('token-show').addEventListener('click', () => { $('token-box').hidden = !$('token-box').hidden; });
     $('token').value = sessionStorage.getItem(TOKEN_KEY) || '';

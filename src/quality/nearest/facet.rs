@@ -10,7 +10,7 @@ pub(super) type V6 = [Real; 6];
 /// on a 2-D plane, so exact ties are the rule, not the exception.
 pub(super) const PLANE_TOL: Real = 1e-12;
 /// A new facet whose 6 points are affinely dependent to this relative tolerance is refused
-/// (its normal would be unreliable); the caller falls back to Qhull.
+/// (its normal would be unreliable); the caller joggles the points (`quality::joggle`).
 const DEGENERATE_TOL: Real = 1e-8;
 /// A plane must pass this close to its own 6 vertices (by its bound), or it is made again
 /// from the points.

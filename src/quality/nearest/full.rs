@@ -14,7 +14,7 @@ use crate::quality::wrench::Wrench;
 use nalgebra::Matrix6;
 
 /// The 6-D volume of the convex hull of `points`; `Err` (with why) whenever the method
-/// cannot vouch for it (the caller then uses Qhull). Never panics.
+/// cannot vouch for it (the caller then joggles the points). Never panics.
 pub fn hull_volume(points: &[Wrench]) -> Result<Real, &'static str> {
     with_scratch(|s| volume(s, points))
 }

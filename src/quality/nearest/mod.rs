@@ -11,7 +11,7 @@
 //! distance is the exact answer (see [`origin_to_boundary`]).
 //!
 //! Anything doubtful (a nearly flat facet, a broken horizon, no progress) answers `Err`, and
-//! the caller falls back to Qhull, so the answer stays right.
+//! the caller runs it again on the points joggled (`quality::joggle`), so no answer is a guess.
 //!
 //! The parts: the first simplex (support points around the origin, `simplex.rs`); the
 //! planes, from points or from the pencil at a ridge with a residual bound (`facet.rs`);
@@ -37,6 +37,9 @@ use facet::{PLANE_TOL, make_facet};
 use start::{Scratch, order_key, start, support, with_scratch};
 use std::cmp::Reverse;
 
+/// Why [`origin_to_boundary`] gives no answer for an origin within its boundary band.
+pub const NEAR_BOUNDARY: &str = "the origin is near the boundary";
+
 /// Where the origin is, decided without the whole hull.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Nearest {
@@ -54,9 +57,9 @@ pub enum Nearest {
 /// so when the origin is inside `P` its distance to the hull's boundary is at least its
 /// distance to `P`'s nearest facet plane; when that facet's plane also supports every point,
 /// it is a facet plane of the hull and the two distances are equal. `Err` (with why) when
-/// the method cannot vouch for its answer: the caller must then use Qhull. That includes an
-/// origin within twice [`INSIDE_TOL`] of the boundary, so that force closure is decided by
-/// the same test as Qhull's in that band. Never panics.
+/// the method cannot vouch for its answer: the caller then joggles the points
+/// (`quality::joggle`). An origin within twice [`INSIDE_TOL`] of the boundary answers
+/// [`NEAR_BOUNDARY`]: it is on the boundary, not in force closure. Never panics.
 pub fn origin_to_boundary(points: &[Wrench]) -> Result<Nearest, &'static str> {
     with_scratch(|s| expand(s, points))
 }
@@ -95,7 +98,7 @@ fn expand(sc: &mut Scratch, points: &[Wrench]) -> Result<Nearest, &'static str> 
             } else if d < -band {
                 Ok(Nearest::Outside)
             } else {
-                Err("the origin is near the boundary")
+                Err(NEAR_BOUNDARY)
             };
         }
         if used[si] {

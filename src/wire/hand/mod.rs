@@ -15,6 +15,7 @@ use crate::hand::description::{
 use crate::wire::check::{finite, positive};
 use crate::wire::error::WireError;
 use serde_json::Value;
+pub use urdf::finger_links;
 use urdf::{apply, deserialize_at, store_tcp};
 use value::{json_value, require_object, yaml_value};
 
@@ -43,6 +44,9 @@ impl HandDescription {
         let mut d: HandDescription = deserialize_at(value, "")?;
         store_tcp(&mut d, tcp)?;
         d.validate()?;
+        // The finger links are built again by each request; reading them here says what
+        // is wrong with them when the description is given, not in every answer.
+        finger_links(&d, "")?;
         Ok(d)
     }
 

@@ -6,6 +6,7 @@
 
 use crate::hand::Pose;
 use crate::hand::description::{HandDescription, HandUrdf, TcpInBase, Workspace};
+use crate::hand::links::FingerLinks;
 use crate::hand::urdf::{UrdfError, UrdfField, derive};
 use crate::wire::error::{WireError, pointer_of};
 use serde_json::Value;
@@ -104,6 +105,13 @@ pub(super) fn store_tcp(d: &mut HandDescription, derived: Option<Pose>) -> Resul
     }
     block.tcp_in_base = Some(want);
     Ok(())
+}
+
+/// The finger links of `d`'s URDF ([`FingerLinks::of`]), a problem at its pointer
+/// under `prefix` (the description's own pointer in the request, `""` for a whole
+/// document).
+pub fn finger_links(d: &HandDescription, prefix: &str) -> Result<Option<FingerLinks>, WireError> {
+    FingerLinks::of(d).map_err(|e| urdf_error(e).nested_in(prefix))
 }
 
 /// A URDF problem as an invalid value at the pointer of the field it is about.

@@ -9,6 +9,7 @@ use crate::search::{self, PoseNms, TaskLoad};
 use crate::wire::check::{finite, finite_vec3, isometry_at, positive};
 use crate::wire::error::WireError;
 use nalgebra::Isometry3;
+use std::sync::Arc;
 
 /// The frame of poses when a request has no `object_pose`: the object's own.
 pub const OBJECT_FRAME: &str = "object";
@@ -132,8 +133,10 @@ pub fn gripper(
         "/hand/min_pad_overlap",
         request.hand.min_pad_overlap,
     )?;
+    let links = crate::wire::hand::finger_links(&description, "/hand/gripper")?.map(Arc::new);
     Ok(Some(search::Gripper {
         description,
+        links,
         jaw: JawOptions {
             min_pad_overlap,
             ..JawOptions::default()

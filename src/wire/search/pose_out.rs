@@ -6,6 +6,7 @@
 use super::gripper::Frame;
 use crate::force::{Evaluation, Real, Vec3};
 use crate::hand::effort::{contact_efforts, finger_efforts};
+use crate::hand::fingers::Joints;
 use crate::hand::moveit::{self, GraspMsgInput};
 use crate::hand::pose::TranslationFrame;
 use crate::hand::{GripperTranslation, HandDescription, Pose};
@@ -69,6 +70,10 @@ pub struct FingertipOut {
     pub position_in_palm: [Real; 3],
     /// The force the finger pushes (N).
     pub effort: Real,
+    /// With the hand URDF's finger links: the finger's joint values that put its
+    /// fingertip there, and those of the pre-grasp opening.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joints: Option<Joints>,
 }
 
 /// The hand pose of a grasp.
@@ -147,6 +152,11 @@ pub fn pose_out(input: PoseInput<'_>) -> HandPoseOut {
                     position: array(&pose.to_parent(&t.position)),
                     position_in_palm: array(&t.position),
                     effort: efforts.get(t.finger).copied().unwrap_or(0.0),
+                    joints: p
+                        .joints
+                        .iter()
+                        .find(|j| j.finger == t.finger)
+                        .map(|j| j.joints.clone()),
                 })
                 .collect();
             let motions = crate::hand::Motions::default();
