@@ -15,6 +15,17 @@ pub const MAX_CHAIN: usize = 64;
 /// Longest chain of mimic joints followed (a joint mimicking one that mimics another...).
 const MAX_MIMIC_DEPTH: usize = 16;
 
+/// How a joint moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Motion {
+    /// A fixed joint.
+    Fixed,
+    /// A rotation about the unit axis (revolute or continuous).
+    Turn(Unit<Vector3<f64>>),
+    /// A translation along the unit axis (prismatic).
+    Slide(Unit<Vector3<f64>>),
+}
+
 /// The joints from one link to another through their nearest common ancestor: those
 /// from the ancestor down to `from` and those from it down to `to`, ancestor side first.
 pub(super) struct Chain {
@@ -210,9 +221,27 @@ impl<'a> Tree<'a> {
         self.origins[j]
     }
 
-    /// Joint `j`'s unit axis (x for a fixed joint, whose axis is unused).
-    pub(super) fn axis(&self, j: usize) -> Unit<Vector3<f64>> {
-        self.axes[j]
+    /// How joint `j` moves; a joint of another type (floating, planar) between the palm
+    /// and a fingertip is an error at `field`.
+    pub(super) fn motion(&self, j: usize, field: UrdfField) -> Result<Motion, UrdfError> {
+        use urdf_rs::JointType as T;
+        let joint = &self.robot.joints[j];
+        Ok(match joint.joint_type {
+            T::Fixed => Motion::Fixed,
+            T::Revolute | T::Continuous => Motion::Turn(self.axes[j]),
+            T::Prismatic => Motion::Slide(self.axes[j]),
+            ref other => {
+                return Err(err(
+                    field,
+                    format!(
+                        "joint {:?} is {} between the palm and this fingertip; only \
+                         revolute, continuous, prismatic and fixed joints are supported",
+                        joint.name,
+                        format!("{other:?}").to_lowercase()
+                    ),
+                ));
+            }
+        })
     }
 
     /// The link that is joint `j`'s child.

@@ -15,23 +15,13 @@
 
 use super::collision::{HandBox, Part};
 use super::description::HandDescription;
+pub(super) use super::kinematics::Motion;
 use super::kinematics::Tree;
 use super::pose::Pose;
 use super::urdf_error::{UrdfError, UrdfField, err};
 use crate::force::Vec3;
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
-
-/// How a step of a finger chain moves.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) enum Motion {
-    /// A fixed joint.
-    Fixed,
-    /// A rotation about the unit axis (revolute or continuous).
-    Turn(Unit<Vector3<f64>>),
-    /// A translation along the unit axis (prismatic).
-    Slide(Unit<Vector3<f64>>),
-}
 
 /// One joint of a finger chain, palm side first, and the link it carries.
 #[derive(Clone, Debug, PartialEq)]
@@ -104,7 +94,6 @@ fn chain(
     width: f64,
     field: UrdfField,
 ) -> Result<FingerChain, UrdfError> {
-    use urdf_rs::JointType as T;
     let c = tree.between(tcp, tip, field)?;
     // From the palm up to the common ancestor, at zero joint values.
     let up = c
@@ -116,23 +105,7 @@ fn chain(
     let (mut limits, mut names) = (Vec::new(), Vec::new());
     let mut steps = Vec::with_capacity(c.to_to.len());
     for &j in &c.to_to {
-        let joint = &tree.robot.joints[j];
-        let motion = match joint.joint_type {
-            T::Fixed => Motion::Fixed,
-            T::Revolute | T::Continuous => Motion::Turn(tree.axis(j)),
-            T::Prismatic => Motion::Slide(tree.axis(j)),
-            ref other => {
-                return Err(err(
-                    field,
-                    format!(
-                        "joint {:?} is {} between the palm and this fingertip; only \
-                         revolute, continuous, prismatic and fixed joints are supported",
-                        joint.name,
-                        format!("{other:?}").to_lowercase()
-                    ),
-                ));
-            }
-        };
+        let motion = tree.motion(j, field)?;
         let var = if motion == Motion::Fixed {
             None
         } else {

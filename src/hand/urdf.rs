@@ -20,7 +20,7 @@
 
 use super::description::{HandUrdf, Workspace};
 pub use super::kinematics::MAX_CHAIN;
-use super::kinematics::{Chain, Tree};
+use super::kinematics::{Chain, Motion, Tree};
 use super::pose::Pose;
 use super::urdf_error::err;
 pub use super::urdf_error::{UrdfError, UrdfField};
@@ -75,24 +75,10 @@ pub fn derive(block: &HandUrdf) -> Result<UrdfDerived, UrdfError> {
 
 /// The padded box of the chain's end over a grid of its joints' values.
 fn reach(tree: &Tree, chain: &Chain, field: UrdfField) -> Result<Workspace, UrdfError> {
-    use urdf_rs::JointType as T;
     let mut free: Vec<usize> = Vec::new();
     for &j in chain.to_from.iter().chain(&chain.to_to) {
-        let joint = &tree.robot.joints[j];
-        match &joint.joint_type {
-            T::Fixed => continue,
-            T::Revolute | T::Continuous | T::Prismatic => {}
-            other => {
-                return Err(err(
-                    field,
-                    format!(
-                        "joint {:?} is {} between the palm and this fingertip; only \
-                         revolute, continuous, prismatic and fixed joints are supported",
-                        joint.name,
-                        format!("{other:?}").to_lowercase()
-                    ),
-                ));
-            }
+        if tree.motion(j, field)? == Motion::Fixed {
+            continue;
         }
         let independent = tree.masters[j].map_or(j, |(m, ..)| m);
         if !free.contains(&independent) {
