@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Every test of graspd: `cargo test` (unit, integration, contract, CLI), then the
-# curl suite, the scene checks, the viewer's browser suite, the schemathesis suite and
-# the replicas suite (two replicas on PostgreSQL and S3) against the binary those tests
-# built, and a fuzz smoke run of every parser.
+# curl suite, the scene checks, the viewer's browser suite, the Python client's tests,
+# the schemathesis suite and the replicas suite (two replicas on PostgreSQL and S3)
+# against the binary those tests built, and a fuzz smoke run of every parser.
 #
 #   bash tests/run-all.sh             # release build (what CI runs)
 #   GRASPD_PROFILE=debug bash tests/run-all.sh   # quicker to compile while developing
@@ -51,6 +51,9 @@ GRASPD_BIN="$bin" bash tests/scenes/run.sh
 
 echo "== viewer suite (headless Chromium)"
 GRASPD_BIN="$bin" bash tests/viewer/run.sh
+
+echo "== Python client (pytest in a venv)"
+GRASPD_BIN="$bin" bash clients/python/run.sh
 
 echo "== schemathesis suite"
 GRASPD_BIN="$bin" bash tests/schemathesis/run.sh
