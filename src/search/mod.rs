@@ -31,8 +31,10 @@ pub mod posing;
 pub mod problem;
 pub mod rank;
 pub mod refine;
+pub mod refusal;
 pub mod robustness;
 pub mod score;
+pub mod verdict;
 pub mod verify;
 
 pub use constraints::{Rejection, Rejections};

@@ -10,7 +10,7 @@ use crate::force::{
     self, Contact, ContactModel, Evaluation, Load, Options, Real, Status, Vec3, array,
 };
 use crate::hand::close::{CloseFailure, PadRules, close_jaw};
-use crate::hand::collision::{HandBox, PAD_COMPLIANCE, Part, Rejection, jaw_boxes_swept};
+use crate::hand::collision::{HandBox, PAD_COMPLIANCE, jaw_boxes_swept};
 use crate::hand::effort::contact_efforts;
 use crate::hand::fingers::{Joints, open_boxes};
 use crate::hand::links::FingerLinks;
@@ -24,44 +24,13 @@ use crate::scene::Placed;
 use crate::search::constraints::balances_only;
 use crate::search::load::Stability;
 use crate::search::outcome::SceneClearance;
+use crate::search::refusal::refusal;
 use crate::search::score::com_above_line;
+pub use crate::search::verdict::{PatchOut, PoseContact, PoseStatus, Verdict};
 use nalgebra::Isometry3;
-use serde::Serialize;
 
 /// Default pre-grasp clearance a side (m), as the search's jaw planning uses.
 pub const DEFAULT_CLEARANCE: Real = crate::search::gripper::JAW_CLEARANCE;
-
-/// What became of one pose, as MoveIt's grasp filter would say it. Declared in
-/// alphabetical order, the order of the answer's `counts`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum PoseStatus {
-    /// The opening the grasp needs is outside the hand's range.
-    Aperture,
-    /// The straight pre-grasp approach passes within the scene's clearance of an obstacle.
-    ApproachBlocked,
-    /// The hand meets the object or enters a keep-out.
-    Collision,
-    /// A pad has less than `min_pad_overlap` of itself over the object: it sits on an
-    /// edge.
-    EdgeContact,
-    /// A finger needs more than the hand's `max_force`.
-    ForceLimit,
-    /// The pose defines no grasp, or its contacts cannot supply the load.
-    Infeasible,
-    /// The grasp holds.
-    Ok,
-    /// No free fingertip reaches some contact.
-    Reach,
-    /// The retreat with the object held runs into an obstacle.
-    RetreatBlocked,
-    /// The hand at its pre-grasp opening comes within the scene's clearance of an obstacle.
-    SceneCollision,
-    /// A finger needs more friction on the true normal than it has.
-    Slips,
-    /// Two point contacts with the centre of mass above their line: it only balances.
-    Unstable,
-}
 
 /// What every pose of one check shares.
 pub struct PoseCheck<'a> {
@@ -96,81 +65,6 @@ pub struct PoseCheck<'a> {
     pub motions: Motions,
     /// The object's pose in the planning frame, which the verdict is given in.
     pub frame: Isometry3<Real>,
-}
-
-/// The verdict on one pose, in the planning frame: what the answer's `results[i]` says
-/// (the wire adds the pose's index and its quality measures).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Verdict {
-    /// What became of the pose.
-    pub status: PoseStatus,
-    /// What failed, where; `None` for [`PoseStatus::Ok`].
-    pub reason: Option<String>,
-    /// Opening at the grasp (m), once the contacts are known.
-    pub width: Option<Real>,
-    /// The contacts, when found.
-    pub contacts: Vec<PoseContact>,
-    /// Force each finger pushes (N), hand finger order; empty before the force core ran.
-    pub efforts: Vec<Real>,
-    /// Largest finger force (N), when the force core ran.
-    pub max_finger_force: Option<Real>,
-    /// Two contacts under gravity: the centre of mass's height above the line through
-    /// them, along −gravity (m), when the contacts are known.
-    pub com_above_contact_line: Option<Real>,
-    /// How far the hand at its pre-grasp opening stays from the scene, when the check
-    /// has a scene and the pose clears it.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub scene: Option<SceneClearance>,
-    /// The contacts as the force core took them (object frame), when found: what the
-    /// quality measures are taken on.
-    #[serde(skip)]
-    pub input: Option<Vec<Contact>>,
-}
-
-/// One contact of a checked pose (planning frame).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PoseContact {
-    /// Which finger makes it.
-    pub finger: usize,
-    pub position: [Real; 3],
-    /// The mesh's outward normal there.
-    pub normal: [Real; 3],
-    /// The force the finger exerts (N), when the force core ran.
-    pub force: Option<[Real; 3]>,
-    /// `tan φ` on the true normal, when the force core ran.
-    pub tan_phi_actual: Option<Real>,
-    /// The torsion about the normal (N·m; 0 for a point contact), when the force core ran.
-    pub torsion: Option<Real>,
-    /// The share of the friction limit used (1 at the limit), when the force core ran.
-    pub friction_use: Option<Real>,
-    /// A jaw pad's contact patch, when it has one.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub patch: Option<PatchOut>,
-    /// With the hand URDF's finger links: the joint values of the finger that makes it.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub joints: Option<Joints>,
-}
-
-/// A pad's contact patch as an answer gives it (docs/contact-models.md).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct PatchOut {
-    /// Area in contact (m²).
-    pub area: Real,
-    /// The largest disc about the contact inside the patch (m): the torsion length is
-    /// `(2/3)·mu·radius`.
-    pub radius: Real,
-    /// The share of the pad face over the object.
-    pub overlap: Real,
-}
-
-impl From<&Patch> for PatchOut {
-    fn from(p: &Patch) -> PatchOut {
-        PatchOut {
-            area: p.area,
-            radius: p.radius,
-            overlap: p.overlap,
-        }
-    }
 }
 
 /// What a pose's hand found: its contacts, the opening, each contact's finger, the
@@ -295,7 +189,7 @@ impl PoseCheck<'_> {
                 PoseStatus::Infeasible,
                 format!("finger {f} meets the object on a crease edge, where no normal is defined"),
             )),
-            Err(CloseFailure::Pose(r)) => Err(self.refusal(&r)),
+            Err(CloseFailure::Pose(r)) => Err(refusal(&r, self.hand, self.scene, &self.motions)),
         }
     }
 
@@ -360,100 +254,11 @@ impl PoseCheck<'_> {
                     joints,
                 })
             }
-            Err(r) => Err(self.refusal(&r)),
+            Err(r) => Err(refusal(&r, self.hand, self.scene, &self.motions)),
         }
     }
 
     /// Status and reason of a pose refusal.
-    fn refusal(&self, r: &Rejection) -> (PoseStatus, String) {
-        let part = |p: &Part| match p {
-            Part::Palm => "the palm".to_owned(),
-            Part::Finger(f) => format!("finger {f}"),
-        };
-        let h = self.hand;
-        match r {
-            Rejection::Aperture { width } if *width >= h.max_aperture => (
-                PoseStatus::Aperture,
-                format!(
-                    "the object is wider along the closing axis than the {:.6} m {} opens",
-                    h.max_aperture, h.name
-                ),
-            ),
-            Rejection::Aperture { width } => (
-                PoseStatus::Aperture,
-                format!(
-                    "the grasp needs an opening of {width:.6} m; {} opens {:.6}..{:.6} m",
-                    h.name, h.min_aperture, h.max_aperture
-                ),
-            ),
-            Rejection::Collision { part: p } => {
-                (PoseStatus::Collision, format!("{} intersects the object", part(p)))
-            }
-            Rejection::KeepOut { part: p, plane } => (
-                PoseStatus::Collision,
-                format!("{} enters keep_out {plane}", part(p)),
-            ),
-            Rejection::Workspace | Rejection::Fingers { .. } => (
-                PoseStatus::Reach,
-                "some contact lies outside every free fingertip's workspace (or its pad would pull)"
-                    .to_owned(),
-            ),
-            Rejection::ForceLimit { finger, force } => (
-                PoseStatus::ForceLimit,
-                format!("finger {finger} needs {force:.3} N against max_force {:.3} N", h.max_force),
-            ),
-            Rejection::Scene { part: p, obstacle } => (
-                PoseStatus::SceneCollision,
-                format!(
-                    "{} comes within the scene's clearance ({:.4} m) of {}",
-                    part(p),
-                    self.scene_clearance(),
-                    self.obstacle(*obstacle)
-                ),
-            ),
-            Rejection::ApproachBlocked { part: p, obstacle } => (
-                PoseStatus::ApproachBlocked,
-                format!(
-                    "on the {:.4} m approach {} comes within the scene's clearance of {}",
-                    self.motions.pre_grasp_approach().desired_distance,
-                    part(p),
-                    self.obstacle(*obstacle)
-                ),
-            ),
-            Rejection::RetreatBlocked { part: p, obstacle } => (
-                PoseStatus::RetreatBlocked,
-                format!(
-                    "on the {:.4} m retreat {} {}",
-                    self.motions.post_grasp_retreat().desired_distance,
-                    p.as_ref()
-                        .map_or("the held object".to_owned(), |p| part(p)),
-                    match p {
-                        Some(_) => format!(
-                            "comes within the scene's clearance of {}",
-                            self.obstacle(*obstacle)
-                        ),
-                        None => format!("runs into {}", self.obstacle(*obstacle)),
-                    }
-                ),
-            ),
-            Rejection::Approach | Rejection::Degenerate => {
-                (PoseStatus::Infeasible, "the pose defines no grasp".to_owned())
-            }
-        }
-    }
-
-    fn scene_clearance(&self) -> Real {
-        self.scene.map_or(0.0, Placed::clearance)
-    }
-
-    /// An obstacle as a reason names it.
-    fn obstacle(&self, index: usize) -> String {
-        self.scene.map_or_else(
-            || format!("obstacle {index}"),
-            |s| format!("'{}'", s.label(index)),
-        )
-    }
-
     /// The contact model of a pad touching `patch`: a soft pad's torsion from the patch
     /// when [`PoseCheck::patch_torsion`], else the check's own model.
     fn model_on(&self, patch: Option<&Patch>) -> ContactModel {
