@@ -113,7 +113,7 @@ pub fn pose_fingers(
     }
     let closed = linked_boxes(desc, links, pose, &joints, |j| &j.joints.grasp);
     check_keep_out(&closed, world.keep_out)?;
-    if world.scene.is_some() {
+    if world.scene.is_some() || !world.keep_out.is_empty() {
         let open = linked_boxes(desc, links, pose, &joints, |j| &j.joints.open);
         check_keep_out(&open, world.keep_out)?;
         world.clear(object, &open, &closed)?;

@@ -384,3 +384,38 @@ fn every_link_clears_a_table_and_a_wall_over_the_approach_and_the_retreat() {
         }
     }
 }
+
+#[test]
+fn a_keep_out_holds_every_link_out_at_the_grasp_and_the_opening() {
+    let robot = Robot::new();
+    let urdf_links = urdf_rs::read_from_string(&urdf()).unwrap().links;
+    // The can's floor as a keep-out: nothing of the hand below its bottom face.
+    let (lo, _) = graspd::object::builtin::get("can").unwrap().aabb();
+    let answer = search("builtin:can", |r| {
+        r["hand"]["keep_out"] = json!([{"normal": [0, 0, 1], "point": [0, 0, lo.z]}]);
+    });
+    let grasps = answer["grasps"].as_array().unwrap();
+    assert!(!grasps.is_empty(), "{}", answer["hint"]);
+    for (i, g) in grasps.iter().enumerate() {
+        let palm = palm_of(g);
+        for tip in g["fingertips"].as_array().unwrap() {
+            let f = tip["finger"].as_u64().unwrap() as usize;
+            for key in ["grasp", "open"] {
+                for (at, half) in link_boxes(&robot, &urdf_links, TIPS[f], &values(tip, key), false)
+                {
+                    for k in 0..8 {
+                        let s = |bit: usize| if k & (1 << bit) == 0 { -1.0 } else { 1.0 };
+                        let corner = palm
+                            * at
+                            * nalgebra::Point3::new(s(0) * half.x, s(1) * half.y, s(2) * half.z);
+                        assert!(
+                            corner.z >= lo.z - 1e-9,
+                            "grasp {i} finger {f} ({key}): a link corner at z {}",
+                            corner.z
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
