@@ -26,6 +26,23 @@ pub(super) enum Motion {
     Slide(Unit<Vector3<f64>>),
 }
 
+impl Motion {
+    /// The motion at joint value `q`: a turn by `q` rad, a slide by `q` m.
+    pub(super) fn at(self, q: f64) -> Isometry3<f64> {
+        match self {
+            Motion::Fixed => Isometry3::identity(),
+            Motion::Turn(a) => Isometry3::from_parts(
+                Translation3::identity(),
+                UnitQuaternion::from_axis_angle(&a, q),
+            ),
+            Motion::Slide(a) => Isometry3::from_parts(
+                Translation3::from(a.into_inner() * q),
+                UnitQuaternion::identity(),
+            ),
+        }
+    }
+}
+
 /// The joints from one link to another through their nearest common ancestor: those
 /// from the ancestor down to `from` and those from it down to `to`, ancestor side first.
 pub(super) struct Chain {
@@ -224,24 +241,29 @@ impl<'a> Tree<'a> {
     /// How joint `j` moves; a joint of another type (floating, planar) between the palm
     /// and a fingertip is an error at `field`.
     pub(super) fn motion(&self, j: usize, field: UrdfField) -> Result<Motion, UrdfError> {
-        use urdf_rs::JointType as T;
-        let joint = &self.robot.joints[j];
-        Ok(match joint.joint_type {
-            T::Fixed => Motion::Fixed,
-            T::Revolute | T::Continuous => Motion::Turn(self.axes[j]),
-            T::Prismatic => Motion::Slide(self.axes[j]),
-            ref other => {
-                return Err(err(
-                    field,
-                    format!(
-                        "joint {:?} is {} between the palm and this fingertip; only \
-                         revolute, continuous, prismatic and fixed joints are supported",
-                        joint.name,
-                        format!("{other:?}").to_lowercase()
-                    ),
-                ));
-            }
+        self.kind(j).ok_or_else(|| {
+            let joint = &self.robot.joints[j];
+            err(
+                field,
+                format!(
+                    "joint {:?} is {} between the palm and this fingertip; only \
+                     revolute, continuous, prismatic and fixed joints are supported",
+                    joint.name,
+                    format!("{:?}", joint.joint_type).to_lowercase()
+                ),
+            )
         })
+    }
+
+    /// How joint `j` moves; `None` for a floating or planar joint.
+    fn kind(&self, j: usize) -> Option<Motion> {
+        use urdf_rs::JointType as T;
+        match self.robot.joints[j].joint_type {
+            T::Fixed => Some(Motion::Fixed),
+            T::Revolute | T::Continuous => Some(Motion::Turn(self.axes[j])),
+            T::Prismatic => Some(Motion::Slide(self.axes[j])),
+            _ => None,
+        }
     }
 
     /// The link that is joint `j`'s child.
@@ -276,19 +298,8 @@ impl<'a> Tree<'a> {
 
     /// `T_parent_child` of joint `j` at value `q`.
     pub(super) fn joint(&self, j: usize, q: f64) -> Isometry3<f64> {
-        use urdf_rs::JointType as T;
-        let motion = match self.robot.joints[j].joint_type {
-            T::Revolute | T::Continuous => Isometry3::from_parts(
-                Translation3::identity(),
-                UnitQuaternion::from_axis_angle(&self.axes[j], q),
-            ),
-            T::Prismatic => Isometry3::from_parts(
-                Translation3::from(self.axes[j].into_inner() * q),
-                UnitQuaternion::identity(),
-            ),
-            _ => Isometry3::identity(),
-        };
-        self.origins[j] * motion
+        // A floating or planar joint's six or three values are not modelled: at rest.
+        self.origins[j] * self.kind(j).map_or_else(Isometry3::identity, |m| m.at(q))
     }
 
     /// The value of joint `j` given the independent joints' values `q` (absent: 0).
@@ -350,7 +361,7 @@ fn master_of(
 
 /// A URDF `<origin>` as an isometry: translation `xyz`, rotation
 /// `Rz(yaw) * Ry(pitch) * Rx(roll)`; `None` when not finite.
-fn origin(p: &urdf_rs::Pose) -> Option<Isometry3<f64>> {
+pub(super) fn origin(p: &urdf_rs::Pose) -> Option<Isometry3<f64>> {
     let ([x, y, z], [roll, pitch, yaw]) = (p.xyz.0, p.rpy.0);
     if ![x, y, z, roll, pitch, yaw].iter().all(|v| v.is_finite()) {
         return None;

@@ -16,7 +16,7 @@
 use super::collision::{HandBox, Part};
 use super::description::HandDescription;
 pub(super) use super::kinematics::Motion;
-use super::kinematics::Tree;
+use super::kinematics::{Tree, origin};
 use super::pose::Pose;
 use super::urdf_error::{UrdfError, UrdfField, err};
 use crate::force::Vec3;
@@ -166,25 +166,15 @@ fn primitive_box(
         G::Sphere { radius } => Vec3::repeat(*radius),
         G::Mesh { .. } => return Ok(None),
     };
-    let ([x, y, z], [roll, pitch, yaw]) = (col.origin.xyz.0, col.origin.rpy.0);
-    let finite = half
-        .iter()
-        .chain(&[x, y, z, roll, pitch, yaw])
-        .all(|v| v.is_finite());
-    if !finite || half.iter().any(|v| *v < 0.0) {
-        return Err(err(
+    let at = origin(&col.origin).filter(|_| half.iter().all(|v| v.is_finite() && *v >= 0.0));
+    let at = at.ok_or_else(|| {
+        err(
             field,
             "a link on this finger has a <collision> with a negative or non-finite size or \
              origin",
-        ));
-    }
-    let r = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
-        * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), pitch)
-        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll);
-    Ok(Some((
-        Isometry3::from_parts(Translation3::new(x, y, z), r),
-        half,
-    )))
+        )
+    })?;
+    Ok(Some((at, half)))
 }
 
 /// The box from a link's frame origin to `reach` (its next joint, in its frame),
@@ -223,17 +213,7 @@ impl FingerChain {
         for s in &self.steps {
             let at = t * s.origin;
             let value = s.var.map_or(0.0, |(v, mult, offset)| mult * q[v] + offset);
-            let motion = match s.motion {
-                Motion::Fixed => Isometry3::identity(),
-                Motion::Turn(a) => Isometry3::from_parts(
-                    Translation3::identity(),
-                    UnitQuaternion::from_axis_angle(&a, value),
-                ),
-                Motion::Slide(a) => Isometry3::from_parts(
-                    Translation3::from(a.into_inner() * value),
-                    UnitQuaternion::identity(),
-                ),
-            };
+            let motion = s.motion.at(value);
             t = at * motion;
             visit(s, &at, &t);
         }
