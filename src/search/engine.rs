@@ -9,6 +9,7 @@ use super::assess::Judge;
 use super::candidates::{ContactSet, Geometry};
 use super::chunks::{self, run_chunk, stream_seed};
 use super::constraints::{Refusal, Rejection, Rejections};
+use super::finalists::{self, Finalist, Ranking, Tally};
 use super::gripper::HandPlan;
 use super::hint::explain;
 use super::outcome::{Grasp, ObstacleRefusals, Outcome, SceneClearance, Stats};
@@ -18,6 +19,8 @@ use super::problem::{Problem, SearchError};
 use super::rank::{Ranked, TopList};
 use super::refine::refine;
 use super::robustness;
+use super::score::Scores;
+use super::verdict::PoseStatus;
 use crate::cancel::Cancel;
 use crate::force::Vec3;
 use crate::force::optimal;
@@ -188,34 +191,55 @@ pub fn run_until(problem: &Problem<'_>, cancel: &Cancel) -> Result<Outcome, Sear
         }
         _ => None,
     };
-    if with_epsilon || check.is_some() {
-        // ε and the robustness join the ranking here: a hull and a few dozen pose
+    let chosen = if with_epsilon || check.is_some() {
+        // ε and the robustness join the ranking here: a hull and up to a few dozen pose
         // checks for each finalist, not for every candidate.
-        finalists.par_iter_mut().for_each(|cand| {
-            if cancel.is_cancelled() {
-                return;
-            }
-            if let (Some((noise, check)), Some(HandPlan::Jaw(jaw))) = (&check, &cand.plan) {
-                let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(settings.seed, 0, cand.key, 2));
-                cand.robustness = Some(robustness::share_that_holds(
-                    check, &jaw.pose, noise, &mut rng,
-                ));
-            }
-            let judge = judge.for_plan(cand.plan.as_ref());
-            if let Some(mut a) = judge.assess(&cand.contacts, &mut Rejections::default()) {
-                a.scores.robustness = cand.robustness;
-                cand.score = judge.combined(&a.scores);
-            }
-        });
-        if let Some(min) = settings.min_score {
-            finalists.retain(|c| c.score >= min);
+        let list: Vec<Finalist> = finalists
+            .into_par_iter()
+            .map(|cand| {
+                let tally = match (&check, &cand.plan) {
+                    (Some((noise, _)), Some(HandPlan::Jaw(jaw))) => {
+                        let seed = stream_seed(settings.seed, 0, cand.key, 2);
+                        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                        let draws = robustness::draws(noise.samples.max(1), &mut rng);
+                        Some(Tally::new(jaw.pose, draws))
+                    }
+                    _ => None,
+                };
+                let scores = judge
+                    .for_plan(cand.plan.as_ref())
+                    .assess(&cand.contacts, &mut Rejections::default())
+                    .map(|a| a.scores);
+                Finalist {
+                    cand,
+                    scores,
+                    tally,
+                }
+            })
+            .collect();
+        let holds = |pose: &crate::hand::Pose, draw: &[Real; 6]| {
+            check.as_ref().is_some_and(|(noise, check)| {
+                check.jaw_status(&robustness::perturbed(pose, noise, draw)) == PoseStatus::Ok
+            })
+        };
+        let combined = |s: &Scores| judge.combined(s);
+        let pick = |ranked: Vec<Ranked>| select(ranked, settings);
+        let ranking = Ranking {
+            combined: &combined,
+            holds: &holds,
+            select: &pick,
+            spread,
+            top_k: settings.top_k,
+            min_score: settings.min_score,
+        };
+        finalists::choose(list, &ranking, cancel)
+    } else {
+        let mut ranked = TopList::new(finalists.len(), spread);
+        for f in finalists {
+            ranked.offer(f);
         }
-    }
-    let mut ranked = TopList::new(finalists.len(), spread);
-    for f in finalists {
-        ranked.offer(f);
-    }
-    let chosen = select(ranked.into_vec(), settings);
+        select(ranked.into_vec(), settings)
+    };
     let grasps: Vec<Grasp> = chosen
         .into_par_iter()
         .enumerate()

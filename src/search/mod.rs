@@ -22,6 +22,7 @@ pub mod candidates;
 pub mod chunks;
 pub mod constraints;
 pub mod engine;
+pub mod finalists;
 pub mod gripper;
 pub mod hint;
 pub mod load;

@@ -2,7 +2,8 @@
 //! jaw's hand pose moved by a sampled placement error, then checked as a planner's pose
 //! is (`POST /v1/evaluate` with `poses`: close the jaw, find the contacts and their
 //! patches, run the force core, apply the limits). The robustness is the share of
-//! samples that still hold.
+//! samples that still hold ([`super::finalists`] checks them only as far as the ranking
+//! needs).
 //!
 //! The error is drawn along the TCP's axes: the TCP moves by a normal offset of
 //! `position` per axis and turns about itself by a rotation vector normal with
@@ -14,7 +15,7 @@
 use super::gripper::{Gripper, JAW_CLEARANCE};
 use super::params::PoseNoise;
 use super::problem::Problem;
-use super::verify::{PoseCheck, PoseStatus};
+use super::verify::PoseCheck;
 use crate::force::{Options, Real, Vec3};
 use crate::hand::Pose;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
@@ -129,22 +130,6 @@ fn normal_quantile(p: Real) -> Real {
         (((((A[0] * r + A[1]) * r + A[2]) * r + A[3]) * r + A[4]) * r + A[5]) * q
             / (((((B[0] * r + B[1]) * r + B[2]) * r + B[3]) * r + B[4]) * r + 1.0)
     }
-}
-
-/// The share of `noise.samples` perturbations of `tcp` (`T_obj_tcp`) that `check`
-/// finds holding.
-pub fn share_that_holds<R: Rng>(
-    check: &PoseCheck<'_>,
-    tcp: &Pose,
-    noise: &PoseNoise,
-    rng: &mut R,
-) -> Real {
-    let all = draws(noise.samples.max(1), rng);
-    let held = all
-        .iter()
-        .filter(|d| check.jaw_status(&perturbed(tcp, noise, d)) == PoseStatus::Ok)
-        .count();
-    held as Real / all.len() as Real
 }
 
 #[cfg(test)]
