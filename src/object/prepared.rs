@@ -9,7 +9,7 @@ use super::report::ValidationReport;
 use super::sampler::AliasTable;
 use crate::force::{Contact, ContactModel, Real, Vec3};
 use parry3d_f64::math::Vector as DVec3;
-use parry3d_f64::query::Ray;
+use parry3d_f64::partitioning::BvhNode;
 use parry3d_f64::shape::{ConvexPolyhedron, TriMesh};
 use rand::{Rng, RngExt};
 
@@ -82,6 +82,34 @@ pub struct PreparedObject {
 fn to_d(v: &Vec3) -> DVec3 {
     DVec3::new(v.x, v.y, v.z)
 }
+/// Where the ray `o + t d` (`inv` the reciprocals of `d`'s components) enters `node`'s
+/// box, `t >= 0` (0 from inside), or `Real::MAX` when it misses it before `best`. An
+/// axis along which the ray does not move, from a side of the box, gives `0 · ∞`, NaN:
+/// that slab does not bound `t`, as it should for an origin on it. The exit is widened by a few ulps so that a flat box (an axis-aligned triangle's) is not
+/// missed by rounding.
+#[inline]
+fn box_entry(node: &BvhNode, o: &DVec3, inv: &[Real; 3], best: Real) -> Real {
+    let (lo, hi) = (node.mins(), node.maxs());
+    let slab = |lo: Real, hi: Real, o: Real, inv: Real| {
+        let (a, b) = ((lo - o) * inv, (hi - o) * inv);
+        if a.is_nan() || b.is_nan() {
+            (Real::NEG_INFINITY, Real::INFINITY)
+        } else {
+            (a.min(b), a.max(b))
+        }
+    };
+    let (x0, x1) = slab(lo.x, hi.x, o.x, inv[0]);
+    let (y0, y1) = slab(lo.y, hi.y, o.y, inv[1]);
+    let (z0, z1) = slab(lo.z, hi.z, o.z, inv[2]);
+    let enter = x0.max(y0).max(z0).max(0.0);
+    let exit = x1.min(y1).min(z1).min(best);
+    if enter <= exit + 8.0 * Real::EPSILON * exit.abs().max(1.0) {
+        enter
+    } else {
+        Real::MAX
+    }
+}
+
 #[inline]
 fn to_n(v: DVec3) -> Vec3 {
     Vec3::new(v.x, v.y, v.z)
@@ -181,14 +209,17 @@ impl PreparedObject {
         if !finite || dir.norm_squared() == 0.0 || max_t.is_nan() || max_t < 0.0 {
             return None;
         }
-        // Parry's BVH with our triangle test, on our (cleaned) faces.
+        // Parry's BVH walk, nearer box first, with our triangle test on our (cleaned)
+        // faces and our box test: the slabs with the direction's reciprocal taken once
+        // a ray (parry's f64 box cast divides per box and axis: it was a third of a
+        // 3-finger search's time).
         let (o, d) = (to_d(origin), to_d(dir));
-        let (leaf, t) = self
-            .mesh
-            .bvh()
-            .cast_ray(&Ray::new(o, d), max_t, |leaf, best| {
-                self.faces[self.face_of(leaf)?].ray(o, d, best)
-            })?;
+        let inv = [1.0 / d.x, 1.0 / d.y, 1.0 / d.z];
+        let (leaf, t) = self.mesh.bvh().find_best(
+            max_t,
+            |node: &BvhNode, best| box_entry(node, &o, &inv, best),
+            |leaf, best| self.faces[self.face_of(leaf)?].ray(o, d, best),
+        )?;
         let f = self.face_of(leaf)?;
         let position = origin + dir * t;
         let bary = self.barycentric(f, &position);

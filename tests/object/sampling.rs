@@ -279,33 +279,93 @@ fn queries_skip_triangles_cleaning_dropped() {
     }
 }
 
+/// The first hit of `o + t d`, `0 <= t <= 1`, by parry's triangle ray cast on every
+/// triangle of `object` (no BVH); infinite when there is none.
+fn brute_force_hit(object: &PreparedObject, o: &Vec3, d: &Vec3) -> f64 {
+    use parry3d_f64::query::{PointQuery, Ray, RayCast};
+    let (v, t) = object.mesh();
+    let g = |a: &Vec3| parry3d_f64::math::Vector::new(a.x, a.y, a.z);
+    let ray = Ray::new(g(o), g(d));
+    t.iter()
+        .filter_map(|t| {
+            let tri = parry3d_f64::shape::Triangle::new(
+                g(&v[t[0] as usize]),
+                g(&v[t[1] as usize]),
+                g(&v[t[2] as usize]),
+            );
+            // A ray in a triangle's plane can come back as a hit at 0 off the
+            // triangle: only a point on the triangle counts.
+            let at = tri.cast_local_ray(&ray, 1.0, false)?;
+            let on = tri.distance_to_local_point(ray.point_at(at), true) < 1e-12;
+            on.then_some(at)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// `object.cast_ray` agrees with [`brute_force_hit`].
+fn agrees_with_brute_force(object: &PreparedObject, o: Vec3, d: Vec3) -> Result<(), TestCaseError> {
+    let best = brute_force_hit(object, &o, &d);
+    match object.cast_ray(&o, &d, 1.0) {
+        Some(hit) => {
+            let t_hit = (hit.position - o).norm() / d.norm();
+            prop_assert!(
+                (t_hit - best).abs() < 1e-9,
+                "{} vs {} ({:?} {:?})",
+                t_hit,
+                best,
+                o,
+                d
+            );
+            prop_assert!((hit.normal.norm() - 1.0).abs() < 1e-12);
+        }
+        None => prop_assert!(
+            best.is_infinite(),
+            "missed a hit at t = {} ({:?} {:?})",
+            best,
+            o,
+            d
+        ),
+    }
+    Ok(())
+}
+
+/// A coordinate on the built-in box's planes (half sides 50, 30 and 20 mm), its
+/// edges' lines, the centre or anywhere.
+fn box_coordinate() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        prop::sample::select(vec![
+            -0.05, -0.03, -0.02, 0.0, 0.02, 0.03, 0.05, 0.08, -0.08
+        ]),
+        -0.09..0.09f64,
+    ]
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
 
     /// The BVH ray cast finds the first hit: brute force with parry's triangle ray cast agrees.
     #[test]
     fn ray_cast_matches_brute_force(o in proptest::array::uniform3(-0.15..0.15f64), d in proptest::array::uniform3(-1.0..1.0f64)) {
-        use parry3d_f64::query::{Ray, RayCast};
         let mug = builtin::get("mug").unwrap();
         let (o, d) = (Vec3::from(o), Vec3::from(d));
         prop_assume!(d.norm() > 0.1);
-        let (v, t) = mug.mesh();
-        let g = |a: &Vec3| parry3d_f64::math::Vector::new(a.x, a.y, a.z);
-        let ray = Ray::new(g(&o), g(&d));
-        let best = t
-            .iter()
-            .filter_map(|t| {
-                parry3d_f64::shape::Triangle::new(g(&v[t[0] as usize]), g(&v[t[1] as usize]), g(&v[t[2] as usize]))
-                    .cast_local_ray(&ray, 1.0, false)
-            })
-            .fold(f64::INFINITY, f64::min);
-        match mug.cast_ray(&o, &d, 1.0) {
-            Some(hit) => {
-                let t_hit = (hit.position - o).norm() / d.norm();
-                prop_assert!((t_hit - best).abs() < 1e-9, "{} vs {}", t_hit, best);
-                prop_assert!((hit.normal.norm() - 1.0).abs() < 1e-12);
-            }
-            None => prop_assert!(best.is_infinite(), "missed a hit at t = {}", best),
-        }
+        agrees_with_brute_force(&mug, o, d)?;
+    }
+
+    /// The same on the box's flat, axis-aligned faces, from origins on their planes and
+    /// along directions with zero components: the cases a box test of the BVH's nodes
+    /// can get wrong by rounding or by `0 · ∞`.
+    #[test]
+    fn ray_cast_on_axis_aligned_faces_matches_brute_force(
+        o in proptest::array::uniform3(box_coordinate()),
+        d in proptest::array::uniform3(prop_oneof![prop::sample::select(vec![-0.2, 0.0, 0.2]), -0.2..0.2f64]),
+    ) {
+        let b = builtin::get("box").unwrap();
+        let (o, d) = (Vec3::from(o), Vec3::from(d));
+        prop_assume!(d.norm() > 0.01);
+        // From a point on the surface itself the two tests differ by convention (ours
+        // hits at 0, parry's triangle not when leaving it): the planes off the faces stay.
+        prop_assume!((b.project(&o).position - o).norm() > 1e-9);
+        agrees_with_brute_force(&b, o, d)?;
     }
 }
