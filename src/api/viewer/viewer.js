@@ -593,7 +593,7 @@
     for (const k of ['candidates', 'seed', 'mass']) { const v = $(k).value.trim(); if (v !== '') p.set(k, v); }
     if (!$('gravity').checked) p.set('gravity', 'off');
     for (const name of ['force', 'couple']) {
-      const v = [...document.querySelectorAll(`.vec[data-name=${name}] input`)].map((i) => Number(i.value) || 0);
+      const v = vector(name);
       if (v.some((x) => x !== 0)) p.set(name, v.join(','));
     }
     const scene = $('scene-ref').value.trim();
@@ -659,14 +659,18 @@
     select.value = ids.includes(previous) && previous ? previous : ids.includes(preferred) ? preferred : ids[0] ?? '';
   }
 
+  // The three numbers of the form's vector field `name` (force, couple), blanks as 0.
+  function vector(name) {
+    return [...document.querySelectorAll(`.vec[data-name=${name}] input`)].map((i) => Number(i.value) || 0);
+  }
+
   // The search request the form describes; fields left at their defaults are left out.
   function request() {
     const num = (id) => { const v = $(id).value.trim(); return v === '' ? null : Number(v); };
-    const triple = (name) => [...document.querySelectorAll(`.vec[data-name=${name}] input`)].map((i) => Number(i.value) || 0);
     const load = {};
     if (!$('gravity').checked) load.gravity = [0, 0, 0];
     if (num('mass') !== null) load.mass = num('mass');
-    for (const name of ['force', 'couple']) { const v = triple(name); if (v.some((x) => x !== 0)) load[name] = v; }
+    for (const name of ['force', 'couple']) { const v = vector(name); if (v.some((x) => x !== 0)) load[name] = v; }
     const req = { object: $('object').value };
     if (Object.keys(load).length) req.load = load;
     if ($('hand').value) req.hand = { gripper: $('hand').value };
