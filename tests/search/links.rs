@@ -63,9 +63,11 @@ fn hand() -> HandDescription {
     HandDescription::from_json(description().to_string().as_bytes()).unwrap()
 }
 
-/// The URDF's joints by child link, for the forward kinematics of this file.
+/// The URDF's joints by child link, for the forward kinematics of this file, and its
+/// links.
 struct Robot {
     joints: HashMap<String, urdf_rs::Joint>,
+    links: Vec<urdf_rs::Link>,
 }
 
 impl Robot {
@@ -76,7 +78,10 @@ impl Robot {
             .into_iter()
             .map(|j| (j.child.link.clone(), j))
             .collect();
-        Robot { joints }
+        Robot {
+            joints,
+            links: robot.links,
+        }
     }
 
     /// `T_palmlink_link` at joint values `q` (by name; others 0).
@@ -118,7 +123,6 @@ impl Robot {
 /// joint's link (the distal one, which presses at the contact).
 fn link_boxes(
     robot: &Robot,
-    urdf_links: &[urdf_rs::Link],
     tip: &str,
     q: &HashMap<String, f64>,
     proximal: bool,
@@ -133,7 +137,7 @@ fn link_boxes(
     let skip = if proximal { 2 } else { 0 };
     let mut out = Vec::new();
     for name in chain.iter().skip(skip) {
-        let link = urdf_links.iter().find(|l| &l.name == name).unwrap();
+        let link = robot.links.iter().find(|l| &l.name == name).unwrap();
         for c in &link.collision {
             let half = match &c.geometry {
                 urdf_rs::Geometry::Box { size } => Vec3::from(size.0) / 2.0,
@@ -254,7 +258,6 @@ fn palm_of(g: &Value) -> Isometry3<f64> {
 #[test]
 fn every_fingertip_is_on_its_contact_and_the_proximal_links_clear_the_object() {
     let robot = Robot::new();
-    let urdf_links = urdf_rs::read_from_string(&urdf()).unwrap().links;
     for object in ["builtin:ball-40mm", "builtin:can"] {
         let answer = search(object, |_| {});
         let grasps = answer["grasps"].as_array().unwrap();
@@ -278,7 +281,7 @@ fn every_fingertip_is_on_its_contact_and_the_proximal_links_clear_the_object() {
                     (got - want.coords).norm() <= IK_TOLERANCE + 1e-9,
                     "{object} finger {f}: tip {got} for {want}"
                 );
-                for (at, half) in link_boxes(&robot, &urdf_links, TIPS[f], &q, true) {
+                for (at, half) in link_boxes(&robot, TIPS[f], &q, true) {
                     let solid = Solid::Mesh(Isometry3::identity(), prepared.clone());
                     let gap = check::gap(&solid, &(palm * at), &half);
                     assert!(
@@ -294,7 +297,6 @@ fn every_fingertip_is_on_its_contact_and_the_proximal_links_clear_the_object() {
 #[test]
 fn every_link_clears_a_table_and_a_wall_over_the_approach_and_the_retreat() {
     let robot = Robot::new();
-    let urdf_links = urdf_rs::read_from_string(&urdf()).unwrap().links;
     // The can standing on a table, a wall 30 mm from its side.
     let (lo, hi) = graspd::object::builtin::get("can").unwrap().aabb();
     let scene = json!({"obstacles": [
@@ -362,7 +364,7 @@ fn every_link_clears_a_table_and_a_wall_over_the_approach_and_the_retreat() {
                 ("retreat", "grasp", retreat, r_len),
             ] {
                 let q = values(tip, key);
-                for (at, half) in link_boxes(&robot, &urdf_links, TIPS[f], &q, false) {
+                for (at, half) in link_boxes(&robot, TIPS[f], &q, false) {
                     let steps = (len / check::STEP).ceil() as usize;
                     for k in 0..=steps {
                         let moved = Isometry3::translation(
@@ -388,7 +390,6 @@ fn every_link_clears_a_table_and_a_wall_over_the_approach_and_the_retreat() {
 #[test]
 fn a_keep_out_holds_every_link_out_at_the_grasp_and_the_opening() {
     let robot = Robot::new();
-    let urdf_links = urdf_rs::read_from_string(&urdf()).unwrap().links;
     // The can's floor as a keep-out: nothing of the hand below its bottom face.
     let (lo, _) = graspd::object::builtin::get("can").unwrap().aabb();
     let answer = search("builtin:can", |r| {
@@ -401,8 +402,7 @@ fn a_keep_out_holds_every_link_out_at_the_grasp_and_the_opening() {
         for tip in g["fingertips"].as_array().unwrap() {
             let f = tip["finger"].as_u64().unwrap() as usize;
             for key in ["grasp", "open"] {
-                for (at, half) in link_boxes(&robot, &urdf_links, TIPS[f], &values(tip, key), false)
-                {
+                for (at, half) in link_boxes(&robot, TIPS[f], &values(tip, key), false) {
                     for k in 0..8 {
                         let s = |bit: usize| if k & (1 << bit) == 0 { -1.0 } else { 1.0 };
                         let corner = palm
