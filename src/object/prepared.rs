@@ -82,11 +82,13 @@ pub struct PreparedObject {
 fn to_d(v: &Vec3) -> DVec3 {
     DVec3::new(v.x, v.y, v.z)
 }
+
 /// Where the ray `o + t d` (`inv` the reciprocals of `d`'s components) enters `node`'s
 /// box, `t >= 0` (0 from inside), or `Real::MAX` when it misses it before `best`. An
 /// axis along which the ray does not move, from a side of the box, gives `0 · ∞`, NaN:
-/// that slab does not bound `t`, as it should for an origin on it. The exit is widened by a few ulps so that a flat box (an axis-aligned triangle's) is not
-/// missed by rounding.
+/// that slab does not bound `t`, as it should for an origin on it. The exit is widened
+/// by a few ulps so that a flat box (an axis-aligned triangle's) is not missed by
+/// rounding.
 #[inline]
 fn box_entry(node: &BvhNode, o: &DVec3, inv: &[Real; 3], best: Real) -> Real {
     let (lo, hi) = (node.mins(), node.maxs());

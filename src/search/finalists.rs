@@ -126,13 +126,10 @@ pub fn choose(mut list: Vec<Finalist>, ranking: &Ranking<'_>, cancel: &Cancel) -
         if cancel.is_cancelled() {
             return Vec::new();
         }
-        let mut bounds: Vec<(Real, Real)> =
-            list.iter().map(|f| f.bounds(ranking.combined)).collect();
         if let Some(min) = ranking.min_score {
-            let mut keep = bounds.iter().map(|&(_, high)| high >= min);
-            list.retain(|_| keep.next().unwrap_or(false));
-            bounds.retain(|&(_, high)| high >= min);
+            list.retain(|f| f.bounds(ranking.combined).1 >= min);
         }
+        let bounds: Vec<(Real, Real)> = list.iter().map(|f| f.bounds(ranking.combined)).collect();
         let undecided = |(low, high): (Real, Real)| low < high;
         let ceiling = bounds
             .iter()
@@ -156,17 +153,14 @@ pub fn choose(mut list: Vec<Finalist>, ranking: &Ranking<'_>, cancel: &Cancel) -
         let mut next: Vec<usize> = (0..list.len()).filter(|&i| undecided(bounds[i])).collect();
         next.sort_by(|&a, &b| bounds[b].1.total_cmp(&bounds[a].1).then(a.cmp(&b)));
         next.truncate(threads);
-        let mut picked: Vec<&mut Finalist> = list
-            .iter_mut()
+        list.par_iter_mut()
             .enumerate()
             .filter(|(i, _)| next.contains(i))
-            .map(|(_, f)| f)
-            .collect();
-        picked.par_iter_mut().for_each(|f| {
-            if let Some(t) = f.tally.as_mut() {
-                t.advance(DRAWS_PER_ROUND, ranking.holds);
-            }
-        });
+            .for_each(|(_, f)| {
+                if let Some(t) = f.tally.as_mut() {
+                    t.advance(DRAWS_PER_ROUND, ranking.holds);
+                }
+            });
     }
 }
 
