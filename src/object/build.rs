@@ -109,6 +109,7 @@ impl PreparedObject {
             aabb,
             radius,
             hull: std::sync::OnceLock::new(),
+            observed: None,
         };
         obj.set_mass_properties(mass, com)?;
         Ok(obj)

@@ -60,6 +60,15 @@ pub enum LoadErrorKind {
     MovingJoint,
     /// The URDF's links do not form one tree joined by fixed joints.
     Disconnected,
+    /// A point cloud with fewer usable points than a surface needs.
+    TooFewPoints,
+    /// A point cloud that encloses no volume (its points lie on one plane).
+    NoVolume,
+    /// A depth image that cannot be read as one: not a 16-bit PNG, all zeros, or a
+    /// mask of another size.
+    BadDepth,
+    /// Camera intrinsics or a camera pose that make no sense.
+    BadCamera,
 }
 
 impl LoadErrorKind {
@@ -92,6 +101,10 @@ impl LoadErrorKind {
             BadCreaseAngle => "bad_crease_angle",
             MovingJoint => "moving_joint",
             Disconnected => "disconnected",
+            TooFewPoints => "too_few_points",
+            NoVolume => "no_volume",
+            BadDepth => "bad_depth",
+            BadCamera => "bad_camera",
         }
     }
 
@@ -124,6 +137,10 @@ impl LoadErrorKind {
             BadCreaseAngle => "bad crease angle",
             MovingJoint => "URDF has a moving joint",
             Disconnected => "URDF links not joined",
+            TooFewPoints => "too few points",
+            NoVolume => "cloud encloses no volume",
+            BadDepth => "unusable depth image",
+            BadCamera => "bad camera",
         }
     }
 
@@ -162,6 +179,14 @@ impl LoadErrorKind {
             BadCreaseAngle => "give crease_angle_deg between 0 and 180 (default 30)",
             MovingJoint => "upload the object alone, or make its joints fixed",
             Disconnected => "join every link to the root link with a fixed joint",
+            TooFewPoints => "send a cloud with at least 100 finite points on the object",
+            NoVolume => {
+                "add a second view from another side, or upload a mesh (format=ply with faces)"
+            }
+            BadDepth => {
+                "send the depth as a 16-bit single-channel PNG (and a mask PNG of the same size)"
+            }
+            BadCamera => "give fx, fy > 0 in pixels and a unit quaternion [x, y, z, w]",
         }
     }
 }

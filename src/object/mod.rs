@@ -22,6 +22,7 @@ mod build;
 pub mod builtin;
 pub mod bundle;
 mod cache;
+pub mod cloud;
 pub mod docs;
 pub mod error;
 pub mod export;

@@ -69,6 +69,10 @@ pub struct ValidationReport {
     /// in the upload's answer).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub detected_format: Option<super::formats::MeshFormat>,
+    /// For an object reconstructed from a point cloud or depth image: what was read,
+    /// dropped and seen.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cloud: Option<super::cloud::CloudReport>,
 }
 
 /// What one URDF link contributed to the object's surface.
@@ -209,6 +213,7 @@ impl ValidationReport {
             scene_meshes: Vec::new(),
             links: Vec::new(),
             merged_links: Vec::new(),
+            cloud: None,
             detected_format: None,
         }
     }

@@ -89,9 +89,8 @@ fn load_status(kind: LoadErrorKind) -> (u16, &'static str, &'static str) {
         Empty | UnsupportedFormat | WrongFormat | Truncated | Syntax | NonFinite | BadIndex
         | AllDegenerate | TooSmall | TooBig | BadUnits | UnitsConflict | Xml | NoLinks
         | NoGeometry | MissingFile | PathEscape | BadMass | BadInertia | BadCom
-        | BadCreaseAngle | MovingJoint | Disconnected => {
-            (422, "unusable-object", "Object cannot be used")
-        }
+        | BadCreaseAngle | MovingJoint | Disconnected | TooFewPoints | NoVolume | BadDepth
+        | BadCamera => (422, "unusable-object", "Object cannot be used"),
     }
 }
 

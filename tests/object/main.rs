@@ -5,6 +5,7 @@ use graspd_test_util as util;
 
 mod builtin;
 mod clean;
+mod cloud;
 mod errors;
 mod formats;
 mod real;

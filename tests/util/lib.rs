@@ -4,6 +4,7 @@
 //! validator ([`contract`]), and the objects, hands, contacts and physics checks of the
 //! domain tests ([`force`], [`hand`], [`object`], [`quality`], [`search`]).
 
+pub mod camera;
 pub mod contract;
 pub mod force;
 pub mod hand;

@@ -1,0 +1,435 @@
+//! Objects seen by a camera: a point cloud or a depth image turned into a closed,
+//! graspable object whose surface is told apart into what the points saw and what the
+//! reconstruction guessed (docs/cloud.md).
+//!
+//! The steps: drop non-finite points (counted) and statistical outliers; estimate
+//! normals by PCA and orient them toward the camera (or outward, for a cloud merged
+//! from several cameras); reconstruct a solid ([`reconstruct`]); prepare it as any mesh;
+//! mark each face observed when its centre lies within [`OBSERVED_WITHIN`] of a point.
+
+mod depth;
+mod neighbours;
+mod normals;
+mod read;
+mod reconstruct;
+mod views;
+
+pub use depth::DepthImage;
+pub use read::{CloudFormat, Read, ply_has_no_faces, read};
+pub use views::Intrinsics;
+
+use super::error::{LoadError, LoadErrorKind};
+use super::load::prepare_from;
+use super::prepared::PreparedObject;
+use super::report::Provenance;
+use super::sampler::AliasTable;
+use super::units::{Units, human};
+use crate::force::Vec3;
+use nalgebra::{Matrix3, SymmetricEigen};
+use neighbours::Neighbours;
+use rayon::prelude::*;
+use views::Eye;
+
+/// A face is observed when its centre lies this close to a point (m).
+pub const OBSERVED_WITHIN: f64 = 2e-3;
+/// Fewer usable points than this make no surface.
+pub const MIN_POINTS: usize = 100;
+
+/// Where a cloud was seen from, which orients its normals and bounds its unseen side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Viewpoint {
+    /// One camera at this point (planning frame, m).
+    At(Vec3),
+    /// Several cameras, merged: normals are oriented outward from the solid.
+    Outward,
+}
+
+/// What a cloud upload holds.
+pub enum Sensed<'a> {
+    /// A cloud file.
+    File {
+        /// Its format.
+        format: CloudFormat,
+        /// Its bytes.
+        bytes: &'a [u8],
+        /// Units of its coordinates.
+        units: Units,
+        /// Where it was seen from (`None`: the PCD's `VIEWPOINT`, else the origin).
+        viewpoint: Option<Viewpoint>,
+    },
+    /// A depth image.
+    Depth(DepthImage<'a>),
+}
+
+/// Which faces of a reconstructed object the points saw.
+#[derive(Clone, Debug)]
+pub struct Observed {
+    /// Per face: seen.
+    pub faces: Vec<bool>,
+    /// Picks an observed face by area (inferred ones weigh 0).
+    pub(super) sampler: Option<AliasTable>,
+}
+
+/// What reconstruction from a cloud found, for the report.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct CloudReport {
+    /// `pcd`, `ply`, `xyz` or `depth`.
+    pub source: String,
+    /// Points in the file (pixels with a reading on the object, for a depth image).
+    pub points_read: usize,
+    /// Dropped because a coordinate was NaN or infinite.
+    pub dropped_nan: usize,
+    /// Dropped by the statistical outlier test.
+    pub dropped_outliers: usize,
+    /// Points the surface was built from.
+    pub points_used: usize,
+    /// Median distance between neighbouring points (m).
+    pub spacing: f64,
+    /// `file` (the cloud's own normals, oriented) or `estimated` (PCA).
+    pub normals: String,
+    /// `viewpoint` (toward the camera) or `outward` (merged views).
+    pub orientation: String,
+    /// The camera origin normals were turned toward (m), for `viewpoint`.
+    pub viewpoint: Option<[f64; 3]>,
+    /// The reconstruction grid's cell (m).
+    pub cell: f64,
+    /// Mean distance from the points to the reconstructed surface (m).
+    pub distance_mean: f64,
+    /// 95th percentile of that distance (m).
+    pub distance_p95: f64,
+    /// The share of the surface area within 2 mm of a point: what the camera saw.
+    pub observed_fraction: f64,
+}
+
+/// Builds the object a cloud upload shows, named `name`.
+pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError> {
+    let mut warnings = Vec::new();
+    let (read, view, source) = match sensed {
+        Sensed::File {
+            format,
+            bytes,
+            units,
+            viewpoint,
+        } => {
+            let mut r = read::read(*format, bytes)?;
+            let s = units.metres_per_unit();
+            for p in &mut r.points {
+                *p *= s;
+            }
+            let view = match viewpoint {
+                Some(v) => *v,
+                None => Viewpoint::At(r.viewpoint.map(|v| v * s).unwrap_or_else(Vec3::zeros)),
+            };
+            (r, View::Point(view), format.as_str())
+        }
+        Sensed::Depth(image) => {
+            let seen = depth::back_project(image)?;
+            let read = Read {
+                total: seen.points.len(),
+                points: seen.points,
+                ..Read::default()
+            };
+            (read, View::Camera(seen.eye), "depth")
+        }
+    };
+    let few = |n: usize, what: &str| {
+        LoadError::new(
+            LoadErrorKind::TooFewPoints,
+            format!(
+                "{n} usable points {what} ({} read, {} not finite); a surface needs at least \
+                 {MIN_POINTS}",
+                read.total, read.non_finite
+            ),
+        )
+    };
+    if read.total > 0 && read.points.is_empty() {
+        return Err(LoadError::new(
+            LoadErrorKind::NonFinite,
+            format!(
+                "all {} points have a NaN or infinite coordinate",
+                read.total
+            ),
+        ));
+    }
+    if read.points.len() < MIN_POINTS {
+        return Err(few(read.points.len(), "in the cloud"));
+    }
+    let near = Neighbours::new(&read.points);
+    let keep = neighbours::inliers(&read.points, &near);
+    let points: Vec<Vec3> = pick(&read.points, &keep);
+    let given = read.normals.as_ref().map(|n| pick(n, &keep));
+    let dropped_outliers = read.points.len() - points.len();
+    if points.len() < MIN_POINTS {
+        return Err(few(points.len(), "after outlier removal"));
+    }
+    check_volume(&points)?;
+    let near = Neighbours::new(&points);
+    let spacing = neighbours::spacing(&points, &near);
+    let (lo, hi) = bounds(&points);
+
+    let from_file = given.is_some();
+    let mut normals = given.unwrap_or_else(|| normals::estimate(&points, &near));
+    let mut eyes = Vec::new();
+    let (orientation, viewpoint) = match view {
+        View::Camera(eye) => {
+            normals::toward(&points, &mut normals, &eye.origin());
+            let o = eye.origin();
+            eyes.push(eye);
+            ("viewpoint", Some(o))
+        }
+        View::Point(Viewpoint::At(v)) if inside(&v, &lo, &hi) => {
+            warnings.push(format!(
+                "the viewpoint ({}, {}, {}) lies inside the cloud's bounds, so it cannot be \
+                 the camera: normals were oriented outward instead; send viewpoint=x,y,z (the \
+                 camera's origin) or viewpoint=outward for a cloud merged from several views",
+                v.x, v.y, v.z
+            ));
+            orient_outward(&points, &mut normals, &near, from_file);
+            ("outward", None)
+        }
+        View::Point(Viewpoint::At(v)) => {
+            normals::toward(&points, &mut normals, &v);
+            eyes.push(Eye::virtual_at(&v, &points, spacing, 2.0));
+            ("viewpoint", Some(v))
+        }
+        View::Point(Viewpoint::Outward) => {
+            orient_outward(&points, &mut normals, &near, from_file);
+            ("outward", None)
+        }
+    };
+
+    let cell = reconstruct::cell_for(spacing, &lo, &hi);
+    let settings = reconstruct::Settings {
+        cell,
+        smoothing: (2.0 * spacing).max(0.75 * cell),
+        carve_margin: 2.0 * cell,
+    };
+    let mesh = reconstruct::reconstruct(&points, &normals, &near, &eyes, &settings);
+    let raw = seen_pieces(mesh, &near);
+    if raw.triangles.is_empty() {
+        return Err(LoadError::new(
+            LoadErrorKind::NoVolume,
+            "the reconstruction enclosed no volume: the points do not bound a solid",
+        ));
+    }
+    warnings.push(
+        "the centre of mass is the reconstructed solid's centroid: an estimate from what the \
+         camera saw; send load.com (or com at upload) for the true one"
+            .to_owned(),
+    );
+    let provenance = Provenance {
+        surface: "cloud".into(),
+        ..Provenance::default()
+    };
+    let mut obj = prepare_from(raw, Units::M, warnings, name, None, None, provenance)?;
+    let observed = observed_faces(&obj, &near);
+    let (distance_mean, distance_p95) = distances(&obj, &points);
+    let (verts, tris) = obj.mesh();
+    let area = |t: &[u32; 3]| {
+        let [a, b, c] = t.map(|i| verts[i as usize]);
+        (b - a).cross(&(c - a)).norm() / 2.0
+    };
+    let areas: Vec<f64> = tris.iter().map(area).collect();
+    let seen: f64 = areas
+        .iter()
+        .zip(&observed)
+        .filter(|(_, o)| **o)
+        .map(|(a, _)| a)
+        .sum();
+    let total: f64 = areas.iter().sum();
+    let weights: Vec<f64> = areas
+        .iter()
+        .zip(&observed)
+        .map(|(a, o)| if *o { *a } else { 0.0 })
+        .collect();
+    obj.report.cloud = Some(CloudReport {
+        source: source.to_owned(),
+        points_read: read.total,
+        dropped_nan: read.non_finite,
+        dropped_outliers,
+        points_used: points.len(),
+        spacing,
+        normals: if from_file { "file" } else { "estimated" }.to_owned(),
+        orientation: orientation.to_owned(),
+        viewpoint: viewpoint.map(|v| [v.x, v.y, v.z]),
+        cell,
+        distance_mean,
+        distance_p95,
+        observed_fraction: if total > 0.0 { seen / total } else { 0.0 },
+    });
+    obj.observed = Some(Observed {
+        faces: observed,
+        sampler: (seen > 0.0).then(|| AliasTable::new(&weights)),
+    });
+    Ok(obj)
+}
+
+enum View {
+    Point(Viewpoint),
+    Camera(Eye),
+}
+
+fn pick(v: &[Vec3], keep: &[bool]) -> Vec<Vec3> {
+    v.iter()
+        .zip(keep)
+        .filter(|(_, k)| **k)
+        .map(|(p, _)| *p)
+        .collect()
+}
+
+fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
+    points.iter().fold(
+        (Vec3::repeat(f64::MAX), Vec3::repeat(f64::MIN)),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    )
+}
+
+fn inside(v: &Vec3, lo: &Vec3, hi: &Vec3) -> bool {
+    (0..3).all(|k| v[k] > lo[k] && v[k] < hi[k])
+}
+
+/// Normals a file gave are taken as oriented; estimated ones are oriented outward.
+fn orient_outward(points: &[Vec3], normals: &mut [Vec3], near: &Neighbours, from_file: bool) {
+    if !from_file {
+        normals::outward(points, normals, near);
+    }
+}
+
+/// Refuses a cloud whose points lie on one plane: its thinnest spread (the standard
+/// deviation across its best plane) under 1.5 mm.
+fn check_volume(points: &[Vec3]) -> Result<(), LoadError> {
+    let n = points.len() as f64;
+    let c = points.iter().fold(Vec3::zeros(), |s, p| s + p) / n;
+    let cov = points.iter().fold(Matrix3::zeros(), |m, p| {
+        let d = p - c;
+        m + d * d.transpose()
+    }) / n;
+    let eig = SymmetricEigen::new(cov);
+    let thin = eig.eigenvalues.min().max(0.0).sqrt();
+    let wide = eig.eigenvalues.max().max(0.0).sqrt();
+    if thin < 1.5e-3 {
+        return Err(LoadError::new(
+            LoadErrorKind::NoVolume,
+            format!(
+                "the points lie on one plane: they spread {} across it and {} out of it, so \
+                 they bound no volume (a single view of a flat face)",
+                human(wide),
+                human(thin)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The reconstruction's pieces (joined by shared vertices) with at least 5% as many
+/// vertices near a point as the best seen one: a piece that hardly touches the points
+/// is a leftover outlier's blob, or a pocket a few stray normals made.
+fn seen_pieces(mesh: reconstruct::Reconstruction, near: &Neighbours) -> super::mesh::RawMesh {
+    let near_point: Vec<bool> = mesh
+        .vertices
+        .par_iter()
+        .map(|v| near.nearest_one(&Vec3::from(*v)).1 <= OBSERVED_WITHIN)
+        .collect();
+    let n = mesh.vertices.len();
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    fn root(parent: &mut [u32], mut i: u32) -> u32 {
+        while parent[i as usize] != i {
+            parent[i as usize] = parent[parent[i as usize] as usize];
+            i = parent[i as usize];
+        }
+        i
+    }
+    for t in &mesh.triangles {
+        let a = root(&mut parent, t[0]);
+        for &v in &t[1..] {
+            let b = root(&mut parent, v);
+            if a != b {
+                parent[b as usize] = a;
+            }
+        }
+    }
+    let mut count = vec![0usize; n];
+    for v in 0..n as u32 {
+        if near_point[v as usize] {
+            let r = root(&mut parent, v);
+            count[r as usize] += 1;
+        }
+    }
+    let roots: Vec<u32> = mesh
+        .triangles
+        .iter()
+        .map(|t| root(&mut parent, t[0]))
+        .collect();
+    let largest = count.iter().copied().max().unwrap_or(0);
+    let triangles = mesh
+        .triangles
+        .iter()
+        .zip(&roots)
+        .filter(|(_, r)| count[**r as usize] * 20 >= largest)
+        .map(|(t, _)| *t)
+        .collect();
+    super::mesh::RawMesh {
+        vertices: mesh.vertices,
+        triangles,
+    }
+}
+
+/// Per face of `obj`: whether its centre lies within [`OBSERVED_WITHIN`] of a point.
+fn observed_faces(obj: &PreparedObject, near: &Neighbours) -> Vec<bool> {
+    let (verts, tris) = obj.mesh();
+    tris.par_iter()
+        .map(|t| {
+            let c = t.iter().fold(Vec3::zeros(), |s, &i| s + verts[i as usize]) / 3.0;
+            near.nearest_one(&c).1 <= OBSERVED_WITHIN
+        })
+        .collect()
+}
+
+/// Mean and 95th percentile of the distance from the points to the surface, over at
+/// most 20,000 points at an even stride.
+fn distances(obj: &PreparedObject, points: &[Vec3]) -> (f64, f64) {
+    let stride = points.len().div_ceil(20_000).max(1);
+    let mut d: Vec<f64> = points
+        .par_iter()
+        .step_by(stride)
+        .map(|p| (obj.project(p).position - p).norm())
+        .collect();
+    d.sort_by(f64::total_cmp);
+    let mean = d.iter().sum::<f64>() / d.len().max(1) as f64;
+    let p95 = d
+        .get((d.len() * 95 / 100).min(d.len().saturating_sub(1)))
+        .copied()
+        .unwrap_or(0.0);
+    (mean, p95)
+}
+
+impl PreparedObject {
+    /// For an object built from a cloud: whether face `face` was seen (`None` for a
+    /// mesh, whose every face is given).
+    pub fn face_observed(&self, face: u32) -> Option<bool> {
+        self.observed
+            .as_ref()
+            .and_then(|o| o.faces.get(face as usize).copied())
+    }
+
+    /// Whether this object was reconstructed from a cloud.
+    pub fn from_cloud(&self) -> bool {
+        self.observed.is_some()
+    }
+}
+
+/// The inliers of `points` and their oriented normals, toward `eye` or outward: what
+/// reconstruction starts from, for tests to judge.
+#[doc(hidden)]
+pub fn oriented_normals(points: &[Vec3], eye: Option<Vec3>) -> (Vec<Vec3>, Vec<Vec3>) {
+    let near = Neighbours::new(points);
+    let keep = neighbours::inliers(points, &near);
+    let points = pick(points, &keep);
+    let near = Neighbours::new(&points);
+    let mut n = normals::estimate(&points, &near);
+    match eye {
+        Some(e) => normals::toward(&points, &mut n, &e),
+        None => normals::outward(&points, &mut n, &near),
+    }
+    (points, n)
+}
