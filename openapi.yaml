@@ -175,7 +175,29 @@ paths:
             `detected_format` says which. A multipart bundle needs it (`urdf` or `gltf`).
             A file whose bytes are recognisably another format than the one given is a 422
             `wrong_format` naming both ("this looks like an OBJ file, not stl").
-          schema: { type: string, enum: [stl, obj, ply, dae, gltf, glb, urdf] }
+            Point clouds: `pcd` (PCL, ascii, binary or binary_compressed; fields x y z and
+            optional normal_x/y/z), `xyz` (text, 3 or 6 numbers a line), `ply` with vertices
+            and no faces, and `depth` (multipart: `depth` a 16-bit PNG, `intrinsics` JSON
+            `{fx, fy, cx, cy}`, optional `camera_pose` JSON `{position, quaternion}` in the
+            planning frame and `mask` a PNG of the same size, non-zero on the object). A cloud
+            is reconstructed into a closed solid; its report's `cloud` says what was read,
+            dropped and seen (docs/cloud.md).
+          schema: { type: string, enum: [stl, obj, ply, dae, gltf, glb, urdf, pcd, xyz, depth] }
+        - name: viewpoint
+          in: query
+          required: false
+          description: >-
+            Point clouds only: the camera's origin `x,y,z` (the upload's units, planning
+            frame), toward which normals are turned and from which the unseen side is bounded;
+            or `outward` for a cloud merged from several cameras (normals oriented outward
+            from the solid, no carving). Default: a PCD's own VIEWPOINT, else the origin. A
+            depth image's viewpoint is its camera_pose.
+          schema: { type: string }
+        - name: depth_scale
+          in: query
+          required: false
+          description: 'format=depth only: metres per unit of the depth PNG.'
+          schema: { type: number, exclusiveMinimum: 0, default: 0.001 }
         - name: surface
           in: query
           required: false
@@ -1730,6 +1752,25 @@ components:
                  surface_requested, surface_reason, scene_meshes, links, merged_links]
       properties:
         detected_format: { type: string, enum: [stl, obj, ply, dae, gltf, glb], description: 'An upload sent without format (its answer only): the format its bytes were recognised as.' }
+        cloud:
+          type: object
+          description: 'An object reconstructed from a point cloud or depth image (docs/cloud.md): what was read, dropped and seen. Its centre of mass is the reconstructed solid''s centroid, an estimate from a partial view (the report warns); load.com overrides it. It has no mass: a gravity load needs load.mass.'
+          additionalProperties: false
+          required: [source, points_read, dropped_nan, dropped_outliers, points_used, spacing, normals, orientation, viewpoint, cell, distance_mean, distance_p95, observed_fraction]
+          properties:
+            source: { type: string, enum: [pcd, ply, xyz, depth] }
+            points_read: { type: integer, minimum: 0, description: 'Points in the file (a depth image: pixels with a reading on the object).' }
+            dropped_nan: { type: integer, minimum: 0, description: Points with a NaN or infinite coordinate, dropped and counted. }
+            dropped_outliers: { type: integer, minimum: 0, description: 'Dropped by the statistical outlier test (mean distance to the 16 nearest more than 2 sigma above the cloud''s mean).' }
+            points_used: { type: integer, minimum: 0 }
+            spacing: { type: number, minimum: 0, description: Median distance between neighbouring points (m). }
+            normals: { type: string, enum: [file, estimated] }
+            orientation: { type: string, enum: [viewpoint, outward] }
+            viewpoint: { oneOf: [{ $ref: '#/components/schemas/Vec3' }, { type: 'null' }] }
+            cell: { type: number, exclusiveMinimum: 0, description: The reconstruction grid's cell (m). }
+            distance_mean: { type: number, minimum: 0, description: Mean distance from the points to the reconstructed surface (m). }
+            distance_p95: { type: number, minimum: 0, description: Its 95th percentile (m). }
+            observed_fraction: { type: number, minimum: 0, maximum: 1, description: 'The share of the surface area within 2 mm of a point: what the camera saw. The rest was inferred.' }
         triangle_count: { type: integer, minimum: 0, description: Triangles after cleaning. }
         vertex_count: { type: integer, minimum: 0 }
         bbox_min: { $ref: '#/components/schemas/Vec3' }
@@ -1758,12 +1799,12 @@ components:
           description: Faces dropped (or cut back) because they lie inside another closed piece.
         surface:
           type: string
-          enum: [mesh, visual, collision, mixed]
-          description: 'The surface the object was built from: visual, collision, mixed (its links took different ones), or mesh for a mesh file.'
+          enum: [mesh, visual, collision, mixed, cloud]
+          description: 'The surface the object was built from: visual, collision, mixed (its links took different ones), mesh for a mesh file, or cloud for one reconstructed from points (report.cloud).'
         surface_requested:
           type: string
-          enum: [mesh, auto, visual, collision]
-          description: The `surface` asked for; `mesh` for a mesh file.
+          enum: [mesh, auto, visual, collision, cloud]
+          description: The `surface` asked for; `mesh` for a mesh file, `cloud` for a point cloud or depth image.
         surface_reason: { type: string, description: 'Why that surface: what was asked for, or under auto what each link''s geometry showed (links[i].reason).' }
         scene_meshes:
           type: array
@@ -1895,7 +1936,7 @@ components:
         id: { type: string }
         name: { type: string }
         builtin: { type: boolean }
-        format: { type: string, enum: [builtin, stl, obj, ply, dae, gltf, glb, urdf] }
+        format: { type: string, enum: [builtin, stl, obj, ply, dae, gltf, glb, urdf, pcd, xyz, depth] }
         triangles: { type: [integer, 'null'], minimum: 0 }
         mass: { $ref: '#/components/schemas/NullableNumber' }
         com: { $ref: '#/components/schemas/NullableVec3' }

@@ -4,14 +4,16 @@ use super::error::ApiError;
 use super::evaluate::{json_bytes, stored_response};
 use super::extract::{declared_length, drain_refused, media_type, query_map, read_body};
 use super::state::AppState;
+use crate::service::cloud::{self, CloudFormat, CloudParams};
 use crate::service::{BundlePart, Stored};
-use crate::service::{MeshFormat, ObjectFormat, Surface, Units};
+use crate::service::{MeshFormat, ObjectFormat, Surface, Units, ply_has_no_faces};
 use crate::wire::WireError;
 use crate::wire::listing::{Deleted, ObjectList, UploadResponse};
 use axum::Json;
 use axum::extract::{FromRequest, Multipart, Path, Request, State};
 use axum::http::StatusCode;
 use axum::response::Response;
+use std::collections::BTreeMap;
 
 /// Longest accepted `name`, and longest path of a bundle part.
 const MAX_NAME: usize = 200;
@@ -79,12 +81,19 @@ pub async fn objects_create(
     for key in query.keys() {
         if !matches!(
             key.as_str(),
-            "format" | "units" | "name" | "surface" | "crease_angle_deg"
+            "format"
+                | "units"
+                | "name"
+                | "surface"
+                | "crease_angle_deg"
+                | "viewpoint"
+                | "depth_scale"
         ) {
             return Err(bad_query(
                 key,
                 format!(
-                    "unknown parameter {key:?}; accepted: format, units, surface, name, crease_angle_deg"
+                    "unknown parameter {key:?}; accepted: format, units, surface, name, \
+                     crease_angle_deg, viewpoint, depth_scale"
                 ),
             ));
         }
@@ -145,8 +154,53 @@ pub async fn objects_create(
     let service = state.service.clone();
     let multipart = media_type(req.headers()).as_deref() == Some("multipart/form-data");
     let mut detected = None;
-    let stored: Stored = if declared == Some(ObjectFormat::Urdf) {
-        let parts = read_bundle(&state, req, ".urdf").await?;
+    let cloud_only = |key: &str, formats: &str| -> Result<(), ApiError> {
+        if query.contains_key(key) {
+            return Err(bad_query(key, format!("only for {formats} uploads")));
+        }
+        Ok(())
+    };
+    let is_cloud = matches!(declared, Some(ObjectFormat::Pcd | ObjectFormat::Xyz));
+    if declared != Some(ObjectFormat::Depth) {
+        cloud_only("depth_scale", "format=depth")?;
+    }
+    let viewpoint = match query.get("viewpoint") {
+        None => CloudParams::default(),
+        Some(_) if declared == Some(ObjectFormat::Depth) => {
+            return Err(bad_query(
+                "viewpoint",
+                "a depth image's viewpoint is its camera_pose part; leave viewpoint out",
+            ));
+        }
+        Some(v) => parse_viewpoint(v)?,
+    };
+    if !is_cloud && declared != Some(ObjectFormat::Mesh(MeshFormat::Ply)) && declared.is_some() {
+        cloud_only("viewpoint", "point cloud (pcd, xyz, ply without faces)")?;
+    }
+    let stored: Stored = if declared == Some(ObjectFormat::Depth) {
+        let scale = match query.get("depth_scale") {
+            None => 0.001,
+            Some(v) => v
+                .parse::<f64>()
+                .ok()
+                .filter(|s| s.is_finite() && *s > 0.0)
+                .ok_or_else(|| {
+                    bad_query(
+                        "depth_scale",
+                        format!(
+                            "{v:?} is not a positive number of metres per unit (default 0.001)"
+                        ),
+                    )
+                })?,
+        };
+        let parts = read_bundle(&state, req, None).await?;
+        let (files, params) = depth_parts(parts, scale)?;
+        state
+            .cpu
+            .run(move || service.objects.put_depth(files, name.as_deref(), params))
+            .await??
+    } else if declared == Some(ObjectFormat::Urdf) {
+        let parts = read_bundle(&state, req, Some(".urdf")).await?;
         state
             .cpu
             .run(move || {
@@ -164,7 +218,7 @@ pub async fn objects_create(
     } else if declared == Some(ObjectFormat::Mesh(MeshFormat::Gltf)) && multipart {
         let format = ObjectFormat::Mesh(MeshFormat::Gltf);
         // A .gltf with its .bin buffers: a bundle, like a URDF's.
-        let parts = read_bundle(&state, req, ".gltf").await?;
+        let parts = read_bundle(&state, req, Some(".gltf")).await?;
         state
             .cpu
             .run(move || {
@@ -197,14 +251,48 @@ pub async fn objects_create(
                 ObjectFormat::Mesh(found)
             }
         };
-        state
-            .cpu
-            .run(move || {
-                service
-                    .objects
-                    .put_mesh(&bytes, format, units, name.as_deref(), crease)
-            })
-            .await??
+        let cloud = match format {
+            ObjectFormat::Pcd => Some(CloudFormat::Pcd),
+            ObjectFormat::Xyz => Some(CloudFormat::Xyz),
+            ObjectFormat::Mesh(MeshFormat::Ply) if ply_has_no_faces(&bytes) => {
+                Some(CloudFormat::Ply)
+            }
+            _ => None,
+        };
+        match cloud {
+            Some(cloud) => {
+                if crease.is_some() {
+                    return Err(bad_query(
+                        "crease_angle_deg",
+                        "a point cloud has no edges to crease; leave it out",
+                    ));
+                }
+                state
+                    .cpu
+                    .run(move || {
+                        service
+                            .objects
+                            .put_cloud(&bytes, cloud, units, name.as_deref(), viewpoint)
+                    })
+                    .await??
+            }
+            None => {
+                if query.contains_key("viewpoint") {
+                    return Err(bad_query(
+                        "viewpoint",
+                        "only for point clouds (pcd, xyz, or a ply without faces); this upload is a mesh",
+                    ));
+                }
+                state
+                    .cpu
+                    .run(move || {
+                        service
+                            .objects
+                            .put_mesh(&bytes, format, units, name.as_deref(), crease)
+                    })
+                    .await??
+            }
+        }
     };
     let mut body: UploadResponse = stored.detail;
     body.report.detected_format = detected;
@@ -218,12 +306,108 @@ fn named<T: serde::de::DeserializeOwned>(value: &str) -> Option<T> {
     serde_json::from_value(serde_json::Value::String(value.to_owned())).ok()
 }
 
-/// Reads a `multipart/form-data` bundle (a URDF and its meshes, or a `.gltf` and its
-/// buffers): each part named by its path, exactly one ending in `main_ext`.
+/// `viewpoint=x,y,z` (the camera's origin, in the upload's units) or `outward`.
+fn parse_viewpoint(v: &str) -> Result<CloudParams, ApiError> {
+    if v.eq_ignore_ascii_case("outward") {
+        return Ok(CloudParams {
+            outward: true,
+            ..CloudParams::default()
+        });
+    }
+    let xyz: Vec<f64> = v
+        .split(',')
+        .map(|c| c.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .unwrap_or_default();
+    match xyz[..] {
+        [x, y, z] if xyz.iter().all(|c| c.is_finite()) => Ok(CloudParams {
+            viewpoint: Some([x, y, z]),
+            ..CloudParams::default()
+        }),
+        _ => Err(bad_query(
+            "viewpoint",
+            format!(
+                "{v:?} is neither x,y,z (the camera's origin, three numbers) nor outward (a cloud \
+                 merged from several cameras)"
+            ),
+        )),
+    }
+}
+
+/// The parts of a depth upload: `depth` (16-bit PNG), `intrinsics` (JSON `{fx, fy, cx,
+/// cy}`), optional `camera_pose` (JSON `{position, quaternion}`) and `mask` (PNG).
+fn depth_parts(
+    parts: Vec<BundlePart>,
+    depth_scale: f64,
+) -> Result<(BTreeMap<String, Vec<u8>>, CloudParams), ApiError> {
+    let mut files = BTreeMap::new();
+    let (mut intrinsics, mut camera_pose) = (None, None);
+    let json = |name: &str, bytes: &[u8]| -> Result<serde_json::Value, ApiError> {
+        serde_json::from_slice(bytes).map_err(|e| {
+            WireError::invalid(format!("/parts/{name}"), format!("not JSON: {e}")).into()
+        })
+    };
+    for part in parts {
+        match part.path.as_str() {
+            "depth" => {
+                files.insert(cloud::DEPTH_FILE.to_owned(), part.bytes);
+            }
+            "mask" => {
+                files.insert(cloud::MASK_FILE.to_owned(), part.bytes);
+            }
+            "intrinsics" => {
+                let v = json("intrinsics", &part.bytes)?;
+                intrinsics = Some(serde_json::from_value::<cloud::Intrinsics>(v).map_err(|e| {
+                    WireError::invalid(
+                        "/parts/intrinsics",
+                        format!("{e}; expected {{\"fx\", \"fy\", \"cx\", \"cy\"}} in pixels"),
+                    )
+                })?);
+            }
+            "camera_pose" => {
+                let v = json("camera_pose", &part.bytes)?;
+                camera_pose = Some(serde_json::from_value::<cloud::CameraPose>(v).map_err(|e| {
+                    WireError::invalid("/parts/camera_pose", format!("{e}; expected {{\"position\": [x, y, z], \"quaternion\": [x, y, z, w]}}"))
+                })?);
+            }
+            other => {
+                return Err(WireError::invalid(
+                    format!("/parts/{other}"),
+                    format!("unknown part {other:?}; a depth upload has depth, intrinsics, camera_pose and mask"),
+                )
+                .into());
+            }
+        }
+    }
+    if !files.contains_key(cloud::DEPTH_FILE) {
+        return Err(WireError::invalid("/parts/depth", "missing: the 16-bit depth PNG").into());
+    }
+    let intrinsics = intrinsics.ok_or_else(|| {
+        WireError::invalid(
+            "/parts/intrinsics",
+            "missing: JSON {\"fx\", \"fy\", \"cx\", \"cy\"} in pixels",
+        )
+    })?;
+    Ok((
+        files,
+        CloudParams {
+            depth: Some(cloud::DepthParams {
+                depth_scale,
+                intrinsics,
+                camera_pose,
+            }),
+            ..CloudParams::default()
+        },
+    ))
+}
+
+/// Reads a `multipart/form-data` bundle (a URDF and its meshes, a `.gltf` and its
+/// buffers, or a depth image's parts): each part named by its path, exactly one ending
+/// in `main_ext` when one is given.
 async fn read_bundle(
     state: &AppState,
     req: Request,
-    main_ext: &str,
+    main_ext: Option<&str>,
 ) -> Result<Vec<BundlePart>, ApiError> {
     let got = media_type(req.headers());
     if got.as_deref() != Some("multipart/form-data") {
@@ -271,6 +455,9 @@ async fn read_bundle(
             bytes: bytes.to_vec(),
         });
     }
+    let Some(main_ext) = main_ext else {
+        return Ok(parts);
+    };
     let mains = parts
         .iter()
         .filter(|p| p.path.to_ascii_lowercase().ends_with(main_ext))

@@ -50,6 +50,9 @@ pub struct ObjectMeta {
     /// loaded each link's collision geometry, so that is the default.
     #[serde(default = "legacy_surface")]
     pub surface: Surface,
+    /// For a point cloud or depth image: what it was sent with.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cloud: Option<super::cloud::CloudParams>,
     /// Triangles after cleaning.
     pub triangle_count: usize,
     /// The stored files, in payload order.

@@ -1,7 +1,8 @@
 //! Re-deriving a stored record's prepared object (checked against its content id)
 //! when it is read back.
 
-use super::formats::ObjectFormat;
+use super::cloud::CloudFormat;
+use super::formats::{MeshFormat, ObjectFormat};
 use super::gobj::split;
 use super::prepared::PreparedObject;
 use super::store::{ObjectMeta, ObjectStore, StoreError};
@@ -17,7 +18,18 @@ impl ObjectStore {
         payload: &[u8],
     ) -> Result<PreparedObject, StoreError> {
         let files = split(meta, payload);
+        let cloud_format = match meta.format {
+            ObjectFormat::Pcd => Some(CloudFormat::Pcd),
+            ObjectFormat::Xyz => Some(CloudFormat::Xyz),
+            ObjectFormat::Mesh(MeshFormat::Ply) => Some(CloudFormat::Ply),
+            _ => None,
+        };
         let source = match meta.format {
+            _ if meta.cloud.is_some() => Source::Cloud {
+                format: cloud_format,
+                files: files.into_iter().collect(),
+                params: meta.cloud.clone().unwrap_or_default(),
+            },
             ObjectFormat::Urdf => Source::Urdf {
                 files: files.into_iter().collect(),
                 urdf_path: meta.urdf_path.clone(),
@@ -30,6 +42,11 @@ impl ObjectStore {
                 format,
                 bytes: files.into_iter().next().map(|f| f.1).unwrap_or_default(),
             },
+            ObjectFormat::Pcd | ObjectFormat::Xyz | ObjectFormat::Depth => {
+                return Err(self
+                    .records
+                    .corrupted(&meta.id, "a cloud record without its parameters".into()));
+            }
         };
         let upload = Upload {
             name: meta.name.clone(),

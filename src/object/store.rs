@@ -14,6 +14,7 @@
 use super::Limits;
 use super::blobs::Backend;
 use super::cache::Cache;
+use super::cloud::CloudFormat;
 use super::formats::{MeshFormat, ObjectFormat};
 use super::gobj::{self, EXT, split};
 pub use super::gobj::{ObjectMeta, StoredFile};
@@ -134,7 +135,9 @@ impl ObjectStore {
                 mesh_name = format!("upload.{format}");
                 vec![(mesh_name.as_str(), bytes.as_slice())]
             }
-            Source::Urdf { files, .. } | Source::MeshBundle { files, .. } => files
+            Source::Urdf { files, .. }
+            | Source::MeshBundle { files, .. }
+            | Source::Cloud { files, .. } => files
                 .iter()
                 .map(|(k, v)| (k.as_str(), v.as_slice()))
                 .collect(),
@@ -160,6 +163,16 @@ impl ObjectStore {
                         .unwrap_or(MeshFormat::Gltf),
                 ),
                 Source::Urdf { .. } => ObjectFormat::Urdf,
+                Source::Cloud { format, .. } => match format {
+                    Some(CloudFormat::Pcd) => ObjectFormat::Pcd,
+                    Some(CloudFormat::Xyz) => ObjectFormat::Xyz,
+                    Some(CloudFormat::Ply) => ObjectFormat::Mesh(MeshFormat::Ply),
+                    None => ObjectFormat::Depth,
+                },
+            },
+            cloud: match &upload.source {
+                Source::Cloud { params, .. } => Some(params.clone()),
+                _ => None,
             },
             units: upload.units,
             mass: upload.mass,
@@ -168,7 +181,7 @@ impl ObjectStore {
             urdf_path: match &upload.source {
                 Source::Urdf { urdf_path, .. } => urdf_path.clone(),
                 Source::MeshBundle { main, .. } => main.clone(),
-                Source::Mesh { .. } => None,
+                Source::Mesh { .. } | Source::Cloud { .. } => None,
             },
             surface: upload.surface,
             triangle_count: obj.triangle_count(),

@@ -27,6 +27,16 @@ pub enum Source {
         /// The file to load (else the only mesh file).
         main: Option<String>,
     },
+    /// A point cloud file (`format`) or a depth image (no `format`: `depth.png` and
+    /// perhaps `mask.png` in `files`), with what was sent beside it.
+    Cloud {
+        /// The cloud file's format; `None` for a depth image.
+        format: Option<crate::object::cloud::CloudFormat>,
+        /// Name -> bytes.
+        files: BTreeMap<String, Vec<u8>>,
+        /// Viewpoint and camera.
+        params: crate::object::cloud::CloudParams,
+    },
     /// A URDF with its mesh files (path -> bytes).
     Urdf {
         /// Path -> bytes.
@@ -64,6 +74,13 @@ pub fn prepare(upload: &Upload, limits: &Limits) -> Result<PreparedObject, LoadE
         }
         Source::MeshBundle { files, main } => {
             load_mesh_bundle(files, main.as_deref(), upload.units, limits, &upload.name)
+        }
+        Source::Cloud {
+            format,
+            files,
+            params,
+        } => {
+            crate::object::cloud::prepare_upload(*format, files, params, upload.units, &upload.name)
         }
         Source::Urdf { files, urdf_path } => load_urdf_bundle_with(
             files,

@@ -33,6 +33,8 @@ pub use objects::{BUILTIN_PREFIX, BundlePart, MeshExport, Objects, Stored, detec
 /// Where stored objects, hands and job results live, with the store's latency
 /// histogram bounds (s) that the metrics report.
 pub use crate::object::blobs::{Backend, LATENCY_BUCKETS};
+/// Point clouds and depth images: their formats and upload parameters.
+pub use crate::object::cloud::{self, CloudFormat, CloudParams, ply_has_no_faces};
 /// The upload parameters of `POST /v1/objects` (`format`, `units`, `surface`), as the
 /// object layer defines them.
 pub use crate::object::{MeshFormat, ObjectFormat, Surface, Units};

@@ -5,6 +5,7 @@ use super::error::Error;
 use super::limits::Limits;
 use super::lookup::Lookup;
 use crate::object::blobs::Backend;
+use crate::object::cloud::{CloudFormat, CloudParams};
 use crate::object::export;
 use crate::object::store::{ObjectMeta, ObjectStore, Source, Upload};
 use crate::object::{MeshFormat, ObjectFormat, PreparedObject, Surface, Units, builtin};
@@ -252,6 +253,55 @@ impl Objects {
         })
     }
 
+    /// Reconstructs and stores a point cloud file (CPU-heavy): `format` is pcd, xyz,
+    /// or a ply with no faces.
+    pub fn put_cloud(
+        &self,
+        bytes: &[u8],
+        format: CloudFormat,
+        units: Units,
+        name: Option<&str>,
+        params: CloudParams,
+    ) -> Result<Stored, Error> {
+        let file = format!("upload.{}", format.as_str());
+        self.put(Upload {
+            name: upload_name(name, None),
+            source: Source::Cloud {
+                format: Some(format),
+                files: BTreeMap::from([(file, bytes.to_vec())]),
+                params,
+            },
+            units,
+            mass: None,
+            com: None,
+            surface: Surface::Auto,
+            crease_angle_deg: None,
+        })
+    }
+
+    /// Reconstructs and stores a depth image (`depth.png`, perhaps `mask.png`) seen
+    /// with `params.depth` (CPU-heavy).
+    pub fn put_depth(
+        &self,
+        files: BTreeMap<String, Vec<u8>>,
+        name: Option<&str>,
+        params: CloudParams,
+    ) -> Result<Stored, Error> {
+        self.put(Upload {
+            name: upload_name(name, None),
+            source: Source::Cloud {
+                format: None,
+                files,
+                params,
+            },
+            units: Units::M,
+            mass: None,
+            com: None,
+            surface: Surface::Auto,
+            crease_angle_deg: None,
+        })
+    }
+
     /// `(uploads stored, bytes of their files)`, as this replica knows them.
     pub fn store_size(&self) -> (usize, u64) {
         match &self.store {
@@ -287,7 +337,7 @@ fn upload_name(given: Option<&str>, main: Option<&str>) -> String {
 fn mesh_format(format: ObjectFormat) -> Result<MeshFormat, Error> {
     match format {
         ObjectFormat::Mesh(m) => Ok(m),
-        ObjectFormat::Urdf => Err(Error::Internal("a URDF is not a single mesh".to_owned())),
+        other => Err(Error::Internal(format!("{other:?} is not a single mesh"))),
     }
 }
 

@@ -4,6 +4,7 @@
 use graspd_test_util as util;
 
 mod cli;
+mod cloud;
 mod contract;
 mod cost;
 mod disk;

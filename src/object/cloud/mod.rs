@@ -219,6 +219,10 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
     );
     let provenance = Provenance {
         surface: "cloud".into(),
+        surface_requested: "cloud".into(),
+        surface_reason: "reconstructed from the points: the observed part where they lie, the \
+                         rest inferred (report.cloud)"
+            .into(),
         ..Provenance::default()
     };
     let mut obj = prepare_from(raw, Units::M, warnings, name, None, None, provenance)?;
@@ -432,4 +436,127 @@ pub fn oriented_normals(points: &[Vec3], eye: Option<Vec3>) -> (Vec<Vec3>, Vec<V
         None => normals::outward(&points, &mut n, &near),
     }
     (points, n)
+}
+
+/// What a stored cloud upload was sent with, beside its files: enough to rebuild it.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CloudParams {
+    /// The camera's origin (m, planning frame) given with the upload.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viewpoint: Option<[f64; 3]>,
+    /// `viewpoint=outward`: merged from several cameras.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub outward: bool,
+    /// For a depth image: its scale, intrinsics and camera pose.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth: Option<DepthParams>,
+}
+
+/// A depth image's parameters.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DepthParams {
+    /// Metres per unit.
+    pub depth_scale: f64,
+    /// Pixels.
+    pub intrinsics: Intrinsics,
+    /// Camera to planning frame (OpenCV axes); absent: the identity.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camera_pose: Option<CameraPose>,
+}
+
+/// A camera's pose in the planning frame.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraPose {
+    /// Metres.
+    pub position: [f64; 3],
+    /// Unit quaternion `[x, y, z, w]`.
+    pub quaternion: [f64; 4],
+}
+
+impl CameraPose {
+    /// The isometry, or what is wrong with the quaternion.
+    pub fn isometry(&self) -> Result<nalgebra::Isometry3<f64>, LoadError> {
+        let [x, y, z, w] = self.quaternion;
+        let q = nalgebra::Quaternion::new(w, x, y, z);
+        let n = q.norm();
+        let finite = self
+            .position
+            .iter()
+            .chain(&self.quaternion)
+            .all(|v| v.is_finite());
+        if !finite || (n - 1.0).abs() > 1e-3 {
+            return Err(LoadError::new(
+                LoadErrorKind::BadCamera,
+                format!(
+                    "the quaternion {:?} has norm {n:.4}; it must be a unit quaternion [x, y, z, w] \
+                     and the position finite",
+                    self.quaternion
+                ),
+            )
+            .at("camera_pose"));
+        }
+        Ok(nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::from(Vec3::from(self.position)),
+            nalgebra::UnitQuaternion::from_quaternion(q),
+        ))
+    }
+}
+
+/// A cloud upload's file names in the store.
+pub const DEPTH_FILE: &str = "depth.png";
+/// The mask's.
+pub const MASK_FILE: &str = "mask.png";
+
+/// Builds the object of a stored or uploaded cloud: `files` holds the cloud file (any
+/// name) or [`DEPTH_FILE`] and perhaps [`MASK_FILE`].
+pub fn prepare_upload(
+    format: Option<CloudFormat>,
+    files: &std::collections::BTreeMap<String, Vec<u8>>,
+    params: &CloudParams,
+    units: Units,
+    name: &str,
+) -> Result<PreparedObject, LoadError> {
+    let viewpoint = if params.outward {
+        Some(Viewpoint::Outward)
+    } else {
+        params
+            .viewpoint
+            .map(|v| Viewpoint::At(Vec3::from(v) * units.metres_per_unit()))
+    };
+    match (format, &params.depth) {
+        (Some(format), _) => {
+            let bytes = files.values().next().map(Vec::as_slice).unwrap_or_default();
+            prepare(
+                &Sensed::File {
+                    format,
+                    bytes,
+                    units,
+                    viewpoint,
+                },
+                name,
+            )
+        }
+        (None, Some(d)) => {
+            let png = files.get(DEPTH_FILE).map(Vec::as_slice).unwrap_or_default();
+            let camera_pose = match &d.camera_pose {
+                Some(p) => p.isometry()?,
+                None => nalgebra::Isometry3::identity(),
+            };
+            let image = DepthImage {
+                png,
+                scale: d.depth_scale,
+                intrinsics: d.intrinsics,
+                camera_pose,
+                mask: files.get(MASK_FILE).map(Vec::as_slice),
+            };
+            prepare(&Sensed::Depth(image), name)
+        }
+        (None, None) => Err(LoadError::new(
+            LoadErrorKind::BadDepth,
+            "a depth upload needs its intrinsics",
+        )),
+    }
 }

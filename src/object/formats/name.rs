@@ -59,6 +59,12 @@ impl fmt::Display for MeshFormat {
 pub enum ObjectFormat {
     /// A URDF and its mesh files.
     Urdf,
+    /// A PCL point cloud (`.pcd`).
+    Pcd,
+    /// A text point cloud (`.xyz`).
+    Xyz,
+    /// A 16-bit depth image with its camera (multipart).
+    Depth,
     /// A mesh file (with the files it refers to, for a `.gltf`).
     #[serde(untagged)]
     Mesh(MeshFormat),
@@ -66,12 +72,19 @@ pub enum ObjectFormat {
 
 impl ObjectFormat {
     /// Every accepted name.
-    pub const ACCEPTED: &'static str = "stl, obj, ply, dae, gltf, glb, urdf";
+    pub const ACCEPTED: &'static str = "stl, obj, ply, dae, gltf, glb, urdf, pcd, xyz, depth";
 
     /// The format named `s` (any case; `collada` for `dae`).
     pub fn parse(s: &str) -> Option<Self> {
-        if s.eq_ignore_ascii_case("urdf") {
-            return Some(ObjectFormat::Urdf);
+        for (name, f) in [
+            ("urdf", ObjectFormat::Urdf),
+            ("pcd", ObjectFormat::Pcd),
+            ("xyz", ObjectFormat::Xyz),
+            ("depth", ObjectFormat::Depth),
+        ] {
+            if s.eq_ignore_ascii_case(name) {
+                return Some(f);
+            }
         }
         s.parse().ok().map(ObjectFormat::Mesh)
     }
