@@ -1259,6 +1259,7 @@ components:
             diversity: { type: [number, 'null'], exclusiveMinimum: 0, description: 'Near-duplicate distance, m (default 10% of the bounding radius).' }
             refine: { type: boolean, default: true }
             optimal: { type: boolean, default: true, description: Solve the SOCP optimum for the returned grasps. }
+            contacts_on: { type: string, enum: [observed, any], default: observed, description: 'Objects from a point cloud or depth image only: observed samples contacts on what the camera saw and refuses a set with a contact elsewhere (stats.rejected.inferred_surface); any allows the inferred surface too. A mesh''s whole surface is given.' }
             robustness: { type: boolean, default: true, description: 'Re-check a parallel jaw''s finalists at pose_noise.samples perturbed hand poses with the pose check''s code, and rank by the share that holds (docs/search.md, "Robustness").' }
             pose_noise:
               type: object
@@ -1308,6 +1309,7 @@ components:
         gamma: { type: number, minimum: 0, description: 'The torsion length the force core took for this contact, m (0 for a point): a closed jaw''s soft pad has (2/3) mu patch.radius unless the request gave hand.torsion_gamma.' }
         friction_use: { type: number, minimum: 0, description: 'Share of the friction limit used, 1 at the limit; tan_phi_actual / mu for a point contact.' }
         patch: { $ref: '#/components/schemas/Patch' }
+        observed: { type: boolean, description: 'Objects from a point cloud or depth image only: whether the contact lies on what the camera saw (within 2 mm of a point); false on the surface the reconstruction inferred.' }
     Patch:
       type: object
       additionalProperties: false

@@ -158,5 +158,41 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+/// A cloud of 50,000 points (every other point the four virtual cameras of the cloud
+/// tests see of the YCB mustard bottle, 1 mm noise, 1% outliers) as a binary PCD, and
+/// the same to a ready object: outliers, normals (oriented outward), reconstruction,
+/// preparation and the report.
+fn bench_cloud(c: &mut Criterion) {
+    use graspd::object::cloud::{CloudFormat, Sensed, Viewpoint, prepare};
+    use graspd_test_util::camera::{Camera, as_f32, pcd_binary, with_outliers};
+    let truth = graspd_test_util::object::scan("mustard_bottle_006");
+    let (lo, hi) = truth.aabb();
+    let mut points = Vec::new();
+    for (i, cam) in Camera::ring((lo + hi) / 2.0, 0.5, 35.0, 20.0, 4)
+        .iter()
+        .enumerate()
+    {
+        points.extend(cam.points(&cam.render(&truth, 1e-3, 7 + i as u64)));
+    }
+    let points = as_f32(&with_outliers(points, 0.01, 0.03, 7));
+    let stride = points.len() as f64 / 50_000.0;
+    let points: Vec<Vec3> = (0..50_000)
+        .map(|i| points[(i as f64 * stride) as usize])
+        .collect();
+    let bytes = pcd_binary(&points, Vec3::zeros());
+    let sensed = Sensed::File {
+        format: CloudFormat::Pcd,
+        bytes: &bytes,
+        units: Units::M,
+        viewpoint: Some(Viewpoint::Outward),
+    };
+    let mut group = c.benchmark_group("cloud");
+    group.sample_size(10);
+    group.bench_function("50k_points_to_a_ready_object", |b| {
+        b.iter(|| prepare(black_box(&sensed), "mustard-cloud").expect("the cloud loads"))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench, bench_cloud);
 criterion_main!(benches);

@@ -151,7 +151,7 @@ impl PreparedObject {
     }
 
     #[inline]
-    fn point_on(&self, f: usize, u: f64, v: f64) -> SurfacePoint {
+    pub(super) fn point_on(&self, f: usize, u: f64, v: f64) -> SurfacePoint {
         let face = &self.faces[f];
         SurfacePoint {
             position: to_n(face.point(u, v)),
@@ -428,7 +428,7 @@ fn segment_distance(p: &Vec3, a: &Vec3, b: &Vec3) -> Real {
 
 /// Uniform barycentric `(u, v)` on the unit triangle (the square folded along its diagonal).
 #[inline]
-fn unit_triangle(rng: &mut impl Rng) -> (f64, f64) {
+pub(super) fn unit_triangle(rng: &mut impl Rng) -> (f64, f64) {
     let (u, v) = (rng.random::<f64>(), rng.random::<f64>());
     if u + v > 1.0 {
         (1.0 - u, 1.0 - v)

@@ -37,6 +37,9 @@ pub struct Geometry {
     /// `axis_point + axis_dir * t` for `t` in this range: the object's extent along the
     /// axis; `None` when the axis misses the object's bounding sphere.
     pub axis_span: Option<(Real, Real)>,
+    /// Contacts only on what a camera saw (`search.contacts_on = observed` on an object
+    /// from a cloud): sampled there, and a set with one elsewhere is refused.
+    pub observed_only: bool,
 }
 
 impl Geometry {
@@ -58,6 +61,7 @@ impl Geometry {
             radius,
             cone_cos: mu.atan().cos(),
             axis_span: axis_span(object, &axis.point, &u, &centre, radius),
+            observed_only: false,
         }
     }
 }
@@ -116,7 +120,7 @@ pub fn generate(
     out.clear();
     let made = match strategy {
         Strategy::Uniform | Strategy::Mixed => {
-            fill_uniform(object, n, rng, out);
+            fill_uniform(object, geometry, n, rng, out);
             true
         }
         Strategy::Antipodal => antipodal(object, geometry, n, rng, out),
@@ -126,10 +130,34 @@ pub fn generate(
     made && !out.iter().any(|c| object.on_crease(c))
 }
 
-fn fill_uniform(object: &PreparedObject, n: usize, rng: &mut impl Rng, out: &mut ContactSet) {
+fn fill_uniform(
+    object: &PreparedObject,
+    g: &Geometry,
+    n: usize,
+    rng: &mut impl Rng,
+    out: &mut ContactSet,
+) {
     while out.len() < n {
-        out.push(object.sample_point(rng));
+        out.push(draw(object, g, rng));
     }
+}
+
+/// One surface point by area, on the observed surface when `g` says so.
+#[inline]
+fn draw(object: &PreparedObject, g: &Geometry, rng: &mut impl Rng) -> crate::object::SurfacePoint {
+    if g.observed_only {
+        object.sample_observed_point(rng)
+    } else {
+        object.sample_point(rng)
+    }
+}
+
+/// Whether every contact of `set` lies where `g` allows.
+pub fn on_allowed_surface(object: &PreparedObject, g: &Geometry, set: &ContactSet) -> bool {
+    !g.observed_only
+        || set
+            .iter()
+            .all(|c| object.face_observed(c.face) != Some(false))
 }
 
 /// A pair whose second point is where a ray from the first, into the object along its
@@ -144,7 +172,7 @@ fn antipodal(
 ) -> bool {
     let reach = 4.0 * geometry.radius;
     for _ in 0..ANTIPODAL_TRIES {
-        let first = object.sample_point(rng);
+        let first = draw(object, geometry, rng);
         let inward = -first.normal;
         // Start just inside the surface so the ray does not hit its own face.
         let start = first.position + inward * (1e-7 * geometry.radius);
@@ -159,7 +187,7 @@ fn antipodal(
         if second.normal.dot(&line) / len >= geometry.cone_cos {
             out.push(first);
             out.push(second);
-            fill_uniform(object, n, rng, out);
+            fill_uniform(object, geometry, n, rng, out);
             return true;
         }
     }
@@ -178,7 +206,7 @@ fn close_on_axis(
     rng: &mut impl Rng,
     out: &mut ContactSet,
 ) -> bool {
-    fill_uniform(object, n - 1, rng, out);
+    fill_uniform(object, g, n - 1, rng, out);
     let sum = out.iter().fold(Vec3::zeros(), |s, c| s + c.position);
     let on_line = pivot * n as Real - sum;
     let dir = if rng.random_bool(0.5) {

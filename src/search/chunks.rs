@@ -8,7 +8,8 @@
 //! [`super::posing`]).
 
 use super::assess::Judge;
-use super::candidates::{ContactSet, Geometry, generate};
+use super::candidates::{ContactSet, Geometry, generate, on_allowed_surface};
+use super::constraints::Rejection;
 use super::outcome::Stats;
 use super::params::{Hand, Settings, Strategy};
 use super::problem::Problem;
@@ -120,6 +121,10 @@ pub fn run_chunk(
         }
         stats.generated += 1;
         stats.by_strategy[strategy_slot(strategy)] += 1;
+        if !on_allowed_surface(problem.object, geometry, &set) {
+            stats.rejected.add(Rejection::InferredSurface);
+            continue;
+        }
         let Some(score) = judge.score(
             &set,
             &mut scratch,

@@ -56,6 +56,9 @@ pub enum Rejection {
     /// Where the jaw closes, a pad has less than `hand.min_pad_overlap` of itself over
     /// the object: it sits on an edge.
     EdgeContact,
+    /// On an object seen by a camera, under `search.contacts_on = observed`: a contact
+    /// lies on surface the reconstruction inferred, not on what the points saw.
+    InferredSurface,
 }
 
 /// A refusal of the pose stage: the reason and, for the scene's reasons, the obstacle
@@ -79,7 +82,7 @@ impl From<Rejection> for Refusal {
 
 impl Rejection {
     /// Every reason, in the order a candidate is checked.
-    pub const ALL: [Rejection; 20] = [
+    pub const ALL: [Rejection; 21] = [
         Rejection::KeepOut,
         Rejection::TooClose,
         Rejection::TooWide,
@@ -100,6 +103,7 @@ impl Rejection {
         Rejection::ApproachBlocked,
         Rejection::RetreatBlocked,
         Rejection::EdgeContact,
+        Rejection::InferredSurface,
     ];
 
     /// The wire name, a key of `stats.rejected`.
@@ -125,6 +129,7 @@ impl Rejection {
             Rejection::ApproachBlocked => "approach_blocked",
             Rejection::RetreatBlocked => "retreat_blocked",
             Rejection::EdgeContact => "edge_contact",
+            Rejection::InferredSurface => "inferred_surface",
         }
     }
 
@@ -163,6 +168,10 @@ impl serde::Serialize for Rejections {
         use serde::ser::SerializeMap;
         let mut map = serializer.serialize_map(Some(Rejection::ALL.len()))?;
         for reason in Rejection::ALL {
+            // Only cloud objects have inferred surface: listed when it refused one.
+            if reason == Rejection::InferredSurface && self.count(reason) == 0 {
+                continue;
+            }
             map.serialize_entry(reason.as_str(), &self.count(reason))?;
         }
         map.end()

@@ -13,7 +13,7 @@ use super::finalists::{self, Finalist, Ranking, Tally};
 use super::gripper::HandPlan;
 use super::hint::explain;
 use super::outcome::{Grasp, ObstacleRefusals, Outcome, SceneClearance, Stats};
-use super::params::{Objective, Settings};
+use super::params::{ContactsOn, Objective, Settings};
 use super::posing::{self, ChunkPool};
 use super::problem::{Problem, SearchError};
 use super::rank::{Ranked, TopList};
@@ -50,7 +50,9 @@ pub fn run_until(problem: &Problem<'_>, cancel: &Cancel) -> Result<Outcome, Sear
     let axis = WrenchAxis::of_load(&problem.load).ok_or(SearchError::NoLoadForce)?;
     let hand = problem.hand;
     let settings = problem.settings;
-    let geometry = Geometry::new(problem.object, &axis, hand.mu);
+    let mut geometry = Geometry::new(problem.object, &axis, hand.mu);
+    geometry.observed_only =
+        settings.contacts_on == ContactsOn::Observed && problem.object.from_cloud();
     let judge = Judge {
         load: &problem.load,
         stability: problem.stability.as_ref(),
@@ -160,14 +162,7 @@ pub fn run_until(problem: &Problem<'_>, cancel: &Cancel) -> Result<Outcome, Sear
                 return;
             }
             let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(settings.seed, 0, cand.key, 1));
-            refine(
-                cand,
-                problem.object,
-                &judge,
-                &pose_of,
-                geometry.radius,
-                &mut rng,
-            );
+            refine(cand, problem.object, &judge, &pose_of, &geometry, &mut rng);
         });
         if let Some(before) = before {
             finalists = finalists

@@ -107,6 +107,12 @@ fn advice(
              use a hand with smaller pads or tips"
                 .into()
         }
+        Rejection::InferredSurface => {
+            "a contact fell on surface the camera did not see (the reconstruction inferred \
+             it); add a view from another side, or set search.contacts_on to \"any\" to \
+             grasp the inferred surface too"
+                .into()
+        }
         Rejection::SceneCollision => format!(
             "the hand at its pre-grasp opening came within scene.clearance ({clearance:.4} m) \
              of an obstacle; {blocker}: check the scene's poses, lower scene.clearance, or \

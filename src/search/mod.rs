@@ -43,6 +43,6 @@ pub use engine::{run, run_until};
 pub use gripper::{Gripper, HandPlan};
 pub use load::TaskLoad;
 pub use outcome::{Grasp, Outcome, SceneClearance, Stats};
-pub use params::{HalfSpace, Hand, PoseNms, PoseNoise, Settings, Strategy, Weights};
+pub use params::{ContactsOn, HalfSpace, Hand, PoseNms, PoseNoise, Settings, Strategy, Weights};
 pub use problem::{Problem, SearchError};
 pub use score::Scores;

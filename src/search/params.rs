@@ -126,6 +126,21 @@ pub struct Settings {
     pub pose_nms: Option<PoseNms>,
     /// How a jaw's finalists are re-checked under hand-pose error; `None`: not.
     pub robustness: Option<PoseNoise>,
+    /// On an object seen by a camera: where contacts may lie.
+    pub contacts_on: ContactsOn,
+}
+
+/// Where the contacts of a search on an object seen by a camera may lie
+/// (`search.contacts_on`); a mesh's whole surface is given, so this changes nothing
+/// there.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ContactsOn {
+    /// Only on what the points saw (within 2 mm of one).
+    #[default]
+    Observed,
+    /// Anywhere on the reconstructed solid, the inferred back too.
+    Any,
 }
 
 /// Hand-pose error for the robustness of a grasp (`search.pose_noise`): each sample
@@ -177,6 +192,7 @@ impl Default for Settings {
             min_score: None,
             pose_nms: None,
             robustness: Some(PoseNoise::default()),
+            contacts_on: ContactsOn::Observed,
         }
     }
 }

@@ -3,7 +3,7 @@
 //! score improves.
 
 use super::assess::Judge;
-use super::candidates::ContactSet;
+use super::candidates::{ContactSet, Geometry};
 use super::constraints::{Refusal, Rejections};
 use super::gripper::HandPlan;
 use super::rank::Ranked;
@@ -26,9 +26,10 @@ pub fn refine(
     object: &PreparedObject,
     judge: &Judge<'_>,
     pose_of: &(dyn Fn(&ContactSet) -> Result<Option<HandPlan>, Refusal> + Sync),
-    radius: Real,
+    geometry: &Geometry,
     rng: &mut impl Rng,
 ) -> usize {
+    let radius = geometry.radius;
     let n = candidate.contacts.len();
     let mut step = FIRST_STEP * radius;
     let mut kept = 0;
@@ -40,8 +41,11 @@ pub fn refine(
         let here = candidate.contacts[finger];
         let offset = tangent_step(&here.normal, step, rng);
         let moved = object.project(&(here.position + offset));
-        if object.on_crease(&moved) {
-            // No normal on a crease edge: not a contact.
+        if object.on_crease(&moved)
+            || (geometry.observed_only && object.face_observed(moved.face) == Some(false))
+        {
+            // No normal on a crease edge: not a contact; nor off what the camera saw,
+            // under `contacts_on = observed`.
             step *= SHRINK;
             continue;
         }

@@ -104,11 +104,13 @@ fn clouds_and_depth_images_upload_search_and_survive_a_restart() {
     let depth_id = r.json()["id"].as_str().unwrap().to_owned();
     assert_eq!(r.json()["report"]["cloud"]["source"], "depth");
 
-    // A search on what was seen: grasps, and a gravity load without mass is refused.
-    let search = |s: &TestServer, id: &str, load: serde_json::Value| {
+    // A search on what one camera saw: a jaw finds few pairs of seen places to pinch
+    // (the hint says why when it finds none); on the inferred surface too, it does, and
+    // every contact says where it lies. A gravity load without mass is refused.
+    let search = |s: &TestServer, id: &str, load: serde_json::Value, on: &str| {
         let body = serde_json::json!({
             "object": id, "hand": "builtin:robotiq-2f-85", "load": load,
-            "search": {"candidates": 2000, "top_k": 5, "seed": 1}
+            "search": {"candidates": 2000, "top_k": 5, "seed": 1, "contacts_on": on}
         });
         s.call(
             "POST",
@@ -117,15 +119,45 @@ fn clouds_and_depth_images_upload_search_and_survive_a_restart() {
             body.to_string().as_bytes(),
         )
     };
-    let r = search(&s, &id, serde_json::json!({"mass": 0.4}));
+    let r = search(&s, &id, serde_json::json!({"mass": 0.4}), "observed");
     c.check("POST", "/v1/search", &r);
     assert_eq!(r.status, 200, "{}", r.text());
+    let v = r.json();
     assert!(
-        !r.json()["grasps"].as_array().unwrap().is_empty(),
-        "{}",
-        r.text()
+        v["stats"]["rejected"]["inferred_surface"].as_u64() > Some(0),
+        "{v}"
     );
-    let r = search(&s, &id, serde_json::json!({}));
+    for g in v["grasps"].as_array().unwrap() {
+        assert!(
+            g["contacts"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .all(|c| c["observed"] == true),
+            "{g}"
+        );
+    }
+    if v["grasps"].as_array().unwrap().is_empty() {
+        assert!(v["hint"].as_str().unwrap().contains("did not see"), "{v}");
+    }
+    let r = search(&s, &id, serde_json::json!({"mass": 0.4}), "any");
+    c.check("POST", "/v1/search", &r);
+    let v = r.json();
+    let grasps = v["grasps"].as_array().unwrap();
+    assert!(!grasps.is_empty(), "{v}");
+    assert!(
+        v["stats"]["rejected"].get("inferred_surface").is_none(),
+        "{v}"
+    );
+    let flags = |g: &serde_json::Value| {
+        g["contacts"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c["observed"].is_boolean())
+    };
+    assert!(grasps.iter().all(flags), "{v}");
+    let r = search(&s, &id, serde_json::json!({}), "observed");
     assert_eq!(r.status, 422, "{}", r.text());
     assert!(r.text().contains("mass"), "{}", r.text());
     drop(s);
@@ -223,5 +255,136 @@ fn bad_clouds_are_problems_that_say_what_and_where() {
             Some("application/problem+json"),
             "{path}"
         );
+    }
+}
+
+/// What share of the grasps found on a part's cloud hold when their poses are checked
+/// on the part's true mesh, for `views` cameras, over both hands.
+fn transfer(s: &TestServer, part: &str, views: usize, contacts_on: &str) -> (usize, usize) {
+    let truth = util::object::scan(part);
+    let (lo, hi) = truth.aabb();
+    let az = std::env::var("AZ")
+        .ok()
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(20.0);
+    let el = std::env::var("EL")
+        .ok()
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(35.0);
+    let cams = Camera::ring((lo + hi) / 2.0, 0.5, el, az, views);
+    let mut points = Vec::new();
+    for (i, c) in cams.iter().enumerate() {
+        points.extend(c.points(&c.render(&truth, 1e-3, 40 + i as u64)));
+    }
+    let points = as_f32(&with_outliers(points, 0.01, 0.03, 41));
+    let eye = cams[0].origin().map(|v| v as f32 as f64);
+    let q = if views == 1 {
+        "/v1/objects?format=pcd".to_owned()
+    } else {
+        "/v1/objects?format=pcd&viewpoint=outward".to_owned()
+    };
+    let r = s.call("POST", &q, OCTET, &pcd_binary(&points, eye));
+    assert!(r.status == 201 || r.status == 200, "{part}: {}", r.text());
+    let cloud_id = r.json()["id"].as_str().unwrap().to_owned();
+    let com = r.json()["com"].clone();
+    let r = s.call(
+        "POST",
+        &format!("/v1/objects?format=obj&name={part}"),
+        OCTET,
+        &util::object::scan_bytes(part),
+    );
+    assert!(r.status == 201 || r.status == 200, "{part}: {}", r.text());
+    let true_id = r.json()["id"].as_str().unwrap().to_owned();
+    let json = [("content-type", "application/json")];
+    let (mut held, mut total) = (0, 0);
+    for hand in ["builtin:robotiq-2f-85", "builtin:franka-hand"] {
+        let body = serde_json::json!({
+            "object": cloud_id, "hand": hand, "load": {"mass": 0.3, "com": com},
+            "search": {"candidates": std::env::var("CANDIDATES").ok().and_then(|c| c.parse::<u64>().ok()).unwrap_or(3000), "top_k": 5, "seed": 3, "contacts_on": contacts_on}
+        });
+        let r = s.call("POST", "/v1/search", &json, body.to_string().as_bytes());
+        assert_eq!(r.status, 200, "{part} {hand}: {}", r.text());
+        let found = r.json();
+        let grasps = found["grasps"].as_array().unwrap().clone();
+        if contacts_on == "observed" {
+            for g in &grasps {
+                for c in g["contacts"].as_array().unwrap() {
+                    assert!(c["observed"].is_boolean(), "{c}");
+                }
+            }
+        }
+        if grasps.is_empty() {
+            let hint = found["hint"].as_str().unwrap_or("");
+            if contacts_on == "observed"
+                && found["stats"]["rejected"]["inferred_surface"].as_u64() > Some(0)
+            {
+                assert!(hint.contains("did not see"), "{part} {hand}: {hint}");
+            }
+            continue;
+        }
+        let poses: Vec<serde_json::Value> = grasps
+            .iter()
+            .map(|g| serde_json::json!({"position": g["pose"]["position"], "quaternion": g["pose"]["quaternion"]}))
+            .collect();
+        let check = serde_json::json!({"object": true_id, "hand": hand, "load": {"mass": 0.3, "com": com}, "poses": poses});
+        let r = s.call("POST", "/v1/evaluate", &json, check.to_string().as_bytes());
+        assert_eq!(r.status, 200, "{part} {hand}: {}", r.text());
+        let results = r.json()["results"].as_array().unwrap().clone();
+        total += results.len();
+        held += results.iter().filter(|x| x["status"] == "ok").count();
+    }
+    (held, total)
+}
+
+const PARTS: [&str; 5] = [
+    "banana_011",
+    "mustard_bottle_006",
+    "power_drill_035",
+    "scissors_037",
+    "tomato_soup_can_005",
+];
+
+/// Grasps found on what four cameras saw, with the Robotiq and the Franka hand, hold
+/// when their poses are checked on the true mesh: at least 80% over the five parts.
+/// From one camera under `contacts_on = observed`, a jaw needs both pads on seen
+/// surface, which few places offer: what is returned has every contact observed, and
+/// when nothing is, the hint says the inferred surface is why.
+#[test]
+fn grasps_on_a_cloud_hold_on_the_true_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = server(&dir);
+    let (mut held, mut total) = (0, 0);
+    for part in PARTS {
+        let (h, t) = transfer(&s, part, 4, "observed");
+        held += h;
+        total += t;
+    }
+    assert!(
+        total >= 40,
+        "only {total} grasps over {} parts",
+        PARTS.len()
+    );
+    assert!(
+        held * 100 >= 80 * total,
+        "{held} of {total} hold on the true mesh"
+    );
+}
+
+#[test]
+#[ignore = "prints the transfer table"]
+fn transfer_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = server(&dir);
+    let parts = std::env::var("PART")
+        .map(|p| vec![p])
+        .unwrap_or(PARTS.map(String::from).to_vec());
+    for part in &parts {
+        let part = part.as_str();
+        for (views, on) in [(1, "observed"), (1, "any"), (4, "observed")] {
+            let (held, total) = transfer(&s, part, views, on);
+            println!(
+                "{part:20} views {views} contacts_on {on:8}: {held}/{total} hold on the true mesh"
+            );
+        }
     }
 }

@@ -32,6 +32,11 @@ use views::Eye;
 
 /// A face is observed when its centre lies this close to a point (m).
 pub const OBSERVED_WITHIN: f64 = 2e-3;
+/// A virtual camera's pixel spans this many point spacings: coarse enough that the
+/// points leave few empty pixels inside the silhouette (a finer one carved tunnels
+/// through the solid and broke its surface), fine enough that the silhouette stays
+/// within a few spacings.
+const PIXEL_SPACINGS: f64 = 2.0;
 /// Fewer usable points than this make no surface.
 pub const MIN_POINTS: usize = 100;
 
@@ -154,8 +159,17 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
     if read.points.len() < MIN_POINTS {
         return Err(few(read.points.len(), "in the cloud"));
     }
+    let t0 = std::time::Instant::now();
+    let lap = |stage: &str| {
+        tracing::debug!(
+            stage,
+            ms = t0.elapsed().as_secs_f64() * 1e3,
+            "cloud to object"
+        );
+    };
     let near = Neighbours::new(&read.points);
     let keep = neighbours::inliers(&read.points, &near);
+    lap("outliers");
     let points: Vec<Vec3> = pick(&read.points, &keep);
     let given = read.normals.as_ref().map(|n| pick(n, &keep));
     let dropped_outliers = read.points.len() - points.len();
@@ -189,7 +203,7 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
         }
         View::Point(Viewpoint::At(v)) => {
             normals::toward(&points, &mut normals, &v);
-            eyes.push(Eye::virtual_at(&v, &points, spacing, 2.0));
+            eyes.push(Eye::virtual_at(&v, &points, spacing, PIXEL_SPACINGS));
             ("viewpoint", Some(v))
         }
         View::Point(Viewpoint::Outward) => {
@@ -198,6 +212,7 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
         }
     };
 
+    lap("normals");
     let cell = reconstruct::cell_for(spacing, &lo, &hi);
     let settings = reconstruct::Settings {
         cell,
@@ -205,7 +220,9 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
         carve_margin: 2.0 * cell,
     };
     let mesh = reconstruct::reconstruct(&points, &normals, &near, &eyes, &settings);
+    lap("reconstruct");
     let raw = seen_pieces(mesh, &near);
+    lap("pieces");
     if raw.triangles.is_empty() {
         return Err(LoadError::new(
             LoadErrorKind::NoVolume,
@@ -226,8 +243,10 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
         ..Provenance::default()
     };
     let mut obj = prepare_from(raw, Units::M, warnings, name, None, None, provenance)?;
+    lap("prepare");
     let observed = observed_faces(&obj, &near);
     let (distance_mean, distance_p95) = distances(&obj, &points);
+    lap("report");
     let (verts, tris) = obj.mesh();
     let area = |t: &[u32; 3]| {
         let [a, b, c] = t.map(|i| verts[i as usize]);
@@ -414,6 +433,19 @@ impl PreparedObject {
         self.observed
             .as_ref()
             .and_then(|o| o.faces.get(face as usize).copied())
+    }
+
+    /// An area-uniform point of the observed surface (of the whole surface for a mesh,
+    /// or a cloud whose reconstruction kept no observed face).
+    pub fn sample_observed_point(&self, rng: &mut impl rand::Rng) -> super::SurfacePoint {
+        match self.observed.as_ref().and_then(|o| o.sampler.as_ref()) {
+            Some(table) => {
+                let f = table.sample(rng);
+                let (u, v) = super::prepared::unit_triangle(rng);
+                self.point_on(f, u, v)
+            }
+            None => self.sample_point(rng),
+        }
     }
 
     /// Whether this object was reconstructed from a cloud.

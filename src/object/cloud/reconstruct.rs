@@ -86,8 +86,15 @@ pub fn reconstruct(
     let shape = RuntimeShape::<u32, 3>::new(dims);
     let node = |c: [u32; 3]| origin + Vec3::new(c[0] as f64, c[1] as f64, c[2] as f64) * s.cell;
 
+    let t0 = std::time::Instant::now();
+    let lap = |stage: &str| {
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        tracing::debug!(stage, ms, nodes = shape.size(), "reconstruction");
+    };
     let band = band_nodes(points, &shape, dims, &origin, s.cell);
+    lap("band");
     let coarse = coarse_signs(points, normals, near, dims, &node);
+    lap("coarse");
     let cdims = dims.map(|d| d.div_ceil(COARSE) + 1);
     let far = BAND_CELLS as f64 * s.cell;
     let inv_h2 = 1.0 / (s.smoothing * s.smoothing);
@@ -115,10 +122,13 @@ pub fn reconstruct(
         })
         .collect();
 
+    lap("sdf");
     let mut sdf = sdf;
     untwist(&mut sdf, &shape, dims, s.cell);
+    lap("untwist");
     let mut buffer = SurfaceNetsBuffer::default();
     surface_nets(&sdf, &shape, [0; 3], dims.map(|d| d - 1), &mut buffer);
+    lap("nets");
     let vertices = buffer
         .positions
         .iter()
@@ -141,40 +151,67 @@ pub fn reconstruct(
 /// Removes the grid faces whose corners alternate in sign (inside, outside, inside,
 /// outside around it): surface nets joins four quads at the edge through such a face,
 /// which is not a manifold. The face's inside pair is moved just outside (the solid
-/// loses a thread one cell thin there), until no such face is left.
+/// loses a thread one cell thin there); the faces around a moved node are checked
+/// again, until no such face is left.
 fn untwist(sdf: &mut [f32], shape: &RuntimeShape<u32, 3>, dims: [u32; 3], cell: f64) {
     let outside = (0.05 * cell) as f32;
-    for _ in 0..16 {
-        let mut changed = false;
+    // The face with lowest corner `c` spanning axes `a` and `b` (the two after `axis`).
+    let mut fix = |sdf: &mut [f32], c: [u32; 3], axis: usize, moved: &mut Vec<u32>| {
+        let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+        if c[a] + 1 >= dims[a] || c[b] + 1 >= dims[b] {
+            return;
+        }
+        let mut q = [c; 4];
+        q[1][a] += 1;
+        q[2][a] += 1;
+        q[2][b] += 1;
+        q[3][b] += 1;
+        let i = q.map(|p| shape.linearize(p));
+        let neg = i.map(|i| sdf[i as usize] < 0.0);
+        if neg[0] == neg[2] && neg[1] == neg[3] && neg[0] != neg[1] {
+            let pair = if neg[0] { [i[0], i[2]] } else { [i[1], i[3]] };
+            for k in pair {
+                sdf[k as usize] = outside;
+                moved.push(k);
+            }
+        }
+    };
+    let mut moved = Vec::new();
+    for i in 0..shape.size() {
+        // Only a face with an inside corner can alternate; its lowest corner is within
+        // one step of that corner on each of the face's axes.
+        if sdf[i as usize] >= 0.0 {
+            continue;
+        }
+        let c = shape.delinearize(i);
         for axis in 0..3 {
             let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
-            for z in 0..dims[2] {
-                for y in 0..dims[1] {
-                    for x in 0..dims[0] {
-                        let c = [x, y, z];
-                        if c[a] + 1 >= dims[a] || c[b] + 1 >= dims[b] {
-                            continue;
-                        }
-                        let mut q = [c; 4];
-                        q[1][a] += 1;
-                        q[2][a] += 1;
-                        q[2][b] += 1;
-                        q[3][b] += 1;
-                        let i = q.map(|p| shape.linearize(p) as usize);
-                        let neg = i.map(|i| sdf[i] < 0.0);
-                        if neg[0] == neg[2] && neg[1] == neg[3] && neg[0] != neg[1] {
-                            let pair = if neg[0] { [i[0], i[2]] } else { [i[1], i[3]] };
-                            for k in pair {
-                                sdf[k] = outside;
-                            }
-                            changed = true;
-                        }
-                    }
+            for (da, db) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                if c[a] >= da && c[b] >= db {
+                    let mut lo = c;
+                    lo[a] -= da;
+                    lo[b] -= db;
+                    fix(sdf, lo, axis, &mut moved);
                 }
             }
         }
-        if !changed {
-            break;
+    }
+    // A moved node can make a face beside it alternate: check those, until none does.
+    while !moved.is_empty() {
+        let again = std::mem::take(&mut moved);
+        for i in again {
+            let c = shape.delinearize(i);
+            for axis in 0..3 {
+                let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+                for (da, db) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                    if c[a] >= da && c[b] >= db {
+                        let mut lo = c;
+                        lo[a] -= da;
+                        lo[b] -= db;
+                        fix(sdf, lo, axis, &mut moved);
+                    }
+                }
+            }
         }
     }
 }

@@ -310,6 +310,7 @@ impl SearchRequest {
             min_score: None,
             pose_nms: None,
             robustness,
+            contacts_on: s.contacts_on,
         })
     }
 }

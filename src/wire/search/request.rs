@@ -308,6 +308,9 @@ pub struct SearchSpec {
     pub robustness: bool,
     /// The hand-pose error of that re-check.
     pub pose_noise: PoseNoiseSpec,
+    /// On an object seen by a camera: `observed` (default), contacts only where the
+    /// points saw the surface; `any`, the inferred surface too.
+    pub contacts_on: search::ContactsOn,
 }
 
 /// `search.pose_noise`: `{position, rotation_deg, samples}`, each optional.
@@ -349,6 +352,7 @@ impl Default for SearchSpec {
             optimal: d.optimal,
             robustness: d.robustness.is_some(),
             pose_noise: PoseNoiseSpec::default(),
+            contacts_on: d.contacts_on,
         }
     }
 }

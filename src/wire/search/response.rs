@@ -227,6 +227,10 @@ pub struct ContactOut {
     /// A jaw pad's contact patch (area, radius, overlap), once the jaw has closed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub patch: Option<PatchOut>,
+    /// On an object seen by a camera: whether the contact lies on what the points saw
+    /// (`false`: on the surface the reconstruction inferred). Absent for a mesh.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub observed: Option<bool>,
 }
 
 /// Equilibrium residual of a grasp's forces.
@@ -292,7 +296,7 @@ pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) 
         grasps: outcome
             .grasps
             .iter()
-            .map(|g| grasp_out(g, hand, prepared, &object.id))
+            .map(|g| grasp_out(g, hand, prepared, object))
             .collect(),
         stats: outcome.stats.clone(),
         hint: outcome.hint.clone(),
@@ -300,7 +304,8 @@ pub fn respond(object: &PreparedObject, prepared: &Prepared, outcome: &Outcome) 
     }
 }
 
-fn grasp_out(g: &Grasp, hand: &Hand, prepared: &Prepared, object_id: &str) -> GraspOut {
+fn grasp_out(g: &Grasp, hand: &Hand, prepared: &Prepared, object: &PreparedObject) -> GraspOut {
+    let object_id = object.id.as_str();
     let hand_pose = g
         .plan
         .as_ref()
@@ -364,6 +369,7 @@ fn grasp_out(g: &Grasp, hand: &Hand, prepared: &Prepared, object_id: &str) -> Gr
                 }
                 .as_ref()
                 .map(PatchOut::from),
+                observed: object.face_observed(c.face),
             }
         })
         .collect();
