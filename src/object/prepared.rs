@@ -77,7 +77,7 @@ pub struct PreparedObject {
     /// The convex hull of the vertices, built on first use (a scene's retreat check).
     pub(super) hull: std::sync::OnceLock<Option<ConvexPolyhedron>>,
     /// For an object reconstructed from a cloud: which faces the points saw.
-    pub(super) observed: Option<super::cloud::Observed>,
+    pub(super) observed: Option<super::cloud::seen::Observed>,
 }
 
 #[inline]

@@ -72,7 +72,7 @@ pub struct ValidationReport {
     /// For an object reconstructed from a point cloud or depth image: what was read,
     /// dropped and seen.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub cloud: Option<super::cloud::CloudReport>,
+    pub cloud: Option<super::cloud::seen::CloudReport>,
 }
 
 /// What one URDF link contributed to the object's surface.

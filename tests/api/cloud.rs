@@ -388,3 +388,55 @@ fn transfer_table() {
         }
     }
 }
+
+/// A real sensor file: PCL's milk carton, one Kinect view stored as a binary_compressed
+/// PCD in the camera's frame, uploaded as it is and searched.
+#[test]
+fn a_real_kinect_view_uploads_and_is_searched() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = Contract::load();
+    let s = server(&dir);
+    let bytes = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/clouds/milk.pcd"
+    ))
+    .unwrap();
+    let r = s.call("POST", "/v1/objects?format=pcd&name=milk", OCTET, &bytes);
+    c.check("POST", "/v1/objects", &r);
+    assert_eq!(r.status, 201, "{}", r.text());
+    let v = r.json();
+    let cloud = &v["report"]["cloud"];
+    assert_eq!(cloud["points_read"], 13704);
+    assert_eq!(cloud["dropped_nan"], 0);
+    assert_eq!(cloud["orientation"], "viewpoint");
+    assert_eq!(cloud["viewpoint"], serde_json::json!([0.0, 0.0, 0.0]));
+    assert!(v["report"]["watertight"] == true, "{}", v["report"]);
+    // A Kinect at 0.8 m has millimetres of noise; the surface follows the points.
+    assert!(cloud["distance_p95"].as_f64().unwrap() < 5e-3, "{cloud}");
+    assert!(
+        cloud["observed_fraction"].as_f64().unwrap() > 0.15,
+        "{cloud}"
+    );
+    let id = v["id"].as_str().unwrap();
+    let body = serde_json::json!({
+        "object": id, "hand": "builtin:barrett-bh8", "load": {"mass": 0.25},
+        "search": {"candidates": 3000, "top_k": 3, "seed": 2}
+    });
+    let r = s.call(
+        "POST",
+        "/v1/search",
+        &[("content-type", "application/json")],
+        body.to_string().as_bytes(),
+    );
+    c.check("POST", "/v1/search", &r);
+    assert_eq!(r.status, 200, "{}", r.text());
+    let v = r.json();
+    if v["grasps"].as_array().unwrap().is_empty() {
+        assert!(v["hint"].as_str().unwrap().contains("did not see"), "{v}");
+    }
+    for g in v["grasps"].as_array().unwrap() {
+        for c in g["contacts"].as_array().unwrap() {
+            assert_eq!(c["observed"], true, "{g}");
+        }
+    }
+}

@@ -12,10 +12,12 @@ mod neighbours;
 mod normals;
 mod read;
 mod reconstruct;
+pub mod seen;
 mod views;
 
 pub use depth::DepthImage;
 pub use read::{CloudFormat, Read, ply_has_no_faces, read};
+pub use seen::{CloudReport, Observed};
 pub use views::Intrinsics;
 
 use super::error::{LoadError, LoadErrorKind};
@@ -64,46 +66,6 @@ pub enum Sensed<'a> {
     },
     /// A depth image.
     Depth(DepthImage<'a>),
-}
-
-/// Which faces of a reconstructed object the points saw.
-#[derive(Clone, Debug)]
-pub struct Observed {
-    /// Per face: seen.
-    pub faces: Vec<bool>,
-    /// Picks an observed face by area (inferred ones weigh 0).
-    pub(super) sampler: Option<AliasTable>,
-}
-
-/// What reconstruction from a cloud found, for the report.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
-pub struct CloudReport {
-    /// `pcd`, `ply`, `xyz` or `depth`.
-    pub source: String,
-    /// Points in the file (pixels with a reading on the object, for a depth image).
-    pub points_read: usize,
-    /// Dropped because a coordinate was NaN or infinite.
-    pub dropped_nan: usize,
-    /// Dropped by the statistical outlier test.
-    pub dropped_outliers: usize,
-    /// Points the surface was built from.
-    pub points_used: usize,
-    /// Median distance between neighbouring points (m).
-    pub spacing: f64,
-    /// `file` (the cloud's own normals, oriented) or `estimated` (PCA).
-    pub normals: String,
-    /// `viewpoint` (toward the camera) or `outward` (merged views).
-    pub orientation: String,
-    /// The camera origin normals were turned toward (m), for `viewpoint`.
-    pub viewpoint: Option<[f64; 3]>,
-    /// The reconstruction grid's cell (m).
-    pub cell: f64,
-    /// Mean distance from the points to the reconstructed surface (m).
-    pub distance_mean: f64,
-    /// 95th percentile of that distance (m).
-    pub distance_p95: f64,
-    /// The share of the surface area within 2 mm of a point: what the camera saw.
-    pub observed_fraction: f64,
 }
 
 /// Builds the object a cloud upload shows, named `name`.

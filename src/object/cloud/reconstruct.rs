@@ -156,7 +156,7 @@ pub fn reconstruct(
 fn untwist(sdf: &mut [f32], shape: &RuntimeShape<u32, 3>, dims: [u32; 3], cell: f64) {
     let outside = (0.05 * cell) as f32;
     // The face with lowest corner `c` spanning axes `a` and `b` (the two after `axis`).
-    let mut fix = |sdf: &mut [f32], c: [u32; 3], axis: usize, moved: &mut Vec<u32>| {
+    let fix = |sdf: &mut [f32], c: [u32; 3], axis: usize, moved: &mut Vec<u32>| {
         let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
         if c[a] + 1 >= dims[a] || c[b] + 1 >= dims[b] {
             return;
