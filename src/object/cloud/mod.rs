@@ -144,7 +144,8 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
     let (lo, hi) = bounds(&points);
 
     let from_file = given.is_some();
-    let mut normals = given.unwrap_or_else(|| normals::estimate(&points, &near));
+    let hoods = normals::neighbourhoods(&points, &near);
+    let mut normals = given.unwrap_or_else(|| normals::estimate(&points, &hoods));
     let mut eyes = Vec::new();
     let (orientation, viewpoint) = match view {
         View::Camera(eye) => {
@@ -160,7 +161,7 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
                  camera's origin) or viewpoint=outward for a cloud merged from several views",
                 v.x, v.y, v.z
             ));
-            orient_outward(&points, &mut normals, &near, from_file);
+            orient_outward(&points, &mut normals, &hoods, from_file);
             ("outward", None)
         }
         View::Point(Viewpoint::At(v)) => {
@@ -169,7 +170,7 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
             ("viewpoint", Some(v))
         }
         View::Point(Viewpoint::Outward) => {
-            orient_outward(&points, &mut normals, &near, from_file);
+            orient_outward(&points, &mut normals, &hoods, from_file);
             ("outward", None)
         }
     };
@@ -274,9 +275,14 @@ fn inside(v: &Vec3, lo: &Vec3, hi: &Vec3) -> bool {
 }
 
 /// Normals a file gave are taken as oriented; estimated ones are oriented outward.
-fn orient_outward(points: &[Vec3], normals: &mut [Vec3], near: &Neighbours, from_file: bool) {
+fn orient_outward(
+    points: &[Vec3],
+    normals: &mut [Vec3],
+    hoods: &[Vec<(usize, f64)>],
+    from_file: bool,
+) {
     if !from_file {
-        normals::outward(points, normals, near);
+        normals::outward(points, normals, hoods);
     }
 }
 
@@ -424,10 +430,11 @@ pub fn oriented_normals(points: &[Vec3], eye: Option<Vec3>) -> (Vec<Vec3>, Vec<V
     let keep = neighbours::inliers(points, &near);
     let points = pick(points, &keep);
     let near = Neighbours::new(&points);
-    let mut n = normals::estimate(&points, &near);
+    let hoods = normals::neighbourhoods(&points, &near);
+    let mut n = normals::estimate(&points, &hoods);
     match eye {
         Some(e) => normals::toward(&points, &mut n, &e),
-        None => normals::outward(&points, &mut n, &near),
+        None => normals::outward(&points, &mut n, &hoods),
     }
     (points, n)
 }

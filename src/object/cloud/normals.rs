@@ -15,13 +15,21 @@ const NORMAL_K: usize = 16;
 /// Neighbours joined in the orientation graph.
 const GRAPH_K: usize = 8;
 
-/// The unoriented unit normal at each point: the eigenvector of the smallest
-/// eigenvalue of its 16-neighbourhood's covariance.
-pub fn estimate(points: &[Vec3], near: &Neighbours) -> Vec<Vec3> {
+/// Each point's 16 nearest (itself first), found once for the normals and the
+/// orientation graph.
+pub fn neighbourhoods(points: &[Vec3], near: &Neighbours) -> Vec<Vec<(usize, f64)>> {
     points
         .par_iter()
-        .map(|p| {
-            let n = near.nearest(p, NORMAL_K);
+        .map(|p| near.nearest(p, NORMAL_K))
+        .collect()
+}
+
+/// The unoriented unit normal at each point: the eigenvector of the smallest
+/// eigenvalue of its 16-neighbourhood's covariance.
+pub fn estimate(points: &[Vec3], hoods: &[Vec<(usize, f64)>]) -> Vec<Vec3> {
+    hoods
+        .par_iter()
+        .map(|n| {
             let c = n.iter().fold(Vec3::zeros(), |s, (i, _)| s + points[*i]) / n.len() as f64;
             let cov = n.iter().fold(Matrix3::zeros(), |m, (i, _)| {
                 let d = points[*i] - c;
@@ -75,16 +83,11 @@ impl PartialOrd for Edge {
 /// along the tree of least turning (edge cost `1 − |nᵢ·nⱼ|`), from the point farthest
 /// from the cloud's centre; then the piece is turned as a whole so that its normals
 /// point away from the centre on balance (a single seed may be a stray point).
-pub fn outward(points: &[Vec3], normals: &mut [Vec3], near: &Neighbours) {
+pub fn outward(points: &[Vec3], normals: &mut [Vec3], hoods: &[Vec<(usize, f64)>]) {
     let n = points.len();
-    let graph: Vec<Vec<usize>> = points
-        .par_iter()
-        .map(|p| {
-            near.nearest(p, GRAPH_K + 1)
-                .into_iter()
-                .map(|(i, _)| i)
-                .collect()
-        })
+    let graph: Vec<Vec<usize>> = hoods
+        .iter()
+        .map(|h| h.iter().take(GRAPH_K + 1).map(|(i, _)| *i).collect())
         .collect();
     let centre = points.iter().fold(Vec3::zeros(), |s, p| s + p) / n.max(1) as f64;
     let mut order: Vec<usize> = (0..n).collect();
