@@ -5,26 +5,11 @@
 use crate::util;
 use graspd::force::Vec3;
 use graspd::service::Config;
-use util::TestServer;
 use util::camera::{Camera, as_f32, pcd_binary, png8, with_outliers, xyz_text};
 use util::contract::Contract;
+use util::{MULTIPART, TestServer, multipart};
 
 const OCTET: &[(&str, &str)] = &[("content-type", "application/octet-stream")];
-const MULTIPART: &[(&str, &str)] = &[("content-type", "multipart/form-data; boundary=BOUNDARY")];
-
-fn multipart(parts: &[(&str, &[u8])]) -> Vec<u8> {
-    let mut out = Vec::new();
-    for (name, bytes) in parts {
-        out.extend_from_slice(
-            format!("--BOUNDARY\r\nContent-Disposition: form-data; name=\"{name}\"; filename=\"{name}\"\r\n\r\n")
-                .as_bytes(),
-        );
-        out.extend_from_slice(bytes);
-        out.extend_from_slice(b"\r\n");
-    }
-    out.extend_from_slice(b"--BOUNDARY--\r\n");
-    out
-}
 
 fn server(dir: &tempfile::TempDir) -> TestServer {
     TestServer::start(Config {

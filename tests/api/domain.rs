@@ -8,7 +8,7 @@ use crate::util;
 use graspd::service::Config;
 use serde_json::{Value, json};
 use util::contract::Contract;
-use util::{EXAMPLE_A, Resp, TestServer};
+use util::{EXAMPLE_A, MULTIPART, Resp, TestServer, multipart};
 
 /// `|a - b| < tol`, with a message.
 fn near(a: &Value, b: f64, tol: f64, what: &str) {
@@ -391,19 +391,6 @@ fn bad_uploads_are_4xx_problems() {
         c.check("POST", "/v1/objects", &r);
     }
 }
-
-fn multipart(parts: &[(&str, &[u8])]) -> Vec<u8> {
-    let mut out = Vec::new();
-    for (name, bytes) in parts {
-        out.extend_from_slice(format!("--BOUNDARY\r\nContent-Disposition: form-data; name=\"{name}\"; filename=\"f\"\r\n\r\n").as_bytes());
-        out.extend_from_slice(bytes);
-        out.extend_from_slice(b"\r\n");
-    }
-    out.extend_from_slice(b"--BOUNDARY--\r\n");
-    out
-}
-
-const MULTIPART: &[(&str, &str)] = &[("content-type", "multipart/form-data; boundary=BOUNDARY")];
 
 #[test]
 fn urdf_bundles_load_from_their_own_parts_only() {

@@ -20,6 +20,27 @@ use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpStream};
 use std::time::Duration;
 
+/// A `multipart/form-data` body, one part per `(name, bytes)` (sent with [`MULTIPART`]).
+pub fn multipart(parts: &[(&str, &[u8])]) -> Vec<u8> {
+    let mut out = Vec::new();
+    for (name, bytes) in parts {
+        out.extend_from_slice(
+            format!(
+                "--BOUNDARY\r\nContent-Disposition: form-data; name=\"{name}\"; filename=\"{name}\"\r\n\r\n"
+            )
+            .as_bytes(),
+        );
+        out.extend_from_slice(bytes);
+        out.extend_from_slice(b"\r\n");
+    }
+    out.extend_from_slice(b"--BOUNDARY--\r\n");
+    out
+}
+
+/// The content type of a [`multipart`] body.
+pub const MULTIPART: &[(&str, &str)] =
+    &[("content-type", "multipart/form-data; boundary=BOUNDARY")];
+
 /// One HTTP response, read whole.
 #[derive(Debug)]
 pub struct Resp {

@@ -4,10 +4,11 @@
 //! many were not finite, and the viewpoint a PCD names.
 
 use super::super::error::{LoadError, LoadErrorKind};
+use super::super::formats::ply::scalar;
 use crate::force::Vec3;
 use pcd_rs::{DynReader, Field};
 use ply_rs_bw::parser::Parser;
-use ply_rs_bw::ply::{DefaultElement, Property};
+use ply_rs_bw::ply::DefaultElement;
 
 /// A cloud's file formats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -188,20 +189,6 @@ fn ply(bytes: &[u8]) -> Result<Read, LoadError> {
         out.push([x, y, z], n, &mut normals);
     }
     Ok(out.finish(normals))
-}
-
-fn scalar(p: &Property) -> Option<f64> {
-    Some(match *p {
-        Property::Char(v) => v as f64,
-        Property::UChar(v) => v as f64,
-        Property::Short(v) => v as f64,
-        Property::UShort(v) => v as f64,
-        Property::Int(v) => v as f64,
-        Property::UInt(v) => v as f64,
-        Property::Float(v) => v as f64,
-        Property::Double(v) => v,
-        _ => return None,
-    })
 }
 
 fn xyz(bytes: &[u8]) -> Result<Read, LoadError> {

@@ -176,13 +176,8 @@ fn untwist(sdf: &mut [f32], shape: &RuntimeShape<u32, 3>, dims: [u32; 3], cell: 
             }
         }
     };
-    let mut moved = Vec::new();
-    for i in 0..shape.size() {
-        // Only a face with an inside corner can alternate; its lowest corner is within
-        // one step of that corner on each of the face's axes.
-        if sdf[i as usize] >= 0.0 {
-            continue;
-        }
+    // The 12 faces with node `i` as a corner: each by its lowest corner and axis.
+    let around = |sdf: &mut [f32], i: u32, moved: &mut Vec<u32>| {
         let c = shape.delinearize(i);
         for axis in 0..3 {
             let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
@@ -191,27 +186,22 @@ fn untwist(sdf: &mut [f32], shape: &RuntimeShape<u32, 3>, dims: [u32; 3], cell: 
                     let mut lo = c;
                     lo[a] -= da;
                     lo[b] -= db;
-                    fix(sdf, lo, axis, &mut moved);
+                    fix(sdf, lo, axis, moved);
                 }
             }
+        }
+    };
+    let mut moved = Vec::new();
+    // Only a face with an inside corner can alternate.
+    for i in 0..shape.size() {
+        if sdf[i as usize] < 0.0 {
+            around(sdf, i, &mut moved);
         }
     }
     // A moved node can make a face beside it alternate: check those, until none does.
     while !moved.is_empty() {
-        let again = std::mem::take(&mut moved);
-        for i in again {
-            let c = shape.delinearize(i);
-            for axis in 0..3 {
-                let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
-                for (da, db) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                    if c[a] >= da && c[b] >= db {
-                        let mut lo = c;
-                        lo[a] -= da;
-                        lo[b] -= db;
-                        fix(sdf, lo, axis, &mut moved);
-                    }
-                }
-            }
+        for i in std::mem::take(&mut moved) {
+            around(sdf, i, &mut moved);
         }
     }
 }

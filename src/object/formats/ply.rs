@@ -83,7 +83,8 @@ pub fn parse(bytes: &[u8]) -> Result<RawMesh, LoadError> {
     Ok(mesh)
 }
 
-fn scalar(p: &Property) -> Option<f64> {
+/// A PLY scalar property as f64 (lists are `None`).
+pub(crate) fn scalar(p: &Property) -> Option<f64> {
     Some(match *p {
         Property::Char(v) => v as f64,
         Property::UChar(v) => v as f64,
