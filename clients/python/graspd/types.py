@@ -65,11 +65,13 @@ class Pose(_Fields):
 
 class Contacts(_Fields):
     """A grasp's contacts: ``positions``, ``normals``, ``forces`` as n x 3 arrays (object
-    frame, the answer's ``frame``), and each contact's fields (``GraspContact``) by index."""
+    frame, the answer's ``frame``), ``observed`` (on an object from a camera: whether each
+    contact lies on seen surface; ``None`` for a mesh), and each contact's fields
+    (``GraspContact``) by index."""
 
     FIELDS = (
         "position", "normal", "force", "optimal_force", "tan_phi_actual", "tan_phi_predicted",
-        "margin", "normal_force", "torsion", "gamma", "friction_use", "patch",
+        "margin", "normal_force", "torsion", "gamma", "friction_use", "patch", "observed",
     )
 
     def __init__(self, raw: list):
@@ -78,6 +80,8 @@ class Contacts(_Fields):
         self.positions = column("position")
         self.normals = column("normal")
         self.forces = column("force")
+        flags = [c.get("observed") for c in raw]
+        self.observed = None if any(f is None for f in flags) else np.array(flags, dtype=bool)
 
     def __len__(self) -> int:
         return len(self.raw)

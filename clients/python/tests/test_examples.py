@@ -29,6 +29,9 @@ def test_the_batch_over_a_directory_follows_its_job_and_reports_every_part_and_h
     r = run(server, "batch_dir.py", "tests/fixtures/scans", "--mass", "0.3", "--candidates", "1000")
     assert r.returncode == 0, r.stdout + r.stderr
     lines = r.stdout.splitlines()
-    assert len(lines) == 8, r.stdout  # 4 scans x 2 hands
+    scans = sorted(p.name for p in (ROOT / "tests/fixtures/scans").glob("*.obj"))
+    items = 2 * len(scans)  # every scan with both hands
+    assert len(lines) == items, r.stdout
+    assert sorted({l.split()[0] for l in lines}) == scans, r.stdout
     assert all(l.split()[-1] == "no grasp" or 0 < float(l.split()[-1]) <= 1 for l in lines)
-    assert "[##############################] 8/8" in r.stderr
+    assert f"[##############################] {items}/{items}" in r.stderr
