@@ -375,3 +375,53 @@ fn bad_clouds_are_refused_with_the_reason() {
         assert!(e.to_string().contains(says), "{e}");
     }
 }
+
+/// A real PCD cut short, its header's bytes changed one at a time, and headers that
+/// declare far more than they hold: each is read or refused with a reason, never a
+/// panic, and never an allocation of what a header merely claims.
+#[test]
+fn broken_pcd_files_are_refused_not_trusted() {
+    use graspd::object::cloud::read;
+    let milk = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/clouds/milk.pcd"
+    ))
+    .unwrap();
+    let good = read(CloudFormat::Pcd, &milk).expect("the real file reads");
+    assert_eq!((good.total, good.non_finite), (13_704, 0));
+    let header_end = milk.windows(5).position(|w| w == b"DATA ").unwrap() + 25;
+    let mut mutants: Vec<Vec<u8>> = (1..20)
+        .map(|k| milk[..milk.len() * k / 20].to_vec())
+        .collect();
+    for i in 0..header_end {
+        for b in [b'9', b' ', b'\n', 0xff] {
+            let mut m = milk.clone();
+            m[i] = b;
+            mutants.push(m);
+        }
+    }
+    for (n, kind) in [
+        ("4000000000", "binary_compressed"),
+        ("99999999", "binary"),
+        ("99999999", "ascii"),
+    ] {
+        let head = format!(
+            "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH {n}\nHEIGHT 1\n\
+             VIEWPOINT 0 0 0 1 0 0 0\nPOINTS {n}\nDATA {kind}\n"
+        );
+        let mut m = head.into_bytes();
+        m.extend_from_slice(&[16, 0, 0, 0, 255, 255, 255, 127, 1, 2, 3, 4]);
+        mutants.push(m);
+    }
+    let mut refused = 0;
+    for m in &mutants {
+        match read(CloudFormat::Pcd, m) {
+            Ok(r) => assert!(r.points.iter().all(|p| p.iter().all(|c| c.is_finite()))),
+            Err(e) => {
+                refused += 1;
+                assert!(!e.to_string().is_empty());
+            }
+        }
+    }
+    assert!(refused >= 20, "{refused} of {} refused", mutants.len());
+}

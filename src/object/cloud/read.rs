@@ -83,8 +83,41 @@ pub fn read(format: CloudFormat, bytes: &[u8]) -> Result<Read, LoadError> {
     }
 }
 
+/// The most points a PCD may declare, and the most bytes its rows may take once read:
+/// a header's count is checked before pcd-rs allocates for it (a compressed body of a
+/// few bytes may declare gigabytes).
+const MAX_PCD_POINTS: u64 = 20_000_000;
+const MAX_PCD_BYTES: u64 = 1 << 30;
+
 fn pcd(bytes: &[u8]) -> Result<Read, LoadError> {
+    // pcd-rs is third-party code over the user's bytes: a panic inside it is a refusal
+    // of the file, as the COLLADA and glTF readers answer theirs.
+    std::panic::catch_unwind(|| pcd_unguarded(bytes)).unwrap_or_else(|_| {
+        Err(LoadError::new(
+            LoadErrorKind::Syntax,
+            "the PCD reader could not make sense of the file (its header and data disagree)",
+        ))
+    })
+}
+
+fn pcd_unguarded(bytes: &[u8]) -> Result<Read, LoadError> {
     let syntax = |e: pcd_rs::Error| LoadError::new(LoadErrorKind::Syntax, format!("PCD: {e}"));
+    let head = pcd_rs::PcdMeta::from_reader(std::io::Cursor::new(bytes)).map_err(syntax)?;
+    let row: u64 = head
+        .field_defs
+        .iter()
+        .map(|f| f.kind.byte_size() as u64 * f.count)
+        .sum();
+    let points = head.num_points.max(head.width.saturating_mul(head.height));
+    if points > MAX_PCD_POINTS || points.saturating_mul(row) > MAX_PCD_BYTES {
+        return Err(LoadError::new(
+            LoadErrorKind::TooLarge,
+            format!(
+                "the PCD declares {points} points of {row} bytes; at most {MAX_PCD_POINTS} \
+                 points and {MAX_PCD_BYTES} bytes are read"
+            ),
+        ));
+    }
     let reader = DynReader::from_bytes(bytes).map_err(syntax)?;
     let meta = reader.meta().clone();
     let names: Vec<&str> = meta.field_defs.iter().map(|f| f.name.as_str()).collect();
