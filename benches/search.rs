@@ -122,18 +122,8 @@ fn print_strategy_figures() {
 /// candidates, top 10, every candidate that could enter the best list planned with
 /// collision checks of its finger and palm boxes; beside it the same search without
 /// the hand model.
-fn bench_hand_search(c: &mut Criterion) {
-    let sphere = builtin::uv_sphere(0.03, 100, 200);
-    let object = load_triangles(
-        sphere.vertices,
-        sphere.triangles,
-        Units::M,
-        &Limits::default(),
-        "uv-sphere-40k-60mm",
-    )
-    .expect("the generated sphere loads");
-    let task = gravity_on(&object, 0.2);
-    let load = task.supplied();
+/// The built-in Robotiq 2F-85 as the search takes it: its hand and its gripper.
+fn robotiq() -> (Hand, graspd::search::Gripper) {
     let description = graspd::hand::builtin::get("robotiq-2f-85").unwrap();
     let jaw = Hand {
         mu: description.mu,
@@ -153,6 +143,98 @@ fn bench_hand_search(c: &mut Criterion) {
         approach_cone: None,
         workspace: None,
     };
+    (jaw, gripper)
+}
+
+/// Issue 26: the Robotiq search (10k candidates, top 10) on an object reconstructed from
+/// four cameras' cloud of the YCB mustard bottle (contacts on the observed surface), and
+/// on a sphere of about the same triangle count.
+fn bench_cloud_search(c: &mut Criterion) {
+    use graspd::object::cloud::{CloudFormat, Sensed, Viewpoint, prepare};
+    use graspd_test_util::camera::{Camera, as_f32, pcd_binary, with_outliers};
+    let truth = graspd_test_util::object::scan("mustard_bottle_006");
+    let (lo, hi) = truth.aabb();
+    let mut points = Vec::new();
+    for (i, cam) in Camera::ring((lo + hi) / 2.0, 0.5, 35.0, 20.0, 4)
+        .iter()
+        .enumerate()
+    {
+        points.extend(cam.points(&cam.render(&truth, 1e-3, 7 + i as u64)));
+    }
+    let bytes = pcd_binary(
+        &as_f32(&with_outliers(points, 0.01, 0.03, 7)),
+        Vec3::zeros(),
+    );
+    let sensed = Sensed::File {
+        format: CloudFormat::Pcd,
+        bytes: &bytes,
+        units: Units::M,
+        viewpoint: Some(Viewpoint::Outward),
+    };
+    let cloud = prepare(&sensed, "mustard-cloud").expect("the cloud loads");
+    // A uv sphere has 2·segments·(rings − 1) triangles: segments = 2·rings.
+    let rings = ((cloud.triangle_count() as f64 / 4.0).sqrt()).round() as usize;
+    let sphere = builtin::uv_sphere(0.03, rings, 2 * rings);
+    let mesh = load_triangles(
+        sphere.vertices,
+        sphere.triangles,
+        Units::M,
+        &Limits::default(),
+        "sphere",
+    )
+    .expect("the sphere loads");
+    eprintln!(
+        "cloud object {} triangles, sphere {}",
+        cloud.triangle_count(),
+        mesh.triangle_count()
+    );
+    let (jaw, gripper) = robotiq();
+    let settings = Settings {
+        candidates: 10_000,
+        seed: 1,
+        top_k: 10,
+        ..Settings::default()
+    };
+    let mut group = c.benchmark_group("cloud_search");
+    group.sample_size(20);
+    for (name, object) in [
+        ("robotiq_on_the_cloud_object", &cloud),
+        ("robotiq_on_a_sphere_of_as_many_triangles", &mesh),
+    ] {
+        let task = gravity_on(object, 0.3);
+        let problem = Problem {
+            gripper: Some(&gripper),
+            quality: None,
+            robust: None,
+            object,
+            load: task.supplied(),
+            stability: task.stability(),
+            hand: &jaw,
+            settings: &settings,
+            scene: None,
+        };
+        let found = search::run(&problem).unwrap();
+        eprintln!("{name}: {} grasps", found.grasps.len());
+        group.bench_function(name, |b| {
+            b.iter(|| black_box(search::run(black_box(&problem)).unwrap()))
+        });
+    }
+    group.finish();
+}
+
+fn bench_hand_search(c: &mut Criterion) {
+    let sphere = builtin::uv_sphere(0.03, 100, 200);
+    let object = load_triangles(
+        sphere.vertices,
+        sphere.triangles,
+        Units::M,
+        &Limits::default(),
+        "uv-sphere-40k-60mm",
+    )
+    .expect("the generated sphere loads");
+    let task = gravity_on(&object, 0.2);
+    let load = task.supplied();
+    let (jaw, gripper) = robotiq();
     let settings = Settings {
         candidates: 10_000,
         seed: 1,
@@ -346,5 +428,5 @@ fn bench_search(c: &mut Criterion) {
     scoring.finish();
 }
 
-criterion_group!(benches, bench_hand_search, bench_search);
+criterion_group!(benches, bench_hand_search, bench_search, bench_cloud_search);
 criterion_main!(benches);
