@@ -164,17 +164,9 @@ fn bench(c: &mut Criterion) {
 /// preparation and the report.
 fn bench_cloud(c: &mut Criterion) {
     use graspd::object::cloud::{CloudFormat, Sensed, Viewpoint, prepare};
-    use graspd_test_util::camera::{Camera, as_f32, pcd_binary, with_outliers};
+    use graspd_test_util::camera::{pcd_binary, seen};
     let truth = graspd_test_util::object::scan("mustard_bottle_006");
-    let (lo, hi) = truth.aabb();
-    let mut points = Vec::new();
-    for (i, cam) in Camera::ring((lo + hi) / 2.0, 0.5, 35.0, 20.0, 4)
-        .iter()
-        .enumerate()
-    {
-        points.extend(cam.points(&cam.render(&truth, 1e-3, 7 + i as u64)));
-    }
-    let points = as_f32(&with_outliers(points, 0.01, 0.03, 7));
+    let (points, _) = seen(&truth, 4, 7);
     let stride = points.len() as f64 / 50_000.0;
     let points: Vec<Vec3> = (0..50_000)
         .map(|i| points[(i as f64 * stride) as usize])

@@ -151,20 +151,9 @@ fn robotiq() -> (Hand, graspd::search::Gripper) {
 /// on a sphere of about the same triangle count.
 fn bench_cloud_search(c: &mut Criterion) {
     use graspd::object::cloud::{CloudFormat, Sensed, Viewpoint, prepare};
-    use graspd_test_util::camera::{Camera, as_f32, pcd_binary, with_outliers};
+    use graspd_test_util::camera::{pcd_binary, seen};
     let truth = graspd_test_util::object::scan("mustard_bottle_006");
-    let (lo, hi) = truth.aabb();
-    let mut points = Vec::new();
-    for (i, cam) in Camera::ring((lo + hi) / 2.0, 0.5, 35.0, 20.0, 4)
-        .iter()
-        .enumerate()
-    {
-        points.extend(cam.points(&cam.render(&truth, 1e-3, 7 + i as u64)));
-    }
-    let bytes = pcd_binary(
-        &as_f32(&with_outliers(points, 0.01, 0.03, 7)),
-        Vec3::zeros(),
-    );
+    let bytes = pcd_binary(&seen(&truth, 4, 7).0, Vec3::zeros());
     let sensed = Sensed::File {
         format: CloudFormat::Pcd,
         bytes: &bytes,

@@ -6,7 +6,7 @@ use graspd::force::Vec3;
 use graspd::object::PreparedObject;
 use graspd::object::Units;
 use graspd::object::cloud::{CloudFormat, Sensed, Viewpoint, prepare};
-use util::camera::{Camera, as_f32, pcd_binary, with_outliers};
+use util::camera::{Camera, pcd_binary};
 
 const PARTS: [&str; 4] = [
     "banana_011",
@@ -15,16 +15,9 @@ const PARTS: [&str; 4] = [
     "scissors_037",
 ];
 
-/// The clouds `views` cameras see of `truth` (35° up, 0.5 m off), noisy by 1 mm, with
-/// 1% outliers, merged; and the cameras.
+/// The clouds `views` cameras see of `truth`, merged; and the cameras.
 pub fn sensed(truth: &PreparedObject, views: usize, seed: u64) -> (Vec<Vec3>, Vec<Camera>) {
-    let (lo, hi) = truth.aabb();
-    let cams = Camera::ring((lo + hi) / 2.0, 0.5, 35.0, 20.0, views);
-    let mut points = Vec::new();
-    for (i, c) in cams.iter().enumerate() {
-        points.extend(c.points(&c.render(truth, 1e-3, seed + i as u64)));
-    }
-    (as_f32(&with_outliers(points, 0.01, 0.03, seed)), cams)
+    util::camera::seen(truth, views, seed)
 }
 
 /// Distances from the reconstruction's observed faces' centres to the true surface:

@@ -140,6 +140,20 @@ impl Camera {
     }
 }
 
+/// What `views` cameras see of `truth` (a ring 0.5 m off and 35° up, from 20° azimuth),
+/// with 1 mm depth noise and 1% outliers, merged and rounded to f32 as a file stores
+/// them; and the cameras. Camera `i` renders with seed `seed + i`, the outliers with
+/// `seed`.
+pub fn seen(truth: &PreparedObject, views: usize, seed: u64) -> (Vec<Vec3>, Vec<Camera>) {
+    let (lo, hi) = truth.aabb();
+    let cams = Camera::ring((lo + hi) / 2.0, 0.5, 35.0, 20.0, views);
+    let mut points = Vec::new();
+    for (i, c) in cams.iter().enumerate() {
+        points.extend(c.points(&c.render(truth, 1e-3, seed + i as u64)));
+    }
+    (as_f32(&with_outliers(points, 0.01, 0.03, seed)), cams)
+}
+
 /// A standard normal sample (Box–Muller).
 pub fn gaussian(rng: &mut impl Rng) -> f64 {
     let u1: f64 = rng.random::<f64>().max(1e-300);
