@@ -6,7 +6,7 @@ use graspd::force::Vec3;
 use graspd::object::PreparedObject;
 use graspd::object::Units;
 use graspd::object::cloud::{CloudFormat, Sensed, Viewpoint, prepare};
-use util::camera::{Camera, pcd_binary};
+use util::camera::{Camera, pcd_binary, seen};
 
 const PARTS: [&str; 4] = [
     "banana_011",
@@ -14,11 +14,6 @@ const PARTS: [&str; 4] = [
     "power_drill_035",
     "scissors_037",
 ];
-
-/// The clouds `views` cameras see of `truth`, merged; and the cameras.
-pub fn sensed(truth: &PreparedObject, views: usize, seed: u64) -> (Vec<Vec3>, Vec<Camera>) {
-    util::camera::seen(truth, views, seed)
-}
 
 /// Distances from the reconstruction's observed faces' centres to the true surface:
 /// (mean, 95th percentile).
@@ -62,7 +57,7 @@ fn reconstruction_table() {
         let part = part.as_str();
         let truth = util::object::scan(part);
         for views in [1, 2, 4] {
-            let (points, cams) = sensed(&truth, views, 7);
+            let (points, cams) = seen(&truth, views, 7);
             let t = std::time::Instant::now();
             let vp = if views == 1 {
                 None
@@ -103,7 +98,7 @@ fn merged_clouds_get_outward_normals() {
     use graspd::object::cloud::oriented_normals;
     for part in PARTS {
         let truth = util::object::scan(part);
-        let (points, _) = sensed(&truth, 4, 7);
+        let (points, _) = seen(&truth, 4, 7);
         let (pts, normals) = oriented_normals(&points, None);
         let near: Vec<bool> = pts
             .iter()
@@ -146,7 +141,7 @@ fn reconstruction_is_close_to_the_true_mesh_where_it_was_seen() {
     for part in PARTS {
         let truth = util::object::scan(part);
         for (views, limit) in [(1, 3e-3), (4, 2e-3)] {
-            let (points, cams) = sensed(&truth, views, 11);
+            let (points, cams) = seen(&truth, views, 11);
             let vp = if views == 1 {
                 None
             } else {
@@ -195,7 +190,7 @@ fn reconstruction_is_close_to_the_true_mesh_where_it_was_seen() {
 fn every_cloud_format_gives_the_same_object_for_the_same_points() {
     use util::camera::{pcd_ascii, pcd_compressed, ply_points, xyz_text};
     let truth = util::object::scan("banana_011");
-    let (points, cams) = sensed(&truth, 1, 3);
+    let (points, cams) = seen(&truth, 1, 3);
     let eye = cams[0].origin().map(|c| c as f32 as f64);
     let vp = Some(Viewpoint::At(eye));
     let ids: Vec<(String, String, usize)> = [
@@ -315,7 +310,7 @@ fn bad_clouds_are_refused_with_the_reason() {
     assert!(e.to_string().contains("line 1"), "{e}");
 
     let truth = util::object::scan("banana_011");
-    let (mut points, _) = sensed(&truth, 1, 2);
+    let (mut points, _) = seen(&truth, 1, 2);
     let n = points.len();
     points.extend([Vec3::repeat(f64::NAN); 10]);
     let obj = file(

@@ -283,27 +283,23 @@ pub fn xyz_text(points: &[Vec3]) -> Vec<u8> {
 
 /// A 16-bit greyscale PNG.
 pub fn png16(width: usize, height: usize, values: &[u16]) -> Vec<u8> {
-    let mut out = Vec::new();
-    {
-        let mut enc = png::Encoder::new(&mut out, width as u32, height as u32);
-        enc.set_color(png::ColorType::Grayscale);
-        enc.set_depth(png::BitDepth::Sixteen);
-        let mut w = enc.write_header().expect("png header");
-        let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_be_bytes()).collect();
-        w.write_image_data(&bytes).expect("png data");
-    }
-    out
+    let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_be_bytes()).collect();
+    grey_png(width, height, png::BitDepth::Sixteen, &bytes)
 }
 
 /// An 8-bit greyscale PNG (a mask, or the wrong kind of depth image).
 pub fn png8(width: usize, height: usize, values: &[u8]) -> Vec<u8> {
+    grey_png(width, height, png::BitDepth::Eight, values)
+}
+
+fn grey_png(width: usize, height: usize, depth: png::BitDepth, data: &[u8]) -> Vec<u8> {
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, width as u32, height as u32);
         enc.set_color(png::ColorType::Grayscale);
-        enc.set_depth(png::BitDepth::Eight);
+        enc.set_depth(depth);
         let mut w = enc.write_header().expect("png header");
-        w.write_image_data(values).expect("png data");
+        w.write_image_data(data).expect("png data");
     }
     out
 }

@@ -144,7 +144,14 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
     let (lo, hi) = bounds(&points);
 
     let from_file = given.is_some();
-    let hoods = normals::neighbourhoods(&points, &near);
+    // Each point's neighbourhood, for the normals' fit and the outward orientation's
+    // graph: a file's own normals need neither (they are kept as oriented, or turned
+    // toward the camera).
+    let hoods = if from_file {
+        Vec::new()
+    } else {
+        normals::neighbourhoods(&points, &near)
+    };
     let mut normals = given.unwrap_or_else(|| normals::estimate(&points, &hoods));
     let mut eyes = Vec::new();
     let (orientation, viewpoint) = match view {
@@ -182,7 +189,7 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
         smoothing: (2.0 * spacing).max(0.75 * cell),
         carve_margin: 2.0 * cell,
     };
-    let mesh = reconstruct::reconstruct(&points, &normals, &near, &eyes, &settings);
+    let mesh = reconstruct::reconstruct(&points, &normals, &near, &eyes, (lo, hi), &settings);
     lap("reconstruct");
     let raw = seen_pieces(mesh, &near);
     lap("pieces");
@@ -210,19 +217,14 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
     let observed = observed_faces(&obj, &near);
     let (distance_mean, distance_p95) = distances(&obj, &points);
     lap("report");
-    let (verts, tris) = obj.mesh();
-    let area = |t: &[u32; 3]| {
-        let [a, b, c] = t.map(|i| verts[i as usize]);
-        (b - a).cross(&(c - a)).norm() / 2.0
-    };
-    let areas: Vec<f64> = tris.iter().map(area).collect();
+    let areas = &obj.normals.area;
     let seen: f64 = areas
         .iter()
         .zip(&observed)
         .filter(|(_, o)| **o)
         .map(|(a, _)| a)
         .sum();
-    let total: f64 = areas.iter().sum();
+    let total = obj.surface_area();
     let weights: Vec<f64> = areas
         .iter()
         .zip(&observed)

@@ -4,11 +4,9 @@
 //! many were not finite, and the viewpoint a PCD names.
 
 use super::super::error::{LoadError, LoadErrorKind};
-use super::super::formats::ply::scalar;
+use super::super::formats::ply::{read_ply, scalar};
 use crate::force::Vec3;
 use pcd_rs::{DynReader, Field};
-use ply_rs_bw::parser::Parser;
-use ply_rs_bw::ply::DefaultElement;
 
 /// A cloud's file formats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -190,15 +188,7 @@ pub fn ply_has_no_faces(bytes: &[u8]) -> bool {
 }
 
 fn ply(bytes: &[u8]) -> Result<Read, LoadError> {
-    let ply = Parser::<DefaultElement>::new()
-        .read_ply(&mut &bytes[..])
-        .map_err(|e| {
-            let err = LoadError::new(LoadErrorKind::Syntax, format!("PLY parser: {e}"));
-            match e.line() {
-                Some(l) => err.at(format!("line {l}")),
-                None => err,
-            }
-        })?;
+    let ply = read_ply(bytes)?;
     let empty = Vec::new();
     let verts = ply.payload.get("vertex").unwrap_or(&empty);
     let mut out = Read::default();

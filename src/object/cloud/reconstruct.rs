@@ -66,19 +66,16 @@ pub fn cell_for(spacing: f64, lo: &Vec3, hi: &Vec3) -> f64 {
     cell
 }
 
-/// Reconstructs the solid the oriented `points` bound, carving what `eyes` saw empty.
+/// Reconstructs the solid the oriented `points` (within the box `lo..hi`) bound,
+/// carving what `eyes` saw empty.
 pub fn reconstruct(
     points: &[Vec3],
     normals: &[Vec3],
     near: &Neighbours,
     eyes: &[Eye],
+    (lo, hi): (Vec3, Vec3),
     s: &Settings,
 ) -> Reconstruction {
-    let (mut lo, mut hi) = (Vec3::repeat(f64::MAX), Vec3::repeat(f64::MIN));
-    for p in points {
-        lo = lo.inf(p);
-        hi = hi.sup(p);
-    }
     let pad = (BAND_CELLS as f64 + 2.0) * s.cell;
     let origin = lo - Vec3::repeat(pad);
     let dims: [u32; 3] =

@@ -5,12 +5,13 @@
 use super::super::error::{LoadError, LoadErrorKind};
 use super::super::mesh::RawMesh;
 use ply_rs_bw::parser::Parser;
-use ply_rs_bw::ply::{DefaultElement, Property};
+use ply_rs_bw::ply::{DefaultElement, Ply, Property};
 
-/// Parses PLY bytes into a mesh.
-pub fn parse(bytes: &[u8]) -> Result<RawMesh, LoadError> {
+/// Reads PLY bytes with `ply-rs-bw`: a cut-short file is `truncated`, any other
+/// failure `syntax`, with the line when the parser names one. Meshes and clouds alike.
+pub(crate) fn read_ply(bytes: &[u8]) -> Result<Ply<DefaultElement>, LoadError> {
     let parser = Parser::<DefaultElement>::new();
-    let ply = parser.read_ply(&mut &bytes[..]).map_err(|e| {
+    parser.read_ply(&mut &bytes[..]).map_err(|e| {
         let kind = if e.kind() == std::io::ErrorKind::UnexpectedEof {
             LoadErrorKind::Truncated
         } else {
@@ -21,7 +22,12 @@ pub fn parse(bytes: &[u8]) -> Result<RawMesh, LoadError> {
             Some(l) => err.at(format!("line {l}")),
             None => err,
         }
-    })?;
+    })
+}
+
+/// Parses PLY bytes into a mesh.
+pub fn parse(bytes: &[u8]) -> Result<RawMesh, LoadError> {
+    let ply = read_ply(bytes)?;
     let empty = Vec::new();
     let verts = ply.payload.get("vertex").unwrap_or(&empty);
     let faces = ply.payload.get("face").unwrap_or(&empty);
