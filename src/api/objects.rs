@@ -177,7 +177,17 @@ pub async fn objects_create(
     if !is_cloud && declared != Some(ObjectFormat::Mesh(MeshFormat::Ply)) && declared.is_some() {
         cloud_only("viewpoint", "point cloud (pcd, xyz, ply without faces)")?;
     }
+    let no_crease = || -> Result<(), ApiError> {
+        match crease {
+            Some(_) => Err(bad_query(
+                "crease_angle_deg",
+                "a point cloud has no edges to crease; leave it out",
+            )),
+            None => Ok(()),
+        }
+    };
     let stored: Stored = if declared == Some(ObjectFormat::Depth) {
+        no_crease()?;
         let scale = match query.get("depth_scale") {
             None => 0.001,
             Some(v) => v
@@ -261,12 +271,7 @@ pub async fn objects_create(
         };
         match cloud {
             Some(cloud) => {
-                if crease.is_some() {
-                    return Err(bad_query(
-                        "crease_angle_deg",
-                        "a point cloud has no edges to crease; leave it out",
-                    ));
-                }
+                no_crease()?;
                 state
                     .cpu
                     .run(move || {

@@ -206,6 +206,20 @@ fn bad_clouds_are_problems_that_say_what_and_where() {
             "viewpoint",
         ),
         (
+            "/v1/objects?format=xyz&crease_angle_deg=20".into(),
+            OCTET,
+            xyz_text(&plane),
+            400,
+            "crease",
+        ),
+        (
+            "/v1/objects?format=depth&crease_angle_deg=20".into(),
+            MULTIPART,
+            multipart(&[("depth", &depth)]),
+            400,
+            "crease",
+        ),
+        (
             "/v1/objects?format=depth".into(),
             MULTIPART,
             multipart(&[("depth", &depth), ("intrinsics", intrinsics)]),
