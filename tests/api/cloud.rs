@@ -417,6 +417,7 @@ fn a_real_kinect_view_uploads_and_is_searched() {
         "{cloud}"
     );
     let id = v["id"].as_str().unwrap();
+    seen_and_inferred_are_drawn_apart(&s, id, cloud["observed_fraction"].as_f64().unwrap());
     let body = serde_json::json!({
         "object": id, "hand": "builtin:barrett-bh8", "load": {"mass": 0.25},
         "search": {"candidates": 3000, "top_k": 3, "seed": 2}
@@ -438,4 +439,57 @@ fn a_real_kinect_view_uploads_and_is_searched() {
             assert_eq!(c["observed"], true, "{g}");
         }
     }
+}
+
+/// The object's GLB draws the seen surface (`object_mesh`) and the inferred one
+/// (`object_inferred`) apart: together every face once, the seen part's area the
+/// report's `observed_fraction`, and the `object` node's extras say so too.
+fn seen_and_inferred_are_drawn_apart(s: &TestServer, id: &str, observed_fraction: f64) {
+    let obj = s.call(
+        "GET",
+        &format!("/v1/objects/{id}/mesh?format=obj"),
+        &[],
+        &[],
+    );
+    assert_eq!(obj.status, 200, "{}", obj.text());
+    let faces = obj.text().lines().filter(|l| l.starts_with("f ")).count();
+    let glb = s.call("GET", &format!("/v1/objects/{id}/mesh"), &[], &[]);
+    assert_eq!(glb.status, 200, "{}", glb.text());
+    let gltf = gltf::Gltf::from_slice(&glb.body).expect("a valid glTF 2.0 binary");
+    let blob = gltf.blob.as_deref().unwrap();
+    // Each part's face count and area, from its own positions and indices.
+    let part = |name: &str| -> (usize, f64) {
+        let node = gltf.nodes().find(|n| n.name() == Some(name)).unwrap();
+        let mut count = 0;
+        let mut area = 0.0;
+        for p in node.mesh().unwrap().primitives() {
+            let r = p.reader(|_| Some(blob));
+            let pos: Vec<Vec3> = r
+                .read_positions()
+                .unwrap()
+                .map(|q| Vec3::new(q[0].into(), q[1].into(), q[2].into()))
+                .collect();
+            let idx: Vec<u32> = r.read_indices().unwrap().into_u32().collect();
+            for t in idx.chunks(3) {
+                let [a, b, c] = [0, 1, 2].map(|k| pos[t[k] as usize]);
+                area += 0.5 * (b - a).cross(&(c - a)).norm();
+                count += 1;
+            }
+        }
+        (count, area)
+    };
+    let (seen_faces, seen_area) = part("object_mesh");
+    let (inferred_faces, inferred_area) = part("object_inferred");
+    assert_eq!(seen_faces + inferred_faces, faces);
+    assert!(seen_faces > 0 && inferred_faces > 0);
+    let share = seen_area / (seen_area + inferred_area);
+    assert!(
+        (share - observed_fraction).abs() < 1e-4,
+        "{share} drawn as seen, {observed_fraction} reported"
+    );
+    let object = gltf.nodes().find(|n| n.name() == Some("object")).unwrap();
+    let extras: serde_json::Value =
+        serde_json::from_str(object.extras().as_ref().unwrap().get()).unwrap();
+    assert_eq!(extras["observed_fraction"], observed_fraction);
+    assert_eq!(extras["viewpoint"], serde_json::json!([0.0, 0.0, 0.0]));
 }

@@ -1,7 +1,8 @@
 // The viewer in a real browser: headless Chromium (SwiftShader WebGL) opens /viewer on a
 // running graspd, gives it the token it asks for, runs a search and checks the grasp
 // list, the picture, selection, the numbers, the download link, a search without
-// grasps, a third-party GLB, a shared link (the URL holds the view), and that the page
+// grasps, a third-party GLB, an object from a camera (seen and inferred surface told
+// apart), a shared link (the URL holds the view), and that the page
 // logged no error. Run by run.sh, which
 // starts the service and sets GRASPD_URL, GRASPD_TOKEN, VIEWER_LOGS (and VIEWER_DOC_PNG).
 //
@@ -19,6 +20,7 @@ const logs = process.env.VIEWER_LOGS || path.join(here, '../../target/test-logs'
 const docPng = process.env.VIEWER_DOC_PNG || '';
 const chromium = process.env.CHROMIUM || '/usr/bin/chromium';
 const BOX_GLB = path.join(here, '../fixtures/models/gltf_box/Box.glb');
+const MILK_PCD = path.join(here, '../fixtures/clouds/milk.pcd');
 
 // The request the page builds from its defaults plus these choices.
 const REQUEST = { object: 'builtin:mug', hand: { gripper: 'builtin:robotiq-2f-85' }, search: { candidates: 2000, seed: 7 } };
@@ -53,13 +55,16 @@ function readCanvas() {
     const ctx = t.getContext('2d'); ctx.drawImage(c, 0, 0);
     const d = ctx.getImageData(0, 0, w, h).data;
     const bg = [d[0], d[1], d[2]]; // a corner is background
-    let fg = 0, middle = 0, red = 0, changed = 0, redAll = 0, greenAll = 0;
+    let fg = 0, middle = 0, red = 0, changed = 0, redAll = 0, greenAll = 0, amberAll = 0, greyAll = 0;
     const prev = window.__viewerTestPrev;
     for (let y = 0; y < h; y++) {
       for (let x = 0; x < w; x++) {
         const i = (y * w + x) * 4;
         if (d[i] > d[i + 1] + 60 && d[i] > d[i + 2] + 60) redAll++;
         if (d[i + 1] > d[i] + 60 && d[i + 1] > d[i + 2] + 60) greenAll++;
+        // colours::INFERRED under any light, in sRGB: green 0.8-0.9 of red, blue 0.5-0.72.
+        if (d[i] > 60 && d[i + 1] > 0.8 * d[i] && d[i + 1] < 0.9 * d[i] && d[i + 2] > 0.5 * d[i] && d[i + 2] < 0.72 * d[i]) amberAll++;
+        if (Math.abs(d[i] - d[i + 2]) < 24 && Math.abs(d[i] - d[i + 1]) < 16 && Math.max(Math.abs(d[i] - bg[0]), Math.abs(d[i + 1] - bg[1]), Math.abs(d[i + 2] - bg[2])) > 16) greyAll++;
         if (prev && prev.length === d.length && Math.max(Math.abs(d[i] - prev[i]), Math.abs(d[i + 1] - prev[i + 1]), Math.abs(d[i + 2] - prev[i + 2])) > 24) changed++;
         if (x < w / 4 || x >= 3 * w / 4 || y < h / 4 || y >= 3 * h / 4) continue;
         middle++;
@@ -68,7 +73,7 @@ function readCanvas() {
       }
     }
     window.__viewerTestPrev = d;
-    resolve({ w, h, bg, share: fg / middle, redShare: red / middle, red: redAll / (w * h), green: greenAll / (w * h), changed: prev ? changed : null });
+    resolve({ w, h, bg, share: fg / middle, redShare: red / middle, red: redAll / (w * h), green: greenAll / (w * h), amber: amberAll / (w * h), grey: greyAll / (w * h), changed: prev ? changed : null });
   })));
 }
 
@@ -224,6 +229,33 @@ async function main() {
     const two = await page.evaluate(readCanvas);
     check('in a GLB of two grasps, selecting grasp_1 shows its (red) marker only', info.grasps === 2 && one.red > 0.002 && one.green === 0, JSON.stringify({ info, one }));
     check('selecting grasp_2 shows its (green) marker only', two.green > 0.002 && two.red === 0, JSON.stringify(two));
+
+    // An object from a camera (PCL's milk.pcd, one Kinect view): the seen surface and
+    // the inferred one drawn apart, the key with the seen share, and each finger's "seen".
+    phase = 'cloud';
+    const milk = await (await fetch(`${base}/v1/objects?format=pcd&name=milk`, {
+      method: 'POST', headers: { 'content-type': 'application/octet-stream', authorization: `Bearer ${token}` }, body: fs.readFileSync(MILK_PCD),
+    })).json();
+    check('milk.pcd uploads as an object from a cloud', typeof milk.report?.cloud?.observed_fraction === 'number', JSON.stringify(milk).slice(0, 300));
+    const CLOUD = { object: milk.id, hand: 'builtin:barrett-bh8', candidates: '2000', seed: '1', mass: '0.3', contacts_on: 'any' };
+    await page.goto(`${base}/viewer?${new URLSearchParams(CLOUD)}`, { waitUntil: 'load' });
+    check('a search on the cloud object runs to the end', (await waitState(page, ['done', 'error', 'token'])) === 'done', await text(page, '#status'));
+    check('the page sent contacts_on from the link', JSON.parse(await text(page, '#request')).search?.contacts_on === 'any', await text(page, '#request'));
+    const cloudScene = await page.evaluate(() => window.graspdViewer.page.sceneInfo);
+    check("the service's scene has the cloud's inferred surface and its seen share",
+      cloudScene?.inferred === true && Math.abs(cloudScene.observed - milk.report.cloud.observed_fraction) < 1e-9, JSON.stringify(cloudScene));
+    const key = await visible(page, '#surface-key') ? await text(page, '#surface-key') : '';
+    const share = `${Math.round(milk.report.cloud.observed_fraction * 100)}% of the surface`;
+    check('the key tells seen from inferred, with the seen share', key.includes(share) && /inferred/.test(key), key);
+    const cloudPixels = await page.evaluate(readCanvas);
+    check(`the picture shows both the seen (grey, ${(cloudPixels.grey * 100).toFixed(1)}%) and the inferred (amber, ${(cloudPixels.amber * 100).toFixed(1)}%) surface`,
+      cloudPixels.grey > 0.01 && cloudPixels.amber > 0.01, JSON.stringify(cloudPixels));
+    const seenColumn = await page.$$eval('#detail table', (ts) => { const t = ts.find((x) => x.textContent.includes('friction use')); return t ? [...t.rows].map((r) => r.cells[r.cells.length - 1].textContent) : []; });
+    check('the finger table says of each contact whether it was seen', seenColumn[0] === 'seen' && seenColumn.slice(1).length > 0 && seenColumn.slice(1).every((c) => c === 'yes' || c === 'no, inferred'), seenColumn.join(' | '));
+    const cloudShot = path.join(logs, 'viewer-cloud.png');
+    await page.screenshot({ path: cloudShot });
+    console.log(`      screenshot: ${cloudShot}`);
+    if (docPng) { const to = path.join(path.dirname(docPng), 'viewer-cloud.png'); fs.copyFileSync(cloudShot, to); console.log(`      copied to ${to}`); }
 
     // A shared link: the URL names the object, hand, load, search and grasp; opening it
     // shows that view and runs that search; changes go back into the URL.

@@ -172,6 +172,10 @@
       const world = M4.mul(parent, local);
       const m = /^grasp_(\d+)$/.exec(node.name || '');
       if (m) { grasp = Number(m[1]); scene.grasps.set(grasp, node.extras ?? null); }
+      // An object from a cloud: its seen share, and its inferred surface drawn apart.
+      if (node.name === 'object' && typeof node.extras?.observed_fraction === 'number') scene.observed = node.extras.observed_fraction;
+      if (node.name === 'object' && Array.isArray(node.extras?.viewpoint)) scene.viewpoint = M4.point(world, node.extras.viewpoint);
+      if (node.name === 'object_inferred') scene.inferred = true;
       if (node.mesh !== undefined) {
         for (const prim of json.meshes[node.mesh].primitives) {
           const item = primitive(doc, prim, world, grasp, node.name || `node ${i}`);
@@ -266,7 +270,9 @@
       this.frame();
     }
 
-    // Looks at the scene's bounds from the default direction.
+    // Looks at the scene's bounds from the default direction; at an object from one camera,
+    // from beside that camera, so that the seen surface faces the viewer with the
+    // inferred one at its edge.
     frame() {
       const s = this.scene;
       if (!s || !isFinite(s.min[0])) return this.draw();
@@ -274,6 +280,11 @@
       this.cam.radius = Math.max(V3.len(V3.sub(s.max, s.min)) / 2, 1e-6);
       this.cam.dist = this.cam.radius / Math.sin(FOV / 2) * 1.05;
       this.cam.yaw = 0.7; this.cam.pitch = 0.5;
+      const d = s.viewpoint && V3.sub(s.viewpoint, this.cam.target), len = d && V3.len(d);
+      if (len > 0) {
+        this.cam.yaw = Math.atan2(d[0], d[2]) + 0.6;
+        this.cam.pitch = Math.max(-1.2, Math.min(1.2, Math.asin(d[1] / len) + 0.3));
+      }
       this.draw();
     }
 
@@ -585,7 +596,7 @@
   // The page's state lives in its URL, so a link shows what its sender saw. The names are
   // a contract: object, hand (empty: no hand model), candidates, seed, grasp (the selected
   // rank), mass, gravity (off), force and couple (x,y,z), scene (a stored scene's id or a
-  // scene as JSON).
+  // scene as JSON), contacts_on (observed or any, for an object from a camera).
   function urlOfState() {
     const p = new URLSearchParams();
     p.set('object', $('object').value);
@@ -598,6 +609,7 @@
     }
     const scene = $('scene-ref').value.trim();
     if (scene) p.set('scene', scene);
+    if ($('contacts-on').value) p.set('contacts_on', $('contacts-on').value);
     if (page.selected !== null && page.selected !== undefined) p.set('grasp', String(page.selected));
     return `${location.pathname}?${p}`;
   }
@@ -623,6 +635,7 @@
       document.querySelectorAll(`.vec[data-name=${name}] input`).forEach((input, i) => { input.value = String(v[i] || 0); });
     }
     if (p.has('scene')) $('scene-ref').value = p.get('scene');
+    if (p.has('contacts_on')) $('contacts-on').value = p.get('contacts_on');
     page.wantGrasp = p.has('grasp') ? Number(p.get('grasp')) : null;
     return p.has('object');
   }
@@ -677,6 +690,7 @@
     const search = {};
     if (num('candidates') !== null) search.candidates = Math.round(num('candidates'));
     if (num('seed') !== null) search.seed = Math.round(num('seed'));
+    if ($('contacts-on').value) search.contacts_on = $('contacts-on').value;
     req.search = search;
     // A scene: inline JSON, or a stored one by id (with or without its "scene:").
     const scene = $('scene-ref').value.trim();
@@ -739,7 +753,14 @@
     page.glbUrl = URL.createObjectURL(new Blob([buffer], { type: GLB_TYPE }));
     const a = $('download');
     a.href = page.glbUrl; a.download = filename.replace(/[^\w.-]+/g, '_'); a.hidden = false;
-    return { items: scene.items.length, grasps: scene.grasps.size, min: scene.min, max: scene.max };
+    const key = $('surface-key');
+    key.hidden = scene.observed === undefined;
+    if (!key.hidden) {
+      $('seen-share').textContent = `${Math.round(scene.observed * 100)}% of the surface`;
+      $('inferred-part').hidden = !scene.inferred;
+    }
+    page.sceneInfo = { items: scene.items.length, grasps: scene.grasps.size, min: scene.min, max: scene.max, observed: scene.observed, inferred: !!scene.inferred };
+    return page.sceneInfo;
   }
 
   function showAnswer(answer) {
@@ -797,9 +818,12 @@
     if (g.quality) {
       out.push(el('h3', {}, 'Quality'), table(Object.entries(g.quality).map(([k, v]) => [k, v && typeof v === 'object' ? JSON.stringify(v) : fmt(v)])));
     }
+    // On an object from a cloud every contact says whether the camera saw its surface.
+    const seen = g.contacts.some((c) => c.observed !== undefined);
     out.push(el('h3', {}, 'Fingers'), table(g.contacts.map((c, i) => [
       String(i), fmt(V3.len(c.force)), fmt(c.normal_force), fmt(c.friction_use), fmt(c.margin), fmt(c.tan_phi_actual), g.efforts ? fmt(g.efforts[i]) : '—',
-    ]), ['finger', '|force| N', 'normal N', 'friction use', 'margin', 'tan φ', 'effort N']));
+      ...(seen ? [c.observed ? 'yes' : 'no, inferred'] : []),
+    ]), ['finger', '|force| N', 'normal N', 'friction use', 'margin', 'tan φ', 'effort N', ...(seen ? ['seen'] : [])]));
     out.push(table(g.contacts.map((c, i) => [`${i} at`, vec(c.position)])));
     if (g.pose) {
       const rows = [['position', vec(g.pose.position)], ['quaternion xyzw', vec(g.pose.quaternion)]];

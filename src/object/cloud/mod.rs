@@ -405,6 +405,11 @@ impl PreparedObject {
             .and_then(|o| o.faces.get(face as usize).copied())
     }
 
+    /// For an object built from a cloud: per face, whether the points saw it.
+    pub fn observed_faces(&self) -> Option<&[bool]> {
+        self.observed.as_ref().map(|o| o.faces.as_slice())
+    }
+
     /// An area-uniform point of the observed surface (of the whole surface for a mesh,
     /// or a cloud whose reconstruction kept no observed face).
     pub fn sample_observed_point(&self, rng: &mut impl rand::Rng) -> super::SurfacePoint {

@@ -5,6 +5,8 @@ use crate::wire::poses::PoseStatus;
 
 /// The object's surface.
 pub const OBJECT: [f32; 4] = [0.62, 0.64, 0.68, 1.0];
+/// The surface of an object from a cloud that no point saw: inferred, not measured.
+pub const INFERRED: [f32; 4] = [0.93, 0.66, 0.32, 1.0];
 /// The centre-of-mass marker.
 pub const COM: [f32; 4] = [0.75, 0.1, 0.85, 1.0];
 /// The load's wrench axis.

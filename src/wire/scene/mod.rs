@@ -4,7 +4,8 @@
 //!
 //! The layout (README "Scenes"): one root node named after the planning frame, whose
 //! rotation turns graspd's Z-up frames into glTF's Y-up; under it `object` (placed by
-//! `object_pose`, holding `object_mesh`, `centre_of_mass` and `wrench_axis`) and one node
+//! `object_pose`, holding `object_mesh` (for an object from a cloud, its observed part,
+//! with `object_inferred` beside it), `centre_of_mass` and `wrench_axis`) and one node
 //! per grasp, `grasp_<rank>` (`pose_<index>` for pose checks, `contact_set` for one
 //! contact set), whose `extras` hold its numbers; every node's name is unique. Lengths are metres; a force arrow is
 //! `force_scale_m_per_n` metres per newton, stated in the root's and each grasp's extras.
@@ -149,28 +150,38 @@ impl Painter {
         axis: Option<(Vec3, Vec3)>,
     ) -> Index<gltf_json::Node> {
         let (vertices, triangles) = object.mesh();
-        let geometry = glb::Geometry {
-            positions: vertices
-                .iter()
-                .map(|v| [v.x as f32, v.y as f32, v.z as f32])
-                .collect(),
-            normals: (0..vertices.len() as u32)
-                .map(|i| {
-                    let n = object.vertex_normal(i).unwrap_or_else(Vec3::z);
-                    [n.x as f32, n.y as f32, n.z as f32]
-                })
-                .collect(),
-            indices: triangles.iter().flatten().copied().collect(),
-        };
-        let mut children: Vec<_> = self
-            .leaf(
+        let normal = |i: u32| object.vertex_normal(i).unwrap_or_else(Vec3::z);
+        // A cloud object's surface in two parts: what the camera saw, and the rest,
+        // which the reconstruction inferred (README "Scenes").
+        let parts: Vec<(&str, Vec<[u32; 3]>, (&str, [f32; 4]))> = match object.observed_faces() {
+            None => vec![(
                 "object_mesh",
-                Mode::Triangles,
-                &geometry,
+                triangles.to_vec(),
                 ("object", colours::OBJECT),
-            )
-            .into_iter()
-            .collect();
+            )],
+            Some(seen) => {
+                let (observed, inferred): (Vec<_>, Vec<_>) =
+                    triangles.iter().zip(seen).partition(|(_, seen)| **seen);
+                let faces =
+                    |part: Vec<(&[u32; 3], &bool)>| part.into_iter().map(|(t, _)| *t).collect();
+                vec![
+                    ("object_mesh", faces(observed), ("object", colours::OBJECT)),
+                    (
+                        "object_inferred",
+                        faces(inferred),
+                        ("object_inferred", colours::INFERRED),
+                    ),
+                ]
+            }
+        };
+        let mut children = Vec::new();
+        for (name, faces, colour) in parts {
+            if faces.is_empty() {
+                continue;
+            }
+            let geometry = shapes::surface(vertices, &faces, normal);
+            children.extend(self.leaf(name, Mode::Triangles, &geometry, colour));
+        }
         if let Some(com) = com {
             let g = shapes::marker(&com, self.sizes.marker);
             children.extend(self.leaf(
@@ -181,6 +192,10 @@ impl Painter {
             ));
         }
         if let Some((point, direction)) = axis {
+            // Centred beside the object: the axis's own point is the one nearest the
+            // frame's origin, which for a cloud in a camera's frame is a metre away.
+            let centre = com.or(object.com).unwrap_or(point);
+            let point = point + direction * (centre - point).dot(&direction);
             let half = 1.5 * object.bounding_radius();
             let g = shapes::lines(&[(point - direction * half, point + direction * half)]);
             children.extend(self.leaf(
@@ -190,10 +205,16 @@ impl Painter {
                 ("wrench_axis", colours::WRENCH_AXIS),
             ));
         }
+        // How much of a cloud object's surface was seen, for a viewer's key, and from
+        // where (object frame; none for merged views), for its first look.
+        let extras = object.report.cloud.as_ref().map(|c| {
+            serde_json::json!({"observed_fraction": c.observed_fraction, "viewpoint": c.viewpoint})
+        });
         self.doc.node(NodeSpec {
             name: "object".to_owned(),
             matrix: matrix(object_pose),
             children,
+            extras,
             ..Default::default()
         })
     }

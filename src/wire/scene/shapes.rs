@@ -28,6 +28,33 @@ pub(super) fn flat(tris: &[[Vec3; 3]]) -> Geometry {
     g
 }
 
+/// An indexed surface: `faces` of `vertices`, smooth-shaded with `normal(vertex)`.
+/// Only the vertices the faces use are written, in their original order, so a whole
+/// mesh keeps its own numbering.
+pub fn surface(vertices: &[Vec3], faces: &[[u32; 3]], normal: impl Fn(u32) -> Vec3) -> Geometry {
+    let mut used = vec![false; vertices.len()];
+    for &i in faces.iter().flatten() {
+        if let Some(u) = used.get_mut(i as usize) {
+            *u = true;
+        }
+    }
+    let mut renumber = vec![u32::MAX; vertices.len()];
+    let mut g = Geometry::default();
+    for (i, v) in vertices.iter().enumerate() {
+        if used[i] {
+            renumber[i] = g.positions.len() as u32;
+            g.positions.push(f32s(v));
+            g.normals.push(f32s(&normal(i as u32)));
+        }
+    }
+    g.indices = faces
+        .iter()
+        .flatten()
+        .filter_map(|&i| renumber.get(i as usize).copied())
+        .collect();
+    g
+}
+
 /// A point marker: an octahedron of circumradius `radius` around `centre`.
 pub fn marker(centre: &Vec3, radius: f64) -> Geometry {
     let axes = [Vec3::x(), Vec3::y(), Vec3::z()];
