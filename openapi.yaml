@@ -1758,7 +1758,7 @@ components:
           type: object
           description: 'An object reconstructed from a point cloud or depth image (docs/cloud.md): what was read, dropped and seen. Its centre of mass is the reconstructed solid''s centroid, an estimate from a partial view (the report warns); load.com overrides it. It has no mass: a gravity load needs load.mass.'
           additionalProperties: false
-          required: [source, points_read, dropped_nan, dropped_outliers, points_used, spacing, normals, orientation, viewpoint, cell, distance_mean, distance_p95, observed_fraction]
+          required: [source, points_read, dropped_nan, dropped_outliers, points_used, spacing, normals, orientation, viewpoint, symmetry_plane, cell, distance_mean, distance_p95, observed_fraction]
           properties:
             source: { type: string, enum: [pcd, ply, xyz, depth] }
             points_read: { type: integer, minimum: 0, description: 'Points in the file (a depth image: pixels with a reading on the object).' }
@@ -1769,6 +1769,16 @@ components:
             normals: { type: string, enum: [file, estimated] }
             orientation: { type: string, enum: [viewpoint, outward] }
             viewpoint: { oneOf: [{ $ref: '#/components/schemas/Vec3' }, { type: 'null' }] }
+            symmetry_plane:
+              description: 'One camera only: the plane the seen points were mirrored in to shape the unseen back (docs/cloud.md, "The unseen back"); null when the part did not look symmetric, or for merged views. Mirrored points never make surface observed.'
+              oneOf:
+                - type: object
+                  additionalProperties: false
+                  required: [point, normal]
+                  properties:
+                    point: { $ref: '#/components/schemas/Vec3' }
+                    normal: { $ref: '#/components/schemas/Vec3' }
+                - { type: 'null' }
             cell: { type: number, exclusiveMinimum: 0, description: The reconstruction grid's cell (m). }
             distance_mean: { type: number, minimum: 0, description: Mean distance from the points to the reconstructed surface (m). }
             distance_p95: { type: number, minimum: 0, description: Its 95th percentile (m). }

@@ -312,6 +312,16 @@ fn transfer(s: &TestServer, part: &str, views: usize, contacts_on: &str) -> (usi
                 }
             }
         }
+        // The search's counts, for the table's reader (TRANSFER_DEBUG=1).
+        if std::env::var_os("TRANSFER_DEBUG").is_some() {
+            eprintln!(
+                "{part} {views} {contacts_on} {hand}: {} grasps, feasible {} posed {} rejected {}",
+                grasps.len(),
+                found["stats"]["feasible"],
+                found["stats"]["posed"],
+                found["stats"]["rejected"]
+            );
+        }
         if grasps.is_empty() {
             let hint = found["hint"].as_str().unwrap_or("");
             if contacts_on == "observed"

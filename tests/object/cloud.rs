@@ -69,7 +69,7 @@ fn reconstruction_table() {
             let (mean, p95) = observed_error(&obj, &truth);
             let r = obj.report.cloud.as_ref().unwrap();
             println!(
-                "{part:20} views {views} points {:6} out {:4} tris {:6} obs {:.2} cell {:.2}mm fit {:.2}/{:.2}mm truth {:.2}/{:.2}mm watertight {} comp {} closed {} bnd {} nm {} conf {} {ms:.0} ms",
+                "{part:20} views {views} points {:6} out {:4} tris {:6} obs {:.2} cell {:.2}mm fit {:.2}/{:.2}mm truth {:.2}/{:.2}mm watertight {} comp {} closed {} bnd {} nm {} conf {} mirror {} {ms:.0} ms",
                 r.points_used,
                 r.dropped_outliers,
                 obj.triangle_count(),
@@ -84,7 +84,8 @@ fn reconstruction_table() {
                 obj.report.closed_components,
                 obj.report.boundary_edges,
                 obj.report.non_manifold_edges,
-                obj.report.orientation_conflicts
+                obj.report.orientation_conflicts,
+                r.symmetry_plane.is_some()
             );
         }
     }

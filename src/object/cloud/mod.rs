@@ -4,10 +4,12 @@
 //!
 //! The steps: drop non-finite points (counted) and statistical outliers; estimate
 //! normals by PCA and orient them toward the camera (or outward, for a cloud merged
-//! from several cameras); reconstruct a solid ([`reconstruct`]); prepare it as any mesh;
+//! from several cameras); from one camera, mirror the points in the part's plane of
+//! symmetry when it has one ([`mirror`]); reconstruct a solid ([`reconstruct`]); prepare it as any mesh;
 //! mark each face observed when its centre lies within [`OBSERVED_WITHIN`] of a point.
 
 mod depth;
+mod mirror;
 mod neighbours;
 mod normals;
 mod read;
@@ -17,7 +19,7 @@ mod views;
 
 pub use depth::DepthImage;
 pub use read::{CloudFormat, Read, ply_has_no_faces, read};
-pub use seen::{CloudReport, Observed};
+pub use seen::{CloudReport, Observed, SymmetryPlane};
 pub use views::Intrinsics;
 
 use super::error::{LoadError, LoadErrorKind};
@@ -189,7 +191,29 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
         smoothing: (2.0 * spacing).max(0.75 * cell),
         carve_margin: 2.0 * cell,
     };
-    let mesh = reconstruct::reconstruct(&points, &normals, &near, &eyes, (lo, hi), &settings);
+    // One camera: the back completed by symmetry; the mirrored points shape the solid
+    // only, so what was observed is still judged from the real points.
+    let completed = match eyes.as_slice() {
+        [eye] => mirror::complete(
+            &points,
+            &normals,
+            &near,
+            spacing,
+            eye,
+            settings.carve_margin,
+        ),
+        _ => None,
+    };
+    let mesh = match &completed {
+        Some((_, mirrored, mirrored_normals)) => {
+            let all: Vec<Vec3> = points.iter().chain(mirrored).copied().collect();
+            let all_normals: Vec<Vec3> = normals.iter().chain(mirrored_normals).copied().collect();
+            let near_all = Neighbours::new(&all);
+            let bounds = bounds(&all);
+            reconstruct::reconstruct(&all, &all_normals, &near_all, &eyes, bounds, &settings)
+        }
+        None => reconstruct::reconstruct(&points, &normals, &near, &eyes, (lo, hi), &settings),
+    };
     lap("reconstruct");
     let raw = seen_pieces(mesh, &near);
     lap("pieces");
@@ -240,6 +264,10 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
         normals: if from_file { "file" } else { "estimated" }.to_owned(),
         orientation: orientation.to_owned(),
         viewpoint: viewpoint.map(|v| [v.x, v.y, v.z]),
+        symmetry_plane: completed.as_ref().map(|(plane, ..)| SymmetryPlane {
+            point: plane.point.into(),
+            normal: plane.normal.into(),
+        }),
         cell,
         distance_mean,
         distance_p95,

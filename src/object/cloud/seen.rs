@@ -34,6 +34,10 @@ pub struct CloudReport {
     pub orientation: String,
     /// The camera origin normals were turned toward (m), for `viewpoint`.
     pub viewpoint: Option<[f64; 3]>,
+    /// One camera only: the plane the seen points were mirrored in to shape the unseen
+    /// back, as `(point, unit normal away from the camera)`; `None` when the part did
+    /// not look symmetric, or for merged views.
+    pub symmetry_plane: Option<SymmetryPlane>,
     /// The reconstruction grid's cell (m).
     pub cell: f64,
     /// Mean distance from the points to the reconstructed surface (m).
@@ -42,4 +46,13 @@ pub struct CloudReport {
     pub distance_p95: f64,
     /// The share of the surface area within 2 mm of a point: what the camera saw.
     pub observed_fraction: f64,
+}
+
+/// A plane of symmetry, as the report gives it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct SymmetryPlane {
+    /// A point of it (m).
+    pub point: [f64; 3],
+    /// Its unit normal, away from the camera.
+    pub normal: [f64; 3],
 }
