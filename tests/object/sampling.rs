@@ -302,10 +302,36 @@ fn brute_force_hit(object: &PreparedObject, o: &Vec3, d: &Vec3) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// The distance from `p` to the segment `a`–`b`.
+fn segment_distance(p: &Vec3, a: &Vec3, b: &Vec3) -> f64 {
+    let ab = b - a;
+    let t = ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+    (p - (a + ab * t)).norm()
+}
+
 /// `object.cast_ray` agrees with [`brute_force_hit`].
 fn agrees_with_brute_force(object: &PreparedObject, o: Vec3, d: Vec3) -> Result<(), TestCaseError> {
     let best = brute_force_hit(object, &o, &d);
     match object.cast_ray(&o, &d, 1.0) {
+        // Parry's triangle test can miss a ray that touches a face exactly on its edge
+        // (along the plane of the next face); ours counts edges. Such a hit must lie
+        // on the surface, on an edge.
+        Some(hit) if best.is_infinite() => {
+            let on_surface = (object.project(&hit.position).position - hit.position).norm();
+            prop_assert!(on_surface < 1e-12, "a hit {on_surface} m off the surface");
+            let (v, t) = object.mesh();
+            let f = t[hit.face as usize].map(|i| v[i as usize]);
+            let to_edge = (0..3)
+                .map(|k| segment_distance(&hit.position, &f[k], &f[(k + 1) % 3]))
+                .fold(f64::INFINITY, f64::min);
+            prop_assert!(
+                to_edge < 1e-12,
+                "brute force found no hit, ours is {} m inside its face ({:?} {:?})",
+                to_edge,
+                o,
+                d
+            );
+        }
         Some(hit) => {
             let t_hit = (hit.position - o).norm() / d.norm();
             prop_assert!(
