@@ -3,15 +3,17 @@
 //! picks up (cans, bottles, boxes, cartons) have a plane of symmetry, and one camera
 //! sees one side of it.
 //!
-//! The plane faces the camera and holds one of the points' principal axes (or is square
-//! to the view). Its depth is the nearest one at which the mirrored points stay
+//! The plane faces the camera as squarely as it can while holding one of the points'
+//! principal axes or one of the frame's axes (an upright part's axis is the planning
+//! frame's z), or is square to the view. Its depth is the nearest one at which the mirrored points stay
 //! consistent with what the camera saw: almost none of them may lie where the camera
 //! saw empty space. A plane nearer than the true one folds the back in front of the
 //! seen surface, where the camera saw through; a farther one is consistent too but
 //! longer than the evidence needs. Of the orientations, the one whose mirror image
 //! falls most on points that were seen wins: a can's top, seen whole, mirrors onto
-//! itself in the plane through the can's axis, and onto nothing in a tilted one. Mirrored points only shape the inferred surface:
-//! they never make a face observed (docs/cloud.md).
+//! itself in the plane through the can's axis, and onto nothing in a tilted one.
+//! Mirrored points only shape the inferred surface: they never make a face observed
+//! (docs/cloud.md, "The unseen back, by symmetry").
 
 use super::neighbours::Neighbours;
 use super::views::Eye;
@@ -66,7 +68,7 @@ pub fn complete(
     let view = (centre - origin).try_normalize(1e-12)?;
     // A symmetric part's plane holds its long axis (a can's, a bottle's): planes facing
     // the camera as squarely as they can while holding each principal axis of the
-    // points, and the one square to the view.
+    // points or each axis of the frame, and the one square to the view.
     let cov = points.iter().fold(Matrix3::zeros(), |m, p| {
         let d = p - centre;
         m + d * d.transpose()
