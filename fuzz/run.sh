@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Fuzzes every parser a user's bytes reach (issue 25) with cargo-fuzz and libFuzzer:
-# STL, OBJ, PLY, COLLADA, glTF, GLB, URDF, hand descriptions, job manifests and scenes
-# (fuzz/fuzz_targets/). The property each target checks is in fuzz/src/lib.rs: any bytes
+# STL, OBJ, PLY, COLLADA, glTF, GLB, URDF, hand descriptions, job manifests, scenes and
+# point clouds (fuzz/fuzz_targets/). The property each target checks is in fuzz/src/lib.rs: any bytes
 # get an object or a 4xx refusal, within the request timeout and a memory limit.
 #
 #   bash fuzz/run.sh               # every target for 20 s: CI's smoke run
 #   bash fuzz/run.sh 600 stl ply   # these targets for 10 minutes each
+#   bash fuzz/run.sh 1800 cloud    # point clouds, which the smoke run leaves out
 #
 # Seeds come from tests/fixtures, meshes/ and fuzz/seeds/ (STL and PLY converted from the
 # built-in OBJ files); the corpora grow under target/fuzz/corpus/, crashes land in
@@ -17,6 +18,8 @@ cd "$(dirname "$0")/.."
 
 seconds=${1:-20}
 shift || true
+# cloud is not in the smoke run: under the sanitizer one reconstruction takes seconds,
+# so 20 s explore nothing (8 inputs in 30 s); run it on its own for minutes.
 all=(stl obj ply dae gltf glb urdf hand manifest scene)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
@@ -99,6 +102,26 @@ for p in ("meshes/box.obj", "meshes/can.obj", "meshes/hex-nut.obj"):
     for t in f:
         binary += struct.pack("<B3i", 3, *t)
     put("ply", stem + "-binary.ply", bytes(binary))
+# Point clouds: the first byte picks the reader (0 PCD, 1 PLY, 2 XYZ). The sides of the
+# built-in box, a few hundred points, as each; the real Kinect PCD is too large a seed.
+pts = []
+for i in range(12):
+    for j in range(12):
+        u, v = -1 + 2 * i / 11, -1 + 2 * j / 11
+        for (x, y, z) in ((u, v, 1), (u, v, -1), (u, 1, v), (u, -1, v), (1, u, v), (-1, u, v)):
+            pts.append((0.05 * x, 0.03 * y, 0.02 * z))
+xyz = "".join("%g %g %g\n" % p for p in pts)
+put("cloud", "box-xyz", b"\x02" + xyz.encode())
+pcd = ("# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+       "WIDTH %d\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\nDATA ascii\n" % (len(pts), len(pts)))
+put("cloud", "box-ascii-pcd", b"\x00" + (pcd + xyz).encode())
+binary = bytearray((pcd.replace("ascii", "binary")).encode())
+for p in pts:
+    binary += struct.pack("<3f", *p)
+put("cloud", "box-binary-pcd", b"\x00" + bytes(binary))
+ply = ("ply\nformat ascii 1.0\nelement vertex %d\nproperty float x\nproperty float y\n"
+       "property float z\nend_header\n" % len(pts))
+put("cloud", "box-ply", b"\x01" + (ply + xyz).encode())
 EOF
 
 echo "== cargo fuzz build"

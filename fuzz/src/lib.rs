@@ -64,6 +64,25 @@ pub fn mesh(bytes: &[u8], format: MeshFormat) {
     ));
 }
 
+/// A point cloud as `POST /v1/objects?format=pcd|ply|xyz` loads it: the first byte
+/// picks the format (so one corpus covers the three readers and the reconstruction
+/// after them), the rest is the file; the viewpoint is the file's own, or the origin.
+pub fn cloud(bytes: &[u8]) {
+    use graspd::object::cloud::{CloudFormat, Sensed, prepare};
+    panics_as_served();
+    let Some((&pick, file)) = bytes.split_first() else {
+        return;
+    };
+    let format = [CloudFormat::Pcd, CloudFormat::Ply, CloudFormat::Xyz][pick as usize % 3];
+    let sensed = Sensed::File {
+        format,
+        bytes: file,
+        units: Units::M,
+        viewpoint: None,
+    };
+    loaded(prepare(&sensed, "fuzz"));
+}
+
 /// The mesh files a fuzzed URDF may refer to, beside it in the bundle: a unit cube as
 /// OBJ under the names the seed URDFs use.
 fn urdf_neighbours() -> Vec<(String, Vec<u8>)> {

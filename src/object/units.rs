@@ -128,6 +128,12 @@ impl FromStr for Units {
 
 /// Refuses a mesh whose largest side `extent_m` (metres) is below 1 µm or above 1 km.
 pub fn check_extent(extent_m: f64, declared: Units) -> Result<(), LoadError> {
+    check_extent_of("the mesh is", extent_m, declared)
+}
+
+/// [`check_extent`] for something other than a mesh: `what` begins the message ("the
+/// points span").
+pub fn check_extent_of(what: &str, extent_m: f64, declared: Units) -> Result<(), LoadError> {
     let guess = guess_units(extent_m, declared)
         .map(|u| {
             format!(
@@ -140,7 +146,7 @@ pub fn check_extent(extent_m: f64, declared: Units) -> Result<(), LoadError> {
         return Err(LoadError::new(
             LoadErrorKind::TooSmall,
             format!(
-                "the mesh is {} across, below the 1 µm minimum{guess}",
+                "{what} {} across, below the 1 µm minimum{guess}",
                 human(extent_m)
             ),
         ));
@@ -149,7 +155,7 @@ pub fn check_extent(extent_m: f64, declared: Units) -> Result<(), LoadError> {
         return Err(LoadError::new(
             LoadErrorKind::TooBig,
             format!(
-                "the mesh is {} across, above the 1 km maximum{guess}",
+                "{what} {} across, above the 1 km maximum{guess}",
                 human(extent_m)
             ),
         ));

@@ -167,6 +167,24 @@ fn bad_clouds_are_problems_that_say_what_and_where() {
         .map(|i| Vec3::new((i % 30) as f64 * 2e-3, (i / 30) as f64 * 2e-3, 0.5))
         .collect();
     let few: Vec<Vec3> = plane[..40].to_vec();
+    // A box of points and a blob of 40 two thousand kilometres off: the blob's points
+    // are each other's neighbours, so the outlier test keeps them (as a fuzzer found).
+    let far: Vec<Vec3> = (0..600)
+        .map(|i| {
+            Vec3::new(
+                (i % 10) as f64 * 5e-3,
+                (i / 10 % 10) as f64 * 5e-3,
+                (i / 100) as f64 * 5e-3,
+            )
+        })
+        .chain((0..40).map(|i| {
+            Vec3::new(
+                2e6 + (i % 4) as f64 * 5e-3,
+                (i / 4 % 5) as f64 * 5e-3,
+                (i / 20) as f64 * 5e-3,
+            )
+        }))
+        .collect();
     let intrinsics = br#"{"fx": 0, "fy": 500, "cx": 4, "cy": 4}"#;
     let depth = util::camera::png16(8, 8, &[1000; 64]);
     let cases: Vec<(String, &[(&str, &str)], Vec<u8>, u16, &str)> = vec![
@@ -183,6 +201,13 @@ fn bad_clouds_are_problems_that_say_what_and_where() {
             xyz_text(&few),
             422,
             "40 usable points",
+        ),
+        (
+            "/v1/objects?format=xyz".into(),
+            OCTET,
+            xyz_text(&far),
+            422,
+            "the points span 2000000.015 m across, above the 1 km maximum",
         ),
         (
             "/v1/objects?format=xyz".into(),

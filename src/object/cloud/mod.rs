@@ -27,7 +27,7 @@ use super::load::prepare_from;
 use super::prepared::PreparedObject;
 use super::report::Provenance;
 use super::sampler::AliasTable;
-use super::units::{Units, human};
+use super::units::{Units, check_extent_of, human};
 use crate::force::Vec3;
 use nalgebra::{Matrix3, SymmetricEigen};
 use neighbours::Neighbours;
@@ -73,6 +73,10 @@ pub enum Sensed<'a> {
 /// Builds the object a cloud upload shows, named `name`.
 pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError> {
     let mut warnings = Vec::new();
+    let declared_units = match sensed {
+        Sensed::File { units, .. } => *units,
+        Sensed::Depth(_) => Units::M,
+    };
     let (read, view, source) = match sensed {
         Sensed::File {
             format,
@@ -140,10 +144,14 @@ pub fn prepare(sensed: &Sensed, name: &str) -> Result<PreparedObject, LoadError>
     if points.len() < MIN_POINTS {
         return Err(few(points.len(), "after outlier removal"));
     }
+    // Before any grid is laid over them: a cloud a thousand kilometres wide (a stray
+    // point the outlier test could not tell, or millimetres declared as metres) would
+    // be reconstructed on cells as wide, only for the mesh to be refused after.
+    let (lo, hi) = bounds(&points);
+    check_extent_of("the points span", (hi - lo).norm(), declared_units)?;
     check_volume(&points)?;
     let near = Neighbours::new(&points);
     let spacing = neighbours::spacing(&points, &near);
-    let (lo, hi) = bounds(&points);
 
     let from_file = given.is_some();
     // Each point's neighbourhood, for the normals' fit and the outward orientation's
