@@ -14,17 +14,23 @@ use rand_chacha::ChaCha8Rng;
 use std::fmt::Write;
 use std::hint::black_box;
 
-fn forty_k_mesh() -> PreparedObject {
-    // 100 rings x 200 segments: 2 * 200 * 99 = 39,600 triangles, radius 5 cm.
-    let sphere = builtin::uv_sphere(0.05, 100, 200);
+/// A uv sphere of `radius` (m) with `rings` rings and `segments` segments
+/// (2·segments·(rings − 1) triangles), loaded as an upload is, named `name`.
+fn sphere(radius: f64, rings: usize, segments: usize, name: &str) -> PreparedObject {
+    let sphere = builtin::uv_sphere(radius, rings, segments);
     load_triangles(
         sphere.vertices,
         sphere.triangles,
         Units::M,
         &Limits::default(),
-        "uv-sphere-40k",
+        name,
     )
     .expect("the generated sphere loads")
+}
+
+fn forty_k_mesh() -> PreparedObject {
+    // 100 rings x 200 segments: 2 * 200 * 99 = 39,600 triangles, radius 5 cm.
+    sphere(0.05, 100, 200, "uv-sphere-40k")
 }
 
 fn hand(fingers: usize) -> Hand {
@@ -163,15 +169,7 @@ fn bench_cloud_search(c: &mut Criterion) {
     let cloud = prepare(&sensed, "mustard-cloud").expect("the cloud loads");
     // A uv sphere has 2·segments·(rings − 1) triangles: segments = 2·rings.
     let rings = ((cloud.triangle_count() as f64 / 4.0).sqrt()).round() as usize;
-    let sphere = builtin::uv_sphere(0.03, rings, 2 * rings);
-    let mesh = load_triangles(
-        sphere.vertices,
-        sphere.triangles,
-        Units::M,
-        &Limits::default(),
-        "sphere",
-    )
-    .expect("the sphere loads");
+    let mesh = sphere(0.03, rings, 2 * rings, "sphere");
     eprintln!(
         "cloud object {} triangles, sphere {}",
         cloud.triangle_count(),
@@ -212,15 +210,7 @@ fn bench_cloud_search(c: &mut Criterion) {
 }
 
 fn bench_hand_search(c: &mut Criterion) {
-    let sphere = builtin::uv_sphere(0.03, 100, 200);
-    let object = load_triangles(
-        sphere.vertices,
-        sphere.triangles,
-        Units::M,
-        &Limits::default(),
-        "uv-sphere-40k-60mm",
-    )
-    .expect("the generated sphere loads");
+    let object = sphere(0.03, 100, 200, "uv-sphere-40k-60mm");
     let task = gravity_on(&object, 0.2);
     let load = task.supplied();
     let (jaw, gripper) = robotiq();
